@@ -1,0 +1,258 @@
+//! The boundary between the input language (`crate::input`) and the particle engine
+//! (`crate::engine`). The interpreter knows nothing about atoms: it asks the engine through
+//! these traits, so either side can be tested alone.
+
+use crate::input::variables::Variables;
+use crate::output::Output;
+
+/// An error raised by one command. The interpreter adds file, line, the line text and a caret.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CmdError {
+    pub msg: String,
+    /// The offending word of the command line, if known (the caret goes under it).
+    pub word: Option<String>,
+    /// "did you mean …" text or another hint.
+    pub hint: Option<String>,
+}
+
+impl CmdError {
+    pub fn new(msg: impl Into<String>) -> Self {
+        CmdError {
+            msg: msg.into(),
+            word: None,
+            hint: None,
+        }
+    }
+    pub fn at(msg: impl Into<String>, word: impl Into<String>) -> Self {
+        CmdError {
+            msg: msg.into(),
+            word: Some(word.into()),
+            hint: None,
+        }
+    }
+    pub fn hint(mut self, hint: impl Into<String>) -> Self {
+        self.hint = Some(hint.into());
+        self
+    }
+}
+
+impl std::fmt::Display for CmdError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.msg)?;
+        if let Some(h) = &self.hint {
+            write!(f, "; {h}")?;
+        }
+        Ok(())
+    }
+}
+
+impl From<String> for CmdError {
+    fn from(s: String) -> Self {
+        CmdError::new(s)
+    }
+}
+impl From<&str> for CmdError {
+    fn from(s: &str) -> Self {
+        CmdError::new(s)
+    }
+}
+
+pub type CmdResult<T = ()> = Result<T, CmdError>;
+
+/// What a formula may ask of the engine. Every method has a default that says "no engine",
+/// so the input layer runs alone (as `lmp` does before a box exists).
+pub trait EvalEnv {
+    /// A thermo keyword (`step`, `time`, `temp`, `lx`, ...). `None`: not a thermo keyword.
+    fn thermo_keyword(&mut self, name: &str) -> Option<CmdResult<f64>> {
+        let _ = name;
+        None
+    }
+    /// A group function (`count(g)`, `xcm(g,x)`, `bound(g,xmin,region)` ...) with its raw
+    /// arguments. `None`: not a group function name.
+    fn group_function(&mut self, func: &str, args: &[String]) -> Option<CmdResult<f64>> {
+        let _ = (func, args);
+        None
+    }
+    /// `c_ID` (index None) or `c_ID[i]` (1-based) as a global value.
+    fn compute_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
+        let _ = index;
+        Err(CmdError::at(
+            format!("Variable formula compute ID {id} does not exist"),
+            id,
+        ))
+    }
+    /// `f_ID` / `f_ID[i]` as a global value.
+    fn fix_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
+        let _ = index;
+        Err(CmdError::at(
+            format!("Variable formula fix ID {id} does not exist"),
+            id,
+        ))
+    }
+    /// `x[ID]`, `vx[ID]`, `mass[ID]`, `type[ID]` ... `None`: `name` is not a per-atom keyword.
+    fn atom_by_id(&mut self, name: &str, id: i64) -> Option<CmdResult<f64>> {
+        let _ = (name, id);
+        None
+    }
+    /// Number of owned atoms (the length of every per-atom vector).
+    fn nlocal(&self) -> usize {
+        0
+    }
+    /// A per-atom keyword in atom-style formulas (`id x y z vx vy vz fx fy fz mass type mol`).
+    /// `None`: not a per-atom keyword.
+    fn atom_vector(&mut self, name: &str) -> Option<CmdResult<Vec<f64>>> {
+        let _ = name;
+        None
+    }
+    /// A per-atom compute (`c_ID` or `c_ID[i]`) in an atom-style formula.
+    fn compute_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
+        let _ = index;
+        Err(CmdError::at(
+            format!("Variable formula compute ID {id} does not exist"),
+            id,
+        ))
+    }
+    /// Whether `c_ID` names a per-atom compute (decides global vs per-atom meaning).
+    fn compute_is_peratom(&mut self, id: &str) -> Option<bool> {
+        let _ = id;
+        None
+    }
+    /// A per-atom fix value (`f_ID` / `f_ID[i]`) in an atom-style formula.
+    fn fix_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
+        let _ = index;
+        Err(CmdError::at(
+            format!("Variable formula fix ID {id} does not exist"),
+            id,
+        ))
+    }
+    fn fix_is_peratom(&mut self, id: &str) -> Option<bool> {
+        let _ = id;
+        None
+    }
+    /// `gmask(g)`: 1 for owned atoms in group g, else 0.
+    fn group_mask(&mut self, group: &str) -> CmdResult<Vec<f64>> {
+        Err(CmdError::at(
+            format!("Group ID {group} in variable formula does not exist"),
+            group,
+        ))
+    }
+    /// `rmask(r)`: 1 for owned atoms inside region r, else 0.
+    fn region_mask(&mut self, region: &str) -> CmdResult<Vec<f64>> {
+        Err(CmdError::at(
+            format!("Region ID {region} in variable formula does not exist"),
+            region,
+        ))
+    }
+    /// `is_available(category, name)`, `is_active(category, name)`, `is_defined(category, name)`
+    /// for categories the engine owns (compute, fix, group, region, dump, style names...).
+    fn feature(&mut self, func: &str, category: &str, name: &str) -> Option<CmdResult<f64>> {
+        let _ = (func, category, name);
+        None
+    }
+    /// `extract_setting(name)` (dimension, world_size, ...).
+    fn extract_setting(&mut self, name: &str) -> Option<f64> {
+        let _ = name;
+        None
+    }
+    /// Whether a simulation box exists (thermo keywords need one).
+    fn box_exists(&self) -> bool {
+        false
+    }
+}
+
+/// An `EvalEnv` with nothing behind it.
+pub struct NoEngine;
+impl EvalEnv for NoEngine {}
+
+/// What a command executed by the engine can reach of the interpreter.
+pub struct CommandCtx<'a> {
+    pub vars: &'a mut Variables,
+    pub out: &'a mut Output,
+    /// Current input file name and line, for messages the engine prints.
+    pub file: &'a str,
+    pub line: usize,
+    /// `-skiprun`: `run` and `minimize` do nothing.
+    pub skiprun: bool,
+}
+
+/// The engine side of the boundary: every command the input layer does not handle itself.
+pub trait Engine {
+    /// Execute `name args...` (words already substituted and unquoted).
+    /// Return `Ok(false)` when `name` is not an engine command (the interpreter then reports
+    /// an unknown command with suggestions).
+    fn command(&mut self, name: &str, args: &[String], ctx: &mut CommandCtx) -> CmdResult<bool>;
+    /// `clear`: back to the state before the first command.
+    fn clear(&mut self);
+    /// The formula environment over the engine's current state.
+    fn env(&mut self) -> &mut dyn EvalEnv;
+    /// Every engine command name, for "did you mean".
+    fn command_names(&self) -> Vec<&'static str>;
+    /// Every style the engine supports, with a one-line doc (for `dmp styles`, `dmp check`).
+    fn styles(&self) -> Vec<StyleDoc> {
+        Vec::new()
+    }
+    /// Called once when the input ends (flush dumps, close files).
+    fn finish(&mut self, out: &mut Output) {
+        let _ = out;
+    }
+}
+
+/// One supported name of one kind, with its one-line doc.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StyleDoc {
+    /// "command", "atom_style", "pair_style", "bond_style", "fix", "compute", "dump", "region".
+    pub kind: &'static str,
+    pub name: &'static str,
+    pub doc: &'static str,
+}
+
+/// An engine that knows no commands (input-language tests, `dmp check` of the input layer).
+#[derive(Default)]
+pub struct NullEngine {
+    env: NoEngineEnv,
+}
+#[derive(Default)]
+struct NoEngineEnv;
+impl EvalEnv for NoEngineEnv {}
+
+impl Engine for NullEngine {
+    fn command(&mut self, _: &str, _: &[String], _: &mut CommandCtx) -> CmdResult<bool> {
+        Ok(false)
+    }
+    fn clear(&mut self) {}
+    fn env(&mut self) -> &mut dyn EvalEnv {
+        &mut self.env
+    }
+    fn command_names(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+}
+
+/// Closest name within edit distance 2 (or a prefix match), for "did you mean".
+pub fn suggest<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let mut best: Option<(usize, &str)> = None;
+    for n in names {
+        let d = levenshtein(word, n);
+        let limit = if word.len() <= 3 { 1 } else { 2 };
+        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, n));
+        }
+    }
+    best.map(|(_, n)| n)
+}
+
+pub fn levenshtein(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for i in 1..=a.len() {
+        cur[0] = i;
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            cur[j] = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}

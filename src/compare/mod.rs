@@ -1,0 +1,1 @@
+//! Reading LAMMPS-format logs and dumps, and comparing two runs.

@@ -1,0 +1,2 @@
+//! The LAMMPS input language (owned by the input layer).
+pub mod variables;
