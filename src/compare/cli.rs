@@ -1,0 +1,815 @@
+//! `dmp compare` (run a deck on the native engine and on the reference LAMMPS, or compare files
+//! the user brings) and `dmp run --engine lammps`.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Instant, SystemTime};
+
+use super::diff::{compare_dumps, compare_logs, group_dumps, Report, Timing, Tolerance};
+use super::dumpread::{is_dump_file, read_dump, read_dump_pattern, Snapshot};
+use super::lmp;
+use super::logread::read_log;
+use super::upgrade::upgrade_deck;
+
+const USAGE: &str = "\
+usage: dmp compare deck.in [-var NAME VALUE...] [--var-native NAME VALUE...] [--var-lmp NAME VALUE...]
+                   [--lmp PATH] [--np N] [--rtol R] [--atol A] [--json FILE] [--stats [--windows W]]
+                   [--keep DIR] [--native PATH]
+       dmp compare --logs A.log B.log [--dumps 'A.*' 'B.*'] [--rtol R] [--atol A] [--json FILE] [--stats]
+       dmp compare --dumps A B ...
+
+Runs the deck on the native engine (this dmp, or --native / $DMP_NATIVE) and on the reference
+LAMMPS (--lmp, $DMP_LMP, .lammps/bin/lmp, PATH; under the venv's mpirun with --np), each in a
+temporary copy of the deck's folder, and compares every thermo column of every run and every
+dump file both wrote (atoms matched by id). A value passes if |a-b| <= atol or
+|a-b|/max(|a|,|b|) <= rtol (dump columns: scaled by the column's largest magnitude).
+-var applies to both engines, --var-native / --var-lmp to one only.
+--stats compares means and standard deviations over W windows per run (default 4).
+Exit: 0 within tolerance, 1 not, 2 when an engine failed or the outputs cannot be compared.";
+
+#[derive(Default)]
+struct Opts {
+    deck: Option<String>,
+    vars: Vec<Vec<String>>,
+    vars_native: Vec<Vec<String>>,
+    vars_lmp: Vec<Vec<String>>,
+    lmp: Option<String>,
+    native: Option<String>,
+    np: Option<u32>,
+    tol: Tolerance,
+    json: Option<String>,
+    stats: bool,
+    windows: usize,
+    keep: Option<String>,
+    logs: Option<(String, String)>,
+    dumps: Vec<(String, String)>,
+}
+
+/// Takes `NAME VALUE...` after a -var flag: values run until the next argument starting with '-'
+/// (the same rule as lmp's own -var).
+fn take_var(args: &[String], k: &mut usize) -> Result<Vec<String>, String> {
+    let flag = &args[*k];
+    let mut v = Vec::new();
+    while *k + 1 < args.len() && (v.is_empty() || !args[*k + 1].starts_with('-')) {
+        *k += 1;
+        v.push(args[*k].clone());
+    }
+    if v.len() < 2 {
+        return Err(format!("{flag} needs a name and at least one value"));
+    }
+    Ok(v)
+}
+
+fn parse_opts(args: &[String]) -> Result<Opts, String> {
+    let mut o = Opts {
+        windows: 4,
+        ..Default::default()
+    };
+    let mut k = 0;
+    let val = |k: &mut usize, n: usize| -> Result<Vec<String>, String> {
+        let flag = args[*k].clone();
+        let v: Vec<String> = args
+            .get(*k + 1..*k + 1 + n)
+            .map(|s| s.to_vec())
+            .unwrap_or_default();
+        if v.len() != n {
+            return Err(format!(
+                "{flag} needs {n} argument{}",
+                if n > 1 { "s" } else { "" }
+            ));
+        }
+        *k += n;
+        Ok(v)
+    };
+    let num = |s: &str, flag: &str| -> Result<f64, String> {
+        s.parse::<f64>()
+            .ok()
+            .filter(|v| *v >= 0.0)
+            .ok_or_else(|| format!("{flag}: '{s}' is not a non-negative number"))
+    };
+    while k < args.len() {
+        let a = args[k].as_str();
+        match a {
+            "-h" | "--help" => return Err(String::new()),
+            "-var" | "-v" | "--var" => o.vars.push(take_var(args, &mut k)?),
+            "--var-native" => o.vars_native.push(take_var(args, &mut k)?),
+            "--var-lmp" => o.vars_lmp.push(take_var(args, &mut k)?),
+            "--lmp" => o.lmp = Some(val(&mut k, 1)?.remove(0)),
+            "--native" => o.native = Some(val(&mut k, 1)?.remove(0)),
+            "--np" => {
+                let v = val(&mut k, 1)?.remove(0);
+                o.np = Some(
+                    v.parse()
+                        .ok()
+                        .filter(|n| *n >= 1)
+                        .ok_or(format!("--np: '{v}' is not a positive integer"))?,
+                );
+            }
+            "--rtol" => o.tol.rtol = num(&val(&mut k, 1)?[0], a)?,
+            "--atol" => o.tol.atol = num(&val(&mut k, 1)?[0], a)?,
+            "--json" => o.json = Some(val(&mut k, 1)?.remove(0)),
+            "--stats" => o.stats = true,
+            "--windows" => {
+                let v = val(&mut k, 1)?.remove(0);
+                o.windows = v
+                    .parse()
+                    .ok()
+                    .filter(|n| *n >= 1)
+                    .ok_or(format!("--windows: '{v}' is not a positive integer"))?;
+            }
+            "--keep" => o.keep = Some(val(&mut k, 1)?.remove(0)),
+            "--logs" => {
+                let mut v = val(&mut k, 2)?;
+                let b = v.pop().unwrap_or_default();
+                o.logs = Some((v.pop().unwrap_or_default(), b));
+            }
+            "--dumps" => {
+                let mut v = val(&mut k, 2)?;
+                let b = v.pop().unwrap_or_default();
+                o.dumps.push((v.pop().unwrap_or_default(), b));
+            }
+            "-in" | "-i" => o.deck = Some(val(&mut k, 1)?.remove(0)),
+            _ if !a.starts_with('-') && o.deck.is_none() => o.deck = Some(a.to_string()),
+            _ => return Err(format!("unknown argument '{a}'")),
+        }
+        k += 1;
+    }
+    if o.deck.is_some() && (o.logs.is_some() || !o.dumps.is_empty()) {
+        return Err("give either a deck or --logs/--dumps, not both".into());
+    }
+    if o.deck.is_none() && o.logs.is_none() && o.dumps.is_empty() {
+        return Err("no deck given".into());
+    }
+    Ok(o)
+}
+
+/// `dmp compare ...` writing its report to stdout and explanations to stderr.
+pub fn compare_main(args: &[String]) -> i32 {
+    let stdout = std::io::stdout();
+    let stderr = std::io::stderr();
+    compare_with(args, &mut stdout.lock(), &mut stderr.lock())
+}
+
+/// `dmp compare` with its output streams given (for tests and embedding).
+pub fn compare_with(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let o = match parse_opts(args) {
+        Ok(o) => o,
+        Err(e) if e.is_empty() => {
+            let _ = writeln!(out, "{USAGE}");
+            return 0;
+        }
+        Err(e) => {
+            let _ = writeln!(err, "dmp compare: {e}\n\n{USAGE}");
+            return 2;
+        }
+    };
+    let mode = if o.stats { "stats" } else { "per-step" };
+    let stats = o.stats.then_some(o.windows);
+    let mut rep;
+    if let Some(deck) = o.deck.clone() {
+        rep = Report::new(mode, o.tol, "native", "lammps");
+        if let Err(code) = run_both(&o, &deck, &mut rep, out, err) {
+            return code;
+        }
+    } else {
+        let (la, lb) = match &o.logs {
+            Some((a, b)) => (a.clone(), b.clone()),
+            None => (o.dumps[0].0.clone(), o.dumps[0].1.clone()),
+        };
+        rep = Report::new(mode, o.tol, &la, &lb);
+        if let Some((a, b)) = &o.logs {
+            match (read_log(a), read_log(b)) {
+                (Ok(x), Ok(y)) => compare_logs(&x, &y, &o.tol, stats, &mut rep),
+                (Err(e), _) | (_, Err(e)) => rep.problems.push(e.to_string()),
+            }
+        }
+        for (a, b) in &o.dumps {
+            match (read_dump_pattern(a), read_dump_pattern(b)) {
+                (Ok(x), Ok(y)) => {
+                    compare_dumps(&format!("{a} | {b}"), &x, &y, &o.tol, o.stats, &mut rep)
+                }
+                (Err(e), _) | (_, Err(e)) => rep.problems.push(e.to_string()),
+            }
+        }
+    }
+    rep.finish();
+    let _ = write!(out, "{}", rep.render());
+    if let Some(j) = &o.json {
+        match serde_json::to_string_pretty(&rep) {
+            Ok(s) => {
+                if let Err(e) = std::fs::write(j, s + "\n") {
+                    let _ = writeln!(err, "dmp compare: cannot write {j}: {e}");
+                    return 2;
+                }
+            }
+            Err(e) => {
+                let _ = writeln!(err, "dmp compare: cannot encode the report: {e}");
+                return 2;
+            }
+        }
+    }
+    rep.exit_code
+}
+
+/// A working directory, removed on drop unless kept.
+struct WorkDir {
+    path: PathBuf,
+    keep: bool,
+}
+
+impl Drop for WorkDir {
+    fn drop(&mut self) {
+        if !self.keep {
+            let _ = std::fs::remove_dir_all(&self.path);
+        }
+    }
+}
+
+fn unique_temp(tag: &str) -> PathBuf {
+    let nanos = SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0);
+    std::env::temp_dir().join(format!("dmp-{tag}-{}-{nanos}", std::process::id()))
+}
+
+const COPY_LIMIT: u64 = 512 << 20;
+
+/// Copies `src` (a deck's folder) into `dst`, skipping hidden entries and `target/`.
+fn copy_tree(src: &Path, dst: &Path, budget: &mut u64, skip: Option<&Path>) -> Result<(), String> {
+    std::fs::create_dir_all(dst).map_err(|e| format!("cannot create {}: {e}", dst.display()))?;
+    let rd = std::fs::read_dir(src).map_err(|e| format!("cannot list {}: {e}", src.display()))?;
+    for e in rd.flatten() {
+        let name = e.file_name();
+        let n = name.to_string_lossy();
+        if n.starts_with('.') || n == "target" {
+            continue;
+        }
+        let p = e.path();
+        if skip.is_some_and(|s| p.canonicalize().ok().as_deref() == Some(s)) {
+            continue;
+        }
+        let ft = match e.file_type() {
+            Ok(t) => t,
+            Err(_) => continue,
+        };
+        if ft.is_dir() {
+            copy_tree(&p, &dst.join(&name), budget, skip)?;
+        } else if ft.is_file() || ft.is_symlink() && p.is_file() {
+            let len = std::fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
+            if len > *budget {
+                return Err(format!(
+                    "the deck's folder {} holds more than {} MiB; move the deck and its data files to a folder of their own",
+                    src.display(),
+                    COPY_LIMIT >> 20
+                ));
+            }
+            *budget -= len;
+            std::fs::copy(&p, dst.join(&name))
+                .map_err(|e| format!("cannot copy {}: {e}", p.display()))?;
+        }
+    }
+    Ok(())
+}
+
+type FileStamp = BTreeMap<String, (u64, Option<SystemTime>)>;
+
+fn stamp(dir: &Path) -> FileStamp {
+    fn walk(base: &Path, dir: &Path, m: &mut FileStamp) {
+        let Ok(rd) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(base, &p, m);
+            } else if let Ok(md) = e.metadata() {
+                let rel = p
+                    .strip_prefix(base)
+                    .unwrap_or(&p)
+                    .to_string_lossy()
+                    .replace('\\', "/");
+                m.insert(rel, (md.len(), md.modified().ok()));
+            }
+        }
+    }
+    let mut m = BTreeMap::new();
+    walk(dir, dir, &mut m);
+    m
+}
+
+/// Files that are new or changed since `before`.
+fn written(dir: &Path, before: &FileStamp) -> Vec<String> {
+    stamp(dir)
+        .into_iter()
+        .filter(|(k, v)| before.get(k) != Some(v))
+        .map(|(k, _)| k)
+        .collect()
+}
+
+struct EngineRun {
+    ok: bool,
+    seconds: f64,
+    explain: String,
+}
+
+fn var_args(sets: &[&[Vec<String>]]) -> Vec<String> {
+    let mut v = Vec::new();
+    for set in sets {
+        for var in set.iter() {
+            v.push("-var".to_string());
+            v.extend(var.iter().cloned());
+        }
+    }
+    v
+}
+
+fn run_engine(mut cmd: Command, dir: &Path, label: &str) -> EngineRun {
+    cmd.current_dir(dir)
+        .stdin(Stdio::null())
+        .env("OMP_NUM_THREADS", "1");
+    let t0 = Instant::now();
+    let out = cmd.output();
+    let seconds = t0.elapsed().as_secs_f64();
+    let log_tail = std::fs::read_to_string(dir.join("log.lammps"))
+        .map(|t| lmp::tail_lines(&t, 15))
+        .unwrap_or_default();
+    match out {
+        Err(e) => EngineRun {
+            ok: false,
+            seconds,
+            explain: format!("{label}: cannot start {:?}: {e}", cmd.get_program()),
+        },
+        Ok(o) => {
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            let stdout = String::from_utf8_lossy(&o.stdout);
+            let has_error = log_tail.lines().any(|l| l.starts_with("ERROR"));
+            let ok = o.status.success() && !has_error;
+            let mut explain = String::new();
+            if !ok {
+                explain = format!(
+                    "{label} failed (exit {}):\n--- last lines of its log.lammps ---\n{}\n--- its stdout/stderr ---\n{}",
+                    o.status.code().map_or("by signal".into(), |c| c.to_string()),
+                    if log_tail.is_empty() { "(no log.lammps)".to_string() } else { log_tail },
+                    lmp::tail_lines(&format!("{stdout}{stderr}"), 15)
+                );
+            }
+            EngineRun {
+                ok,
+                seconds,
+                explain,
+            }
+        }
+    }
+}
+
+/// The literal `include` files of a deck (relative to its folder).
+fn include_files(text: &str) -> Vec<String> {
+    text.lines()
+        .filter_map(|l| {
+            let w: Vec<&str> = l
+                .split('#')
+                .next()
+                .unwrap_or("")
+                .split_whitespace()
+                .collect();
+            (w.len() >= 2 && w[0] == "include" && !w[1].contains('$'))
+                .then(|| w[1].trim_matches(['"', '\'']).to_string())
+        })
+        .collect()
+}
+
+/// Upgrades legacy meso names in `deck` and its literal includes inside `dir`; returns what changed.
+fn upgrade_copy(dir: &Path, deck: &str) -> Vec<String> {
+    let mut done = Vec::new();
+    let mut todo = vec![deck.to_string()];
+    let mut seen = std::collections::BTreeSet::new();
+    while let Some(f) = todo.pop() {
+        if !seen.insert(f.clone()) {
+            continue;
+        }
+        let p = dir.join(&f);
+        let Ok(text) = std::fs::read_to_string(&p) else {
+            continue;
+        };
+        todo.extend(include_files(&text));
+        let up = upgrade_deck(&text);
+        if !up.renames.is_empty() && std::fs::write(&p, &up.text).is_ok() {
+            for r in up.renames {
+                done.push(format!("{f}:{}: {} -> {}", r.line, r.old, r.new));
+            }
+        }
+    }
+    done
+}
+
+fn read_outputs(dir: &Path, files: &[String]) -> Result<Vec<(String, Vec<Snapshot>)>, String> {
+    let mut v = Vec::new();
+    for f in files {
+        let p = dir.join(f);
+        if f != "log.lammps" && is_dump_file(&p) {
+            v.push((f.clone(), read_dump(&p).map_err(|e| e.to_string())?));
+        }
+    }
+    Ok(v)
+}
+
+fn run_both(
+    o: &Opts,
+    deck: &str,
+    rep: &mut Report,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), i32> {
+    let fail = |err: &mut dyn Write, msg: &str| {
+        let _ = writeln!(err, "dmp compare: {msg}");
+        2
+    };
+    let deck_path = PathBuf::from(deck);
+    let text = std::fs::read_to_string(&deck_path)
+        .map_err(|e| fail(err, &format!("cannot read {deck}: {e}")))?;
+    let deck_dir = match deck_path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let deck_name = deck_path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+
+    // 1. the reference binary and what it can do
+    let lmp_path = lmp::find_lmp(o.lmp.as_deref()).map_err(|e| fail(err, &e))?;
+    let caps = lmp::query(&lmp_path).map_err(|e| fail(err, &e))?;
+    let up = upgrade_deck(&text);
+    let needs = lmp::scan_deck(&up.text, deck, &deck_dir);
+    let lacks = lmp::missing(&caps, &needs);
+    if !lacks.is_empty() {
+        return Err(fail(err, &lmp::explain_missing(&lmp_path, &caps, &lacks)));
+    }
+    if !caps.version().contains(lmp::PINNED_VERSION) {
+        rep.notes.push(format!(
+            "reference binary {} is LAMMPS {}, not the pinned {}",
+            lmp_path.display(),
+            caps.version(),
+            lmp::PINNED_VERSION
+        ));
+    }
+
+    // 2. working copies
+    let keep_root = o.keep.as_ref().map(PathBuf::from);
+    let (dir_a, dir_b) = match &keep_root {
+        Some(k) => (k.join("native"), k.join("lammps")),
+        None => {
+            let t = unique_temp("compare");
+            (t.join("native"), t.join("lammps"))
+        }
+    };
+    for d in [&dir_a, &dir_b] {
+        if d.exists()
+            && std::fs::read_dir(d)
+                .map(|mut r| r.next().is_some())
+                .unwrap_or(false)
+        {
+            return Err(fail(
+                err,
+                &format!("--keep: {} exists and is not empty", d.display()),
+            ));
+        }
+    }
+    let root = dir_a.parent().map(Path::to_path_buf).unwrap_or_default();
+    let _guard = WorkDir {
+        path: root.clone(),
+        keep: keep_root.is_some(),
+    };
+    let skip = root.canonicalize().ok();
+    for d in [&dir_a, &dir_b] {
+        let mut budget = COPY_LIMIT;
+        std::fs::create_dir_all(&root)
+            .map_err(|e| fail(err, &format!("cannot create {}: {e}", root.display())))?;
+        let skip = skip.clone().or_else(|| root.canonicalize().ok());
+        copy_tree(&deck_dir, d, &mut budget, skip.as_deref()).map_err(|e| fail(err, &e))?;
+    }
+    let upgraded = upgrade_copy(&dir_b, &deck_name);
+    if !upgraded.is_empty() {
+        let _ = writeln!(
+            out,
+            "note: the deck uses pre-2020 USER-SPH names that LAMMPS 22Jul2025 rejects; the copy given to lmp was upgraded ({}):",
+            upgraded.len()
+        );
+        for u in &upgraded {
+            let _ = writeln!(out, "  {u}");
+        }
+        rep.notes.push(format!(
+            "lmp ran an upgraded copy of the deck ({} legacy names renamed)",
+            upgraded.len()
+        ));
+    }
+
+    // 3. can the native engine run it?
+    let native = match o
+        .native
+        .clone()
+        .or_else(|| std::env::var("DMP_NATIVE").ok().filter(|s| !s.is_empty()))
+    {
+        Some(p) => PathBuf::from(p),
+        None => std::env::current_exe()
+            .map_err(|e| fail(err, &format!("cannot find dmp itself: {e}")))?,
+    };
+    let native_vars = var_args(&[&o.vars, &o.vars_native]);
+    let lmp_vars = var_args(&[&o.vars, &o.vars_lmp]);
+    let chk = Command::new(&native)
+        .arg("check")
+        .arg(&deck_name)
+        .args(&native_vars)
+        .current_dir(&dir_a)
+        .stdin(Stdio::null())
+        .output()
+        .map_err(|e| fail(err, &format!("cannot run {} check: {e}", native.display())))?;
+    if !chk.status.success() {
+        return Err(fail(
+            err,
+            &format!(
+                "the native engine cannot run this deck (`dmp check {deck}` exit {}):\n{}{}",
+                chk.status.code().unwrap_or(-1),
+                String::from_utf8_lossy(&chk.stdout),
+                String::from_utf8_lossy(&chk.stderr)
+            ),
+        ));
+    }
+
+    // 4. run both, one after the other so the timings are fair
+    let before_a = stamp(&dir_a);
+    let before_b = stamp(&dir_b);
+    let mut cmd_a = Command::new(&native);
+    cmd_a.args(["-in", &deck_name]).args(&native_vars).args([
+        "-log",
+        "log.lammps",
+        "-screen",
+        "none",
+    ]);
+    let run_a = run_engine(cmd_a, &dir_a, "native engine");
+    let mut cmd_b = match o.np {
+        Some(n) => {
+            let mut c = Command::new(lmp::mpirun_for(&lmp_path));
+            c.arg("-np").arg(n.to_string()).arg(&lmp_path);
+            c
+        }
+        None => Command::new(&lmp_path),
+    };
+    cmd_b
+        .args(["-in", &deck_name])
+        .args(&lmp_vars)
+        .args(["-log", "log.lammps", "-screen", "none"]);
+    let run_b = run_engine(cmd_b, &dir_b, "lammps");
+    if !run_a.ok || !run_b.ok {
+        for r in [&run_a, &run_b] {
+            if !r.ok {
+                let _ = writeln!(err, "dmp compare: {}", r.explain);
+            }
+        }
+        return Err(2);
+    }
+    rep.timing = Some(Timing {
+        a_seconds: run_a.seconds,
+        b_seconds: run_b.seconds,
+        ratio: if run_a.seconds > 0.0 {
+            run_b.seconds / run_a.seconds
+        } else {
+            f64::INFINITY
+        },
+    });
+    if keep_root.is_some() {
+        rep.notes.push(format!(
+            "working folders kept: {} and {}",
+            dir_a.display(),
+            dir_b.display()
+        ));
+    }
+
+    // 5. compare
+    let stats = o.stats.then_some(o.windows);
+    match (
+        read_log(dir_a.join("log.lammps")),
+        read_log(dir_b.join("log.lammps")),
+    ) {
+        (Ok(a), Ok(b)) => compare_logs(&a, &b, &o.tol, stats, rep),
+        (Err(e), _) | (_, Err(e)) => rep.problems.push(format!("cannot read a log: {e}")),
+    }
+    let wa = written(&dir_a, &before_a);
+    let wb = written(&dir_b, &before_b);
+    let (da, db) = match (read_outputs(&dir_a, &wa), read_outputs(&dir_b, &wb)) {
+        (Ok(a), Ok(b)) => (group_dumps(a), group_dumps(b)),
+        (Err(e), _) | (_, Err(e)) => {
+            rep.problems.push(format!("cannot read a dump: {e}"));
+            (BTreeMap::new(), BTreeMap::new())
+        }
+    };
+    for (name, sa) in &da {
+        match db.get(name) {
+            Some(sb) => compare_dumps(name, sa, sb, &o.tol, o.stats, rep),
+            None => rep
+                .problems
+                .push(format!("dump {name} was written by the native engine only")),
+        }
+    }
+    for name in db.keys().filter(|n| !da.contains_key(*n)) {
+        rep.problems
+            .push(format!("dump {name} was written by lammps only"));
+    }
+    let other = |w: &[String], d: &BTreeMap<String, Vec<Snapshot>>| -> Vec<String> {
+        w.iter()
+            .filter(|f| {
+                *f != "log.lammps"
+                    && !d.contains_key(*f)
+                    && !d.keys().any(|k| k.contains('*') && glob_match(k, f))
+            })
+            .cloned()
+            .collect()
+    };
+    let (oa, ob) = (other(&wa, &da), other(&wb, &db));
+    if !oa.is_empty() || !ob.is_empty() {
+        rep.notes.push(format!(
+            "other files written (not compared): native [{}], lammps [{}]",
+            oa.join(" "),
+            ob.join(" ")
+        ));
+    }
+    Ok(())
+}
+
+fn glob_match(pattern: &str, name: &str) -> bool {
+    match pattern.split_once('*') {
+        Some((a, b)) => name.len() >= a.len() + b.len() && name.starts_with(a) && name.ends_with(b),
+        None => pattern == name,
+    }
+}
+
+/// Splits a launcher template into words (single and double quotes group words).
+fn shell_words(s: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut quote: Option<char> = None;
+    let mut any = false;
+    for c in s.chars() {
+        match quote {
+            Some(q) if c == q => quote = None,
+            Some(_) => cur.push(c),
+            None if c == '\'' || c == '"' => {
+                quote = Some(c);
+                any = true;
+            }
+            None if c.is_whitespace() => {
+                if !cur.is_empty() || any {
+                    out.push(std::mem::take(&mut cur));
+                    any = false;
+                }
+            }
+            None => cur.push(c),
+        }
+    }
+    if !cur.is_empty() || any {
+        out.push(cur);
+    }
+    out
+}
+
+/// `dmp run --engine lammps [--np N] [--launcher 'srun -n {n}'] [--lmp PATH] deck.in [lmp args…]`.
+pub fn run_lammps_main(args: &[String]) -> i32 {
+    let mut np: Option<u32> = None;
+    let mut launcher: Option<String> = None;
+    let mut lmp_opt: Option<String> = None;
+    let mut deck: Option<String> = None;
+    let mut rest: Vec<String> = Vec::new();
+    let mut k = 0;
+    let next = |k: &mut usize, flag: &str| -> Result<String, i32> {
+        *k += 1;
+        args.get(*k).cloned().ok_or_else(|| {
+            eprintln!("dmp run: {flag} needs a value");
+            2
+        })
+    };
+    while k < args.len() {
+        let a = args[k].as_str();
+        let r = match a {
+            "--engine" => next(&mut k, a).and_then(|e| {
+                if e == "lammps" {
+                    Ok(())
+                } else {
+                    eprintln!("dmp run: this entry point runs --engine lammps only (got '{e}')");
+                    Err(2)
+                }
+            }),
+            "--np" => next(&mut k, a).and_then(|v| match v.parse::<u32>() {
+                Ok(n) if n >= 1 => {
+                    np = Some(n);
+                    Ok(())
+                }
+                _ => {
+                    eprintln!("dmp run: --np: '{v}' is not a positive integer");
+                    Err(2)
+                }
+            }),
+            "--launcher" => next(&mut k, a).map(|v| launcher = Some(v)),
+            "--lmp" => next(&mut k, a).map(|v| lmp_opt = Some(v)),
+            "-in" | "-i" if deck.is_none() => next(&mut k, a).map(|v| deck = Some(v)),
+            _ if deck.is_none() && !a.starts_with('-') => {
+                deck = Some(a.to_string());
+                Ok(())
+            }
+            _ => {
+                rest.push(a.to_string());
+                Ok(())
+            }
+        };
+        if let Err(c) = r {
+            return c;
+        }
+        k += 1;
+    }
+    let Some(deck) = deck else {
+        eprintln!("usage: dmp run --engine lammps [--np N] [--launcher 'srun -n {{n}}'] [--lmp PATH] deck.in [-var NAME VALUE ...]");
+        return 2;
+    };
+    let lmp_path = match lmp::find_lmp(lmp_opt.as_deref()) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("dmp run: {e}");
+            return 2;
+        }
+    };
+    let text = match std::fs::read_to_string(&deck) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("dmp run: cannot read {deck}: {e}");
+            return 2;
+        }
+    };
+    // an upgraded copy beside the original, so relative paths in the deck still resolve
+    let up = upgrade_deck(&text);
+    let mut temp_copy: Option<PathBuf> = None;
+    let mut deck_arg = deck.clone();
+    if !up.renames.is_empty() {
+        let p = Path::new(&deck);
+        let name = p
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let copy = p.with_file_name(format!(".{name}.dmp-upgraded-{}", std::process::id()));
+        if let Err(e) = std::fs::write(&copy, &up.text) {
+            eprintln!(
+                "dmp run: cannot write the upgraded copy {}: {e}",
+                copy.display()
+            );
+            return 2;
+        }
+        eprintln!(
+            "dmp run: {deck} uses pre-2020 USER-SPH names ({}); running an upgraded copy {}",
+            up.renames
+                .iter()
+                .map(|r| format!("{}→{}", r.old, r.new))
+                .collect::<Vec<_>>()
+                .join(", "),
+            copy.display()
+        );
+        deck_arg = copy.display().to_string();
+        temp_copy = Some(copy);
+    }
+    let mut cmd = match (&launcher, np) {
+        (Some(t), _) => {
+            let words: Vec<String> = shell_words(t)
+                .into_iter()
+                .map(|w| w.replace("{n}", &np.unwrap_or(1).to_string()))
+                .collect();
+            let Some((prog, pre)) = words.split_first() else {
+                eprintln!("dmp run: --launcher is empty");
+                return 2;
+            };
+            let mut c = Command::new(prog);
+            c.args(pre).arg(&lmp_path);
+            c
+        }
+        (None, Some(n)) => {
+            let mut c = Command::new(lmp::mpirun_for(&lmp_path));
+            c.arg("-np").arg(n.to_string()).arg(&lmp_path);
+            c
+        }
+        (None, None) => Command::new(&lmp_path),
+    };
+    cmd.arg("-in").arg(&deck_arg).args(&rest);
+    if std::env::var_os("OMP_NUM_THREADS").is_none() {
+        cmd.env("OMP_NUM_THREADS", "1");
+    }
+    let status = cmd.status();
+    if let Some(c) = temp_copy {
+        let _ = std::fs::remove_file(c);
+    }
+    match status {
+        Ok(s) => s.code().unwrap_or(2),
+        Err(e) => {
+            eprintln!("dmp run: cannot start {:?}: {e}", cmd.get_program());
+            2
+        }
+    }
+}
