@@ -1,7 +1,657 @@
-//! The native particle engine.
-use crate::api::{Engine, NullEngine};
+//! The native particle engine: one `Sim` holding atoms, box, styles, fixes, computes and
+//! outputs, and a registry of the commands it executes. Modules are named after the physics
+//! (pair/, bond/, fix/, compute/) and each style's file reads like its LAMMPS doc page.
+
+pub mod atoms;
+pub mod bond;
+pub mod comm;
+pub mod compute;
+pub mod create;
+pub mod data_file;
+pub mod domain;
+pub mod dump;
+pub mod fix;
+pub mod group;
+pub mod lattice;
+pub mod neighbor;
+pub mod pair;
+pub mod region;
+pub mod run;
+pub mod set;
+pub mod settings;
+pub mod thermo;
+pub mod timer;
+pub mod units;
+
+use crate::api::{CmdError, CmdResult, CommandCtx, Engine, EvalEnv, StyleDoc};
+use crate::input::variables::Variables;
+use crate::output::Output;
+use atoms::Atoms;
+use bond::api::BondStyle;
+use compute::api::Compute;
+use domain::Domain;
+use fix::api::Fix;
+use group::Groups;
+use pair::api::PairStyle;
+use units::Units;
+
+/// One engine command: name, handler, one-line doc.
+pub struct CmdEntry {
+    pub name: &'static str,
+    pub run: fn(&mut Sim, &[String], &mut CommandCtx) -> CmdResult,
+    pub doc: &'static str,
+}
+
+/// Commands LAMMPS has that dmp does not (yet): named so the error can say exactly that.
+pub const KNOWN_UNSUPPORTED: &[&str] = &[
+    "minimize", "min_style", "min_modify", "read_restart", "write_restart", "restart", "kspace_style",
+    "kspace_modify", "angle_style", "angle_coeff", "dihedral_style", "dihedral_coeff", "improper_style",
+    "improper_coeff", "molecule", "fix_modify_rigid", "rerun", "replicate", "change_box", "velocity_rigid",
+    "create_bonds_template", "read_dump", "write_coeff", "pair_write", "bond_write", "dielectric",
+    "region_modify", "mdi", "plugin", "python", "thermo_modify_yaml", "labelmap", "kim", "fitpod",
+];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Newton {
+    On,
+    Off,
+}
+
+/// Neighbor settings (`neighbor`, `neigh_modify`).
+#[derive(Debug, Clone)]
+pub struct NeighSettings {
+    pub skin: f64,
+    pub skin_set: bool,
+    pub every: u64,
+    pub delay: u64,
+    pub check: bool,
+    pub once: bool,
+    pub exclude_types: Vec<(usize, usize)>,
+    pub exclude_groups: Vec<(u32, u32)>,
+    pub exclude_mol_intra: Vec<u32>,
+    pub exclude_mol_inter: Vec<u32>,
+    pub binsize_user: f64,
+}
+
+impl Default for NeighSettings {
+    fn default() -> Self {
+        NeighSettings {
+            skin: 0.3,
+            skin_set: false,
+            every: 1,
+            delay: 0,
+            check: true,
+            once: false,
+            exclude_types: Vec::new(),
+            exclude_groups: Vec::new(),
+            exclude_mol_intra: Vec::new(),
+            exclude_mol_inter: Vec::new(),
+            binsize_user: 0.0,
+        }
+    }
+}
+
+pub struct Sim {
+    pub units: Units,
+    pub units_set: bool,
+    pub atoms: Atoms,
+    pub domain: Domain,
+    pub groups: Groups,
+    pub atom_style_set: bool,
+    pub dt: f64,
+    pub dt_set: bool,
+    pub ntimestep: u64,
+    /// Time accumulated up to `atimestep` (LAMMPS update->atime/atimestep).
+    pub atime: f64,
+    pub atimestep: u64,
+    pub beginstep: u64,
+    pub endstep: u64,
+    pub firststep: u64,
+    pub laststep: u64,
+    pub first_run: bool,
+    pub pair: Option<Box<dyn PairStyle>>,
+    pub bond: Option<Box<dyn BondStyle>>,
+    pub special_lj: [f64; 4],
+    pub special_coul: [f64; 4],
+    pub special_angle: bool,
+    pub special_dihedral: bool,
+    pub newton_pair: Newton,
+    pub newton_bond: Newton,
+    pub neigh: NeighSettings,
+    pub neighbor: neighbor::Neighbor,
+    pub sort_every: u64,
+    pub sort_binsize: f64,
+    pub fixes: Vec<Option<Box<dyn Fix>>>,
+    pub computes: Vec<Option<Box<dyn Compute>>>,
+    pub regions: Vec<region::Region>,
+    pub lattice: Option<lattice::Lattice>,
+    pub thermo: thermo::Thermo,
+    pub dumps: Vec<dump::Dump>,
+    /// A snapshot of the interpreter's variables, taken at each engine command, for formulas
+    /// evaluated by fixes, computes, thermo and dumps.
+    pub vars: Variables,
+    pub timer: timer::Timer,
+    pub nthreads: usize,
+    /// Energies and virial of the last force evaluation.
+    pub eng_vdwl: f64,
+    pub eng_bond: f64,
+    pub virial: [f64; 6],
+    /// Counters for the log summary.
+    pub ndanger: u64,
+    pub nbuilds_total: u64,
+    /// Notes already printed once (accepted-but-ignored parallel commands).
+    pub noted: std::collections::HashSet<String>,
+    /// Text to print to screen+log (collected while `out` is not reachable).
+    pub pending_out: String,
+    /// Where the current command comes from (for messages).
+    pub cur_file: String,
+    pub cur_line: usize,
+    pub comm_vel: bool,
+    pub comm_cutoff: f64,
+    pub lost_check: thermo::LostPolicy,
+    /// Per-type-pair force cutoff (index [i][j], 1-based), set at run init.
+    pub cutforce: Vec<Vec<f64>>,
+    pub cutforce_max: f64,
+    /// `sph/idealgas` option: symmetric viscosity for all type pairs (not LAMMPS 22Jul2025).
+    pub idealgas_symmetric: bool,
+    /// Atom count LAMMPS keeps globally (lost-atom check).
+    pub natoms: usize,
+    pub next_sort: u64,
+    /// A fix asked for a neighbor rebuild on this step (bond/break).
+    pub force_reneighbor: bool,
+}
+
+impl Default for Sim {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Sim {
+    pub fn new() -> Self {
+        let units = Units::default();
+        Sim {
+            units,
+            units_set: false,
+            atoms: Atoms::default(),
+            domain: Domain::default(),
+            groups: Groups::default(),
+            atom_style_set: false,
+            dt: units.dt,
+            dt_set: false,
+            ntimestep: 0,
+            atime: 0.0,
+            atimestep: 0,
+            beginstep: 0,
+            endstep: 0,
+            firststep: 0,
+            laststep: 0,
+            first_run: true,
+            pair: None,
+            bond: None,
+            special_lj: [1.0, 0.0, 0.0, 0.0],
+            special_coul: [1.0, 0.0, 0.0, 0.0],
+            special_angle: false,
+            special_dihedral: false,
+            newton_pair: Newton::On,
+            newton_bond: Newton::On,
+            neigh: NeighSettings {
+                skin: units.skin,
+                ..NeighSettings::default()
+            },
+            neighbor: neighbor::Neighbor::default(),
+            sort_every: 1000,
+            sort_binsize: 0.0,
+            fixes: Vec::new(),
+            computes: Vec::new(),
+            regions: Vec::new(),
+            lattice: None,
+            thermo: thermo::Thermo::default(),
+            dumps: Vec::new(),
+            vars: Variables::new(),
+            timer: timer::Timer::default(),
+            nthreads: rayon::current_num_threads().max(1),
+            eng_vdwl: 0.0,
+            eng_bond: 0.0,
+            virial: [0.0; 6],
+            ndanger: 0,
+            nbuilds_total: 0,
+            noted: Default::default(),
+            pending_out: String::new(),
+            cur_file: String::new(),
+            cur_line: 0,
+            comm_vel: false,
+            comm_cutoff: 0.0,
+            lost_check: thermo::LostPolicy::Error,
+            cutforce: Vec::new(),
+            cutforce_max: 0.0,
+            idealgas_symmetric: false,
+            natoms: 0,
+            next_sort: 0,
+            force_reneighbor: false,
+        }
+    }
+
+    /// Every command the engine executes, from each module's table.
+    pub fn command_table() -> impl Iterator<Item = &'static CmdEntry> {
+        settings::COMMANDS
+            .iter()
+            .chain(create::COMMANDS)
+            .chain(data_file::COMMANDS)
+            .chain(set::COMMANDS)
+            .chain(region::COMMANDS)
+            .chain(lattice::COMMANDS)
+            .chain(fix::COMMANDS)
+            .chain(compute::COMMANDS)
+            .chain(thermo::COMMANDS)
+            .chain(dump::COMMANDS)
+            .chain(bond::COMMANDS)
+            .chain(run::COMMANDS)
+    }
+
+    /// Text for screen and log, flushed after the command.
+    pub fn print(&mut self, s: &str) {
+        self.pending_out.push_str(s);
+    }
+
+    /// Print a note once per session (accepted commands whose meaning is one process).
+    pub fn note_once(&mut self, key: &str, text: &str) {
+        if self.noted.insert(key.to_string()) {
+            self.print(&format!("dmp: {text}\n"));
+        }
+    }
+
+    pub fn require_box(&self, cmd: &str) -> CmdResult {
+        if !self.domain.box_exist {
+            return Err(CmdError::new(format!(
+                "{cmd} command before simulation box is defined"
+            )));
+        }
+        Ok(())
+    }
+
+    pub fn find_group(&self, name: &str) -> CmdResult<u32> {
+        self.groups.bit(name).ok_or_else(|| {
+            let hint = crate::api::suggest(name, self.groups.list()).map(|s| format!("did you mean '{s}'?"));
+            let e = CmdError::at(format!("Could not find group ID {name}"), name);
+            match hint {
+                Some(h) => e.hint(h),
+                None => e,
+            }
+        })
+    }
+
+    pub fn find_fix(&self, id: &str) -> Option<usize> {
+        self.fixes
+            .iter()
+            .position(|f| f.as_ref().is_some_and(|f| f.id() == id))
+    }
+    pub fn find_compute(&self, id: &str) -> Option<usize> {
+        self.computes
+            .iter()
+            .position(|c| c.as_ref().is_some_and(|c| c.id() == id))
+    }
+    pub fn find_region(&self, id: &str) -> Option<usize> {
+        self.regions.iter().position(|r| r.id == id)
+    }
+
+    /// Run `f` with fix `k` taken out of the list (so it can borrow the Sim mutably).
+    pub fn with_fix<R>(&mut self, k: usize, f: impl FnOnce(&mut dyn Fix, &mut Sim) -> R) -> Option<R> {
+        let mut fx = self.fixes.get_mut(k)?.take()?;
+        let r = f(fx.as_mut(), self);
+        self.fixes[k] = Some(fx);
+        Some(r)
+    }
+    pub fn with_compute<R>(
+        &mut self,
+        k: usize,
+        f: impl FnOnce(&mut dyn Compute, &mut Sim) -> R,
+    ) -> Option<R> {
+        let mut c = self.computes.get_mut(k)?.take()?;
+        let r = f(c.as_mut(), self);
+        self.computes[k] = Some(c);
+        Some(r)
+    }
+
+    /// Evaluate an equal-style variable by name with the current state.
+    pub fn eval_equal(&mut self, name: &str) -> CmdResult<f64> {
+        let mut vars = self.vars.clone();
+        vars.compute_equal(name, self)
+    }
+    /// Evaluate an atom-style variable by name (one value per owned atom).
+    pub fn eval_atom(&mut self, name: &str) -> CmdResult<Vec<f64>> {
+        let mut vars = self.vars.clone();
+        vars.compute_atom(name, self)
+    }
+    pub fn var_style(&self, name: &str) -> Option<crate::input::variables::VarStyle> {
+        self.vars.style(name)
+    }
+
+    /// Elapsed simulation time at the current step.
+    pub fn time(&self) -> f64 {
+        self.atime + (self.ntimestep - self.atimestep) as f64 * self.dt
+    }
+
+    /// The atom mask bit test.
+    #[inline]
+    pub fn in_group(&self, i: usize, bit: u32) -> bool {
+        self.atoms.mask[i] & bit != 0
+    }
+
+    /// Invalidate cached per-atom state in fixes after atoms were deleted, added or sorted.
+    pub fn atoms_changed(&mut self) {
+        for k in 0..self.fixes.len() {
+            if let Some(f) = self.fixes[k].take() {
+                let mut f = f;
+                f.atoms_changed(self);
+                self.fixes[k] = Some(f);
+            }
+        }
+    }
+}
+
+/// Parse a float the way LAMMPS's numeric() accepts it.
+pub fn parse_f64(word: &str) -> CmdResult<f64> {
+    let w = word.trim();
+    let ok = !w.is_empty()
+        && w.chars().all(|c| c.is_ascii_digit() || "+-.eE".contains(c))
+        && w.chars().any(|c| c.is_ascii_digit());
+    match (ok, w.parse::<f64>()) {
+        (true, Ok(v)) => Ok(v),
+        _ => Err(CmdError::at(
+            format!("Expected floating point parameter instead of '{word}' in input script or data file"),
+            word,
+        )),
+    }
+}
+
+/// Parse an integer the way LAMMPS's inumeric() accepts it.
+pub fn parse_i64(word: &str) -> CmdResult<i64> {
+    word.trim().parse::<i64>().map_err(|_| {
+        CmdError::at(
+            format!("Expected integer parameter instead of '{word}' in input script or data file"),
+            word,
+        )
+    })
+}
+
+pub fn parse_usize(word: &str) -> CmdResult<usize> {
+    let v = parse_i64(word)?;
+    usize::try_from(v).map_err(|_| CmdError::at(format!("Expected a non-negative integer instead of '{word}'"), word))
+}
+
+/// Parse a yes/no keyword value.
+pub fn parse_bool(word: &str) -> CmdResult<bool> {
+    match word {
+        "yes" | "on" | "true" => Ok(true),
+        "no" | "off" | "false" => Ok(false),
+        _ => Err(CmdError::at(
+            format!("Expected boolean parameter instead of '{word}' in input script"),
+            word,
+        )),
+    }
+}
+
+/// Error for a wrong argument count.
+pub fn illegal(cmd: &str, why: &str) -> CmdError {
+    CmdError::new(format!("Illegal {cmd} command: {why}"))
+}
+
+/// A numeric argument or `v_name` (equal-style variable evaluated when used).
+#[derive(Debug, Clone, PartialEq)]
+pub enum NumOrVar {
+    Num(f64),
+    Var(String),
+}
+
+impl NumOrVar {
+    pub fn parse(word: &str) -> CmdResult<NumOrVar> {
+        if let Some(v) = word.strip_prefix("v_") {
+            Ok(NumOrVar::Var(v.to_string()))
+        } else {
+            Ok(NumOrVar::Num(parse_f64(word)?))
+        }
+    }
+}
+
+/// The engine behind `dmp`.
+pub struct NativeEngine {
+    pub sim: Sim,
+}
+
+impl Engine for NativeEngine {
+    fn command(&mut self, name: &str, args: &[String], ctx: &mut CommandCtx) -> CmdResult<bool> {
+        let Some(entry) = Sim::command_table().find(|c| c.name == name) else {
+            if KNOWN_UNSUPPORTED.contains(&name) {
+                return Err(CmdError::at(
+                    format!("command '{name}' exists in LAMMPS but is not supported by dmp yet"),
+                    name,
+                ));
+            }
+            return Ok(false);
+        };
+        self.sim.vars = ctx.vars.clone();
+        self.sim.cur_file = ctx.file.to_string();
+        self.sim.cur_line = ctx.line;
+        let r = (entry.run)(&mut self.sim, args, ctx);
+        let pending = std::mem::take(&mut self.sim.pending_out);
+        if !pending.is_empty() {
+            ctx.out.both(&pending);
+        }
+        r.map(|_| true)
+    }
+    fn clear(&mut self) {
+        self.sim = Sim::new();
+    }
+    fn env(&mut self) -> &mut dyn EvalEnv {
+        &mut self.sim
+    }
+    fn command_names(&self) -> Vec<&'static str> {
+        Sim::command_table().map(|c| c.name).collect()
+    }
+    fn styles(&self) -> Vec<StyleDoc> {
+        let mut v: Vec<StyleDoc> = Sim::command_table()
+            .map(|c| StyleDoc {
+                kind: "command",
+                name: c.name,
+                doc: c.doc,
+            })
+            .collect();
+        v.extend(settings::ATOM_STYLES.iter().map(|(n, d)| StyleDoc {
+            kind: "atom_style",
+            name: n,
+            doc: d,
+        }));
+        v.extend(pair::registry().iter().map(|p| StyleDoc {
+            kind: "pair_style",
+            name: p.name,
+            doc: p.doc,
+        }));
+        v.extend(bond::registry().iter().map(|p| StyleDoc {
+            kind: "bond_style",
+            name: p.name,
+            doc: p.doc,
+        }));
+        v.extend(fix::registry().iter().map(|p| StyleDoc {
+            kind: "fix",
+            name: p.name,
+            doc: p.doc,
+        }));
+        v.extend(compute::registry().iter().map(|p| StyleDoc {
+            kind: "compute",
+            name: p.name,
+            doc: p.doc,
+        }));
+        v.extend(region::STYLES.iter().map(|(n, d)| StyleDoc {
+            kind: "region",
+            name: n,
+            doc: d,
+        }));
+        v.extend(dump::STYLES.iter().map(|(n, d)| StyleDoc {
+            kind: "dump",
+            name: n,
+            doc: d,
+        }));
+        v
+    }
+    fn finish(&mut self, out: &mut Output) {
+        for d in &mut self.sim.dumps {
+            d.flush();
+        }
+        let pending = std::mem::take(&mut self.sim.pending_out);
+        if !pending.is_empty() {
+            out.both(&pending);
+        }
+    }
+}
 
 /// The engine `dmp` runs decks on.
 pub fn new_engine() -> Box<dyn Engine> {
-    Box::new(NullEngine::default())
+    Box::new(NativeEngine { sim: Sim::new() })
+}
+
+/// Formula access to the engine state.
+impl EvalEnv for Sim {
+    fn thermo_keyword(&mut self, name: &str) -> Option<CmdResult<f64>> {
+        thermo::keyword_value(self, name)
+    }
+    fn group_function(&mut self, func: &str, args: &[String]) -> Option<CmdResult<f64>> {
+        compute::group_fn::group_function(self, func, args)
+    }
+    fn compute_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
+        let k = self.find_compute(id).ok_or_else(|| {
+            CmdError::at(format!("Variable formula compute ID {id} does not exist"), id)
+        })?;
+        self.with_compute(k, |c, sim| match index {
+            None => c.scalar(sim),
+            Some(i) => c.vector(sim, i),
+        })
+        .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
+    }
+    fn fix_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
+        let k = self
+            .find_fix(id)
+            .ok_or_else(|| CmdError::at(format!("Variable formula fix ID {id} does not exist"), id))?;
+        let r = self.with_fix(k, |f, sim| match index {
+            None => f.scalar(sim),
+            Some(i) => f.vector(sim, i),
+        });
+        match r.flatten() {
+            Some(v) => Ok(v),
+            None => Err(CmdError::at(
+                format!("Variable formula fix {id} does not calculate that value"),
+                id,
+            )),
+        }
+    }
+    fn atom_by_id(&mut self, name: &str, id: i64) -> Option<CmdResult<f64>> {
+        if !settings::is_atom_keyword(name) {
+            return None;
+        }
+        if !self.atoms.has_map() {
+            return Some(Err(CmdError::new(
+                "Variable uses atom property that isn't allocated or atom map that doesn't exist: use 'atom_modify map array' before the box is created",
+            )));
+        }
+        let Some(i) = self.atoms.local_of(id) else {
+            return Some(Err(CmdError::new(format!(
+                "Variable atom ID {id} is too large or does not exist"
+            ))));
+        };
+        Some(Ok(settings::atom_value(self, name, i)))
+    }
+    fn nlocal(&self) -> usize {
+        self.atoms.nlocal
+    }
+    fn atom_vector(&mut self, name: &str) -> Option<CmdResult<Vec<f64>>> {
+        if !settings::is_atom_keyword(name) {
+            return None;
+        }
+        Some(Ok((0..self.atoms.nlocal)
+            .map(|i| settings::atom_value(self, name, i))
+            .collect()))
+    }
+    fn compute_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
+        let k = self.find_compute(id).ok_or_else(|| {
+            CmdError::at(format!("Variable formula compute ID {id} does not exist"), id)
+        })?;
+        self.with_compute(k, |c, sim| c.peratom(sim, index))
+            .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
+    }
+    fn compute_is_peratom(&mut self, id: &str) -> Option<bool> {
+        let k = self.find_compute(id)?;
+        self.computes[k].as_ref().map(|c| c.peratom_cols().is_some() && !c.has_scalar() && c.vector_len() == 0)
+    }
+    fn fix_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
+        let k = self
+            .find_fix(id)
+            .ok_or_else(|| CmdError::at(format!("Variable formula fix ID {id} does not exist"), id))?;
+        self.with_fix(k, |f, sim| f.peratom(sim, index))
+            .flatten()
+            .ok_or_else(|| CmdError::at(format!("Fix {id} does not calculate per-atom values"), id))
+    }
+    fn fix_is_peratom(&mut self, id: &str) -> Option<bool> {
+        let k = self.find_fix(id)?;
+        let mut fx = self.fixes[k].take()?;
+        let has_global = fx.scalar(self).is_some() || fx.vector_len() > 0;
+        self.fixes[k] = Some(fx);
+        Some(!has_global)
+    }
+    fn group_mask(&mut self, group: &str) -> CmdResult<Vec<f64>> {
+        let bit = self.find_group(group)?;
+        Ok((0..self.atoms.nlocal)
+            .map(|i| if self.atoms.mask[i] & bit != 0 { 1.0 } else { 0.0 })
+            .collect())
+    }
+    fn region_mask(&mut self, region: &str) -> CmdResult<Vec<f64>> {
+        let k = self.find_region(region).ok_or_else(|| {
+            CmdError::at(format!("Region ID {region} in variable formula does not exist"), region)
+        })?;
+        let reg = &self.regions[k];
+        Ok((0..self.atoms.nlocal)
+            .map(|i| if region::inside(&self.regions, reg, self.atoms.x[i]) { 1.0 } else { 0.0 })
+            .collect())
+    }
+    fn feature(&mut self, func: &str, category: &str, name: &str) -> Option<CmdResult<f64>> {
+        let b = |x: bool| Some(Ok(if x { 1.0 } else { 0.0 }));
+        match (func, category) {
+            ("is_defined", "compute") => b(self.find_compute(name).is_some()),
+            ("is_defined", "fix") => b(self.find_fix(name).is_some()),
+            ("is_defined", "group") => b(self.groups.find(name).is_some()),
+            ("is_defined", "region") => b(self.find_region(name).is_some()),
+            ("is_defined", "dump") => b(self.dumps.iter().any(|d| d.id == name)),
+            ("is_defined", "variable") => b(self.vars.style(name).is_some()),
+            ("is_active", "pair") => b(self.pair.as_ref().is_some_and(|p| p.name() == name)),
+            ("is_active", "atom_style") => b(self.atoms.style.name == name),
+            ("is_available", "command") => b(Sim::command_table().any(|c| c.name == name)),
+            ("is_available", "pair_style") => b(pair::registry().iter().any(|p| p.name == name)),
+            ("is_available", "fix") => b(fix::registry().iter().any(|p| p.name == name)),
+            ("is_available", "compute") => b(compute::registry().iter().any(|p| p.name == name)),
+            ("is_available", "bond_style") => b(bond::registry().iter().any(|p| p.name == name)),
+            _ => None,
+        }
+    }
+    fn extract_setting(&mut self, name: &str) -> Option<f64> {
+        Some(match name {
+            "dimension" => self.domain.dimension as f64,
+            "world_size" | "universe_size" => 1.0,
+            "world_rank" | "universe_rank" => 0.0,
+            "nthreads" => 1.0,
+            "box_exist" => f64::from(u8::from(self.domain.box_exist)),
+            "triclinic" => 0.0,
+            "nlocal" => self.atoms.nlocal as f64,
+            "nghost" => self.atoms.nghost() as f64,
+            "nall" => self.atoms.nall() as f64,
+            "ntypes" => self.atoms.ntypes as f64,
+            "nbondtypes" => self.atoms.nbondtypes as f64,
+            "molecule_flag" => f64::from(u8::from(self.atoms.style.molecular)),
+            "rmass_flag" => 0.0,
+            "sph_flag" => f64::from(u8::from(self.atoms.style.sph)),
+            "bigint" | "tagint" | "imageint" => 8.0,
+            _ => return None,
+        })
+    }
+    fn box_exists(&self) -> bool {
+        self.domain.box_exist
+    }
 }

@@ -1,0 +1,269 @@
+//! Per-atom storage as structure-of-arrays. Owned atoms are `0..nlocal`; periodic ghost
+//! images follow at `nlocal..nall` (see `comm`). Every per-atom array has length `nall`.
+
+use std::collections::HashMap;
+
+pub type V3 = [f64; 3];
+
+/// Which fields the atom style carries (LAMMPS `atom_style`, hybrid = union).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StyleFlags {
+    pub name: String,
+    /// Sub-styles in the order given (`hybrid sph bond` → ["sph","bond"]); one entry otherwise.
+    pub substyles: Vec<String>,
+    pub sph: bool,
+    pub molecular: bool,
+    pub bonds: bool,
+}
+
+/// One bond stored on the atom that owns it (LAMMPS newton_bond on: each bond once).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bond {
+    pub btype: i32,
+    pub partner: i64,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct Atoms {
+    pub style: StyleFlags,
+    pub nlocal: usize,
+    pub tag: Vec<i64>,
+    pub typ: Vec<usize>,
+    pub mask: Vec<u32>,
+    pub image: Vec<[i32; 3]>,
+    pub x: Vec<V3>,
+    pub v: Vec<V3>,
+    pub f: Vec<V3>,
+    pub vest: Vec<V3>,
+    pub rho: Vec<f64>,
+    pub drho: Vec<f64>,
+    pub esph: Vec<f64>,
+    pub desph: Vec<f64>,
+    pub cv: Vec<f64>,
+    pub molecule: Vec<i64>,
+    /// Bonds owned by each atom (owned atoms only; ghosts have empty lists).
+    pub bonds: Vec<Vec<Bond>>,
+    /// Special neighbours by tag: [1-2..., 1-3..., 1-4...] with counts in `nspecial`.
+    pub special: Vec<Vec<i64>>,
+    pub nspecial: Vec<[usize; 3]>,
+    /// Ghost bookkeeping: owner index and the periodic shift added to its position.
+    pub ghost_src: Vec<usize>,
+    pub ghost_shift: Vec<V3>,
+    /// Per-type mass (index 1..=ntypes) and whether it was set.
+    pub ntypes: usize,
+    pub mass: Vec<f64>,
+    pub mass_set: Vec<bool>,
+    pub nbondtypes: usize,
+    pub extra_bond_per_atom: usize,
+    pub extra_special_per_atom: usize,
+    /// `atom_modify map` asked for (needed for x[ID] references in atomic styles).
+    pub map_user: bool,
+    /// tag → local index of owned atoms; rebuilt by `rebuild_map`.
+    pub map: HashMap<i64, usize>,
+    pub map_valid: bool,
+}
+
+/// Values for one new atom.
+#[derive(Debug, Clone)]
+pub struct NewAtom {
+    pub tag: i64,
+    pub typ: usize,
+    pub x: V3,
+    pub image: [i32; 3],
+    pub v: V3,
+    pub rho: f64,
+    pub esph: f64,
+    pub cv: f64,
+    pub molecule: i64,
+}
+
+impl NewAtom {
+    pub fn at(typ: usize, x: V3) -> Self {
+        NewAtom {
+            tag: 0,
+            typ,
+            x,
+            image: [0; 3],
+            v: [0.0; 3],
+            rho: 0.0,
+            esph: 0.0,
+            cv: 1.0,
+            molecule: 0,
+        }
+    }
+}
+
+impl Atoms {
+    pub fn nall(&self) -> usize {
+        self.x.len()
+    }
+    pub fn nghost(&self) -> usize {
+        self.x.len() - self.nlocal
+    }
+
+    pub fn set_ntypes(&mut self, n: usize) {
+        self.ntypes = n;
+        self.mass = vec![0.0; n + 1];
+        self.mass_set = vec![false; n + 1];
+    }
+
+    /// Append an owned atom (ghosts must have been cleared).
+    pub fn push(&mut self, a: NewAtom) {
+        debug_assert_eq!(self.nlocal, self.x.len(), "push with ghosts present");
+        self.tag.push(a.tag);
+        self.typ.push(a.typ);
+        self.mask.push(1);
+        self.image.push(a.image);
+        self.x.push(a.x);
+        self.v.push(a.v);
+        self.f.push([0.0; 3]);
+        self.vest.push([0.0; 3]);
+        self.rho.push(a.rho);
+        self.drho.push(0.0);
+        self.esph.push(a.esph);
+        self.desph.push(0.0);
+        self.cv.push(a.cv);
+        self.molecule.push(a.molecule);
+        self.bonds.push(Vec::new());
+        self.special.push(Vec::new());
+        self.nspecial.push([0; 3]);
+        self.nlocal += 1;
+        self.map_valid = false;
+    }
+
+    /// Largest tag in use (0 with no atoms).
+    pub fn max_tag(&self) -> i64 {
+        self.tag[..self.nlocal].iter().copied().max().unwrap_or(0)
+    }
+
+    /// Drop all ghost atoms.
+    pub fn clear_ghosts(&mut self) {
+        let n = self.nlocal;
+        self.tag.truncate(n);
+        self.typ.truncate(n);
+        self.mask.truncate(n);
+        self.image.truncate(n);
+        self.x.truncate(n);
+        self.v.truncate(n);
+        self.f.truncate(n);
+        self.vest.truncate(n);
+        self.rho.truncate(n);
+        self.drho.truncate(n);
+        self.esph.truncate(n);
+        self.desph.truncate(n);
+        self.cv.truncate(n);
+        self.molecule.truncate(n);
+        self.bonds.truncate(n);
+        self.special.truncate(n);
+        self.nspecial.truncate(n);
+        self.ghost_src.clear();
+        self.ghost_shift.clear();
+    }
+
+    /// Add a ghost image of owned atom `src` shifted by `shift`.
+    pub fn push_ghost(&mut self, src: usize, shift: V3) {
+        let xs = self.x[src];
+        self.tag.push(self.tag[src]);
+        self.typ.push(self.typ[src]);
+        self.mask.push(self.mask[src]);
+        self.image.push(self.image[src]);
+        self.x.push([xs[0] + shift[0], xs[1] + shift[1], xs[2] + shift[2]]);
+        self.v.push(self.v[src]);
+        self.f.push([0.0; 3]);
+        self.vest.push(self.vest[src]);
+        self.rho.push(self.rho[src]);
+        self.drho.push(0.0);
+        self.esph.push(self.esph[src]);
+        self.desph.push(0.0);
+        self.cv.push(self.cv[src]);
+        self.molecule.push(self.molecule[src]);
+        self.bonds.push(Vec::new());
+        self.special.push(Vec::new());
+        self.nspecial.push([0; 3]);
+        self.ghost_src.push(src);
+        self.ghost_shift.push(shift);
+    }
+
+    /// Delete owned atom i the LAMMPS way: the last owned atom moves into the hole.
+    /// Ghosts must have been cleared.
+    pub fn delete(&mut self, i: usize) {
+        debug_assert_eq!(self.nlocal, self.x.len());
+        self.tag.swap_remove(i);
+        self.typ.swap_remove(i);
+        self.mask.swap_remove(i);
+        self.image.swap_remove(i);
+        self.x.swap_remove(i);
+        self.v.swap_remove(i);
+        self.f.swap_remove(i);
+        self.vest.swap_remove(i);
+        self.rho.swap_remove(i);
+        self.drho.swap_remove(i);
+        self.esph.swap_remove(i);
+        self.desph.swap_remove(i);
+        self.cv.swap_remove(i);
+        self.molecule.swap_remove(i);
+        self.bonds.swap_remove(i);
+        self.special.swap_remove(i);
+        self.nspecial.swap_remove(i);
+        self.nlocal -= 1;
+        self.map_valid = false;
+    }
+
+    /// Reorder owned atoms: new index k holds old atom `order[k]`. Ghosts must be cleared.
+    pub fn permute(&mut self, order: &[usize]) {
+        fn p<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
+            let nv: Vec<T> = order.iter().map(|&i| v[i].clone()).collect();
+            *v = nv;
+        }
+        p(&mut self.tag, order);
+        p(&mut self.typ, order);
+        p(&mut self.mask, order);
+        p(&mut self.image, order);
+        p(&mut self.x, order);
+        p(&mut self.v, order);
+        p(&mut self.f, order);
+        p(&mut self.vest, order);
+        p(&mut self.rho, order);
+        p(&mut self.drho, order);
+        p(&mut self.esph, order);
+        p(&mut self.desph, order);
+        p(&mut self.cv, order);
+        p(&mut self.molecule, order);
+        p(&mut self.bonds, order);
+        p(&mut self.special, order);
+        p(&mut self.nspecial, order);
+        self.map_valid = false;
+    }
+
+    pub fn rebuild_map(&mut self) {
+        if self.map_valid {
+            return;
+        }
+        self.map.clear();
+        for i in 0..self.nlocal {
+            self.map.insert(self.tag[i], i);
+        }
+        self.map_valid = true;
+    }
+
+    /// Local index of the owned atom with this tag.
+    pub fn local_of(&mut self, tag: i64) -> Option<usize> {
+        self.rebuild_map();
+        self.map.get(&tag).copied()
+    }
+
+    /// Whether an atom map exists as LAMMPS would have one (molecular styles or atom_modify map).
+    pub fn has_map(&self) -> bool {
+        self.style.molecular || self.map_user
+    }
+
+    /// Per-atom mass (always per type in the styles dmp supports).
+    #[inline]
+    pub fn mass_of(&self, i: usize) -> f64 {
+        self.mass[self.typ[i]]
+    }
+
+    pub fn nbonds(&self) -> usize {
+        self.bonds[..self.nlocal].iter().map(|b| b.len()).sum()
+    }
+}

@@ -1,0 +1,29 @@
+//! Bond styles and bond topology commands (placeholder; owned by the bonds work).
+pub mod api;
+
+use super::{CmdEntry, Sim};
+use crate::api::CmdResult;
+use api::BondStyle;
+
+pub struct BondEntry {
+    pub name: &'static str,
+    pub doc: &'static str,
+    pub create: fn() -> Box<dyn BondStyle>,
+}
+
+pub fn registry() -> &'static [BondEntry] {
+    &[]
+}
+
+pub static COMMANDS: &[CmdEntry] = &[];
+
+/// Build the bond list (local/ghost index pairs, closest image) after a neighbor build.
+pub fn build_list(sim: &mut Sim) -> CmdResult {
+    sim.neighbor.bondlist.clear();
+    Ok(())
+}
+
+/// Bond forces and energy (adds to f, sim.eng_bond and sim.virial).
+pub fn compute(_sim: &mut Sim) -> CmdResult {
+    Ok(())
+}

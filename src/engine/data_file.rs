@@ -1,0 +1,4 @@
+//! (data_file: placeholder; owned by the geometry work).
+use super::CmdEntry;
+
+pub static COMMANDS: &[CmdEntry] = &[];

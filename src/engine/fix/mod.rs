@@ -1,0 +1,127 @@
+//! Fix styles: registry (name → constructor) and the `fix`, `unfix`, `fix_modify` commands.
+
+pub mod api;
+pub mod bond_break;
+pub mod integrate;
+
+use super::{CmdEntry, Sim};
+use crate::api::{CmdError, CmdResult, CommandCtx};
+use api::Fix;
+
+/// One fix style: deck name, one-line doc, constructor (sim, id, group name, args after style).
+pub struct FixEntry {
+    pub name: &'static str,
+    pub doc: &'static str,
+    pub create: fn(&mut Sim, &str, &str, &[String]) -> CmdResult<Box<dyn Fix>>,
+}
+
+pub fn registry() -> &'static [FixEntry] {
+    REGISTRY
+}
+
+static REGISTRY: &[FixEntry] = &[
+    FixEntry {
+        name: "sph",
+        doc: "integrate SPH particles: x, v, vest, rho and esph (velocity Verlet)",
+        create: integrate::create_sph,
+    },
+    FixEntry {
+        name: "sph/stationary",
+        doc: "integrate only rho and esph of SPH particles that do not move (walls)",
+        create: integrate::create_sph_stationary,
+    },
+    FixEntry {
+        name: "nve",
+        doc: "constant NVE velocity-Verlet integration of x and v",
+        create: integrate::create_nve,
+    },
+    FixEntry {
+        name: "bond/break",
+        doc: "break bonds of one type stretched beyond Rmax every N steps",
+        create: bond_break::create,
+    },
+];
+
+/// Old USER-SPH names accepted as aliases.
+pub fn canonical(style: &str) -> &str {
+    match style {
+        "meso" => "sph",
+        "meso/stationary" => "sph/stationary",
+        s => s,
+    }
+}
+
+fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if args.len() < 3 {
+        return Err(super::illegal("fix", "expected: fix ID group style args"));
+    }
+    let (id, group, style) = (&args[0], &args[1], canonical(&args[2]));
+    sim.find_group(group)?;
+    let Some(entry) = REGISTRY.iter().find(|e| e.name == style) else {
+        let e = CmdError::at(format!("Unrecognized fix style '{}'", args[2]), &args[2]);
+        return Err(match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
+            Some(s) => e.hint(format!("did you mean '{s}'?")),
+            None => e.hint("see `dmp styles` for the supported fixes"),
+        });
+    };
+    let fix = (entry.create)(sim, id, group, &args[3..])?;
+    match sim.find_fix(id) {
+        Some(k) => {
+            let old = sim.fixes[k].as_ref().map(|f| f.style().to_string()).unwrap_or_default();
+            if old != fix.style() {
+                return Err(CmdError::at(
+                    format!("Replacing a fix, but new style != old style ({old})"),
+                    id,
+                ));
+            }
+            sim.fixes[k] = Some(fix);
+        }
+        None => sim.fixes.push(Some(fix)),
+    }
+    Ok(())
+}
+
+fn cmd_unfix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if args.len() != 1 {
+        return Err(super::illegal("unfix", "expected: unfix ID"));
+    }
+    match sim.find_fix(&args[0]) {
+        Some(k) => {
+            sim.fixes.remove(k);
+            Ok(())
+        }
+        None => Err(CmdError::at(format!("Could not find fix ID {} to delete", args[0]), &args[0])),
+    }
+}
+
+fn cmd_fix_modify(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if args.len() < 3 {
+        return Err(super::illegal("fix_modify", "expected: fix_modify ID keyword value"));
+    }
+    let k = sim
+        .find_fix(&args[0])
+        .ok_or_else(|| CmdError::at(format!("Could not find fix_modify ID {}", args[0]), &args[0]))?;
+    let fx = sim.fixes[k].as_mut().expect("fix present");
+    if fx.modify_param(&args[1..])? {
+        return Ok(());
+    }
+    Err(CmdError::at(format!("Illegal fix_modify keyword {}", args[1]), &args[1]))
+}
+
+pub static COMMANDS: &[CmdEntry] = &[
+    CmdEntry {
+        name: "fix",
+        run: cmd_fix,
+        doc: "define a fix: fix ID group style args",
+    },
+    CmdEntry {
+        name: "unfix",
+        run: cmd_unfix,
+        doc: "delete a fix",
+    },
+    CmdEntry {
+        name: "fix_modify",
+        run: cmd_fix_modify,
+        doc: "change fix options (energy, virial, ...)",
+    },
+];

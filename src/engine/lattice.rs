@@ -1,0 +1,7 @@
+//! Lattices (placeholder; owned by the geometry work).
+use super::CmdEntry;
+
+#[derive(Debug, Clone)]
+pub struct Lattice {}
+
+pub static COMMANDS: &[CmdEntry] = &[];

@@ -1,0 +1,358 @@
+//! Neighbor lists: cell binning with a skin, half lists (each pair once, newton on) and full
+//! lists, per-type-pair cutoffs, special-bond exclusion, `neigh_modify exclude`, and the
+//! rebuild decision of LAMMPS's `Neighbor::decide()` (every / delay / check / once).
+
+use super::atoms::{Atoms, V3};
+use super::domain::Domain;
+use rayon::prelude::*;
+
+/// Special level stored in the two top bits of a neighbor index (LAMMPS SBBITS).
+pub const SBBITS: u32 = 30;
+pub const NEIGHMASK: u32 = (1 << SBBITS) - 1;
+
+#[inline]
+pub fn sbmask(j: u32) -> usize {
+    (j >> SBBITS) as usize
+}
+
+/// Compressed list: neighbors of owned atom i are `neigh[offsets[i]..offsets[i+1]]`.
+#[derive(Debug, Clone, Default)]
+pub struct NeighList {
+    pub full: bool,
+    /// Types whose atoms this (skip) list leaves out entirely (empty: none).
+    pub skip_type: Vec<bool>,
+    pub offsets: Vec<usize>,
+    pub neigh: Vec<u32>,
+}
+
+impl NeighList {
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.neigh[self.offsets[i]..self.offsets[i + 1]]
+    }
+    pub fn inum(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+    pub fn total(&self) -> usize {
+        self.neigh.len()
+    }
+    /// Keep only pairs whose type pair passes `keep` (hybrid sub-lists, LAMMPS skip lists).
+    pub fn filtered(&self, typ: &[usize], keep: &dyn Fn(usize, usize) -> bool, keep_i: &dyn Fn(usize) -> bool) -> NeighList {
+        let mut out = NeighList {
+            full: self.full,
+            skip_type: Vec::new(),
+            offsets: Vec::with_capacity(self.offsets.len()),
+            neigh: Vec::with_capacity(self.neigh.len()),
+        };
+        out.offsets.push(0);
+        for i in 0..self.inum() {
+            if keep_i(typ[i]) {
+                for &j in self.of(i) {
+                    if keep(typ[i], typ[(j & NEIGHMASK) as usize]) {
+                        out.neigh.push(j);
+                    }
+                }
+            }
+            out.offsets.push(out.neigh.len());
+        }
+        out
+    }
+}
+
+/// The lists a pair style may use, built together.
+#[derive(Debug, Clone, Default)]
+pub struct Lists {
+    pub half: NeighList,
+    pub full: Option<NeighList>,
+    /// Incremented at every build (hybrid caches its sub-lists by it).
+    pub build_id: u64,
+}
+
+/// State of the neighbor machinery across steps of a run.
+#[derive(Debug, Clone, Default)]
+pub struct Neighbor {
+    /// Positions at the last build (owned atoms).
+    pub xhold: Vec<V3>,
+    pub ago: u64,
+    pub nbuild_run: u64,
+    pub ndanger_run: u64,
+    pub last_build: u64,
+    /// (cut_ij + skin)² by type pair, 1-based.
+    pub cutneighsq: Vec<Vec<f64>>,
+    pub cutneighmax: f64,
+    pub cutghost: f64,
+    pub want_full: bool,
+    pub lists: Lists,
+    /// Bond list from the last build: (i, j, type) with j the closest image.
+    pub bondlist: Vec<(usize, usize, i32)>,
+}
+
+/// What decides which pairs enter the lists.
+pub struct BuildParams<'a> {
+    pub cutneighsq: &'a [Vec<f64>],
+    pub cutneighmax: f64,
+    pub want_full: bool,
+    pub special_lj: [f64; 4],
+    pub special_coul: [f64; 4],
+    pub exclude_types: &'a [(usize, usize)],
+    pub exclude_groups: &'a [(u32, u32)],
+    pub exclude_mol_intra: &'a [u32],
+    pub exclude_mol_inter: &'a [u32],
+    pub binsize_user: f64,
+}
+
+struct Bins {
+    lo: V3,
+    inv: V3,
+    n: [usize; 3],
+    head: Vec<u32>,
+    next: Vec<u32>,
+}
+
+const NONE: u32 = u32::MAX;
+
+fn bin_atoms(atoms: &Atoms, binsize: f64, dim2: bool) -> Bins {
+    let nall = atoms.nall();
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for x in &atoms.x {
+        for d in 0..3 {
+            lo[d] = lo[d].min(x[d]);
+            hi[d] = hi[d].max(x[d]);
+        }
+    }
+    if nall == 0 {
+        lo = [0.0; 3];
+        hi = [0.0; 3];
+    }
+    let mut n = [1usize; 3];
+    let mut inv = [0.0; 3];
+    for d in 0..3 {
+        let ext = hi[d] - lo[d];
+        if dim2 && d == 2 {
+            n[d] = 1;
+        } else {
+            // cap the bin count so a huge, sparse box cannot exhaust memory
+            n[d] = ((ext / binsize).floor() as usize + 1).clamp(1, 1 << 10);
+        }
+        inv[d] = if ext > 0.0 { n[d] as f64 / (ext * (1.0 + 1e-12) + 1e-300) } else { 0.0 };
+    }
+    let nbins = n[0] * n[1] * n[2];
+    let mut head = vec![NONE; nbins];
+    let mut next = vec![NONE; nall];
+    // insert in reverse so each bin lists atoms in increasing index
+    for i in (0..nall).rev() {
+        let b = bin_index(&atoms.x[i], &lo, &inv, &n);
+        next[i] = head[b];
+        head[b] = i as u32;
+    }
+    Bins { lo, inv, n, head, next }
+}
+
+#[inline]
+fn bin_coord(x: &V3, lo: &V3, inv: &V3, n: &[usize; 3]) -> [usize; 3] {
+    let mut c = [0usize; 3];
+    for d in 0..3 {
+        let v = ((x[d] - lo[d]) * inv[d]) as isize;
+        c[d] = v.clamp(0, n[d] as isize - 1) as usize;
+    }
+    c
+}
+
+#[inline]
+fn bin_index(x: &V3, lo: &V3, inv: &V3, n: &[usize; 3]) -> usize {
+    let c = bin_coord(x, lo, inv, n);
+    (c[2] * n[1] + c[1]) * n[0] + c[0]
+}
+
+/// Build the half (and optionally full) list over owned atoms with ghosts present.
+pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Option<NeighList>) {
+    let nlocal = atoms.nlocal;
+    let dim2 = domain.dimension == 2;
+    let binsize = if p.binsize_user > 0.0 {
+        p.binsize_user
+    } else {
+        (0.5 * p.cutneighmax).max(1e-300)
+    };
+    let bins = bin_atoms(atoms, binsize, dim2);
+    let reach: [isize; 3] = [
+        (p.cutneighmax * bins.inv[0]).ceil() as isize,
+        (p.cutneighmax * bins.inv[1]).ceil() as isize,
+        if dim2 { 0 } else { (p.cutneighmax * bins.inv[2]).ceil() as isize },
+    ];
+    let prd = domain.prd();
+    let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
+    let any_special = atoms.style.molecular;
+    let has_excl = !p.exclude_types.is_empty()
+        || !p.exclude_groups.is_empty()
+        || !p.exclude_mol_intra.is_empty()
+        || !p.exclude_mol_inter.is_empty();
+
+    // candidate test shared by half and full lists; returns the stored index or None
+    let accept = |i: usize, j: usize| -> Option<u32> {
+        let xi = atoms.x[i];
+        let xj = atoms.x[j];
+        let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let (ti, tj) = (atoms.typ[i], atoms.typ[j]);
+        if rsq > p.cutneighsq[ti][tj] {
+            return None;
+        }
+        if has_excl && excluded(atoms, p, i, j) {
+            return None;
+        }
+        let mut level = 0u32;
+        if any_special && !atoms.special[i].is_empty() {
+            let tj_tag = atoms.tag[j];
+            let ns = atoms.nspecial[i];
+            if let Some(pos) = atoms.special[i].iter().position(|&t| t == tj_tag) {
+                let lv = if pos < ns[0] {
+                    1
+                } else if pos < ns[1] {
+                    2
+                } else {
+                    3
+                };
+                // a far periodic image is not the bonded partner
+                let far = (0..3).any(|k| periodic[k] && d[k].abs() > 0.5 * prd[k]);
+                if !far {
+                    if p.special_lj[lv] == 0.0 && p.special_coul[lv] == 0.0 {
+                        return None;
+                    }
+                    if !(p.special_lj[lv] == 1.0 && p.special_coul[lv] == 1.0) {
+                        level = lv as u32;
+                    }
+                }
+            }
+        }
+        Some(j as u32 | (level << SBBITS))
+    };
+
+    let half_keep = |i: usize, j: usize| -> bool {
+        if j < nlocal {
+            j > i
+        } else {
+            let g = j - nlocal;
+            let s = atoms.ghost_src[g];
+            if s != i {
+                s > i
+            } else {
+                let sh = atoms.ghost_shift[g];
+                sh[2] > 0.0 || (sh[2] == 0.0 && (sh[1] > 0.0 || (sh[1] == 0.0 && sh[0] > 0.0)))
+            }
+        }
+    };
+
+    let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {
+        let c = bin_coord(&atoms.x[i], &bins.lo, &bins.inv, &bins.n);
+        for dz in -reach[2]..=reach[2] {
+            let z = c[2] as isize + dz;
+            if z < 0 || z >= bins.n[2] as isize {
+                continue;
+            }
+            for dy in -reach[1]..=reach[1] {
+                let y = c[1] as isize + dy;
+                if y < 0 || y >= bins.n[1] as isize {
+                    continue;
+                }
+                for dx in -reach[0]..=reach[0] {
+                    let x = c[0] as isize + dx;
+                    if x < 0 || x >= bins.n[0] as isize {
+                        continue;
+                    }
+                    let b = ((z as usize) * bins.n[1] + y as usize) * bins.n[0] + x as usize;
+                    let mut j = bins.head[b];
+                    while j != NONE {
+                        let ju = j as usize;
+                        if ju != i && (full || half_keep(i, ju)) {
+                            if let Some(e) = accept(i, ju) {
+                                out.push(e);
+                            }
+                        }
+                        j = bins.next[ju];
+                    }
+                }
+            }
+        }
+    };
+
+    let make = |full: bool| -> NeighList {
+        let chunk = 512;
+        let parts: Vec<(Vec<usize>, Vec<u32>)> = (0..nlocal.div_ceil(chunk))
+            .into_par_iter()
+            .map(|c| {
+                let (a, b) = (c * chunk, ((c + 1) * chunk).min(nlocal));
+                let mut counts = Vec::with_capacity(b - a);
+                let mut v = Vec::new();
+                for i in a..b {
+                    let before = v.len();
+                    per_atom(i, full, &mut v);
+                    counts.push(v.len() - before);
+                }
+                (counts, v)
+            })
+            .collect();
+        let mut list = NeighList {
+            full,
+            skip_type: Vec::new(),
+            offsets: Vec::with_capacity(nlocal + 1),
+            neigh: Vec::new(),
+        };
+        list.offsets.push(0);
+        let total: usize = parts.iter().map(|p| p.1.len()).sum();
+        list.neigh.reserve(total);
+        for (counts, v) in parts {
+            for c in counts {
+                let last = *list.offsets.last().unwrap_or(&0);
+                list.offsets.push(last + c);
+            }
+            list.neigh.extend_from_slice(&v);
+        }
+        list
+    };
+
+    let half = make(false);
+    let full = if p.want_full { Some(make(true)) } else { None };
+    (half, full)
+}
+
+fn excluded(atoms: &Atoms, p: &BuildParams, i: usize, j: usize) -> bool {
+    let (ti, tj) = (atoms.typ[i], atoms.typ[j]);
+    for &(a, b) in p.exclude_types {
+        if (ti == a && tj == b) || (ti == b && tj == a) {
+            return true;
+        }
+    }
+    let (mi, mj) = (atoms.mask[i], atoms.mask[j]);
+    for &(a, b) in p.exclude_groups {
+        if (mi & a != 0 && mj & b != 0) || (mi & b != 0 && mj & a != 0) {
+            return true;
+        }
+    }
+    for &g in p.exclude_mol_intra {
+        if mi & g != 0 && mj & g != 0 && atoms.molecule[i] == atoms.molecule[j] {
+            return true;
+        }
+    }
+    for &g in p.exclude_mol_inter {
+        if mi & g != 0 && mj & g != 0 && atoms.molecule[i] != atoms.molecule[j] {
+            return true;
+        }
+    }
+    false
+}
+
+/// Whether any owned atom moved more than half the skin since the last build.
+pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64) -> bool {
+    let trigger = 0.25 * skin * skin;
+    if xhold.len() != atoms.nlocal {
+        return true;
+    }
+    atoms.x[..atoms.nlocal]
+        .par_iter()
+        .zip(xhold.par_iter())
+        .any(|(x, h)| {
+            let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
+            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger
+        })
+}

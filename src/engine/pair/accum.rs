@@ -1,0 +1,145 @@
+//! The threaded pair loop shared by every pair style: owned atoms are split into one
+//! contiguous range per thread with equal neighbor counts; each thread adds its pair
+//! contributions (to i and, newton on, to j — ghosts included) into its own buffers, which are
+//! summed afterwards. Thread 0 works directly in the atoms' arrays.
+
+use super::super::atoms::{Atoms, V3};
+use super::super::neighbor::NeighList;
+use rayon::prelude::*;
+
+/// Per-thread accumulators of f, drho, desph and energy.
+#[derive(Default)]
+pub struct Acc {
+    pub f: Vec<V3>,
+    pub drho: Vec<f64>,
+    pub desph: Vec<f64>,
+    pub evdwl: f64,
+}
+
+impl Acc {
+    fn zeroed(&mut self, n: usize) {
+        self.f.clear();
+        self.f.resize(n, [0.0; 3]);
+        self.drho.clear();
+        self.drho.resize(n, 0.0);
+        self.desph.clear();
+        self.desph.resize(n, 0.0);
+        self.evdwl = 0.0;
+    }
+}
+
+/// What kernels read.
+pub struct Read<'a> {
+    pub x: &'a [V3],
+    pub vest: &'a [V3],
+    pub rho: &'a [f64],
+    pub esph: &'a [f64],
+    pub cv: &'a [f64],
+    pub typ: &'a [usize],
+    pub mass: &'a [f64],
+}
+
+/// Split `0..inum` into `n` ranges with about equal neighbor counts.
+fn partition(list: &NeighList, n: usize) -> Vec<(usize, usize)> {
+    let inum = list.inum();
+    let total = list.total().max(1);
+    let mut out = Vec::with_capacity(n);
+    let mut start = 0;
+    for t in 1..=n {
+        let target = total * t / n;
+        let mut end = start;
+        if t == n {
+            end = inum;
+        } else {
+            while end < inum && list.offsets[end] < target {
+                end += 1;
+            }
+        }
+        out.push((start, end));
+        start = end;
+    }
+    out
+}
+
+/// Run `kernel(i, jword, read, acc)` over every (i, j) of `list`. `jword` keeps the special
+/// bits; mask with NEIGHMASK for the index. Returns the summed energy.
+pub fn pair_loop<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel: K) -> f64
+where
+    K: Fn(usize, u32, &Read, &mut Acc) + Sync,
+{
+    let nall = atoms.nall();
+    let nthreads = if list.total() < 20_000 { 1 } else { nthreads.max(1) };
+    let mut main = Acc {
+        f: std::mem::take(&mut atoms.f),
+        drho: std::mem::take(&mut atoms.drho),
+        desph: std::mem::take(&mut atoms.desph),
+        evdwl: 0.0,
+    };
+    let energy;
+    {
+        let read = Read {
+            x: &atoms.x,
+            vest: &atoms.vest,
+            rho: &atoms.rho,
+            esph: &atoms.esph,
+            cv: &atoms.cv,
+            typ: &atoms.typ,
+            mass: &atoms.mass,
+        };
+        let ranges = partition(list, nthreads);
+        let run_range = |(a, b): (usize, usize), acc: &mut Acc| {
+            for i in a..b {
+                for &j in list.of(i) {
+                    kernel(i, j, &read, acc);
+                }
+            }
+        };
+        if nthreads == 1 {
+            run_range(ranges[0], &mut main);
+            energy = main.evdwl;
+        } else {
+            let mut extra: Vec<Acc> = (1..nthreads).map(|_| Acc::default()).collect();
+            rayon::scope(|s| {
+                let main_ref = &mut main;
+                let r0 = ranges[0];
+                let run0 = &run_range;
+                s.spawn(move |_| run0(r0, main_ref));
+                for (k, acc) in extra.iter_mut().enumerate() {
+                    let r = ranges[k + 1];
+                    let runk = &run_range;
+                    s.spawn(move |_| {
+                        acc.zeroed(nall);
+                        runk(r, acc);
+                    });
+                }
+            });
+            let mut e = main.evdwl;
+            for acc in &extra {
+                e += acc.evdwl;
+            }
+            energy = e;
+            // sum the other threads' buffers into the main one, in parallel over atoms
+            let extra_ref = &extra;
+            main.f
+                .par_iter_mut()
+                .zip(main.drho.par_iter_mut())
+                .zip(main.desph.par_iter_mut())
+                .enumerate()
+                .with_min_len(4096)
+                .for_each(|(k, ((f, dr), de))| {
+                    for acc in extra_ref {
+                        let g = acc.f[k];
+                        f[0] += g[0];
+                        f[1] += g[1];
+                        f[2] += g[2];
+                        *dr += acc.drho[k];
+                        *de += acc.desph[k];
+                    }
+                });
+        }
+    }
+    atoms.f = main.f;
+    atoms.drho = main.drho;
+    atoms.desph = main.desph;
+    energy
+}

@@ -1,0 +1,62 @@
+//! `pair_style sph/heatconduction` — diffusion of esph (heat, or a concentration in DMP).
+//! `pair_coeff I J D h` (spec §5.7). No forces; Σ esph is conserved.
+
+use super::accum::pair_loop;
+use super::api::{PairEnv, PairStyle, PairTally};
+use super::kernel::lucy_wfd;
+use super::sph_coeffs::{args_exact, PairTable};
+use crate::api::CmdResult;
+use crate::engine::atoms::Atoms;
+use crate::engine::neighbor::{Lists, NEIGHMASK};
+
+#[derive(Default)]
+pub struct SphHeatConduction {
+    pub t: PairTable,
+}
+
+impl PairStyle for SphHeatConduction {
+    fn name(&self) -> &str {
+        "sph/heatconduction"
+    }
+    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
+        if !args.is_empty() {
+            return Err("Illegal number of arguments for pair_style sph/heatconduction".into());
+        }
+        self.t = PairTable::new(ntypes);
+        Ok(())
+    }
+    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+        let v = args_exact("sph/heatconduction", args, 2)?;
+        self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
+    }
+    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
+        self.t.init_one(i, j, "sph/heatconduction", true)
+    }
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.t.is_set(i, j)
+    }
+    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
+        let list = if self.full_list() { lists.full.as_ref().unwrap_or(&lists.half) } else { &lists.half };
+        let dim3 = env.dimension == 3;
+        let t = &self.t;
+        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
+            let j = (jw & NEIGHMASK) as usize;
+            let (xi, xj) = (r.x[i], r.x[j]);
+            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+            let (it, jt) = (r.typ[i], r.typ[j]);
+            if rsq >= t.cutsq[it][jt] {
+                return;
+            }
+            let wfd = lucy_wfd(t.cut[it][jt], rsq, dim3);
+            let (imass, jmass) = (r.mass[it], r.mass[jt]);
+            let dcoef = t.coef[it][jt];
+            let mut de = 2.0 * imass * jmass / (imass + jmass);
+            de *= (r.rho[i] + r.rho[j]) / (r.rho[i] * r.rho[j]);
+            de *= dcoef * (r.esph[i] - r.esph[j]) * wfd;
+            acc.desph[i] += de;
+            acc.desph[j] -= de;
+        });
+        PairTally::default()
+    }
+}

@@ -1,0 +1,80 @@
+//! `pair_style sph/taitwater/morris` — Tait EOS pressure with Morris (1997) laminar viscosity.
+//! `pair_coeff I J rho0 c0 mu h`, mu the dynamic viscosity (spec §5.5). Velocities are `vest`.
+
+use super::accum::pair_loop;
+use super::api::{PairEnv, PairStyle, PairTally};
+use super::kernel::lucy_wfd;
+use super::sph_coeffs::{args_exact, PairTable, TaitTypes};
+use crate::api::CmdResult;
+use crate::engine::atoms::Atoms;
+use crate::engine::neighbor::{Lists, NEIGHMASK};
+
+#[derive(Default)]
+pub struct SphTaitwaterMorris {
+    pub t: PairTable,
+    pub tait: TaitTypes,
+    pub p: Vec<f64>,
+}
+
+impl PairStyle for SphTaitwaterMorris {
+    fn name(&self) -> &str {
+        "sph/taitwater/morris"
+    }
+    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
+        if !args.is_empty() {
+            return Err("Illegal number of arguments for pair_style sph/taitwater/morris".into());
+        }
+        self.t = PairTable::new(ntypes);
+        self.tait = TaitTypes::new(ntypes);
+        Ok(())
+    }
+    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+        let v = args_exact("sph/taitwater/morris", args, 4)?;
+        self.tait.assign(ilo, ihi, v[0], v[1]);
+        self.t.assign(ilo, ihi, jlo, jhi, v[2], v[3])
+    }
+    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
+        self.t.init_one(i, j, "sph/taitwater/morris", true)
+    }
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.t.is_set(i, j)
+    }
+    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
+        let list = if self.full_list() { lists.full.as_ref().unwrap_or(&lists.half) } else { &lists.half };
+        let dim3 = env.dimension == 3;
+        let tait = &self.tait;
+        self.p.clear();
+        self.p.extend((0..atoms.nall()).map(|i| tait.p_over_rho2(atoms.typ[i], atoms.rho[i])));
+        let (p, t) = (&self.p, &self.t);
+        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
+            let j = (jw & NEIGHMASK) as usize;
+            let (xi, xj) = (r.x[i], r.x[j]);
+            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+            let (it, jt) = (r.typ[i], r.typ[j]);
+            if rsq >= t.cutsq[it][jt] {
+                return;
+            }
+            let h = t.cut[it][jt];
+            let wfd = lucy_wfd(h, rsq, dim3);
+            let (imass, jmass) = (r.mass[it], r.mass[jt]);
+            let (vi, vj) = (r.vest[i], r.vest[j]);
+            let vel = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
+            let dvdr = del[0] * vel[0] + del[1] * vel[1] + del[2] * vel[2];
+            let mut fvisc = 2.0 * t.coef[it][jt] / (r.rho[i] * r.rho[j]);
+            fvisc *= imass * jmass * wfd;
+            let fpair = -imass * jmass * (p[i] + p[j]) * wfd;
+            let de = -0.5 * (fpair * dvdr + fvisc * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]));
+            for d in 0..3 {
+                let fd = del[d] * fpair + vel[d] * fvisc;
+                acc.f[i][d] += fd;
+                acc.f[j][d] -= fd;
+            }
+            acc.drho[i] += jmass * dvdr * wfd;
+            acc.drho[j] += imass * dvdr * wfd;
+            acc.desph[i] += de;
+            acc.desph[j] += de;
+        });
+        PairTally::default()
+    }
+}

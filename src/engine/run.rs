@@ -1,0 +1,628 @@
+//! `run` and the Verlet integrator in LAMMPS's exact order (spec §3): init and setup at each
+//! run, then per step initial_integrate → post_integrate → neighbor decision (forward comm or
+//! rebuild) → force clear → pre_force → pair → bond → reverse comm → post_force →
+//! final_integrate → end_of_step → output.
+
+use super::fix::api::hook;
+use super::neighbor::{self, BuildParams};
+use super::timer::{Stage, STAGE_NAMES};
+use super::{comm, illegal, parse_i64, CmdEntry, Sim};
+use crate::api::{CmdError, CmdResult, CommandCtx};
+use crate::engine::pair::api::PairEnv;
+use std::time::Instant;
+
+fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
+    if args.is_empty() {
+        return Err(illegal("run", "expected a number of steps"));
+    }
+    sim.require_box("Run")?;
+    let n = parse_i64(&args[0])?;
+    let (mut upto, mut pre, mut post) = (false, true, true);
+    let (mut start, mut stop) = (None, None);
+    let mut i = 1;
+    while i < args.len() {
+        let need = |k: usize| -> CmdResult<&String> {
+            args.get(k).ok_or_else(|| illegal("run", &format!("missing value after {}", args[k - 1])))
+        };
+        match args[i].as_str() {
+            "upto" => {
+                upto = true;
+                i += 1;
+            }
+            "start" => {
+                start = Some(parse_i64(need(i + 1)?)?);
+                i += 2;
+            }
+            "stop" => {
+                stop = Some(parse_i64(need(i + 1)?)?);
+                i += 2;
+            }
+            "pre" => {
+                pre = super::parse_bool(need(i + 1)?)?;
+                i += 2;
+            }
+            "post" => {
+                post = super::parse_bool(need(i + 1)?)?;
+                i += 2;
+            }
+            "every" => {
+                return Err(CmdError::at(
+                    "run ... every must be handled by the input layer",
+                    &args[i],
+                ))
+            }
+            w => return Err(CmdError::at(format!("Illegal run command keyword {w}"), w)),
+        }
+    }
+    let nsteps = if upto {
+        let d = n - sim.ntimestep as i64;
+        if d < 0 {
+            return Err(CmdError::at("Invalid run command upto value", &args[0]));
+        }
+        d as u64
+    } else {
+        if n < 0 {
+            return Err(CmdError::at("Invalid run command N value", &args[0]));
+        }
+        n as u64
+    };
+    if let Some(s) = start {
+        if s < 0 || s as u64 > sim.ntimestep {
+            return Err(CmdError::new("Run command start value is after start of run"));
+        }
+    }
+    if let Some(s) = stop {
+        if s < 0 || (s as u64) < sim.ntimestep + nsteps {
+            return Err(CmdError::new("Run command stop value is before end of run"));
+        }
+    }
+    if ctx.skiprun {
+        sim.print("Skipping run as requested by -skiprun\n");
+        return Ok(());
+    }
+    sim.firststep = sim.ntimestep;
+    sim.laststep = sim.ntimestep + nsteps;
+    sim.beginstep = start.map(|s| s as u64).unwrap_or(sim.firststep);
+    sim.endstep = stop.map(|s| s as u64).unwrap_or(sim.laststep);
+    flush(sim, ctx);
+    if pre || sim.first_run {
+        init(sim)?;
+        setup(sim)?;
+    } else {
+        super::thermo::setup(sim)?;
+        super::dump::setup(sim)?;
+    }
+    sim.first_run = false;
+    flush(sim, ctx);
+    sim.timer.reset();
+    let t0 = Instant::now();
+    let r = run_steps(sim, nsteps, ctx);
+    let wall = t0.elapsed().as_secs_f64();
+    for k in 0..sim.fixes.len() {
+        if let Some(Err(e)) = sim.with_fix(k, |f, s| f.post_run(s)) {
+            flush(sim, ctx);
+            return Err(e);
+        }
+    }
+    for d in &mut sim.dumps {
+        d.flush();
+    }
+    match r {
+        Ok(done) => {
+            finish(sim, wall, done, post);
+            flush(sim, ctx);
+            Ok(())
+        }
+        Err(e) => {
+            flush(sim, ctx);
+            Err(e)
+        }
+    }
+}
+
+/// Move text collected during the run to screen and log (keeps the log in order).
+fn flush(sim: &mut Sim, ctx: &mut CommandCtx) {
+    let t = std::mem::take(&mut sim.pending_out);
+    if !t.is_empty() {
+        ctx.out.both(&t);
+        ctx.out.flush();
+    }
+}
+
+/// lmp->init(): cutoffs, masses, fixes, computes.
+pub fn init(sim: &mut Sim) -> CmdResult {
+    let nt = sim.atoms.ntypes;
+    for t in 1..=nt {
+        if !sim.atoms.mass_set[t] && sim.atoms.nlocal > 0 {
+            return Err(CmdError::new(format!(
+                "Not all per-type masses are set. Type {t} is missing"
+            )));
+        }
+    }
+    sim.cutforce = vec![vec![0.0; nt + 1]; nt + 1];
+    sim.cutforce_max = 0.0;
+    let mut want_full = false;
+    if let Some(p) = sim.pair.as_mut() {
+        for i in 1..=nt {
+            for j in i..=nt {
+                let c = p.init_one(i, j)?;
+                sim.cutforce[i][j] = c;
+                sim.cutforce[j][i] = c;
+                sim.cutforce_max = sim.cutforce_max.max(c);
+            }
+        }
+        want_full = p.full_list();
+        let nmix = nt * (nt.saturating_sub(1)) / 2;
+        sim.print(&format!(
+            "Generated 0 of {nmix} mixed pair_coeff terms from geometric mixing rule\n"
+        ));
+    }
+    let skin = sim.neigh.skin;
+    let nb = &mut sim.neighbor;
+    nb.cutneighsq = vec![vec![0.0; nt + 1]; nt + 1];
+    nb.cutneighmax = 0.0;
+    for i in 1..=nt {
+        for j in 1..=nt {
+            let c = if sim.pair.is_some() { sim.cutforce[i][j] + skin } else { 0.0 };
+            nb.cutneighsq[i][j] = c * c;
+            nb.cutneighmax = nb.cutneighmax.max(c);
+        }
+    }
+    nb.cutghost = nb.cutneighmax.max(sim.comm_cutoff);
+    if sim.pair.is_none() {
+        nb.cutghost = nb.cutghost.max(skin);
+    }
+    sim.neighbor.lists.full = None;
+    sim.neighbor.want_full = want_full;
+    // fixes and computes in definition order
+    for k in 0..sim.fixes.len() {
+        if let Some(Err(e)) = sim.with_fix(k, |f, s| f.init(s)) {
+            return Err(e);
+        }
+    }
+    for k in 0..sim.computes.len() {
+        if let Some(Err(e)) = sim.with_compute(k, |c, s| c.init(s)) {
+            return Err(e);
+        }
+    }
+    if !sim.fixes.iter().flatten().any(|f| f.time_integrate()) {
+        sim.print("WARNING: No fixes with time integration, atoms won't move\n");
+    }
+    if sim.pair.is_some() {
+        let pname = sim.pair.as_ref().map(|p| p.name().to_string()).unwrap_or_default();
+        let n = &sim.neighbor;
+        sim.print(&format!(
+            "Neighbor list info ...\n  update: every = {} steps, delay = {} steps, check = {}\n  max neighbors/atom: 2000, page size: 100000\n  master list distance cutoff = {}\n  ghost atom cutoff = {}\n  (1) pair {pname}, perpetual\n      attributes: half, newton on\n",
+            sim.neigh.every,
+            sim.neigh.delay,
+            if sim.neigh.check { "yes" } else { "no" },
+            crate::format::fmt_g(n.cutneighmax, 8),
+            crate::format::fmt_g(n.cutghost, 8),
+        ));
+    }
+    Ok(())
+}
+
+fn build_params(sim: &Sim) -> BuildParams<'_> {
+    BuildParams {
+        cutneighsq: &sim.neighbor.cutneighsq,
+        cutneighmax: sim.neighbor.cutneighmax,
+        want_full: sim.neighbor.want_full,
+        special_lj: sim.special_lj,
+        special_coul: sim.special_coul,
+        exclude_types: &sim.neigh.exclude_types,
+        exclude_groups: &sim.neigh.exclude_groups,
+        exclude_mol_intra: &sim.neigh.exclude_mol_intra,
+        exclude_mol_inter: &sim.neigh.exclude_mol_inter,
+        binsize_user: sim.neigh.binsize_user,
+    }
+}
+
+/// pbc → box reset → exchange (lost atoms) → sort → borders → lists → bond list.
+pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
+    sim.atoms.clear_ghosts();
+    sim.domain.pbc(&mut sim.atoms);
+    sim.domain.reset_box(&sim.atoms);
+    exchange(sim)?;
+    if sim.sort_every > 0 && sim.pair.is_some() && (setup || sim.ntimestep >= sim.next_sort) {
+        sort_atoms(sim);
+        sim.next_sort = (sim.ntimestep / sim.sort_every) * sim.sort_every + sim.sort_every;
+    }
+    comm::borders(&mut sim.atoms, &sim.domain, sim.neighbor.cutghost);
+    if sim.pair.is_some() {
+        let (half, full) = neighbor::build(&sim.atoms, &sim.domain, &build_params(sim));
+        let l = &mut sim.neighbor.lists;
+        l.half = half;
+        l.full = full;
+        l.build_id += 1;
+    }
+    sim.neighbor.xhold = sim.atoms.x[..sim.atoms.nlocal].to_vec();
+    sim.neighbor.ago = 0;
+    sim.neighbor.last_build = sim.ntimestep;
+    if !setup {
+        sim.neighbor.nbuild_run += 1;
+    }
+    if sim.atoms.style.bonds {
+        super::bond::build_list(sim)?;
+    }
+    Ok(())
+}
+
+/// One-process comm->exchange(): atoms outside a non-periodic box are lost.
+fn exchange(sim: &mut Sim) -> CmdResult {
+    let (lo, hi) = (sim.domain.boxlo, sim.domain.boxhi);
+    let before = sim.atoms.nlocal;
+    for d in 0..3 {
+        if sim.domain.periodic(d) {
+            continue;
+        }
+        let mut i = 0;
+        while i < sim.atoms.nlocal {
+            let x = sim.atoms.x[i][d];
+            if x < lo[d] || x >= hi[d] || x.is_nan() {
+                sim.atoms.delete(i);
+            } else {
+                i += 1;
+            }
+        }
+    }
+    if sim.atoms.nlocal != before {
+        sim.atoms_changed();
+        lost_check(sim)?;
+    }
+    Ok(())
+}
+
+/// `thermo_modify lost`: error (default), warn, or ignore.
+pub fn lost_check(sim: &mut Sim) -> CmdResult {
+    let now = sim.atoms.nlocal;
+    if now == sim.natoms {
+        return Ok(());
+    }
+    match sim.lost_check {
+        super::thermo::LostPolicy::Ignore => {}
+        super::thermo::LostPolicy::Warn => {
+            sim.print(&format!(
+                "WARNING: Lost atoms: original {} current {}\n",
+                sim.natoms, now
+            ));
+        }
+        super::thermo::LostPolicy::Error => {
+            return Err(CmdError::new(format!(
+                "Lost atoms: original {} current {} at step {} (atoms left a non-periodic box; outputs written so far are complete)",
+                sim.natoms, now, sim.ntimestep
+            )));
+        }
+    }
+    sim.natoms = now;
+    Ok(())
+}
+
+/// LAMMPS Atom::sort(): stable spatial bin sort of owned atoms.
+fn sort_atoms(sim: &mut Sim) {
+    let binsize = if sim.sort_binsize > 0.0 {
+        sim.sort_binsize
+    } else {
+        0.5 * sim.neighbor.cutneighmax
+    };
+    if binsize <= 0.0 {
+        return;
+    }
+    let lo = sim.domain.boxlo;
+    let prd = sim.domain.prd();
+    let mut nb = [1usize; 3];
+    let mut inv = [0.0; 3];
+    for d in 0..3 {
+        if d == 2 && sim.domain.dimension == 2 {
+            nb[d] = 1;
+        } else {
+            nb[d] = ((prd[d] / binsize) as usize).max(1);
+        }
+        inv[d] = nb[d] as f64 / prd[d];
+    }
+    if nb[0].saturating_mul(nb[1]).saturating_mul(nb[2]) > 50_000_000 {
+        return;
+    }
+    let n = sim.atoms.nlocal;
+    let mut key: Vec<usize> = Vec::with_capacity(n);
+    for i in 0..n {
+        let x = sim.atoms.x[i];
+        let mut c = [0usize; 3];
+        for d in 0..3 {
+            let v = ((x[d] - lo[d]) * inv[d]) as isize;
+            c[d] = v.clamp(0, nb[d] as isize - 1) as usize;
+        }
+        key.push((c[2] * nb[1] + c[1]) * nb[0] + c[0]);
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| key[i]);
+    if order.iter().enumerate().any(|(k, &i)| k != i) {
+        sim.atoms.permute(&order);
+        sim.atoms_changed();
+    }
+}
+
+fn force_clear(sim: &mut Sim) {
+    let a = &mut sim.atoms;
+    a.f.iter_mut().for_each(|f| *f = [0.0; 3]);
+    if a.style.sph {
+        a.drho.iter_mut().for_each(|v| *v = 0.0);
+        a.desph.iter_mut().for_each(|v| *v = 0.0);
+    }
+}
+
+fn hook_all(sim: &mut Sim, mask: u32, f: fn(&mut dyn super::fix::api::Fix, &mut Sim) -> CmdResult) -> CmdResult {
+    for k in 0..sim.fixes.len() {
+        let uses = sim.fixes[k].as_ref().is_some_and(|fx| fx.hooks() & mask != 0);
+        if uses {
+            if let Some(Err(e)) = sim.with_fix(k, |fx, s| f(fx, s)) {
+                return Err(e);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Pair and bond forces, with the virial from Σ x·f (LAMMPS fdotr, newton on).
+fn compute_forces(sim: &mut Sim) -> CmdResult {
+    sim.timer.stamp(Stage::Modify);
+    sim.eng_vdwl = 0.0;
+    sim.virial = [0.0; 6];
+    if let Some(mut p) = sim.pair.take() {
+        let env = PairEnv {
+            dimension: sim.domain.dimension,
+            special_lj: sim.special_lj,
+            ntimestep: sim.ntimestep,
+            nthreads: sim.nthreads,
+        };
+        let t = p.compute(&mut sim.atoms, &sim.neighbor.lists, &env);
+        sim.pair = Some(p);
+        sim.eng_vdwl = t.evdwl;
+        let a = &sim.atoms;
+        let mut v = [0.0; 6];
+        for i in 0..a.nall() {
+            let (x, f) = (a.x[i], a.f[i]);
+            v[0] += x[0] * f[0];
+            v[1] += x[1] * f[1];
+            v[2] += x[2] * f[2];
+            v[3] += x[1] * f[0];
+            v[4] += x[2] * f[0];
+            v[5] += x[2] * f[1];
+        }
+        sim.virial = v;
+    }
+    sim.timer.stamp(Stage::Pair);
+    sim.eng_bond = 0.0;
+    if sim.atoms.style.bonds {
+        super::bond::compute(sim)?;
+        sim.timer.stamp(Stage::Bond);
+    }
+    comm::reverse(&mut sim.atoms);
+    sim.timer.stamp(Stage::Comm);
+    Ok(())
+}
+
+/// Verlet::setup.
+pub fn setup(sim: &mut Sim) -> CmdResult {
+    sim.timer.start();
+    sim.natoms = sim.atoms.nlocal;
+    sim.neighbor.nbuild_run = 0;
+    sim.neighbor.ndanger_run = 0;
+    hook_all(sim, hook::PRE_EXCHANGE, |f, s| f.pre_exchange(s))?;
+    hook_all(sim, hook::PRE_NEIGHBOR, |f, s| f.pre_neighbor(s))?;
+    rebuild(sim, true)?;
+    hook_all(sim, hook::POST_NEIGHBOR, |f, s| f.post_neighbor(s))?;
+    force_clear(sim);
+    hook_all(sim, hook::SETUP_PRE_FORCE, |f, s| f.setup_pre_force(s))?;
+    compute_forces(sim)?;
+    hook_all(sim, hook::SETUP, |f, s| f.setup(s))?;
+    sim.print(&format!(
+        "Per MPI rank memory allocation (min/avg/max) = {0:.4} | {0:.4} | {0:.4} Mbytes\n",
+        memory_mb(sim)
+    ));
+    super::thermo::setup(sim)?;
+    super::dump::setup(sim)?;
+    Ok(())
+}
+
+/// An estimate of the engine's memory in MB (per-atom arrays and neighbor lists).
+pub fn memory_mb(sim: &Sim) -> f64 {
+    let a = &sim.atoms;
+    let per_atom = 8 * (3 * 4 + 6) + 8 * 4 + 24;
+    let bytes = a.nall() * per_atom
+        + sim.neighbor.lists.half.neigh.len() * 4
+        + sim.neighbor.lists.full.as_ref().map_or(0, |l| l.neigh.len() * 4)
+        + a.nall() * 8 * 2;
+    bytes as f64 / 1024.0 / 1024.0
+}
+
+fn decide(sim: &mut Sim) -> bool {
+    if sim.force_reneighbor {
+        sim.force_reneighbor = false;
+        return true;
+    }
+    let nb = &mut sim.neighbor;
+    nb.ago += 1;
+    let (every, delay) = (sim.neigh.every, sim.neigh.delay);
+    if nb.ago >= delay && nb.ago % every == 0 {
+        if sim.neigh.once {
+            return false;
+        }
+        if !sim.neigh.check {
+            return true;
+        }
+        let flag = neighbor::moved_too_far(&sim.atoms, &sim.neighbor.xhold, sim.neigh.skin);
+        if flag && sim.neighbor.ago == every.max(delay) {
+            sim.neighbor.ndanger_run += 1;
+        }
+        flag
+    } else {
+        false
+    }
+}
+
+/// Run `n` steps; returns the number of steps completed.
+fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
+    let has = |sim: &Sim, m: u32| sim.fixes.iter().flatten().any(|f| f.hooks() & m != 0);
+    sim.timer.start();
+    for done in 0..n {
+        sim.ntimestep += 1;
+        hook_all(sim, hook::INITIAL_INTEGRATE, |f, s| f.initial_integrate(s))?;
+        if has(sim, hook::POST_INTEGRATE) {
+            hook_all(sim, hook::POST_INTEGRATE, |f, s| f.post_integrate(s))?;
+        }
+        sim.timer.stamp(Stage::Modify);
+        if !decide(sim) {
+            comm::forward(&mut sim.atoms);
+            sim.timer.stamp(Stage::Comm);
+        } else {
+            if has(sim, hook::PRE_EXCHANGE) {
+                hook_all(sim, hook::PRE_EXCHANGE, |f, s| f.pre_exchange(s))?;
+            }
+            if has(sim, hook::PRE_NEIGHBOR) {
+                hook_all(sim, hook::PRE_NEIGHBOR, |f, s| f.pre_neighbor(s))?;
+            }
+            rebuild(sim, false)?;
+            sim.timer.stamp(Stage::Neigh);
+            if has(sim, hook::POST_NEIGHBOR) {
+                hook_all(sim, hook::POST_NEIGHBOR, |f, s| f.post_neighbor(s))?;
+            }
+        }
+        force_clear(sim);
+        if has(sim, hook::PRE_FORCE) {
+            hook_all(sim, hook::PRE_FORCE, |f, s| f.pre_force(s))?;
+        }
+        compute_forces(sim)?;
+        hook_all(sim, hook::POST_FORCE, |f, s| f.post_force(s))?;
+        hook_all(sim, hook::FINAL_INTEGRATE, |f, s| f.final_integrate(s))?;
+        end_of_step(sim)?;
+        sim.timer.stamp(Stage::Modify);
+        if let Some(bad) = first_non_finite(sim) {
+            return Err(CmdError::new(format!(
+                "the run blew up at step {}: atom {} has a non-finite position or velocity (outputs written so far are complete; try a smaller timestep)",
+                sim.ntimestep, bad
+            )));
+        }
+        super::thermo::step(sim)?;
+        super::dump::step(sim)?;
+        sim.timer.stamp(Stage::Output);
+        if !sim.pending_out.is_empty() {
+            flush(sim, ctx);
+        }
+        let _ = done;
+    }
+    Ok(n)
+}
+
+/// end_of_step hooks of fixes whose nevery divides the step.
+pub fn end_of_step(sim: &mut Sim) -> CmdResult {
+    for k in 0..sim.fixes.len() {
+        let due = sim.fixes[k]
+            .as_ref()
+            .is_some_and(|f| f.hooks() & hook::END_OF_STEP != 0 && f.nevery() > 0 && sim.ntimestep % f.nevery() == 0);
+        if due {
+            if let Some(Err(e)) = sim.with_fix(k, |f, s| f.end_of_step(s)) {
+                return Err(e);
+            }
+        }
+    }
+    Ok(())
+}
+
+fn first_non_finite(sim: &Sim) -> Option<i64> {
+    use rayon::prelude::*;
+    let a = &sim.atoms;
+    let n = a.nlocal;
+    let bad = (0..n)
+        .into_par_iter()
+        .with_min_len(4096)
+        .find_first(|&i| !(a.x[i].iter().all(|v| v.is_finite()) && a.v[i].iter().all(|v| v.is_finite())))?;
+    Some(a.tag[bad])
+}
+
+/// The summary LAMMPS prints after a run (Finish::end).
+fn finish(sim: &mut Sim, wall: f64, nsteps: u64, post: bool) {
+    let natoms = sim.atoms.nlocal;
+    let mut s = format!(
+        "Loop time of {} on 1 procs for {} steps with {} atoms\n\n",
+        crate::format::fmt_g(wall, 6),
+        nsteps,
+        natoms
+    );
+    if !post {
+        sim.print(&s);
+        return;
+    }
+    if matches!(sim.units.name, "lj" | "real" | "metal") && wall > 0.0 {
+        let tps = nsteps as f64 / wall;
+        let per_day = 86400.0 * tps * sim.dt;
+        let unit = if sim.units.name == "lj" { "tau/day" } else { "ns/day" };
+        let per_day = if sim.units.name == "lj" { per_day } else { per_day * 1e-6 };
+        let asps = tps * natoms as f64;
+        let (v, u) = if asps > 1e6 { (asps / 1e6, "Matom-step/s") } else { (asps / 1e3, "katom-step/s") };
+        s += &format!("Performance: {per_day:.3} {unit}, {tps:.3} timesteps/s, {v:.3} {u}\n");
+    }
+    s += &format!("100.0% CPU use with 1 MPI tasks x {} OpenMP threads\n\n", sim.nthreads);
+    s += "MPI task timing breakdown:\nSection |  min time  |  avg time  |  max time  |%varavg| %total\n---------------------------------------------------------------\n";
+    let mut sum = 0.0;
+    for (k, name) in STAGE_NAMES.iter().enumerate() {
+        if *name == "Bond" && !sim.atoms.style.bonds {
+            continue;
+        }
+        let t = sim.timer.t[k];
+        sum += t;
+        let tg = crate::format::fmt_g(t, 5);
+        s += &format!(
+            "{:<8}| {:<10} | {:<10} | {:<10} |   0.0 | {:>5.2}\n",
+            name,
+            tg,
+            tg,
+            tg,
+            if wall > 0.0 { 100.0 * t / wall } else { 0.0 }
+        );
+    }
+    let other = (wall - sum).max(0.0);
+    s += &format!(
+        "Other   |            | {:<10} |            |       | {:>5.2}\n\n",
+        crate::format::fmt_g(other, 4),
+        if wall > 0.0 { 100.0 * other / wall } else { 0.0 }
+    );
+    let nghost = sim.atoms.nghost();
+    let nneigh = sim.neighbor.lists.half.total() + sim.neighbor.lists.full.as_ref().map_or(0, |l| l.total());
+    for (label, v) in [("Nlocal", natoms), ("Nghost", nghost), ("Neighs", nneigh)] {
+        s += &format!(
+            "{:<8}{:>14} ave {:>14} max {:>14} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n",
+            format!("{label}:"),
+            v,
+            v,
+            v
+        );
+    }
+    s += &format!("\nTotal # of neighbors = {nneigh}\n");
+    if natoms > 0 {
+        s += &format!(
+            "Ave neighs/atom = {}\n",
+            crate::format::fmt_g(nneigh as f64 / natoms as f64, 8)
+        );
+    }
+    if sim.atoms.style.molecular && natoms > 0 {
+        let ns: usize = sim.atoms.nspecial[..natoms].iter().map(|n| n[2]).sum();
+        s += &format!(
+            "Ave special neighs/atom = {}\n",
+            crate::format::fmt_g(ns as f64 / natoms as f64, 8)
+        );
+    }
+    s += &format!(
+        "Neighbor list builds = {}\nDangerous builds = {}\n",
+        sim.neighbor.nbuild_run, sim.neighbor.ndanger_run
+    );
+    sim.nbuilds_total += sim.neighbor.nbuild_run;
+    sim.ndanger += sim.neighbor.ndanger_run;
+    sim.print(&s);
+}
+
+pub static COMMANDS: &[CmdEntry] = &[CmdEntry {
+    name: "run",
+    run: cmd_run,
+    doc: "run N [upto] [start S] [stop T] [pre yes|no] [post yes|no] [every M cmds]",
+}];

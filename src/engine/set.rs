@@ -1,0 +1,4 @@
+//! (set: placeholder; owned by the geometry work).
+use super::CmdEntry;
+
+pub static COMMANDS: &[CmdEntry] = &[];
