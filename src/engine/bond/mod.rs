@@ -27,3 +27,9 @@ pub fn build_list(sim: &mut Sim) -> CmdResult {
 pub fn compute(_sim: &mut Sim) -> CmdResult {
     Ok(())
 }
+
+/// Rebuild 1-2, 1-3, 1-4 special lists from the bond topology (after read_data, create_bonds,
+/// delete_bonds, bond breaking, special_bonds).
+pub fn rebuild_special(_sim: &mut Sim) -> CmdResult {
+    Ok(())
+}
