@@ -154,6 +154,17 @@ pub trait EvalEnv {
         let _ = name;
         None
     }
+    /// A global vector for `sum() min() max() ave() trap() slope()`: `kind` is `'c'` (compute)
+    /// or `'f'` (fix), `index` a 1-based column of a global array. `None`: no such ID.
+    fn global_vector(
+        &mut self,
+        kind: char,
+        id: &str,
+        index: Option<usize>,
+    ) -> Option<CmdResult<Vec<f64>>> {
+        let _ = (kind, id, index);
+        None
+    }
     /// Whether a simulation box exists (thermo keywords need one).
     fn box_exists(&self) -> bool {
         false

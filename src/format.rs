@@ -72,7 +72,9 @@ pub fn parse(fmt: &str) -> Result<Spec, String> {
     }
     let conv = b[i];
     if !"dieEfFgGsxXuo".contains(conv) {
-        return Err(format!("format '{fmt}' has unsupported conversion '%{conv}'"));
+        return Err(format!(
+            "format '{fmt}' has unsupported conversion '%{conv}'"
+        ));
     }
     i += 1;
     let mut suffix = String::new();
@@ -268,8 +270,9 @@ mod tests {
         assert_eq!(fmt_g(1.0 / 3.0, 15), "0.333333333333333");
         assert_eq!(fmt_g(1.0 / 3.0, 20), "0.33333333333333331483");
         assert_eq!(fmt_g(0.1 * 3.0, 20), "0.30000000000000004441");
-        assert_eq!(fmt_g(1e20, 20), "100000000000000000000");
-        assert_eq!(fmt_g(1.5e-20, 20), "1.4999999999999999815e-20");
+        assert_eq!(fmt_g(1e20, 20), "1e+20");
+        assert_eq!(fmt_g(1e19, 20), "10000000000000000000");
+        assert_eq!(fmt_g(1.5e-20, 20), "1.5000000000000001434e-20");
         assert_eq!(fmt_g(2.0, 15), "2");
         assert_eq!(fmt_g(1e-5, 6), "1e-05");
         assert_eq!(fmt_g(123456789.0, 8), "1.2345679e+08");

@@ -7,6 +7,7 @@
 //! `api` is the boundary between the input layer and the engine.
 
 pub mod api;
+pub mod cli;
 pub mod compare;
 pub mod engine;
 pub mod format;

@@ -1,2 +1,490 @@
-//! The LAMMPS input language (owned by the input layer).
+//! The LAMMPS input language (owned by the input layer): line reading, substitution,
+//! variables, formulas and flow control, executed one line at a time as `lmp` does.
+//! Every command that is not part of the input language goes to the `Engine`.
+
+pub mod commands;
+pub mod error;
+pub mod expr;
+pub mod lexer;
+pub mod subst;
 pub mod variables;
+
+pub use error::DeckError;
+
+use crate::api::{CmdError, Engine};
+use crate::output::Output;
+use lexer::{split_words, strip_comment, LineReader, Word};
+use std::io::BufRead;
+use std::path::PathBuf;
+use std::rc::Rc;
+use std::time::Instant;
+use variables::Variables;
+
+/// The first line `lmp` prints; decks are checked against this LAMMPS version.
+pub const BANNER: &str = "LAMMPS (22 Jul 2025 - Update 4)";
+
+/// How a command stops the current input.
+#[derive(Debug)]
+pub(crate) enum Stop {
+    Err(CmdError),
+    Quit(i32),
+}
+
+impl From<CmdError> for Stop {
+    fn from(e: CmdError) -> Self {
+        Stop::Err(e)
+    }
+}
+impl From<String> for Stop {
+    fn from(e: String) -> Self {
+        Stop::Err(CmdError::new(e))
+    }
+}
+
+pub(crate) type R<T = ()> = Result<T, Stop>;
+
+pub(crate) enum Origin {
+    File(PathBuf),
+    Text(Rc<str>),
+    Stream,
+}
+
+pub(crate) struct Source {
+    pub name: String,
+    pub reader: LineReader,
+    pub origin: Origin,
+}
+
+impl Source {
+    fn open(path: &str) -> Result<Source, String> {
+        let f = std::fs::File::open(path).map_err(|e| e.to_string())?;
+        Ok(Source {
+            name: path.to_string(),
+            reader: LineReader::new(Box::new(std::io::BufReader::new(f))),
+            origin: Origin::File(PathBuf::from(path)),
+        })
+    }
+    fn text(name: &str, text: Rc<str>) -> Source {
+        let bytes = text.as_bytes().to_vec();
+        Source {
+            name: name.to_string(),
+            reader: LineReader::new(Box::new(std::io::Cursor::new(bytes))),
+            origin: Origin::Text(text),
+        }
+    }
+}
+
+pub struct Interpreter {
+    pub vars: Variables,
+    pub out: Output,
+    engine: Box<dyn Engine>,
+    files: Vec<Source>,
+    echo_screen: bool,
+    echo_log: bool,
+    /// `jump file label`: skipping lines until `label <this>`.
+    label: Option<String>,
+    /// Set when `next` exhausts a variable: the next `jump` is skipped.
+    jump_skip: bool,
+    skiprun: bool,
+    allow_shell: bool,
+    banner_done: bool,
+    finished: bool,
+    quit: Option<i32>,
+    start: Instant,
+    /// File and line being executed (for commands' messages).
+    cur_file: String,
+    cur_line: usize,
+}
+
+impl Interpreter {
+    pub fn new(engine: Box<dyn Engine>, out: Output) -> Self {
+        Interpreter {
+            vars: Variables::new(),
+            out,
+            engine,
+            files: Vec::new(),
+            echo_screen: false,
+            echo_log: true,
+            label: None,
+            jump_skip: false,
+            skiprun: false,
+            allow_shell: false,
+            banner_done: false,
+            finished: false,
+            quit: None,
+            start: Instant::now(),
+            cur_file: String::new(),
+            cur_line: 0,
+        }
+    }
+
+    /// `-var name v1 v2 …`: an index-style variable defined before the deck runs.
+    pub fn set_command_line_var(&mut self, name: &str, values: Vec<String>) {
+        self.vars.set_index(name, values);
+    }
+
+    /// `-echo none|screen|log|both` (and the `echo` command).
+    pub fn set_echo(&mut self, mode: &str) -> Result<(), DeckError> {
+        self.echo_mode(mode).map_err(DeckError::bare)
+    }
+
+    pub(crate) fn echo_mode(&mut self, mode: &str) -> Result<(), String> {
+        let (s, l) = match mode {
+            "none" => (false, false),
+            "screen" => (true, false),
+            "log" => (false, true),
+            "both" => (true, true),
+            _ => {
+                return Err(format!(
+                    "Unknown echo setting '{mode}': expected none, screen, log or both"
+                ))
+            }
+        };
+        self.echo_screen = s;
+        self.echo_log = l;
+        Ok(())
+    }
+
+    pub fn set_skiprun(&mut self, on: bool) {
+        self.skiprun = on;
+    }
+
+    pub fn set_allow_shell(&mut self, on: bool) {
+        self.allow_shell = on;
+    }
+
+    /// Exit status asked for by `quit N` (None: the input ended normally).
+    pub fn quit_status(&self) -> Option<i32> {
+        self.quit
+    }
+
+    pub fn engine(&mut self) -> &mut dyn Engine {
+        self.engine.as_mut()
+    }
+
+    /// Print the `LAMMPS (…)` banner once (run_* do it on first use).
+    pub fn banner(&mut self) {
+        if !self.banner_done {
+            self.banner_done = true;
+            self.out.both(&format!("{BANNER}\n"));
+        }
+    }
+
+    /// End of input: let the engine flush, then `Total wall time` (not after `quit`).
+    pub fn finish(&mut self) {
+        if self.finished {
+            return;
+        }
+        self.finished = true;
+        self.engine.finish(&mut self.out);
+        if self.quit.is_none() {
+            let s = self.start.elapsed().as_secs();
+            self.out.both(&format!(
+                "Total wall time: {}:{:02}:{:02}\n",
+                s / 3600,
+                (s / 60) % 60,
+                s % 60
+            ));
+        }
+        self.out.flush();
+    }
+
+    pub fn run_file(&mut self, path: &str) -> Result<(), DeckError> {
+        let src = Source::open(path).map_err(|e| {
+            let mut d = DeckError::bare(format!("Cannot open input script {path}: {e}"));
+            d.file = path.to_string();
+            d
+        })?;
+        self.run_source(src)
+    }
+
+    /// Input from a stream (stdin): `jump SELF` is not possible there.
+    pub fn run_reader(
+        &mut self,
+        name: &str,
+        reader: impl BufRead + 'static,
+    ) -> Result<(), DeckError> {
+        self.run_source(Source {
+            name: name.to_string(),
+            reader: LineReader::new(Box::new(reader)),
+            origin: Origin::Stream,
+        })
+    }
+
+    pub fn run_string(&mut self, name: &str, text: &str) -> Result<(), DeckError> {
+        self.run_source(Source::text(name, Rc::from(text)))
+    }
+
+    fn run_source(&mut self, src: Source) -> Result<(), DeckError> {
+        self.banner();
+        if self.quit.is_some() {
+            return Ok(());
+        }
+        let base = self.files.len();
+        self.files.push(src);
+        let r = self.run_loop(base);
+        if r.is_err() {
+            self.files.truncate(base);
+            self.label = None;
+        }
+        self.out.flush();
+        r
+    }
+
+    fn run_loop(&mut self, base: usize) -> Result<(), DeckError> {
+        while self.files.len() > base {
+            let top = self.files.len() - 1;
+            let Some(raw) = self.files[top].reader.next_line() else {
+                if let Some(l) = self.label.take() {
+                    let src = &self.files[top];
+                    return Err(DeckError {
+                        file: src.name.clone(),
+                        line: src.reader.physical,
+                        text: String::new(),
+                        word: None,
+                        msg: "Label wasn't found in input script".into(),
+                        hint: Some(format!("no 'label {l}' after the jump")),
+                    });
+                }
+                self.files.pop();
+                continue;
+            };
+            let name = self.files[top].name.clone();
+            let text = match String::from_utf8(raw.bytes) {
+                Ok(t) => t,
+                Err(e) => {
+                    let bytes = e.as_bytes();
+                    let pos = e.utf8_error().valid_up_to();
+                    let col = String::from_utf8_lossy(&bytes[..pos]).chars().count() + 1;
+                    let shown = String::from_utf8_lossy(bytes).into_owned();
+                    return Err(DeckError {
+                        file: name,
+                        line: raw.lineno + bytes[..pos].iter().filter(|&&c| c == b'\n').count(),
+                        text: shown.split('\n').next().unwrap_or("").to_string(),
+                        word: None,
+                        msg: format!(
+                            "invalid UTF-8 byte 0x{:02x} at column {col}",
+                            bytes.get(pos).copied().unwrap_or(0)
+                        ),
+                        hint: Some("input decks must be plain text (ASCII or UTF-8)".into()),
+                    });
+                }
+            };
+            self.cur_file = name.clone();
+            self.cur_line = raw.lineno;
+            match self.one(&text) {
+                Ok(()) => {}
+                Err(Stop::Quit(c)) => {
+                    self.quit = Some(c);
+                    self.files.truncate(base);
+                    return Ok(());
+                }
+                Err(Stop::Err(e)) => return Err(DeckError::from_cmd(e, &name, raw.lineno, &text)),
+            }
+        }
+        Ok(())
+    }
+
+    fn echo(&mut self, s: &str) {
+        if self.label.is_some() {
+            return;
+        }
+        if self.echo_screen {
+            self.out.screen(&format!("{s}\n"));
+        }
+        if self.echo_log {
+            self.out.log(&format!("{s}\n"));
+        }
+    }
+
+    /// Substitute a command line, echoing each step as LAMMPS does.
+    fn substitute_echo(&mut self, text: &str) -> R<String> {
+        let Interpreter {
+            vars,
+            out,
+            engine,
+            echo_screen,
+            echo_log,
+            ..
+        } = self;
+        let (es, el) = (*echo_screen, *echo_log);
+        let r = subst::substitute(text, vars, engine.env(), &mut |s| {
+            if es {
+                out.screen(&format!("{s}\n"));
+            }
+            if el {
+                out.log(&format!("{s}\n"));
+            }
+        })?;
+        Ok(r)
+    }
+
+    /// Substitute without echo (print text, if conditions).
+    fn substitute_quiet(&mut self, text: &str) -> R<String> {
+        Ok(subst::substitute(
+            text,
+            &mut self.vars,
+            self.engine.env(),
+            &mut |_| {},
+        )?)
+    }
+
+    /// Execute one input line: echo, strip comment, substitute, split, dispatch
+    /// (LAMMPS's `Input::one`, also used for the commands of `if` and `run every`).
+    pub(crate) fn one(&mut self, line: &str) -> R {
+        self.echo(line);
+        let stripped = strip_comment(line)?;
+        let text = if self.label.is_none() {
+            self.substitute_echo(stripped)?
+        } else {
+            stripped.to_string()
+        };
+        let words = split_words(&text)?;
+        let Some(first) = words.first() else {
+            return Ok(());
+        };
+        if self.label.is_some() && first.text != "label" {
+            return Ok(());
+        }
+        self.dispatch(&words)
+    }
+
+    fn dispatch(&mut self, words: &[Word]) -> R {
+        let name = words[0].text.as_str();
+        let args: Vec<String> = words[1..].iter().map(|w| w.text.clone()).collect();
+        if self.input_command(name, &args, words)? {
+            return Ok(());
+        }
+        let file = self.cur_file.clone();
+        let mut ctx = crate::api::CommandCtx {
+            vars: &mut self.vars,
+            out: &mut self.out,
+            file: &file,
+            line: self.cur_line,
+            skiprun: self.skiprun,
+        };
+        if self.engine.command(name, &args, &mut ctx)? {
+            return Ok(());
+        }
+        Err(Stop::Err(self.unknown_command(name)))
+    }
+
+    fn unknown_command(&self, name: &str) -> CmdError {
+        let mut names: Vec<&str> = commands::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
+        names.push("run");
+        let eng = self.engine.command_names();
+        names.extend(eng.iter().copied());
+        let mut e = CmdError::at(format!("unknown command '{name}'"), name);
+        if let Some(s) = crate::api::suggest(name, names.iter().copied()) {
+            e = e.hint(format!("did you mean '{s}'?"));
+        }
+        e
+    }
+
+    /// Static pass for `dmp check`: unknown commands and styles, quoting errors, with lines.
+    /// Runs nothing.
+    pub fn check_file(&mut self, path: &str) -> Vec<DeckError> {
+        let mut errs = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        self.check_one(path, &mut errs, &mut seen);
+        errs
+    }
+
+    fn check_one(
+        &mut self,
+        path: &str,
+        errs: &mut Vec<DeckError>,
+        seen: &mut std::collections::HashSet<String>,
+    ) {
+        if !seen.insert(path.to_string()) {
+            return;
+        }
+        let src = match Source::open(path) {
+            Ok(s) => s,
+            Err(e) => {
+                let mut d = DeckError::bare(format!("Cannot open input script {path}: {e}"));
+                d.file = path.to_string();
+                errs.push(d);
+                return;
+            }
+        };
+        let mut reader = src.reader;
+        let styles = self.engine.styles();
+        let mut known: Vec<&str> = commands::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
+        known.push("run");
+        let eng = self.engine.command_names();
+        known.extend(eng.iter().copied());
+        while let Some(raw) = reader.next_line() {
+            let lineno = raw.lineno;
+            let mk = |e: CmdError, text: &str| DeckError::from_cmd(e, path, lineno, text);
+            let text = match String::from_utf8(raw.bytes) {
+                Ok(t) => t,
+                Err(e) => {
+                    let pos = e.utf8_error().valid_up_to();
+                    errs.push(mk(
+                        CmdError::new(format!(
+                            "invalid UTF-8 byte 0x{:02x} at column {}",
+                            e.as_bytes().get(pos).copied().unwrap_or(0),
+                            pos + 1
+                        )),
+                        &String::from_utf8_lossy(e.as_bytes()),
+                    ));
+                    continue;
+                }
+            };
+            let words = match strip_comment(&text).and_then(split_words) {
+                Ok(w) => w,
+                Err(m) => {
+                    errs.push(mk(CmdError::new(m), &text));
+                    continue;
+                }
+            };
+            let Some(cmd) = words.first() else { continue };
+            let cmd = cmd.text.as_str();
+            if cmd.contains('$') {
+                continue;
+            }
+            if !known.contains(&cmd) {
+                errs.push(mk(self.unknown_command(cmd), &text));
+                continue;
+            }
+            let w = |k: usize| words.get(k).map(|w| w.text.as_str());
+            let (kind, style) = match cmd {
+                "atom_style" | "pair_style" | "bond_style" => (cmd, w(1)),
+                "fix" | "compute" | "dump" => (cmd, w(3)),
+                "region" => (cmd, w(2)),
+                "include" => {
+                    if let Some(f) = w(1).filter(|f| !f.contains('$')) {
+                        if std::path::Path::new(f).exists() {
+                            let f = f.to_string();
+                            self.check_one(&f, errs, seen);
+                        } else {
+                            errs.push(mk(
+                                CmdError::at(format!("Cannot open input script {f}"), f),
+                                &text,
+                            ));
+                        }
+                    }
+                    continue;
+                }
+                _ => continue,
+            };
+            let Some(style) = style.filter(|s| !s.contains('$')) else {
+                continue;
+            };
+            let of_kind: Vec<&str> = styles
+                .iter()
+                .filter(|s| s.kind == kind)
+                .map(|s| s.name)
+                .collect();
+            if of_kind.is_empty() || of_kind.contains(&style) {
+                continue;
+            }
+            let mut e = CmdError::at(format!("unsupported {kind} '{style}'"), style);
+            if let Some(s) = crate::api::suggest(style, of_kind.iter().copied()) {
+                e = e.hint(format!("did you mean '{s}'?"));
+            }
+            errs.push(mk(e, &text));
+        }
+    }
+}

@@ -1,0 +1,122 @@
+//! Deck errors: what went wrong, where (file, line, the line text, a caret under the offending
+//! word), and a hint. Every error the interpreter reports to a user is a `DeckError`.
+
+use crate::api::CmdError;
+use std::fmt;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeckError {
+    /// Input file name (`-` for stdin, or the name given to `run_string`).
+    pub file: String,
+    /// 1-based line number of the (first physical line of the) offending input line; 0 if none.
+    pub line: usize,
+    /// The input line as read (after `&` joining), empty if none.
+    pub text: String,
+    /// The offending word, if known (the caret goes under its first occurrence in `text`).
+    pub word: Option<String>,
+    pub msg: String,
+    pub hint: Option<String>,
+}
+
+impl DeckError {
+    pub fn bare(msg: impl Into<String>) -> Self {
+        DeckError {
+            file: String::new(),
+            line: 0,
+            text: String::new(),
+            word: None,
+            msg: msg.into(),
+            hint: None,
+        }
+    }
+    pub fn from_cmd(e: CmdError, file: &str, line: usize, text: &str) -> Self {
+        DeckError {
+            file: file.to_string(),
+            line,
+            text: text.to_string(),
+            word: e.word,
+            msg: e.msg,
+            hint: e.hint,
+        }
+    }
+    /// The message with its hint, as one line (what tests match against).
+    pub fn message(&self) -> String {
+        match &self.hint {
+            Some(h) => format!("{}; {h}", self.msg),
+            None => self.msg.clone(),
+        }
+    }
+}
+
+impl fmt::Display for DeckError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "ERROR: {}", self.message())?;
+        if self.file.is_empty() && self.line == 0 {
+            return Ok(());
+        }
+        write!(f, "\n  --> {}:{}", self.file, self.line)?;
+        if !self.text.is_empty() {
+            // Show the first physical line of a joined/multi-line input line, or all of it.
+            let num = self.line.to_string();
+            let pad = " ".repeat(num.len());
+            for (k, l) in self.text.split('\n').enumerate() {
+                if k == 0 {
+                    write!(f, "\n {num} | {l}")?;
+                } else {
+                    write!(f, "\n {pad} | {l}")?;
+                }
+            }
+            if let Some(w) = self.word.as_deref().filter(|w| !w.is_empty()) {
+                let first = self.text.split('\n').next().unwrap_or("");
+                if let Some(pos) = find_word(first, w) {
+                    let col = first[..pos].chars().count();
+                    let n = w.chars().count().max(1);
+                    write!(f, "\n {pad} | {}{}", " ".repeat(col), "^".repeat(n))?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for DeckError {}
+
+/// Position of `w` in `line`, preferring an occurrence delimited by non-identifier chars.
+fn find_word(line: &str, w: &str) -> Option<usize> {
+    let is_id = |c: char| c.is_alphanumeric() || c == '_';
+    let mut start = 0;
+    let mut first = None;
+    while let Some(p) = line[start..].find(w) {
+        let p = start + p;
+        first.get_or_insert(p);
+        let before = line[..p].chars().next_back();
+        let after = line[p + w.len()..].chars().next();
+        if !before.is_some_and(is_id) && !after.is_some_and(is_id) {
+            return Some(p);
+        }
+        start = p + w.len().max(1);
+        if start > line.len() {
+            break;
+        }
+    }
+    first
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn caret_under_word() {
+        let e = DeckError {
+            file: "a.in".into(),
+            line: 3,
+            text: "pair_stlye sph".into(),
+            word: Some("pair_stlye".into()),
+            msg: "unknown command 'pair_stlye'".into(),
+            hint: Some("did you mean 'pair_style'?".into()),
+        };
+        let s = e.to_string();
+        assert!(s.contains("a.in:3"));
+        assert!(s.contains(" 3 | pair_stlye sph\n   | ^^^^^^^^^^"), "{s}");
+    }
+}

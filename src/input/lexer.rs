@@ -1,0 +1,218 @@
+//! Line reading and word splitting, as LAMMPS's `Input::file`, `Input::parse` and
+//! `Input::nextword` do it: a trailing `&` joins the next line, an odd number of `"""` keeps
+//! reading (newlines kept), `#` starts a comment outside quotes, and words are split on
+//! whitespace with `'…'`, `"…"` and `"""…"""` grouping (quotes removed).
+
+use std::io::BufRead;
+
+/// One logical input line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RawLine {
+    /// 1-based number of its first physical line.
+    pub lineno: usize,
+    pub bytes: Vec<u8>,
+}
+
+/// Reads logical lines from any byte source.
+pub struct LineReader {
+    src: Box<dyn BufRead>,
+    /// Physical lines read so far.
+    pub physical: usize,
+    eof: bool,
+}
+
+impl LineReader {
+    pub fn new(src: Box<dyn BufRead>) -> Self {
+        LineReader {
+            src,
+            physical: 0,
+            eof: false,
+        }
+    }
+
+    /// Next logical line, `None` at end of input. Read errors end the input.
+    pub fn next_line(&mut self) -> Option<RawLine> {
+        if self.eof {
+            return None;
+        }
+        let mut line: Vec<u8> = Vec::new();
+        let mut start = None;
+        loop {
+            let mut buf = Vec::new();
+            let n = self.src.read_until(b'\n', &mut buf).unwrap_or(0);
+            if n == 0 {
+                self.eof = true;
+                return if start.is_some() {
+                    Some(RawLine {
+                        lineno: start.unwrap_or(1),
+                        bytes: line,
+                    })
+                } else {
+                    None
+                };
+            }
+            self.physical += 1;
+            start.get_or_insert(self.physical);
+            let had_newline = buf.last() == Some(&b'\n');
+            line.extend_from_slice(&buf);
+            if !had_newline {
+                // last line without newline: kept as is (LAMMPS does not trim it either,
+                // but trailing whitespace never matters after word splitting)
+                trim_end(&mut line);
+                self.eof = true;
+                return Some(RawLine {
+                    lineno: start.unwrap_or(1),
+                    bytes: line,
+                });
+            }
+            trim_end(&mut line);
+            if line.last() == Some(&b'&') {
+                line.pop();
+                continue;
+            }
+            if count_triple(&line) % 2 == 1 {
+                line.push(b'\n');
+                continue;
+            }
+            return Some(RawLine {
+                lineno: start.unwrap_or(1),
+                bytes: line,
+            });
+        }
+    }
+}
+
+fn trim_end(v: &mut Vec<u8>) {
+    while v
+        .last()
+        .is_some_and(|c| c.is_ascii_whitespace() || *c == 0x0b)
+    {
+        v.pop();
+    }
+}
+
+/// Number of `"""` in a line (non-overlapping).
+pub fn count_triple(s: &[u8]) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i + 3 <= s.len() {
+        if &s[i..i + 3] == b"\"\"\"" {
+            n += 1;
+            i += 3;
+        } else {
+            i += 1;
+        }
+    }
+    n
+}
+
+/// Strip a `#` comment outside quotes. Errors on unmatched quotes, with LAMMPS's messages.
+pub fn strip_comment(s: &str) -> Result<&str, String> {
+    let b = s.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'#' => return Ok(&s[..i]),
+            b'\'' => match s[i + 1..].find('\'') {
+                Some(p) => i = i + 1 + p + 1,
+                None => return Err("Unmatched single quote in command".into()),
+            },
+            b'"' => {
+                if s[i..].starts_with("\"\"\"") {
+                    match s[i + 3..].find("\"\"\"") {
+                        Some(p) => i = i + 3 + p + 3,
+                        None => return Err("Unmatched triple quote in command".into()),
+                    }
+                } else {
+                    match s[i + 1..].find('"') {
+                        Some(p) => i = i + 1 + p + 1,
+                        None => return Err("Unmatched double quote in command".into()),
+                    }
+                }
+            }
+            _ => i += 1,
+        }
+    }
+    Ok(s)
+}
+
+/// One word of a command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Word {
+    pub text: String,
+    /// Whether it was quoted (quoted words are not keywords to `if`, `run every` …).
+    pub quoted: bool,
+}
+
+fn is_ws(c: char) -> bool {
+    matches!(c, ' ' | '\t' | '\n' | '\x0b' | '\x0c' | '\r')
+}
+
+/// Split a (comment-stripped, substituted) line into words.
+pub fn split_words(s: &str) -> Result<Vec<Word>, String> {
+    let mut words = Vec::new();
+    let mut rest = s;
+    loop {
+        rest = rest.trim_start_matches(is_ws);
+        if rest.is_empty() {
+            return Ok(words);
+        }
+        let (text, quoted, after) = if let Some(r) = rest.strip_prefix("\"\"\"") {
+            let Some(p) = r.find("\"\"\"") else {
+                return Err("Unbalanced quotes in input line".into());
+            };
+            (&r[..p], true, &r[p + 3..])
+        } else if rest.starts_with('"') || rest.starts_with('\'') {
+            let q = &rest[..1];
+            let r = &rest[1..];
+            let Some(p) = r.find(q) else {
+                return Err("Unbalanced quotes in input line".into());
+            };
+            (&r[..p], true, &r[p + 1..])
+        } else {
+            let p = rest.find(is_ws).unwrap_or(rest.len());
+            (&rest[..p], false, &rest[p..])
+        };
+        if quoted && after.chars().next().is_some_and(|c| !is_ws(c)) {
+            return Err("Input line quote not followed by white-space".into());
+        }
+        words.push(Word {
+            text: text.to_string(),
+            quoted,
+        });
+        rest = after;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    fn lines(s: &str) -> Vec<(usize, String)> {
+        let mut r = LineReader::new(Box::new(std::io::Cursor::new(s.as_bytes().to_vec())));
+        let mut v = Vec::new();
+        while let Some(l) = r.next_line() {
+            v.push((l.lineno, String::from_utf8(l.bytes).unwrap()));
+        }
+        v
+    }
+    #[test]
+    fn continuation_and_triple() {
+        assert_eq!(
+            lines("a 1 &\n   2\nb\n"),
+            vec![(1, "a 1    2".into()), (3, "b".into())]
+        );
+        assert_eq!(
+            lines("p \"\"\"x\ny  \n\"\"\" z\nq"),
+            vec![(1, "p \"\"\"x\ny\n\"\"\" z".into()), (4, "q".into())]
+        );
+    }
+    #[test]
+    fn comments_and_words() {
+        assert_eq!(strip_comment("a 'b # c' # d").unwrap(), "a 'b # c' ");
+        assert!(strip_comment("a \"b").is_err());
+        let w = split_words("print \"a b\" 'c' \"\"\"d \"e\" \"\"\" f").unwrap();
+        let t: Vec<_> = w.iter().map(|w| w.text.as_str()).collect();
+        assert_eq!(t, vec!["print", "a b", "c", "d \"e\" ", "f"]);
+        assert!(split_words("print \"a\"b").is_err());
+    }
+}
