@@ -212,10 +212,10 @@ impl Report {
                 };
                 let _ = writeln!(
                     s,
-                    "  {:<w$}  {:>12.3e}  {:>12.3e}  {}{}",
+                    "  {:<w$}  {:>12}  {:>12}  {}{}",
                     c.column,
-                    c.max_abs,
-                    c.max_rel,
+                    sci(c.max_abs),
+                    sci(c.max_rel),
                     first,
                     if c.pass { "" } else { "  FAIL" }
                 );
@@ -598,6 +598,14 @@ pub fn compare_dumps(
             }
             merge(&mut rep.columns, d);
         }
+    }
+}
+
+fn sci(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.3e}")
     }
 }
 

@@ -432,7 +432,9 @@ pub fn missing(caps: &Capabilities, needs: &[Need]) -> Vec<String> {
     for n in needs {
         let ok = match n.kind {
             "command" => {
-                BUILTIN_COMMANDS.contains(&n.name.as_str()) || caps.has("command", &n.name)
+                BUILTIN_COMMANDS.contains(&n.name.as_str())
+                    || !caps.styles.contains_key("command")
+                    || caps.has("command", &n.name)
             }
             k => !caps.styles.contains_key(k) || caps.has(k, &n.name),
         };
@@ -473,25 +475,21 @@ pub fn explain_missing(lmp: &Path, caps: &Capabilities, lacks: &[String]) -> Str
     for l in lacks {
         s.push_str(&format!("  {l}\n"));
     }
-    let wanted: BTreeSet<&str> = ["SPH", "MOLECULE", "MC", "RIGID"].into_iter().collect();
-    let absent: Vec<&str> = wanted
-        .iter()
-        .copied()
+    if !caps.packages.contains("SPH") {
+        s.push_str(
+            "This binary has no SPH package. Debian's `lammps` package (apt install lammps, a 2022 build \
+             whose binary is also called `lmp`) is built without it.\n",
+        );
+    }
+    let absent: Vec<&str> = ["MOLECULE", "MC", "RIGID"]
+        .into_iter()
         .filter(|p| !caps.packages.contains(*p))
         .collect();
     if !absent.is_empty() {
         s.push_str(&format!(
-            "This binary has no {} package{}.",
-            absent.join(", "),
-            if absent.len() > 1 { "s" } else { "" }
+            "It also lacks the package(s) {} that DMP decks use.\n",
+            absent.join(", ")
         ));
-        if absent.contains(&"SPH") {
-            s.push_str(
-                " Debian's `lammps` package (apt install lammps, a 2022 build whose binary is also called `lmp`) \
-                 is built without the SPH package.",
-            );
-        }
-        s.push('\n');
     }
     s.push_str(&format!(
         "Install the pinned reference (LAMMPS {PINNED_VERSION}, PyPI lammps[mpi]==2025.7.22.4.0) with scripts/install-lammps,\n\

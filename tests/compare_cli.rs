@@ -1,0 +1,481 @@
+//! `dmp compare`, `dmp upgrade` and `dmp run --engine lammps`, called through the library entry
+//! points (the CLI layer forwards to them). Engines are faked with small shell scripts where the
+//! test is about compare's own logic; the real LAMMPS is used where it is installed
+//! (.lammps/bin/lmp or $DMP_LMP), and those tests say "skipped" otherwise.
+
+use std::os::unix::fs::PermissionsExt;
+use std::path::{Path, PathBuf};
+
+use dmp::compare::compare_with;
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn s(v: &[&str]) -> Vec<String> {
+    v.iter().map(|x| x.to_string()).collect()
+}
+
+/// Runs `dmp compare` in-process; returns (exit code, stdout, stderr).
+fn compare(args: &[&str]) -> (i32, String, String) {
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = compare_with(&s(args), &mut out, &mut err);
+    (
+        code,
+        String::from_utf8_lossy(&out).into_owned(),
+        String::from_utf8_lossy(&err).into_owned(),
+    )
+}
+
+fn script(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, format!("#!/bin/sh\n{body}")).unwrap();
+    std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755)).unwrap();
+    p
+}
+
+fn real_lmp() -> Option<PathBuf> {
+    let p = std::env::var("DMP_LMP")
+        .map(PathBuf::from)
+        .unwrap_or_else(|_| repo(".lammps/bin/lmp"));
+    if p.is_file() {
+        Some(p)
+    } else {
+        eprintln!("skipped: no reference LAMMPS (run scripts/install-lammps)");
+        None
+    }
+}
+
+#[test]
+fn logs_mode_agreeing_pair_exits_0() {
+    // the same run logged plainly and with -echo both (CPU columns are not compared)
+    let a = repo("tests/data/lammps-outputs/lj_runs/log.lammps");
+    let b = repo("tests/data/lammps-outputs/lj_runs/log.echo.lammps");
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("r.json");
+    let (code, out, err) = compare(&[
+        "--logs",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("PASS"), "{out}");
+    assert!(out.contains("per-step"), "{out}");
+    assert!(!out.contains("CPU "), "CPU must not be compared:\n{out}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(j["exit_code"], 0);
+    assert_eq!(j["mode"], "per-step");
+    assert!(j["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["column"] == "v_e"));
+}
+
+#[test]
+fn logs_mode_changed_value_exits_1_naming_the_column() {
+    let a = repo("tests/data/lammps-outputs/sph2d/log.lammps");
+    let text = std::fs::read_to_string(&a).unwrap();
+    let changed = text.replacen("1.9669606 ", "1.9669607 ", 1);
+    assert_ne!(text, changed);
+    let dir = tempfile::tempdir().unwrap();
+    let b = dir.path().join("changed.log");
+    std::fs::write(&b, changed).unwrap();
+    let json = dir.path().join("r.json");
+    let (code, out, _) = compare(&[
+        "--logs",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("thermo:c_esum"), "{out}");
+    assert!(out.contains("step 30"), "{out}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let bad: Vec<&str> = j["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["pass"] == false)
+        .map(|c| c["column"].as_str().unwrap())
+        .collect();
+    assert_eq!(bad, ["c_esum"]);
+    // a loose tolerance accepts it; --stats says which mode it used
+    let (code, out, _) = compare(&[
+        "--logs",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--rtol",
+        "1e-6",
+    ]);
+    assert_eq!(code, 0, "{out}");
+    let (code, out, _) = compare(&[
+        "--logs",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--stats",
+        "--rtol",
+        "1e-6",
+    ]);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.contains("stats") && out.contains("mean(c_esum)"),
+        "{out}"
+    );
+}
+
+#[test]
+fn logs_mode_mismatched_runs_exit_2() {
+    let a = repo("tests/data/lammps-outputs/sph2d/log.lammps");
+    let b = repo("tests/data/lammps-outputs/lost/log.lammps");
+    let (code, out, _) = compare(&["--logs", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(code, 2, "{out}");
+    assert!(out.contains("cannot compare"), "{out}");
+}
+
+#[test]
+fn dumps_mode_matches_atoms_by_id() {
+    let a = repo("tests/data/lammps-outputs/sph2d/dump.sph.txt");
+    let text = std::fs::read_to_string(&a).unwrap();
+    // reverse the atom order of every snapshot: still equal when matched by id
+    let mut shuffled = String::new();
+    let mut block: Vec<&str> = Vec::new();
+    let mut in_atoms = false;
+    for l in text.lines() {
+        if l.starts_with("ITEM: TIMESTEP") && in_atoms {
+            block.reverse();
+            for b in block.drain(..) {
+                shuffled.push_str(b);
+                shuffled.push('\n');
+            }
+            in_atoms = false;
+        }
+        if in_atoms {
+            block.push(l);
+        } else {
+            shuffled.push_str(l);
+            shuffled.push('\n');
+        }
+        if l.starts_with("ITEM: ATOMS") {
+            in_atoms = true;
+        }
+    }
+    block.reverse();
+    for b in block {
+        shuffled.push_str(b);
+        shuffled.push('\n');
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let b = dir.path().join("dump.sph.txt");
+    std::fs::write(&b, &shuffled).unwrap();
+    let (code, out, _) = compare(&["--dumps", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}");
+    // change one velocity
+    let line = shuffled
+        .lines()
+        .find(|l| l.starts_with("7 "))
+        .unwrap()
+        .to_string();
+    let mut w: Vec<String> = line.split_whitespace().map(str::to_string).collect();
+    w[4] = format!("{}", w[4].parse::<f64>().unwrap() * 1.001 + 1e-3);
+    let c = dir.path().join("changed.txt");
+    std::fs::write(&c, shuffled.replacen(&line, &w.join(" "), 1)).unwrap();
+    let (code, out, _) = compare(&["--dumps", a.to_str().unwrap(), c.to_str().unwrap()]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains(":vx"), "{out}");
+    assert!(out.contains("atom 7"), "{out}");
+}
+
+const FAKE_HELP_DEBIAN: &str = "cat <<'EOF'
+
+Large-scale Atomic/Molecular Massively Parallel Simulator - 23 Jun 2022 - Update 1
+
+Installed packages:
+
+ASPHERE BODY CLASS2 COLLOID KSPACE MANYBODY MOLECULE RIGID
+
+List of individual style options included in this LAMMPS executable
+
+* Atom styles:
+
+atomic          body            bond            charge          full
+molecular
+
+* Pair styles:
+
+lj/cut          soft            table           hybrid          hybrid/overlay
+
+* Fix styles
+
+nve             enforce2d       setforce        rigid           gravity
+
+* Compute styles:
+
+ke              reduce          pe
+
+* Region styles:
+
+block           sphere
+
+* Dump styles:
+
+atom            custom
+
+* Command styles
+
+create_atoms    create_box      run             set             velocity
+EOF
+";
+
+#[test]
+fn refuses_a_binary_without_the_sph_package() {
+    let dir = tempfile::tempdir().unwrap();
+    let lmp = script(dir.path(), "lmp", FAKE_HELP_DEBIAN);
+    let deck = repo("tests/decks/compare/agree.in");
+    let (code, out, err) = compare(&[deck.to_str().unwrap(), "--lmp", lmp.to_str().unwrap()]);
+    assert_eq!(code, 2, "{out}{err}");
+    for want in [
+        "atom style 'sph'",
+        "pair style 'sph/taitwater'",
+        "fix style 'sph'",
+        "compute style 'sph/rho/atom'",
+        "no SPH",
+        "Debian",
+        "scripts/install-lammps",
+    ] {
+        assert!(err.contains(want), "missing '{want}' in:\n{err}");
+    }
+    // the line of the deck is named
+    assert!(err.contains("agree.in:6: atom style 'sph'"), "{err}");
+}
+
+/// A fake engine: `-h` lists what agree.in needs; `check` exits with $CHECK_RC; a run copies
+/// canned outputs (log + dump) from `src` into the working folder, optionally altered by `sed`.
+fn fake_engine(dir: &Path, name: &str, src: &Path, check_rc: i32, sed: &str) -> PathBuf {
+    let help = FAKE_HELP_DEBIAN
+        .replace("ASPHERE", "SPH ASPHERE")
+        .replace("molecular\n", "molecular       sph\n")
+        .replace("hybrid/overlay", "hybrid/overlay  sph/taitwater")
+        .replace("gravity", "gravity         sph")
+        .replace("pe\n", "pe              sph/rho/atom\n");
+    let body = format!(
+        "case \"$1\" in\n  -h) {help}\n  exit 0;;\n  check) echo 'check: pair_style sph/foo is not supported' ; exit {check_rc};;\nesac\n\
+         cp '{src}/log.lammps' log.lammps\ncp '{src}/dump.sph.txt' dump.sph.txt\n{sed}\nexit 0\n",
+        src = src.display()
+    );
+    script(dir, name, &body)
+}
+
+#[test]
+fn full_compare_pipeline_with_fake_engines() {
+    let dir = tempfile::tempdir().unwrap();
+    let canned = repo("tests/data/lammps-outputs/sph2d");
+    let lmp = fake_engine(dir.path(), "lmp", &canned, 0, "");
+    let same = fake_engine(dir.path(), "native-same", &canned, 0, "");
+    let deck = repo("tests/decks/compare/agree.in");
+    let keep = dir.path().join("kept");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        same.to_str().unwrap(),
+        "--keep",
+        keep.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("dump dump.sph.txt"), "{out}");
+    assert!(out.contains("wall time: native"), "{out}");
+    assert!(keep.join("native/log.lammps").is_file() && keep.join("lammps/agree.in").is_file());
+    // the user's deck folder is untouched
+    assert!(!repo("tests/decks/compare/log.lammps").exists());
+
+    // a native engine whose velocities differ in one atom
+    let diff = fake_engine(
+        dir.path(),
+        "native-diff",
+        &canned,
+        0,
+        "sed -i 's/^7 1 /7 1 /; /^7 1 / s/ [^ ]* [^ ]*$/ 0.5 0.5/' dump.sph.txt",
+    );
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        diff.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(
+        out.contains("dump dump.sph.txt:vy") || out.contains("dump dump.sph.txt:c_rho"),
+        "{out}"
+    );
+
+    // the native engine refuses the deck: its check output is shown, exit 2
+    let refuse = fake_engine(dir.path(), "native-refuse", &canned, 3, "");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        refuse.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("sph/foo is not supported"), "{err}");
+
+    // the native engine fails during the run: its own error text is shown, exit 2
+    let crash = fake_engine(
+        dir.path(),
+        "native-crash",
+        &canned,
+        0,
+        "echo 'ERROR: Lost atoms: original 100 current 99' >> log.lammps; echo boom >&2; exit 1",
+    );
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        crash.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("ERROR: Lost atoms") && err.contains("boom"),
+        "{err}"
+    );
+
+    // a dump written by one engine only
+    let nodump = fake_engine(dir.path(), "native-nodump", &canned, 0, "rm dump.sph.txt");
+    let (code, out, _) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        nodump.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{out}");
+    assert!(
+        out.contains("dump.sph.txt was written by lammps only"),
+        "{out}"
+    );
+}
+
+#[test]
+fn upgrade_meso_deck_golden() {
+    let deck = repo("tests/decks/compare/legacy_meso.in");
+    let golden =
+        std::fs::read_to_string(repo("tests/decks/compare/legacy_meso.upgraded.in")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("up.in");
+    let code =
+        dmp::compare::upgrade_main(&s(&[deck.to_str().unwrap(), "-o", out.to_str().unwrap()]));
+    assert_eq!(code, 0);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), golden);
+    let up = dmp::compare::upgrade::upgrade_deck(&std::fs::read_to_string(&deck).unwrap());
+    assert_eq!(up.renames.len(), 9);
+    // upgrading twice changes nothing
+    assert!(dmp::compare::upgrade::upgrade_deck(&golden)
+        .renames
+        .is_empty());
+    use dmp::compare::upgrade::{current_name, LegacyKind};
+    assert_eq!(
+        current_name(LegacyKind::Compute, "meso_rho/atom"),
+        Some("sph/rho/atom")
+    );
+    assert_eq!(current_name(LegacyKind::Fix, "meso/move"), None);
+}
+
+#[test]
+fn run_engine_lammps_np2_on_an_upgraded_copy() {
+    let Some(lmp) = real_lmp() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let deck = dir.path().join("meso.in");
+    // legacy names: must run through an upgraded temporary copy
+    std::fs::write(
+        &deck,
+        "units lj\ndimension 2\natom_style meso\nlattice sq 1.0\nregion b block 0 6 0 6 -0.5 0.5\n\
+         create_box 1 b\ncreate_atoms 1 box\nmass 1 1.0\nset group all meso/rho 1.0\n\
+         pair_style sph/taitwater\npair_coeff 1 1 1.0 10.0 1.0 2.5\nfix f all meso\nthermo 5\nrun 10\n",
+    )
+    .unwrap();
+    let log = dir.path().join("log.lammps");
+    let code = dmp::compare::run_lammps_main(&s(&[
+        "--engine",
+        "lammps",
+        "--np",
+        "2",
+        "--lmp",
+        lmp.to_str().unwrap(),
+        deck.to_str().unwrap(),
+        "-log",
+        log.to_str().unwrap(),
+        "-screen",
+        "none",
+    ]));
+    assert_eq!(code, 0);
+    let l = dmp::compare::read_log(&log).unwrap();
+    assert_eq!(l.runs[0].loop_time.unwrap().procs, 2);
+    assert_eq!(l.runs[0].steps().unwrap(), [0, 5, 10]);
+    // the temporary copy is gone, the deck unchanged
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+    assert!(std::fs::read_to_string(&deck)
+        .unwrap()
+        .contains("atom_style meso"));
+    // a failing deck returns lmp's exit code
+    std::fs::write(&deck, "units nonsense\n").unwrap();
+    let code = dmp::compare::run_lammps_main(&s(&[
+        "--engine",
+        "lammps",
+        "--lmp",
+        lmp.to_str().unwrap(),
+        deck.to_str().unwrap(),
+        "-log",
+        "none",
+        "-screen",
+        "none",
+    ]));
+    assert_ne!(code, 0);
+}
+
+fn native() -> &'static str {
+    env!("CARGO_BIN_EXE_dmp")
+}
+
+#[test]
+#[ignore = "needs native SPH engine"]
+fn end_to_end_agree_deck() {
+    let Some(lmp) = real_lmp() else { return };
+    let deck = repo("tests/decks/compare/agree.in");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        native(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+}
+
+#[test]
+#[ignore = "needs native SPH engine"]
+fn end_to_end_changed_parameter_for_one_engine() {
+    let Some(lmp) = real_lmp() else { return };
+    let deck = repo("tests/decks/compare/agree.in");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        native(),
+        "--var-lmp",
+        "alpha",
+        "2.0",
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("thermo:Press"), "{out}");
+}
