@@ -1,0 +1,44 @@
+//! `compute ID group ke/atom`: per-atom kinetic energy ½ m v²·mvv2e (0 outside the group).
+use super::api::Compute;
+use super::{mass, Base};
+use crate::api::{CmdError, CmdResult};
+use crate::engine::Sim;
+
+pub struct KeAtom {
+    pub base: Base,
+}
+
+pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+    if !args.is_empty() {
+        return Err(CmdError::new("Illegal compute ke/atom command: no arguments expected"));
+    }
+    Ok(Box::new(KeAtom { base: Base::new(sim, id, "ke/atom", group)? }))
+}
+
+impl Compute for KeAtom {
+    fn id(&self) -> &str {
+        &self.base.id
+    }
+    fn style(&self) -> &str {
+        &self.base.style
+    }
+    fn groupbit(&self) -> u32 {
+        self.base.groupbit
+    }
+    fn peratom_cols(&self) -> Option<usize> {
+        Some(0)
+    }
+    fn peratom(&mut self, sim: &mut Sim, _col: Option<usize>) -> CmdResult<Vec<f64>> {
+        let a = &sim.atoms;
+        Ok((0..a.nlocal)
+            .map(|i| {
+                if a.mask[i] & self.base.groupbit != 0 {
+                    let v = a.v[i];
+                    0.5 * sim.units.mvv2e * mass(sim, i) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                } else {
+                    0.0
+                }
+            })
+            .collect())
+    }
+}

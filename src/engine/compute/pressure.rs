@@ -1,0 +1,115 @@
+//! `compute ID group pressure temp-ID [ke] [pair] [bond] [virial] [fix]`: scalar
+//! P = (dof·kB·T + Σ_{k<d} W_kk)/(d·V)·nktv2p (V = area in 2D) and the 6-vector of the
+//! pressure tensor (KE tensor + virial)/V·nktv2p.
+use super::api::Compute;
+use super::temp::{ke_tensor, temp_and_dof};
+use super::Base;
+use crate::api::{CmdError, CmdResult};
+use crate::engine::Sim;
+
+pub struct Pressure {
+    pub base: Base,
+    pub temp_id: Option<String>,
+    pub ke: bool,
+    pub virial: bool,
+}
+
+pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+    let base = Base::new(sim, id, "pressure", group)?;
+    if base.groupbit != 1 {
+        return Err(CmdError::at("Compute pressure must use group all", group));
+    }
+    let Some(t) = args.first() else {
+        return Err(CmdError::new("Illegal compute pressure command: missing temperature compute ID"));
+    };
+    let temp_id = if t == "NULL" { None } else { Some(t.clone()) };
+    let (mut ke, mut virial) = (args.len() == 1, args.len() == 1);
+    for a in &args[1..] {
+        match a.as_str() {
+            "ke" => ke = true,
+            "pair" | "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix" | "virial" => virial = true,
+            "pair/hybrid" => virial = true,
+            _ => return Err(CmdError::at(format!("Illegal compute pressure command: unknown keyword {a}"), a)),
+        }
+    }
+    if ke && temp_id.is_none() {
+        return Err(CmdError::new("Compute pressure requires temperature ID to include kinetic energy"));
+    }
+    Ok(Box::new(Pressure { base, temp_id, ke, virial }))
+}
+
+impl Pressure {
+    fn check_temp(&self, sim: &Sim) -> CmdResult {
+        if let Some(t) = &self.temp_id {
+            if sim.find_compute(t).is_none() {
+                return Err(CmdError::at(format!("Could not find compute pressure temperature ID {t}"), t));
+            }
+        }
+        Ok(())
+    }
+    fn inv_volume(sim: &Sim) -> f64 {
+        let p = sim.domain.prd();
+        if sim.domain.dimension == 2 {
+            1.0 / (p[0] * p[1])
+        } else {
+            1.0 / (p[0] * p[1] * p[2])
+        }
+    }
+}
+
+impl Compute for Pressure {
+    fn id(&self) -> &str {
+        &self.base.id
+    }
+    fn style(&self) -> &str {
+        &self.base.style
+    }
+    fn groupbit(&self) -> u32 {
+        self.base.groupbit
+    }
+    fn init(&mut self, sim: &mut Sim) -> CmdResult {
+        self.check_temp(sim)
+    }
+    fn has_scalar(&self) -> bool {
+        true
+    }
+    fn vector_len(&self) -> usize {
+        6
+    }
+    fn scalar(&mut self, sim: &mut Sim) -> CmdResult<f64> {
+        self.check_temp(sim)?;
+        let d = sim.domain.dimension;
+        let w = if self.virial { sim.virial } else { [0.0; 6] };
+        let kin = match (&self.temp_id, self.ke) {
+            (Some(t), true) => {
+                let (t, dof) = temp_and_dof(sim, t)?;
+                dof * sim.units.boltz * t
+            }
+            _ => 0.0,
+        };
+        let inv = Self::inv_volume(sim);
+        Ok(if d == 3 {
+            (kin + w[0] + w[1] + w[2]) / 3.0 * inv * sim.units.nktv2p
+        } else {
+            (kin + w[0] + w[1]) / 2.0 * inv * sim.units.nktv2p
+        })
+    }
+    fn vector(&mut self, sim: &mut Sim, i: usize) -> CmdResult<f64> {
+        if i == 0 || i > 6 {
+            return Err(CmdError::new(format!("Compute {} vector is accessed out-of-range", self.base.id)));
+        }
+        self.check_temp(sim)?;
+        let w = if self.virial { sim.virial } else { [0.0; 6] };
+        let kt = match (&self.temp_id, self.ke) {
+            (Some(t), true) => {
+                let bit = sim.find_compute(t).and_then(|k| sim.computes[k].as_ref().map(|c| c.groupbit())).unwrap_or(1);
+                ke_tensor(sim, bit)
+            }
+            _ => [0.0; 6],
+        };
+        if sim.domain.dimension == 2 && matches!(i, 3 | 5 | 6) {
+            return Ok(0.0);
+        }
+        Ok((kt[i - 1] + w[i - 1]) * Self::inv_volume(sim) * sim.units.nktv2p)
+    }
+}
