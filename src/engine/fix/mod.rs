@@ -1,8 +1,18 @@
 //! Fix styles: registry (name → constructor) and the `fix`, `unfix`, `fix_modify` commands.
 
+pub mod addforce;
 pub mod api;
+pub mod aveforce;
 pub mod bond_break;
+pub mod common;
+pub mod enforce2d;
+pub mod gravity;
 pub mod integrate;
+pub mod momentum;
+pub mod setforce;
+pub mod spring_self;
+pub mod store_state;
+pub mod viscous;
 
 use super::{CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult, CommandCtx};
@@ -39,6 +49,51 @@ static REGISTRY: &[FixEntry] = &[
         name: "bond/break",
         doc: "break bonds of one type stretched beyond Rmax every N steps",
         create: bond_break::create,
+    },
+    FixEntry {
+        name: "gravity",
+        doc: "add m·g to group atoms: gravity mag vector x y z | chute angle | spherical phi theta",
+        create: gravity::create,
+    },
+    FixEntry {
+        name: "setforce",
+        doc: "set force components (constant, variable or NULL): setforce fx fy fz [region R]",
+        create: setforce::create,
+    },
+    FixEntry {
+        name: "addforce",
+        doc: "add a force: addforce fx fy fz [every N] [region R] [energy v_E]",
+        create: addforce::create,
+    },
+    FixEntry {
+        name: "aveforce",
+        doc: "replace forces by the group average plus a value: aveforce fx fy fz [region R]",
+        create: aveforce::create,
+    },
+    FixEntry {
+        name: "enforce2d",
+        doc: "zero z velocity and force (2d simulations)",
+        create: enforce2d::create,
+    },
+    FixEntry {
+        name: "viscous",
+        doc: "damping force f -= gamma·v: viscous gamma [scale type ratio]",
+        create: viscous::create,
+    },
+    FixEntry {
+        name: "momentum",
+        doc: "zero linear/angular momentum every N steps: momentum N [linear x y z] [angular] [rescale]",
+        create: momentum::create,
+    },
+    FixEntry {
+        name: "spring/self",
+        doc: "tether atoms to their initial positions: spring/self K [xyz|xy|xz|yz|x|y|z]",
+        create: spring_self::create,
+    },
+    FixEntry {
+        name: "store/state",
+        doc: "store per-atom attributes: store/state N attr... [com yes] (N = 0: once)",
+        create: store_state::create,
     },
 ];
 

@@ -1,0 +1,165 @@
+//! `fix ID group addforce fx fy fz [every N] [region R] [energy v_E]` (spec §8).
+//!
+//! f += (fx, fy, fz) for group atoms (constants, equal- or atom-style variables) on steps
+//! that are multiples of N. Scalar f_ID = −Σ F·x_unwrapped (or Σ E with an atom-style energy
+//! variable); vector f_ID[1..3] = total force on the atoms before the addition.
+
+use super::api::{hook, Fix, FixBase};
+use super::common::{base, base_methods, illegal, unwrapped, Evaluated, RegionSel, Val};
+use crate::api::{CmdError, CmdResult};
+use crate::engine::Sim;
+
+pub struct FixAddForce {
+    b: FixBase,
+    vals: [Val; 3],
+    every: u64,
+    region: RegionSel,
+    energy: Option<Val>,
+    /// [energy, fx, fy, fz]
+    foriginal: [f64; 4],
+}
+
+pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
+    let st = "addforce";
+    if args.len() < 3 {
+        return Err(illegal(
+            st,
+            "expected: fix ID group addforce fx fy fz [every N] [region R] [energy v_E]",
+            args.last(),
+        ));
+    }
+    let vals = [
+        Val::parse(&args[0], false)?,
+        Val::parse(&args[1], false)?,
+        Val::parse(&args[2], false)?,
+    ];
+    let mut f = FixAddForce {
+        b: base(sim, id, group, st)?,
+        vals,
+        every: 1,
+        region: RegionSel::default(),
+        energy: None,
+        foriginal: [0.0; 4],
+    };
+    let mut i = 3;
+    while i < args.len() {
+        match args[i].as_str() {
+            "every" => {
+                let w = super::common::arg(args, i + 1, st, "every value")?;
+                let n = crate::engine::parse_i64(w)?;
+                if n <= 0 {
+                    return Err(CmdError::at("Illegal fix addforce every value", w));
+                }
+                f.every = n as u64;
+                i += 2;
+            }
+            "region" => {
+                let w = super::common::arg(args, i + 1, st, "region ID")?;
+                f.region.set(sim, w, st)?;
+                i += 2;
+            }
+            "energy" => {
+                let w = super::common::arg(args, i + 1, st, "energy variable")?;
+                if !w.starts_with("v_") {
+                    return Err(CmdError::at(
+                        "Illegal fix addforce energy value: expected v_name",
+                        w,
+                    ));
+                }
+                f.energy = Some(Val::parse(w, false)?);
+                i += 2;
+            }
+            _ => {
+                return Err(illegal(
+                    st,
+                    &format!("unknown keyword {}", args[i]),
+                    Some(&args[i]),
+                ))
+            }
+        }
+    }
+    Ok(Box::new(f))
+}
+
+impl Fix for FixAddForce {
+    base_methods!();
+    fn hooks(&self) -> u32 {
+        hook::POST_FORCE | hook::SETUP
+    }
+    fn init(&mut self, sim: &mut Sim) -> CmdResult {
+        for v in &mut self.vals {
+            v.init(sim, "addforce", true)?;
+        }
+        if let Some(e) = &mut self.energy {
+            e.init(sim, "addforce", true)?;
+            if !matches!(e, Val::Var(_, true)) {
+                return Err(CmdError::new("Variable for fix addforce is invalid style"));
+            }
+        }
+        self.region.init(sim, "addforce")
+    }
+    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
+        self.post_force(sim)
+    }
+    fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
+        if sim.ntimestep % self.every != 0 {
+            return Ok(());
+        }
+        let ev: Vec<Evaluated> = self
+            .vals
+            .iter()
+            .map(|v| v.eval(sim))
+            .collect::<CmdResult<_>>()?;
+        let eatom = match &self.energy {
+            Some(e) => Some(e.eval(sim)?),
+            None => None,
+        };
+        let sel = self.region.mask(sim, self.b.groupbit);
+        self.foriginal = [0.0; 4];
+        for i in 0..sim.atoms.nlocal {
+            if !sel[i] {
+                continue;
+            }
+            let add = [
+                ev[0].get(i).unwrap_or(0.0),
+                ev[1].get(i).unwrap_or(0.0),
+                ev[2].get(i).unwrap_or(0.0),
+            ];
+            match &eatom {
+                Some(e) => self.foriginal[0] += e.get(i).unwrap_or(0.0),
+                None => {
+                    let u = unwrapped(sim, i);
+                    self.foriginal[0] -= add[0] * u[0] + add[1] * u[1] + add[2] * u[2];
+                }
+            }
+            let f = &mut sim.atoms.f[i];
+            for d in 0..3 {
+                self.foriginal[d + 1] += f[d];
+                f[d] += add[d];
+            }
+        }
+        Ok(())
+    }
+    fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
+        Some(self.foriginal[0])
+    }
+    fn vector(&mut self, _sim: &mut Sim, i: usize) -> Option<f64> {
+        (1..=3).contains(&i).then(|| self.foriginal[i])
+    }
+    fn vector_len(&self) -> usize {
+        3
+    }
+    fn extensive(&self) -> bool {
+        true
+    }
+    fn energy(&mut self, _sim: &mut Sim) -> f64 {
+        if self.b.energy_flag {
+            self.foriginal[0]
+        } else {
+            0.0
+        }
+    }
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b.energy_flag, true)
+    }
+}

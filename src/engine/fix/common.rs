@@ -1,0 +1,236 @@
+//! Helpers shared by the fix styles: the common fields, per-component values that may be
+//! constants, `NULL` or `v_name` variables (equal- or atom-style), the `region` keyword,
+//! unwrapped coordinates and the `fix_modify energy` flag.
+
+use super::api::FixBase;
+use crate::api::{CmdError, CmdResult};
+use crate::engine::atoms::V3;
+use crate::engine::{parse_f64, region, Sim};
+use crate::input::variables::VarStyle;
+
+/// The boilerplate `id`, `style`, `groupbit` methods reading `self.b`.
+macro_rules! base_methods {
+    () => {
+        fn id(&self) -> &str {
+            &self.b.id
+        }
+        fn style(&self) -> &str {
+            &self.b.style
+        }
+        fn groupbit(&self) -> u32 {
+            self.b.groupbit
+        }
+    };
+}
+pub(crate) use base_methods;
+
+pub fn base(sim: &Sim, id: &str, group: &str, style: &str) -> CmdResult<FixBase> {
+    Ok(FixBase {
+        id: id.to_string(),
+        style: style.to_string(),
+        group: group.to_string(),
+        groupbit: sim.find_group(group)?,
+        energy_flag: false,
+    })
+}
+
+/// "Illegal fix STYLE command: why" pointing at `word` when there is one.
+pub fn illegal(style: &str, why: &str, word: Option<&String>) -> CmdError {
+    let msg = format!("Illegal fix {style} command: {why}");
+    match word {
+        Some(w) => CmdError::at(msg, w),
+        None => CmdError::new(msg),
+    }
+}
+
+/// Argument `i` or an error naming what is missing.
+pub fn arg<'a>(args: &'a [String], i: usize, style: &str, what: &str) -> CmdResult<&'a String> {
+    args.get(i)
+        .ok_or_else(|| illegal(style, &format!("missing {what}"), args.last()))
+}
+
+/// One per-component value of a force fix.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Val {
+    Null,
+    Const(f64),
+    /// `v_name`; equal or atom style is resolved at `init`.
+    Var(String, bool),
+}
+
+impl Val {
+    pub fn parse(word: &str, allow_null: bool) -> CmdResult<Val> {
+        if allow_null && word == "NULL" {
+            return Ok(Val::Null);
+        }
+        if let Some(v) = word.strip_prefix("v_") {
+            return Ok(Val::Var(v.to_string(), false));
+        }
+        Ok(Val::Const(parse_f64(word)?))
+    }
+    pub fn is_null(&self) -> bool {
+        matches!(self, Val::Null)
+    }
+    /// Check the variable exists and has a usable style; remember whether it is atom-style.
+    pub fn init(&mut self, sim: &Sim, style: &str, allow_atom: bool) -> CmdResult {
+        if let Val::Var(name, atom) = self {
+            match sim.var_style(name) {
+                None => {
+                    return Err(CmdError::new(format!(
+                        "Variable name {name} for fix {style} does not exist"
+                    )))
+                }
+                Some(VarStyle::Equal) => *atom = false,
+                Some(VarStyle::Atom) if allow_atom => *atom = true,
+                Some(_) => {
+                    return Err(CmdError::new(format!(
+                        "Variable {name} for fix {style} is invalid style"
+                    )))
+                }
+            }
+        }
+        Ok(())
+    }
+    /// Evaluate now: None for NULL, else one value per owned atom (constant ones repeated lazily).
+    pub fn eval(&self, sim: &mut Sim) -> CmdResult<Evaluated> {
+        Ok(match self {
+            Val::Null => Evaluated::Null,
+            Val::Const(c) => Evaluated::Scalar(*c),
+            Val::Var(name, false) => Evaluated::Scalar(sim.eval_equal(name)?),
+            Val::Var(name, true) => Evaluated::PerAtom(sim.eval_atom(name)?),
+        })
+    }
+}
+
+/// A value evaluated for this step.
+#[derive(Debug, Clone)]
+pub enum Evaluated {
+    Null,
+    Scalar(f64),
+    PerAtom(Vec<f64>),
+}
+
+impl Evaluated {
+    #[inline]
+    pub fn get(&self, i: usize) -> Option<f64> {
+        match self {
+            Evaluated::Null => None,
+            Evaluated::Scalar(v) => Some(*v),
+            Evaluated::PerAtom(v) => Some(v.get(i).copied().unwrap_or(0.0)),
+        }
+    }
+}
+
+/// An optional `region R` keyword.
+#[derive(Debug, Clone, Default)]
+pub struct RegionSel {
+    pub name: Option<String>,
+    idx: Option<usize>,
+}
+
+impl RegionSel {
+    pub fn set(&mut self, sim: &Sim, word: &str, style: &str) -> CmdResult {
+        if sim.find_region(word).is_none() {
+            return Err(CmdError::at(
+                format!("Region {word} for fix {style} does not exist"),
+                word,
+            ));
+        }
+        self.name = Some(word.to_string());
+        Ok(())
+    }
+    pub fn init(&mut self, sim: &Sim, style: &str) -> CmdResult {
+        self.idx = None;
+        if let Some(n) = &self.name {
+            self.idx = Some(sim.find_region(n).ok_or_else(|| {
+                CmdError::new(format!("Region {n} for fix {style} does not exist"))
+            })?);
+        }
+        Ok(())
+    }
+    /// Per owned atom: in group and (if a region was given) inside it at the current x.
+    pub fn mask(&self, sim: &Sim, groupbit: u32) -> Vec<bool> {
+        let a = &sim.atoms;
+        let reg = self
+            .idx
+            .or_else(|| self.name.as_ref().and_then(|n| sim.find_region(n)))
+            .map(|k| &sim.regions[k]);
+        (0..a.nlocal)
+            .map(|i| {
+                a.mask[i] & groupbit != 0
+                    && reg.is_none_or(|r| region::inside(&sim.regions, r, a.x[i]))
+            })
+            .collect()
+    }
+}
+
+/// Unwrapped position of owned atom i.
+#[inline]
+pub fn unwrapped(sim: &Sim, i: usize) -> V3 {
+    sim.domain.unmap(sim.atoms.x[i], sim.atoms.image[i])
+}
+
+/// Shift `x` by periodic box lengths so it lies closest to `xold` (LAMMPS remap_near).
+pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {
+    let p = sim.domain.prd();
+    for d in 0..3 {
+        if sim.domain.periodic(d) && p[d] > 0.0 {
+            let n = ((x[d] - xold[d]) / p[d]).round();
+            x[d] -= n * p[d];
+        }
+    }
+}
+
+/// `fix_modify ID energy yes|no` (and `virial`) for fixes that contribute energy.
+pub fn modify_energy(args: &[String], flag: &mut bool, supported: bool) -> CmdResult<bool> {
+    match args.first().map(String::as_str) {
+        Some("energy") => {
+            let w = args.get(1).ok_or_else(|| {
+                CmdError::new("Illegal fix_modify command: missing value for energy")
+            })?;
+            let v = crate::engine::parse_bool(w)?;
+            if v && !supported {
+                return Err(CmdError::at(
+                    "Illegal fix_modify command: fix does not support energy yes",
+                    w,
+                ));
+            }
+            *flag = v;
+            Ok(true)
+        }
+        Some("virial") => {
+            let w = args.get(1).ok_or_else(|| {
+                CmdError::new("Illegal fix_modify command: missing value for virial")
+            })?;
+            crate::engine::parse_bool(w)?;
+            Ok(true)
+        }
+        _ => Ok(false),
+    }
+}
+
+/// Scale factors for `units lattice|box` (lattice default).
+pub fn units_scale(sim: &Sim, lattice: bool) -> V3 {
+    if lattice {
+        [
+            sim.domain.xlattice,
+            sim.domain.ylattice,
+            sim.domain.zlattice,
+        ]
+    } else {
+        [1.0; 3]
+    }
+}
+
+/// Parse `units box|lattice` at args[i]; returns whether lattice units were chosen.
+pub fn parse_units(args: &[String], i: usize, style: &str) -> CmdResult<bool> {
+    match args.get(i + 1).map(String::as_str) {
+        Some("box") => Ok(false),
+        Some("lattice") => Ok(true),
+        Some(w) => Err(CmdError::at(
+            format!("Illegal fix {style} command: units must be box or lattice"),
+            w,
+        )),
+        None => Err(illegal(style, "missing value for units", args.get(i))),
+    }
+}
