@@ -2,6 +2,8 @@
 
 pub mod addforce;
 pub mod api;
+pub mod ave_atom;
+pub mod ave_time;
 pub mod aveforce;
 pub mod bond_break;
 pub mod common;
@@ -9,6 +11,7 @@ pub mod enforce2d;
 pub mod gravity;
 pub mod integrate;
 pub mod momentum;
+pub mod print;
 pub mod setforce;
 pub mod spring_self;
 pub mod store_state;
@@ -94,6 +97,21 @@ static REGISTRY: &[FixEntry] = &[
         name: "store/state",
         doc: "store per-atom attributes: store/state N attr... [com yes] (N = 0: once)",
         create: store_state::create,
+    },
+    FixEntry {
+        name: "print",
+        doc: "print text with variables every N steps: print N \"text\" [file f|append f] [screen yes|no] [title t]",
+        create: print::create,
+    },
+    FixEntry {
+        name: "ave/time",
+        doc: "time-average global values: ave/time Nevery Nrepeat Nfreq values... [file f] [ave one|running|window M]",
+        create: ave_time::create,
+    },
+    FixEntry {
+        name: "ave/atom",
+        doc: "time-average per-atom values: ave/atom Nevery Nrepeat Nfreq values...",
+        create: ave_atom::create,
     },
 ];
 

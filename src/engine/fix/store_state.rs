@@ -148,7 +148,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
     Ok(Box::new(f))
 }
 
-fn keyword_value(sim: &Sim, w: &str, i: usize) -> f64 {
+pub(crate) fn keyword_value(sim: &Sim, w: &str, i: usize) -> f64 {
     let a = &sim.atoms;
     let lo = sim.domain.boxlo;
     let p = sim.domain.prd();

@@ -1,0 +1,423 @@
+//! `fix ID group ave/time Nevery Nrepeat Nfreq values... [keywords]` (mode scalar): global
+//! values (c_ID, c_ID[i], f_ID, f_ID[i], v_name) sampled every Nevery steps, Nrepeat samples
+//! averaged and output every Nfreq steps to f_ID (one value) / f_ID[i] (several) and to an
+//! optional file in LAMMPS's format ("# Time-averaged data for fix ID", "# TimeStep ...").
+
+use super::api::{hook, Fix, FixBase};
+use super::common::{arg, base, base_methods, illegal};
+use super::store_state::parse_ref;
+use crate::api::{CmdError, CmdResult, EvalEnv};
+use crate::engine::{parse_i64, Sim};
+use std::io::Write;
+
+#[derive(Debug, Clone)]
+pub(crate) enum Ref {
+    Compute(String, Option<usize>),
+    FixRef(String, Option<usize>),
+    Var(String),
+}
+
+/// Parse one value word (`c_`, `f_`, `v_`) and check that what it names exists.
+pub(crate) fn parse_value(sim: &Sim, w: &str, st: &str) -> CmdResult<Ref> {
+    if let Some(r) = w.strip_prefix("c_") {
+        let (id, k) = parse_ref(r)?;
+        if sim.find_compute(&id).is_none() {
+            return Err(CmdError::at(
+                format!("Compute ID {id} for fix {st} does not exist"),
+                w,
+            ));
+        }
+        Ok(Ref::Compute(id, k))
+    } else if let Some(r) = w.strip_prefix("f_") {
+        let (id, k) = parse_ref(r)?;
+        if sim.find_fix(&id).is_none() {
+            return Err(CmdError::at(
+                format!("Fix ID {id} for fix {st} does not exist"),
+                w,
+            ));
+        }
+        Ok(Ref::FixRef(id, k))
+    } else if let Some(r) = w.strip_prefix("v_") {
+        if sim.var_style(r).is_none() {
+            return Err(CmdError::at(
+                format!("Variable name {r} for fix {st} does not exist"),
+                w,
+            ));
+        }
+        Ok(Ref::Var(r.to_string()))
+    } else {
+        Err(CmdError::at(format!("Invalid fix {st} argument: {w}"), w)
+            .hint("values are c_ID, c_ID[i], f_ID, f_ID[i] or v_name"))
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Ave {
+    One,
+    Running,
+    Window,
+}
+
+pub struct FixAveTime {
+    b: FixBase,
+    nevery: u64,
+    nrepeat: u64,
+    nfreq: u64,
+    values: Vec<Ref>,
+    off: Vec<bool>,
+    ave: Ave,
+    nwindow: usize,
+    startstep: u64,
+    format: String,
+    file: Option<std::fs::File>,
+    nvalid: u64,
+    nvalid_last: Option<u64>,
+    irepeat: u64,
+    vector: Vec<f64>,
+    total: Vec<f64>,
+    norm: usize,
+    window: Vec<Vec<f64>>,
+    iwindow: usize,
+    window_full: bool,
+}
+
+/// Next step on which a sample is due (LAMMPS FixAveTime::nextvalid).
+pub(crate) fn nextvalid(step: u64, nevery: u64, nrepeat: u64, nfreq: u64, start: u64) -> u64 {
+    let mut nvalid = (step / nfreq) * nfreq + nfreq;
+    while nvalid < start {
+        nvalid += nfreq;
+    }
+    if nvalid - nfreq == step && nrepeat == 1 {
+        nvalid = step;
+    } else {
+        nvalid -= (nrepeat - 1) * nevery;
+    }
+    if nvalid < step {
+        nvalid += nfreq;
+    }
+    nvalid
+}
+
+/// Parse and check `Nevery Nrepeat Nfreq`.
+pub(crate) fn parse_freq(args: &[String], st: &str) -> CmdResult<(u64, u64, u64)> {
+    let mut v = [0u64; 3];
+    for k in 0..3 {
+        let n = parse_i64(&args[k])?;
+        if n <= 0 {
+            let what = ["nevery", "nrepeat", "nfreq"][k];
+            return Err(CmdError::at(
+                format!("Illegal fix {st} {what} value: {n}; must be > 0"),
+                &args[k],
+            ));
+        }
+        v[k] = n as u64;
+    }
+    let (ne, nr, nf) = (v[0], v[1], v[2]);
+    if nf % ne != 0 {
+        return Err(CmdError::at(
+            format!("Illegal fix {st} nfreq value: {nf}; must be a multiple of nevery {ne}"),
+            &args[2],
+        ));
+    }
+    if nr * ne > nf {
+        return Err(CmdError::at(
+            format!("Illegal fix {st} nrepeat value: {nr}; nrepeat*nevery must be <= nfreq {nf}"),
+            &args[1],
+        ));
+    }
+    Ok((ne, nr, nf))
+}
+
+pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
+    let st = "ave/time";
+    if args.len() < 4 {
+        return Err(illegal(
+            st,
+            "expected: fix ID group ave/time Nevery Nrepeat Nfreq value ...",
+            args.last(),
+        ));
+    }
+    let (nevery, nrepeat, nfreq) = parse_freq(args, st)?;
+    let mut values = Vec::new();
+    let mut names = Vec::new();
+    let mut i = 3;
+    while i < args.len() {
+        let w = &args[i];
+        if !(w.starts_with("c_") || w.starts_with("f_") || w.starts_with("v_")) {
+            break;
+        }
+        values.push(parse_value(sim, w, st)?);
+        names.push(w.clone());
+        i += 1;
+    }
+    if values.is_empty() {
+        return Err(illegal(st, "no values to average", args.get(3)));
+    }
+    let nv = values.len();
+    let mut f = FixAveTime {
+        b: base(sim, id, group, st)?,
+        nevery,
+        nrepeat,
+        nfreq,
+        values,
+        off: vec![false; nv],
+        ave: Ave::One,
+        nwindow: 0,
+        startstep: 0,
+        format: " %g".into(),
+        file: None,
+        nvalid: 0,
+        nvalid_last: None,
+        irepeat: 0,
+        vector: vec![0.0; nv],
+        total: vec![0.0; nv],
+        norm: 0,
+        window: Vec::new(),
+        iwindow: 0,
+        window_full: false,
+    };
+    let mut path = None;
+    let mut titles: [Option<String>; 3] = [None, None, None];
+    while i < args.len() {
+        let kw = args[i].as_str();
+        match kw {
+            "file" | "append" => {
+                path = Some((arg(args, i + 1, st, "file name")?.clone(), kw == "append"));
+                i += 2;
+            }
+            "ave" => {
+                let w = arg(args, i + 1, st, "ave value")?;
+                f.ave = match w.as_str() {
+                    "one" => Ave::One,
+                    "running" => Ave::Running,
+                    "window" => Ave::Window,
+                    _ => {
+                        return Err(CmdError::at(
+                            format!("Unknown fix ave/time ave keyword {w}"),
+                            w,
+                        ))
+                    }
+                };
+                i += 2;
+                if f.ave == Ave::Window {
+                    let m = parse_i64(arg(args, i, st, "window size")?)?;
+                    if m <= 0 {
+                        return Err(CmdError::at(
+                            "Illegal fix ave/time ave window value",
+                            &args[i],
+                        ));
+                    }
+                    f.nwindow = m as usize;
+                    i += 1;
+                }
+            }
+            "start" => {
+                let s = parse_i64(arg(args, i + 1, st, "start value")?)?;
+                f.startstep = s.max(0) as u64;
+                i += 2;
+            }
+            "off" => {
+                let w = arg(args, i + 1, st, "off column")?;
+                let c = parse_i64(w)?;
+                if c < 1 || c as usize > nv {
+                    return Err(CmdError::at("Invalid fix ave/time off column", w));
+                }
+                f.off[c as usize - 1] = true;
+                i += 2;
+            }
+            "mode" => {
+                let w = arg(args, i + 1, st, "mode value")?;
+                match w.as_str() {
+                    "scalar" => {}
+                    "vector" => {
+                        return Err(CmdError::at(
+                            "fix ave/time mode vector is not supported by dmp yet",
+                            w,
+                        )
+                        .hint("average the vector elements as c_ID[i] values in mode scalar"))
+                    }
+                    _ => return Err(CmdError::at(format!("Unknown fix ave/time mode {w}"), w)),
+                }
+                i += 2;
+            }
+            "format" => {
+                f.format = arg(args, i + 1, st, "format string")?.clone();
+                crate::format::parse(f.format.trim()).map_err(|e| CmdError::at(e, &args[i + 1]))?;
+                i += 2;
+            }
+            "title1" | "title2" | "title3" => {
+                let k = (kw.as_bytes()[5] - b'1') as usize;
+                titles[k] = Some(arg(args, i + 1, st, "title text")?.clone());
+                i += 2;
+            }
+            _ => {
+                return Err(illegal(
+                    st,
+                    &format!("unknown keyword {kw}"),
+                    Some(&args[i]),
+                ))
+            }
+        }
+    }
+    if let Some((p, append)) = path {
+        let mut fp = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .append(append)
+            .truncate(!append)
+            .open(&p)
+            .map_err(|e| CmdError::new(format!("Cannot open fix ave/time file {p}: {e}")))?;
+        let t1 = titles[0]
+            .clone()
+            .unwrap_or_else(|| format!("# Time-averaged data for fix {id}"));
+        let t2 = titles[1]
+            .clone()
+            .unwrap_or_else(|| format!("# TimeStep {}", names.join(" ")));
+        writeln!(fp, "{t1}\n{t2}")
+            .map_err(|e| CmdError::new(format!("Error writing fix ave/time file: {e}")))?;
+        f.file = Some(fp);
+    }
+    if f.ave == Ave::Window {
+        f.window = vec![vec![0.0; nv]; f.nwindow];
+    }
+    f.nvalid = nextvalid(sim.ntimestep, nevery, nrepeat, nfreq, f.startstep);
+    Ok(Box::new(f))
+}
+
+pub(crate) fn eval_ref(sim: &mut Sim, r: &Ref) -> CmdResult<f64> {
+    match r {
+        Ref::Compute(id, k) => sim.compute_global(id, *k),
+        Ref::FixRef(id, k) => sim.fix_global(id, *k),
+        Ref::Var(name) => sim.eval_equal(name),
+    }
+}
+
+impl FixAveTime {
+    fn fmt(&self, v: f64) -> String {
+        if self.format == " %g" {
+            format!(" {}", crate::format::fmt_g(v, 6))
+        } else {
+            crate::format::sprintf(&self.format, v).unwrap_or_else(|_| format!(" {v}"))
+        }
+    }
+    fn sample(&mut self, sim: &mut Sim) -> CmdResult {
+        let step = sim.ntimestep;
+        if self.nvalid_last.is_some_and(|l| step < l) || step > self.nvalid {
+            return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
+        }
+        if step != self.nvalid {
+            return Ok(());
+        }
+        self.nvalid_last = Some(self.nvalid);
+        if self.irepeat == 0 {
+            self.vector.iter_mut().for_each(|v| *v = 0.0);
+        }
+        for k in 0..self.values.len() {
+            let r = self.values[k].clone();
+            let v = eval_ref(sim, &r)?;
+            if self.off[k] {
+                self.vector[k] = v;
+            } else {
+                self.vector[k] += v;
+            }
+        }
+        self.irepeat += 1;
+        if self.irepeat < self.nrepeat {
+            self.nvalid += self.nevery;
+            return Ok(());
+        }
+        self.irepeat = 0;
+        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
+        for k in 0..self.vector.len() {
+            if !self.off[k] {
+                self.vector[k] /= self.nrepeat as f64;
+            }
+        }
+        match self.ave {
+            Ave::One => {
+                self.total.clone_from(&self.vector);
+                self.norm = 1;
+            }
+            Ave::Running => {
+                for k in 0..self.total.len() {
+                    self.total[k] += self.vector[k];
+                }
+                self.norm += 1;
+                for k in 0..self.total.len() {
+                    if self.off[k] {
+                        self.total[k] = self.vector[k] * self.norm as f64;
+                    }
+                }
+            }
+            Ave::Window => {
+                for k in 0..self.total.len() {
+                    self.total[k] += self.vector[k];
+                    if self.window_full {
+                        self.total[k] -= self.window[self.iwindow][k];
+                    }
+                }
+                self.window[self.iwindow].clone_from(&self.vector);
+                self.iwindow += 1;
+                if self.iwindow == self.nwindow {
+                    self.iwindow = 0;
+                    self.window_full = true;
+                }
+                self.norm = if self.window_full {
+                    self.nwindow
+                } else {
+                    self.iwindow
+                };
+                for k in 0..self.total.len() {
+                    if self.off[k] {
+                        self.total[k] = self.vector[k] * self.norm as f64;
+                    }
+                }
+            }
+        }
+        if self.file.is_some() {
+            let mut line = step.to_string();
+            for k in 0..self.total.len() {
+                line.push_str(&self.fmt(self.total[k] / self.norm as f64));
+            }
+            if let Some(fp) = &mut self.file {
+                writeln!(fp, "{line}")
+                    .and_then(|_| fp.flush())
+                    .map_err(|e| CmdError::new(format!("Error writing fix ave/time file: {e}")))?;
+            }
+        }
+        Ok(())
+    }
+    fn value(&self, k: usize) -> f64 {
+        if self.norm > 0 {
+            self.total[k] / self.norm as f64
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Fix for FixAveTime {
+    base_methods!();
+    fn hooks(&self) -> u32 {
+        hook::END_OF_STEP | hook::SETUP
+    }
+    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
+        self.sample(sim)
+    }
+    fn end_of_step(&mut self, sim: &mut Sim) -> CmdResult {
+        self.sample(sim)
+    }
+    fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
+        (self.values.len() == 1).then(|| self.value(0))
+    }
+    fn vector(&mut self, _sim: &mut Sim, i: usize) -> Option<f64> {
+        (self.values.len() > 1 && i >= 1 && i <= self.values.len()).then(|| self.value(i - 1))
+    }
+    fn vector_len(&self) -> usize {
+        if self.values.len() > 1 {
+            self.values.len()
+        } else {
+            0
+        }
+    }
+}
