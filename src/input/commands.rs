@@ -147,7 +147,11 @@ impl Interpreter {
                 })?;
             }
             "next" => {
-                if self.vars.next(args)? {
+                let (exhausted, msgs) = self.vars.next_with_messages(args)?;
+                for m in msgs {
+                    self.out.both(&format!("{m}\n"));
+                }
+                if exhausted {
                     self.jump_skip = true;
                 }
             }

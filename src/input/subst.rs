@@ -81,6 +81,7 @@ pub fn substitute(
             continue;
         }
         if quote == 0 {
+            unmatched(rest)?;
             if rest.starts_with("\"\"\"") {
                 quote = 3;
                 out.push_str("\"\"");
@@ -102,6 +103,25 @@ pub fn substitute(
         rest = &rest[c.len_utf8()..];
     }
     Ok(out)
+}
+
+/// LAMMPS refuses a quote that opens and is never closed in the text it substitutes.
+fn unmatched(rest: &str) -> CmdResult {
+    let (what, close, open_len) = if rest.starts_with("\"\"\"") {
+        ("triple", "\"\"\"", 3)
+    } else if rest.starts_with('"') {
+        ("double", "\"", 1)
+    } else if rest.starts_with('\'') {
+        ("single", "'", 1)
+    } else {
+        return Ok(());
+    };
+    if rest[open_len..].contains(close) {
+        Ok(())
+    } else {
+        Err(CmdError::new(format!("Unmatched {what} quote in command"))
+            .hint("every quote needs its closing quote on the same input line"))
+    }
 }
 
 fn lookup(name: &str, vars: &mut Variables, env: &mut dyn EvalEnv) -> CmdResult<String> {

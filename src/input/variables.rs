@@ -57,6 +57,8 @@ struct Var {
     dvalue: f64,
     constant: Option<Vec<f64>>,
     ast: Option<Rc<Expr>>,
+    /// universe or uloop: counted together.
+    universe: bool,
 }
 
 impl Var {
@@ -69,6 +71,7 @@ impl Var {
             dvalue: 0.0,
             constant: None,
             ast: None,
+            universe: false,
         }
     }
 }
@@ -209,6 +212,28 @@ pub fn valid_float_format(f: &str) -> bool {
     false
 }
 
+/// Whether a format-style variable's format is one LAMMPS accepts: the whole text must be
+/// `%[0-9 -]*\.[0-9]+[efgEFG]` (no literal text around it).
+pub fn valid_format_style(f: &str) -> bool {
+    let Some(r) = f.strip_prefix('%') else {
+        return false;
+    };
+    let Some((flags, rest)) = r.split_once('.') else {
+        return false;
+    };
+    if !flags
+        .chars()
+        .all(|c| c.is_ascii_digit() || c == ' ' || c == '-')
+    {
+        return false;
+    }
+    let Some(conv) = rest.chars().last() else {
+        return false;
+    };
+    let digits = &rest[..rest.len() - 1];
+    "efgEFG".contains(conv) && !digits.is_empty() && digits.chars().all(|c| c.is_ascii_digit())
+}
+
 impl Variables {
     pub fn new() -> Self {
         Variables::default()
@@ -333,6 +358,59 @@ impl Variables {
             }
         };
         match style {
+            VarStyle::Universe | VarStyle::Loop if sname != "loop" => {
+                // universe and uloop variables must all have the same number of values
+                let count = if style == VarStyle::Universe {
+                    rest.len()
+                } else {
+                    rest.first()
+                        .and_then(|s| s.parse::<usize>().ok())
+                        .unwrap_or(0)
+                };
+                let clash = self.vars.iter().any(|(n, v)| {
+                    n != name
+                        && v.universe
+                        && (if v.style == VarStyle::Universe {
+                            v.values.len()
+                        } else {
+                            (v.lp.1 - v.lp.0 + 1) as usize
+                        }) != count
+                });
+                if clash {
+                    return Err(CmdError::new(
+                        "All universe/uloop variables must have same # of values",
+                    ));
+                }
+                if existing.is_some() {
+                    return Ok(());
+                }
+                let mut v = if style == VarStyle::Universe {
+                    if rest.is_empty() {
+                        return Err(CmdError::new(
+                            "Illegal variable command: expected at least 3 arguments but found 2",
+                        ));
+                    }
+                    Var::new(style, rest.to_vec())
+                } else {
+                    if count == 0 || rest.len() > 2 || (rest.len() == 2 && rest[1] != "pad") {
+                        return Err(CmdError::new("Invalid variable uloop argument")
+                            .hint("usage: variable name uloop N [pad]"));
+                    }
+                    let mut v = Var::new(style, Vec::new());
+                    v.lp = (
+                        1,
+                        count as i64,
+                        if rest.len() == 2 {
+                            count.to_string().len()
+                        } else {
+                            0
+                        },
+                    );
+                    v
+                };
+                v.universe = true;
+                self.vars.insert(name.to_string(), v);
+            }
             VarStyle::Index | VarStyle::World | VarStyle::Universe => {
                 if rest.is_empty() {
                     return Err(CmdError::new(
@@ -440,7 +518,7 @@ impl Variables {
                         ));
                     }
                 }
-                if !valid_float_format(&rest[1]) {
+                if !valid_format_style(&rest[1]) {
                     return Err(CmdError::at(
                         format!("Incorrect conversion in format string {}", rest[1]),
                         rest[1].as_str(),
@@ -495,6 +573,12 @@ impl Variables {
     /// `next v1 v2 …`: advance; returns true when the (first) variable is exhausted, after
     /// deleting every exhausted one (the interpreter then skips the next `jump`).
     pub fn next(&mut self, names: &[String]) -> CmdResult<bool> {
+        self.next_with_messages(names).map(|(f, _)| f)
+    }
+
+    /// `next`, also returning the lines LAMMPS prints for universe/uloop variables
+    /// (`Increment via next: value N on partition 0`).
+    pub fn next_with_messages(&mut self, names: &[String]) -> CmdResult<(bool, Vec<String>)> {
         if names.is_empty() {
             return Err(CmdError::new(
                 "Illegal next command: expected at least 1 argument",
@@ -536,11 +620,18 @@ impl Variables {
             }
         }
         let mut flag = false;
+        let mut msgs = Vec::new();
         for n in names {
             let Some(v) = self.vars.get_mut(n) else {
                 continue;
             };
             v.which += 1;
+            if v.universe && msgs.is_empty() {
+                msgs.push(format!(
+                    "Increment via next: value {} on partition 0",
+                    v.which + 1
+                ));
+            }
             let count = match v.style {
                 VarStyle::Loop => (v.lp.1 - v.lp.0 + 1).max(0) as usize,
                 _ => v.values.len(),
@@ -550,7 +641,7 @@ impl Variables {
                 self.vars.remove(n);
             }
         }
-        Ok(flag)
+        Ok((flag, msgs))
     }
 
     /// `next(v)` in a formula: the current value of a file-style variable, then advance.

@@ -1,0 +1,2 @@
+print "inside a"
+variable froma string set-in-a

@@ -1,0 +1,3 @@
+print "inside b"
+include include_c.inc
+print "b after c"

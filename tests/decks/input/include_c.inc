@@ -1,0 +1,2 @@
+print "inside c"
+include include_a.inc

@@ -1,0 +1,1 @@
+print "included with k=$k"

@@ -1,0 +1,5 @@
+print "first (skipped)"
+label second
+print "at second"
+label third
+print "at third"
