@@ -7,10 +7,12 @@ pub mod ave_time;
 pub mod aveforce;
 pub mod bond_break;
 pub mod common;
+pub mod dt_reset;
 pub mod enforce2d;
 pub mod gravity;
 pub mod integrate;
 pub mod momentum;
+pub mod move_;
 pub mod print;
 pub mod setforce;
 pub mod spring_self;
@@ -112,6 +114,16 @@ static REGISTRY: &[FixEntry] = &[
         name: "ave/atom",
         doc: "time-average per-atom values: ave/atom Nevery Nrepeat Nfreq values...",
         create: ave_atom::create,
+    },
+    FixEntry {
+        name: "dt/reset",
+        doc: "adapt the timestep: dt/reset N tmin tmax xmax [units box|lattice] [emax E]",
+        create: dt_reset::create,
+    },
+    FixEntry {
+        name: "move",
+        doc: "prescribed motion: move linear|wiggle|rotate|variable ... [units box|lattice] (vest stays 0)",
+        create: move_::create,
     },
 ];
 
