@@ -295,6 +295,40 @@ fn full_compare_pipeline_with_fake_engines() {
     // the user's deck folder is untouched
     assert!(!repo("tests/decks/compare/log.lammps").exists());
 
+    // a deck with pre-2020 meso names: lmp gets an upgraded copy, and compare says so
+    let legacy_dir = dir.path().join("legacy");
+    std::fs::create_dir(&legacy_dir).unwrap();
+    let legacy = legacy_dir.join("agree_meso.in");
+    let text = std::fs::read_to_string(&deck).unwrap();
+    std::fs::write(
+        &legacy,
+        text.replace("atom_style      sph", "atom_style      meso")
+            .replace("all sph\n", "all meso\n"),
+    )
+    .unwrap();
+    let keep2 = dir.path().join("kept2");
+    let (code, out, err) = compare(&[
+        legacy.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        same.to_str().unwrap(),
+        "--keep",
+        keep2.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("upgraded") && out.contains("meso -> sph"),
+        "{out}"
+    );
+    let given = std::fs::read_to_string(keep2.join("lammps/agree_meso.in")).unwrap();
+    assert!(
+        given.contains("atom_style      sph") && given.contains("fix             f all sph\n"),
+        "{given}"
+    );
+    let native_copy = std::fs::read_to_string(keep2.join("native/agree_meso.in")).unwrap();
+    assert!(native_copy.contains("atom_style      meso"));
+
     // a native engine whose velocities differ in one atom
     let diff = fake_engine(
         dir.path(),

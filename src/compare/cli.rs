@@ -507,7 +507,7 @@ fn run_both(
         ));
     }
 
-    // 3. can the native engine run it?
+    // 3. can the native engine run it? (`dmp check` takes deck files only, no -var)
     let native = match o
         .native
         .clone()
@@ -522,7 +522,6 @@ fn run_both(
     let chk = Command::new(&native)
         .arg("check")
         .arg(&deck_name)
-        .args(&native_vars)
         .current_dir(&dir_a)
         .stdin(Stdio::null())
         .output()
