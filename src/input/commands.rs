@@ -373,6 +373,7 @@ impl Interpreter {
         }
         if let Some(l) = args.get(1) {
             self.label = Some(l.clone());
+            self.jump_from = Some((self.cur_file.clone(), self.cur_line, self.cur_text.clone()));
         }
         Ok(())
     }

@@ -10,6 +10,8 @@ pub struct DeckError {
     pub file: String,
     /// 1-based line number of the (first physical line of the) offending input line; 0 if none.
     pub line: usize,
+    /// Number of physical lines the input line spans (`&` continuation, triple quotes).
+    pub span: usize,
     /// The input line as read (after `&` joining), empty if none.
     pub text: String,
     /// The offending word, if known (the caret goes under its first occurrence in `text`).
@@ -23,6 +25,7 @@ impl DeckError {
         DeckError {
             file: String::new(),
             line: 0,
+            span: 1,
             text: String::new(),
             word: None,
             msg: msg.into(),
@@ -33,6 +36,7 @@ impl DeckError {
         DeckError {
             file: file.to_string(),
             line,
+            span: 1,
             text: text.to_string(),
             word: e.word,
             msg: e.msg,
@@ -54,7 +58,17 @@ impl fmt::Display for DeckError {
         if self.file.is_empty() && self.line == 0 {
             return Ok(());
         }
-        write!(f, "\n  --> {}:{}", self.file, self.line)?;
+        if self.span > 1 {
+            write!(
+                f,
+                "\n  --> {}:{}-{}",
+                self.file,
+                self.line,
+                self.line + self.span - 1
+            )?;
+        } else {
+            write!(f, "\n  --> {}:{}", self.file, self.line)?;
+        }
         if !self.text.is_empty() {
             // Show the first physical line of a joined/multi-line input line, or all of it.
             let num = self.line.to_string();
@@ -110,6 +124,7 @@ mod tests {
         let e = DeckError {
             file: "a.in".into(),
             line: 3,
+            span: 1,
             text: "pair_stlye sph".into(),
             word: Some("pair_stlye".into()),
             msg: "unknown command 'pair_stlye'".into(),

@@ -1432,7 +1432,9 @@ fn bool_bin(op: &str, a: BVal, c: BVal) -> CmdResult<BVal> {
             Ok(BVal::N(b((x == y) == (op == "=="))))
         }
         (BVal::S(_), BVal::S(_)) => Err(err("If command boolean can only operate on numbers")),
-        _ => Err(err("If command boolean is comparing string to number")),
+        (BVal::S(x), _) | (_, BVal::S(x)) => Err(CmdError::new(BOOL_ERR).hint(format!(
+            "'{x}' is not a number (if conditions do no arithmetic: use $(…) for that)"
+        ))),
     }
 }
 

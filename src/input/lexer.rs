@@ -10,6 +10,8 @@ use std::io::BufRead;
 pub struct RawLine {
     /// 1-based number of its first physical line.
     pub lineno: usize,
+    /// Number of physical lines it was read from.
+    pub span: usize,
     pub bytes: Vec<u8>,
 }
 
@@ -45,6 +47,7 @@ impl LineReader {
                 return if start.is_some() {
                     Some(RawLine {
                         lineno: start.unwrap_or(1),
+                        span: self.physical + 1 - start.unwrap_or(1),
                         bytes: line,
                     })
                 } else {
@@ -62,6 +65,7 @@ impl LineReader {
                 self.eof = true;
                 return Some(RawLine {
                     lineno: start.unwrap_or(1),
+                    span: self.physical + 1 - start.unwrap_or(1),
                     bytes: line,
                 });
             }
@@ -76,6 +80,7 @@ impl LineReader {
             }
             return Some(RawLine {
                 lineno: start.unwrap_or(1),
+                span: self.physical + 1 - start.unwrap_or(1),
                 bytes: line,
             });
         }

@@ -94,6 +94,9 @@ pub struct Interpreter {
     /// File and line being executed (for commands' messages).
     cur_file: String,
     cur_line: usize,
+    cur_text: String,
+    /// Where the active `jump … label` was (its error points there).
+    jump_from: Option<(String, usize, String)>,
 }
 
 impl Interpreter {
@@ -115,6 +118,8 @@ impl Interpreter {
             start: Instant::now(),
             cur_file: String::new(),
             cur_line: 0,
+            cur_text: String::new(),
+            jump_from: None,
         }
     }
 
@@ -237,13 +242,19 @@ impl Interpreter {
             let Some(raw) = self.files[top].reader.next_line() else {
                 if let Some(l) = self.label.take() {
                     let src = &self.files[top];
+                    let (file, line, text) = self.jump_from.take().unwrap_or((
+                        src.name.clone(),
+                        src.reader.physical,
+                        String::new(),
+                    ));
                     return Err(DeckError {
-                        file: src.name.clone(),
-                        line: src.reader.physical,
-                        text: String::new(),
-                        word: None,
+                        file,
+                        line,
+                        span: 1,
+                        text,
+                        word: Some(l.clone()),
                         msg: "Label wasn't found in input script".into(),
-                        hint: Some(format!("no 'label {l}' after the jump")),
+                        hint: Some(format!("no 'label {l}' in {} after the jump", src.name)),
                     });
                 }
                 self.files.pop();
@@ -260,6 +271,7 @@ impl Interpreter {
                     return Err(DeckError {
                         file: name,
                         line: raw.lineno + bytes[..pos].iter().filter(|&&c| c == b'\n').count(),
+                        span: 1,
                         text: shown.split('\n').next().unwrap_or("").to_string(),
                         word: None,
                         msg: format!(
@@ -272,6 +284,7 @@ impl Interpreter {
             };
             self.cur_file = name.clone();
             self.cur_line = raw.lineno;
+            self.cur_text = text.clone();
             match self.one(&text) {
                 Ok(()) => {}
                 Err(Stop::Quit(c)) => {
@@ -279,7 +292,11 @@ impl Interpreter {
                     self.files.truncate(base);
                     return Ok(());
                 }
-                Err(Stop::Err(e)) => return Err(DeckError::from_cmd(e, &name, raw.lineno, &text)),
+                Err(Stop::Err(e)) => {
+                    let mut d = DeckError::from_cmd(e, &name, raw.lineno, &text);
+                    d.span = raw.span.max(1);
+                    return Err(d);
+                }
             }
         }
         Ok(())
