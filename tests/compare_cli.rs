@@ -476,6 +476,77 @@ fn run_engine_lammps_np2_on_an_upgraded_copy() {
     assert_ne!(code, 0);
 }
 
+/// The whole `dmp compare deck.in` path with the real LAMMPS standing in for the native engine
+/// (a wrapper that accepts `check` and execs lmp), until the native engine runs SPH decks.
+#[test]
+fn real_lmp_against_itself_agrees_and_a_changed_parameter_fails() {
+    let Some(lmp) = real_lmp() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let fake_native = script(
+        dir.path(),
+        "native",
+        &format!(
+            "[ \"$1\" = check ] && exit 0\nexec '{}' \"$@\"\n",
+            lmp.display()
+        ),
+    );
+    let deck = repo("tests/decks/compare/agree.in");
+    let json = dir.path().join("r.json");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        fake_native.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    for want in [
+        "thermo (6 values per column)",
+        "Press",
+        "dump dump.agree.txt",
+        "vx",
+        "wall time: native",
+        "PASS",
+    ] {
+        assert!(out.contains(want), "missing '{want}' in:\n{out}");
+    }
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(j["timing"]["ratio"].as_f64().unwrap() > 0.0);
+    // the same deck with another viscosity for lmp only: over tolerance, columns named
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        fake_native.to_str().unwrap(),
+        "--var-lmp",
+        "alpha",
+        "2.0",
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(
+        out.contains("thermo:Press") && out.contains("dump dump.agree.txt:vx"),
+        "{out}"
+    );
+    // -var for both engines keeps them equal; --stats says so
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        fake_native.to_str().unwrap(),
+        "-var",
+        "alpha",
+        "2.0",
+        "--stats",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("mode: stats"), "{out}");
+}
+
 fn native() -> &'static str {
     env!("CARGO_BIN_EXE_dmp")
 }
