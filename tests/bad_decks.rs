@@ -75,8 +75,9 @@ fn bad_decks_report_line_and_message() {
                 failures.push(format!("{n}: ran without error, expected '{}'", want.text))
             }
             Ok(Err(e)) => {
-                let span = e.span.max(e.text.split('\n').count()).max(1);
-                let line_ok = e.line <= want.line && want.line < e.line + span;
+                let span = (e.span as usize).max(e.text.split('\n').count()).max(1);
+                let eline = e.line as usize;
+                let line_ok = eline <= want.line && want.line < eline + span;
                 let msg_ok = e.message().contains(&want.text);
                 let file_ok = e.file.ends_with(n.as_str()) || e.file.is_empty();
                 let shown = e.to_string();

@@ -9,13 +9,13 @@ pub struct DeckError {
     /// Input file name (`-` for stdin, or the name given to `run_string`).
     pub file: String,
     /// 1-based line number of the (first physical line of the) offending input line; 0 if none.
-    pub line: usize,
+    pub line: u32,
     /// Number of physical lines the input line spans (`&` continuation, triple quotes).
-    pub span: usize,
+    pub span: u32,
     /// The input line as read (after `&` joining), empty if none.
     pub text: String,
     /// The offending word, if known (the caret goes under its first occurrence in `text`).
-    pub word: Option<String>,
+    pub word: Option<Box<str>>,
     pub msg: String,
     pub hint: Option<String>,
 }
@@ -33,12 +33,13 @@ impl DeckError {
         }
     }
     pub fn from_cmd(e: CmdError, file: &str, line: usize, text: &str) -> Self {
+        let line = u32::try_from(line).unwrap_or(u32::MAX);
         DeckError {
             file: file.to_string(),
             line,
             span: 1,
             text: text.to_string(),
-            word: e.word,
+            word: e.word.map(String::into_boxed_str),
             msg: e.msg,
             hint: e.hint,
         }

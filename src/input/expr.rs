@@ -432,7 +432,7 @@ fn invalid_math(name: &str) -> CmdError {
     ))
 }
 const BOX_ERR: &str = "Variable evaluation before simulation box is defined";
-const MAXBIGINT: f64 = 9.223_372_036_854_775_807e18;
+const MAXBIGINT: f64 = i64::MAX as f64;
 
 fn b(x: bool) -> f64 {
     if x {
@@ -1041,13 +1041,13 @@ impl Cx<'_> {
                 if name == "is_defined" && args[0] == "group" && args[1] == "all" {
                     return Ok(Val::S(1.0));
                 }
-                if name == "is_available" && args[0] == "command" {
-                    if super::commands::INPUT_COMMANDS
+                if name == "is_available"
+                    && args[0] == "command"
+                    && super::commands::INPUT_COMMANDS
                         .iter()
                         .any(|(c, _)| *c == args[1])
-                    {
-                        return Ok(Val::S(1.0));
-                    }
+                {
+                    return Ok(Val::S(1.0));
                 }
                 match self.env.feature(name, &args[0], &args[1]) {
                     Some(r) => Ok(Val::S(r?)),

@@ -249,10 +249,10 @@ impl Interpreter {
                     ));
                     return Err(DeckError {
                         file,
-                        line,
+                        line: line as u32,
                         span: 1,
                         text,
-                        word: Some(l.clone()),
+                        word: Some(l.clone().into_boxed_str()),
                         msg: "Label wasn't found in input script".into(),
                         hint: Some(format!("no 'label {l}' in {} after the jump", src.name)),
                     });
@@ -270,7 +270,8 @@ impl Interpreter {
                     let shown = String::from_utf8_lossy(bytes).into_owned();
                     return Err(DeckError {
                         file: name,
-                        line: raw.lineno + bytes[..pos].iter().filter(|&&c| c == b'\n').count(),
+                        line: (raw.lineno + bytes[..pos].iter().filter(|&&c| c == b'\n').count())
+                            as u32,
                         span: 1,
                         text: shown.split('\n').next().unwrap_or("").to_string(),
                         word: None,
@@ -294,7 +295,7 @@ impl Interpreter {
                 }
                 Err(Stop::Err(e)) => {
                     let mut d = DeckError::from_cmd(e, &name, raw.lineno, &text);
-                    d.span = raw.span.max(1);
+                    d.span = raw.span.max(1) as u32;
                     return Err(d);
                 }
             }
