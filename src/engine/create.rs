@@ -527,6 +527,11 @@ fn cmd_delete_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
                     "overlap needs cutoff group1 group2",
                 ));
             }
+            if sim.pair.is_none() {
+                return Err(CmdError::new(
+                    "Delete_atoms requires a pair style be defined",
+                ));
+            }
             let cut = parse_f64(&args[1])?;
             let b1 = sim.find_group(&args[2])?;
             let b2 = sim.find_group(&args[3])?;

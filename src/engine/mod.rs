@@ -12,6 +12,8 @@ pub mod domain;
 pub mod dump;
 pub mod fix;
 pub mod group;
+pub mod group_cmd;
+pub mod group_dynamic;
 pub mod lattice;
 pub mod neighbor;
 pub mod pair;
@@ -22,6 +24,7 @@ pub mod settings;
 pub mod thermo;
 pub mod timer;
 pub mod units;
+pub mod velocity;
 
 use crate::api::{CmdError, CmdResult, CommandCtx, Engine, EvalEnv, StyleDoc};
 use crate::input::variables::Variables;
@@ -239,6 +242,8 @@ impl Sim {
             .chain(create::COMMANDS)
             .chain(data_file::COMMANDS)
             .chain(set::COMMANDS)
+            .chain(group_cmd::COMMANDS)
+            .chain(velocity::COMMANDS)
             .chain(region::COMMANDS)
             .chain(lattice::COMMANDS)
             .chain(fix::COMMANDS)

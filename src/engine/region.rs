@@ -148,9 +148,15 @@ fn bound(sim: &Sim, w: &str, d: usize, hi: bool, scale: f64) -> CmdResult<f64> {
                     w,
                 ));
             }
+            // INF means "unbounded on this side" (LAMMPS: -BIG for a lo bound, BIG for hi)
             Ok(match w {
-                "INF" => BIG,
-                "-INF" => -BIG,
+                "INF" | "-INF" => {
+                    if hi {
+                        BIG
+                    } else {
+                        -BIG
+                    }
+                }
                 _ => {
                     if hi {
                         sim.domain.boxhi[d]
