@@ -231,7 +231,11 @@ impl Fix for FixMove {
         }
         Ok(())
     }
-    fn reset_dt(&mut self, _sim: &mut Sim) -> CmdResult {
+    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
+        // LAMMPS's `timestep` only calls reset_dt once a run has been done
+        if sim.first_run {
+            return Ok(());
+        }
         Err(CmdError::new(
             "Resetting timestep size is not allowed with fix move",
         ))

@@ -1,0 +1,456 @@
+//! Fix styles against numbers from the real LAMMPS (22 Jul 2025). Each test builds a Sim the
+//! way the deck under tests/decks/fixes/ does (box, atoms and groups set directly, other
+//! commands through the engine) and compares with the lmp output quoted in the comment.
+
+use dmp::api::{CmdResult, CommandCtx, Engine};
+use dmp::engine::atoms::NewAtom;
+use dmp::engine::{settings, NativeEngine, Sim};
+use dmp::input::variables::Variables;
+use dmp::output::Output;
+
+struct H {
+    ne: NativeEngine,
+    vars: Variables,
+    out: Output,
+}
+
+fn words(line: &str) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut cur = String::new();
+    let mut quoted = false;
+    let mut any = false;
+    for c in line.chars() {
+        match c {
+            '"' => {
+                quoted = !quoted;
+                any = true;
+            }
+            ' ' if !quoted => {
+                if any {
+                    v.push(std::mem::take(&mut cur));
+                    any = false;
+                }
+            }
+            c => {
+                cur.push(c);
+                any = true;
+            }
+        }
+    }
+    if any {
+        v.push(cur);
+    }
+    v
+}
+
+impl H {
+    /// units/style/dimension/boundary, a box, atoms (type, x) and the `mass` lines.
+    fn new(
+        setup: &[&str],
+        lo: [f64; 3],
+        hi: [f64; 3],
+        ntypes: usize,
+        atoms: &[(usize, [f64; 3])],
+    ) -> H {
+        let mut h = H {
+            ne: NativeEngine { sim: Sim::new() },
+            vars: Variables::new(),
+            out: Output::silent(),
+        };
+        for l in setup {
+            h.cmd(l);
+        }
+        let s = &mut h.ne.sim;
+        if !s.atom_style_set {
+            settings::set_atom_style(s, &["sph".to_string()]).unwrap();
+        }
+        s.domain.set_initial_box(lo, hi, false).unwrap();
+        s.atoms.set_ntypes(ntypes);
+        for (k, (t, x)) in atoms.iter().enumerate() {
+            let mut a = NewAtom::at(*t, *x);
+            a.tag = k as i64 + 1;
+            s.atoms.push(a);
+        }
+        s.atoms.map_user = true;
+        h
+    }
+    fn sim(&mut self) -> &mut Sim {
+        &mut self.ne.sim
+    }
+    fn try_cmd(&mut self, line: &str) -> CmdResult<bool> {
+        let w = words(line);
+        let mut ctx = CommandCtx {
+            vars: &mut self.vars,
+            out: &mut self.out,
+            file: "test",
+            line: 0,
+            skiprun: false,
+        };
+        self.ne.command(&w[0], &w[1..], &mut ctx)
+    }
+    fn cmd(&mut self, line: &str) {
+        match self.try_cmd(line) {
+            Ok(true) => {}
+            Ok(false) => panic!("not an engine command: {line}"),
+            Err(e) => panic!("{line}: {e:?}"),
+        }
+    }
+    /// A group holding the atoms with these tags.
+    fn group(&mut self, name: &str, tags: &[i64]) {
+        let s = self.sim();
+        let g = s.groups.find_or_create(name).unwrap();
+        for i in 0..s.atoms.nlocal {
+            if tags.contains(&s.atoms.tag[i]) {
+                s.atoms.mask[i] |= 1 << g;
+            }
+        }
+    }
+    fn var(&mut self, name: &str, formula: &str) {
+        let args = vec![name.to_string(), "equal".to_string(), formula.to_string()];
+        let sim: &mut Sim = &mut self.ne.sim;
+        self.vars
+            .define(
+                &args,
+                sim,
+                &mut |s: &str, _: &mut Variables, _: &mut dyn dmp::api::EvalEnv| Ok(s.to_string()),
+            )
+            .unwrap();
+    }
+    fn atom(&mut self, tag: i64) -> usize {
+        self.sim().atoms.local_of(tag).unwrap()
+    }
+    fn x(&mut self, tag: i64) -> [f64; 3] {
+        let i = self.atom(tag);
+        self.sim().atoms.x[i]
+    }
+    fn v(&mut self, tag: i64) -> [f64; 3] {
+        let i = self.atom(tag);
+        self.sim().atoms.v[i]
+    }
+    fn f(&mut self, tag: i64) -> [f64; 3] {
+        let i = self.atom(tag);
+        self.sim().atoms.f[i]
+    }
+    fn set_v(&mut self, tag: i64, v: [f64; 3]) {
+        let i = self.atom(tag);
+        self.sim().atoms.v[i] = v;
+    }
+    fn fix_scalar(&mut self, id: &str) -> f64 {
+        let k = self.sim().find_fix(id).unwrap();
+        self.sim()
+            .with_fix(k, |f, s| f.scalar(s))
+            .flatten()
+            .unwrap()
+    }
+    fn fix_vector(&mut self, id: &str, i: usize) -> f64 {
+        let k = self.sim().find_fix(id).unwrap();
+        self.sim()
+            .with_fix(k, |f, s| f.vector(s, i))
+            .flatten()
+            .unwrap()
+    }
+}
+
+fn close(a: f64, b: f64, what: &str) {
+    let tol = 1e-12 * (1.0 + b.abs());
+    assert!((a - b).abs() <= tol, "{what}: dmp {a:.17e} vs lmp {b:.17e}");
+}
+fn close3(a: [f64; 3], b: [f64; 3], what: &str) {
+    for d in 0..3 {
+        close(a[d], b[d], &format!("{what}[{d}]"));
+    }
+}
+
+/// tests/decks/fixes/in.order: enforce2d before addforce leaves f_z = 3; viscous; setforce
+/// NULL then addforce; fix move linear with NVE in the NULL... components (2d, no pair).
+#[test]
+fn order_viscous_setforce_addforce_move() {
+    let mut h = H::new(
+        &[
+            "dimension 2",
+            "units si",
+            "atom_style sph",
+            "boundary f f p",
+        ],
+        [0.0, 0.0, -0.01],
+        [1.0, 1.0, 0.01],
+        2,
+        &[(1, [0.5, 0.5, 0.0]), (2, [0.6, 0.5, 0.0])],
+    );
+    h.cmd("mass * 1.0");
+    h.group("a", &[1]);
+    h.group("b", &[2]);
+    for l in [
+        "fix e all enforce2d",
+        "fix af a addforce 1.0 2.0 3.0",
+        "fix vv a viscous 0.5",
+        "fix sf b setforce 0.0 NULL 0.0",
+        "fix af2 b addforce 5.0 6.0 0.0",
+        "fix mv b move linear 1.0 0.0 0.0 units box",
+        "fix 1 a nve",
+    ] {
+        h.cmd(l);
+    }
+    h.set_v(1, [0.2, 0.3, 0.0]);
+    h.cmd("timestep 0.01");
+    h.cmd("run 2");
+    // A 0.504179775 0.50636953750000002 0.00044999999999999999 0.21794380625000004
+    //   0.33688449062500003 0.014999999999999999 0.89326125000000001 1.836148125 3
+    close3(
+        h.x(1),
+        [0.504179775, 0.50636953750000002, 0.00044999999999999999],
+        "x1",
+    );
+    close3(
+        h.v(1),
+        [
+            0.21794380625000004,
+            0.33688449062500003,
+            0.014999999999999999,
+        ],
+        "v1",
+    );
+    close3(h.f(1), [0.89326125000000001, 1.836148125, 3.0], "f1");
+    // AF -1.5182688500000001 0 0 0
+    close(h.fix_scalar("af"), -1.5182688500000001, "f_af");
+    for i in 1..=3 {
+        close(h.fix_vector("af", i), 0.0, "f_af[i]");
+    }
+    // B 0.62 0.5 1 0 5 6 0 0
+    close3(h.x(2), [0.62, 0.5, 0.0], "x2");
+    close3(h.v(2), [1.0, 0.0, 0.0], "v2");
+    close3(h.f(2), [5.0, 6.0, 0.0], "f2");
+    close(h.fix_vector("sf", 1), 0.0, "f_sf[1]");
+    close(h.fix_vector("sf", 2), 0.0, "f_sf[2]");
+    // vest: only fix sph writes it
+    let i = h.atom(2);
+    assert_eq!(h.sim().atoms.vest[i], [0.0; 3]);
+}
+
+/// tests/decks/fixes/in.spring: spring/self xy + fix_modify energy, gravity vector (normalised),
+/// dt/reset choosing dt each step (lmp thermo with %.17g).
+#[test]
+fn spring_gravity_dt_reset() {
+    let mut h = H::new(
+        &["units si", "atom_style sph", "boundary f f f"],
+        [0.0; 3],
+        [10.0; 3],
+        2,
+        &[(1, [1.0, 1.0, 1.0]), (2, [5.0, 5.0, 5.0])],
+    );
+    h.cmd("mass 1 2");
+    h.cmd("mass 2 3");
+    h.group("a", &[1]);
+    h.group("b", &[2]);
+    h.cmd("fix ss a spring/self 2.0 xy");
+    h.cmd("fix g b gravity 9.81 vector 1 1 0");
+    h.cmd("fix 1 all nve");
+    h.cmd("fix dr all dt/reset 1 NULL 0.1 0.05 units box");
+    h.cmd("fix_modify ss energy yes");
+    h.set_v(2, [1.0, -2.0, 0.5]);
+    let i = h.atom(1);
+    h.sim().atoms.x[i] = [1.5, 1.25, 1.125];
+    h.cmd("run 0");
+    // step 0: dt 0.021821789023599242, f_ss 0.3125, f_g -208.10152570320093
+    close(h.sim().dt, 0.021821789023599242, "dt at setup");
+    close(h.fix_scalar("ss"), 0.3125, "f_ss");
+    close(h.fix_scalar("g"), -208.10152570320093, "f_g");
+    let k = h.sim().find_fix("ss").unwrap();
+    let e = h.sim().with_fix(k, |f, s| f.energy(s)).unwrap();
+    close(e, 0.3125, "spring energy with fix_modify energy yes");
+    close3(h.f(1), [-1.0, -0.5, 0.0], "spring force");
+    h.cmd("run 3");
+    // A 1.4988794271617303 1.2494397135808653 1.125 -0.03345407329114105 -0.016727036645570528
+    //   -0.99775885432346056 -0.4988794271617305
+    close3(
+        h.x(1),
+        [1.4988794271617303, 1.2494397135808653, 1.125],
+        "x1",
+    );
+    let (v1, f1) = (h.v(1), h.f(1));
+    close(v1[0], -0.03345407329114105, "vx1");
+    close(v1[1], -0.016727036645570528, "vy1");
+    close(f1[0], -0.99775885432346056, "fx1");
+    close(f1[1], -0.4988794271617305, "fy1");
+    // B 5.0825122799756706 4.8816294072654474 5.0334804787850373 1.4644892477626592
+    //   -1.5355107522373408 0.5
+    close3(
+        h.x(2),
+        [5.0825122799756706, 4.8816294072654474, 5.0334804787850373],
+        "x2",
+    );
+    close3(h.v(2), [1.4644892477626592, -1.5355107522373408, 0.5], "v2");
+    // T 0.022932212570089733 0.066960957570074378 3 0.31110085355652023 -207.35530874377429
+    close(h.sim().dt, 0.022932212570089733, "dt");
+    close(h.sim().time(), 0.066960957570074378, "time");
+    close(h.fix_scalar("dr"), 3.0, "f_dr");
+    close(h.fix_scalar("ss"), 0.31110085355652023, "f_ss");
+    close(h.fix_scalar("g"), -207.35530874377429, "f_g");
+}
+
+/// tests/decks/fixes/in.move: rotate about (5,5) z axis period 4; wiggle x with NULL y
+/// (NVE under addforce) across a periodic boundary.
+#[test]
+fn move_rotate_wiggle() {
+    let mut h = H::new(
+        &["units si", "atom_style sph", "boundary p p p"],
+        [0.0; 3],
+        [10.0; 3],
+        1,
+        &[(1, [2.0, 3.0, 1.0]), (1, [9.5, 4.0, 5.0])],
+    );
+    h.cmd("mass 1 2");
+    h.group("r", &[1]);
+    h.group("w", &[2]);
+    h.cmd("fix mr r move rotate 5 5 0 0 0 1 4.0 units box");
+    h.cmd("fix mw w move wiggle 1.0 NULL 0.0 3.0 units box");
+    h.cmd("fix af w addforce 0.0 1.0 0.0");
+    h.cmd("timestep 0.1");
+    h.cmd("run 7");
+    // R 5.4200415491580953 1.4189994279558031 1 5.6250225448174476 0.65979972251877372 0
+    close3(
+        h.x(1),
+        [5.4200415491580953, 1.4189994279558031, 1.0],
+        "x rotate",
+    );
+    close3(
+        h.v(1),
+        [5.6250225448174476, 0.65979972251877372, 0.0],
+        "v rotate",
+    );
+    // W 0.49452189536827262 4.1225000000000005 5 0.21892390152846042 0.35000000000000003 0
+    let mut x = h.x(2);
+    x[0] = x[0].rem_euclid(10.0);
+    close3(
+        x,
+        [0.49452189536827262, 4.1225000000000005, 5.0],
+        "x wiggle",
+    );
+    close3(
+        h.v(2),
+        [0.21892390152846042, 0.35000000000000003, 0.0],
+        "v wiggle",
+    );
+    // timestep change: ERROR: Resetting timestep size is not allowed with fix move
+    let e = h.try_cmd("timestep 0.2").unwrap_err();
+    assert!(format!("{e:?}").contains("Resetting timestep size is not allowed with fix move"));
+}
+
+/// tests/decks/fixes/in.avetime: fix print and fix ave/time files, exactly as lmp writes them.
+#[test]
+fn print_and_ave_time_files() {
+    let dir = std::env::temp_dir().join(format!("dmp_fix_avetime_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = |n: &str| dir.join(n).to_string_lossy().to_string();
+    let mut h = H::new(
+        &["units si", "atom_style sph"],
+        [0.0; 3],
+        [10.0; 3],
+        1,
+        &[(1, [1.0, 1.0, 1.0])],
+    );
+    h.cmd("mass 1 2");
+    h.var("a", "step*2");
+    h.var("b", "step*step");
+    h.cmd("fix ss all store/state 0 x vx");
+    h.cmd("fix g all gravity 9.81 vector 1 1 0");
+    h.cmd(&format!(
+        "fix p all print 3 \"hello $a s=${{b}}\" title \"my title\" file {}",
+        p("p.txt")
+    ));
+    h.cmd("fix 1 all nve");
+    h.cmd(&format!(
+        "fix at all ave/time 2 2 4 v_a v_b file {}",
+        p("at.txt")
+    ));
+    h.cmd(&format!(
+        "fix ar all ave/time 1 1 2 v_a ave running file {}",
+        p("ar.txt")
+    ));
+    h.cmd(&format!(
+        "fix aw all ave/time 1 2 2 v_b ave window 2 file {}",
+        p("aw.txt")
+    ));
+    h.cmd("run 9");
+    let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
+    assert_eq!(
+        read("p.txt"),
+        "my title\nhello 0 s=0\nhello 6 s=9\nhello 12 s=36\nhello 18 s=81\n"
+    );
+    assert_eq!(
+        read("at.txt"),
+        "# Time-averaged data for fix at\n# TimeStep v_a v_b\n4 6 10\n8 14 50\n"
+    );
+    assert_eq!(
+        read("ar.txt"),
+        "# Time-averaged data for fix ar\n# TimeStep v_a\n0 0\n2 2\n4 4\n6 6\n8 8\n"
+    );
+    assert_eq!(
+        read("aw.txt"),
+        "# Time-averaged data for fix aw\n# TimeStep v_b\n2 2.5\n4 7.5\n6 21.5\n8 43.5\n"
+    );
+    // S 14 50 8 43.5
+    close(h.fix_vector("at", 1), 14.0, "f_at[1]");
+    close(h.fix_vector("at", 2), 50.0, "f_at[2]");
+    close(h.fix_scalar("ar"), 8.0, "f_ar");
+    close(h.fix_scalar("aw"), 43.5, "f_aw");
+    // store/state 0: the values at creation
+    let k = h.sim().find_fix("ss").unwrap();
+    let col = h
+        .sim()
+        .with_fix(k, |f, s| f.peratom(s, Some(1)))
+        .flatten()
+        .unwrap();
+    assert_eq!(col, vec![1.0]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// fix dt/reset with fix move: "Resetting timestep size is not allowed with fix move" (lmp).
+#[test]
+fn dt_reset_with_move_is_an_error() {
+    let mut h = H::new(
+        &["units si", "atom_style sph"],
+        [0.0; 3],
+        [10.0; 3],
+        1,
+        &[(1, [1.0, 1.0, 1.0])],
+    );
+    h.cmd("mass 1 1");
+    h.cmd("fix mv all move linear 1.0 0.0 0.0 units box");
+    h.cmd("fix dr all dt/reset 1 NULL NULL 0.5 units box");
+    let e = h.try_cmd("run 1").unwrap_err();
+    assert!(format!("{e:?}").contains("Resetting timestep size is not allowed with fix move"));
+}
+
+#[test]
+fn argument_errors_name_the_word() {
+    let mut h = H::new(
+        &["units si", "dimension 2", "atom_style sph"],
+        [0.0; 3],
+        [10.0; 3],
+        1,
+        &[],
+    );
+    h.cmd("mass 1 1");
+    for (line, msg) in [
+        ("fix g all gravity 1 vectr 0 1 0", "unknown style vectr"),
+        ("fix s all setforce 0 0", "Illegal fix setforce command"),
+        ("fix s all spring/self 1 xq", "unknown dimension xq"),
+        (
+            "fix m all move rotate 0 0 0 1 0 0 2",
+            "Fix move cannot rotate around non z-axis for 2d problem",
+        ),
+        (
+            "fix a all ave/time 2 3 4 v_x",
+            "nrepeat*nevery must be <= nfreq",
+        ),
+        (
+            "fix st all store/state 0 xx",
+            "Unknown fix store/state keyword: xx",
+        ),
+        ("fix m all momentum 10", "need linear or angular"),
+    ] {
+        let e = h.try_cmd(line).unwrap_err();
+        assert!(format!("{e:?}").contains(msg), "{line}: {e:?}");
+    }
+}
