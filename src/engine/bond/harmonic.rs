@@ -17,7 +17,10 @@ impl BondStyle for Harmonic {
     }
     fn settings(&mut self, args: &[String], nbondtypes: usize) -> CmdResult {
         if !args.is_empty() {
-            return Err(CmdError::at("Illegal bond_style command: harmonic takes no arguments", &args[0]));
+            return Err(CmdError::at(
+                "Illegal bond_style command: harmonic takes no arguments",
+                &args[0],
+            ));
         }
         self.k = vec![0.0; nbondtypes + 1];
         self.r0 = vec![0.0; nbondtypes + 1];
@@ -61,7 +64,11 @@ impl BondStyle for Harmonic {
     }
     fn data_coeffs(&self) -> Option<Vec<String>> {
         let g = |v: f64| crate::format::fmt_g(v, 6);
-        Some((1..self.k.len()).map(|t| format!("{} {} {}", t, g(self.k[t]), g(self.r0[t]))).collect())
+        Some(
+            (1..self.k.len())
+                .map(|t| format!("{} {} {}", t, g(self.k[t]), g(self.r0[t])))
+                .collect(),
+        )
     }
 }
 

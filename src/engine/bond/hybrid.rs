@@ -18,20 +18,31 @@ impl BondStyle for Hybrid {
     }
     fn settings(&mut self, args: &[String], nbondtypes: usize) -> CmdResult {
         if args.is_empty() {
-            return Err(CmdError::new("Illegal bond_style hybrid command: no sub-styles"));
+            return Err(CmdError::new(
+                "Illegal bond_style hybrid command: no sub-styles",
+            ));
         }
         self.styles.clear();
         let mut i = 0;
         while i < args.len() {
             let name = &args[i];
             if name == "hybrid" {
-                return Err(CmdError::at("Bond style hybrid cannot have hybrid as an argument", name.as_str()));
+                return Err(CmdError::at(
+                    "Bond style hybrid cannot have hybrid as an argument",
+                    name.as_str(),
+                ));
             }
             if name == "none" {
-                return Err(CmdError::at("Bond style hybrid cannot have none as an argument", name.as_str()));
+                return Err(CmdError::at(
+                    "Bond style hybrid cannot have none as an argument",
+                    name.as_str(),
+                ));
             }
             if self.styles.iter().any(|s| s.name() == name) {
-                return Err(CmdError::at("Bond style hybrid cannot use same bond style twice", name.as_str()));
+                return Err(CmdError::at(
+                    "Bond style hybrid cannot use same bond style twice",
+                    name.as_str(),
+                ));
             }
             let mut st = super::create(name)?;
             let mut j = i + 1;
@@ -48,7 +59,9 @@ impl BondStyle for Hybrid {
     }
     fn coeff(&mut self, lo: usize, hi: usize, args: &[String]) -> CmdResult {
         let Some(sub) = args.first() else {
-            return Err(CmdError::new("Incorrect args for bond coefficients: missing sub-style name"));
+            return Err(CmdError::new(
+                "Incorrect args for bond coefficients: missing sub-style name",
+            ));
         };
         if self.map.len() <= hi {
             self.map.resize(hi + 1, None);
@@ -62,7 +75,10 @@ impl BondStyle for Hybrid {
             return Ok(());
         }
         let Some(k) = self.styles.iter().position(|s| s.name() == sub) else {
-            let e = CmdError::at(format!("Bond coeff for hybrid has invalid style: {sub}"), sub.as_str());
+            let e = CmdError::at(
+                format!("Bond coeff for hybrid has invalid style: {sub}"),
+                sub.as_str(),
+            );
             let names: Vec<&str> = self.styles.iter().map(|s| s.name()).collect();
             return Err(match crate::api::suggest(sub, names.iter().copied()) {
                 Some(s) => e.hint(format!("did you mean '{s}'?")),

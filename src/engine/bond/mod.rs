@@ -20,13 +20,42 @@ pub struct BondEntry {
 }
 
 static REGISTRY: &[BondEntry] = &[
-    BondEntry { name: "harmonic", doc: "harmonic spring E = K (r - r0)^2", create: || Box::<harmonic::Harmonic>::default() },
-    BondEntry { name: "zero", doc: "bonds with no force (topology and special lists only)", create: || Box::<zero::Zero>::default() },
-    BondEntry { name: "hybrid", doc: "one sub-style per bond type", create: || Box::<hybrid::Hybrid>::default() },
+    BondEntry {
+        name: "harmonic",
+        doc: "harmonic spring E = K (r - r0)^2",
+        create: || Box::<harmonic::Harmonic>::default(),
+    },
+    BondEntry {
+        name: "zero",
+        doc: "bonds with no force (topology and special lists only)",
+        create: || Box::<zero::Zero>::default(),
+    },
+    BondEntry {
+        name: "hybrid",
+        doc: "one sub-style per bond type",
+        create: || Box::<hybrid::Hybrid>::default(),
+    },
 ];
 
 /// Bond styles LAMMPS has that dmp does not.
-const LAMMPS_ONLY: &[&str] = &["fene", "fene/expand", "morse", "class2", "quartic", "table", "harmonic/shift", "harmonic/shift/cut", "gromos", "nonlinear", "bpm/spring", "bpm/rotational", "mm3", "oxdna/fene", "special", "gaussian"];
+const LAMMPS_ONLY: &[&str] = &[
+    "fene",
+    "fene/expand",
+    "morse",
+    "class2",
+    "quartic",
+    "table",
+    "harmonic/shift",
+    "harmonic/shift/cut",
+    "gromos",
+    "nonlinear",
+    "bpm/spring",
+    "bpm/rotational",
+    "mm3",
+    "oxdna/fene",
+    "special",
+    "gaussian",
+];
 
 pub fn registry() -> &'static [BondEntry] {
     REGISTRY
@@ -37,14 +66,19 @@ pub fn create(name: &str) -> CmdResult<Box<dyn BondStyle>> {
         return Ok((e.create)());
     }
     if LAMMPS_ONLY.contains(&name) {
-        return Err(CmdError::at(format!("bond style '{name}' exists in LAMMPS but is not supported by dmp"), name)
-            .hint("run this deck with `dmp run --engine lammps`"));
+        return Err(CmdError::at(
+            format!("bond style '{name}' exists in LAMMPS but is not supported by dmp"),
+            name,
+        )
+        .hint("run this deck with `dmp run --engine lammps`"));
     }
     let e = CmdError::at(format!("Unrecognized bond style '{name}'"), name);
-    Err(match crate::api::suggest(name, REGISTRY.iter().map(|e| e.name)) {
-        Some(s) => e.hint(format!("did you mean '{s}'?")),
-        None => e.hint("see `dmp styles` for the supported bond styles"),
-    })
+    Err(
+        match crate::api::suggest(name, REGISTRY.iter().map(|e| e.name)) {
+            Some(s) => e.hint(format!("did you mean '{s}'?")),
+            None => e.hint("see `dmp styles` for the supported bond styles"),
+        },
+    )
 }
 
 fn cmd_bond_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
@@ -71,7 +105,9 @@ fn cmd_bond_coeff(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
     }
     let n = sim.atoms.nbondtypes;
     let Some(b) = sim.bond.as_mut() else {
-        return Err(CmdError::new("Bond_coeff command before bond_style is defined"));
+        return Err(CmdError::new(
+            "Bond_coeff command before bond_style is defined",
+        ));
     };
     if args.is_empty() {
         return Err(super::illegal("bond_coeff", "expected: bond_coeff T args"));
@@ -84,7 +120,10 @@ fn weight(word: Option<&String>) -> CmdResult<f64> {
     let w = word.ok_or_else(|| CmdError::new("Illegal special_bonds command: missing weight"))?;
     let v = super::parse_f64(w)?;
     if !(0.0..=1.0).contains(&v) {
-        return Err(CmdError::at(format!("Illegal special_bonds command: weight {w} must be between 0.0 and 1.0"), w.as_str()));
+        return Err(CmdError::at(
+            format!("Illegal special_bonds command: weight {w} must be between 0.0 and 1.0"),
+            w.as_str(),
+        ));
     }
     Ok(v)
 }
@@ -181,11 +220,31 @@ fn cmd_delete_bonds(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
 }
 
 pub static COMMANDS: &[CmdEntry] = &[
-    CmdEntry { name: "bond_style", run: cmd_bond_style, doc: "bond_style harmonic | zero [nocoeff] | hybrid s1 s2 ... | none" },
-    CmdEntry { name: "bond_coeff", run: cmd_bond_coeff, doc: "bond_coeff T args (harmonic: K r0, E = K (r-r0)^2)" },
-    CmdEntry { name: "special_bonds", run: cmd_special_bonds, doc: "1-2/1-3/1-4 weights: lj/coul|lj|coul w12 w13 w14, presets, angle/dihedral yes|no" },
-    CmdEntry { name: "create_bonds", run: cmd_create_bonds, doc: "create_bonds many g1 g2 btype rmin rmax | single/bond btype id1 id2 [special yes|no]" },
-    CmdEntry { name: "delete_bonds", run: cmd_delete_bonds, doc: "delete_bonds group multi|atom T|bond T|stats [any] [undo] [remove] [special]" },
+    CmdEntry {
+        name: "bond_style",
+        run: cmd_bond_style,
+        doc: "bond_style harmonic | zero [nocoeff] | hybrid s1 s2 ... | none",
+    },
+    CmdEntry {
+        name: "bond_coeff",
+        run: cmd_bond_coeff,
+        doc: "bond_coeff T args (harmonic: K r0, E = K (r-r0)^2)",
+    },
+    CmdEntry {
+        name: "special_bonds",
+        run: cmd_special_bonds,
+        doc: "1-2/1-3/1-4 weights: lj/coul|lj|coul w12 w13 w14, presets, angle/dihedral yes|no",
+    },
+    CmdEntry {
+        name: "create_bonds",
+        run: cmd_create_bonds,
+        doc: "create_bonds many g1 g2 btype rmin rmax | single/bond btype id1 id2 [special yes|no]",
+    },
+    CmdEntry {
+        name: "delete_bonds",
+        run: cmd_delete_bonds,
+        doc: "delete_bonds group multi|atom T|bond T|stats [any] [undo] [remove] [special]",
+    },
 ];
 
 /// Build the bond list (local/ghost index pairs, closest image) after a neighbor build.

@@ -132,7 +132,10 @@ pub fn build(sim: &mut Sim, verbose: bool) {
         let extra = atoms.extra_special_per_atom;
         let shown = (1 + 2 * extra).max(maxspecial + extra);
         out += &format!("{:>6} = max # of special neighbors\n", shown);
-        out += &format!("  special bonds CPU = {:.3} seconds\n", t0.elapsed().as_secs_f64());
+        out += &format!(
+            "  special bonds CPU = {:.3} seconds\n",
+            t0.elapsed().as_secs_f64()
+        );
         sim.print(&out);
     }
 }

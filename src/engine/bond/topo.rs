@@ -13,7 +13,11 @@ fn illegal(why: &str) -> CmdError {
 /// bonds any atom already holds.
 fn bond_per_atom(sim: &Sim) -> usize {
     let n = sim.atoms.nlocal;
-    let most = sim.atoms.bonds[..n].iter().map(|b| b.len()).max().unwrap_or(0);
+    let most = sim.atoms.bonds[..n]
+        .iter()
+        .map(|b| b.len())
+        .max()
+        .unwrap_or(0);
     sim.atoms.extra_bond_per_atom.max(most)
 }
 
@@ -28,10 +32,14 @@ fn bond_type_arg(sim: &Sim, w: &str) -> CmdResult<i32> {
 pub fn create_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
     sim.require_box("Create_bonds")?;
     if !sim.atoms.style.molecular {
-        return Err(CmdError::new("Cannot use create_bonds with non-molecular system"));
+        return Err(CmdError::new(
+            "Cannot use create_bonds with non-molecular system",
+        ));
     }
     if args.len() < 4 {
-        return Err(illegal("expected many g1 g2 btype rmin rmax or single/bond btype id1 id2"));
+        return Err(illegal(
+            "expected many g1 g2 btype rmin rmax or single/bond btype id1 id2",
+        ));
     }
     let (mut special, iarg) = (true, match args[0].as_str() {
         "many" => 6,
@@ -42,33 +50,58 @@ pub fn create_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         w => return Err(CmdError::at(format!("Illegal create_bonds command: unknown style {w}"), w)),
     });
     if args.len() < iarg {
-        return Err(illegal(&format!("{} needs {} arguments", args[0], iarg - 1)));
+        return Err(illegal(&format!(
+            "{} needs {} arguments",
+            args[0],
+            iarg - 1
+        )));
     }
     let mut i = iarg;
     while i < args.len() {
         if args[i] == "special" {
-            let v = args.get(i + 1).ok_or_else(|| illegal("missing value after special"))?;
+            let v = args
+                .get(i + 1)
+                .ok_or_else(|| illegal("missing value after special"))?;
             special = match v.as_str() {
                 "yes" => true,
                 "no" => false,
-                _ => return Err(CmdError::at("Illegal create_bonds command: special takes yes or no", v.as_str())),
+                _ => {
+                    return Err(CmdError::at(
+                        "Illegal create_bonds command: special takes yes or no",
+                        v.as_str(),
+                    ))
+                }
             };
             i += 2;
         } else {
-            return Err(CmdError::at(format!("Illegal create_bonds command: unknown keyword {}", args[i]), &args[i]));
+            return Err(CmdError::at(
+                format!("Illegal create_bonds command: unknown keyword {}", args[i]),
+                &args[i],
+            ));
         }
     }
     if args[0] == "many" {
-        let g1 = sim.groups.bit(&args[1]).ok_or_else(|| CmdError::at("Cannot find create_bonds group ID", &args[1]))?;
-        let g2 = sim.groups.bit(&args[2]).ok_or_else(|| CmdError::at("Cannot find create_bonds group ID", &args[2]))?;
+        let g1 = sim
+            .groups
+            .bit(&args[1])
+            .ok_or_else(|| CmdError::at("Cannot find create_bonds group ID", &args[1]))?;
+        let g2 = sim
+            .groups
+            .bit(&args[2])
+            .ok_or_else(|| CmdError::at("Cannot find create_bonds group ID", &args[2]))?;
         let btype = bond_type_arg(sim, &args[3])?;
         let rmin = parse_f64(&args[4])?;
         let rmax = parse_f64(&args[5])?;
         if rmin > rmax {
-            return Err(CmdError::at("Illegal create_bonds command: rmin > rmax", &args[4]));
+            return Err(CmdError::at(
+                "Illegal create_bonds command: rmin > rmax",
+                &args[4],
+            ));
         }
         if !special {
-            return Err(CmdError::new("Cannot use special no with create_bonds many"));
+            return Err(CmdError::new(
+                "Cannot use special no with create_bonds many",
+            ));
         }
         many(sim, g1, g2, btype, rmin, rmax)?;
     } else {
@@ -76,7 +109,10 @@ pub fn create_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         let a1 = parse_i64(&args[2])?;
         let a2 = parse_i64(&args[3])?;
         if a1 == a2 {
-            return Err(CmdError::at("Illegal create_bonds command: a bond needs two different atoms", &args[3]));
+            return Err(CmdError::at(
+                "Illegal create_bonds command: a bond needs two different atoms",
+                &args[3],
+            ));
         }
         let i1 = sim.atoms.local_of(a1);
         let i2 = sim.atoms.local_of(a2);
@@ -84,8 +120,10 @@ pub fn create_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
             return Err(CmdError::new("Create_bonds single/bond atoms do not exist"));
         };
         if sim.atoms.bonds[m].len() >= bond_per_atom(sim) {
-            return Err(CmdError::new("New bond exceeded bonds per atom in create_bonds")
-                .hint("raise extra/bond/per/atom in create_box or read_data"));
+            return Err(
+                CmdError::new("New bond exceeded bonds per atom in create_bonds")
+                    .hint("raise extra/bond/per/atom in create_box or read_data"),
+            );
         }
         sim.atoms.bonds[m].push(Bond { btype, partner: a2 });
     }
@@ -99,7 +137,9 @@ pub fn create_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
 /// list (ghosts included; pairs excluded by special_bonds never appear).
 fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> CmdResult {
     let Some(mut pair) = sim.pair.take() else {
-        return Err(CmdError::new("Create_bonds requires a pair style be defined"));
+        return Err(CmdError::new(
+            "Create_bonds requires a pair style be defined",
+        ));
     };
     let nt = sim.atoms.ntypes;
     let skin = sim.neigh.skin;
@@ -134,7 +174,9 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
         sim.print("WARNING: Create_bonds max distance > minimum neighbor cutoff\n");
     }
     if sim.special_lj[1] != 0.0 || sim.special_coul[1] != 0.0 {
-        return Err(CmdError::new("Create_bonds command requires special_bonds 1-2 weights be 0.0"));
+        return Err(CmdError::new(
+            "Create_bonds command requires special_bonds 1-2 weights be 0.0",
+        ));
     }
     let limit = bond_per_atom(sim);
     let before = sim.atoms.nbonds();
@@ -194,11 +236,17 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
     }
     a.clear_ghosts();
     if overflow {
-        return Err(CmdError::new(format!("New bond exceeded bonds per atom limit  of {limit} in create_bonds"))
-            .hint("raise extra/bond/per/atom in create_box or read_data"));
+        return Err(CmdError::new(format!(
+            "New bond exceeded bonds per atom limit  of {limit} in create_bonds"
+        ))
+        .hint("raise extra/bond/per/atom in create_box or read_data"));
     }
     let total = a.nbonds();
-    sim.print(&format!("Added {} bonds, new total = {}\n", total - before, total));
+    sim.print(&format!(
+        "Added {} bonds, new total = {}\n",
+        total - before,
+        total
+    ));
     Ok(())
 }
 
@@ -208,10 +256,14 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         return Err(CmdError::new("Delete_bonds command with no atoms existing"));
     }
     if !sim.atoms.style.molecular {
-        return Err(CmdError::new("Cannot use delete_bonds with non-molecular system"));
+        return Err(CmdError::new(
+            "Cannot use delete_bonds with non-molecular system",
+        ));
     }
     if args.len() < 2 {
-        return Err(CmdError::new("Illegal delete_bonds command: expected group style [args] [keywords]"));
+        return Err(CmdError::new(
+            "Illegal delete_bonds command: expected group style [args] [keywords]",
+        ));
     }
     sim.print("System init for delete_bonds ...\n");
     let groupbit = sim
@@ -232,12 +284,22 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         "bond" => Style::Bond,
         "stats" => Style::Stats,
         "angle" | "dihedral" | "improper" => Style::Other,
-        w => return Err(CmdError::at(format!("Illegal delete_bonds command: unknown style {w}"), w)),
+        w => {
+            return Err(CmdError::at(
+                format!("Illegal delete_bonds command: unknown style {w}"),
+                w,
+            ))
+        }
     };
     let mut iarg = 2;
     let mut tlist: Vec<bool> = Vec::new();
     if style != Style::Multi && style != Style::Stats {
-        let w = args.get(2).ok_or_else(|| CmdError::new(format!("Illegal delete_bonds command: {} needs a type", args[1])))?;
+        let w = args.get(2).ok_or_else(|| {
+            CmdError::new(format!(
+                "Illegal delete_bonds command: {} needs a type",
+                args[1]
+            ))
+        })?;
         let n = match style {
             Style::Atom => sim.atoms.ntypes,
             Style::Bond => sim.atoms.nbondtypes,
@@ -258,7 +320,12 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
             "remove" => remove = true,
             "special" => special = true,
             "induce" => {}
-            _ => return Err(CmdError::at(format!("Illegal delete_bonds command: unknown keyword {w}"), w.as_str())),
+            _ => {
+                return Err(CmdError::at(
+                    format!("Illegal delete_bonds command: unknown keyword {w}"),
+                    w.as_str(),
+                ))
+            }
         }
     }
     sim.atoms.clear_ghosts();
@@ -289,7 +356,10 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
                 let flag = match style {
                     Style::Multi => true,
                     Style::Atom => tlist[a.typ[i]] || tlist[a.typ[j]],
-                    _ => tlist.get(b.btype.unsigned_abs() as usize).copied().unwrap_or(false),
+                    _ => tlist
+                        .get(b.btype.unsigned_abs() as usize)
+                        .copied()
+                        .unwrap_or(false),
                 };
                 if flag {
                     let t = &mut a.bonds[i][m].btype;
@@ -325,7 +395,9 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         }
     }
     let total = a.nbonds();
-    sim.print(&format!("  {total} total bonds, {on} turned on, {off} turned off\n"));
+    sim.print(&format!(
+        "  {total} total bonds, {on} turned on, {off} turned off\n"
+    ));
     if special {
         super::rebuild_special(sim)?;
     }

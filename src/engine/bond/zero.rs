@@ -21,7 +21,10 @@ impl BondStyle for Zero {
             if a == "nocoeff" {
                 self.nocoeff = true;
             } else {
-                return Err(CmdError::at(format!("Illegal bond_style zero keyword {a}"), a.as_str()));
+                return Err(CmdError::at(
+                    format!("Illegal bond_style zero keyword {a}"),
+                    a.as_str(),
+                ));
             }
         }
         self.r0 = vec![0.0; nbondtypes + 1];
@@ -30,9 +33,15 @@ impl BondStyle for Zero {
     }
     fn coeff(&mut self, lo: usize, hi: usize, args: &[String]) -> CmdResult {
         if args.len() > 1 && !self.nocoeff {
-            return Err(CmdError::new("Incorrect args for bond coefficients: bond zero takes [r0]"));
+            return Err(CmdError::new(
+                "Incorrect args for bond coefficients: bond zero takes [r0]",
+            ));
         }
-        let r0 = if !args.is_empty() && !self.nocoeff { parse_f64(&args[0])? } else { 0.0 };
+        let r0 = if !args.is_empty() && !self.nocoeff {
+            parse_f64(&args[0])?
+        } else {
+            0.0
+        };
         if self.r0.len() <= hi {
             self.r0.resize(hi + 1, 0.0);
             self.set.resize(hi + 1, false);
@@ -53,6 +62,10 @@ impl BondStyle for Zero {
         self.r0[t]
     }
     fn data_coeffs(&self) -> Option<Vec<String>> {
-        Some((1..self.r0.len()).map(|t| format!("{} {}", t, crate::format::fmt_g(self.r0[t], 6))).collect())
+        Some(
+            (1..self.r0.len())
+                .map(|t| format!("{} {}", t, crate::format::fmt_g(self.r0[t], 6)))
+                .collect(),
+        )
     }
 }

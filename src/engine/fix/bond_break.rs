@@ -29,22 +29,33 @@ fn illegal(why: &str) -> CmdError {
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     if !sim.atoms.style.molecular {
-        return Err(CmdError::new("Cannot use fix bond/break with non-molecular systems"));
+        return Err(CmdError::new(
+            "Cannot use fix bond/break with non-molecular systems",
+        ));
     }
     if args.len() < 3 {
         return Err(illegal("expected N btype Rmax [prob fraction seed]"));
     }
     let nevery = parse_i64(&args[0])?;
     if nevery <= 0 {
-        return Err(CmdError::at("Illegal fix bond/break command: N must be > 0", &args[0]));
+        return Err(CmdError::at(
+            "Illegal fix bond/break command: N must be > 0",
+            &args[0],
+        ));
     }
     let btype = parse_i64(&args[1])?;
     if btype < 1 || btype as usize > sim.atoms.nbondtypes {
-        return Err(CmdError::at("Invalid bond type in fix bond/break command", &args[1]));
+        return Err(CmdError::at(
+            "Invalid bond type in fix bond/break command",
+            &args[1],
+        ));
     }
     let cutoff = parse_f64(&args[2])?;
     if cutoff < 0.0 {
-        return Err(CmdError::at("Illegal fix bond/break command: Rmax must be >= 0", &args[2]));
+        return Err(CmdError::at(
+            "Illegal fix bond/break command: Rmax must be >= 0",
+            &args[2],
+        ));
     }
     let mut fraction = 1.0;
     let mut seed = 12345i64;
@@ -57,14 +68,26 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             fraction = parse_f64(&args[i + 1])?;
             seed = parse_i64(&args[i + 2])?;
             if !(0.0..=1.0).contains(&fraction) {
-                return Err(CmdError::at("Illegal fix bond/break command: fraction must be in 0..1", &args[i + 1]));
+                return Err(CmdError::at(
+                    "Illegal fix bond/break command: fraction must be in 0..1",
+                    &args[i + 1],
+                ));
             }
             if seed <= 0 || seed > i32::MAX as i64 {
-                return Err(CmdError::at("Illegal fix bond/break command: seed must be a positive integer", &args[i + 2]));
+                return Err(CmdError::at(
+                    "Illegal fix bond/break command: seed must be a positive integer",
+                    &args[i + 2],
+                ));
             }
             i += 3;
         } else {
-            return Err(CmdError::at(format!("Illegal fix bond/break command: unknown keyword {}", args[i]), &args[i]));
+            return Err(CmdError::at(
+                format!(
+                    "Illegal fix bond/break command: unknown keyword {}",
+                    args[i]
+                ),
+                &args[i],
+            ));
         }
     }
     Ok(Box::new(FixBondBreak {
@@ -96,7 +119,10 @@ impl FixBondBreak {
         let mut partner = vec![0i64; nall];
         let mut distsq = vec![0.0f64; nall];
         for &(i1, i2, t) in &sim.neighbor.bondlist {
-            if a.mask[i1] & self.b.groupbit == 0 || a.mask[i2] & self.b.groupbit == 0 || t != self.btype {
+            if a.mask[i1] & self.b.groupbit == 0
+                || a.mask[i2] & self.b.groupbit == 0
+                || t != self.btype
+            {
                 continue;
             }
             let (x1, x2) = (a.x[i1], a.x[i2]);
@@ -144,7 +170,11 @@ impl FixBondBreak {
                 continue;
             }
             if self.fraction < 1.0 {
-                let p = if a.tag[i] < a.tag[j] { probability[i] } else { probability[j] };
+                let p = if a.tag[i] < a.tag[j] {
+                    probability[i]
+                } else {
+                    probability[j]
+                };
                 if p >= self.fraction {
                     continue;
                 }
@@ -154,7 +184,10 @@ impl FixBondBreak {
                 a.bonds[i].remove(m);
             }
             // drop j from i's 1-2 specials
-            if let Some(m) = a.special[i][..a.nspecial[i][0]].iter().position(|&t| t == partner[i]) {
+            if let Some(m) = a.special[i][..a.nspecial[i][0]]
+                .iter()
+                .position(|&t| t == partner[i])
+            {
                 a.special[i].remove(m);
                 let ns = &mut a.nspecial[i];
                 ns[0] -= 1;

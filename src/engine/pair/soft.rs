@@ -36,7 +36,9 @@ impl PairStyle for Soft {
     }
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
         if args.len() != 1 {
-            return Err(CmdError::new("Illegal pair_style soft command: expected one global cutoff"));
+            return Err(CmdError::new(
+                "Illegal pair_style soft command: expected one global cutoff",
+            ));
         }
         self.cut_global = parse_f64(&args[0])?;
         if self.n != ntypes || self.set.is_empty() {
@@ -53,7 +55,14 @@ impl PairStyle for Soft {
         }
         Ok(())
     }
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
         if args.is_empty() || args.len() > 2 {
             return Err(CmdError::new(format!(
                 "Incorrect args for pair coefficients: pair soft takes A [rc], got {} values",
@@ -66,7 +75,11 @@ impl PairStyle for Soft {
             self.cut_global = cg;
         }
         let a = parse_f64(&args[0])?;
-        let c = if args.len() == 2 { parse_f64(&args[1])? } else { self.cut_global };
+        let c = if args.len() == 2 {
+            parse_f64(&args[1])?
+        } else {
+            self.cut_global
+        };
         let mut count = 0;
         for i in ilo..=ihi {
             for j in jlo.max(i)..=jhi {
@@ -134,7 +147,11 @@ impl PairStyle for Soft {
     }
     fn data_coeffs(&self) -> Option<Vec<String>> {
         let g = |v: f64| crate::format::fmt_g(v, 6);
-        Some((1..=self.n).map(|i| format!("{} {} {}", i, g(self.prefactor[i][i]), g(self.cut[i][i]))).collect())
+        Some(
+            (1..=self.n)
+                .map(|i| format!("{} {} {}", i, g(self.prefactor[i][i]), g(self.cut[i][i])))
+                .collect(),
+        )
     }
 }
 
