@@ -5,6 +5,12 @@
 use crate::input::Interpreter;
 use crate::output::Output;
 use clap::{Parser, Subcommand};
+use std::io::Write;
+
+/// Print to stdout, ignoring a closed pipe (`dmp styles | head`).
+fn say(s: &str) {
+    let _ = std::io::stdout().write_all(s.as_bytes());
+}
 
 /// Options of an `lmp`-style invocation.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -155,7 +161,7 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
 /// Run a deck as `lmp` would; returns the exit status.
 pub fn run_lmp(a: &LmpArgs) -> i32 {
     if a.help {
-        println!("{LMP_USAGE}");
+        say(&format!("{LMP_USAGE}\n"));
         return 0;
     }
     let mut out = Output::default();
@@ -300,7 +306,7 @@ pub fn main_with(args: Vec<String>) -> i32 {
         }
         Cmd::Check { args } => check(&args),
         Cmd::Styles => {
-            print!("{}", styles_text());
+            say(&styles_text());
             0
         }
         Cmd::Compare { args } => crate::compare::compare_main(&args),
@@ -333,12 +339,12 @@ fn check(args: &[String]) -> i32 {
     for f in args {
         let errs = it.check_file(f);
         for e in &errs {
-            println!("{e}\n");
+            say(&format!("{e}\n\n"));
         }
         if errs.is_empty() {
-            println!("{f}: OK");
+            say(&format!("{f}: OK\n"));
         } else {
-            println!("{f}: {} problem(s)", errs.len());
+            say(&format!("{f}: {} problem(s)\n", errs.len()));
         }
         bad += errs.len();
     }
