@@ -8,11 +8,20 @@ pub struct Com {
     pub base: Base,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     if !args.is_empty() {
-        return Err(CmdError::new("Illegal compute com command: no arguments expected"));
+        return Err(CmdError::new(
+            "Illegal compute com command: no arguments expected",
+        ));
     }
-    Ok(Box::new(Com { base: Base::new(sim, id, "com", group)? }))
+    Ok(Box::new(Com {
+        base: Base::new(sim, id, "com", group)?,
+    }))
 }
 
 impl Compute for Com {
@@ -30,7 +39,10 @@ impl Compute for Com {
     }
     fn vector(&mut self, sim: &mut Sim, i: usize) -> CmdResult<f64> {
         if i == 0 || i > 3 {
-            return Err(CmdError::new(format!("Compute {} vector is accessed out-of-range", self.base.id)));
+            return Err(CmdError::new(format!(
+                "Compute {} vector is accessed out-of-range",
+                self.base.id
+            )));
         }
         let m = super::group_fn::mass_total(sim, self.base.groupbit, None);
         Ok(super::group_fn::xcm(sim, self.base.groupbit, m, None)[i - 1])

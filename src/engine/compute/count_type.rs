@@ -10,20 +10,42 @@ pub struct CountType {
     pub n: usize,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     let bonds = match args.first().map(|s| s.as_str()) {
         Some("atom") if args.len() == 1 => false,
         Some("bond") if args.len() == 1 => true,
         Some(o @ ("angle" | "dihedral" | "improper")) => {
-            return Err(CmdError::at(format!("compute count/type {o} is not supported by dmp"), o))
+            return Err(CmdError::at(
+                format!("compute count/type {o} is not supported by dmp"),
+                o,
+            ))
         }
-        _ => return Err(CmdError::new("Illegal compute count/type command: expected atom or bond")),
+        _ => {
+            return Err(CmdError::new(
+                "Illegal compute count/type command: expected atom or bond",
+            ))
+        }
     };
     if bonds && !sim.atoms.style.bonds {
-        return Err(CmdError::new("Compute count/type bond command requires atom style with bonds"));
+        return Err(CmdError::new(
+            "Compute count/type bond command requires atom style with bonds",
+        ));
     }
-    let n = if bonds { sim.atoms.nbondtypes } else { sim.atoms.ntypes };
-    Ok(Box::new(CountType { base: Base::new(sim, id, "count/type", group)?, bonds, n }))
+    let n = if bonds {
+        sim.atoms.nbondtypes
+    } else {
+        sim.atoms.ntypes
+    };
+    Ok(Box::new(CountType {
+        base: Base::new(sim, id, "count/type", group)?,
+        bonds,
+        n,
+    }))
 }
 
 impl Compute for CountType {
@@ -40,15 +62,24 @@ impl Compute for CountType {
         self.n
     }
     fn vector(&mut self, sim: &mut Sim, i: usize) -> CmdResult<f64> {
-        let n = if self.bonds { sim.atoms.nbondtypes } else { sim.atoms.ntypes };
+        let n = if self.bonds {
+            sim.atoms.nbondtypes
+        } else {
+            sim.atoms.ntypes
+        };
         if i == 0 || i > n {
-            return Err(CmdError::new(format!("Compute {} vector is accessed out-of-range", self.base.id)));
+            return Err(CmdError::new(format!(
+                "Compute {} vector is accessed out-of-range",
+                self.base.id
+            )));
         }
         let a = &sim.atoms;
         let bit = self.base.groupbit;
         let mut c = 0usize;
-        let ingroup: std::collections::HashSet<i64> =
-            (0..a.nlocal).filter(|&k| a.mask[k] & bit != 0).map(|k| a.tag[k]).collect();
+        let ingroup: std::collections::HashSet<i64> = (0..a.nlocal)
+            .filter(|&k| a.mask[k] & bit != 0)
+            .map(|k| a.tag[k])
+            .collect();
         for k in 0..a.nlocal {
             if a.mask[k] & bit == 0 {
                 continue;

@@ -12,13 +12,18 @@ fn members(sim: &Sim, bit: u32, reg: Option<usize>) -> Vec<usize> {
     (0..sim.atoms.nlocal)
         .filter(|&i| {
             sim.atoms.mask[i] & bit != 0
-                && reg.is_none_or(|k| super::super::region::inside(&sim.regions, &sim.regions[k], sim.atoms.x[i]))
+                && reg.is_none_or(|k| {
+                    super::super::region::inside(&sim.regions, &sim.regions[k], sim.atoms.x[i])
+                })
         })
         .collect()
 }
 
 pub fn mass_total(sim: &Sim, bit: u32, reg: Option<usize>) -> f64 {
-    members(sim, bit, reg).into_iter().map(|i| mass(sim, i)).sum()
+    members(sim, bit, reg)
+        .into_iter()
+        .map(|i| mass(sim, i))
+        .sum()
 }
 
 /// Center of mass (unwrapped); zero when the mass is zero.
@@ -27,8 +32,8 @@ pub fn xcm(sim: &Sim, bit: u32, masstotal: f64, reg: Option<usize>) -> V3 {
     for i in members(sim, bit, reg) {
         let m = mass(sim, i);
         let u = sim.domain.unmap(sim.atoms.x[i], sim.atoms.image[i]);
-        for d in 0..3 {
-            c[d] += m * u[d];
+        for (cd, ud) in c.iter_mut().zip(u) {
+            *cd += m * ud;
         }
     }
     if masstotal > 0.0 {
@@ -42,8 +47,8 @@ pub fn vcm(sim: &Sim, bit: u32, masstotal: f64, reg: Option<usize>) -> V3 {
     let mut c = [0.0; 3];
     for i in members(sim, bit, reg) {
         let m = mass(sim, i);
-        for d in 0..3 {
-            c[d] += m * sim.atoms.v[i][d];
+        for (cd, vd) in c.iter_mut().zip(sim.atoms.v[i]) {
+            *cd += m * vd;
         }
     }
     if masstotal > 0.0 {
@@ -101,7 +106,11 @@ pub fn ke(sim: &Sim, bit: u32, reg: Option<usize>) -> f64 {
 }
 
 fn cross(a: V3, b: V3) -> V3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 pub fn angmom(sim: &Sim, bit: u32, cm: V3, reg: Option<usize>) -> V3 {
@@ -188,8 +197,8 @@ fn dim_index(w: &str) -> Option<usize> {
 /// Evaluate group function `func` with its arguments; None if `func` is not a group function.
 pub fn group_function(sim: &mut Sim, func: &str, args: &[String]) -> Option<CmdResult<f64>> {
     const FUNCS: &[&str] = &[
-        "count", "mass", "charge", "xcm", "vcm", "fcm", "bound", "gyration", "ke", "angmom", "torque", "inertia",
-        "omega",
+        "count", "mass", "charge", "xcm", "vcm", "fcm", "bound", "gyration", "ke", "angmom",
+        "torque", "inertia", "omega",
     ];
     if !FUNCS.contains(&func) {
         return None;
@@ -198,24 +207,38 @@ pub fn group_function(sim: &mut Sim, func: &str, args: &[String]) -> Option<CmdR
 }
 
 fn eval(sim: &mut Sim, func: &str, args: &[String]) -> CmdResult<f64> {
-    let with_dim = matches!(func, "xcm" | "vcm" | "fcm" | "bound" | "angmom" | "torque" | "inertia" | "omega");
+    let with_dim = matches!(
+        func,
+        "xcm" | "vcm" | "fcm" | "bound" | "angmom" | "torque" | "inertia" | "omega"
+    );
     let nfixed = if with_dim { 2 } else { 1 };
     if args.len() < nfixed || args.len() > nfixed + 1 {
-        return Err(CmdError::new(format!("Invalid group function {func}() syntax in variable formula")));
+        return Err(CmdError::new(format!(
+            "Invalid group function {func}() syntax in variable formula"
+        )));
     }
     let g = &args[0];
-    let bit = sim
-        .groups
-        .bit(g)
-        .ok_or_else(|| CmdError::at(format!("Group ID {g} in variable formula does not exist"), g))?;
+    let bit = sim.groups.bit(g).ok_or_else(|| {
+        CmdError::at(
+            format!("Group ID {g} in variable formula does not exist"),
+            g,
+        )
+    })?;
     let reg = match args.get(nfixed) {
-        Some(r) => Some(
-            sim.find_region(r)
-                .ok_or_else(|| CmdError::at(format!("Region ID {r} in variable formula does not exist"), r))?,
-        ),
+        Some(r) => Some(sim.find_region(r).ok_or_else(|| {
+            CmdError::at(
+                format!("Region ID {r} in variable formula does not exist"),
+                r,
+            )
+        })?),
         None => None,
     };
-    let bad_dim = |w: &String| CmdError::at(format!("Invalid group function {func}() argument {w} in variable formula"), w);
+    let bad_dim = |w: &String| {
+        CmdError::at(
+            format!("Invalid group function {func}() argument {w} in variable formula"),
+            w,
+        )
+    };
     let s: &Sim = sim;
     Ok(match func {
         "count" => members(s, bit, reg).len() as f64,

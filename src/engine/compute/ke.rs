@@ -9,11 +9,20 @@ pub struct Ke {
     pub base: Base,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     if !args.is_empty() {
-        return Err(CmdError::new("Illegal compute ke command: no arguments expected"));
+        return Err(CmdError::new(
+            "Illegal compute ke command: no arguments expected",
+        ));
     }
-    Ok(Box::new(Ke { base: Base::new(sim, id, "ke", group)? }))
+    Ok(Box::new(Ke {
+        base: Base::new(sim, id, "ke", group)?,
+    }))
 }
 
 /// ½ Σ m v² over owned atoms of `bit` (mvv2e applied).

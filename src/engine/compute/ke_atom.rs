@@ -8,11 +8,20 @@ pub struct KeAtom {
     pub base: Base,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     if !args.is_empty() {
-        return Err(CmdError::new("Illegal compute ke/atom command: no arguments expected"));
+        return Err(CmdError::new(
+            "Illegal compute ke/atom command: no arguments expected",
+        ));
     }
-    Ok(Box::new(KeAtom { base: Base::new(sim, id, "ke/atom", group)? }))
+    Ok(Box::new(KeAtom {
+        base: Base::new(sim, id, "ke/atom", group)?,
+    }))
 }
 
 impl Compute for KeAtom {

@@ -20,10 +20,13 @@ use super::{CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult, CommandCtx};
 use api::Compute;
 
+/// Constructor of a compute style: (sim, id, group, style args).
+pub type CreateFn = fn(&mut Sim, &str, &str, &[String]) -> CmdResult<Box<dyn Compute>>;
+
 pub struct ComputeEntry {
     pub name: &'static str,
     pub doc: &'static str,
-    pub create: fn(&mut Sim, &str, &str, &[String]) -> CmdResult<Box<dyn Compute>>,
+    pub create: CreateFn,
 }
 
 /// Fields every compute carries.
@@ -47,23 +50,91 @@ impl Base {
 }
 
 static REGISTRY: &[ComputeEntry] = &[
-    ComputeEntry { name: "ke", doc: "total kinetic energy of the group (global, extensive)", create: ke::create },
-    ComputeEntry { name: "ke/atom", doc: "per-atom kinetic energy", create: ke_atom::create },
-    ComputeEntry { name: "pe", doc: "potential energy (global, group all)", create: pe::create },
-    ComputeEntry { name: "pe/atom", doc: "per-atom potential energy (0 for SPH pair styles)", create: pe_atom::create },
-    ComputeEntry { name: "temp", doc: "temperature of the group (scalar) and KE tensor (vector 6)", create: temp::create },
-    ComputeEntry { name: "pressure", doc: "pressure: compute ID all pressure temp-ID [ke pair bond virial fix]", create: pressure::create },
-    ComputeEntry { name: "reduce", doc: "reduce sum|min|max|ave|sumsq|avesq|sumabs|aveabs inputs...", create: reduce::create },
-    ComputeEntry { name: "reduce/region", doc: "reduce over atoms in a region: reduce/region regionID mode inputs...", create: reduce::create_region },
-    ComputeEntry { name: "property/atom", doc: "per-atom properties: id type mass x y z vx ... rho drho esph desph cv", create: property_atom::create },
-    ComputeEntry { name: "com", doc: "center of mass of the group (vector 3)", create: com::create },
-    ComputeEntry { name: "count/type", doc: "count/type atom|bond: number of atoms (bonds) per type", create: count_type::create },
-    ComputeEntry { name: "sph/rho/atom", doc: "per-atom SPH density", create: sph_atom::create_rho },
-    ComputeEntry { name: "sph/e/atom", doc: "per-atom SPH internal energy", create: sph_atom::create_e },
-    ComputeEntry { name: "sph/t/atom", doc: "per-atom SPH temperature esph/cv", create: sph_atom::create_t },
-    ComputeEntry { name: "meso/rho/atom", doc: "old USER-SPH name of sph/rho/atom", create: sph_atom::create_rho },
-    ComputeEntry { name: "meso/e/atom", doc: "old USER-SPH name of sph/e/atom", create: sph_atom::create_e },
-    ComputeEntry { name: "meso/t/atom", doc: "old USER-SPH name of sph/t/atom", create: sph_atom::create_t },
+    ComputeEntry {
+        name: "ke",
+        doc: "total kinetic energy of the group (global, extensive)",
+        create: ke::create,
+    },
+    ComputeEntry {
+        name: "ke/atom",
+        doc: "per-atom kinetic energy",
+        create: ke_atom::create,
+    },
+    ComputeEntry {
+        name: "pe",
+        doc: "potential energy (global, group all)",
+        create: pe::create,
+    },
+    ComputeEntry {
+        name: "pe/atom",
+        doc: "per-atom potential energy (0 for SPH pair styles)",
+        create: pe_atom::create,
+    },
+    ComputeEntry {
+        name: "temp",
+        doc: "temperature of the group (scalar) and KE tensor (vector 6)",
+        create: temp::create,
+    },
+    ComputeEntry {
+        name: "pressure",
+        doc: "pressure: compute ID all pressure temp-ID [ke pair bond virial fix]",
+        create: pressure::create,
+    },
+    ComputeEntry {
+        name: "reduce",
+        doc: "reduce sum|min|max|ave|sumsq|avesq|sumabs|aveabs inputs...",
+        create: reduce::create,
+    },
+    ComputeEntry {
+        name: "reduce/region",
+        doc: "reduce over atoms in a region: reduce/region regionID mode inputs...",
+        create: reduce::create_region,
+    },
+    ComputeEntry {
+        name: "property/atom",
+        doc: "per-atom properties: id type mass x y z vx ... rho drho esph desph cv",
+        create: property_atom::create,
+    },
+    ComputeEntry {
+        name: "com",
+        doc: "center of mass of the group (vector 3)",
+        create: com::create,
+    },
+    ComputeEntry {
+        name: "count/type",
+        doc: "count/type atom|bond: number of atoms (bonds) per type",
+        create: count_type::create,
+    },
+    ComputeEntry {
+        name: "sph/rho/atom",
+        doc: "per-atom SPH density",
+        create: sph_atom::create_rho,
+    },
+    ComputeEntry {
+        name: "sph/e/atom",
+        doc: "per-atom SPH internal energy",
+        create: sph_atom::create_e,
+    },
+    ComputeEntry {
+        name: "sph/t/atom",
+        doc: "per-atom SPH temperature esph/cv",
+        create: sph_atom::create_t,
+    },
+    ComputeEntry {
+        name: "meso/rho/atom",
+        doc: "old USER-SPH name of sph/rho/atom",
+        create: sph_atom::create_rho,
+    },
+    ComputeEntry {
+        name: "meso/e/atom",
+        doc: "old USER-SPH name of sph/e/atom",
+        create: sph_atom::create_e,
+    },
+    ComputeEntry {
+        name: "meso/t/atom",
+        doc: "old USER-SPH name of sph/t/atom",
+        create: sph_atom::create_t,
+    },
 ];
 
 pub fn registry() -> &'static [ComputeEntry] {
@@ -117,6 +188,17 @@ pub fn atom_prop(sim: &Sim, name: &str, i: usize) -> Option<f64> {
     })
 }
 
+/// Keywords `atom_prop` knows.
+pub const ATOM_PROPS: &[&str] = &[
+    "id", "type", "mass", "mol", "x", "y", "z", "xs", "ys", "zs", "xu", "yu", "zu", "xsu", "ysu",
+    "zsu", "ix", "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "rho", "drho", "esph", "desph",
+    "cv",
+];
+
+pub fn is_atom_prop(name: &str) -> bool {
+    ATOM_PROPS.contains(&name)
+}
+
 /// Keywords `atom_prop` knows that are integers (for dump formats).
 pub fn atom_prop_is_int(name: &str) -> bool {
     matches!(name, "id" | "type" | "mol" | "ix" | "iy" | "iz")
@@ -151,7 +233,13 @@ pub fn parse_ref(word: &str) -> Option<(char, String, Option<usize>)> {
 }
 
 /// Per-atom values of a reference (owned atoms), for dumps and reduce.
-pub fn peratom_ref(sim: &mut Sim, kind: char, id: &str, idx: Option<usize>, who: &str) -> CmdResult<Vec<f64>> {
+pub fn peratom_ref(
+    sim: &mut Sim,
+    kind: char,
+    id: &str,
+    idx: Option<usize>,
+    who: &str,
+) -> CmdResult<Vec<f64>> {
     match kind {
         'c' => {
             let k = sim
@@ -159,11 +247,29 @@ pub fn peratom_ref(sim: &mut Sim, kind: char, id: &str, idx: Option<usize>, who:
                 .ok_or_else(|| CmdError::at(format!("Could not find {who} compute ID {id}"), id))?;
             let cols = sim.computes[k].as_ref().and_then(|c| c.peratom_cols());
             match (cols, idx) {
-                (None, _) => return Err(CmdError::at(format!("{who} compute {id} does not calculate per-atom values"), id)),
-                (Some(0), Some(_)) => return Err(CmdError::at(format!("{who} compute {id} does not calculate a per-atom array"), id)),
-                (Some(n), None) if n > 0 => return Err(CmdError::at(format!("{who} compute {id} does not calculate a per-atom vector"), id)),
+                (None, _) => {
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} does not calculate per-atom values"),
+                        id,
+                    ))
+                }
+                (Some(0), Some(_)) => {
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} does not calculate a per-atom array"),
+                        id,
+                    ))
+                }
+                (Some(n), None) if n > 0 => {
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} does not calculate a per-atom vector"),
+                        id,
+                    ))
+                }
                 (Some(n), Some(i)) if i == 0 || i > n => {
-                    return Err(CmdError::at(format!("{who} compute {id} array is accessed out-of-range"), id))
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} array is accessed out-of-range"),
+                        id,
+                    ))
                 }
                 _ => {}
             }
@@ -176,28 +282,48 @@ pub fn peratom_ref(sim: &mut Sim, kind: char, id: &str, idx: Option<usize>, who:
                 .ok_or_else(|| CmdError::at(format!("Could not find {who} fix ID {id}"), id))?;
             sim.with_fix(k, |f, s| f.peratom(s, idx))
                 .flatten()
-                .ok_or_else(|| CmdError::at(format!("{who} fix {id} does not calculate per-atom values"), id))
+                .ok_or_else(|| {
+                    CmdError::at(
+                        format!("{who} fix {id} does not calculate per-atom values"),
+                        id,
+                    )
+                })
         }
         'v' => {
             use crate::input::variables::VarStyle;
             match sim.var_style(id) {
-                None => Err(CmdError::at(format!("Could not find {who} variable name {id}"), id)),
+                None => Err(CmdError::at(
+                    format!("Could not find {who} variable name {id}"),
+                    id,
+                )),
                 Some(VarStyle::Atom) => sim.eval_atom(id),
-                Some(_) => Err(CmdError::at(format!("{who} variable {id} is not atom-style variable"), id)),
+                Some(_) => Err(CmdError::at(
+                    format!("{who} variable {id} is not atom-style variable"),
+                    id,
+                )),
             }
         }
-        _ => Err(CmdError::at(format!("Invalid {who} reference {kind}_{id}"), id)),
+        _ => Err(CmdError::at(
+            format!("Invalid {who} reference {kind}_{id}"),
+            id,
+        )),
     }
 }
 
 /// Degrees of freedom fixes remove from atoms in `groupbit` (rigid bodies).
 pub fn fix_dof(sim: &Sim, groupbit: u32) -> f64 {
-    sim.fixes.iter().flatten().map(|f| f.dof(sim, groupbit)).sum()
+    sim.fixes
+        .iter()
+        .flatten()
+        .map(|f| f.dof(sim, groupbit))
+        .sum()
 }
 
 /// Number of owned atoms in a group.
 pub fn group_count(sim: &Sim, bit: u32) -> usize {
-    (0..sim.atoms.nlocal).filter(|&i| sim.atoms.mask[i] & bit != 0).count()
+    (0..sim.atoms.nlocal)
+        .filter(|&i| sim.atoms.mask[i] & bit != 0)
+        .count()
 }
 
 /// Create the computes thermo uses by default (thermo_temp, thermo_press, thermo_pe) if absent.
@@ -221,7 +347,9 @@ pub fn ensure_thermo_computes(sim: &mut Sim) {
 
 fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
     if args.len() < 3 {
-        return Err(CmdError::new("Illegal compute command: missing argument(s)"));
+        return Err(CmdError::new(
+            "Illegal compute command: missing argument(s)",
+        ));
     }
     let (id, group, style) = (&args[0], &args[1], &args[2]);
     if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
@@ -236,10 +364,12 @@ fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResu
     sim.require_box("Compute")?;
     let Some(entry) = REGISTRY.iter().find(|e| e.name == style.as_str()) else {
         let e = CmdError::at(format!("Unrecognized compute style '{style}'"), style);
-        return Err(match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
-            Some(s) => e.hint(format!("did you mean '{s}'?")),
-            None => e,
-        });
+        return Err(
+            match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
+                Some(s) => e.hint(format!("did you mean '{s}'?")),
+                None => e,
+            },
+        );
     };
     sim.find_group(group)?;
     let c = (entry.create)(sim, id, group, &args[3..])?;
@@ -249,32 +379,62 @@ fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResu
 
 fn cmd_uncompute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
     if args.len() != 1 {
-        return Err(CmdError::new("Illegal uncompute command: expected 1 argument"));
+        return Err(CmdError::new(
+            "Illegal uncompute command: expected 1 argument",
+        ));
     }
-    let k = sim
-        .find_compute(&args[0])
-        .ok_or_else(|| CmdError::at(format!("Could not find compute ID {} to delete", args[0]), &args[0]))?;
+    let k = sim.find_compute(&args[0]).ok_or_else(|| {
+        CmdError::at(
+            format!("Could not find compute ID {} to delete", args[0]),
+            &args[0],
+        )
+    })?;
     sim.computes.remove(k);
     Ok(())
 }
 
 fn cmd_compute_modify(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
     if args.len() < 2 {
-        return Err(CmdError::new("Illegal compute_modify command: missing argument(s)"));
+        return Err(CmdError::new(
+            "Illegal compute_modify command: missing argument(s)",
+        ));
     }
-    let k = sim
-        .find_compute(&args[0])
-        .ok_or_else(|| CmdError::at(format!("Could not find compute_modify ID {}", args[0]), &args[0]))?;
+    let k = sim.find_compute(&args[0]).ok_or_else(|| {
+        CmdError::at(
+            format!("Could not find compute_modify ID {}", args[0]),
+            &args[0],
+        )
+    })?;
     let rest = args[1..].to_vec();
-    let r = sim.with_compute(k, |c, _s| c.modify_param(&rest)).unwrap_or(Ok(false))?;
+    let r = sim
+        .with_compute(k, |c, _s| c.modify_param(&rest))
+        .unwrap_or(Ok(false))?;
     if !r {
-        return Err(CmdError::at(format!("Illegal compute_modify command: unknown keyword {}", args[1]), &args[1]));
+        return Err(CmdError::at(
+            format!(
+                "Illegal compute_modify command: unknown keyword {}",
+                args[1]
+            ),
+            &args[1],
+        ));
     }
     Ok(())
 }
 
 pub static COMMANDS: &[CmdEntry] = &[
-    CmdEntry { name: "compute", run: cmd_compute, doc: "compute ID group style args" },
-    CmdEntry { name: "uncompute", run: cmd_uncompute, doc: "uncompute ID" },
-    CmdEntry { name: "compute_modify", run: cmd_compute_modify, doc: "compute_modify ID extra/dof N | dynamic/dof yes|no" },
+    CmdEntry {
+        name: "compute",
+        run: cmd_compute,
+        doc: "compute ID group style args",
+    },
+    CmdEntry {
+        name: "uncompute",
+        run: cmd_uncompute,
+        doc: "uncompute ID",
+    },
+    CmdEntry {
+        name: "compute_modify",
+        run: cmd_compute_modify,
+        doc: "compute_modify ID extra/dof N | dynamic/dof yes|no",
+    },
 ];

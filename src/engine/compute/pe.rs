@@ -12,7 +12,12 @@ pub struct Pe {
     pub fix: bool,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     let base = Base::new(sim, id, "pe", group)?;
     if base.groupbit != 1 {
         return Err(CmdError::at("Compute pe must use group all", group));
@@ -24,10 +29,20 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             "bond" => bond = true,
             "fix" => fix = true,
             "angle" | "dihedral" | "improper" | "kspace" => {}
-            _ => return Err(CmdError::at(format!("Illegal compute pe command: unknown keyword {a}"), a)),
+            _ => {
+                return Err(CmdError::at(
+                    format!("Illegal compute pe command: unknown keyword {a}"),
+                    a,
+                ))
+            }
         }
     }
-    Ok(Box::new(Pe { base, pair, bond, fix }))
+    Ok(Box::new(Pe {
+        base,
+        pair,
+        bond,
+        fix,
+    }))
 }
 
 /// Energy of fixes contributing with `fix_modify energy yes`.

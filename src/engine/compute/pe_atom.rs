@@ -9,8 +9,15 @@ pub struct PeAtom {
     pub base: Base,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, _args: &[String]) -> CmdResult<Box<dyn Compute>> {
-    Ok(Box::new(PeAtom { base: Base::new(sim, id, "pe/atom", group)? }))
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    _args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
+    Ok(Box::new(PeAtom {
+        base: Base::new(sim, id, "pe/atom", group)?,
+    }))
 }
 
 impl Compute for PeAtom {

@@ -14,35 +14,59 @@ pub struct Pressure {
     pub virial: bool,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     let base = Base::new(sim, id, "pressure", group)?;
     if base.groupbit != 1 {
         return Err(CmdError::at("Compute pressure must use group all", group));
     }
     let Some(t) = args.first() else {
-        return Err(CmdError::new("Illegal compute pressure command: missing temperature compute ID"));
+        return Err(CmdError::new(
+            "Illegal compute pressure command: missing temperature compute ID",
+        ));
     };
     let temp_id = if t == "NULL" { None } else { Some(t.clone()) };
     let (mut ke, mut virial) = (args.len() == 1, args.len() == 1);
     for a in &args[1..] {
         match a.as_str() {
             "ke" => ke = true,
-            "pair" | "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix" | "virial" => virial = true,
+            "pair" | "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix" | "virial" => {
+                virial = true
+            }
             "pair/hybrid" => virial = true,
-            _ => return Err(CmdError::at(format!("Illegal compute pressure command: unknown keyword {a}"), a)),
+            _ => {
+                return Err(CmdError::at(
+                    format!("Illegal compute pressure command: unknown keyword {a}"),
+                    a,
+                ))
+            }
         }
     }
     if ke && temp_id.is_none() {
-        return Err(CmdError::new("Compute pressure requires temperature ID to include kinetic energy"));
+        return Err(CmdError::new(
+            "Compute pressure requires temperature ID to include kinetic energy",
+        ));
     }
-    Ok(Box::new(Pressure { base, temp_id, ke, virial }))
+    Ok(Box::new(Pressure {
+        base,
+        temp_id,
+        ke,
+        virial,
+    }))
 }
 
 impl Pressure {
     fn check_temp(&self, sim: &Sim) -> CmdResult {
         if let Some(t) = &self.temp_id {
             if sim.find_compute(t).is_none() {
-                return Err(CmdError::at(format!("Could not find compute pressure temperature ID {t}"), t));
+                return Err(CmdError::at(
+                    format!("Could not find compute pressure temperature ID {t}"),
+                    t,
+                ));
             }
         }
         Ok(())
@@ -96,13 +120,19 @@ impl Compute for Pressure {
     }
     fn vector(&mut self, sim: &mut Sim, i: usize) -> CmdResult<f64> {
         if i == 0 || i > 6 {
-            return Err(CmdError::new(format!("Compute {} vector is accessed out-of-range", self.base.id)));
+            return Err(CmdError::new(format!(
+                "Compute {} vector is accessed out-of-range",
+                self.base.id
+            )));
         }
         self.check_temp(sim)?;
         let w = if self.virial { sim.virial } else { [0.0; 6] };
         let kt = match (&self.temp_id, self.ke) {
             (Some(t), true) => {
-                let bit = sim.find_compute(t).and_then(|k| sim.computes[k].as_ref().map(|c| c.groupbit())).unwrap_or(1);
+                let bit = sim
+                    .find_compute(t)
+                    .and_then(|k| sim.computes[k].as_ref().map(|c| c.groupbit()))
+                    .unwrap_or(1);
                 ke_tensor(sim, bit)
             }
             _ => [0.0; 6],

@@ -19,23 +19,53 @@ pub struct SphAtom {
     last: Vec<f64>,
 }
 
-fn make(sim: &mut Sim, id: &str, group: &str, args: &[String], what: What, style: &str) -> CmdResult<Box<dyn Compute>> {
+fn make(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+    what: What,
+    style: &str,
+) -> CmdResult<Box<dyn Compute>> {
     if !args.is_empty() {
-        return Err(CmdError::new(format!("Illegal compute {style} command: expected exactly 3 arguments")));
+        return Err(CmdError::new(format!(
+            "Illegal compute {style} command: expected exactly 3 arguments"
+        )));
     }
     if !sim.atoms.style.sph {
-        return Err(CmdError::new(format!("Compute {style} requires atom style sph")));
+        return Err(CmdError::new(format!(
+            "Compute {style} requires atom style sph"
+        )));
     }
-    Ok(Box::new(SphAtom { base: Base::new(sim, id, style, group)?, what, last: Vec::new() }))
+    Ok(Box::new(SphAtom {
+        base: Base::new(sim, id, style, group)?,
+        what,
+        last: Vec::new(),
+    }))
 }
 
-pub fn create_rho(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create_rho(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     make(sim, id, group, args, What::Rho, "sph/rho/atom")
 }
-pub fn create_e(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create_e(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     make(sim, id, group, args, What::E, "sph/e/atom")
 }
-pub fn create_t(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create_t(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     make(sim, id, group, args, What::T, "sph/t/atom")
 }
 

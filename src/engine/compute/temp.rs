@@ -13,11 +13,23 @@ pub struct Temp {
     pub dof: f64,
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Compute>> {
+pub fn create(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
     if !args.is_empty() {
-        return Err(CmdError::new("Illegal compute temp command: no arguments expected"));
+        return Err(CmdError::new(
+            "Illegal compute temp command: no arguments expected",
+        ));
     }
-    Ok(Box::new(Temp { base: Base::new(sim, id, "temp", group)?, extra_dof: None, dynamic: false, dof: 0.0 }))
+    Ok(Box::new(Temp {
+        base: Base::new(sim, id, "temp", group)?,
+        extra_dof: None,
+        dynamic: false,
+        dof: 0.0,
+    }))
 }
 
 impl Temp {
@@ -86,11 +98,18 @@ impl Compute for Temp {
         // dof follows the current atom count (LAMMPS recomputes it at init and with dynamic/dof)
         let dof = self.dof_compute(sim);
         let s = mv2(sim, self.base.groupbit);
-        Ok(if dof > 0.0 { s / (dof * sim.units.boltz) } else { 0.0 })
+        Ok(if dof > 0.0 {
+            s / (dof * sim.units.boltz)
+        } else {
+            0.0
+        })
     }
     fn vector(&mut self, sim: &mut Sim, i: usize) -> CmdResult<f64> {
         if i == 0 || i > 6 {
-            return Err(CmdError::new(format!("Compute {} vector is accessed out-of-range", self.base.id)));
+            return Err(CmdError::new(format!(
+                "Compute {} vector is accessed out-of-range",
+                self.base.id
+            )));
         }
         Ok(ke_tensor(sim, self.base.groupbit)[i - 1])
     }
@@ -98,7 +117,9 @@ impl Compute for Temp {
         let mut k = 0;
         while k < args.len() {
             let need = |k: usize| -> CmdResult<&String> {
-                args.get(k + 1).ok_or_else(|| CmdError::new("Illegal compute_modify command: missing argument"))
+                args.get(k + 1).ok_or_else(|| {
+                    CmdError::new("Illegal compute_modify command: missing argument")
+                })
             };
             match args[k].as_str() {
                 "extra/dof" | "extra" => self.extra_dof = Some(parse_f64(need(k)?)?),
