@@ -3,6 +3,7 @@
 //! f += (fx, fy, fz) for group atoms (constants, equal- or atom-style variables) on steps
 //! that are multiples of N. Scalar f_ID = −Σ F·x_unwrapped (or Σ E with an atom-style energy
 //! variable); vector f_ID[1..3] = total force on the atoms before the addition.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, illegal, unwrapped, Evaluated, RegionSel, Val};
@@ -102,7 +103,7 @@ impl Fix for FixAddForce {
         self.post_force(sim)
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
-        if sim.ntimestep % self.every != 0 {
+        if !sim.ntimestep.is_multiple_of(self.every) {
             return Ok(());
         }
         let ev: Vec<Evaluated> = self

@@ -1,6 +1,7 @@
 //! `fix ID group ave/atom Nevery Nrepeat Nfreq values...`: per-atom values (x y z vx vy vz
 //! fx fy fz xu yu zu, c_ID, c_ID[i], f_ID, f_ID[i], v_name) averaged over Nrepeat samples
 //! taken every Nevery steps, refreshed every Nfreq steps. f_ID (one value) or f_ID[k].
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::ave_time::{nextvalid, parse_freq};

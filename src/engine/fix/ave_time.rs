@@ -2,6 +2,7 @@
 //! values (c_ID, c_ID[i], f_ID, f_ID[i], v_name) sampled every Nevery steps, Nrepeat samples
 //! averaged and output every Nfreq steps to f_ID (one value) / f_ID[i] (several) and to an
 //! optional file in LAMMPS's format ("# Time-averaged data for fix ID", "# TimeStep ...").
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{arg, base, base_methods, illegal};
@@ -13,7 +14,7 @@ use std::io::Write;
 #[derive(Debug, Clone)]
 pub(crate) enum Ref {
     Compute(String, Option<usize>),
-    FixRef(String, Option<usize>),
+    Fix(String, Option<usize>),
     Var(String),
 }
 
@@ -36,7 +37,7 @@ pub(crate) fn parse_value(sim: &Sim, w: &str, st: &str) -> CmdResult<Ref> {
                 w,
             ));
         }
-        Ok(Ref::FixRef(id, k))
+        Ok(Ref::Fix(id, k))
     } else if let Some(r) = w.strip_prefix("v_") {
         if sim.var_style(r).is_none() {
             return Err(CmdError::at(
@@ -287,7 +288,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 pub(crate) fn eval_ref(sim: &mut Sim, r: &Ref) -> CmdResult<f64> {
     match r {
         Ref::Compute(id, k) => sim.compute_global(id, *k),
-        Ref::FixRef(id, k) => sim.fix_global(id, *k),
+        Ref::Fix(id, k) => sim.fix_global(id, *k),
         Ref::Var(name) => sim.eval_equal(name),
     }
 }

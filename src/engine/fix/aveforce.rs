@@ -1,6 +1,7 @@
 //! `fix ID group aveforce fx fy fz [region R]`: every group atom gets the group-average
 //! force plus the given value in each non-NULL component (constants or equal-style
 //! variables). Vector f_ID[1..3] = total group force before averaging.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, illegal, Evaluated, RegionSel, Val};

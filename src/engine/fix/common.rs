@@ -1,6 +1,7 @@
 //! Helpers shared by the fix styles: the common fields, per-component values that may be
 //! constants, `NULL` or `v_name` variables (equal- or atom-style), the `region` keyword,
 //! unwrapped coordinates and the `fix_modify energy` flag.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::FixBase;
 use crate::api::{CmdError, CmdResult};

@@ -2,6 +2,7 @@
 //! steps (and once at setup) choose dt so no group atom moves more than xmax; clamp to
 //! [tmin, tmax] (NULL = unbounded). When dt changes: the time accumulator is updated, dt set
 //! and every fix's `reset_dt` called. Scalar f_ID = last step on which dt changed.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{arg, base, base_methods, illegal, parse_units};

@@ -1,5 +1,6 @@
 //! `fix ID group enforce2d`: v_z = f_z = 0 for group atoms, in post_force and once at setup.
 //! Acts where it stands in the fix order (spec §8: defined before addforce, f_z survives).
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, illegal};

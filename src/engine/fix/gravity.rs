@@ -2,6 +2,7 @@
 //!
 //! Acceleration g = mag·unit(direction) (in 2D only x and y); each step f += m·g for group
 //! atoms; scalar f_ID = −Σ m g·x (wrapped x, as LAMMPS). Any value may be `v_name`.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, illegal};

@@ -1,6 +1,7 @@
 //! `fix ID group momentum N [linear xflag yflag zflag] [angular] [rescale]`: every N steps
 //! (end_of_step) remove the group's centre-of-mass velocity (flagged components) and/or
 //! its angular momentum; `rescale` keeps the kinetic energy.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{arg, base, base_methods, illegal, unwrapped};

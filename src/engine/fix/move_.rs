@@ -3,6 +3,7 @@
 //! Prescribed motion from the unwrapped positions x0 stored at fix creation and the time
 //! since the creation step. NULL components get ordinary NVE. vest is never touched (the SPH
 //! fluid sees a moving wall at rest, spec §4.4). Changing the timestep is an error.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{

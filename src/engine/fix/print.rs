@@ -1,6 +1,7 @@
 //! `fix ID group print N "text" [file f | append f] [screen yes|no] [title t]`: every N steps
 //! (also at run setup when the step is a multiple of N) the text, with variables substituted
 //! now, goes to screen+log and/or a file (title line "# Fix print output for fix ID").
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{arg, base, base_methods, illegal};
@@ -113,7 +114,7 @@ impl Fix for FixPrint {
         self.nevery
     }
     fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        if sim.ntimestep % self.nevery == 0 {
+        if sim.ntimestep.is_multiple_of(self.nevery) {
             self.emit(sim)?;
         }
         Ok(())

@@ -1,6 +1,7 @@
 //! `fix ID group setforce fx fy fz [region R]` (spec §8): each component a constant, an
 //! equal- or atom-style `v_name`, or `NULL` (left unchanged). The vector f_ID[1..3] is the
 //! total group force before it was overwritten.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, illegal, Evaluated, RegionSel, Val};

@@ -1,6 +1,7 @@
 //! `fix ID group spring/self K [xyz|xy|xz|yz|x|y|z]` (spec §8): each group atom is tied to
 //! its unwrapped position at fix creation: f −= K·dx per enabled dimension; scalar f_ID =
 //! ½K Σ dx²; `fix_modify ID energy yes` adds it to pe.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, illegal, unwrapped};

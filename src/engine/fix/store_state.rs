@@ -1,6 +1,7 @@
 //! `fix ID group store/state N attr... [com yes|no]`: per-atom values stored at fix creation
 //! (atom attributes) and at the first run setup (c_/f_/v_ references), then every N steps
 //! (N = 0: never again). Read as f_ID (one value) or f_ID[k] (several).
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, illegal, unwrapped};

@@ -1,4 +1,5 @@
 //! `fix ID group viscous gamma [scale type ratio]...`: f −= γ_type·v (a force, spec §8).
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{arg, base, base_methods, illegal};
