@@ -162,6 +162,8 @@ pub struct Sim {
     pub next_sort: u64,
     /// A fix asked for a neighbor rebuild on this step (bond/break).
     pub force_reneighbor: bool,
+    /// Inside `run` (between setup and the end of the last step).
+    pub in_run: bool,
 }
 
 impl Default for Sim {
@@ -232,6 +234,7 @@ impl Sim {
             natoms: 0,
             next_sort: 0,
             force_reneighbor: false,
+            in_run: false,
         }
     }
 
@@ -653,6 +656,8 @@ impl EvalEnv for Sim {
             "rmass_flag" => 0.0,
             "sph_flag" => f64::from(u8::from(self.atoms.style.sph)),
             "bigint" | "tagint" | "imageint" => 8.0,
+            "run_beginstep" if self.laststep > self.firststep || self.in_run => self.beginstep as f64,
+            "run_endstep" if self.laststep > self.firststep || self.in_run => self.endstep as f64,
             _ => return None,
         })
     }

@@ -85,6 +85,15 @@ fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
     sim.beginstep = start.map(|s| s as u64).unwrap_or(sim.firststep);
     sim.endstep = stop.map(|s| s as u64).unwrap_or(sim.laststep);
     flush(sim, ctx);
+    sim.in_run = true;
+    let r = run_body(sim, nsteps, pre, post, ctx);
+    sim.in_run = false;
+    sim.firststep = 0;
+    sim.laststep = 0;
+    r
+}
+
+fn run_body(sim: &mut Sim, nsteps: u64, pre: bool, post: bool, ctx: &mut CommandCtx) -> CmdResult {
     if pre || sim.first_run {
         init(sim)?;
         setup(sim)?;
