@@ -454,3 +454,111 @@ fn argument_errors_name_the_word() {
         assert!(format!("{e:?}").contains(msg), "{line}: {e:?}");
     }
 }
+
+/// tests/decks/fixes/in.misc: momentum (linear 1 1 0 + angular + rescale every 2),
+/// aveforce with NULL, gravity chute and spherical.
+#[test]
+fn momentum_aveforce_gravity_styles() {
+    let mut h = H::new(
+        &["units si", "atom_style sph", "boundary f f f"],
+        [0.0; 3],
+        [10.0; 3],
+        2,
+        &[
+            (1, [1.0, 1.0, 1.0]),
+            (1, [2.0, 3.0, 1.5]),
+            (2, [4.0, 2.0, 2.0]),
+            (2, [6.0, 6.0, 6.0]),
+        ],
+    );
+    h.cmd("mass 1 2");
+    h.cmd("mass 2 3");
+    h.group("m", &[1, 2, 3]);
+    h.group("q", &[4]);
+    h.set_v(1, [1.0, -2.0, 0.5]);
+    h.set_v(2, [3.0, -2.0, 0.5]);
+    h.set_v(3, [1.0, 1.0, 0.5]);
+    h.set_v(4, [0.1, 0.2, 0.3]);
+    for l in [
+        "fix 1 all nve",
+        "fix gc m gravity 2.0 chute 30.0",
+        "fix gs q gravity 1.5 spherical 40 70",
+        "fix av m aveforce 0.5 NULL 0.0",
+        "fix mo m momentum 2 linear 1 1 0 angular rescale",
+        "timestep 0.1",
+        "run 3",
+    ] {
+        h.cmd(l);
+    }
+    let tol = 1e-10;
+    let chk = |a: [f64; 3], b: [f64; 3], w: &str| {
+        for d in 0..3 {
+            assert!(
+                (a[d] - b[d]).abs() < tol * (1.0 + b[d].abs()),
+                "{w}[{d}]: {} vs {}",
+                a[d],
+                b[d]
+            );
+        }
+    };
+    chk(
+        h.x(1),
+        [1.0266441463285689, 0.55362337602887257, 1.0072158007550371],
+        "x1",
+    );
+    chk(
+        h.v(1),
+        [
+            -1.9460585367143111,
+            -0.4637662397112749,
+            -0.62473310112507363,
+        ],
+        "v1",
+    );
+    chk(h.f(1), [2.833333333333333, 0.0, -4.0414518843273806], "f1");
+    chk(
+        h.x(2),
+        [2.9397404760890158, 2.4006522408238795, 1.6723673401363788],
+        "x2",
+    );
+    chk(
+        h.v(2),
+        [3.1849047608901575, -1.9934775917612026, 1.0267822926883432],
+        "v2",
+    );
+    chk(
+        h.x(3),
+        [4.1599102517216107, 2.3638162554314985, 2.0759267011420226],
+        "x3",
+    );
+    chk(
+        h.v(3),
+        [
+            -0.5425641494505643,
+            1.6381625543149854,
+            -0.038660394363405001,
+        ],
+        "v3",
+    );
+    chk(
+        h.x(4),
+        [6.0785896259515244, 6.1007715372149667, 6.1130863596744831],
+        "x4",
+    );
+    chk(
+        h.f(4),
+        [3.2393083967682936, 2.7181024809977412, 1.5390906449655097],
+        "f4",
+    );
+    close(h.fix_scalar("gc"), -0.3433201562416377, "f_gc");
+    close(h.fix_scalar("gs"), -45.681542695199077, "f_gs");
+    chk(
+        [
+            h.fix_vector("av", 1),
+            h.fix_vector("av", 2),
+            h.fix_vector("av", 3),
+        ],
+        [6.9999999999999991, 0.0, -12.124355652982143],
+        "f_av",
+    );
+}
