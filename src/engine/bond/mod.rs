@@ -2,6 +2,7 @@
 //! `bond_coeff`, `special_bonds`, `create_bonds`, `delete_bonds` (spec §7). The bond list is
 //! rebuilt after every neighbor build with the closest image of each partner; `compute` adds
 //! bond forces, energy and virial after the pair styles.
+#![allow(clippy::needless_range_loop)]
 pub mod api;
 pub mod harmonic;
 pub mod hybrid;

@@ -3,6 +3,7 @@
 //! the other partners of each 1-2 partner, 1-4 = the partners of each 1-3 partner; each list
 //! loses self and duplicates, then the combined list keeps each atom at its lowest level.
 //! Stored by tag in `atoms.special[i]` with cumulative counts in `atoms.nspecial[i]`.
+#![allow(clippy::needless_range_loop)]
 
 use crate::engine::Sim;
 

@@ -1,5 +1,7 @@
 //! `create_bonds` and `delete_bonds` (spec §7.3, LAMMPS create_bonds.cpp / delete_bonds.cpp).
 
+#![allow(clippy::needless_range_loop)]
+
 use crate::api::{CmdError, CmdResult};
 use crate::engine::atoms::Bond;
 use crate::engine::neighbor::{self, BuildParams, NEIGHMASK};

@@ -6,6 +6,7 @@
 //! leave the bond list and the 1-2 specials, 1-3/1-4 specials are rebuilt and a neighbor
 //! rebuild is forced on the same step. f_ID[1] = bonds broken at the last check, f_ID[2] =
 //! cumulative.
+#![allow(clippy::needless_range_loop)]
 
 use super::api::{hook, Fix, FixBase};
 use crate::api::{CmdError, CmdResult};
@@ -219,7 +220,7 @@ impl Fix for FixBondBreak {
         self.nevery
     }
     fn post_integrate(&mut self, sim: &mut Sim) -> CmdResult {
-        if sim.ntimestep % self.nevery != 0 {
+        if !sim.ntimestep.is_multiple_of(self.nevery) {
             return Ok(());
         }
         let n = self.check(sim);

@@ -1,6 +1,7 @@
 //! `pair_style soft rc_global` — `pair_coeff I J A [rc]`, E = A [1 + cos(π r / rc)] for r < rc
 //! (spec §6.1). Purely repulsive; scaled by special_lj for bonded pairs. Unset I,J mix from
 //! I,I and J,J: A = sqrt(A_I A_J), rc geometric.
+#![allow(clippy::needless_range_loop)]
 
 use super::accum::pair_loop;
 use super::api::{PairEnv, PairStyle, PairTally};
