@@ -541,6 +541,18 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
                 "Read_data add: bond types exceed those of the current system",
             ));
         }
+        // the box grows to hold the added (shifted) box
+        let mut nlo = sim.domain.boxlo;
+        let mut nhi = sim.domain.boxhi;
+        for d in 0..3 {
+            nlo[d] = nlo[d].min(lo_s[d]);
+            nhi[d] = nhi[d].max(hi_s[d]);
+        }
+        if nlo != sim.domain.boxlo || nhi != sim.domain.boxhi {
+            sim.domain
+                .set_initial_box(nlo, nhi, false)
+                .map_err(CmdError::new)?;
+        }
         sim.print(&format!(
             "  orthogonal box = ({}) to ({})\n  1 by 1 by 1 MPI processor grid\n",
             fmt3(sim.domain.boxlo),

@@ -81,7 +81,7 @@ impl Fix for FixGroupDynamic {
         self.parentbit
     }
     fn hooks(&self) -> u32 {
-        hook::SETUP | hook::POST_INTEGRATE
+        hook::SETUP | hook::POST_INTEGRATE | hook::POST_NEIGHBOR
     }
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         if let Some(r) = &self.region {
@@ -107,6 +107,14 @@ impl Fix for FixGroupDynamic {
     }
     fn setup(&mut self, sim: &mut Sim) -> CmdResult {
         self.set_group(sim)
+    }
+    /// Observed in LAMMPS 22 Jul 2025: on a reneighboring step the membership is what the
+    /// wrapped (post-pbc) positions give, so evaluate again after the rebuild.
+    fn post_neighbor(&mut self, sim: &mut Sim) -> CmdResult {
+        if sim.ntimestep % self.every == 0 {
+            self.set_group(sim)?;
+        }
+        Ok(())
     }
     fn post_integrate(&mut self, sim: &mut Sim) -> CmdResult {
         if sim.ntimestep % self.every == 0 {
