@@ -3,6 +3,8 @@
 //! in.bb2 = spec-checks/in.bb with %.17g thermo, in.delete_bonds). The commands the engine
 //! does not have yet in this harness (group, set, velocity) are applied to the Sim directly.
 
+#![allow(clippy::excessive_precision)]
+
 use dmp::api::{CommandCtx, Engine};
 use dmp::engine::atoms::Bond;
 use dmp::engine::{NativeEngine, Sim};
