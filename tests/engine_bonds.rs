@@ -497,3 +497,70 @@ bond_coeff 1 100.0 0.09
         .unwrap_err()
         .starts_with("Bond atoms 3 42 missing"));
 }
+
+// ---------------------------------------------------------------------------------------------
+// The same decks through the whole pipeline (dmp -in), against LAMMPS's files.
+
+fn run_deck(deck: &str) -> (std::path::PathBuf, String) {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("dmp-bonds-{}-{deck}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(root.join("tests/decks/bonds").join(deck), dir.join(deck)).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .current_dir(&dir)
+        .args(["-in", deck, "-log", "none"])
+        .env("OMP_NUM_THREADS", "1")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{deck}: {text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (dir, text)
+}
+
+fn numbers(s: &str) -> Vec<f64> {
+    s.split_whitespace()
+        .filter_map(|w| w.parse::<f64>().ok())
+        .collect()
+}
+
+fn same_numbers(got: &str, want: &str, what: &str) {
+    let (g, w) = (numbers(got), numbers(want));
+    assert_eq!(g.len(), w.len(), "{what}: value count\n{got}");
+    for (k, (a, b)) in g.iter().zip(&w).enumerate() {
+        assert!(close(*a, *b, 1e-12), "{what}: value {k}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn pipeline_b1_b3_dumps_match_lammps() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/decks/bonds");
+    for (deck, dump, reff) in [
+        ("in.b1", "d.txt", "ref.b1.dump"),
+        ("in.b3", "d3.txt", "ref.b3.dump"),
+    ] {
+        let (dir, _) = run_deck(deck);
+        let got = std::fs::read_to_string(dir.join(dump)).unwrap();
+        let want = std::fs::read_to_string(root.join(reff)).unwrap();
+        same_numbers(&got, &want, deck);
+    }
+}
+
+#[test]
+fn pipeline_bb_thermo_matches_lammps() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/decks/bonds");
+    let (_, text) = run_deck("in.bb2");
+    let start = text.find("   Step").expect("thermo header");
+    let body: String = text[start..]
+        .lines()
+        .skip(1)
+        .take_while(|l| !l.starts_with("Loop"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let want = std::fs::read_to_string(root.join("ref.bb2.thermo")).unwrap();
+    same_numbers(&body, &want, "in.bb2 thermo");
+}
