@@ -31,7 +31,7 @@ impl Units {
             },
             "si" => Units {
                 name: "si",
-                boltz: 1.380649e-23,
+                boltz: 1.3806504e-23,
                 mvv2e: 1.0,
                 ftm2v: 1.0,
                 nktv2p: 1.0,
@@ -42,7 +42,7 @@ impl Units {
             },
             "cgs" => Units {
                 name: "cgs",
-                boltz: 1.380649e-16,
+                boltz: 1.3806504e-16,
                 mvv2e: 1.0,
                 ftm2v: 1.0,
                 nktv2p: 1.0,
@@ -53,7 +53,7 @@ impl Units {
             },
             "micro" => Units {
                 name: "micro",
-                boltz: 1.380649e-8,
+                boltz: 1.3806504e-8,
                 mvv2e: 1.0,
                 ftm2v: 1.0,
                 nktv2p: 1.0,
