@@ -550,10 +550,23 @@ fn pipeline_b1_b3_dumps_match_lammps() {
     }
 }
 
+/// in.bb2 = spec-checks/in.bb; in.bbprob: a stretched 20-atom chain breaking with
+/// `prob 0.3 4321` (LAMMPS's RanMars draws); in.bbper: the same chain wrapped across a
+/// periodic boundary (closest-image bonds, ghosts), equal to LAMMPS up to summation order.
 #[test]
-fn pipeline_bb_thermo_matches_lammps() {
+fn pipeline_bond_break_thermo_matches_lammps() {
+    for (deck, reff) in [
+        ("in.bb2", "ref.bb2.thermo"),
+        ("in.bbprob", "ref.bbprob.thermo"),
+        ("in.bbper", "ref.bbper.thermo"),
+    ] {
+        check_thermo(deck, reff);
+    }
+}
+
+fn check_thermo(deck: &str, reff: &str) {
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/decks/bonds");
-    let (_, text) = run_deck("in.bb2");
+    let (_, text) = run_deck(deck);
     let start = text.find("   Step").expect("thermo header");
     let body: String = text[start..]
         .lines()
@@ -561,6 +574,6 @@ fn pipeline_bb_thermo_matches_lammps() {
         .take_while(|l| !l.starts_with("Loop"))
         .collect::<Vec<_>>()
         .join("\n");
-    let want = std::fs::read_to_string(root.join("ref.bb2.thermo")).unwrap();
-    same_numbers(&body, &want, "in.bb2 thermo");
+    let want = std::fs::read_to_string(root.join(reff)).unwrap();
+    same_numbers(&body, &want, deck);
 }
