@@ -252,11 +252,21 @@ pub static COMMANDS: &[CmdEntry] = &[
 /// Turned-off bonds (type <= 0) are left out.
 pub fn build_list(sim: &mut Sim) -> CmdResult {
     sim.neighbor.bondlist.clear();
+    // Bond::init / Force::init checks, once per run at the setup build
+    let setup_build = sim.neighbor.nbuild_run == 0;
     if let Some(b) = sim.bond.as_ref() {
         for t in 1..=sim.atoms.nbondtypes {
             if !b.is_set(t) {
-                return Err(CmdError::new("All bond coeffs are not set"));
+                return Err(CmdError::new("Bond coeffs are not set").hint(format!(
+                    "bond type {t} has no bond_coeff for bond style {}",
+                    b.name()
+                )));
             }
+        }
+    } else if setup_build && sim.atoms.nbonds() > 0 {
+        sim.print("WARNING: Bonds are defined but no bond style is set\n");
+        if sim.special_lj[1] != 1.0 || sim.special_coul[1] != 1.0 {
+            sim.print("WARNING: Likewise 1-2 special neighbor interactions != 1.0\n");
         }
     }
     let atoms = &mut sim.atoms;
