@@ -562,3 +562,96 @@ fn momentum_aveforce_gravity_styles() {
         "f_av",
     );
 }
+
+/// tests/decks/fixes/in.rigid: one rigid body of 4 atoms (two types), gravity on all, an
+/// off-centre addforce on atom 1 (force and torque), Richardson quaternion update.
+#[test]
+fn rigid_single_body() {
+    let mut h = H::new(
+        &["units si", "atom_style sph", "boundary f f f"],
+        [0.0; 3],
+        [10.0; 3],
+        2,
+        &[
+            (1, [4.0, 4.0, 4.0]),
+            (1, [5.0, 4.0, 4.0]),
+            (1, [4.0, 5.5, 4.5]),
+            (2, [4.2, 4.1, 4.3]),
+        ],
+    );
+    h.cmd("mass 1 2");
+    h.cmd("mass 2 3");
+    h.group("body", &[1, 2, 3, 4]);
+    h.group("one", &[1]);
+    h.set_v(1, [0.1, -0.2, 0.3]);
+    h.set_v(2, [0.5, -0.2, 0.3]);
+    h.set_v(3, [0.1, -0.2, -0.4]);
+    h.set_v(4, [0.1, -0.2, 0.3]);
+    h.cmd("fix r body rigid single");
+    h.cmd("fix g body gravity 1.0 vector 0 0 -1");
+    h.cmd("fix af one addforce 0.3 0.5 -0.2");
+    h.cmd("timestep 0.05");
+    h.cmd("run 6");
+    let tol = 1e-10;
+    let chk = |a: [f64; 3], b: [f64; 3], w: &str| {
+        for d in 0..3 {
+            assert!(
+                (a[d] - b[d]).abs() < tol * (1.0 + b[d].abs()),
+                "{w}[{d}]: {} vs {}",
+                a[d],
+                b[d]
+            );
+        }
+    };
+    chk(
+        h.x(1),
+        [4.0715010041359738, 3.912200876472173, 4.0445729742451535],
+        "x1",
+    );
+    chk(
+        h.v(1),
+        [
+            0.24359302292031118,
+            -0.27163736789035009,
+            -0.0088265652699288655,
+        ],
+        "v1",
+    );
+    chk(
+        h.x(3),
+        [4.0268066371760973, 5.461771665155565, 4.355752640067303],
+        "x3",
+    );
+    chk(
+        h.v(3),
+        [
+            0.10500304235613514,
+            -0.15065895941740665,
+            -0.63116414239831586,
+        ],
+        "v3",
+    );
+    chk(
+        h.x(4),
+        [4.2609447292812721, 4.052961859076988, 4.3349131553761833],
+        "x4",
+    );
+    chk(
+        h.v(4),
+        [
+            0.20228529328690853,
+            -0.14317427208279973,
+            -0.044154439542527846,
+        ],
+        "v4",
+    );
+    // 4 atoms, one 3d body: 3·4 − 6 = 6 degrees of freedom removed
+    let k = h.sim().find_fix("r").unwrap();
+    let bit = h.sim().find_group("all").unwrap();
+    let s = &h.ne.sim;
+    assert_eq!(s.fixes[k].as_ref().unwrap().dof(s, bit), 6.0);
+    for t in 1..=4 {
+        let i = h.atom(t);
+        assert_eq!(h.sim().atoms.vest[i], [0.0; 3]);
+    }
+}

@@ -14,6 +14,7 @@ pub mod integrate;
 pub mod momentum;
 pub mod move_;
 pub mod print;
+pub mod rigid;
 pub mod setforce;
 pub mod spring_self;
 pub mod store_state;
@@ -124,6 +125,11 @@ static REGISTRY: &[FixEntry] = &[
         name: "move",
         doc: "prescribed motion: move linear|wiggle|rotate|variable ... [units box|lattice] (vest stays 0)",
         create: move_::create,
+    },
+    FixEntry {
+        name: "rigid",
+        doc: "rigid bodies: rigid single|molecule|group N g1 ... [force M x y z] [torque M x y z] (vest stays 0)",
+        create: rigid::create,
     },
 ];
 
