@@ -2,6 +2,8 @@
 //! LAMMPS's Park–Miller generator (`RanPark`) that create_atoms, displace_atoms, set and
 //! velocity draw from.
 
+#![allow(clippy::needless_range_loop)]
+
 use super::atoms::{NewAtom, V3};
 use super::domain::Bound;
 use super::{illegal, parse_f64, parse_i64, parse_usize, CmdEntry, NumOrVar, Sim};

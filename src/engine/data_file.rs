@@ -1,6 +1,8 @@
 //! `read_data` and `write_data`: the LAMMPS data-file format (spec §10.1), laid out exactly as
 //! LAMMPS 22 Jul 2025 writes it, so each program reads the other's files.
 
+#![allow(clippy::needless_range_loop)]
+
 use super::atoms::{Bond, NewAtom, V3};
 use super::{illegal, parse_f64, parse_i64, parse_usize, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult, CommandCtx};
@@ -406,10 +408,8 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
     let text = std::fs::read_to_string(&file)
         .map_err(|e| CmdError::at(format!("Cannot open file {file}: {e}"), &file))?;
     let adding = add.is_some();
-    if add == Some("append") || add == Some("merge") {
-        if add == Some("append") {
-            id_offset = sim.atoms.max_tag();
-        }
+    if add == Some("append") {
+        id_offset = sim.atoms.max_tag();
     }
     sim.atoms.clear_ghosts();
 

@@ -2,6 +2,8 @@
 //! region, variable, subtract, union, intersect, include molecule, delete, clear, empty,
 //! dynamic, static. Prints "N atoms in group NAME" as LAMMPS does.
 
+#![allow(clippy::needless_range_loop)]
+
 use super::group_dynamic::FixGroupDynamic;
 use super::{illegal, parse_i64, parse_usize, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult, CommandCtx};

@@ -2,6 +2,8 @@
 //! as an internal fix (FixGroup, id `GROUP_<name>`) that recomputes membership at run setup and
 //! in post_integrate every N steps.
 
+#![allow(clippy::needless_range_loop)]
+
 use super::fix::api::{hook, Fix};
 use super::Sim;
 use crate::api::{CmdError, CmdResult};
@@ -111,13 +113,13 @@ impl Fix for FixGroupDynamic {
     /// Observed in LAMMPS 22 Jul 2025: on a reneighboring step the membership is what the
     /// wrapped (post-pbc) positions give, so evaluate again after the rebuild.
     fn post_neighbor(&mut self, sim: &mut Sim) -> CmdResult {
-        if sim.ntimestep % self.every == 0 {
+        if sim.ntimestep.is_multiple_of(self.every) {
             self.set_group(sim)?;
         }
         Ok(())
     }
     fn post_integrate(&mut self, sim: &mut Sim) -> CmdResult {
-        if sim.ntimestep % self.every == 0 {
+        if sim.ntimestep.is_multiple_of(self.every) {
             self.set_group(sim)?;
         }
         Ok(())

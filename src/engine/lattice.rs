@@ -2,6 +2,8 @@
 //! [basis x y z]`: the points `create_atoms` fills regions with, and the spacings that scale
 //! every `units lattice` distance (LAMMPS `Lattice`).
 
+#![allow(clippy::needless_range_loop)]
+
 use super::atoms::V3;
 use super::{illegal, parse_f64, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult, CommandCtx};

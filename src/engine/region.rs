@@ -2,6 +2,8 @@
 //! create_atoms, group, set, delete_atoms and variables. Inside tests are inclusive of the
 //! surface, as LAMMPS's `Region::match`.
 
+#![allow(clippy::needless_range_loop)]
+
 use super::atoms::V3;
 use super::{illegal, parse_f64, parse_usize, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult, CommandCtx};

@@ -2,6 +2,8 @@
 //! type/fraction, x y z vx vy vz, image, mol, sph/rho sph/e sph/cv and the USER-SPH meso names).
 //! Values are constants or atom-style variables `v_name`.
 
+#![allow(clippy::needless_range_loop)]
+
 use super::create::RanPark;
 use super::{illegal, parse_f64, parse_i64, CmdEntry, NumOrVar, Sim};
 use crate::api::{CmdError, CmdResult, CommandCtx};

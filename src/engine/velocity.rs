@@ -2,6 +2,8 @@
 //! streams for loop all/local/geom, momentum removal, scaling to T with the group
 //! temperature's DOF = dim·N − dim − fix DOF).
 
+#![allow(clippy::needless_range_loop)]
+
 use super::atoms::V3;
 use super::create::RanPark;
 use super::{illegal, parse_f64, parse_i64, CmdEntry, NumOrVar, Sim};
