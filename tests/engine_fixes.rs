@@ -106,7 +106,10 @@ impl H {
         }
     }
     fn var(&mut self, name: &str, formula: &str) {
-        let args = vec![name.to_string(), "equal".to_string(), formula.to_string()];
+        self.var_style(name, "equal", formula);
+    }
+    fn var_style(&mut self, name: &str, style: &str, formula: &str) {
+        let args = vec![name.to_string(), style.to_string(), formula.to_string()];
         let sim: &mut Sim = &mut self.ne.sim;
         self.vars
             .define(
@@ -654,4 +657,112 @@ fn rigid_single_body() {
         let i = h.atom(t);
         assert_eq!(h.sim().atoms.vest[i], [0.0; 3]);
     }
+}
+
+/// tests/decks/fixes/in.vars: setforce and addforce with equal- and atom-style variables
+/// (setforce NULL), a 2d rigid paddle spinning with only z torque on, enforce2d.
+#[test]
+fn variables_in_force_fixes_and_2d_paddle() {
+    let mut h = H::new(
+        &[
+            "dimension 2",
+            "units si",
+            "atom_style sph",
+            "boundary f f p",
+        ],
+        [0.0, 0.0, -0.01],
+        [2.0, 2.0, 0.01],
+        2,
+        &[
+            (2, [0.9, 1.0, 0.0]),
+            (2, [1.1, 1.0, 0.0]),
+            (1, [1.5, 1.5, 0.0]),
+            (1, [0.5, 1.5, 0.0]),
+        ],
+    );
+    h.cmd("mass * 1.0");
+    h.group("paddle", &[1, 2]);
+    h.group("fluid", &[3, 4]);
+    h.group("f3", &[3]);
+    h.group("f4", &[4]);
+    h.var("fe", "0.5*step");
+    h.var_style("fa", "atom", "2.0*x-y");
+    h.set_v(1, [0.0, -1.0, 0.0]);
+    h.set_v(2, [0.0, 1.0, 0.0]);
+    for l in [
+        "fix r paddle rigid single force * off off off torque * off off on",
+        "fix 1 fluid nve",
+        "fix sf f3 setforce v_fe v_fa NULL",
+        "fix ad f4 addforce v_fa v_fe 0.0",
+        "fix ss all store/state 2 xu vy fx",
+        "fix e all enforce2d",
+        "timestep 0.01",
+        "run 5",
+    ] {
+        h.cmd(l);
+    }
+    let tol = 1e-10;
+    let chk = |a: &[f64], b: &[f64], w: &str| {
+        for d in 0..b.len() {
+            assert!(
+                (a[d] - b[d]).abs() < tol * (1.0 + b[d].abs()),
+                "{w}[{d}]: {} vs {}",
+                a[d],
+                b[d]
+            );
+        }
+    };
+    // A 0.91225170757058915 0.9520392121027752 0.47960787897224844 -0.87748292429410857
+    let (x, v) = (h.x(1), h.v(1));
+    chk(
+        &[x[0], x[1], v[0], v[1]],
+        &[
+            0.91225170757058915,
+            0.9520392121027752,
+            0.47960787897224844,
+            -0.87748292429410857,
+        ],
+        "paddle atom 1",
+    );
+    // C 1.5010000000000001 1.5018748350182494 0.0625 0.074993127149851249 2.5 1.5001251649817509 0 0
+    let (x, v, f) = (h.x(3), h.v(3), h.f(3));
+    chk(
+        &[x[0], x[1], v[0], v[1], f[0], f[1]],
+        &[
+            1.5010000000000001,
+            1.5018748350182494,
+            0.0625,
+            0.074993127149851249,
+            2.5,
+            1.5001251649817509,
+        ],
+        "setforce atom",
+    );
+    chk(
+        &[h.fix_vector("sf", 1), h.fix_vector("sf", 2)],
+        &[0.0, 0.0],
+        "f_sf",
+    );
+    // D 0.49937464495699774 1.5010000000000001 -0.025033756950630034 0.0625 -3.5016887299714017
+    let (x, v) = (h.x(4), h.v(4));
+    chk(
+        &[x[0], x[1], v[0], v[1], h.fix_scalar("ad")],
+        &[
+            0.49937464495699774,
+            1.5010000000000001,
+            -0.025033756950630034,
+            0.0625,
+            -3.5016887299714017,
+        ],
+        "addforce atom",
+    );
+    // store/state every 2: last stored at step 4; at creation x(3) = 1.5
+    let k = h.sim().find_fix("ss").unwrap();
+    let xu = h
+        .sim()
+        .with_fix(k, |f, s| f.peratom(s, Some(1)))
+        .flatten()
+        .unwrap();
+    assert_eq!(xu.len(), 4);
+    assert!(xu[h.atom(3)] > 1.5 && xu[h.atom(3)] < x[0].max(1.501));
 }

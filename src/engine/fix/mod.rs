@@ -25,6 +25,7 @@ use crate::api::{CmdError, CmdResult, CommandCtx};
 use api::Fix;
 
 /// One fix style: deck name, one-line doc, constructor (sim, id, group name, args after style).
+#[allow(clippy::type_complexity)]
 pub struct FixEntry {
     pub name: &'static str,
     pub doc: &'static str,
