@@ -102,67 +102,83 @@ pub struct BuildParams<'a> {
 }
 
 struct Bins {
-    lo: V3,
     inv: V3,
     n: [usize; 3],
     head: Vec<u32>,
     next: Vec<u32>,
+    cell: Vec<[usize; 3]>,
 }
 
 const NONE: u32 = u32::MAX;
 
-fn bin_atoms(atoms: &Atoms, binsize: f64, dim2: bool) -> Bins {
+/// Bins as LAMMPS's NBinStandard lays them out: `nbin = int(prd / binsize)` bins over the box,
+/// each prd/nbin wide, extended by whole bins for ghosts (coord2bin), so that pair ownership in
+/// the half list (same bin: the later owned atom or the ghost "above"; otherwise the upper half
+/// of the stencil) is the same as in a 1-rank LAMMPS run.
+fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
     let nall = atoms.nall();
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for x in &atoms.x {
-        for d in 0..3 {
-            lo[d] = lo[d].min(x[d]);
-            hi[d] = hi[d].max(x[d]);
-        }
-    }
-    if nall == 0 {
-        lo = [0.0; 3];
-        hi = [0.0; 3];
-    }
-    let mut n = [1usize; 3];
+    let prd = domain.prd();
+    let mut nb = [1i64; 3];
     let mut inv = [0.0; 3];
     for d in 0..3 {
-        let ext = hi[d] - lo[d];
         if dim2 && d == 2 {
-            n[d] = 1;
-        } else {
-            // cap the bin count so a huge, sparse box cannot exhaust memory
-            n[d] = ((ext / binsize).floor() as usize + 1).clamp(1, 1 << 10);
+            continue;
         }
-        inv[d] = if ext > 0.0 { n[d] as f64 / (ext * (1.0 + 1e-12) + 1e-300) } else { 0.0 };
+        nb[d] = ((prd[d] / binsize) as i64).clamp(1, 1 << 20);
+        inv[d] = 1.0 / (prd[d] / nb[d] as f64);
+    }
+    let (lo, hi) = (domain.boxlo, domain.boxhi);
+    let coord = |x: &V3| -> [i64; 3] {
+        let mut c = [0i64; 3];
+        for d in 0..3 {
+            if dim2 && d == 2 {
+                continue;
+            }
+            c[d] = if x[d] >= hi[d] {
+                ((x[d] - hi[d]) * inv[d]) as i64 + nb[d]
+            } else if x[d] >= lo[d] {
+                (((x[d] - lo[d]) * inv[d]) as i64).min(nb[d] - 1)
+            } else {
+                ((x[d] - lo[d]) * inv[d]) as i64 - 1
+            };
+        }
+        c
+    };
+    let coords: Vec<[i64; 3]> = atoms.x.iter().map(coord).collect();
+    let mut cmin = [0i64; 3];
+    let mut cmax = [0i64; 3];
+    for c in &coords {
+        for d in 0..3 {
+            cmin[d] = cmin[d].min(c[d]);
+            cmax[d] = cmax[d].max(c[d]);
+        }
+    }
+    let mut n = [1usize; 3];
+    for d in 0..3 {
+        n[d] = ((cmax[d] - cmin[d] + 1) as usize).min(1 << 12);
     }
     let nbins = n[0] * n[1] * n[2];
     let mut head = vec![NONE; nbins];
     let mut next = vec![NONE; nall];
+    let mut cell = vec![[0usize; 3]; nall];
     // insert in reverse so each bin lists atoms in increasing index
     for i in (0..nall).rev() {
-        let b = bin_index(&atoms.x[i], &lo, &inv, &n);
+        let mut c = [0usize; 3];
+        for d in 0..3 {
+            c[d] = ((coords[i][d] - cmin[d]).max(0) as usize).min(n[d] - 1);
+        }
+        cell[i] = c;
+        let b = (c[2] * n[1] + c[1]) * n[0] + c[0];
         next[i] = head[b];
         head[b] = i as u32;
     }
-    Bins { lo, inv, n, head, next }
-}
-
-#[inline]
-fn bin_coord(x: &V3, lo: &V3, inv: &V3, n: &[usize; 3]) -> [usize; 3] {
-    let mut c = [0usize; 3];
-    for d in 0..3 {
-        let v = ((x[d] - lo[d]) * inv[d]) as isize;
-        c[d] = v.clamp(0, n[d] as isize - 1) as usize;
+    Bins {
+        inv,
+        n,
+        head,
+        next,
+        cell,
     }
-    c
-}
-
-#[inline]
-fn bin_index(x: &V3, lo: &V3, inv: &V3, n: &[usize; 3]) -> usize {
-    let c = bin_coord(x, lo, inv, n);
-    (c[2] * n[1] + c[1]) * n[0] + c[0]
 }
 
 /// Build the half (and optionally full) list over owned atoms with ghosts present.
@@ -174,7 +190,7 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
     } else {
         (0.5 * p.cutneighmax).max(1e-300)
     };
-    let bins = bin_atoms(atoms, binsize, dim2);
+    let bins = bin_atoms(atoms, domain, binsize, dim2);
     let reach: [isize; 3] = [
         (p.cutneighmax * bins.inv[0]).ceil() as isize,
         (p.cutneighmax * bins.inv[1]).ceil() as isize,
@@ -228,23 +244,18 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
         Some(j as u32 | (level << SBBITS))
     };
 
-    let half_keep = |i: usize, j: usize| -> bool {
+    // LAMMPS half/bin/newton: in i's own bin, owned j after i or a ghost "above" i;
+    // otherwise only bins in the upper half of the stencil
+    let same_bin_keep = |i: usize, j: usize| -> bool {
         if j < nlocal {
             j > i
         } else {
-            let g = j - nlocal;
-            let s = atoms.ghost_src[g];
-            if s != i {
-                s > i
-            } else {
-                let sh = atoms.ghost_shift[g];
-                sh[2] > 0.0 || (sh[2] == 0.0 && (sh[1] > 0.0 || (sh[1] == 0.0 && sh[0] > 0.0)))
-            }
+            let (xi, xj) = (atoms.x[i], atoms.x[j]);
+            xj[2] > xi[2] || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
         }
     };
-
     let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {
-        let c = bin_coord(&atoms.x[i], &bins.lo, &bins.inv, &bins.n);
+        let c = bins.cell[i];
         for dz in -reach[2]..=reach[2] {
             let z = c[2] as isize + dz;
             if z < 0 || z >= bins.n[2] as isize {
@@ -260,11 +271,16 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
                     if x < 0 || x >= bins.n[0] as isize {
                         continue;
                     }
+                    let upper = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
+                    let same = dz == 0 && dy == 0 && dx == 0;
+                    if !full && !upper && !same {
+                        continue;
+                    }
                     let b = ((z as usize) * bins.n[1] + y as usize) * bins.n[0] + x as usize;
                     let mut j = bins.head[b];
                     while j != NONE {
                         let ju = j as usize;
-                        if ju != i && (full || half_keep(i, ju)) {
+                        if ju != i && (full || !same || same_bin_keep(i, ju)) {
                             if let Some(e) = accept(i, ju) {
                                 out.push(e);
                             }
