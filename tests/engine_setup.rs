@@ -216,3 +216,28 @@ fn errors() {
         "{e}"
     );
 }
+
+/// fcc with orient x [110] y [-110] z [001] and origin; metal units; gaussian velocities.
+#[test]
+fn lattice_orient_origin() {
+    same_as_lmp("o1");
+}
+
+/// custom lattice (a1 a2 a3, basis, spacing) in lj units.
+#[test]
+fn lattice_custom_spacing() {
+    same_as_lmp("o2");
+}
+
+/// hcp then diamond in one box; displace move with an equal-style variable; velocity create,
+/// scale and zero angular (real units: tfactor = mvv2e/(dof·boltz)).
+#[test]
+fn hcp_diamond_scale_zero_angular() {
+    same_as_lmp("o3");
+}
+
+/// 2D sq2; group id a:b:c; set image with NULL, set x/y; velocity ramp sum yes.
+#[test]
+fn sq2_set_image_ramp() {
+    same_as_lmp("o4");
+}

@@ -33,7 +33,8 @@ pub fn group_temperature(sim: &Sim, bit: u32) -> CmdResult<f64> {
         return Err(CmdError::new("Temperature compute degrees of freedom < 0"));
     }
     if dof > 0.0 {
-        Ok(t * sim.units.mvv2e / (dof * sim.units.boltz))
+        let tfactor = sim.units.mvv2e / (dof * sim.units.boltz);
+        Ok(t * tfactor)
     } else {
         Ok(0.0)
     }
@@ -113,16 +114,45 @@ fn zero_rotation(sim: &mut Sim, bit: u32) {
     inertia[1][0] = inertia[0][1];
     inertia[2][1] = inertia[1][2];
     inertia[2][0] = inertia[0][2];
-    let m = nalgebra::Matrix3::from_fn(|r, c| inertia[r][c]);
-    let w = if m.determinant().abs() > 1e-30 * m.abs().max().powi(3) {
-        m.try_inverse()
-            .map(|inv| inv * nalgebra::Vector3::new(l[0], l[1], l[2]))
-    } else {
-        None
-    };
-    let Some(w) = w else {
+    // omega = I^-1 L with the cofactor inverse LAMMPS's Group::omega uses
+    let i3 = inertia;
+    let det = i3[0][0] * i3[1][1] * i3[2][2]
+        + i3[0][1] * i3[1][2] * i3[2][0]
+        + i3[0][2] * i3[1][0] * i3[2][1]
+        - i3[0][0] * i3[1][2] * i3[2][1]
+        - i3[0][1] * i3[1][0] * i3[2][2]
+        - i3[2][0] * i3[1][1] * i3[0][2];
+    if det <= 1.0e-6 {
+        // LAMMPS diagonalises a singular inertia tensor (linear/planar groups); not done here
         return;
-    };
+    }
+    let mut inv = [
+        [
+            i3[1][1] * i3[2][2] - i3[1][2] * i3[2][1],
+            -(i3[0][1] * i3[2][2] - i3[0][2] * i3[2][1]),
+            i3[0][1] * i3[1][2] - i3[0][2] * i3[1][1],
+        ],
+        [
+            -(i3[1][0] * i3[2][2] - i3[1][2] * i3[2][0]),
+            i3[0][0] * i3[2][2] - i3[0][2] * i3[2][0],
+            -(i3[0][0] * i3[1][2] - i3[0][2] * i3[1][0]),
+        ],
+        [
+            i3[1][0] * i3[2][1] - i3[1][1] * i3[2][0],
+            -(i3[0][0] * i3[2][1] - i3[0][1] * i3[2][0]),
+            i3[0][0] * i3[1][1] - i3[0][1] * i3[1][0],
+        ],
+    ];
+    for row in inv.iter_mut() {
+        for v in row.iter_mut() {
+            *v /= det;
+        }
+    }
+    let w = [
+        inv[0][0] * l[0] + inv[0][1] * l[1] + inv[0][2] * l[2],
+        inv[1][0] * l[0] + inv[1][1] * l[1] + inv[1][2] * l[2],
+        inv[2][0] * l[0] + inv[2][1] * l[1] + inv[2][2] * l[2],
+    ];
     for (k, &i) in idx.iter().enumerate() {
         let r = [xs[k][0] - xcm[0], xs[k][1] - xcm[1], xs[k][2] - xcm[2]];
         sim.atoms.v[i][0] -= w[1] * r[2] - w[2] * r[1];
