@@ -422,3 +422,19 @@ impl Fix for FixAveTime {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::nextvalid;
+
+    #[test]
+    fn nextvalid_like_lammps() {
+        // Nevery 2 Nrepeat 2 Nfreq 4 from step 0: first sample at 2 (output at 4)
+        assert_eq!(nextvalid(0, 2, 2, 4, 0), 2);
+        // Nrepeat 1 on a multiple of Nfreq: sample now
+        assert_eq!(nextvalid(0, 1, 1, 2, 0), 0);
+        assert_eq!(nextvalid(5, 1, 1, 2, 0), 6);
+        // start keyword
+        assert_eq!(nextvalid(0, 1, 1, 10, 25), 30);
+    }
+}

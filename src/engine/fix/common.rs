@@ -235,3 +235,20 @@ pub fn parse_units(args: &[String], i: usize, style: &str) -> CmdResult<bool> {
         None => Err(illegal(style, "missing value for units", args.get(i))),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_parse() {
+        assert_eq!(Val::parse("NULL", true).unwrap(), Val::Null);
+        assert!(Val::parse("NULL", false).is_err());
+        assert_eq!(
+            Val::parse("v_a", false).unwrap(),
+            Val::Var("a".into(), false)
+        );
+        assert_eq!(Val::parse("2.5", false).unwrap(), Val::Const(2.5));
+        assert_eq!(Evaluated::PerAtom(vec![1.0, 2.0]).get(1), Some(2.0));
+    }
+}

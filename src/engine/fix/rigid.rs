@@ -584,3 +584,42 @@ impl Fix for FixRigid {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn body_index_bounds() {
+        assert_eq!(bounds("*", 3).unwrap(), (0, 2));
+        assert_eq!(bounds("2", 3).unwrap(), (1, 1));
+        assert_eq!(bounds("2*", 3).unwrap(), (1, 2));
+        assert!(bounds("4", 3).is_err());
+    }
+
+    #[test]
+    fn jacobi_and_quaternion_round_trip() {
+        let t = [[2.0, 0.5, 0.1], [0.5, 3.0, 0.2], [0.1, 0.2, 1.0]];
+        let (ev, v) = jacobi3(t);
+        assert!(ev[0] >= ev[1] && ev[1] >= ev[2]);
+        for c in 0..3 {
+            let col = [v[0][c], v[1][c], v[2][c]];
+            for r in 0..3 {
+                let tv: f64 = (0..3).map(|k| t[r][k] * col[k]).sum();
+                assert!((tv - ev[c] * col[r]).abs() < 1e-12);
+            }
+        }
+        let ex = [v[0][0], v[1][0], v[2][0]];
+        let ey = [v[0][1], v[1][1], v[2][1]];
+        let ez = cross(ex, ey);
+        let q = exyz_to_q(ex, ey, ez);
+        let (qx, qy, qz) = q_to_exyz(q);
+        for d in 0..3 {
+            assert!(
+                (qx[d] - ex[d]).abs() < 1e-12
+                    && (qy[d] - ey[d]).abs() < 1e-12
+                    && (qz[d] - ez[d]).abs() < 1e-12
+            );
+        }
+    }
+}
