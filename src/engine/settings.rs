@@ -206,7 +206,7 @@ fn cmd_neighbor(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult
 fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
     let mut i = 0;
     let need = |i: usize, n: usize| -> CmdResult {
-        if i + n >= args.len() + 1 {
+        if i + n > args.len() {
             Err(illegal("neigh_modify", &format!("missing value after {}", args[i])))
         } else {
             Ok(())
