@@ -766,3 +766,54 @@ fn variables_in_force_fixes_and_2d_paddle() {
     assert_eq!(xu.len(), 4);
     assert!(xu[h.atom(3)] > 1.5 && xu[h.atom(3)] < x[0].max(1.501));
 }
+
+/// tests/decks/fixes/in.movevar: fix move variable with an equal-style displacement and
+/// velocity in x, an atom-style velocity only in y (x += dt·v), NVE under addforce in z.
+#[test]
+fn move_variable() {
+    let mut h = H::new(
+        &["units si", "atom_style sph", "boundary f f f"],
+        [0.0; 3],
+        [10.0; 3],
+        1,
+        &[(1, [2.0, 3.0, 4.0]), (1, [5.0, 5.0, 5.0])],
+    );
+    h.cmd("mass 1 2");
+    h.var("dx", "0.5*sin(time)");
+    h.var("vx", "0.5*cos(time)");
+    h.var_style("vy", "atom", "0.1*x");
+    h.cmd("fix mv all move variable v_dx NULL NULL v_vx v_vy NULL");
+    h.cmd("fix g all addforce 0.0 0.0 1.0");
+    h.cmd("timestep 0.1");
+    h.cmd("run 4");
+    // A 2.1947091711543254 3.0829701147705157 4.0400000000000009 0.46053049700144255 0.21477601033306698 0.19999999999999998
+    close3(
+        h.x(1),
+        [2.1947091711543254, 3.0829701147705157, 4.0400000000000009],
+        "x1",
+    );
+    close3(
+        h.v(1),
+        [
+            0.46053049700144255,
+            0.21477601033306698,
+            0.19999999999999998,
+        ],
+        "v1",
+    );
+    // B 5.194709171154325 5.2029701147705154 5.0400000000000009 0.46053049700144255 0.51477601033306708 0.19999999999999998
+    close3(
+        h.x(2),
+        [5.194709171154325, 5.2029701147705154, 5.0400000000000009],
+        "x2",
+    );
+    close3(
+        h.v(2),
+        [
+            0.46053049700144255,
+            0.51477601033306708,
+            0.19999999999999998,
+        ],
+        "v2",
+    );
+}
