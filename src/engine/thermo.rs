@@ -365,6 +365,48 @@ pub fn keyword_value(sim: &mut Sim, name: &str) -> Option<CmdResult<f64>> {
             "Variable evaluation before simulation box is defined",
         )));
     }
+    let uses = |set: &[&str]| {
+        sim.thermo
+            .keywords
+            .iter()
+            .any(|k| set.contains(&k.as_str()))
+    };
+    const T: &[&str] = &["temp", "ke", "etotal", "enthalpy", "econserve"];
+    const P: &[&str] = &[
+        "press", "enthalpy", "pxx", "pyy", "pzz", "pxy", "pxz", "pyz",
+    ];
+    const E: &[&str] = &[
+        "pe",
+        "etotal",
+        "evdwl",
+        "ecoul",
+        "epair",
+        "ebond",
+        "eangle",
+        "edihed",
+        "eimp",
+        "emol",
+        "elong",
+        "etail",
+        "enthalpy",
+        "ecouple",
+        "econserve",
+    ];
+    let need = |what: &str| {
+        Some(Err(CmdError::at(
+            format!("Thermo keyword {name} in variable requires thermo to use/init {what}"),
+            name,
+        )))
+    };
+    if T.contains(&name) && !uses(T) {
+        return need("temperature");
+    }
+    if P.contains(&name) && !uses(P) {
+        return need("press");
+    }
+    if E.contains(&name) && !uses(E) {
+        return need("pe");
+    }
     builtin(sim, name, false)
 }
 
