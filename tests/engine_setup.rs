@@ -241,3 +241,13 @@ fn hcp_diamond_scale_zero_angular() {
 fn sq2_set_image_ramp() {
     same_as_lmp("o4");
 }
+
+/// delete_atoms on a molecular system: compress ignored (warning), `bond yes` removes the bonds
+/// of deleted atoms ("Deleted 2 bonds, new total = 1"); without it the dangling bond stays.
+#[test]
+fn delete_atoms_bonds() {
+    let s = same_as_lmp("delete_b1");
+    has(&s, "Deleted 2 atoms, new total = 10");
+    has(&s, "Deleted 2 bonds, new total = 1");
+    same_as_lmp("delete_b2");
+}

@@ -32,7 +32,14 @@ fn run_in_temp(program: &Path, deck: &str, label: &str) -> PathBuf {
         "{label} failed on {deck}:\n{}\n{}\n--- log tail ---\n{}",
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
-        log.lines().rev().take(15).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n")
+        log.lines()
+            .rev()
+            .take(15)
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
     dir
 }
@@ -60,12 +67,18 @@ fn check_against_reference(run: &Path, reference: &Path, what: &str) {
     compare_logs(&a, &b, &tol, None, &mut rep);
     let names = dump_files(reference);
     for n in &names {
-        let sa = dumpread::read_dump(run.join(n)).unwrap_or_else(|e| panic!("{what}: dump {n}: {e}"));
+        let sa =
+            dumpread::read_dump(run.join(n)).unwrap_or_else(|e| panic!("{what}: dump {n}: {e}"));
         let sb = dumpread::read_dump(reference.join(n)).expect("reference dump");
         compare_dumps(n, &sa, &sb, &tol, false, &mut rep);
     }
     rep.finish();
-    assert!(rep.pass, "{what} differs from the LAMMPS reference in {}:\n{}", reference.display(), rep.render());
+    assert!(
+        rep.pass,
+        "{what} differs from the LAMMPS reference in {}:\n{}",
+        reference.display(),
+        rep.render()
+    );
 }
 
 fn equivalence(deck: &str) {

@@ -167,7 +167,8 @@ impl Atoms {
         self.typ.push(self.typ[src]);
         self.mask.push(self.mask[src]);
         self.image.push(self.image[src]);
-        self.x.push([xs[0] + shift[0], xs[1] + shift[1], xs[2] + shift[2]]);
+        self.x
+            .push([xs[0] + shift[0], xs[1] + shift[1], xs[2] + shift[2]]);
         self.v.push(self.v[src]);
         self.f.push([0.0; 3]);
         self.vest.push(self.vest[src]);

@@ -649,8 +649,9 @@ fn cmd_delete_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             k += 1;
         }
     }
-    // bonds pointing at deleted atoms go with them
-    if !deleted_tags.is_empty() {
+    // with `bond yes`, bonds pointing at deleted atoms go too (LAMMPS keeps them otherwise,
+    // and a later run stops with "Bond atoms missing")
+    if bond_flag && !deleted_tags.is_empty() {
         for b in sim.atoms.bonds.iter_mut() {
             b.retain(|bd| !deleted_tags.contains(&bd.partner));
         }

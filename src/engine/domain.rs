@@ -74,9 +74,10 @@ impl Domain {
         ]
     }
     pub fn nonperiodic_shrink(&self) -> bool {
-        self.boundary
-            .iter()
-            .any(|b| matches!(b[0], Bound::Shrink | Bound::ShrinkMin) || matches!(b[1], Bound::Shrink | Bound::ShrinkMin))
+        self.boundary.iter().any(|b| {
+            matches!(b[0], Bound::Shrink | Bound::ShrinkMin)
+                || matches!(b[1], Bound::Shrink | Bound::ShrinkMin)
+        })
     }
     /// Volume (area in 2D).
     pub fn volume(&self) -> f64 {
@@ -112,7 +113,8 @@ impl Domain {
                     _ => return Err(format!("Unknown boundary keyword: {w}")),
                 };
             }
-            if (self.boundary[d][0] == Bound::Periodic) != (self.boundary[d][1] == Bound::Periodic) {
+            if (self.boundary[d][0] == Bound::Periodic) != (self.boundary[d][1] == Bound::Periodic)
+            {
                 return Err("Both sides of boundary must be periodic".into());
             }
         }

@@ -47,11 +47,40 @@ pub struct CmdEntry {
 
 /// Commands LAMMPS has that dmp does not (yet): named so the error can say exactly that.
 pub const KNOWN_UNSUPPORTED: &[&str] = &[
-    "minimize", "min_style", "min_modify", "read_restart", "write_restart", "restart", "kspace_style",
-    "kspace_modify", "angle_style", "angle_coeff", "dihedral_style", "dihedral_coeff", "improper_style",
-    "improper_coeff", "molecule", "fix_modify_rigid", "rerun", "replicate", "change_box", "velocity_rigid",
-    "create_bonds_template", "read_dump", "write_coeff", "pair_write", "bond_write", "dielectric",
-    "region_modify", "mdi", "plugin", "python", "thermo_modify_yaml", "labelmap", "kim", "fitpod",
+    "minimize",
+    "min_style",
+    "min_modify",
+    "read_restart",
+    "write_restart",
+    "restart",
+    "kspace_style",
+    "kspace_modify",
+    "angle_style",
+    "angle_coeff",
+    "dihedral_style",
+    "dihedral_coeff",
+    "improper_style",
+    "improper_coeff",
+    "molecule",
+    "fix_modify_rigid",
+    "rerun",
+    "replicate",
+    "change_box",
+    "velocity_rigid",
+    "create_bonds_template",
+    "read_dump",
+    "write_coeff",
+    "pair_write",
+    "bond_write",
+    "dielectric",
+    "region_modify",
+    "mdi",
+    "plugin",
+    "python",
+    "thermo_modify_yaml",
+    "labelmap",
+    "kim",
+    "fitpod",
 ];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -280,7 +309,8 @@ impl Sim {
 
     pub fn find_group(&self, name: &str) -> CmdResult<u32> {
         self.groups.bit(name).ok_or_else(|| {
-            let hint = crate::api::suggest(name, self.groups.list()).map(|s| format!("did you mean '{s}'?"));
+            let hint = crate::api::suggest(name, self.groups.list())
+                .map(|s| format!("did you mean '{s}'?"));
             let e = CmdError::at(format!("Could not find group ID {name}"), name);
             match hint {
                 Some(h) => e.hint(h),
@@ -304,7 +334,11 @@ impl Sim {
     }
 
     /// Run `f` with fix `k` taken out of the list (so it can borrow the Sim mutably).
-    pub fn with_fix<R>(&mut self, k: usize, f: impl FnOnce(&mut dyn Fix, &mut Sim) -> R) -> Option<R> {
+    pub fn with_fix<R>(
+        &mut self,
+        k: usize,
+        f: impl FnOnce(&mut dyn Fix, &mut Sim) -> R,
+    ) -> Option<R> {
         let mut fx = self.fixes.get_mut(k)?.take()?;
         let r = f(fx.as_mut(), self);
         self.fixes[k] = Some(fx);
@@ -385,7 +419,12 @@ pub fn parse_i64(word: &str) -> CmdResult<i64> {
 
 pub fn parse_usize(word: &str) -> CmdResult<usize> {
     let v = parse_i64(word)?;
-    usize::try_from(v).map_err(|_| CmdError::at(format!("Expected a non-negative integer instead of '{word}'"), word))
+    usize::try_from(v).map_err(|_| {
+        CmdError::at(
+            format!("Expected a non-negative integer instead of '{word}'"),
+            word,
+        )
+    })
 }
 
 /// Parse a yes/no keyword value.
@@ -528,7 +567,10 @@ impl EvalEnv for Sim {
     }
     fn compute_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
         let k = self.find_compute(id).ok_or_else(|| {
-            CmdError::at(format!("Variable formula compute ID {id} does not exist"), id)
+            CmdError::at(
+                format!("Variable formula compute ID {id} does not exist"),
+                id,
+            )
         })?;
         self.with_compute(k, |c, sim| match index {
             None => c.scalar(sim),
@@ -537,9 +579,9 @@ impl EvalEnv for Sim {
         .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
     }
     fn fix_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
-        let k = self
-            .find_fix(id)
-            .ok_or_else(|| CmdError::at(format!("Variable formula fix ID {id} does not exist"), id))?;
+        let k = self.find_fix(id).ok_or_else(|| {
+            CmdError::at(format!("Variable formula fix ID {id} does not exist"), id)
+        })?;
         let r = self.with_fix(k, |f, sim| match index {
             None => f.scalar(sim),
             Some(i) => f.vector(sim, i),
@@ -581,19 +623,24 @@ impl EvalEnv for Sim {
     }
     fn compute_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
         let k = self.find_compute(id).ok_or_else(|| {
-            CmdError::at(format!("Variable formula compute ID {id} does not exist"), id)
+            CmdError::at(
+                format!("Variable formula compute ID {id} does not exist"),
+                id,
+            )
         })?;
         self.with_compute(k, |c, sim| c.peratom(sim, index))
             .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
     }
     fn compute_is_peratom(&mut self, id: &str) -> Option<bool> {
         let k = self.find_compute(id)?;
-        self.computes[k].as_ref().map(|c| c.peratom_cols().is_some() && !c.has_scalar() && c.vector_len() == 0)
+        self.computes[k]
+            .as_ref()
+            .map(|c| c.peratom_cols().is_some() && !c.has_scalar() && c.vector_len() == 0)
     }
     fn fix_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
-        let k = self
-            .find_fix(id)
-            .ok_or_else(|| CmdError::at(format!("Variable formula fix ID {id} does not exist"), id))?;
+        let k = self.find_fix(id).ok_or_else(|| {
+            CmdError::at(format!("Variable formula fix ID {id} does not exist"), id)
+        })?;
         self.with_fix(k, |f, sim| f.peratom(sim, index))
             .flatten()
             .ok_or_else(|| CmdError::at(format!("Fix {id} does not calculate per-atom values"), id))
@@ -608,16 +655,31 @@ impl EvalEnv for Sim {
     fn group_mask(&mut self, group: &str) -> CmdResult<Vec<f64>> {
         let bit = self.find_group(group)?;
         Ok((0..self.atoms.nlocal)
-            .map(|i| if self.atoms.mask[i] & bit != 0 { 1.0 } else { 0.0 })
+            .map(|i| {
+                if self.atoms.mask[i] & bit != 0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
             .collect())
     }
     fn region_mask(&mut self, region: &str) -> CmdResult<Vec<f64>> {
         let k = self.find_region(region).ok_or_else(|| {
-            CmdError::at(format!("Region ID {region} in variable formula does not exist"), region)
+            CmdError::at(
+                format!("Region ID {region} in variable formula does not exist"),
+                region,
+            )
         })?;
         let reg = &self.regions[k];
         Ok((0..self.atoms.nlocal)
-            .map(|i| if region::inside(&self.regions, reg, self.atoms.x[i]) { 1.0 } else { 0.0 })
+            .map(|i| {
+                if region::inside(&self.regions, reg, self.atoms.x[i]) {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
             .collect())
     }
     fn feature(&mut self, func: &str, category: &str, name: &str) -> Option<CmdResult<f64>> {
@@ -656,7 +718,9 @@ impl EvalEnv for Sim {
             "rmass_flag" => 0.0,
             "sph_flag" => f64::from(u8::from(self.atoms.style.sph)),
             "bigint" | "tagint" | "imageint" => 8.0,
-            "run_beginstep" if self.laststep > self.firststep || self.in_run => self.beginstep as f64,
+            "run_beginstep" if self.laststep > self.firststep || self.in_run => {
+                self.beginstep as f64
+            }
             "run_endstep" if self.laststep > self.firststep || self.in_run => self.endstep as f64,
             _ => return None,
         })

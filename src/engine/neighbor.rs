@@ -37,7 +37,12 @@ impl NeighList {
         self.neigh.len()
     }
     /// Keep only pairs whose type pair passes `keep` (hybrid sub-lists, LAMMPS skip lists).
-    pub fn filtered(&self, typ: &[usize], keep: &dyn Fn(usize, usize) -> bool, keep_i: &dyn Fn(usize) -> bool) -> NeighList {
+    pub fn filtered(
+        &self,
+        typ: &[usize],
+        keep: &dyn Fn(usize, usize) -> bool,
+        keep_i: &dyn Fn(usize) -> bool,
+    ) -> NeighList {
         let mut out = NeighList {
             full: self.full,
             skip_type: Vec::new(),
@@ -194,7 +199,11 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
     let reach: [isize; 3] = [
         (p.cutneighmax * bins.inv[0]).ceil() as isize,
         (p.cutneighmax * bins.inv[1]).ceil() as isize,
-        if dim2 { 0 } else { (p.cutneighmax * bins.inv[2]).ceil() as isize },
+        if dim2 {
+            0
+        } else {
+            (p.cutneighmax * bins.inv[2]).ceil() as isize
+        },
     ];
     let prd = domain.prd();
     let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
@@ -251,7 +260,8 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
             j > i
         } else {
             let (xi, xj) = (atoms.x[i], atoms.x[j]);
-            xj[2] > xi[2] || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
+            xj[2] > xi[2]
+                || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
         }
     };
     let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {

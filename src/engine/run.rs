@@ -22,7 +22,8 @@ fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
     let mut i = 1;
     while i < args.len() {
         let need = |k: usize| -> CmdResult<&String> {
-            args.get(k).ok_or_else(|| illegal("run", &format!("missing value after {}", args[k - 1])))
+            args.get(k)
+                .ok_or_else(|| illegal("run", &format!("missing value after {}", args[k - 1])))
         };
         match args[i].as_str() {
             "upto" => {
@@ -68,7 +69,9 @@ fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
     };
     if let Some(s) = start {
         if s < 0 || s as u64 > sim.ntimestep {
-            return Err(CmdError::new("Run command start value is after start of run"));
+            return Err(CmdError::new(
+                "Run command start value is after start of run",
+            ));
         }
     }
     if let Some(s) = stop {
@@ -172,7 +175,11 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     nb.cutneighmax = 0.0;
     for i in 1..=nt {
         for j in 1..=nt {
-            let c = if sim.pair.is_some() { sim.cutforce[i][j] + skin } else { 0.0 };
+            let c = if sim.pair.is_some() {
+                sim.cutforce[i][j] + skin
+            } else {
+                0.0
+            };
             nb.cutneighsq[i][j] = c * c;
             nb.cutneighmax = nb.cutneighmax.max(c);
         }
@@ -198,7 +205,11 @@ pub fn init(sim: &mut Sim) -> CmdResult {
         sim.print("WARNING: No fixes with time integration, atoms won't move\n");
     }
     if sim.pair.is_some() {
-        let pname = sim.pair.as_ref().map(|p| p.name().to_string()).unwrap_or_default();
+        let pname = sim
+            .pair
+            .as_ref()
+            .map(|p| p.name().to_string())
+            .unwrap_or_default();
         let n = &sim.neighbor;
         sim.print(&format!(
             "Neighbor list info ...\n  update: every = {} steps, delay = {} steps, check = {}\n  max neighbors/atom: 2000, page size: 100000\n  master list distance cutoff = {}\n  ghost atom cutoff = {}\n  (1) pair {pname}, perpetual\n      attributes: half, newton on\n",
@@ -360,9 +371,15 @@ fn force_clear(sim: &mut Sim) {
     }
 }
 
-fn hook_all(sim: &mut Sim, mask: u32, f: fn(&mut dyn super::fix::api::Fix, &mut Sim) -> CmdResult) -> CmdResult {
+fn hook_all(
+    sim: &mut Sim,
+    mask: u32,
+    f: fn(&mut dyn super::fix::api::Fix, &mut Sim) -> CmdResult,
+) -> CmdResult {
     for k in 0..sim.fixes.len() {
-        let uses = sim.fixes[k].as_ref().is_some_and(|fx| fx.hooks() & mask != 0);
+        let uses = sim.fixes[k]
+            .as_ref()
+            .is_some_and(|fx| fx.hooks() & mask != 0);
         if uses {
             if let Some(Err(e)) = sim.with_fix(k, |fx, s| f(fx, s)) {
                 return Err(e);
@@ -440,7 +457,12 @@ pub fn memory_mb(sim: &Sim) -> f64 {
     let per_atom = 8 * (3 * 4 + 6) + 8 * 4 + 24;
     let bytes = a.nall() * per_atom
         + sim.neighbor.lists.half.neigh.len() * 4
-        + sim.neighbor.lists.full.as_ref().map_or(0, |l| l.neigh.len() * 4)
+        + sim
+            .neighbor
+            .lists
+            .full
+            .as_ref()
+            .map_or(0, |l| l.neigh.len() * 4)
         + a.nall() * 8 * 2;
     bytes as f64 / 1024.0 / 1024.0
 }
@@ -526,9 +548,9 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
 /// end_of_step hooks of fixes whose nevery divides the step.
 pub fn end_of_step(sim: &mut Sim) -> CmdResult {
     for k in 0..sim.fixes.len() {
-        let due = sim.fixes[k]
-            .as_ref()
-            .is_some_and(|f| f.hooks() & hook::END_OF_STEP != 0 && f.nevery() > 0 && sim.ntimestep % f.nevery() == 0);
+        let due = sim.fixes[k].as_ref().is_some_and(|f| {
+            f.hooks() & hook::END_OF_STEP != 0 && f.nevery() > 0 && sim.ntimestep % f.nevery() == 0
+        });
         if due {
             if let Some(Err(e)) = sim.with_fix(k, |f, s| f.end_of_step(s)) {
                 return Err(e);
@@ -542,10 +564,9 @@ fn first_non_finite(sim: &Sim) -> Option<i64> {
     use rayon::prelude::*;
     let a = &sim.atoms;
     let n = a.nlocal;
-    let bad = (0..n)
-        .into_par_iter()
-        .with_min_len(4096)
-        .find_first(|&i| !(a.x[i].iter().all(|v| v.is_finite()) && a.v[i].iter().all(|v| v.is_finite())))?;
+    let bad = (0..n).into_par_iter().with_min_len(4096).find_first(|&i| {
+        !(a.x[i].iter().all(|v| v.is_finite()) && a.v[i].iter().all(|v| v.is_finite()))
+    })?;
     Some(a.tag[bad])
 }
 
@@ -565,13 +586,28 @@ fn finish(sim: &mut Sim, wall: f64, nsteps: u64, post: bool) {
     if matches!(sim.units.name, "lj" | "real" | "metal") && wall > 0.0 {
         let tps = nsteps as f64 / wall;
         let per_day = 86400.0 * tps * sim.dt;
-        let unit = if sim.units.name == "lj" { "tau/day" } else { "ns/day" };
-        let per_day = if sim.units.name == "lj" { per_day } else { per_day * 1e-6 };
+        let unit = if sim.units.name == "lj" {
+            "tau/day"
+        } else {
+            "ns/day"
+        };
+        let per_day = if sim.units.name == "lj" {
+            per_day
+        } else {
+            per_day * 1e-6
+        };
         let asps = tps * natoms as f64;
-        let (v, u) = if asps > 1e6 { (asps / 1e6, "Matom-step/s") } else { (asps / 1e3, "katom-step/s") };
+        let (v, u) = if asps > 1e6 {
+            (asps / 1e6, "Matom-step/s")
+        } else {
+            (asps / 1e3, "katom-step/s")
+        };
         s += &format!("Performance: {per_day:.3} {unit}, {tps:.3} timesteps/s, {v:.3} {u}\n");
     }
-    s += &format!("100.0% CPU use with 1 MPI tasks x {} OpenMP threads\n\n", sim.nthreads);
+    s += &format!(
+        "100.0% CPU use with 1 MPI tasks x {} OpenMP threads\n\n",
+        sim.nthreads
+    );
     s += "MPI task timing breakdown:\nSection |  min time  |  avg time  |  max time  |%varavg| %total\n---------------------------------------------------------------\n";
     let mut sum = 0.0;
     for (k, name) in STAGE_NAMES.iter().enumerate() {
@@ -594,10 +630,15 @@ fn finish(sim: &mut Sim, wall: f64, nsteps: u64, post: bool) {
     s += &format!(
         "Other   |            | {:<10} |            |       | {:>5.2}\n\n",
         crate::format::fmt_g(other, 4),
-        if wall > 0.0 { 100.0 * other / wall } else { 0.0 }
+        if wall > 0.0 {
+            100.0 * other / wall
+        } else {
+            0.0
+        }
     );
     let nghost = sim.atoms.nghost();
-    let nneigh = sim.neighbor.lists.half.total() + sim.neighbor.lists.full.as_ref().map_or(0, |l| l.total());
+    let nneigh =
+        sim.neighbor.lists.half.total() + sim.neighbor.lists.full.as_ref().map_or(0, |l| l.total());
     for (label, v) in [("Nlocal", natoms), ("Nghost", nghost), ("Neighs", nneigh)] {
         s += &format!(
             "{:<8}{:>14} ave {:>14} max {:>14} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n",

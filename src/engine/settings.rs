@@ -10,7 +10,10 @@ pub static ATOM_STYLES: &[(&str, &str)] = &[
     ("meso", "old USER-SPH name of atom_style sph"),
     ("atomic", "point particles"),
     ("bond", "molecular: molecule ID and bonds"),
-    ("molecular", "molecule ID, bonds (angles etc. not used by dmp)"),
+    (
+        "molecular",
+        "molecule ID, bonds (angles etc. not used by dmp)",
+    ),
     ("hybrid", "union of sub-styles, e.g. hybrid sph bond"),
 ];
 
@@ -19,11 +22,16 @@ fn cmd_units(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
         return Err(illegal("units", "expected one unit style"));
     }
     if sim.domain.box_exist {
-        return Err(CmdError::new("Units command after simulation box is defined"));
+        return Err(CmdError::new(
+            "Units command after simulation box is defined",
+        ));
     }
     let u = super::units::Units::lookup(&args[0]).ok_or_else(|| {
-        CmdError::at(format!("Illegal units command: unknown style {}", args[0]), &args[0])
-            .hint("dmp supports lj, si, cgs, micro, nano, metal, real")
+        CmdError::at(
+            format!("Illegal units command: unknown style {}", args[0]),
+            &args[0],
+        )
+        .hint("dmp supports lj, si, cgs, micro, nano, metal, real")
     })?;
     sim.units = u;
     sim.units_set = true;
@@ -40,7 +48,9 @@ fn cmd_dimension(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResul
         return Err(illegal("dimension", "expected 2 or 3"));
     }
     if sim.domain.box_exist {
-        return Err(CmdError::new("Dimension command after simulation box is defined"));
+        return Err(CmdError::new(
+            "Dimension command after simulation box is defined",
+        ));
     }
     sim.domain.dimension = match args[0].as_str() {
         "2" => 2,
@@ -52,7 +62,9 @@ fn cmd_dimension(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResul
 
 fn cmd_boundary(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
     if sim.domain.box_exist {
-        return Err(CmdError::new("Boundary command after simulation box is defined"));
+        return Err(CmdError::new(
+            "Boundary command after simulation box is defined",
+        ));
     }
     sim.domain.set_boundary(args).map_err(CmdError::new)
 }
@@ -63,7 +75,9 @@ pub fn set_atom_style(sim: &mut Sim, args: &[String]) -> CmdResult {
         return Err(illegal("atom_style", "expected a style"));
     }
     if sim.domain.box_exist {
-        return Err(CmdError::new("Atom_style command after simulation box is defined"));
+        return Err(CmdError::new(
+            "Atom_style command after simulation box is defined",
+        ));
     }
     let subs: Vec<String> = if args[0] == "hybrid" {
         if args.len() < 2 {
@@ -80,7 +94,11 @@ pub fn set_atom_style(sim: &mut Sim, args: &[String]) -> CmdResult {
         vec![args[0].clone()]
     };
     let mut fl = super::atoms::StyleFlags {
-        name: if args[0] == "hybrid" { "hybrid".into() } else { canonical_atom_style(&args[0]).into() },
+        name: if args[0] == "hybrid" {
+            "hybrid".into()
+        } else {
+            canonical_atom_style(&args[0]).into()
+        },
         ..Default::default()
     };
     for s in &subs {
@@ -157,7 +175,10 @@ fn cmd_reset_timestep(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> Cmd
             time = Some(parse_f64(&args[i + 1])?);
             i += 2;
         } else {
-            return Err(CmdError::at(format!("Illegal reset_timestep keyword {}", args[i]), &args[i]));
+            return Err(CmdError::at(
+                format!("Illegal reset_timestep keyword {}", args[i]),
+                &args[i],
+            ));
         }
     }
     sim.ntimestep = n as u64;
@@ -207,7 +228,10 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
     let mut i = 0;
     let need = |i: usize, n: usize| -> CmdResult {
         if i + n > args.len() {
-            Err(illegal("neigh_modify", &format!("missing value after {}", args[i])))
+            Err(illegal(
+                "neigh_modify",
+                &format!("missing value after {}", args[i]),
+            ))
         } else {
             Ok(())
         }
@@ -246,7 +270,10 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
             }
             "include" => {
                 need(i, 2)?;
-                sim.note_once("neigh_include", "neigh_modify include is accepted and ignored (all atoms are listed)");
+                sim.note_once(
+                    "neigh_include",
+                    "neigh_modify include is accepted and ignored (all atoms are listed)",
+                );
                 i += 2;
             }
             "exclude" => {
@@ -285,7 +312,12 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
                         sim.neigh.exclude_mol_inter.clear();
                         i += 2;
                     }
-                    w => return Err(CmdError::at(format!("Illegal neigh_modify exclude style {w}"), w)),
+                    w => {
+                        return Err(CmdError::at(
+                            format!("Illegal neigh_modify exclude style {w}"),
+                            w,
+                        ))
+                    }
                 }
             }
             _ => return Err(CmdError::at(format!("Illegal neigh_modify keyword {k}"), k)),
@@ -319,11 +351,18 @@ fn cmd_atom_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRes
         match args[i].as_str() {
             "map" if i + 1 < args.len() => {
                 if sim.domain.box_exist {
-                    return Err(CmdError::new("Atom_modify map command after simulation box is defined"));
+                    return Err(CmdError::new(
+                        "Atom_modify map command after simulation box is defined",
+                    ));
                 }
                 match args[i + 1].as_str() {
                     "array" | "hash" | "yes" => sim.atoms.map_user = true,
-                    w => return Err(CmdError::at(format!("Illegal atom_modify map value {w}"), w)),
+                    w => {
+                        return Err(CmdError::at(
+                            format!("Illegal atom_modify map value {w}"),
+                            w,
+                        ))
+                    }
                 }
                 i += 2;
             }
@@ -351,8 +390,18 @@ fn cmd_newton(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
         return Err(illegal("newton", "expected on|off [on|off]"));
     }
     let p = parse_bool(&args[0])?;
-    let b = if args.len() == 2 { parse_bool(&args[1])? } else { p };
-    let nv = |x| if x { super::Newton::On } else { super::Newton::Off };
+    let b = if args.len() == 2 {
+        parse_bool(&args[1])?
+    } else {
+        p
+    };
+    let nv = |x| {
+        if x {
+            super::Newton::On
+        } else {
+            super::Newton::Off
+        }
+    };
     sim.newton_pair = nv(p);
     sim.newton_bond = nv(b);
     Ok(())
@@ -429,12 +478,15 @@ fn cmd_pair_coeff(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
 
 fn cmd_pair_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
     if sim.pair.is_none() {
-        return Err(CmdError::new("Pair_modify command before pair_style is defined"));
+        return Err(CmdError::new(
+            "Pair_modify command before pair_style is defined",
+        ));
     }
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
-            "mix" | "shift" | "table" | "tail" | "compute" | "nofdotr" | "special" | "compute/tally" => {
+            "mix" | "shift" | "table" | "tail" | "compute" | "nofdotr" | "special"
+            | "compute/tally" => {
                 i += 2;
             }
             "pair" => i += 2,
@@ -448,7 +500,20 @@ fn cmd_pair_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRes
 pub fn is_atom_keyword(name: &str) -> bool {
     matches!(
         name,
-        "id" | "mass" | "type" | "mol" | "x" | "y" | "z" | "vx" | "vy" | "vz" | "fx" | "fy" | "fz" | "q" | "radius"
+        "id" | "mass"
+            | "type"
+            | "mol"
+            | "x"
+            | "y"
+            | "z"
+            | "vx"
+            | "vy"
+            | "vz"
+            | "fx"
+            | "fy"
+            | "fz"
+            | "q"
+            | "radius"
     )
 }
 
@@ -474,24 +539,104 @@ pub fn atom_value(sim: &Sim, name: &str, i: usize) -> f64 {
 }
 
 pub static COMMANDS: &[CmdEntry] = &[
-    CmdEntry { name: "units", run: cmd_units, doc: "unit style: lj (default), si, cgs, micro, nano, metal, real" },
-    CmdEntry { name: "dimension", run: cmd_dimension, doc: "2 or 3 (default 3)" },
-    CmdEntry { name: "boundary", run: cmd_boundary, doc: "p f s m per box side" },
-    CmdEntry { name: "atom_style", run: cmd_atom_style, doc: "sph, bond, hybrid sph bond, atomic (meso accepted)" },
-    CmdEntry { name: "timestep", run: cmd_timestep, doc: "set the timestep size" },
-    CmdEntry { name: "reset_timestep", run: cmd_reset_timestep, doc: "set the current step number" },
-    CmdEntry { name: "mass", run: cmd_mass, doc: "per-type mass: mass I value (ranges allowed)" },
-    CmdEntry { name: "neighbor", run: cmd_neighbor, doc: "neighbor skin and style" },
-    CmdEntry { name: "neigh_modify", run: cmd_neigh_modify, doc: "every, delay, check, once, exclude ..." },
-    CmdEntry { name: "comm_modify", run: cmd_comm_modify, doc: "vel yes / cutoff (ghosts always carry vest, rho, esph)" },
-    CmdEntry { name: "atom_modify", run: cmd_atom_modify, doc: "map array|hash, sort Nfreq binsize, first" },
-    CmdEntry { name: "newton", run: cmd_newton, doc: "newton on|off (accepted; results equal up to round-off)" },
-    CmdEntry { name: "processors", run: cmd_processors, doc: "accepted: one process" },
-    CmdEntry { name: "comm_style", run: cmd_comm_style, doc: "accepted: one process" },
-    CmdEntry { name: "balance", run: cmd_balance, doc: "accepted: one process" },
-    CmdEntry { name: "package", run: cmd_package, doc: "accepted: dmp uses its own threads" },
-    CmdEntry { name: "suffix", run: cmd_suffix, doc: "accepted: dmp uses its own kernels" },
-    CmdEntry { name: "pair_style", run: cmd_pair_style, doc: "choose the pair style (see the pair_style list)" },
-    CmdEntry { name: "pair_coeff", run: cmd_pair_coeff, doc: "pair coefficients with * and i*j ranges" },
-    CmdEntry { name: "pair_modify", run: cmd_pair_modify, doc: "accepted (mix, shift ...)" },
+    CmdEntry {
+        name: "units",
+        run: cmd_units,
+        doc: "unit style: lj (default), si, cgs, micro, nano, metal, real",
+    },
+    CmdEntry {
+        name: "dimension",
+        run: cmd_dimension,
+        doc: "2 or 3 (default 3)",
+    },
+    CmdEntry {
+        name: "boundary",
+        run: cmd_boundary,
+        doc: "p f s m per box side",
+    },
+    CmdEntry {
+        name: "atom_style",
+        run: cmd_atom_style,
+        doc: "sph, bond, hybrid sph bond, atomic (meso accepted)",
+    },
+    CmdEntry {
+        name: "timestep",
+        run: cmd_timestep,
+        doc: "set the timestep size",
+    },
+    CmdEntry {
+        name: "reset_timestep",
+        run: cmd_reset_timestep,
+        doc: "set the current step number",
+    },
+    CmdEntry {
+        name: "mass",
+        run: cmd_mass,
+        doc: "per-type mass: mass I value (ranges allowed)",
+    },
+    CmdEntry {
+        name: "neighbor",
+        run: cmd_neighbor,
+        doc: "neighbor skin and style",
+    },
+    CmdEntry {
+        name: "neigh_modify",
+        run: cmd_neigh_modify,
+        doc: "every, delay, check, once, exclude ...",
+    },
+    CmdEntry {
+        name: "comm_modify",
+        run: cmd_comm_modify,
+        doc: "vel yes / cutoff (ghosts always carry vest, rho, esph)",
+    },
+    CmdEntry {
+        name: "atom_modify",
+        run: cmd_atom_modify,
+        doc: "map array|hash, sort Nfreq binsize, first",
+    },
+    CmdEntry {
+        name: "newton",
+        run: cmd_newton,
+        doc: "newton on|off (accepted; results equal up to round-off)",
+    },
+    CmdEntry {
+        name: "processors",
+        run: cmd_processors,
+        doc: "accepted: one process",
+    },
+    CmdEntry {
+        name: "comm_style",
+        run: cmd_comm_style,
+        doc: "accepted: one process",
+    },
+    CmdEntry {
+        name: "balance",
+        run: cmd_balance,
+        doc: "accepted: one process",
+    },
+    CmdEntry {
+        name: "package",
+        run: cmd_package,
+        doc: "accepted: dmp uses its own threads",
+    },
+    CmdEntry {
+        name: "suffix",
+        run: cmd_suffix,
+        doc: "accepted: dmp uses its own kernels",
+    },
+    CmdEntry {
+        name: "pair_style",
+        run: cmd_pair_style,
+        doc: "choose the pair style (see the pair_style list)",
+    },
+    CmdEntry {
+        name: "pair_coeff",
+        run: cmd_pair_coeff,
+        doc: "pair coefficients with * and i*j ranges",
+    },
+    CmdEntry {
+        name: "pair_modify",
+        run: cmd_pair_modify,
+        doc: "accepted (mix, shift ...)",
+    },
 ];

@@ -176,6 +176,9 @@ impl FixAveAtom {
 
 impl Fix for FixAveAtom {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, false)
+    }
     fn hooks(&self) -> u32 {
         hook::END_OF_STEP | hook::SETUP
     }

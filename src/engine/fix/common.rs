@@ -182,32 +182,28 @@ pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {
     }
 }
 
-/// `fix_modify ID energy yes|no` (and `virial`) for fixes that contribute energy.
-pub fn modify_energy(args: &[String], flag: &mut bool, supported: bool) -> CmdResult<bool> {
-    match args.first().map(String::as_str) {
-        Some("energy") => {
-            let w = args.get(1).ok_or_else(|| {
-                CmdError::new("Illegal fix_modify command: missing value for energy")
-            })?;
-            let v = crate::engine::parse_bool(w)?;
-            if v && !supported {
-                return Err(CmdError::at(
-                    "Illegal fix_modify command: fix does not support energy yes",
-                    w,
-                ));
-            }
-            *flag = v;
-            Ok(true)
-        }
-        Some("virial") => {
-            let w = args.get(1).ok_or_else(|| {
-                CmdError::new("Illegal fix_modify command: missing value for virial")
-            })?;
-            crate::engine::parse_bool(w)?;
-            Ok(true)
-        }
-        _ => Ok(false),
+/// `fix_modify ID energy|virial yes|no`: `yes` is an error for a fix that does not
+/// contribute (LAMMPS: "Fix ID style does not support fix_modify energy command").
+pub fn modify_energy(args: &[String], b: &mut FixBase, energy: bool, virial: bool) -> CmdResult<bool> {
+    let kw = match args.first().map(String::as_str) {
+        Some(k @ ("energy" | "virial")) => k,
+        _ => return Ok(false),
+    };
+    let w = args
+        .get(1)
+        .ok_or_else(|| CmdError::new(format!("Illegal fix_modify command: missing value for {kw}")))?;
+    let v = crate::engine::parse_bool(w)?;
+    let supported = if kw == "energy" { energy } else { virial };
+    if v && !supported {
+        return Err(CmdError::at(
+            format!("Fix {} {} does not support fix_modify {kw} command", b.id, b.style),
+            &args[0],
+        ));
     }
+    if kw == "energy" {
+        b.energy_flag = v;
+    }
+    Ok(true)
 }
 
 /// Scale factors for `units lattice|box` (lattice default).

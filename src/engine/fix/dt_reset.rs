@@ -162,6 +162,9 @@ impl FixDtReset {
 
 impl Fix for FixDtReset {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, false)
+    }
     fn hooks(&self) -> u32 {
         hook::END_OF_STEP | hook::SETUP
     }

@@ -15,9 +15,6 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
     if !args.is_empty() {
         return Err(illegal("enforce2d", "it takes no arguments", args.first()));
     }
-    if sim.domain.dimension == 3 {
-        return Err(CmdError::new("Cannot use fix enforce2d with 3d simulation"));
-    }
     Ok(Box::new(FixEnforce2d {
         b: base(sim, id, group, "enforce2d")?,
     }))
@@ -25,6 +22,9 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 
 impl Fix for FixEnforce2d {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, false)
+    }
     fn hooks(&self) -> u32 {
         hook::POST_FORCE | hook::SETUP
     }

@@ -196,6 +196,6 @@ impl Fix for FixGravity {
         }
     }
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b.energy_flag, true)
+        super::common::modify_energy(args, &mut self.b, true, false)
     }
 }

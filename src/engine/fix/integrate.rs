@@ -23,9 +23,17 @@ pub struct FixSph {
     dtf: f64,
 }
 
-pub fn create_sph(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
+pub fn create_sph(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Fix>> {
     if !args.is_empty() {
-        return Err(CmdError::at("Illegal fix sph command: it takes no arguments", &args[0]));
+        return Err(CmdError::at(
+            "Illegal fix sph command: it takes no arguments",
+            &args[0],
+        ));
     }
     if !sim.atoms.style.sph {
         return Err(CmdError::new(
@@ -194,9 +202,17 @@ pub struct FixNve {
     dtf: f64,
 }
 
-pub fn create_nve(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
+pub fn create_nve(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Fix>> {
     if !args.is_empty() {
-        return Err(CmdError::at("Illegal fix nve command: it takes no arguments", &args[0]));
+        return Err(CmdError::at(
+            "Illegal fix nve command: it takes no arguments",
+            &args[0],
+        ));
     }
     Ok(Box::new(FixNve {
         b: base(sim, id, group, "nve")?,

@@ -151,15 +151,20 @@ fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
     sim.find_group(group)?;
     let Some(entry) = REGISTRY.iter().find(|e| e.name == style) else {
         let e = CmdError::at(format!("Unrecognized fix style '{}'", args[2]), &args[2]);
-        return Err(match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
-            Some(s) => e.hint(format!("did you mean '{s}'?")),
-            None => e.hint("see `dmp styles` for the supported fixes"),
-        });
+        return Err(
+            match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
+                Some(s) => e.hint(format!("did you mean '{s}'?")),
+                None => e.hint("see `dmp styles` for the supported fixes"),
+            },
+        );
     };
     let fix = (entry.create)(sim, id, group, &args[3..])?;
     match sim.find_fix(id) {
         Some(k) => {
-            let old = sim.fixes[k].as_ref().map(|f| f.style().to_string()).unwrap_or_default();
+            let old = sim.fixes[k]
+                .as_ref()
+                .map(|f| f.style().to_string())
+                .unwrap_or_default();
             if old != fix.style() {
                 return Err(CmdError::at(
                     format!("Replacing a fix, but new style != old style ({old})"),
@@ -182,22 +187,34 @@ fn cmd_unfix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult
             sim.fixes.remove(k);
             Ok(())
         }
-        None => Err(CmdError::at(format!("Could not find fix ID {} to delete", args[0]), &args[0])),
+        None => Err(CmdError::at(
+            format!("Could not find fix ID {} to delete", args[0]),
+            &args[0],
+        )),
     }
 }
 
 fn cmd_fix_modify(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
     if args.len() < 3 {
-        return Err(super::illegal("fix_modify", "expected: fix_modify ID keyword value"));
+        return Err(super::illegal(
+            "fix_modify",
+            "expected: fix_modify ID keyword value",
+        ));
     }
-    let k = sim
-        .find_fix(&args[0])
-        .ok_or_else(|| CmdError::at(format!("Could not find fix_modify ID {}", args[0]), &args[0]))?;
+    let k = sim.find_fix(&args[0]).ok_or_else(|| {
+        CmdError::at(
+            format!("Could not find fix_modify ID {}", args[0]),
+            &args[0],
+        )
+    })?;
     let fx = sim.fixes[k].as_mut().expect("fix present");
     if fx.modify_param(&args[1..])? {
         return Ok(());
     }
-    Err(CmdError::at(format!("Illegal fix_modify keyword {}", args[1]), &args[1]))
+    Err(CmdError::at(
+        format!("Illegal fix_modify keyword {}", args[1]),
+        &args[1],
+    ))
 }
 
 pub static COMMANDS: &[CmdEntry] = &[

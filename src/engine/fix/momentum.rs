@@ -146,6 +146,9 @@ fn omega(inertia: [[f64; 3]; 3], l: V3) -> V3 {
 
 impl Fix for FixMomentum {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, false)
+    }
     fn hooks(&self) -> u32 {
         hook::END_OF_STEP
     }

@@ -216,6 +216,9 @@ impl FixMove {
 
 impl Fix for FixMove {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, false)
+    }
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
     }

@@ -107,6 +107,9 @@ impl FixPrint {
 
 impl Fix for FixPrint {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, false)
+    }
     fn hooks(&self) -> u32 {
         hook::END_OF_STEP | hook::SETUP
     }

@@ -494,6 +494,9 @@ impl FixRigid {
 
 impl Fix for FixRigid {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, true)
+    }
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE | hook::SETUP
     }

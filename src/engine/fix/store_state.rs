@@ -263,6 +263,9 @@ fn mol_com(sim: &Sim) -> HashMap<i64, [f64; 3]> {
 
 impl Fix for FixStoreState {
     base_methods!();
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        super::common::modify_energy(args, &mut self.b, false, false)
+    }
     fn hooks(&self) -> u32 {
         let mut h = hook::SETUP;
         if self.nevery > 0 {

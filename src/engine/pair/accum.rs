@@ -68,7 +68,11 @@ where
     K: Fn(usize, u32, &Read, &mut Acc) + Sync,
 {
     let nall = atoms.nall();
-    let nthreads = if list.total() < 20_000 { 1 } else { nthreads.max(1) };
+    let nthreads = if list.total() < 20_000 {
+        1
+    } else {
+        nthreads.max(1)
+    };
     let mut main = Acc {
         f: std::mem::take(&mut atoms.f),
         drho: std::mem::take(&mut atoms.drho),

@@ -25,7 +25,14 @@ pub trait PairStyle: Send {
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult;
     /// `pair_coeff I J args...` with I, J already expanded to ranges (1-based, inclusive) and
     /// swapped so that the I range is the lower one, as LAMMPS does for numeric I > J.
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult;
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult;
     /// Cutoff of type pair (i, j) at run init; Err if coefficients are missing.
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64>;
     /// Whether coefficients for (i, j) were set explicitly (i <= j).
@@ -49,7 +56,12 @@ pub trait PairStyle: Send {
 
 /// Expand a type bound `*`, `n*`, `*n`, `m*n` or `n` into an inclusive range within 1..=n.
 pub fn bounds(word: &str, nmax: usize) -> CmdResult<(usize, usize)> {
-    let bad = || crate::api::CmdError::at(format!("Numeric index {word} is out of bounds (1-{nmax})"), word);
+    let bad = || {
+        crate::api::CmdError::at(
+            format!("Numeric index {word} is out of bounds (1-{nmax})"),
+            word,
+        )
+    };
     let parse = |s: &str| -> CmdResult<usize> { s.parse::<usize>().map_err(|_| bad()) };
     let (lo, hi) = if let Some(p) = word.find('*') {
         let (a, b) = (&word[..p], &word[p + 1..]);

@@ -58,10 +58,16 @@ impl PairStyle for Hybrid {
         while i < args.len() {
             let name = &args[i];
             if name.starts_with("hybrid") {
-                return Err(CmdError::at("Pair style hybrid cannot have hybrid as a sub-style", name.as_str()));
+                return Err(CmdError::at(
+                    "Pair style hybrid cannot have hybrid as a sub-style",
+                    name.as_str(),
+                ));
             }
             if name == "none" {
-                return Err(CmdError::at("Pair style hybrid cannot have none as a sub-style", name.as_str()));
+                return Err(CmdError::at(
+                    "Pair style hybrid cannot have none as a sub-style",
+                    name.as_str(),
+                ));
             }
             let mut st = super::create(name)?;
             let mut j = i + 1;
@@ -79,7 +85,14 @@ impl PairStyle for Hybrid {
         self.cache_id = u64::MAX;
         Ok(())
     }
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
         let Some(sub) = args.first() else {
             return Err("Incorrect args for pair coefficients: missing sub-style name".into());
         };
@@ -92,20 +105,35 @@ impl PairStyle for Hybrid {
             }
             return Ok(());
         }
-        let matches: Vec<usize> = (0..self.names.len()).filter(|&k| self.names[k] == *sub).collect();
+        let matches: Vec<usize> = (0..self.names.len())
+            .filter(|&k| self.names[k] == *sub)
+            .collect();
         if matches.is_empty() {
-            let e = CmdError::at(format!("Pair coeff for hybrid has invalid style: {sub}"), sub.as_str());
-            return Err(match crate::api::suggest(sub, self.names.iter().map(|s| s.as_str())) {
-                Some(s) => e.hint(format!("did you mean '{s}'?")),
-                None => e.hint(format!("the hybrid sub-styles are: {}", self.names.join(", "))),
-            });
+            let e = CmdError::at(
+                format!("Pair coeff for hybrid has invalid style: {sub}"),
+                sub.as_str(),
+            );
+            return Err(
+                match crate::api::suggest(sub, self.names.iter().map(|s| s.as_str())) {
+                    Some(s) => e.hint(format!("did you mean '{s}'?")),
+                    None => e.hint(format!(
+                        "the hybrid sub-styles are: {}",
+                        self.names.join(", ")
+                    )),
+                },
+            );
         }
         let (k, rest) = if matches.len() > 1 {
             let idx = args
                 .get(1)
                 .and_then(|w| w.parse::<usize>().ok())
                 .filter(|&n| n >= 1 && n <= matches.len())
-                .ok_or_else(|| CmdError::at(format!("Pair coeff for hybrid has invalid style index for {sub}"), sub.as_str()))?;
+                .ok_or_else(|| {
+                    CmdError::at(
+                        format!("Pair coeff for hybrid has invalid style index for {sub}"),
+                        sub.as_str(),
+                    )
+                })?;
             (matches[idx - 1], &args[2..])
         } else {
             (matches[0], &args[1..])

@@ -47,7 +47,11 @@ mod tests {
         // ∫ W dV = 1 with W = C (1+3q)(1-q)^3; check dW/dr numerically against wfd·r
         let h = 0.7;
         for &dim3 in &[false, true] {
-            let c = if dim3 { 105.0 / (16.0 * std::f64::consts::PI * h * h * h) } else { 5.0 / (std::f64::consts::PI * h * h) };
+            let c = if dim3 {
+                105.0 / (16.0 * std::f64::consts::PI * h * h * h)
+            } else {
+                5.0 / (std::f64::consts::PI * h * h)
+            };
             let w = |r: f64| {
                 let q = r / h;
                 c * (1.0 + 3.0 * q) * (1.0 - q).powi(3)
@@ -56,7 +60,11 @@ mod tests {
             let e = 1e-6;
             let dwdr = (w(r + e) - w(r - e)) / (2.0 * e);
             let wfd = lucy_wfd(h, r * r, dim3);
-            assert!((wfd * r - dwdr).abs() < 1e-6 * dwdr.abs(), "{dim3}: {} vs {dwdr}", wfd * r);
+            assert!(
+                (wfd * r - dwdr).abs() < 1e-6 * dwdr.abs(),
+                "{dim3}: {} vs {dwdr}",
+                wfd * r
+            );
         }
     }
     #[test]

@@ -23,19 +23,77 @@ pub struct PairEntry {
 }
 
 static REGISTRY: &[PairEntry] = &[
-    PairEntry { name: "sph/taitwater", doc: "SPH Tait EOS + Monaghan artificial viscosity", create: || Box::<sph_taitwater::SphTaitwater>::default() },
-    PairEntry { name: "sph/taitwater/morris", doc: "SPH Tait EOS + Morris laminar viscosity", create: || Box::<sph_taitwater_morris::SphTaitwaterMorris>::default() },
-    PairEntry { name: "sph/rhosum", doc: "SPH density by kernel summation (quadric kernel) every N steps", create: || Box::<sph_rhosum::SphRhoSum>::default() },
-    PairEntry { name: "sph/heatconduction", doc: "SPH diffusion of esph (heat or concentration)", create: || Box::<sph_heatconduction::SphHeatConduction>::default() },
-    PairEntry { name: "sph/idealgas", doc: "SPH ideal gas EOS + Monaghan artificial viscosity", create: || Box::<sph_idealgas::SphIdealGas>::default() },
-    PairEntry { name: "soft", doc: "soft cosine repulsion E = A[1+cos(pi r/rc)]", create: || Box::<soft::Soft>::default() },
-    PairEntry { name: "zero", doc: "no interaction; only a cutoff for the neighbor list", create: || Box::<zero::Zero>::default() },
-    PairEntry { name: "hybrid", doc: "one sub-style per type pair", create: || Box::new(hybrid::Hybrid::new(false)) },
-    PairEntry { name: "hybrid/overlay", doc: "several sub-styles per type pair, summed", create: || Box::new(hybrid::Hybrid::new(true)) },
+    PairEntry {
+        name: "sph/taitwater",
+        doc: "SPH Tait EOS + Monaghan artificial viscosity",
+        create: || Box::<sph_taitwater::SphTaitwater>::default(),
+    },
+    PairEntry {
+        name: "sph/taitwater/morris",
+        doc: "SPH Tait EOS + Morris laminar viscosity",
+        create: || Box::<sph_taitwater_morris::SphTaitwaterMorris>::default(),
+    },
+    PairEntry {
+        name: "sph/rhosum",
+        doc: "SPH density by kernel summation (quadric kernel) every N steps",
+        create: || Box::<sph_rhosum::SphRhoSum>::default(),
+    },
+    PairEntry {
+        name: "sph/heatconduction",
+        doc: "SPH diffusion of esph (heat or concentration)",
+        create: || Box::<sph_heatconduction::SphHeatConduction>::default(),
+    },
+    PairEntry {
+        name: "sph/idealgas",
+        doc: "SPH ideal gas EOS + Monaghan artificial viscosity",
+        create: || Box::<sph_idealgas::SphIdealGas>::default(),
+    },
+    PairEntry {
+        name: "soft",
+        doc: "soft cosine repulsion E = A[1+cos(pi r/rc)]",
+        create: || Box::<soft::Soft>::default(),
+    },
+    PairEntry {
+        name: "zero",
+        doc: "no interaction; only a cutoff for the neighbor list",
+        create: || Box::<zero::Zero>::default(),
+    },
+    PairEntry {
+        name: "hybrid",
+        doc: "one sub-style per type pair",
+        create: || Box::new(hybrid::Hybrid::new(false)),
+    },
+    PairEntry {
+        name: "hybrid/overlay",
+        doc: "several sub-styles per type pair, summed",
+        create: || Box::new(hybrid::Hybrid::new(true)),
+    },
 ];
 
 /// Pair styles that exist in LAMMPS but not in dmp (for a precise error).
-const LAMMPS_ONLY: &[&str] = &["lj/cut", "lj/cut/coul/long", "morse", "dpd", "sph/lj", "sdpd/taitwater/isothermal", "table", "yukawa", "gauss", "born", "buck", "eam", "tersoff", "sw", "granular", "gran/hooke", "lj/smooth/linear", "coul/cut", "lj96/cut", "mie/cut", "lj/cut/soft"];
+const LAMMPS_ONLY: &[&str] = &[
+    "lj/cut",
+    "lj/cut/coul/long",
+    "morse",
+    "dpd",
+    "sph/lj",
+    "sdpd/taitwater/isothermal",
+    "table",
+    "yukawa",
+    "gauss",
+    "born",
+    "buck",
+    "eam",
+    "tersoff",
+    "sw",
+    "granular",
+    "gran/hooke",
+    "lj/smooth/linear",
+    "coul/cut",
+    "lj96/cut",
+    "mie/cut",
+    "lj/cut/soft",
+];
 
 pub fn registry() -> &'static [PairEntry] {
     REGISTRY
@@ -46,14 +104,19 @@ pub fn create(name: &str) -> CmdResult<Box<dyn PairStyle>> {
         return Ok((e.create)());
     }
     if LAMMPS_ONLY.contains(&name) {
-        return Err(CmdError::at(format!("pair style '{name}' exists in LAMMPS but is not supported by dmp"), name)
-            .hint("run this deck with `dmp run --engine lammps`"));
+        return Err(CmdError::at(
+            format!("pair style '{name}' exists in LAMMPS but is not supported by dmp"),
+            name,
+        )
+        .hint("run this deck with `dmp run --engine lammps`"));
     }
     let e = CmdError::at(format!("Unrecognized pair style '{name}'"), name);
-    Err(match crate::api::suggest(name, REGISTRY.iter().map(|e| e.name)) {
-        Some(s) => e.hint(format!("did you mean '{s}'?")),
-        None => e.hint("see `dmp styles` for the supported pair styles"),
-    })
+    Err(
+        match crate::api::suggest(name, REGISTRY.iter().map(|e| e.name)) {
+            Some(s) => e.hint(format!("did you mean '{s}'?")),
+            None => e.hint("see `dmp styles` for the supported pair styles"),
+        },
+    )
 }
 
 pub fn is_style_name(name: &str) -> bool {

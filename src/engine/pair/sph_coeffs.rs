@@ -25,7 +25,15 @@ impl PairTable {
         }
     }
     /// Loop i = ilo..ihi, j = max(jlo, i)..jhi as LAMMPS styles do; error if nothing was set.
-    pub fn assign(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, coef: f64, cut: f64) -> CmdResult {
+    pub fn assign(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        coef: f64,
+        cut: f64,
+    ) -> CmdResult {
         let mut count = 0;
         for i in ilo..=ihi {
             for j in jlo.max(i)..=jhi {
@@ -41,10 +49,18 @@ impl PairTable {
         Ok(())
     }
     /// init_one: mirror cut (and coef when `mirror_coef`) to [j][i]; cutsq both ways.
-    pub fn init_one(&mut self, i: usize, j: usize, style: &str, mirror_coef: bool) -> CmdResult<f64> {
+    pub fn init_one(
+        &mut self,
+        i: usize,
+        j: usize,
+        style: &str,
+        mirror_coef: bool,
+    ) -> CmdResult<f64> {
         let (a, b) = (i.min(j), i.max(j));
         if !self.set[a][b] {
-            return Err(CmdError::new(format!("All pair {style} coeffs are not set")));
+            return Err(CmdError::new(format!(
+                "All pair {style} coeffs are not set"
+            )));
         }
         self.cut[b][a] = self.cut[a][b];
         if mirror_coef {

@@ -25,7 +25,14 @@ impl PairStyle for SphHeatConduction {
         self.t = PairTable::new(ntypes);
         Ok(())
     }
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
         let v = args_exact("sph/heatconduction", args, 2)?;
         self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
     }
@@ -36,7 +43,11 @@ impl PairStyle for SphHeatConduction {
         self.t.is_set(i, j)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() { lists.full.as_ref().unwrap_or(&lists.half) } else { &lists.half };
+        let list = if self.full_list() {
+            lists.full.as_ref().unwrap_or(&lists.half)
+        } else {
+            &lists.half
+        };
         let dim3 = env.dimension == 3;
         let t = &self.t;
         pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {

@@ -31,14 +31,24 @@ impl PairStyle for SphIdealGas {
             if a == "dmp_symmetric" {
                 self.symmetric = true;
             } else {
-                return Err(CmdError::at("Illegal number of arguments for pair_style sph/idealgas", a.as_str())
-                    .hint("sph/idealgas takes no arguments (dmp adds the option 'dmp_symmetric')"));
+                return Err(CmdError::at(
+                    "Illegal number of arguments for pair_style sph/idealgas",
+                    a.as_str(),
+                )
+                .hint("sph/idealgas takes no arguments (dmp adds the option 'dmp_symmetric')"));
             }
         }
         self.t = PairTable::new(ntypes);
         Ok(())
     }
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
         let v = args_exact("sph/idealgas", args, 2)?;
         self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
     }
@@ -49,7 +59,11 @@ impl PairStyle for SphIdealGas {
         self.t.is_set(i, j)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() { lists.full.as_ref().unwrap_or(&lists.half) } else { &lists.half };
+        let list = if self.full_list() {
+            lists.full.as_ref().unwrap_or(&lists.half)
+        } else {
+            &lists.half
+        };
         let dim3 = env.dimension == 3;
         let n = atoms.nall();
         self.p.clear();

@@ -31,7 +31,14 @@ impl PairStyle for SphRhoSum {
         self.t = PairTable::new(ntypes);
         Ok(())
     }
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
         let v = args_exact("sph/rhosum", args, 1)?;
         self.t.assign(ilo, ihi, jlo, jhi, 0.0, v[0])
     }
@@ -45,7 +52,11 @@ impl PairStyle for SphRhoSum {
         true
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() { lists.full.as_ref().unwrap_or(&lists.half) } else { &lists.half };
+        let list = if self.full_list() {
+            lists.full.as_ref().unwrap_or(&lists.half)
+        } else {
+            &lists.half
+        };
         if self.nstep == 0 || env.ntimestep % self.nstep != 0 {
             return PairTally::default();
         }

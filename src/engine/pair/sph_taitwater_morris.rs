@@ -28,7 +28,14 @@ impl PairStyle for SphTaitwaterMorris {
         self.tait = TaitTypes::new(ntypes);
         Ok(())
     }
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
         let v = args_exact("sph/taitwater/morris", args, 4)?;
         self.tait.assign(ilo, ihi, v[0], v[1]);
         self.t.assign(ilo, ihi, jlo, jhi, v[2], v[3])
@@ -40,11 +47,16 @@ impl PairStyle for SphTaitwaterMorris {
         self.t.is_set(i, j)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() { lists.full.as_ref().unwrap_or(&lists.half) } else { &lists.half };
+        let list = if self.full_list() {
+            lists.full.as_ref().unwrap_or(&lists.half)
+        } else {
+            &lists.half
+        };
         let dim3 = env.dimension == 3;
         let tait = &self.tait;
         self.p.clear();
-        self.p.extend((0..atoms.nall()).map(|i| tait.p_over_rho2(atoms.typ[i], atoms.rho[i])));
+        self.p
+            .extend((0..atoms.nall()).map(|i| tait.p_over_rho2(atoms.typ[i], atoms.rho[i])));
         let (p, t) = (&self.p, &self.t);
         pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
             let j = (jw & NEIGHMASK) as usize;
@@ -64,7 +76,8 @@ impl PairStyle for SphTaitwaterMorris {
             let mut fvisc = 2.0 * t.coef[it][jt] / (r.rho[i] * r.rho[j]);
             fvisc *= imass * jmass * wfd;
             let fpair = -imass * jmass * (p[i] + p[j]) * wfd;
-            let de = -0.5 * (fpair * dvdr + fvisc * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]));
+            let de = -0.5
+                * (fpair * dvdr + fvisc * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]));
             for d in 0..3 {
                 let fd = del[d] * fpair + vel[d] * fvisc;
                 acc.f[i][d] += fd;

@@ -25,12 +25,22 @@ impl PairStyle for Zero {
         self.cut_global = crate::engine::parse_f64(&args[0])?;
         self.nocoeff = args[1..].iter().any(|a| a == "nocoeff");
         if let Some(bad) = args[1..].iter().find(|a| *a != "nocoeff" && *a != "full") {
-            return Err(CmdError::at(format!("Illegal pair_style zero keyword {bad}"), bad.as_str()));
+            return Err(CmdError::at(
+                format!("Illegal pair_style zero keyword {bad}"),
+                bad.as_str(),
+            ));
         }
         self.t = PairTable::new(ntypes);
         Ok(())
     }
-    fn coeff(&mut self, ilo: usize, ihi: usize, jlo: usize, jhi: usize, args: &[String]) -> CmdResult {
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
         if args.len() > 1 && !self.nocoeff {
             return Err("Incorrect args for pair coefficients: pair zero takes [rc]".into());
         }
