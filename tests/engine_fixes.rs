@@ -817,3 +817,24 @@ fn move_variable() {
         "v2",
     );
 }
+
+/// lmp: `fix_modify v energy yes` on fix viscous → "Fix v viscous does not support fix_modify
+/// energy command"; `energy no` is accepted; enforce2d in 3d is an error at run init only.
+#[test]
+fn fix_modify_energy_and_enforce2d_3d() {
+    let mut h = H::new(
+        &["units si", "atom_style sph"],
+        [0.0; 3],
+        [10.0; 3],
+        1,
+        &[(1, [1.0, 1.0, 1.0])],
+    );
+    h.cmd("mass 1 1");
+    h.cmd("fix v all viscous 1.0");
+    let e = h.try_cmd("fix_modify v energy yes").unwrap_err();
+    assert!(format!("{e:?}").contains("Fix v viscous does not support fix_modify energy command"));
+    h.cmd("fix_modify v energy no");
+    h.cmd("fix e all enforce2d");
+    let e = h.try_cmd("run 0").unwrap_err();
+    assert!(format!("{e:?}").contains("Cannot use fix enforce2d with 3d simulation"));
+}

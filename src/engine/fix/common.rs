@@ -184,19 +184,29 @@ pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {
 
 /// `fix_modify ID energy|virial yes|no`: `yes` is an error for a fix that does not
 /// contribute (LAMMPS: "Fix ID style does not support fix_modify energy command").
-pub fn modify_energy(args: &[String], b: &mut FixBase, energy: bool, virial: bool) -> CmdResult<bool> {
+pub fn modify_energy(
+    args: &[String],
+    b: &mut FixBase,
+    energy: bool,
+    virial: bool,
+) -> CmdResult<bool> {
     let kw = match args.first().map(String::as_str) {
         Some(k @ ("energy" | "virial")) => k,
         _ => return Ok(false),
     };
-    let w = args
-        .get(1)
-        .ok_or_else(|| CmdError::new(format!("Illegal fix_modify command: missing value for {kw}")))?;
+    let w = args.get(1).ok_or_else(|| {
+        CmdError::new(format!(
+            "Illegal fix_modify command: missing value for {kw}"
+        ))
+    })?;
     let v = crate::engine::parse_bool(w)?;
     let supported = if kw == "energy" { energy } else { virial };
     if v && !supported {
         return Err(CmdError::at(
-            format!("Fix {} {} does not support fix_modify {kw} command", b.id, b.style),
+            format!(
+                "Fix {} {} does not support fix_modify {kw} command",
+                b.id, b.style
+            ),
             &args[0],
         ));
     }
