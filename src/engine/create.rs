@@ -538,22 +538,73 @@ fn cmd_delete_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             let b1 = sim.find_group(&args[2])?;
             let b2 = sim.find_group(&args[3])?;
             let c2 = cut * cut;
+            // bins of at least the cutoff; neighbours within ±1 bin (periodic bins wrap)
+            let dom = &sim.domain;
+            let prd = dom.prd();
+            let mut nb = [1usize; 3];
+            for d in 0..3 {
+                if cut > 0.0 {
+                    nb[d] = ((prd[d] / cut).floor() as usize).clamp(1, 1024);
+                }
+            }
+            let bin_of = |x: &V3| -> [usize; 3] {
+                let mut b = [0usize; 3];
+                for d in 0..3 {
+                    let f = ((x[d] - dom.boxlo[d]) / prd[d] * nb[d] as f64).floor();
+                    b[d] = (f.max(0.0) as usize).min(nb[d] - 1);
+                }
+                b
+            };
+            let mut bins: std::collections::HashMap<[usize; 3], Vec<usize>> =
+                std::collections::HashMap::new();
+            for b in 0..n {
+                if sim.atoms.mask[b] & b2 != 0 {
+                    bins.entry(bin_of(&sim.atoms.x[b])).or_default().push(b);
+                }
+            }
             for a in 0..n {
                 if sim.atoms.mask[a] & b1 == 0 {
                     continue;
                 }
-                for b in 0..n {
-                    if b == a || sim.atoms.mask[b] & b2 == 0 || dlist[b] {
-                        continue;
+                let xa = sim.atoms.x[a];
+                let ba = bin_of(&xa);
+                let mut cells = Vec::with_capacity(27);
+                for dz in -1i64..=1 {
+                    for dy in -1i64..=1 {
+                        for dx in -1i64..=1 {
+                            let off = [dx, dy, dz];
+                            let mut c = [0usize; 3];
+                            let mut ok = true;
+                            for d in 0..3 {
+                                let v = ba[d] as i64 + off[d];
+                                let m = nb[d] as i64;
+                                c[d] = if (0..m).contains(&v) {
+                                    v as usize
+                                } else if dom.periodic(d) {
+                                    v.rem_euclid(m) as usize
+                                } else {
+                                    ok = false;
+                                    0
+                                };
+                            }
+                            if ok && !cells.contains(&c) {
+                                cells.push(c);
+                            }
+                        }
                     }
-                    let xa = sim.atoms.x[a];
-                    let xb = sim.atoms.x[b];
-                    let dx =
-                        sim.domain
-                            .minimum_image([xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]]);
-                    if dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < c2 {
-                        dlist[a] = true;
-                        break;
+                }
+                'search: for c in cells {
+                    let Some(list) = bins.get(&c) else { continue };
+                    for &b in list {
+                        if b == a || dlist[b] {
+                            continue;
+                        }
+                        let xb = sim.atoms.x[b];
+                        let dx = dom.minimum_image([xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]]);
+                        if dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < c2 {
+                            dlist[a] = true;
+                            break 'search;
+                        }
                     }
                 }
             }
