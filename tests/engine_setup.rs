@@ -251,3 +251,12 @@ fn delete_atoms_bonds() {
     has(&s, "Deleted 2 bonds, new total = 1");
     same_as_lmp("delete_b2");
 }
+
+/// create_atoms random ×2 and delete_atoms overlap (group pairs, then all-all with compress
+/// no): lmp deletes 1141 then 841 atoms.
+#[test]
+fn delete_atoms_overlap_random() {
+    let s = same_as_lmp("overlap");
+    has(&s, "Deleted 1141 atoms, new total = 2359");
+    has(&s, "Deleted 841 atoms, new total = 1518");
+}
