@@ -282,7 +282,7 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
     let mut scale_lattice = true;
     let mut remap = false;
     let mut overlap: Option<f64> = None;
-    let mut maxtry = 10usize;
+    let mut maxtry = 1000usize;
     while i < args.len() {
         let kw = args[i].as_str();
         match kw {
