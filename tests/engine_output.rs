@@ -207,3 +207,11 @@ fn group_functions_on_a_small_lattice() {
     .unwrap();
     assert!(out.contains("G 12 12 1.5 2 6"), "{out}");
 }
+
+/// 3D shrink-wrapped box: thermo_modify temp/press/colname/format float|int|N|line|none,
+/// line multi/yaml, norm no; compute temp with extra/dof, compute pressure (temp-ID, NULL
+/// virial, ke), enthalpy/density/box/pressure-tensor keywords, run start/stop (elaplong).
+#[test]
+fn thermo_modify_options_match_lmp() {
+    check_deck("thermo_modify");
+}

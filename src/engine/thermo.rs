@@ -350,8 +350,8 @@ fn builtin(sim: &mut Sim, kw: &str, first: bool) -> Option<CmdResult<f64>> {
                 .sum::<f64>()
                 .sqrt()
         }
-        "nbuild" => (sim.nbuilds_total + sim.neighbor.nbuild_run) as f64,
-        "ndanger" => (sim.ndanger + sim.neighbor.ndanger_run) as f64,
+        "nbuild" => sim.neighbor.nbuild_run as f64,
+        "ndanger" => sim.neighbor.ndanger_run as f64,
         _ => return None,
     };
     Some(Ok(v))

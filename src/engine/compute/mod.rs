@@ -362,6 +362,10 @@ fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResu
         return Err(CmdError::at(format!("Reuse of compute ID '{id}'"), id));
     }
     sim.require_box("Compute")?;
+    ensure_thermo_computes(sim);
+    if sim.find_compute(id).is_some() {
+        return Err(CmdError::at(format!("Reuse of compute ID '{id}'"), id));
+    }
     let Some(entry) = REGISTRY.iter().find(|e| e.name == style.as_str()) else {
         let e = CmdError::at(format!("Unrecognized compute style '{style}'"), style);
         return Err(
