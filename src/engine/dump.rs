@@ -121,7 +121,8 @@ impl Dump {
 
     fn open(&mut self, step: u64) -> CmdResult {
         let name = self.file_name(step);
-        let append = self.append && !self.multifile;
+        // gzip: each snapshot is its own complete gzip member appended to the file
+        let append = (self.append || (self.gz && self.snapshots > 0)) && !self.multifile;
         let f = if append {
             OpenOptions::new().create(true).append(true).open(&name)
         } else {
@@ -394,7 +395,7 @@ fn write_one(sim: &mut Sim, k: usize) -> CmdResult {
     let mut d = sim.dumps.remove(k);
     let r = (|| -> CmdResult {
         let text = snapshot(sim, &mut d)?;
-        if d.multifile || d.writer.is_none() {
+        if d.multifile || d.gz || d.writer.is_none() {
             d.close();
             d.open(sim.ntimestep)?;
             if d.multifile {
@@ -409,7 +410,7 @@ fn write_one(sim: &mut Sim, k: usize) -> CmdResult {
         Ok(())
     })();
     if r.is_ok() {
-        if d.multifile {
+        if d.multifile || d.gz {
             d.close();
         }
         d.last_written = Some(sim.ntimestep);
