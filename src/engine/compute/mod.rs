@@ -403,6 +403,7 @@ fn cmd_compute_modify(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> 
             "Illegal compute_modify command: missing argument(s)",
         ));
     }
+    ensure_thermo_computes(sim);
     let k = sim.find_compute(&args[0]).ok_or_else(|| {
         CmdError::at(
             format!("Could not find compute_modify ID {}", args[0]),
