@@ -215,3 +215,10 @@ fn group_functions_on_a_small_lattice() {
 fn thermo_modify_options_match_lmp() {
     check_deck("thermo_modify");
 }
+
+/// Dump timing: multiples of N, at setup, `first yes` (lmp writes 5 7 14), never twice for one
+/// step across runs, undump, `*` files with pad and `every`; thermo every N and last step.
+#[test]
+fn dump_and_thermo_timing_match_lmp() {
+    check_deck("dump_timing");
+}
