@@ -4,7 +4,7 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, illegal, Evaluated, RegionSel, Val};
+use super::common::{base, base_methods, Evaluated, RegionSel, Val};
 use crate::api::CmdResult;
 use crate::engine::Sim;
 
@@ -17,36 +17,7 @@ pub struct FixAveForce {
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "aveforce";
-    if args.len() < 3 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group aveforce fx fy fz [region R]",
-            args.last(),
-        ));
-    }
-    let vals = [
-        Val::parse(&args[0], true)?,
-        Val::parse(&args[1], true)?,
-        Val::parse(&args[2], true)?,
-    ];
-    let mut region = RegionSel::default();
-    let mut i = 3;
-    while i < args.len() {
-        match args[i].as_str() {
-            "region" => {
-                let w = super::common::arg(args, i + 1, st, "region ID")?;
-                region.set(sim, w, st)?;
-                i += 2;
-            }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
-        }
-    }
+    let (vals, region) = super::common::parse_xyz_region(sim, st, args)?;
     Ok(Box::new(FixAveForce {
         b: base(sim, id, group, st)?,
         vals,

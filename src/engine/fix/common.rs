@@ -258,3 +258,39 @@ mod tests {
         assert_eq!(Evaluated::PerAtom(vec![1.0, 2.0]).get(1), Some(2.0));
     }
 }
+
+/// The shared syntax of setforce and aveforce: `fx fy fz [region R]`, each component a
+/// constant, NULL or a variable.
+pub fn parse_xyz_region(sim: &Sim, st: &str, args: &[String]) -> CmdResult<([Val; 3], RegionSel)> {
+    if args.len() < 3 {
+        return Err(illegal(
+            st,
+            &format!("expected: fix ID group {st} fx fy fz [region R]"),
+            args.last(),
+        ));
+    }
+    let vals = [
+        Val::parse(&args[0], true)?,
+        Val::parse(&args[1], true)?,
+        Val::parse(&args[2], true)?,
+    ];
+    let mut region = RegionSel::default();
+    let mut i = 3;
+    while i < args.len() {
+        match args[i].as_str() {
+            "region" => {
+                let w = arg(args, i + 1, st, "region ID")?;
+                region.set(sim, w, st)?;
+                i += 2;
+            }
+            _ => {
+                return Err(illegal(
+                    st,
+                    &format!("unknown keyword {}", args[i]),
+                    Some(&args[i]),
+                ))
+            }
+        }
+    }
+    Ok((vals, region))
+}

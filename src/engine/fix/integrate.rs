@@ -4,18 +4,9 @@
 //! vest = v + dt·f/m (the predicted velocity at t+dt) before v is kicked.
 
 use super::api::{hook, Fix, FixBase};
+use super::common::{base, base_methods};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
-
-fn base(sim: &Sim, id: &str, group: &str, style: &str) -> CmdResult<FixBase> {
-    Ok(FixBase {
-        id: id.to_string(),
-        style: style.to_string(),
-        group: group.to_string(),
-        groupbit: sim.find_group(group)?,
-        energy_flag: false,
-    })
-}
 
 pub struct FixSph {
     b: FixBase,
@@ -48,15 +39,7 @@ pub fn create_sph(
 }
 
 impl Fix for FixSph {
-    fn id(&self) -> &str {
-        &self.b.id
-    }
-    fn style(&self) -> &str {
-        &self.b.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.b.groupbit
-    }
+    base_methods!();
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE | hook::SETUP_PRE_FORCE
     }
@@ -167,15 +150,7 @@ impl FixSphStationary {
 }
 
 impl Fix for FixSphStationary {
-    fn id(&self) -> &str {
-        &self.b.id
-    }
-    fn style(&self) -> &str {
-        &self.b.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.b.groupbit
-    }
+    base_methods!();
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
     }
@@ -222,15 +197,7 @@ pub fn create_nve(
 }
 
 impl Fix for FixNve {
-    fn id(&self) -> &str {
-        &self.b.id
-    }
-    fn style(&self) -> &str {
-        &self.b.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.b.groupbit
-    }
+    base_methods!();
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
     }
