@@ -242,23 +242,6 @@ pub fn parse_units(args: &[String], i: usize, style: &str) -> CmdResult<bool> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn values_parse() {
-        assert_eq!(Val::parse("NULL", true).unwrap(), Val::Null);
-        assert!(Val::parse("NULL", false).is_err());
-        assert_eq!(
-            Val::parse("v_a", false).unwrap(),
-            Val::Var("a".into(), false)
-        );
-        assert_eq!(Val::parse("2.5", false).unwrap(), Val::Const(2.5));
-        assert_eq!(Evaluated::PerAtom(vec![1.0, 2.0]).get(1), Some(2.0));
-    }
-}
-
 /// The shared syntax of setforce and aveforce: `fx fy fz [region R]`, each component a
 /// constant, NULL or a variable.
 pub fn parse_xyz_region(sim: &Sim, st: &str, args: &[String]) -> CmdResult<([Val; 3], RegionSel)> {
@@ -293,4 +276,21 @@ pub fn parse_xyz_region(sim: &Sim, st: &str, args: &[String]) -> CmdResult<([Val
         }
     }
     Ok((vals, region))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_parse() {
+        assert_eq!(Val::parse("NULL", true).unwrap(), Val::Null);
+        assert!(Val::parse("NULL", false).is_err());
+        assert_eq!(
+            Val::parse("v_a", false).unwrap(),
+            Val::Var("a".into(), false)
+        );
+        assert_eq!(Val::parse("2.5", false).unwrap(), Val::Const(2.5));
+        assert_eq!(Evaluated::PerAtom(vec![1.0, 2.0]).get(1), Some(2.0));
+    }
 }
