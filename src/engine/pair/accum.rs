@@ -17,6 +17,40 @@ pub struct Acc {
 }
 
 impl Acc {
+    /// f_i += del·fpair, f_j −= del·fpair.
+    #[inline(always)]
+    pub fn central(&mut self, i: usize, j: usize, del: &V3, fpair: f64) {
+        for d in 0..3 {
+            self.f[i][d] += del[d] * fpair;
+            self.f[j][d] -= del[d] * fpair;
+        }
+    }
+    /// f_i += fv, f_j −= fv (a pair force already summed in LAMMPS's order).
+    #[inline(always)]
+    pub fn force(&mut self, i: usize, j: usize, fv: &V3) {
+        for d in 0..3 {
+            self.f[i][d] += fv[d];
+            self.f[j][d] -= fv[d];
+        }
+    }
+    /// Continuity and energy of an SPH pair: drho_i += m_j v·∇W, drho_j += m_i v·∇W,
+    /// desph_i = desph_j += de.
+    #[inline(always)]
+    pub fn continuity(
+        &mut self,
+        i: usize,
+        j: usize,
+        imass: f64,
+        jmass: f64,
+        dvdr: f64,
+        wfd: f64,
+        de: f64,
+    ) {
+        self.drho[i] += jmass * dvdr * wfd;
+        self.drho[j] += imass * dvdr * wfd;
+        self.desph[i] += de;
+        self.desph[j] += de;
+    }
     fn zeroed(&mut self, n: usize) {
         self.f.clear();
         self.f.resize(n, [0.0; 3]);

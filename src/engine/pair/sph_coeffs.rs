@@ -121,3 +121,55 @@ pub fn args_exact(style: &str, args: &[String], n: usize) -> CmdResult<Vec<f64>>
     }
     args.iter().map(|a| crate::engine::parse_f64(a)).collect()
 }
+
+/// One SPH pair inside its cutoff: separation, types, support, Lucy kernel gradient, masses.
+/// Every Lucy-kernel style starts its pair work from this, in LAMMPS's operation order.
+pub struct SphPair {
+    pub del: [f64; 3],
+    pub rsq: f64,
+    pub it: usize,
+    pub jt: usize,
+    pub h: f64,
+    pub wfd: f64,
+    pub imass: f64,
+    pub jmass: f64,
+}
+
+impl SphPair {
+    /// `None` when r² ≥ h² (no interaction).
+    #[inline(always)]
+    pub fn new(
+        i: usize,
+        j: usize,
+        r: &super::accum::Read,
+        t: &PairTable,
+        dim3: bool,
+    ) -> Option<SphPair> {
+        let (xi, xj) = (r.x[i], r.x[j]);
+        let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+        let (it, jt) = (r.typ[i], r.typ[j]);
+        if rsq >= t.cutsq[it][jt] {
+            return None;
+        }
+        let h = t.cut[it][jt];
+        Some(SphPair {
+            del,
+            rsq,
+            it,
+            jt,
+            h,
+            wfd: super::kernel::lucy_wfd(h, rsq, dim3),
+            imass: r.mass[it],
+            jmass: r.mass[jt],
+        })
+    }
+    /// vest_i − vest_j and its projection on the separation.
+    #[inline(always)]
+    pub fn vel(&self, i: usize, j: usize, r: &super::accum::Read) -> ([f64; 3], f64) {
+        let (vi, vj) = (r.vest[i], r.vest[j]);
+        let vel = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
+        let d = &self.del;
+        (vel, d[0] * vel[0] + d[1] * vel[1] + d[2] * vel[2])
+    }
+}

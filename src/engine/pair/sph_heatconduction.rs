@@ -3,8 +3,7 @@
 
 use super::accum::pair_loop;
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::kernel::lucy_wfd;
-use super::sph_coeffs::{args_exact, PairTable};
+use super::sph_coeffs::{args_exact, PairTable, SphPair};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NEIGHMASK};
@@ -52,19 +51,12 @@ impl PairStyle for SphHeatConduction {
         let t = &self.t;
         pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
             let j = (jw & NEIGHMASK) as usize;
-            let (xi, xj) = (r.x[i], r.x[j]);
-            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-            let (it, jt) = (r.typ[i], r.typ[j]);
-            if rsq >= t.cutsq[it][jt] {
+            let Some(q) = SphPair::new(i, j, r, t, dim3) else {
                 return;
-            }
-            let wfd = lucy_wfd(t.cut[it][jt], rsq, dim3);
-            let (imass, jmass) = (r.mass[it], r.mass[jt]);
-            let dcoef = t.coef[it][jt];
-            let mut de = 2.0 * imass * jmass / (imass + jmass);
+            };
+            let mut de = 2.0 * q.imass * q.jmass / (q.imass + q.jmass);
             de *= (r.rho[i] + r.rho[j]) / (r.rho[i] * r.rho[j]);
-            de *= dcoef * (r.esph[i] - r.esph[j]) * wfd;
+            de *= t.coef[q.it][q.jt] * (r.esph[i] - r.esph[j]) * q.wfd;
             acc.desph[i] += de;
             acc.desph[j] -= de;
         });

@@ -3,8 +3,7 @@
 
 use super::accum::pair_loop;
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::kernel::lucy_wfd;
-use super::sph_coeffs::{args_exact, PairTable, TaitTypes};
+use super::sph_coeffs::{args_exact, PairTable, SphPair, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NEIGHMASK};
@@ -60,33 +59,23 @@ impl PairStyle for SphTaitwaterMorris {
         let (p, t) = (&self.p, &self.t);
         pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
             let j = (jw & NEIGHMASK) as usize;
-            let (xi, xj) = (r.x[i], r.x[j]);
-            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-            let (it, jt) = (r.typ[i], r.typ[j]);
-            if rsq >= t.cutsq[it][jt] {
+            let Some(q) = SphPair::new(i, j, r, t, dim3) else {
                 return;
-            }
-            let h = t.cut[it][jt];
-            let wfd = lucy_wfd(h, rsq, dim3);
-            let (imass, jmass) = (r.mass[it], r.mass[jt]);
-            let (vi, vj) = (r.vest[i], r.vest[j]);
-            let vel = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
-            let dvdr = del[0] * vel[0] + del[1] * vel[1] + del[2] * vel[2];
-            let mut fvisc = 2.0 * t.coef[it][jt] / (r.rho[i] * r.rho[j]);
-            fvisc *= imass * jmass * wfd;
-            let fpair = -imass * jmass * (p[i] + p[j]) * wfd;
+            };
+            let (vel, dvdr) = q.vel(i, j, r);
+            let mut fvisc = 2.0 * t.coef[q.it][q.jt] / (r.rho[i] * r.rho[j]);
+            fvisc *= q.imass * q.jmass * q.wfd;
+            let fpair = -q.imass * q.jmass * (p[i] + p[j]) * q.wfd;
             let de = -0.5
                 * (fpair * dvdr + fvisc * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]));
-            for d in 0..3 {
-                let fd = del[d] * fpair + vel[d] * fvisc;
-                acc.f[i][d] += fd;
-                acc.f[j][d] -= fd;
-            }
-            acc.drho[i] += jmass * dvdr * wfd;
-            acc.drho[j] += imass * dvdr * wfd;
-            acc.desph[i] += de;
-            acc.desph[j] += de;
+            let d = &q.del;
+            let fv = [
+                d[0] * fpair + vel[0] * fvisc,
+                d[1] * fpair + vel[1] * fvisc,
+                d[2] * fpair + vel[2] * fvisc,
+            ];
+            acc.force(i, j, &fv);
+            acc.continuity(i, j, q.imass, q.jmass, dvdr, q.wfd, de);
         });
         PairTally::default()
     }
