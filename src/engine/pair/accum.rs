@@ -6,6 +6,10 @@
 use super::super::atoms::{Atoms, V3};
 use super::super::neighbor::NeighList;
 use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// Buffers of the extra threads, kept between calls so the step loop does not allocate.
+static POOL: Mutex<Vec<Acc>> = Mutex::new(Vec::new());
 
 /// Per-thread accumulators of f, drho, desph and energy.
 #[derive(Default)]
@@ -136,7 +140,14 @@ where
             run_range(ranges[0], &mut main);
             energy = main.evdwl;
         } else {
-            let mut extra: Vec<Acc> = (1..nthreads).map(|_| Acc::default()).collect();
+            let mut extra: Vec<Acc> = {
+                let mut pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
+                let mut v: Vec<Acc> = Vec::with_capacity(nthreads - 1);
+                while v.len() < nthreads - 1 {
+                    v.push(pool.pop().unwrap_or_default());
+                }
+                v
+            };
             rayon::scope(|s| {
                 let main_ref = &mut main;
                 let r0 = ranges[0];
@@ -174,6 +185,9 @@ where
                         *de += acc.desph[k];
                     }
                 });
+            POOL.lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .append(&mut extra);
         }
     }
     atoms.f = main.f;

@@ -65,13 +65,14 @@ impl PairStyle for SphRhoSum {
         let (x, typ, mass) = (&atoms.x, &atoms.typ, &atoms.mass);
         let nlocal = atoms.nlocal;
         let skip = &list.skip_type;
-        let new: Vec<Option<f64>> = (0..nlocal)
-            .into_par_iter()
+        let rho = &mut atoms.rho[..nlocal];
+        rho.par_iter_mut()
+            .enumerate()
             .with_min_len(256)
-            .map(|i| {
+            .for_each(|(i, rho_i)| {
                 let it = typ[i];
                 if !skip.is_empty() && skip[it] {
-                    return None;
+                    return;
                 }
                 let mut rho = mass[it] * quadric_self(t.cut[it][it], dim3);
                 let xi = x[i];
@@ -85,14 +86,8 @@ impl PairStyle for SphRhoSum {
                         rho += mass[jt] * quadric_w(t.cut[it][jt], rsq, dim3);
                     }
                 }
-                Some(rho)
-            })
-            .collect();
-        for (i, r) in new.into_iter().enumerate() {
-            if let Some(r) = r {
-                atoms.rho[i] = r;
-            }
-        }
+                *rho_i = rho;
+            });
         crate::engine::comm::forward_rho(atoms);
         PairTally::default()
     }
