@@ -374,11 +374,9 @@ pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64) -> bool {
     if xhold.len() != atoms.nlocal {
         return true;
     }
-    atoms.x[..atoms.nlocal]
-        .par_iter()
-        .zip(xhold.par_iter())
-        .any(|(x, h)| {
-            let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
-            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger
-        })
+    // serial: an early exit on the first far mover beats rayon's start-up on this short loop
+    atoms.x[..atoms.nlocal].iter().zip(xhold).any(|(x, h)| {
+        let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
+        d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger
+    })
 }

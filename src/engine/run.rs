@@ -561,10 +561,17 @@ pub fn end_of_step(sim: &mut Sim) -> CmdResult {
 }
 
 fn first_non_finite(sim: &Sim) -> Option<i64> {
-    use rayon::prelude::*;
     let a = &sim.atoms;
-    let n = a.nlocal;
-    let bad = (0..n).into_par_iter().with_min_len(4096).find_first(|&i| {
+    // one pass summing x and v: a NaN or infinity anywhere makes the sum non-finite
+    let mut s = 0.0;
+    for i in 0..a.nlocal {
+        let (x, v) = (a.x[i], a.v[i]);
+        s += x[0] + x[1] + x[2] + v[0] + v[1] + v[2];
+    }
+    if s.is_finite() {
+        return None;
+    }
+    let bad = (0..a.nlocal).find(|&i| {
         !(a.x[i].iter().all(|v| v.is_finite()) && a.v[i].iter().all(|v| v.is_finite()))
     })?;
     Some(a.tag[bad])
