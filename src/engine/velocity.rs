@@ -375,12 +375,10 @@ fn cmd_velocity(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdRes
                                 w,
                             ))
                         }
-                        Some(VarStyle::Atom) => sim
-                            .eval_atom(&name)?
-                            .into_iter()
-                            .map(|v| v * sc[d])
-                            .collect(),
-                        Some(VarStyle::Equal) => vec![sim.eval_equal(&name)? * sc[d]; nlocal],
+                        // LAMMPS scales only constant components by the lattice
+                        // spacing, never a variable's value.
+                        Some(VarStyle::Atom) => sim.eval_atom(&name)?,
+                        Some(VarStyle::Equal) => vec![sim.eval_equal(&name)?; nlocal],
                         Some(_) => {
                             return Err(CmdError::at(
                                 format!("Variable {name} for velocity command is invalid style"),

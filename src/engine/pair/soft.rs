@@ -150,7 +150,8 @@ impl PairStyle for Soft {
         let g = |v: f64| crate::format::fmt_g(v, 6);
         Some(
             (1..=self.n)
-                .map(|i| format!("{} {} {}", i, g(self.prefactor[i][i]), g(self.cut[i][i])))
+                // PairSoft::write_data: "i A" per type (%g), no cutoff.
+                .map(|i| format!("{} {}", i, g(self.prefactor[i][i])))
                 .collect(),
         )
     }
