@@ -552,7 +552,6 @@ fn native() -> &'static str {
 }
 
 #[test]
-#[ignore = "needs native SPH engine"]
 fn end_to_end_agree_deck() {
     let Some(lmp) = real_lmp() else { return };
     let deck = repo("tests/decks/compare/agree.in");
@@ -567,7 +566,6 @@ fn end_to_end_agree_deck() {
 }
 
 #[test]
-#[ignore = "needs native SPH engine"]
 fn end_to_end_changed_parameter_for_one_engine() {
     let Some(lmp) = real_lmp() else { return };
     let deck = repo("tests/decks/compare/agree.in");

@@ -306,3 +306,72 @@ fn truncated_and_corrupt_dumps_are_errors() {
     assert!(read_dump(&p2).unwrap_err().msg.contains("gzip"));
     assert!(pattern_files(dir.path().join("none.*.txt")).is_err());
 }
+
+/// Two one-snapshot dumps of three atoms; `x1`/`y1`/`xs1` are atom 1's values in the second.
+fn wrap_dumps(bounds: &str, x1: &str, y1: &str, xs1: &str) -> (String, String) {
+    let head = |b: &str| {
+        format!(
+            "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS {b}\n\
+             -1.0 3.0\n0.0 2.0\n-0.5 0.5\nITEM: ATOMS id x y z xs xu\n"
+        )
+    };
+    let a = format!(
+        "{}1 -1.0 2.0e-17 0.0 0.0 -1.0\n2 0.5 1.0 0.1 0.375 0.5\n3 2.5 1.5 -0.1 0.875 2.5\n",
+        head(bounds)
+    );
+    let b = format!(
+        "{}1 {x1} {y1} 0.0 {xs1} -1.0\n2 0.5 1.0 0.1 0.375 0.5\n3 2.5 1.5 -0.1 0.875 2.5\n",
+        head(bounds)
+    );
+    (a, b)
+}
+
+fn failing_columns(a: &str, b: &str) -> Vec<String> {
+    use dmp::compare::diff::{compare_dumps, Report, Tolerance};
+    let sa = parse_dump(a, "a").unwrap();
+    let sb = parse_dump(b, "b").unwrap();
+    let tol = Tolerance::default();
+    let mut rep = Report::new("per-step", tol, "A", "B");
+    compare_dumps("d", &sa, &sb, &tol, false, &mut rep);
+    assert!(rep.problems.is_empty(), "{:?}", rep.problems);
+    rep.columns
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| c.column.clone())
+        .collect()
+}
+
+#[test]
+fn periodic_coordinates_compare_by_minimum_image() {
+    // atom 1 on the x = lo face, written as x = hi (and xs = 1) by the other engine; y ≈ 0
+    // written as y ≈ 2 (ly = 2): no difference in periodic dimensions
+    let (a, b) = wrap_dumps("pp pp pp", "3.0", "1.99999999999999999", "1.0");
+    assert_eq!(failing_columns(&a, &b), Vec::<String>::new());
+    // a real difference is still one (minimum image of 0.5 is 0.5)
+    let (a, b) = wrap_dumps("pp pp pp", "2.5", "2.0", "0.5");
+    assert_eq!(failing_columns(&a, &b), ["x", "xs"]);
+    // non-periodic x (ff) and y (fm): a full-box difference stays one
+    let (a, b) = wrap_dumps("ff fm pp", "3.0", "2.0", "1.0");
+    assert_eq!(failing_columns(&a, &b), ["x", "y", "xs"]);
+    // an unwrapped column is never folded
+    let (a, _) = wrap_dumps("pp pp pp", "-1.0", "0.0", "0.0");
+    let b = a.replace(
+        "\n1 -1.0 2.0e-17 0.0 0.0 -1.0\n",
+        "\n1 -1.0 2.0e-17 0.0 0.0 3.0\n",
+    );
+    assert_eq!(failing_columns(&a, &b), ["xu"]);
+}
+
+#[test]
+fn periodic_length_of_columns() {
+    use dmp::compare::diff::periodic_length;
+    let (a, _) = wrap_dumps("pp ff pp", "0", "0", "0");
+    let s = &parse_dump(&a, "a").unwrap()[0];
+    assert_eq!(periodic_length(s, "x"), Some(4.0));
+    assert_eq!(periodic_length(s, "y"), None);
+    assert_eq!(periodic_length(s, "z"), Some(1.0));
+    assert_eq!(periodic_length(s, "xs"), Some(1.0));
+    assert_eq!(periodic_length(s, "ys"), None);
+    assert_eq!(periodic_length(s, "xu"), None);
+    assert_eq!(periodic_length(s, "vx"), None);
+}

@@ -585,9 +585,24 @@ pub fn compare_dumps(
                 .filter(|v| v.is_finite())
                 .fold(0.0, f64::max);
             let mut d = ColumnDiff::new(&src, c);
+            let period = periodic_length(x, c);
             for &(ka, kb, id) in &pairs {
                 let (va, vb) = (x.rows[ka][ia], y.rows[kb][ib]);
-                d.add(va, vb, scale, tol, || FailAt {
+                // an atom on a periodic face may be wrapped by one engine only: compare the
+                // minimum-image difference (vb moved by whole periods to sit nearest va)
+                let vb_img = match period {
+                    Some(l) if va.is_finite() && vb.is_finite() => {
+                        let dd = va - vb;
+                        let shift = (dd / l).round();
+                        if shift != 0.0 {
+                            vb + shift * l
+                        } else {
+                            vb
+                        }
+                    }
+                    _ => vb,
+                };
+                d.add(va, vb_img, scale, tol, || FailAt {
                     run: None,
                     step: x.step,
                     atom: id,
@@ -599,6 +614,34 @@ pub fn compare_dumps(
             merge(&mut rep.columns, d);
         }
     }
+}
+
+/// The period of a coordinate column in a periodic dimension, for minimum-image comparison:
+/// `x`/`y`/`z` (wrapped box coordinates, orthogonal boxes only) get the box length of a `pp`
+/// dimension, `xs`/`ys`/`zs` (scaled, also triclinic) get 1. Unwrapped (`xu`, `xsu` …) and
+/// non-periodic dimensions get `None`.
+pub fn periodic_length(snap: &Snapshot, column: &str) -> Option<f64> {
+    let (dim, scaled) = match column {
+        "x" => (0, false),
+        "y" => (1, false),
+        "z" => (2, false),
+        "xs" => (0, true),
+        "ys" => (1, true),
+        "zs" => (2, true),
+        _ => return None,
+    };
+    let flag = snap.bbox.boundary.get(dim)?;
+    if !flag.starts_with('p') {
+        return None;
+    }
+    if scaled {
+        return Some(1.0);
+    }
+    if snap.bbox.tilt.is_some() {
+        return None;
+    }
+    let l = snap.bbox.hi[dim] - snap.bbox.lo[dim];
+    (l.is_finite() && l > 0.0).then_some(l)
 }
 
 fn sci(x: f64) -> String {
