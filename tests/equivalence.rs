@@ -113,4 +113,6 @@ deck_tests! {
     tait_box_dt_reset => "taitbox_dtreset.in",
     lsm_block_in_fluid => "lsm_block.in",
     lsm_dissolve_loop => "lsm_dissolve.in",
+    membrane_ring_band => "membrane.in",
+    paddle_noslip_and_stock => "paddle.in",
 }
