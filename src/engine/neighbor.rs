@@ -23,6 +23,8 @@ pub struct NeighList {
     pub skip_type: Vec<bool>,
     pub offsets: Vec<usize>,
     pub neigh: Vec<u32>,
+    /// Number of atoms (owned + ghost) the list was built over: every neighbor index is below it.
+    pub nall: usize,
 }
 
 impl NeighList {
@@ -45,6 +47,7 @@ impl NeighList {
     ) -> NeighList {
         let mut out = NeighList {
             full: self.full,
+            nall: self.nall,
             skip_type: Vec::new(),
             offsets: Vec::with_capacity(self.offsets.len()),
             neigh: Vec::with_capacity(self.neigh.len()),
@@ -320,6 +323,7 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
             .collect();
         let mut list = NeighList {
             full,
+            nall: atoms.nall(),
             skip_type: Vec::new(),
             offsets: Vec::with_capacity(nlocal + 1),
             neigh: Vec::new(),

@@ -405,16 +405,35 @@ fn compute_forces(sim: &mut Sim) -> CmdResult {
         sim.pair = Some(p);
         sim.eng_vdwl = t.evdwl;
         let a = &sim.atoms;
-        let mut v = [0.0; 6];
-        for i in 0..a.nall() {
-            let (x, f) = (a.x[i], a.f[i]);
+        let (x, f) = (&a.x[..], &a.f[..]);
+        let add = |mut v: [f64; 6], i: usize| {
+            let (x, f) = (x[i], f[i]);
             v[0] += x[0] * f[0];
             v[1] += x[1] * f[1];
             v[2] += x[2] * f[2];
             v[3] += x[1] * f[0];
             v[4] += x[2] * f[0];
             v[5] += x[2] * f[1];
-        }
+            v
+        };
+        let v = if sim.nthreads > 1 && a.nall() > 20_000 {
+            use rayon::prelude::*;
+            (0..a.nall())
+                .into_par_iter()
+                .with_min_len(8192)
+                .fold(|| [0.0; 6], add)
+                .reduce(
+                    || [0.0; 6],
+                    |mut p, q| {
+                        for k in 0..6 {
+                            p[k] += q[k];
+                        }
+                        p
+                    },
+                )
+        } else {
+            (0..a.nall()).fold([0.0; 6], add)
+        };
         sim.virial = v;
     }
     sim.timer.stamp(Stage::Pair);

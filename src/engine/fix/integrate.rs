@@ -7,6 +7,10 @@ use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
+use rayon::prelude::*;
+
+/// Below this many atoms per task the loops stay on one thread (rayon start-up dominates).
+const PAR_MIN: usize = 16_384;
 
 pub struct FixSph {
     b: FixBase,
@@ -64,47 +68,65 @@ impl Fix for FixSph {
         Ok(())
     }
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        let (dtf, dtv, bit) = (self.dtf, self.dtv, self.b.groupbit);
         let a = &mut sim.atoms;
-        let (dtf, dtv) = (self.dtf, self.dtv);
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
-                continue;
-            }
-            let dtfm = dtf / a.mass[a.typ[i]];
-            a.esph[i] += dtf * a.desph[i];
-            a.rho[i] += dtf * a.drho[i];
-            let (v, f) = (&mut a.v[i], a.f[i]);
-            a.vest[i] = [
-                v[0] + 2.0 * dtfm * f[0],
-                v[1] + 2.0 * dtfm * f[1],
-                v[2] + 2.0 * dtfm * f[2],
-            ];
-            for d in 0..3 {
-                v[d] += dtfm * f[d];
-            }
-            let x = &mut a.x[i];
-            for d in 0..3 {
-                x[d] += dtv * v[d];
-            }
-        }
+        let n = a.nlocal;
+        let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        (
+            a.x[..n].par_iter_mut(),
+            a.v[..n].par_iter_mut(),
+            a.vest[..n].par_iter_mut(),
+            a.rho[..n].par_iter_mut(),
+            a.esph[..n].par_iter_mut(),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(PAR_MIN)
+            .for_each(|(i, (x, v, vest, rho, esph))| {
+                if mask[i] & bit == 0 {
+                    return;
+                }
+                let dtfm = dtf / mass[typ[i]];
+                *esph += dtf * desph[i];
+                *rho += dtf * drho[i];
+                let fi = f[i];
+                *vest = [
+                    v[0] + 2.0 * dtfm * fi[0],
+                    v[1] + 2.0 * dtfm * fi[1],
+                    v[2] + 2.0 * dtfm * fi[2],
+                ];
+                for d in 0..3 {
+                    v[d] += dtfm * fi[d];
+                    x[d] += dtv * v[d];
+                }
+            });
         Ok(())
     }
     fn final_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        let (dtf, bit) = (self.dtf, self.b.groupbit);
         let a = &mut sim.atoms;
-        let dtf = self.dtf;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
-                continue;
-            }
-            let dtfm = dtf / a.mass[a.typ[i]];
-            let f = a.f[i];
-            let v = &mut a.v[i];
-            for d in 0..3 {
-                v[d] += dtfm * f[d];
-            }
-            a.esph[i] += dtf * a.desph[i];
-            a.rho[i] += dtf * a.drho[i];
-        }
+        let n = a.nlocal;
+        let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        (
+            a.v[..n].par_iter_mut(),
+            a.rho[..n].par_iter_mut(),
+            a.esph[..n].par_iter_mut(),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(PAR_MIN)
+            .for_each(|(i, (v, rho, esph))| {
+                if mask[i] & bit == 0 {
+                    return;
+                }
+                let dtfm = dtf / mass[typ[i]];
+                let fi = f[i];
+                for d in 0..3 {
+                    v[d] += dtfm * fi[d];
+                }
+                *esph += dtf * desph[i];
+                *rho += dtf * drho[i];
+            });
         Ok(())
     }
 }

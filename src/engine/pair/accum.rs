@@ -24,17 +24,25 @@ impl Acc {
     /// f_i += del·fpair, f_j −= del·fpair.
     #[inline(always)]
     pub fn central(&mut self, i: usize, j: usize, del: &V3, fpair: f64) {
+        let fi = at_mut(&mut self.f, i);
         for d in 0..3 {
-            self.f[i][d] += del[d] * fpair;
-            self.f[j][d] -= del[d] * fpair;
+            fi[d] += del[d] * fpair;
+        }
+        let fj = at_mut(&mut self.f, j);
+        for d in 0..3 {
+            fj[d] -= del[d] * fpair;
         }
     }
     /// f_i += fv, f_j −= fv (a pair force already summed in LAMMPS's order).
     #[inline(always)]
     pub fn force(&mut self, i: usize, j: usize, fv: &V3) {
+        let fi = at_mut(&mut self.f, i);
         for d in 0..3 {
-            self.f[i][d] += fv[d];
-            self.f[j][d] -= fv[d];
+            fi[d] += fv[d];
+        }
+        let fj = at_mut(&mut self.f, j);
+        for d in 0..3 {
+            fj[d] -= fv[d];
         }
     }
     /// Continuity and energy of an SPH pair: drho_i += m_j v·∇W, drho_j += m_i v·∇W,
@@ -50,10 +58,10 @@ impl Acc {
         wfd: f64,
         de: f64,
     ) {
-        self.drho[i] += jmass * dvdr * wfd;
-        self.drho[j] += imass * dvdr * wfd;
-        self.desph[i] += de;
-        self.desph[j] += de;
+        *at_mut(&mut self.drho, i) += jmass * dvdr * wfd;
+        *at_mut(&mut self.drho, j) += imass * dvdr * wfd;
+        *at_mut(&mut self.desph, i) += de;
+        *at_mut(&mut self.desph, j) += de;
     }
     fn zeroed(&mut self, n: usize) {
         self.f.clear();
@@ -64,6 +72,22 @@ impl Acc {
         self.desph.resize(n, 0.0);
         self.evdwl = 0.0;
     }
+}
+
+/// Read a per-atom array at an index the caller has proven in range (neighbor indices are
+/// below `NeighList::nall`, and `pair_loop` asserts every array it hands out has that length).
+#[inline(always)]
+pub fn at<T: Copy>(v: &[T], k: usize) -> T {
+    debug_assert!(k < v.len());
+    // SAFETY: see above; pair_loop checks the lengths before the loop.
+    unsafe { *v.get_unchecked(k) }
+}
+
+#[inline(always)]
+fn at_mut<T>(v: &mut [T], k: usize) -> &mut T {
+    debug_assert!(k < v.len());
+    // SAFETY: as for `at`; Acc buffers are sized to nall.
+    unsafe { v.get_unchecked_mut(k) }
 }
 
 /// What kernels read.
@@ -106,6 +130,24 @@ where
     K: Fn(usize, u32, &Read, &mut Acc) + Sync,
 {
     let nall = atoms.nall();
+    // the invariant behind `at`: every neighbor index and every array below cover nall atoms
+    assert!(
+        list.nall <= nall || list.total() == 0,
+        "neighbor list built over a different atom set"
+    );
+    assert!([
+        atoms.x.len(),
+        atoms.vest.len(),
+        atoms.rho.len(),
+        atoms.esph.len(),
+        atoms.cv.len(),
+        atoms.typ.len(),
+        atoms.f.len(),
+        atoms.drho.len(),
+        atoms.desph.len()
+    ]
+    .iter()
+    .all(|&n| n == nall));
     let nthreads = if list.total() < 20_000 {
         1
     } else {

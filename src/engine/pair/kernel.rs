@@ -14,6 +14,18 @@ pub fn lucy_wfd(h: f64, rsq: f64, dim3: bool) -> f64 {
     }
 }
 
+/// `lucy_wfd` with 1/h given (bit-identical: the division is the same, done once per type pair).
+#[inline(always)]
+pub fn lucy_wfd_ih(h: f64, ih: f64, rsq: f64, dim3: bool) -> f64 {
+    let ihsq = ih * ih;
+    let w = h - rsq.sqrt();
+    if dim3 {
+        -25.066903536973515383e0 * w * w * ihsq * ihsq * ihsq * ih
+    } else {
+        -19.098593171027440292e0 * w * w * ihsq * ihsq * ihsq
+    }
+}
+
 /// Quadric kernel value (sph/rhosum), for r² < h².
 #[inline(always)]
 pub fn quadric_w(h: f64, rsq: f64, dim3: bool) -> f64 {

@@ -12,6 +12,8 @@ pub struct PairTable {
     /// viscosity (taitwater, morris, idealgas, lj) or diffusion coefficient (heatconduction)
     pub coef: Vec<Vec<f64>>,
     pub set: Vec<Vec<bool>>,
+    /// 1/h by type pair, set at init: the same division LAMMPS does per pair, done once.
+    pub ih: Vec<Vec<f64>>,
 }
 
 impl PairTable {
@@ -22,6 +24,7 @@ impl PairTable {
             cutsq: vec![vec![0.0; n + 1]; n + 1],
             coef: vec![vec![0.0; n + 1]; n + 1],
             set: vec![vec![false; n + 1]; n + 1],
+            ih: vec![vec![0.0; n + 1]; n + 1],
         }
     }
     /// Loop i = ilo..ihi, j = max(jlo, i)..jhi as LAMMPS styles do; error if nothing was set.
@@ -69,6 +72,8 @@ impl PairTable {
         let c = self.cut[a][b];
         self.cutsq[a][b] = c * c;
         self.cutsq[b][a] = c * c;
+        self.ih[a][b] = 1.0 / c;
+        self.ih[b][a] = 1.0 / c;
         Ok(c)
     }
     pub fn is_set(&self, i: usize, j: usize) -> bool {
@@ -145,10 +150,11 @@ impl SphPair {
         t: &PairTable,
         dim3: bool,
     ) -> Option<SphPair> {
-        let (xi, xj) = (r.x[i], r.x[j]);
+        use super::accum::at;
+        let (xi, xj) = (at(r.x, i), at(r.x, j));
         let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
         let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-        let (it, jt) = (r.typ[i], r.typ[j]);
+        let (it, jt) = (at(r.typ, i), at(r.typ, j));
         if rsq >= t.cutsq[it][jt] {
             return None;
         }
@@ -159,7 +165,7 @@ impl SphPair {
             it,
             jt,
             h,
-            wfd: super::kernel::lucy_wfd(h, rsq, dim3),
+            wfd: super::kernel::lucy_wfd_ih(h, t.ih[it][jt], rsq, dim3),
             imass: r.mass[it],
             jmass: r.mass[jt],
         })
@@ -167,7 +173,7 @@ impl SphPair {
     /// vest_i − vest_j and its projection on the separation.
     #[inline(always)]
     pub fn vel(&self, i: usize, j: usize, r: &super::accum::Read) -> ([f64; 3], f64) {
-        let (vi, vj) = (r.vest[i], r.vest[j]);
+        let (vi, vj) = (super::accum::at(r.vest, i), super::accum::at(r.vest, j));
         let vel = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
         let d = &self.del;
         (vel, d[0] * vel[0] + d[1] * vel[1] + d[2] * vel[2])

@@ -1,7 +1,7 @@
 //! `pair_style sph/heatconduction` — diffusion of esph (heat, or a concentration in DMP).
 //! `pair_coeff I J D h` (spec §5.7). No forces; Σ esph is conserved.
 
-use super::accum::pair_loop;
+use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::sph_coeffs::{args_exact, PairTable, SphPair};
 use crate::api::CmdResult;
@@ -55,8 +55,8 @@ impl PairStyle for SphHeatConduction {
                 return;
             };
             let mut de = 2.0 * q.imass * q.jmass / (q.imass + q.jmass);
-            de *= (r.rho[i] + r.rho[j]) / (r.rho[i] * r.rho[j]);
-            de *= t.coef[q.it][q.jt] * (r.esph[i] - r.esph[j]) * q.wfd;
+            de *= (at(r.rho, i) + at(r.rho, j)) / (at(r.rho, i) * at(r.rho, j));
+            de *= t.coef[q.it][q.jt] * (at(r.esph, i) - at(r.esph, j)) * q.wfd;
             acc.desph[i] += de;
             acc.desph[j] -= de;
         });

@@ -5,7 +5,7 @@
 //! cutoff), so a pair visited with itype > jtype has no artificial viscosity. dmp matches that
 //! by default; `pair_modify`-free option `dmp_symmetric` (after the style name) mirrors it.
 
-use super::accum::pair_loop;
+use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::sph_coeffs::{args_exact, PairTable, SphPair};
 use crate::api::{CmdError, CmdResult};
@@ -81,11 +81,11 @@ impl PairStyle for SphIdealGas {
             let (_, dvdr) = q.vel(i, j, r);
             let fvisc = if dvdr < 0.0 {
                 let mu = q.h * dvdr / (q.rsq + 0.01 * q.h * q.h);
-                -t.coef[q.it][q.jt] * (c[i] + c[j]) * mu / (r.rho[i] + r.rho[j])
+                -t.coef[q.it][q.jt] * (at(c, i) + at(c, j)) * mu / (at(r.rho, i) + at(r.rho, j))
             } else {
                 0.0
             };
-            let fpair = -q.imass * q.jmass * (p[i] + p[j] + fvisc) * q.wfd;
+            let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j) + fvisc) * q.wfd;
             acc.central(i, j, &q.del, fpair);
             acc.continuity(i, j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });

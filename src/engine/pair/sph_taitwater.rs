@@ -1,7 +1,7 @@
 //! `pair_style sph/taitwater` — Tait EOS pressure with Monaghan artificial viscosity.
 //! `pair_coeff I J rho0 c0 alpha h` (spec §5.3–5.4). Velocities are `vest`.
 
-use super::accum::pair_loop;
+use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::sph_coeffs::{args_exact, PairTable, SphPair, TaitTypes};
 use crate::api::CmdResult;
@@ -66,11 +66,11 @@ impl PairStyle for SphTaitwater {
             let fvisc = if dvdr < 0.0 {
                 let mu = q.h * dvdr / (q.rsq + 0.01 * q.h * q.h);
                 -t.coef[q.it][q.jt] * (tait.soundspeed[q.it] + tait.soundspeed[q.jt]) * mu
-                    / (r.rho[i] + r.rho[j])
+                    / (at(r.rho, i) + at(r.rho, j))
             } else {
                 0.0
             };
-            let fpair = -q.imass * q.jmass * (p[i] + p[j] + fvisc) * q.wfd;
+            let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j) + fvisc) * q.wfd;
             acc.central(i, j, &q.del, fpair);
             acc.continuity(i, j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });

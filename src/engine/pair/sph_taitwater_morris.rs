@@ -1,7 +1,7 @@
 //! `pair_style sph/taitwater/morris` — Tait EOS pressure with Morris (1997) laminar viscosity.
 //! `pair_coeff I J rho0 c0 mu h`, mu the dynamic viscosity (spec §5.5). Velocities are `vest`.
 
-use super::accum::pair_loop;
+use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::sph_coeffs::{args_exact, PairTable, SphPair, TaitTypes};
 use crate::api::CmdResult;
@@ -63,9 +63,9 @@ impl PairStyle for SphTaitwaterMorris {
                 return;
             };
             let (vel, dvdr) = q.vel(i, j, r);
-            let mut fvisc = 2.0 * t.coef[q.it][q.jt] / (r.rho[i] * r.rho[j]);
+            let mut fvisc = 2.0 * t.coef[q.it][q.jt] / (at(r.rho, i) * at(r.rho, j));
             fvisc *= q.imass * q.jmass * q.wfd;
-            let fpair = -q.imass * q.jmass * (p[i] + p[j]) * q.wfd;
+            let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j)) * q.wfd;
             let de = -0.5
                 * (fpair * dvdr + fvisc * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]));
             let d = &q.del;
