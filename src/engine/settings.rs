@@ -142,20 +142,21 @@ fn cmd_timestep(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult
         return Err(illegal("timestep", "expected one value"));
     }
     let dt = parse_f64(&args[0])?;
-    // fix move forbids it; other fixes refresh their cached dt
-    for k in 0..sim.fixes.len() {
-        let old = sim.dt;
-        sim.dt = dt;
-        let r = sim.with_fix(k, |f, s| f.reset_dt(s));
-        if let Some(Err(e)) = r {
-            sim.dt = old;
-            return Err(e);
-        }
-    }
-    // time accumulated so far stays; later steps use the new dt
+    // time accumulated so far stays; later steps use the new dt (Update::update_time)
     sim.atime = sim.time();
     sim.atimestep = sim.ntimestep;
+    let old = sim.dt;
     sim.dt = dt;
+    // as Input::timestep: fixes hear of the change only once a run has initialised them
+    // (fix move forbids it then)
+    if !sim.first_run {
+        for k in 0..sim.fixes.len() {
+            if let Some(Err(e)) = sim.with_fix(k, |f, s| f.reset_dt(s)) {
+                sim.dt = old;
+                return Err(e);
+            }
+        }
+    }
     sim.dt_set = true;
     Ok(())
 }
