@@ -1,6 +1,6 @@
 //! The command line: `lmp`-compatible single-dash options walked by hand (`-in`, `-var`,
 //! `-log`, `-screen`, `-echo`, `-nocite`, `-skiprun`, `-help`), and dmp's own subcommands
-//! (`run`, `check`, `styles`, `compare`, `upgrade`) through clap.
+//! (`run`, `check`, `styles`, `compare`, `upgrade`, `analyze`, `study`) through clap.
 
 use crate::input::Interpreter;
 use crate::output::Output;
@@ -41,7 +41,7 @@ Options (as lmp):
   -skiprun/-sr             run and minimize do nothing
   -help/-h                 this text
   --allow-shell            let the deck run the shell command
-Subcommands: run, check, styles, compare, upgrade (dmp help <subcommand>)";
+Subcommands: run, check, styles, compare, upgrade, analyze, study (dmp help <subcommand>)";
 
 /// Walk an `lmp` argv (without the program name). `positional`: accept one bare word as
 /// the deck (for `dmp run deck.in`).
@@ -248,6 +248,18 @@ enum Cmd {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
+    /// Post-process a study run: dmp analyze release|shear|fit ... (dmp analyze --help)
+    #[command(disable_help_flag = true)]
+    Analyze {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
+    /// The main job: the coarse mini-USP II dissolution end to end (dmp study miniusp2)
+    #[command(disable_help_flag = true)]
+    Study {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
 }
 
 const SUBCOMMANDS: &[&str] = &[
@@ -256,6 +268,8 @@ const SUBCOMMANDS: &[&str] = &[
     "styles",
     "compare",
     "upgrade",
+    "analyze",
+    "study",
     "help",
     "--help",
     "--version",
@@ -311,7 +325,8 @@ pub fn main_with(args: Vec<String>) -> i32 {
         }
         Cmd::Compare { args } => crate::compare::compare_main(&args),
         Cmd::Upgrade { args } => crate::compare::upgrade_main(&args),
-        // TODO: `dmp analyze ...` → dmp::analyze::main(&args) once that module exists.
+        Cmd::Analyze { args } => crate::analyze::main(&args),
+        Cmd::Study { args } => crate::analyze::study::main(&args),
     }
 }
 

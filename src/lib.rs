@@ -6,6 +6,7 @@
 //! Verlet loop, thermo and dumps) → outputs that `compare` reads back beside LAMMPS's own.
 //! `api` is the boundary between the input layer and the engine.
 
+pub mod analyze;
 pub mod api;
 pub mod cli;
 pub mod compare;

@@ -1,0 +1,370 @@
+//! `dmp study miniusp2`: the main job. The coarse mini-USP II dissolution end to end on the
+//! embedded deck (decks/miniusp2/miniusp2.in and decks/fragments/disintegrate.in, compiled in),
+//! run by this binary in a child process with a progress bar and ETA, then the release profile
+//! (CSV + PNG + SVG), the shear-rate series and an OVITO-readable dump in an output folder
+//! whose name is printed.
+
+use super::release::{write_release, Release, RELEASED, TIME};
+use super::shear;
+use super::{read_table, Opts};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+pub const DECK: &str = include_str!("../../decks/miniusp2/miniusp2.in");
+pub const FRAGMENT: &str = include_str!("../../decks/fragments/disintegrate.in");
+
+/// The embedded defaults of the main job (a coarse run that fits 10 minutes on 2 cores).
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub scale: f64,
+    pub spinup_time: f64,
+    pub tablet_time: f64,
+    pub chunk_time: f64,
+    pub out_every: u64,
+    pub dump_every: u64,
+    pub d: f64,
+    pub x: f64,
+    pub rpm: f64,
+    /// Extra `-var name value` pairs passed through.
+    pub extra: Vec<(String, String)>,
+}
+
+impl Default for Setup {
+    fn default() -> Self {
+        Setup {
+            scale: 3.0,
+            spinup_time: 0.5,
+            tablet_time: 3.0,
+            chunk_time: 0.05,
+            out_every: 50,
+            dump_every: 1000,
+            d: 5e-5,
+            x: 0.35,
+            rpm: 50.0,
+            extra: vec![],
+        }
+    }
+}
+
+impl Setup {
+    /// The test-suite setting.
+    pub fn quick() -> Self {
+        Setup {
+            scale: 4.0,
+            spinup_time: 0.01,
+            tablet_time: 0.02,
+            chunk_time: 0.005,
+            out_every: 10,
+            dump_every: 20,
+            ..Default::default()
+        }
+    }
+    pub fn dt(&self) -> f64 {
+        6.0e-5 * self.scale
+    }
+    /// Steps of the whole job, with the deck's own rounding.
+    pub fn total_steps(&self) -> (u64, u64) {
+        let dt = self.dt();
+        let nspin = (self.spinup_time / dt).round() as u64;
+        let nchunk = if self.chunk_time > dt {
+            (self.chunk_time / dt).round() as u64
+        } else {
+            1
+        };
+        let nloops = if self.tablet_time > self.chunk_time {
+            (self.tablet_time / self.chunk_time).round() as u64
+        } else {
+            1
+        };
+        (nspin, nspin + nloops * nchunk)
+    }
+    pub fn vars(&self) -> Vec<(String, String)> {
+        let mut v: Vec<(String, String)> = [
+            ("scale", self.scale),
+            ("spinup_time", self.spinup_time),
+            ("tablet_time", self.tablet_time),
+            ("chunk_time", self.chunk_time),
+            ("D", self.d),
+            ("X", self.x),
+            ("rpm", self.rpm),
+        ]
+        .iter()
+        .map(|(k, v)| (k.to_string(), format!("{v}")))
+        .collect();
+        v.push(("out_every".into(), self.out_every.to_string()));
+        v.push(("dump_every".into(), self.dump_every.to_string()));
+        v.push(("lib".into(), "fragments".into()));
+        v.extend(self.extra.iter().cloned());
+        v
+    }
+}
+
+/// The last thermo step in a log and whether the tablet phase (after `reset_timestep`) began.
+fn progress_of(log: &str) -> (bool, u64) {
+    let phase2 = log.contains("\nreset_timestep");
+    let text = if phase2 {
+        &log[log.rfind("\nreset_timestep").unwrap_or(0)..]
+    } else {
+        log
+    };
+    let mut last = 0;
+    let mut in_thermo = false;
+    for l in text.lines() {
+        let t = l.trim_start();
+        if t.starts_with("Step ") {
+            in_thermo = true;
+            continue;
+        }
+        if in_thermo {
+            match t
+                .split_whitespace()
+                .next()
+                .and_then(|w| w.parse::<u64>().ok())
+            {
+                Some(s) => last = last.max(s),
+                None => in_thermo = false,
+            }
+        }
+    }
+    (phase2, last)
+}
+
+fn stamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let (d, s) = (secs / 86400, secs % 86400);
+    // civil date from days since 1970-01-01 (Howard Hinnant's algorithm)
+    let z = d as i64 + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z - era * 146097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}{month:02}{day:02}-{:02}{:02}{:02}",
+        s / 3600,
+        s / 60 % 60,
+        s % 60
+    )
+}
+
+/// Run the job in `out` (created); returns a summary line.
+pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> {
+    std::fs::create_dir_all(out.join("fragments"))
+        .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let w = |p: PathBuf, s: &str| {
+        std::fs::write(&p, s).map_err(|e| format!("cannot write {}: {e}", p.display()))
+    };
+    w(out.join("miniusp2.in"), DECK)?;
+    w(out.join("fragments/disintegrate.in"), FRAGMENT)?;
+    let exe = std::env::current_exe().map_err(|e| format!("cannot find dmp itself: {e}"))?;
+    let mut cmd = Command::new(exe);
+    cmd.current_dir(out).args([
+        "-in",
+        "miniusp2.in",
+        "-log",
+        "log.lammps",
+        "-screen",
+        "none",
+    ]);
+    for (k, v) in setup.vars() {
+        cmd.args(["-var", &k, &v]);
+    }
+    let (nspin, total) = setup.total_steps();
+    let args: Vec<String> = cmd
+        .get_args()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    std::fs::write(out.join("command.txt"), format!("dmp {}\n", args.join(" ")))
+        .map_err(|e| e.to_string())?;
+    let t_start = Instant::now();
+    let mut child = cmd
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot start the run: {e}"))?;
+    let bar = if progress {
+        ProgressBar::new(total)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} steps, ETA {eta_precise} {msg}",
+        )
+        .map_err(|e| e.to_string())?
+        .progress_chars("=> "),
+    );
+    let log_path = out.join("log.lammps");
+    let status = loop {
+        if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
+            break s;
+        }
+        if let Ok(log) = std::fs::read_to_string(&log_path) {
+            let (phase2, step) = progress_of(&log);
+            let pos = if phase2 { nspin + step } else { step };
+            bar.set_position(pos.min(total));
+            bar.set_message(if phase2 { "dissolution" } else { "spin-up" });
+        }
+        std::thread::sleep(Duration::from_millis(500));
+    };
+    bar.finish_and_clear();
+    let wall = t_start.elapsed().as_secs_f64();
+    if !status.success() {
+        let mut err = String::new();
+        if let Some(mut e) = child.stderr.take() {
+            use std::io::Read;
+            let _ = e.read_to_string(&mut err);
+        }
+        return Err(format!(
+            "the run failed ({status}) in {}: {}",
+            out.display(),
+            err.trim()
+        ));
+    }
+    // analysis
+    let table = read_table(&out.join("release.txt"), &[TIME, RELEASED])?;
+    let rel = Release::from_table(&table)?;
+    let t0 = rel.t0(None);
+    write_release(&rel, t0, 566e-6, out)?;
+    let snaps =
+        crate::compare::dumpread::read_dump(out.join("shear.dump")).map_err(|e| e.to_string())?;
+    let st = shear::Settings {
+        tablet: vec![4],
+        fluid: vec![1],
+        h: Some(2.45e-3 * setup.scale),
+        min_neigh: 6,
+    };
+    let (_, rows) = shear::analyse(&snaps, &st, Some(setup.dt()))?;
+    shear::write_shear(&rows, Some(t0.value()), out)?;
+    let means: Vec<f64> = rows
+        .iter()
+        .map(|r| r.mean)
+        .filter(|v| v.is_finite())
+        .collect();
+    let gmean = means.iter().sum::<f64>() / means.len().max(1) as f64;
+    let phi = rel.mass_flow(566e-6).unwrap_or(f64::NAN);
+    let summary = format!(
+        "wall time {wall:.1} s for {total} steps; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
+        100.0 * rel.released.last().copied().unwrap_or(0.0),
+        rel.t.last().copied().unwrap_or(0.0),
+        rel.undissolved.last().copied().unwrap_or(f64::NAN),
+    );
+    std::fs::write(out.join("summary.txt"), format!("{summary}\n")).map_err(|e| e.to_string())?;
+    Ok(summary)
+}
+
+pub const USAGE: &str = "\
+Usage: dmp study miniusp2 [--out DIR] [--quick] [--scale S] [--time T] [--spinup T] [--D D]
+                          [--X X] [--rpm N] [--var NAME VALUE]...
+Runs the coarse mini-USP II dissolution (embedded deck) with a progress bar and writes
+release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump and the log into DIR
+(default study-miniusp2-YYYYMMDD-HHMMSS).";
+
+/// `dmp study …` (args after `study`).
+pub fn main(args: &[String]) -> i32 {
+    match main_inner(args) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("ERROR: {e}\n{USAGE}");
+            2
+        }
+    }
+}
+
+fn main_inner(args: &[String]) -> Result<(), String> {
+    if args.iter().any(|a| a == "-h" || a == "--help") {
+        println!("{USAGE}");
+        return Ok(());
+    }
+    let o = Opts::parse(
+        args,
+        &[
+            ("out", 1),
+            ("quick", 0),
+            ("scale", 1),
+            ("time", 1),
+            ("spinup", 1),
+            ("D", 1),
+            ("X", 1),
+            ("rpm", 1),
+            ("var", 2),
+            ("no-progress", 0),
+        ],
+    )?;
+    match o.positional.first().map(String::as_str) {
+        Some("miniusp2") | None => {}
+        Some(other) => {
+            return Err(format!(
+                "unknown study '{other}': the main job is miniusp2 (the colon and validation decks run with dmp -in)"
+            ))
+        }
+    }
+    let mut s = if o.get("quick").is_some() || o.kv.iter().any(|k| k.0 == "quick") {
+        Setup::quick()
+    } else {
+        Setup::default()
+    };
+    if let Some(v) = o.num("scale")? {
+        s.scale = v;
+    }
+    if let Some(v) = o.num("time")? {
+        s.tablet_time = v;
+    }
+    if let Some(v) = o.num("spinup")? {
+        s.spinup_time = v;
+    }
+    if let Some(v) = o.num("D")? {
+        s.d = v;
+    }
+    if let Some(v) = o.num("X")? {
+        s.x = v;
+    }
+    if let Some(v) = o.num("rpm")? {
+        s.rpm = v;
+    }
+    for v in o.all("var") {
+        s.extra.push((v[0].clone(), v[1].clone()));
+    }
+    let out = PathBuf::from(
+        o.get("out")
+            .map(String::from)
+            .unwrap_or_else(|| format!("study-miniusp2-{}", stamp())),
+    );
+    let (_, total) = s.total_steps();
+    println!(
+        "mini-USP II dissolution: scale {}, {} s spin-up + {} s with the tablet (X = {}, D = {} m^2/s, {} rpm), {total} steps\noutput folder: {}",
+        s.scale, s.spinup_time, s.tablet_time, s.x, s.d, s.rpm, out.display()
+    );
+    let progress = o.kv.iter().all(|k| k.0 != "no-progress");
+    let summary = run(&s, &out, progress)?;
+    println!("{summary}");
+    println!(
+        "output folder: {}  (release.csv release.png shear.csv shear.png ovito.dump log.lammps)",
+        out.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn steps_and_progress() {
+        let s = Setup::default();
+        let (nspin, total) = s.total_steps();
+        assert_eq!(nspin, (0.5 / 1.8e-4f64).round() as u64);
+        assert_eq!(total, nspin + 60 * (0.05 / 1.8e-4f64).round() as u64);
+        let log = "x\n   Step Time\n 0 0\n 50 0.1\nLoop time\nreset_timestep  0\n  Step Time\n 0 0\n 20 0.1\n";
+        assert_eq!(progress_of(log), (true, 20));
+        assert_eq!(progress_of("  Step Time\n 0 0\n 70 1\n"), (false, 70));
+        assert_eq!(stamp().len(), 15);
+    }
+}
