@@ -462,3 +462,36 @@ pub static COMMANDS: &[CmdEntry] = &[CmdEntry {
     run: cmd_velocity,
     doc: "velocity g create T seed [dist] [mom] [rot] [loop] | set vx vy vz | ramp ... | zero linear|angular | scale T",
 }];
+
+#[cfg(test)]
+mod tests {
+    use crate::input::Interpreter;
+    use crate::output::{Output, SharedBuf};
+
+    fn run(text: &str) -> String {
+        let buf = SharedBuf::default();
+        {
+            let mut it = Interpreter::new(super::super::new_engine(), Output::capture(buf.clone()));
+            it.run_string("t", text).expect("deck runs");
+            it.finish();
+        }
+        buf.text()
+    }
+
+    /// `velocity set` under the default lattice units scales constants by the lattice spacing
+    /// but not variables (lmp 22 Jul 2025: atom 2 of `lattice sc 0.5` gets
+    /// v = (0.12599210498948732, 0.29999999999999999, 0.25198420997897464)).
+    #[test]
+    fn set_scales_constants_not_variables() {
+        let out = run(
+            "units lj\natom_modify map array\nlattice sc 0.5\nregion b block 0 3 0 3 0 3\ncreate_box 1 b\n\
+             create_atoms 1 region b\nmass * 1\nvariable vx atom x*0.1\nvariable ve equal 0.3\n\
+             velocity all set v_vx v_ve 0.2\n\
+             print \"V $(vx[2]:%.17g) $(vy[2]:%.17g) $(vz[2]:%.17g)\"\n",
+        );
+        assert!(
+            out.contains("V 0.12599210498948732 0.29999999999999999 0.25198420997897464"),
+            "{out}"
+        );
+    }
+}

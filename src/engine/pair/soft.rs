@@ -175,4 +175,19 @@ mod tests {
         let f = a * (PI * r / rc).sin() * PI / rc / r * r;
         assert!((f - 104.14608934410549).abs() < 1e-10);
     }
+
+    /// lmp 22 Jul 2025 `write_data` after `pair_coeff 1 1 2.0`, `2 2 3.0 0.8`, `3 3 4.0`:
+    /// "Pair Coeffs # soft" lines `1 2`, `2 3`, `3 4` (i A, no cutoff).
+    #[test]
+    fn data_coeffs_are_type_and_prefactor() {
+        let mut s = Soft::default();
+        s.settings(&["1.0".into()], 3).unwrap();
+        s.coeff(1, 1, 1, 1, &["2.0".into()]).unwrap();
+        s.coeff(2, 2, 2, 2, &["3.0".into(), "0.8".into()]).unwrap();
+        s.coeff(3, 3, 3, 3, &["4.0".into()]).unwrap();
+        for i in 1..=3 {
+            s.init_one(i, i).unwrap();
+        }
+        assert_eq!(s.data_coeffs().unwrap(), vec!["1 2", "2 3", "3 4"]);
+    }
 }
