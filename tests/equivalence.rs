@@ -111,6 +111,7 @@ deck_tests! {
     lid_driven_cavity => "cavity.in",
     dam_break_3d => "dambreak3d.in",
     tait_box_dt_reset => "taitbox_dtreset.in",
+    sph_lj_fluid => "sphlj.in",
     lsm_block_in_fluid => "lsm_block.in",
     lsm_dissolve_loop => "lsm_dissolve.in",
     membrane_ring_band => "membrane.in",

@@ -18,6 +18,10 @@ pub struct Acc {
     pub drho: Vec<f64>,
     pub desph: Vec<f64>,
     pub evdwl: f64,
+    /// Per-i state a kernel may carry across i's neighbors (sph/lj's accumulating pressure):
+    /// the i it belongs to (usize::MAX: none) and two values.
+    pub cur_i: usize,
+    pub cur: [f64; 2],
 }
 
 impl Acc {
@@ -71,6 +75,7 @@ impl Acc {
         self.desph.clear();
         self.desph.resize(n, 0.0);
         self.evdwl = 0.0;
+        self.cur_i = usize::MAX;
     }
 }
 
@@ -158,6 +163,8 @@ where
         drho: std::mem::take(&mut atoms.drho),
         desph: std::mem::take(&mut atoms.desph),
         evdwl: 0.0,
+        cur_i: usize::MAX,
+        cur: [0.0; 2],
     };
     let energy;
     {

@@ -8,6 +8,7 @@ pub mod soft;
 pub mod sph_coeffs;
 pub mod sph_heatconduction;
 pub mod sph_idealgas;
+pub mod sph_lj;
 pub mod sph_rhosum;
 pub mod sph_taitwater;
 pub mod sph_taitwater_morris;
@@ -49,6 +50,11 @@ static REGISTRY: &[PairEntry] = &[
         create: || Box::<sph_idealgas::SphIdealGas>::default(),
     },
     PairEntry {
+        name: "sph/lj",
+        doc: "SPH Lennard-Jones EOS (Ree 1980) + Monaghan artificial viscosity",
+        create: || Box::<sph_lj::SphLj>::default(),
+    },
+    PairEntry {
         name: "soft",
         doc: "soft cosine repulsion E = A[1+cos(pi r/rc)]",
         create: || Box::<soft::Soft>::default(),
@@ -76,7 +82,6 @@ const LAMMPS_ONLY: &[&str] = &[
     "lj/cut/coul/long",
     "morse",
     "dpd",
-    "sph/lj",
     "sdpd/taitwater/isothermal",
     "table",
     "yukawa",
