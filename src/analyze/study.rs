@@ -36,11 +36,11 @@ impl Default for Setup {
         Setup {
             scale: 3.0,
             spinup_time: 0.5,
-            tablet_time: 3.0,
+            tablet_time: 6.0,
             chunk_time: 0.05,
             out_every: 50,
             dump_every: 1000,
-            d: 5e-5,
+            d: 1e-4,
             x: 0.35,
             rpm: 50.0,
             extra: vec![],
@@ -361,7 +361,7 @@ mod tests {
         let s = Setup::default();
         let (nspin, total) = s.total_steps();
         assert_eq!(nspin, (0.5 / 1.8e-4f64).round() as u64);
-        assert_eq!(total, nspin + 60 * (0.05 / 1.8e-4f64).round() as u64);
+        assert_eq!(total, nspin + 120 * (0.05 / 1.8e-4f64).round() as u64);
         let log = "x\n   Step Time\n 0 0\n 50 0.1\nLoop time\nreset_timestep  0\n  Step Time\n 0 0\n 20 0.1\n";
         assert_eq!(progress_of(log), (true, 20));
         assert_eq!(progress_of("  Step Time\n 0 0\n 70 1\n"), (false, 70));

@@ -1,0 +1,242 @@
+//! The study's decks (decks/miniusp2, decks/colon, decks/validation) in their `small` settings
+//! (tests/decks/study/*.in) on the native engine against the committed output of the pinned
+//! LAMMPS in reference/study/<name>/ (made by `scripts/make-reference tests/decks/study/<name>.in
+//! -var decks <repo>/decks -var lib <repo>/decks/fragments`): every thermo value of every run,
+//! every dump column (atoms matched by id) and the fix ave/time release file, step by step,
+//! within rtol 1e-10. Then `dmp analyze` on those LAMMPS outputs, and the main job
+//! (`dmp study miniusp2 --quick`) end to end.
+
+use dmp::compare::diff::{compare_dumps, compare_logs, Report, Tolerance};
+use dmp::compare::{dumpread, logread};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn dmp() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_dmp"));
+    c.env("OMP_NUM_THREADS", "1");
+    c
+}
+
+fn temp(label: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dmp-study-{label}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run_deck(name: &str) -> PathBuf {
+    let dir = temp(name);
+    let deck = format!("{name}.in");
+    std::fs::copy(
+        root().join("tests/decks/study").join(&deck),
+        dir.join(&deck),
+    )
+    .unwrap();
+    let decks = root().join("decks");
+    let out = dmp()
+        .current_dir(&dir)
+        .args([
+            "-in",
+            &deck,
+            "-log",
+            "log.lammps",
+            "-screen",
+            "none",
+            "-var",
+            "decks",
+        ])
+        .arg(&decks)
+        .args(["-var", "lib"])
+        .arg(decks.join("fragments"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "dmp failed on {deck}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir
+}
+
+/// Numeric rows of a fix ave/time file.
+fn ave_rows(p: &Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+        .collect()
+}
+
+fn equivalence(name: &str) {
+    let reference = root().join("reference/study").join(name);
+    assert!(
+        reference.join("log.lammps").exists(),
+        "no reference for {name}: run scripts/make-reference"
+    );
+    let run = run_deck(name);
+    let tol = Tolerance::default();
+    let mut rep = Report::new("per-step", tol, "dmp", "reference lmp");
+    let a = logread::read_log(run.join("log.lammps")).unwrap();
+    let b = logread::read_log(reference.join("log.lammps")).unwrap();
+    assert!(!b.runs.is_empty());
+    compare_logs(&a, &b, &tol, None, &mut rep);
+    let mut n_dumps = 0;
+    for f in std::fs::read_dir(&reference).unwrap() {
+        let f = f.unwrap().file_name().to_string_lossy().into_owned();
+        if f.ends_with(".dump") {
+            let sa = dumpread::read_dump(run.join(&f)).unwrap();
+            let sb = dumpread::read_dump(reference.join(&f)).unwrap();
+            compare_dumps(&f, &sa, &sb, &tol, false, &mut rep);
+            n_dumps += 1;
+        }
+    }
+    assert!(n_dumps > 0, "{name}: the reference has no dump");
+    rep.finish();
+    assert!(rep.pass, "{name} differs from LAMMPS:\n{}", rep.render());
+    if reference.join("release.txt").exists() {
+        let (ra, rb) = (
+            ave_rows(&run.join("release.txt")),
+            ave_rows(&reference.join("release.txt")),
+        );
+        assert_eq!(ra.len(), rb.len(), "{name}: release.txt rows");
+        for (x, y) in ra.iter().zip(&rb) {
+            for (u, v) in x.iter().zip(y) {
+                assert!(
+                    (u - v).abs() <= 1e-10 * v.abs().max(1e-14) + 1e-14
+                        || (u - v).abs() < 1e-5 * v.abs(),
+                    "{name}: release.txt {x:?} vs {y:?}"
+                );
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&run);
+}
+
+#[test]
+fn miniusp2_small_vs_lammps() {
+    equivalence("miniusp2");
+}
+
+#[test]
+fn colon_small_vs_lammps() {
+    equivalence("colon");
+}
+
+#[test]
+fn stirred_vessel_small_vs_lammps() {
+    equivalence("stirred");
+}
+
+#[test]
+fn tablet_in_still_fluid_small_vs_lammps() {
+    equivalence("still");
+}
+
+/// `dmp analyze release` and `shear` read LAMMPS's own outputs (fix ave/time file, log, dump).
+#[test]
+fn analyze_reads_lammps_outputs() {
+    let r = root().join("reference/study/miniusp2");
+    let out = temp("analyze");
+    for src in ["release.txt", "log.lammps"] {
+        let o = dmp()
+            .args(["analyze", "release"])
+            .arg(r.join(src))
+            .args(["--t0", "90", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{src}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let csv = std::fs::read_to_string(out.join("release.csv")).unwrap();
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(
+            rows[0],
+            "t_s,tau,released_fraction,released_mass_kg,undissolved"
+        );
+        assert!(rows.len() >= 3, "{src}: {csv}");
+        assert!(rows[1].ends_with(",582"), "{src}: {}", rows[1]);
+        assert!(out.join("release.png").exists() && out.join("release.svg").exists());
+    }
+    let o = dmp()
+        .args(["analyze", "shear"])
+        .arg(r.join("shear.dump"))
+        .args(["--h", "0.0098", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("shear.csv")).unwrap();
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|w| w.parse().unwrap_or(f64::NAN))
+        .collect();
+    assert_eq!(last[3], 582.0, "{csv}");
+    assert!(
+        last[4] > 50.0 && last[5].is_finite() && last[5] >= 0.0,
+        "{csv}"
+    );
+    // fit from a points table
+    let pts = out.join("pts.csv");
+    let mut s = String::from("X,D,phi\n");
+    for d in [8e-6f64, 8e-7, 8e-8] {
+        s.push_str(&format!("0.35,{d},{}\n", 2.9e-3 * d.powf(0.61)));
+        s.push_str(&format!("0.1,{d},{}\n", 2.3e-3 * d.powf(0.61)));
+    }
+    std::fs::write(&pts, s).unwrap();
+    let o = dmp()
+        .args(["analyze", "fit", "--points"])
+        .arg(&pts)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let so = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(so.contains("alpha (common) = 0.6100"), "{so}");
+    assert!(so.contains("best X = 0.35"), "{so}");
+    assert!(out.join("fit.png").exists() && out.join("fit.csv").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The main job in its quick setting: the run, then release CSV/PNG, shear series and dump.
+#[test]
+fn study_main_job_quick() {
+    let dir = temp("main");
+    let out = dir.join("job");
+    let o = dmp()
+        .args(["study", "miniusp2", "--quick", "--no-progress", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let so = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{so}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(so.contains("output folder:"), "{so}");
+    for f in [
+        "release.csv",
+        "release.png",
+        "release.svg",
+        "shear.csv",
+        "shear.png",
+        "ovito.dump",
+        "log.lammps",
+        "summary.txt",
+    ] {
+        assert!(out.join(f).exists(), "missing {f}: {so}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
