@@ -132,7 +132,8 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
         if dim2 && d == 2 {
             continue;
         }
-        nb[d] = ((prd[d] / binsize) as i64).clamp(1, 1 << 20);
+        // LAMMPS: nbin = static_cast<int>(bbox * binsizeinv)
+        nb[d] = ((prd[d] * (1.0 / binsize)) as i64).clamp(1, 1 << 20);
         inv[d] = 1.0 / (prd[d] / nb[d] as f64);
     }
     let (lo, hi) = (domain.boxlo, domain.boxhi);

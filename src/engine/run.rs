@@ -336,7 +336,7 @@ fn sort_atoms(sim: &mut Sim) {
         if d == 2 && sim.domain.dimension == 2 {
             nb[d] = 1;
         } else {
-            nb[d] = ((prd[d] / binsize) as usize).max(1);
+            nb[d] = ((prd[d] * (1.0 / binsize)) as usize).max(1);
         }
         inv[d] = nb[d] as f64 / prd[d];
     }
