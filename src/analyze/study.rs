@@ -36,7 +36,7 @@ impl Default for Setup {
         Setup {
             scale: 3.0,
             spinup_time: 0.5,
-            tablet_time: 6.0,
+            tablet_time: 4.0,
             chunk_time: 0.05,
             out_every: 50,
             dump_every: 1000,
@@ -96,6 +96,7 @@ impl Setup {
         v.push(("out_every".into(), self.out_every.to_string()));
         v.push(("dump_every".into(), self.dump_every.to_string()));
         v.push(("lib".into(), "fragments".into()));
+        v.push(("lost".into(), "warn".into()));
         v.extend(self.extra.iter().cloned());
         v
     }
@@ -251,8 +252,11 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
         .collect();
     let gmean = means.iter().sum::<f64>() / means.len().max(1) as f64;
     let phi = rel.mass_flow(566e-6).unwrap_or(f64::NAN);
+    let log = std::fs::read_to_string(out.join("log.lammps")).unwrap_or_default();
+    let lost = log.lines().filter(|l| l.starts_with("WARNING: Lost atoms")).last();
+    let lost = lost.map(|l| format!("; {l}")).unwrap_or_default();
     let summary = format!(
-        "wall time {wall:.1} s for {total} steps; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
+        "wall time {wall:.1} s for {total} steps{lost}; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
         100.0 * rel.released.last().copied().unwrap_or(0.0),
         rel.t.last().copied().unwrap_or(0.0),
         rel.undissolved.last().copied().unwrap_or(f64::NAN),
@@ -361,7 +365,7 @@ mod tests {
         let s = Setup::default();
         let (nspin, total) = s.total_steps();
         assert_eq!(nspin, (0.5 / 1.8e-4f64).round() as u64);
-        assert_eq!(total, nspin + 120 * (0.05 / 1.8e-4f64).round() as u64);
+        assert_eq!(total, nspin + 80 * (0.05 / 1.8e-4f64).round() as u64);
         let log = "x\n   Step Time\n 0 0\n 50 0.1\nLoop time\nreset_timestep  0\n  Step Time\n 0 0\n 20 0.1\n";
         assert_eq!(progress_of(log), (true, 20));
         assert_eq!(progress_of("  Step Time\n 0 0\n 70 1\n"), (false, 70));
