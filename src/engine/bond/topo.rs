@@ -165,6 +165,29 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
             }
         }
     }
+    // lmp 22 Jul 2025 also counts each hybrid sub-style's own list cutoff (its largest
+    // cutoff over the type pairs it is assigned to, + skin) in the minimum neighbor cutoff:
+    // hybrid/overlay sph 1.6 + soft on 1-2 only, skin 0.3, rmax 1.43: soft rc 1.12 warns,
+    // 1.14 does not; soft 1.6 on * * with 1.0 on 1-2 does not warn.
+    if err.is_none() {
+        if let Some(h) = pair.as_hybrid() {
+            let mut cut_style = vec![0.0f64; h.styles.len()];
+            for i in 1..=nt {
+                for j in i..=nt {
+                    for &k in h.map.get(i).and_then(|r| r.get(j)).into_iter().flatten() {
+                        if let Ok(c) = h.styles[k].init_one(i, j) {
+                            cut_style[k] = cut_style[k].max(c);
+                        }
+                    }
+                }
+            }
+            for c in cut_style {
+                if c > 0.0 {
+                    cmin = cmin.min(c + skin);
+                }
+            }
+        }
+    }
     sim.pair = Some(pair);
     if let Some(e) = err {
         return Err(e);
@@ -404,4 +427,42 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         super::rebuild_special(sim)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::input::Interpreter;
+    use crate::output::{Output, SharedBuf};
+
+    fn warns(soft: &str) -> bool {
+        let deck = format!(
+            "units lj\natom_style hybrid sph bond\nregion b block 0 4 0 4 0 4\n\
+             create_box 2 b bond/types 1 extra/bond/per/atom 4 extra/special/per/atom 8\n\
+             create_atoms 2 single 1 1 1\ncreate_atoms 2 single 2.4 1 1\n\
+             create_atoms 1 single 3 3 3\nmass * 1\nbond_style harmonic\nbond_coeff 1 1 1\n\
+             neighbor 0.3 bin\npair_style hybrid/overlay sph/taitwater/morris soft 1.0\n\
+             pair_coeff * * sph/taitwater/morris 1 10 0.1 1.6\n{soft}\n\
+             group s type 2\ncreate_bonds many s s 1 1.3 1.43\n"
+        );
+        let buf = SharedBuf::default();
+        {
+            let mut it =
+                Interpreter::new(crate::engine::new_engine(), Output::capture(buf.clone()));
+            it.run_string("t", &deck).expect("deck runs");
+            it.finish();
+        }
+        let out = buf.text();
+        assert!(out.contains("Added 1 bonds"), "{out}");
+        out.contains("Create_bonds max distance > minimum neighbor cutoff")
+    }
+
+    /// lmp 22 Jul 2025: each hybrid sub-style's largest cutoff + skin counts in the minimum.
+    #[test]
+    fn create_bonds_min_cutoff_warning_counts_substyles() {
+        assert!(warns("pair_coeff 1 2 soft 2.0 1.12"));
+        assert!(!warns("pair_coeff 1 2 soft 2.0 1.14"));
+        assert!(!warns(
+            "pair_coeff * * soft 0.0 1.6\npair_coeff 1 2 soft 2.0 1.0"
+        ));
+    }
 }
