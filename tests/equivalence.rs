@@ -22,7 +22,18 @@ fn run_in_temp(program: &Path, deck: &str, label: &str) -> PathBuf {
     std::fs::copy(&src, dir.join(deck)).expect("copy deck");
     let out = Command::new(program)
         .current_dir(&dir)
-        .args(["-in", deck, "-log", "log.lammps", "-screen", "none"])
+        .args([
+            "-in",
+            deck,
+            "-log",
+            "log.lammps",
+            "-screen",
+            "none",
+            "-var",
+            "lib",
+        ])
+        // decks that include a reusable fragment find it through `lib` (decks/fragments/)
+        .arg(root().join("decks/fragments"))
         .env("OMP_NUM_THREADS", "1")
         .output()
         .expect("start engine");
