@@ -582,3 +582,209 @@ fn end_to_end_changed_parameter_for_one_engine() {
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("thermo:Press"), "{out}");
 }
+
+/// Debian's LAMMPS (`apt-get install lammps`: /usr/bin/lmp, LAMMPS 29 Sep 2021 - Update 2, built
+/// without the SPH package), or `$DMP_DEBIAN_LMP`; None (test skipped) when not installed or when
+/// the binary there has SPH (then it is not the Debian build these tests are about).
+fn debian_lmp() -> Option<(PathBuf, String)> {
+    let p = std::env::var_os("DMP_DEBIAN_LMP")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("/usr/bin/lmp"));
+    let help = p.is_file().then(|| {
+        std::process::Command::new(&p)
+            .arg("-h")
+            .env("OMP_NUM_THREADS", "1")
+            .output()
+            .ok()
+    });
+    let Some(Some(out)) = help else {
+        eprintln!(
+            "skipped: no Debian lmp at {} (apt-get install lammps)",
+            p.display()
+        );
+        return None;
+    };
+    let help = String::from_utf8_lossy(&out.stdout).into_owned();
+    let packages = help
+        .split("Installed packages:")
+        .nth(1)
+        .and_then(|t| t.split("List of individual").next())
+        .unwrap_or("");
+    if packages.split_whitespace().any(|w| w == "SPH") || !help.contains("Atom styles") {
+        eprintln!("skipped: {} is not a LAMMPS without SPH", p.display());
+        return None;
+    }
+    let version = help
+        .lines()
+        .find_map(|l| l.split(" - ").nth(1).filter(|_| l.contains("Large-scale")))
+        .unwrap_or("")
+        .to_string();
+    Some((p, version))
+}
+
+#[test]
+fn debian_lmp_explains_its_missing_sph_package() {
+    let Some((lmp, _)) = debian_lmp() else { return };
+    let deck = repo("tests/decks/compare/agree.in");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        native(),
+    ]);
+    assert_eq!(code, 2, "{out}{err}");
+    for want in [
+        "cannot run this deck",
+        "agree.in:6: atom style 'sph' (package SPH, not installed in this binary)",
+        "pair style 'sph/taitwater'",
+        "fix style 'sph'",
+        "no SPH package",
+        "Debian",
+        "scripts/install-lammps",
+    ] {
+        assert!(err.contains(want), "missing '{want}' in:\n{err}");
+    }
+    // nothing ran: no timing table
+    assert!(!out.contains("wall time"), "{out}");
+}
+
+/// Input-language decks whose output on LAMMPS 29 Sep 2021 differs from the pinned 22 Jul 2025
+/// reference (reference/input/), by a change in LAMMPS between the two versions.
+const DEBIAN_2021_DIFFERENT: &[(&str, &str)] = &[
+    ("constants", "version() is 20210929"),
+    ("feature_funcs", "no extract_setting() in 2021"),
+    (
+        "log_file",
+        "2021's `next` reads a file variable word by word, not line by line",
+    ),
+    (
+        "math_round",
+        "no sign() in 2021; round(-0.4) prints 0 vs -0",
+    ),
+    ("math_ternary", "no ternary() in 2021"),
+    ("ternary_loop", "no ternary() in 2021"),
+    ("var_format", "2021's format variables reject %-12.4g"),
+    (
+        "var_internal",
+        "2021 substitutes internal-style variables differently",
+    ),
+    (
+        "var_vector",
+        "no vector-style variables with [..] literals in 2021",
+    ),
+];
+
+fn input_normalize(s: &str) -> Vec<String> {
+    s.lines()
+        .filter(|l| {
+            !(l.starts_with("LAMMPS (")
+                || l.contains("OMP_NUM_THREADS")
+                || l.contains("OpenMP thread")
+                || l.starts_with("Total wall time"))
+        })
+        .map(|l| l.trim_end().to_string())
+        .collect()
+}
+
+/// The input-language decks on Debian's lmp: every deck must give the pinned 2025 reference
+/// output except the listed version differences (which must still differ, so the list stays true).
+#[test]
+fn debian_lmp_runs_the_input_language_decks() {
+    let Some((lmp, version)) = debian_lmp() else {
+        return;
+    };
+    let src = repo("tests/decks/input");
+    let mut decks: Vec<String> = std::fs::read_dir(&src)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".in"))
+        .map(|n| n.trim_end_matches(".in").to_string())
+        .collect();
+    decks.sort();
+    let dir = tempfile::tempdir().unwrap();
+    for e in std::fs::read_dir(&src).unwrap().flatten() {
+        if e.path().is_file() {
+            std::fs::copy(e.path(), dir.path().join(e.file_name())).unwrap();
+        }
+    }
+    // one scratch folder per deck (decks write files); lmp's start-up is mostly MPI waiting, so run
+    // several at once
+    let run = |name: &str| -> Vec<String> {
+        let d = dir.path().join(format!("run-{name}"));
+        std::fs::create_dir_all(&d).unwrap();
+        for e in std::fs::read_dir(dir.path()).unwrap().flatten() {
+            if e.path().is_file() {
+                std::fs::copy(e.path(), d.join(e.file_name())).unwrap();
+            }
+        }
+        let text = std::fs::read_to_string(src.join(format!("{name}.in"))).unwrap();
+        let args: Vec<String> = text
+            .lines()
+            .next()
+            .and_then(|l| l.trim_start_matches('#').trim().strip_prefix("args:"))
+            .map(|a| a.split_whitespace().map(String::from).collect())
+            .unwrap_or_default();
+        let out = std::process::Command::new(&lmp)
+            .current_dir(&d)
+            .args(["-in", &format!("{name}.in"), "-log", "none", "-nocite"])
+            .args(&args)
+            .env("OMP_NUM_THREADS", "1")
+            .output()
+            .unwrap();
+        let mut s = String::from_utf8_lossy(&out.stdout).into_owned();
+        s.push_str(&String::from_utf8_lossy(&out.stderr));
+        input_normalize(&s)
+    };
+    let results: Vec<(String, bool)> = std::thread::scope(|sc| {
+        let chunks: Vec<Vec<String>> = (0..16)
+            .map(|k| decks.iter().skip(k).step_by(16).cloned().collect())
+            .collect();
+        let hs: Vec<_> = chunks
+            .into_iter()
+            .map(|c| {
+                let run = &run;
+                sc.spawn(move || {
+                    c.into_iter()
+                        .map(|n| {
+                            let want = std::fs::read_to_string(
+                                repo("reference/input").join(format!("{n}.out")),
+                            )
+                            .unwrap_or_else(|e| panic!("reference/input/{n}.out: {e}"));
+                            let same = run(&n) == input_normalize(&want);
+                            (n, same)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        hs.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(results.len(), decks.len());
+    let differ: Vec<&str> = {
+        let mut v: Vec<&str> = results
+            .iter()
+            .filter(|(_, same)| !same)
+            .map(|(n, _)| n.as_str())
+            .collect();
+        v.sort();
+        v
+    };
+    if version.contains("29 Sep 2021") {
+        let known: Vec<&str> = DEBIAN_2021_DIFFERENT.iter().map(|(n, _)| *n).collect();
+        assert_eq!(
+            differ, known,
+            "Debian lmp ({version}) vs the 2025 references: decks that differ"
+        );
+    } else {
+        // another Debian build: hold it only to the decks that 2021 already agreed on
+        let known: Vec<&str> = DEBIAN_2021_DIFFERENT.iter().map(|(n, _)| *n).collect();
+        let unexpected: Vec<&&str> = differ.iter().filter(|n| !known.contains(n)).collect();
+        assert!(
+            unexpected.is_empty(),
+            "lmp {version}: {unexpected:?} differ"
+        );
+    }
+    assert!(results.len() - differ.len() >= 60, "{differ:?}");
+}

@@ -477,8 +477,9 @@ pub fn explain_missing(lmp: &Path, caps: &Capabilities, lacks: &[String]) -> Str
     }
     if !caps.packages.contains("SPH") {
         s.push_str(
-            "This binary has no SPH package. Debian's `lammps` package (apt install lammps, a 2022 build \
-             whose binary is also called `lmp`) is built without it.\n",
+            "This binary has no SPH package. Debian's `lammps` package (apt install lammps: /usr/bin/lmp, \
+             LAMMPS 29 Sep 2021 packaged in 2022) is built without it; it can run the input-language and \
+             bond-only decks, not SPH ones.\n",
         );
     }
     let absent: Vec<&str> = ["MOLECULE", "MC", "RIGID"]
