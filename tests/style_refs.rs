@@ -5,7 +5,8 @@
 //! esph, desph, every step) must match what the real lmp wrote (reference/styles/<style>/<config>.dump,
 //! made by scripts/make-style-reference): after setup (step 0) within 1e-12 and after steps within
 //! 1e-10, relative to the column's largest magnitude in that snapshot; x/y/z of periodic dimensions
-//! by minimum image. No LAMMPS is needed at test time.
+//! by minimum image. No LAMMPS is needed at test time; with `$DMP_LMP` (scripts/test sets it) the
+//! live lmp is run too and must still write the committed references.
 
 use dmp::compare::diff::periodic_length;
 use dmp::compare::dumpread::{parse_dump, Snapshot};
@@ -39,10 +40,22 @@ fn reference(name: &str) -> (Vec<Snapshot>, Vec<String>) {
 
 /// Runs the deck natively in a temporary folder holding it and the data files.
 fn native(name: &str) -> Vec<Snapshot> {
+    run_engine(std::path::Path::new(env!("CARGO_BIN_EXE_dmp")), name)
+}
+
+/// The live lmp named by `$DMP_LMP` (scripts/test sets it), if any.
+fn live_lmp() -> Option<PathBuf> {
+    let p = PathBuf::from(std::env::var_os("DMP_LMP")?);
+    p.is_file().then_some(p)
+}
+
+/// Runs `program` (dmp or lmp) on the deck in a temporary folder holding it and the data files.
+fn run_engine(program: &std::path::Path, name: &str) -> Vec<Snapshot> {
     let deck = root().join("tests/decks/styles").join(format!("{name}.in"));
     let dir = std::env::temp_dir().join(format!(
-        "dmp-style-{}-{}",
+        "dmp-style-{}-{}-{}",
         std::process::id(),
+        program.file_name().unwrap_or_default().to_string_lossy(),
         name.replace('/', "-")
     ));
     let _ = std::fs::remove_dir_all(&dir);
@@ -53,7 +66,7 @@ fn native(name: &str) -> Vec<Snapshot> {
         let e = e.unwrap();
         std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_dmp"))
+    let out = Command::new(program)
         .current_dir(&dir)
         .arg("-in")
         .arg(&file)
@@ -64,11 +77,12 @@ fn native(name: &str) -> Vec<Snapshot> {
     let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
     assert!(
         out.status.success(),
-        "dmp failed on {name}:\n{}{}\n--- log ---\n{log}",
+        "{} failed on {name}:\n{}{}\n--- log ---\n{log}",
+        program.display(),
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = std::fs::read_to_string(dir.join("style.dump")).expect("native style.dump");
+    let text = std::fs::read_to_string(dir.join("style.dump")).expect("style.dump written");
     let _ = std::fs::remove_dir_all(&dir);
     parse_dump(&text, "native style.dump").expect("native dump parses")
 }
@@ -145,6 +159,16 @@ fn differences(name: &str, a: &[Snapshot], b: &[Snapshot]) -> Vec<String> {
 
 fn check(name: &str) {
     let (b, _) = reference(name);
+    // with $DMP_LMP, the live lmp must still write the committed reference
+    if let Some(lmp) = live_lmp() {
+        let live = run_engine(&lmp, name);
+        let bad = differences(name, &live, &b);
+        assert!(
+            bad.is_empty(),
+            "live lmp no longer gives the reference:\n{}",
+            bad.join("\n")
+        );
+    }
     let a = native(name);
     let bad = differences(name, &a, &b);
     assert!(
