@@ -254,10 +254,7 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
     let gmean = means.iter().sum::<f64>() / means.len().max(1) as f64;
     let phi = rel.mass_flow(566e-6).unwrap_or(f64::NAN);
     let log = std::fs::read_to_string(out.join("log.lammps")).unwrap_or_default();
-    let lost = log
-        .lines()
-        .filter(|l| l.starts_with("WARNING: Lost atoms"))
-        .last();
+    let lost = log.lines().rfind(|l| l.starts_with("WARNING: Lost atoms"));
     let lost = lost.map(|l| format!("; {l}")).unwrap_or_default();
     let summary = format!(
         "wall time {wall:.1} s for {total} steps{lost}; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
