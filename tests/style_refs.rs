@@ -225,13 +225,8 @@ style_tests! {
     sph_taitwater_morris_3d => "sph_taitwater_morris/3d",
     sph_taitwater_morris_golden_two => "sph_taitwater_morris/golden_two",
     sph_rhosum_2d_types => "sph_rhosum/2d_types",
-    // Known disagreement (engine, not this test): under hybrid/overlay with a full-list
-    // sub-style LAMMPS builds the half list from the full one (ghost j kept when it lies above i in
-    // z, then y, then x), so the periodic pair 13-40 is stored at 40 with 13 as the ghost, and the
-    // setup ghost-vest-0 quirk (spec §4.4) zeroes 13's velocity in that pair; dmp stores it at 13
-    // with 40 as the ghost. Step 0 fx of atom 13: dmp 517.6756470234153, lmp 517.7277943375117;
-    // drho: dmp -971.8791155483017, lmp -971.2368678053488.
-    #[ignore = "known: hybrid half-from-full list pair ownership at a periodic face (atoms 13/40)"]
+    // pins LAMMPS's half-from-full pair ownership under hybrid with a full-list sub-style: the
+    // periodic pair 13-40 is stored at 40 (13 the ghost), which the setup ghost-vest quirk shows
     sph_rhosum_3d_overlay_tait => "sph_rhosum/3d_overlay_tait",
     sph_rhosum_3d_overlay_tait_fixed => "sph_rhosum/3d_overlay_tait_fixed",
     sph_heatconduction_2d_types => "sph_heatconduction/2d_types",
@@ -251,35 +246,9 @@ style_tests! {
     fix_move_2d_linear => "fix_move/2d_linear",
     fix_move_2d_wiggle => "fix_move/2d_wiggle",
     fix_move_3d_rotate => "fix_move/3d_rotate",
-    // Known disagreement: in 2D lmp keeps z and vz of the rigid body's atoms exactly 0; dmp
-    // leaves round-off there (|z| ≤ 2.9e-17, |vz| ≤ 4.7e-17 over steps 1-10); every other column agrees.
-    // fix_rigid_2d_single_in_plane below checks the rest.
-    #[ignore = "known: 2D rigid body atoms get z, vz round-off (~1e-18) where lmp has exact 0"]
+    // in 2D lmp keeps z and vz of the rigid body's atoms exactly 0, and so does dmp
     fix_rigid_2d_single => "fix_rigid/2d_single",
     fix_rigid_3d_single => "fix_rigid/3d_single",
-}
-
-/// fix_rigid/2d_single without z and vz, which must stay within round-off of 0.
-#[test]
-fn fix_rigid_2d_single_in_plane() {
-    let name = "fix_rigid/2d_single";
-    let (b, _) = reference(name);
-    let a = native(name);
-    let bad: Vec<String> = differences(name, &a, &b)
-        .into_iter()
-        .filter(|l| !l.contains(" column z atom ") && !l.contains(" column vz atom "))
-        .collect();
-    assert!(bad.is_empty(), "{}", bad.join("\n"));
-    for s in &a {
-        for r in &s.rows {
-            let (z, vz) = (r[s.col("z").unwrap()], r[s.col("vz").unwrap()]);
-            assert!(
-                z.abs() < 1e-15 && vz.abs() < 1e-15,
-                "step {}: z {z} vz {vz}",
-                s.step
-            );
-        }
-    }
 }
 
 #[test]

@@ -342,9 +342,47 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
         list
     };
 
-    let half = make(false);
-    let full = if p.want_full { Some(make(true)) } else { None };
-    (half, full)
+    if p.want_full {
+        // LAMMPS builds the half list from the full one (halffull/newton) when a full list
+        // exists: owned j with j > i, or a ghost j "above" i (z, then y, then x). Pair
+        // ownership then differs from the binned half list, which matters for the setup vest.
+        let full = make(true);
+        let half = half_from_full(atoms, &full);
+        (half, Some(full))
+    } else {
+        (make(false), None)
+    }
+}
+
+/// The half list LAMMPS derives from a full list (npair_halffull_newton), in the full list's order.
+fn half_from_full(atoms: &Atoms, full: &NeighList) -> NeighList {
+    let nlocal = atoms.nlocal;
+    let mut out = NeighList {
+        full: false,
+        nall: full.nall,
+        skip_type: Vec::new(),
+        offsets: Vec::with_capacity(full.offsets.len()),
+        neigh: Vec::with_capacity(full.neigh.len() / 2 + 1),
+    };
+    out.offsets.push(0);
+    for i in 0..full.inum() {
+        let xi = atoms.x[i];
+        for &jw in full.of(i) {
+            let j = (jw & NEIGHMASK) as usize;
+            let keep = if j < nlocal {
+                j > i
+            } else {
+                let xj = atoms.x[j];
+                xj[2] > xi[2]
+                    || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
+            };
+            if keep {
+                out.neigh.push(jw);
+            }
+        }
+        out.offsets.push(out.neigh.len());
+    }
+    out
 }
 
 fn excluded(atoms: &Atoms, p: &BuildParams, i: usize, j: usize) -> bool {

@@ -472,6 +472,7 @@ impl FixRigid {
     /// Atom positions (unless `v_only`) and velocities from the body state.
     fn set_xv(&self, sim: &mut Sim, v_only: bool) {
         let p = sim.domain.prd();
+        let dim2 = sim.domain.dimension == 2;
         for i in 0..sim.atoms.nlocal {
             let Some(&(ib, d)) = self.displace.get(&sim.atoms.tag[i]) else {
                 continue;
@@ -479,12 +480,18 @@ impl FixRigid {
             let b = &self.bodies[ib];
             let r = [0, 1, 2].map(|k| b.ex[k] * d[0] + b.ey[k] * d[1] + b.ez[k] * d[2]);
             let w = cross(b.omega, r);
-            for k in 0..3 {
+            // 2D: bodies move in the plane; the z parts of the principal axes are round-off
+            // only, so z and vz stay exactly as LAMMPS keeps them (z unchanged, vz = 0)
+            let nd = if dim2 { 2 } else { 3 };
+            for k in 0..nd {
                 sim.atoms.v[i][k] = w[k] + b.vcm[k];
+            }
+            if dim2 {
+                sim.atoms.v[i][2] = 0.0;
             }
             if !v_only {
                 let img = sim.atoms.image[i];
-                for k in 0..3 {
+                for k in 0..nd {
                     sim.atoms.x[i][k] = r[k] + b.xcm[k] - img[k] as f64 * p[k];
                 }
             }
