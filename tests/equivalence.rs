@@ -119,6 +119,7 @@ deck_tests! {
     heat_conduction_2d => "heat2d.in",
     heat_conduction_3d => "heat3d.in",
     shock_tube_2d => "shock2d.in",
+    shock_tube_2d_two_types => "shock2d_twotype.in",
     lid_driven_cavity => "cavity.in",
     dam_break_3d => "dambreak3d.in",
     tait_box_dt_reset => "taitbox_dtreset.in",
