@@ -254,8 +254,23 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
     let gmean = means.iter().sum::<f64>() / means.len().max(1) as f64;
     let phi = rel.mass_flow(566e-6).unwrap_or(f64::NAN);
     let log = std::fs::read_to_string(out.join("log.lammps")).unwrap_or_default();
-    let lost = log.lines().rfind(|l| l.starts_with("WARNING: Lost atoms"));
-    let lost = lost.map(|l| format!("; {l}")).unwrap_or_default();
+    // atoms lost over the run (thermo_modify lost warn): first "original" to last "current"
+    let counts: Vec<(u64, u64)> = log
+        .lines()
+        .filter_map(|l| l.strip_prefix("WARNING: Lost atoms: original "))
+        .filter_map(|r| {
+            let w: Vec<&str> = r.split_whitespace().collect();
+            Some((w.first()?.parse().ok()?, w.get(2)?.parse().ok()?))
+        })
+        .collect();
+    let lost = match (counts.first(), counts.last()) {
+        (Some(a), Some(b)) => format!(
+            "; {} atoms lost (of {}; see log.lammps)",
+            a.0.saturating_sub(b.1),
+            a.0
+        ),
+        _ => String::new(),
+    };
     let summary = format!(
         "wall time {wall:.1} s for {total} steps{lost}; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
         100.0 * rel.released.last().copied().unwrap_or(0.0),
