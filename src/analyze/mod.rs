@@ -18,7 +18,7 @@ use crate::compare::logread;
 use std::path::{Path, PathBuf};
 
 pub const USAGE: &str = "\
-Usage: dmp analyze release FILE [--t0 S] [--n0 N] [--mass KG] [--out DIR]
+Usage: dmp analyze release FILE [--t0 S] [--mass KG] [--out DIR]
        dmp analyze shear DUMP... [--tablet-type T] [--fluid-type T[,T]] [--h H] [--t0 S] [--out DIR]
        dmp analyze fit --run X D FILE [--run X D FILE]... [--points CSV] [--mass KG]
                        [--rpm N] [--d M] [--exp PE PHI] [--out DIR]

@@ -105,7 +105,7 @@ impl Release {
 }
 
 pub fn main(args: &[String]) -> Result<(), String> {
-    let o = Opts::parse(args, &[("t0", 1), ("mass", 1), ("out", 1), ("n0", 1)])?;
+    let o = Opts::parse(args, &[("t0", 1), ("mass", 1), ("out", 1)])?;
     let [file] = o.positional.as_slice() else {
         return Err("dmp analyze release needs one file".into());
     };
