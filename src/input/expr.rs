@@ -1329,17 +1329,36 @@ fn btokens(s: &str) -> CmdResult<Vec<BTok>> {
             i += 1;
         } else if "=&|".contains(ch) {
             return Err(err(BOOL_ERR));
-        } else {
+        } else if ch.is_ascii_digit() || ch == '.' || ch == '-' {
+            // a number as LAMMPS scans it: one lead character, digits and dots, an exponent
             let st = i;
-            while i < c.len() && !c[i].is_whitespace() && !"()<>=!&|".contains(c[i]) {
+            i += 1;
+            while i < c.len() && (c[i].is_ascii_digit() || c[i] == '.') {
                 i += 1;
             }
-            let w: String = c[st..i].iter().collect();
-            if is_double(&w) {
-                v.push(BTok::Num(atof(&w)));
-            } else {
-                v.push(BTok::Str(w));
+            if i < c.len() && (c[i] == 'e' || c[i] == 'E') {
+                i += 1;
+                if i < c.len() && (c[i] == '+' || c[i] == '-') {
+                    i += 1;
+                }
+                while i < c.len() && c[i].is_ascii_digit() {
+                    i += 1;
+                }
             }
+            let w: String = c[st..i].iter().collect();
+            v.push(BTok::Num(atof(&w)));
+        } else if ch.is_ascii_alphabetic() {
+            // a string: a letter, then letters, digits, '_' and '/' (lmp 22Jul2025)
+            let st = i;
+            i += 1;
+            while i < c.len() && (c[i].is_ascii_alphanumeric() || c[i] == '_' || c[i] == '/') {
+                i += 1;
+            }
+            v.push(BTok::Str(c[st..i].iter().collect()));
+        } else {
+            return Err(err(BOOL_ERR).hint(format!(
+                "'{ch}' cannot start a number or a string here (strings start with a letter)"
+            )));
         }
     }
     Ok(v)
