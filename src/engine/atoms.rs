@@ -160,6 +160,29 @@ impl Atoms {
         self.ghost_shift.clear();
     }
 
+    /// Release spare capacity of every per-atom array (after atoms were created one by one).
+    pub fn shrink_to_fit(&mut self) {
+        self.tag.shrink_to_fit();
+        self.typ.shrink_to_fit();
+        self.mask.shrink_to_fit();
+        self.image.shrink_to_fit();
+        self.x.shrink_to_fit();
+        self.v.shrink_to_fit();
+        self.f.shrink_to_fit();
+        self.vest.shrink_to_fit();
+        self.rho.shrink_to_fit();
+        self.drho.shrink_to_fit();
+        self.esph.shrink_to_fit();
+        self.desph.shrink_to_fit();
+        self.cv.shrink_to_fit();
+        self.molecule.shrink_to_fit();
+        self.bonds.shrink_to_fit();
+        self.special.shrink_to_fit();
+        self.nspecial.shrink_to_fit();
+        self.ghost_src.shrink_to_fit();
+        self.ghost_shift.shrink_to_fit();
+    }
+
     /// Add a ghost image of owned atom `src` shifted by `shift`.
     pub fn push_ghost(&mut self, src: usize, shift: V3) {
         let xs = self.x[src];

@@ -456,6 +456,8 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     hook_all(sim, hook::PRE_EXCHANGE, |f, s| f.pre_exchange(s))?;
     hook_all(sim, hook::PRE_NEIGHBOR, |f, s| f.pre_neighbor(s))?;
     rebuild(sim, true)?;
+    // atoms were created one by one: drop the doubling slack once per run (ghosts included)
+    sim.atoms.shrink_to_fit();
     hook_all(sim, hook::POST_NEIGHBOR, |f, s| f.post_neighbor(s))?;
     force_clear(sim);
     hook_all(sim, hook::SETUP_PRE_FORCE, |f, s| f.setup_pre_force(s))?;
@@ -472,17 +474,41 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
 
 /// An estimate of the engine's memory in MB (per-atom arrays and neighbor lists).
 pub fn memory_mb(sim: &Sim) -> f64 {
+    use std::mem::size_of;
     let a = &sim.atoms;
-    let per_atom = 8 * (3 * 4 + 6) + 8 * 4 + 24;
-    let bytes = a.nall() * per_atom
-        + sim.neighbor.lists.half.neigh.len() * 4
-        + sim
-            .neighbor
-            .lists
-            .full
-            .as_ref()
-            .map_or(0, |l| l.neigh.len() * 4)
-        + a.nall() * 8 * 2;
+    // the per-atom arrays as allocated (capacity, not length), bonds and special lists, the
+    // neighbor lists with their offsets, the hold copy of positions and the bond list
+    let v3 = size_of::<[f64; 3]>();
+    let f8 = size_of::<f64>();
+    let arrays = (a.x.capacity() + a.v.capacity() + a.f.capacity() + a.vest.capacity()) * v3
+        + (a.rho.capacity()
+            + a.drho.capacity()
+            + a.esph.capacity()
+            + a.desph.capacity()
+            + a.cv.capacity())
+            * f8
+        + a.tag.capacity() * 8
+        + a.typ.capacity() * size_of::<usize>()
+        + a.mask.capacity() * 4
+        + a.image.capacity() * 12
+        + a.molecule.capacity() * 8
+        + a.bonds.capacity() * size_of::<Vec<super::atoms::Bond>>()
+        + a.bonds
+            .iter()
+            .map(|b| b.capacity() * size_of::<super::atoms::Bond>())
+            .sum::<usize>()
+        + a.special.capacity() * size_of::<Vec<i64>>()
+        + a.special.iter().map(|s| s.capacity() * 8).sum::<usize>()
+        + a.nspecial.capacity() * 24
+        + a.ghost_src.capacity() * 8
+        + a.ghost_shift.capacity() * v3;
+    let list = |l: &super::neighbor::NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 8;
+    let n = &sim.neighbor;
+    let bytes = arrays
+        + list(&n.lists.half)
+        + n.lists.full.as_ref().map_or(0, list)
+        + n.xhold.capacity() * v3
+        + n.bondlist.capacity() * size_of::<(usize, usize, i32)>();
     bytes as f64 / 1024.0 / 1024.0
 }
 
