@@ -573,7 +573,9 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
         hook_all(sim, hook::FINAL_INTEGRATE, |f, s| f.final_integrate(s))?;
         end_of_step(sim)?;
         sim.timer.stamp(Stage::Modify);
-        if let Some(bad) = first_non_finite(sim) {
+        // before anything is written, and every 100 steps so a blow-up stops soon
+        let check = output_due(sim) || sim.ntimestep.is_multiple_of(100);
+        if let Some(bad) = check.then(|| first_non_finite(sim)).flatten() {
             return Err(CmdError::new(format!(
                 "the run blew up at step {}: atom {} has a non-finite position or velocity (outputs written so far are complete; try a smaller timestep)",
                 sim.ntimestep, bad
@@ -603,6 +605,21 @@ pub fn end_of_step(sim: &mut Sim) -> CmdResult {
         }
     }
     Ok(())
+}
+
+/// Whether thermo or a dump writes at the current step (the rules of thermo::step, dump::step).
+fn output_due(sim: &Sim) -> bool {
+    let s = sim.ntimestep;
+    let thermo = match sim.thermo.every_var {
+        Some(_) => sim.thermo.next_var_step == Some(s),
+        None => sim.thermo.every > 0 && s.is_multiple_of(sim.thermo.every),
+    };
+    thermo
+        || s == sim.laststep
+        || sim
+            .dumps
+            .iter()
+            .any(|d| d.every > 0 && s.is_multiple_of(d.every))
 }
 
 fn first_non_finite(sim: &Sim) -> Option<i64> {
