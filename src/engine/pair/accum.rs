@@ -22,27 +22,36 @@ pub struct Acc {
     /// the i it belongs to (usize::MAX: none) and two values.
     pub cur_i: usize,
     pub cur: [f64; 2],
+    /// Contributions to the current i, kept in registers while its neighbors are visited and
+    /// added to f[i], drho[i], desph[i] when its list ends.
+    pub ai: AccI,
+}
+
+/// i-side accumulators of one atom's neighbor loop.
+#[derive(Default, Clone, Copy)]
+pub struct AccI {
+    pub f: V3,
+    pub drho: f64,
+    pub desph: f64,
 }
 
 impl Acc {
-    /// f_i += del·fpair, f_j −= del·fpair.
+    /// The current i gets +del·fpair (in `ai`), j gets −del·fpair.
     #[inline(always)]
-    pub fn central(&mut self, i: usize, j: usize, del: &V3, fpair: f64) {
-        let fi = at_mut(&mut self.f, i);
+    pub fn central(&mut self, j: usize, del: &V3, fpair: f64) {
         for d in 0..3 {
-            fi[d] += del[d] * fpair;
+            self.ai.f[d] += del[d] * fpair;
         }
         let fj = at_mut(&mut self.f, j);
         for d in 0..3 {
             fj[d] -= del[d] * fpair;
         }
     }
-    /// f_i += fv, f_j −= fv (a pair force already summed in LAMMPS's order).
+    /// The current i gets +fv (in `ai`), j gets −fv (a pair force summed in LAMMPS's order).
     #[inline(always)]
-    pub fn force(&mut self, i: usize, j: usize, fv: &V3) {
-        let fi = at_mut(&mut self.f, i);
+    pub fn force(&mut self, j: usize, fv: &V3) {
         for d in 0..3 {
-            fi[d] += fv[d];
+            self.ai.f[d] += fv[d];
         }
         let fj = at_mut(&mut self.f, j);
         for d in 0..3 {
@@ -52,19 +61,10 @@ impl Acc {
     /// Continuity and energy of an SPH pair: drho_i += m_j v·∇W, drho_j += m_i v·∇W,
     /// desph_i = desph_j += de.
     #[inline(always)]
-    pub fn continuity(
-        &mut self,
-        i: usize,
-        j: usize,
-        imass: f64,
-        jmass: f64,
-        dvdr: f64,
-        wfd: f64,
-        de: f64,
-    ) {
-        *at_mut(&mut self.drho, i) += jmass * dvdr * wfd;
+    pub fn continuity(&mut self, j: usize, imass: f64, jmass: f64, dvdr: f64, wfd: f64, de: f64) {
+        self.ai.drho += jmass * dvdr * wfd;
         *at_mut(&mut self.drho, j) += imass * dvdr * wfd;
-        *at_mut(&mut self.desph, i) += de;
+        self.ai.desph += de;
         *at_mut(&mut self.desph, j) += de;
     }
     fn zeroed(&mut self, n: usize) {
@@ -165,6 +165,7 @@ where
         evdwl: 0.0,
         cur_i: usize::MAX,
         cur: [0.0; 2],
+        ai: AccI::default(),
     };
     let energy;
     {
@@ -180,9 +181,17 @@ where
         let ranges = partition(list, nthreads);
         let run_range = |(a, b): (usize, usize), acc: &mut Acc| {
             for i in a..b {
+                acc.ai = AccI::default();
                 for &j in list.of(i) {
                     kernel(i, j, &read, acc);
                 }
+                let ai = acc.ai;
+                let fi = at_mut(&mut acc.f, i);
+                for d in 0..3 {
+                    fi[d] += ai.f[d];
+                }
+                *at_mut(&mut acc.drho, i) += ai.drho;
+                *at_mut(&mut acc.desph, i) += ai.desph;
             }
         };
         if nthreads == 1 {

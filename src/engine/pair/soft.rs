@@ -139,7 +139,7 @@ impl PairStyle for Soft {
                 0.0
             };
             for d in 0..3 {
-                acc.f[i][d] += del[d] * fpair;
+                acc.ai.f[d] += del[d] * fpair;
                 acc.f[j][d] -= del[d] * fpair;
             }
             acc.evdwl += factor_lj * pre[it][jt] * (1.0 + arg.cos());

@@ -86,8 +86,8 @@ impl PairStyle for SphIdealGas {
                 0.0
             };
             let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j) + fvisc) * q.wfd;
-            acc.central(i, j, &q.del, fpair);
-            acc.continuity(i, j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
+            acc.central(j, &q.del, fpair);
+            acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });
         PairTally::default()
     }

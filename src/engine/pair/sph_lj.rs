@@ -107,8 +107,8 @@ impl PairStyle for SphLj {
                 0.0
             };
             let fpair = -q.imass * q.jmass * (fi + fj + fvisc) * q.wfd;
-            acc.central(i, j, &q.del, fpair);
-            acc.continuity(i, j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
+            acc.central(j, &q.del, fpair);
+            acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });
         PairTally::default()
     }

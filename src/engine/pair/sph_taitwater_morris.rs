@@ -74,8 +74,8 @@ impl PairStyle for SphTaitwaterMorris {
                 d[1] * fpair + vel[1] * fvisc,
                 d[2] * fpair + vel[2] * fvisc,
             ];
-            acc.force(i, j, &fv);
-            acc.continuity(i, j, q.imass, q.jmass, dvdr, q.wfd, de);
+            acc.force(j, &fv);
+            acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, de);
         });
         PairTally::default()
     }
