@@ -158,6 +158,8 @@ pub fn atom_prop(sim: &Sim, name: &str, i: usize) -> Option<f64> {
         "type" => a.typ[i] as f64,
         "mass" => mass(sim, i),
         "mol" => a.molecule.get(i).copied().unwrap_or(0) as f64,
+        // bonds stored on the atom (LAMMPS num_bond: with newton_bond each bond sits on one atom)
+        "nbonds" => a.bonds.get(i).map_or(0, |b| b.len()) as f64,
         "x" => a.x[i][0],
         "y" => a.x[i][1],
         "z" => a.x[i][2],

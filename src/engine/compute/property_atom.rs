@@ -12,7 +12,7 @@ pub struct PropertyAtom {
 
 const KEYS: &[&str] = &[
     "id", "type", "mass", "mol", "x", "y", "z", "xs", "ys", "zs", "xu", "yu", "zu", "ix", "iy",
-    "iz", "vx", "vy", "vz", "fx", "fy", "fz", "rho", "drho", "esph", "desph", "cv",
+    "iz", "vx", "vy", "vz", "fx", "fy", "fz", "rho", "drho", "esph", "desph", "cv", "nbonds",
 ];
 
 pub fn create(
@@ -52,7 +52,7 @@ pub fn create(
                 a,
             ));
         }
-        if a == "mol" && !sim.atoms.style.molecular {
+        if (a == "mol" || a == "nbonds") && !sim.atoms.style.molecular {
             return Err(CmdError::at(
                 format!("Compute property/atom for atom property that isn't allocated: {a}"),
                 a,
