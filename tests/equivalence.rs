@@ -68,6 +68,46 @@ fn dump_files(dir: &Path) -> Vec<String> {
     v
 }
 
+/// Text outputs a deck writes (fix print, fix ave/time files): `*.txt` in the reference.
+fn text_files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.ends_with(".txt"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// Line by line, word by word: numbers within rtol 1e-10 (atol 1e-14), other words equal.
+fn compare_text(a: &str, b: &str) -> Result<(), String> {
+    let (la, lb): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
+    if la.len() != lb.len() {
+        return Err(format!("{} lines against {}", la.len(), lb.len()));
+    }
+    for (k, (x, y)) in la.iter().zip(&lb).enumerate() {
+        let (wx, wy): (Vec<&str>, Vec<&str>) = (
+            x.split_whitespace().collect(),
+            y.split_whitespace().collect(),
+        );
+        let same = wx.len() == wy.len()
+            && wx
+                .iter()
+                .zip(&wy)
+                .all(|(p, q)| match (p.parse::<f64>(), q.parse::<f64>()) {
+                    (Ok(u), Ok(v)) => (u - v).abs() <= 1e-10 * u.abs().max(v.abs()) + 1e-14,
+                    _ => p == q,
+                });
+        if !same {
+            return Err(format!("line {}: '{x}' against '{y}'", k + 1));
+        }
+    }
+    Ok(())
+}
+
 /// Compare a run directory with the reference directory; panics with the report on mismatch.
 fn check_against_reference(run: &Path, reference: &Path, what: &str) {
     let tol = Tolerance::default();
@@ -82,6 +122,14 @@ fn check_against_reference(run: &Path, reference: &Path, what: &str) {
             dumpread::read_dump(run.join(n)).unwrap_or_else(|e| panic!("{what}: dump {n}: {e}"));
         let sb = dumpread::read_dump(reference.join(n)).expect("reference dump");
         compare_dumps(n, &sa, &sb, &tol, false, &mut rep);
+    }
+    for n in text_files(reference) {
+        let a = std::fs::read_to_string(run.join(&n))
+            .unwrap_or_else(|e| panic!("{what}: {n} was not written: {e}"));
+        let b = std::fs::read_to_string(reference.join(&n)).expect("reference text file");
+        if let Err(e) = compare_text(&a, &b) {
+            panic!("{what}: {n} differs from the LAMMPS reference: {e}");
+        }
     }
     rep.finish();
     assert!(
@@ -128,4 +176,5 @@ deck_tests! {
     lsm_dissolve_loop => "lsm_dissolve.in",
     membrane_ring_band => "membrane.in",
     paddle_noslip_and_stock => "paddle.in",
+    virial_tallied_on_reading_steps => "virial_schedule.in",
 }

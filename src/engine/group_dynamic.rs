@@ -73,6 +73,9 @@ impl FixGroupDynamic {
 }
 
 impl Fix for FixGroupDynamic {
+    fn evaluates_variables(&self) -> bool {
+        true
+    }
     fn id(&self) -> &str {
         &self.id
     }

@@ -168,6 +168,11 @@ pub struct Sim {
     pub eng_vdwl: f64,
     pub eng_bond: f64,
     pub virial: [f64; 6],
+    /// The step whose forces `virial` belongs to (None: never tallied). As LAMMPS, the
+    /// virial is tallied only on steps where something may read it (see run::virial_due).
+    pub virial_step: Option<u64>,
+    /// A fix evaluates variables outside end_of_step, so any step may read the virial.
+    pub virial_every_step: bool,
     /// Counters for the log summary.
     pub ndanger: u64,
     pub nbuilds_total: u64,
@@ -248,6 +253,8 @@ impl Sim {
             eng_vdwl: 0.0,
             eng_bond: 0.0,
             virial: [0.0; 6],
+            virial_step: None,
+            virial_every_step: true,
             ndanger: 0,
             nbuilds_total: 0,
             noted: Default::default(),

@@ -417,9 +417,16 @@ pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64) -> bool {
     if xhold.len() != atoms.nlocal {
         return true;
     }
-    // serial: an early exit on the first far mover beats rayon's start-up on this short loop
-    atoms.x[..atoms.nlocal].iter().zip(xhold).any(|(x, h)| {
-        let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
-        d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > trigger
+    // serial, in blocks: each block's largest displacement is a branch-free (vectorized) max,
+    // and the loop exits after the first block with a far mover
+    let x = &atoms.x[..atoms.nlocal];
+    x.chunks(512).zip(xhold.chunks(512)).any(|(xb, hb)| {
+        let mut m = 0.0f64;
+        for (x, h) in xb.iter().zip(hb) {
+            let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
+            let dsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            m = if dsq > m { dsq } else { m };
+        }
+        m > trigger
     })
 }

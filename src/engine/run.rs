@@ -389,8 +389,22 @@ fn hook_all(
     Ok(())
 }
 
-/// Pair and bond forces, with the virial from Σ x·f (LAMMPS fdotr, newton on).
-fn compute_forces(sim: &mut Sim) -> CmdResult {
+/// Whether the virial must be tallied on the current step: LAMMPS sets vflag only on steps a
+/// pressure consumer registered (thermo and dump output, end_of_step fixes that are due), or
+/// on every step once a fix evaluates variables in its per-step hooks.
+fn virial_due(sim: &Sim) -> bool {
+    if sim.virial_every_step || output_due(sim) {
+        return true;
+    }
+    let s = sim.ntimestep;
+    sim.fixes
+        .iter()
+        .flatten()
+        .any(|f| f.hooks() & hook::END_OF_STEP != 0 && f.nevery() > 0 && s % f.nevery() == 0)
+}
+
+/// Pair and bond forces, with the virial from Σ x·f (LAMMPS fdotr, newton on) when `virial`.
+fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
     sim.timer.stamp(Stage::Modify);
     sim.eng_vdwl = 0.0;
     sim.virial = [0.0; 6];
@@ -404,6 +418,11 @@ fn compute_forces(sim: &mut Sim) -> CmdResult {
         let t = p.compute(&mut sim.atoms, &sim.neighbor.lists, &env);
         sim.pair = Some(p);
         sim.eng_vdwl = t.evdwl;
+    }
+    if virial {
+        sim.virial_step = Some(sim.ntimestep);
+    }
+    if let (Some(_), true) = (&sim.pair, virial) {
         let a = &sim.atoms;
         let (x, f) = (&a.x[..], &a.f[..]);
         let add = |mut v: [f64; 6], i: usize| {
@@ -461,7 +480,8 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     hook_all(sim, hook::POST_NEIGHBOR, |f, s| f.post_neighbor(s))?;
     force_clear(sim);
     hook_all(sim, hook::SETUP_PRE_FORCE, |f, s| f.setup_pre_force(s))?;
-    compute_forces(sim)?;
+    sim.virial_every_step = sim.fixes.iter().flatten().any(|f| f.evaluates_variables());
+    compute_forces(sim, true)?;
     hook_all(sim, hook::SETUP, |f, s| f.setup(s))?;
     sim.print(&format!(
         "Per MPI rank memory allocation (min/avg/max) = {0:.4} | {0:.4} | {0:.4} Mbytes\n",
@@ -568,7 +588,8 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
         if has(sim, hook::PRE_FORCE) {
             hook_all(sim, hook::PRE_FORCE, |f, s| f.pre_force(s))?;
         }
-        compute_forces(sim)?;
+        let virial = virial_due(sim);
+        compute_forces(sim, virial)?;
         hook_all(sim, hook::POST_FORCE, |f, s| f.post_force(s))?;
         hook_all(sim, hook::FINAL_INTEGRATE, |f, s| f.final_integrate(s))?;
         end_of_step(sim)?;

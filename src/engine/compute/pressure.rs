@@ -71,6 +71,20 @@ impl Pressure {
         }
         Ok(())
     }
+    /// The virial of the current step. During a run it exists only on the steps it was tallied
+    /// for (LAMMPS's vflag schedule); reading it on another step is LAMMPS's error too.
+    fn tallied_virial(&self, sim: &Sim) -> CmdResult<[f64; 6]> {
+        if !self.virial {
+            return Ok([0.0; 6]);
+        }
+        if sim.in_run && sim.virial_step.is_some_and(|s| s != sim.ntimestep) {
+            return Err(CmdError::new(format!(
+                "Virial was not tallied on needed timestep (compute {} at step {}; the virial is tallied on thermo, dump and due end-of-step fix steps)",
+                self.base.id, sim.ntimestep
+            )));
+        }
+        Ok(sim.virial)
+    }
     fn inv_volume(sim: &Sim) -> f64 {
         let p = sim.domain.prd();
         if sim.domain.dimension == 2 {
@@ -103,7 +117,7 @@ impl Compute for Pressure {
     fn scalar(&mut self, sim: &mut Sim) -> CmdResult<f64> {
         self.check_temp(sim)?;
         let d = sim.domain.dimension;
-        let w = if self.virial { sim.virial } else { [0.0; 6] };
+        let w = self.tallied_virial(sim)?;
         let kin = match (&self.temp_id, self.ke) {
             (Some(t), true) => {
                 let (t, dof) = temp_and_dof(sim, t)?;
@@ -126,7 +140,7 @@ impl Compute for Pressure {
             )));
         }
         self.check_temp(sim)?;
-        let w = if self.virial { sim.virial } else { [0.0; 6] };
+        let w = self.tallied_virial(sim)?;
         let kt = match (&self.temp_id, self.ke) {
             (Some(t), true) => {
                 let bit = sim

@@ -84,6 +84,9 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 
 impl Fix for FixAddForce {
     base_methods!();
+    fn evaluates_variables(&self) -> bool {
+        self.vals.iter().any(|v| matches!(v, Val::Var(..)))
+    }
     fn hooks(&self) -> u32 {
         hook::POST_FORCE | hook::SETUP
     }

@@ -31,6 +31,11 @@ pub trait Fix: Send {
     fn nevery(&self) -> u64 {
         1
     }
+    /// Whether the fix evaluates variables (which may read computes, the pressure among them)
+    /// in a hook other than a due end_of_step; then the virial is tallied on every step.
+    fn evaluates_variables(&self) -> bool {
+        false
+    }
     /// A time-integration fix (counts for "No fixes with time integration").
     fn time_integrate(&self) -> bool {
         false

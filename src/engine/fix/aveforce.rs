@@ -28,6 +28,9 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 
 impl Fix for FixAveForce {
     base_methods!();
+    fn evaluates_variables(&self) -> bool {
+        self.vals.iter().any(|v| matches!(v, Val::Var(..)))
+    }
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
         super::common::modify_energy(args, &mut self.b, false, false)
     }

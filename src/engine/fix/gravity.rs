@@ -136,6 +136,9 @@ impl FixGravity {
 
 impl Fix for FixGravity {
     base_methods!();
+    fn evaluates_variables(&self) -> bool {
+        self.has_vars()
+    }
     fn hooks(&self) -> u32 {
         hook::POST_FORCE | hook::SETUP
     }

@@ -6,11 +6,23 @@
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods};
 use crate::api::{CmdError, CmdResult};
+use crate::engine::atoms::V3;
 use crate::engine::Sim;
 use rayon::prelude::*;
 
 /// Below this many atoms per task the loops stay on one thread (rayon start-up dominates).
 const PAR_MIN: usize = 16_384;
+
+/// Atoms per chunk of an integration loop: all of them (a plain loop, no rayon) on one thread
+/// or for small systems, else one chunk per thread. Each chunk is a plain indexed loop over
+/// slices of equal length, which the compiler keeps free of bounds checks.
+fn chunk_len(n: usize, nthreads: usize) -> usize {
+    if nthreads <= 1 || n < 2 * PAR_MIN {
+        n.max(1)
+    } else {
+        n.div_ceil(nthreads).max(PAR_MIN)
+    }
+}
 
 pub struct FixSph {
     b: FixBase,
@@ -69,64 +81,99 @@ impl Fix for FixSph {
     }
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
         let (dtf, dtv, bit) = (self.dtf, self.dtv, self.b.groupbit);
+        let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
         let a = &mut sim.atoms;
         let n = a.nlocal;
         let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
-        (
-            a.x[..n].par_iter_mut(),
-            a.v[..n].par_iter_mut(),
-            a.vest[..n].par_iter_mut(),
-            a.rho[..n].par_iter_mut(),
-            a.esph[..n].par_iter_mut(),
-        )
-            .into_par_iter()
-            .enumerate()
-            .with_min_len(PAR_MIN)
-            .for_each(|(i, (x, v, vest, rho, esph))| {
-                if mask[i] & bit == 0 {
-                    return;
+        let body = |k: usize,
+                    x: &mut [V3],
+                    v: &mut [V3],
+                    vest: &mut [V3],
+                    rho: &mut [f64],
+                    esph: &mut [f64]| {
+            let r = k * c..k * c + x.len();
+            let (mask, typ, f) = (&mask[r.clone()], &typ[r.clone()], &f[r.clone()]);
+            let (drho, desph) = (&drho[r.clone()], &desph[r]);
+            for l in 0..x.len() {
+                if mask[l] & bit == 0 {
+                    continue;
                 }
-                let dtfm = dtf / mass[typ[i]];
-                *esph += dtf * desph[i];
-                *rho += dtf * drho[i];
-                let fi = f[i];
-                *vest = [
-                    v[0] + 2.0 * dtfm * fi[0],
-                    v[1] + 2.0 * dtfm * fi[1],
-                    v[2] + 2.0 * dtfm * fi[2],
+                let dtfm = dtf / mass[typ[l]];
+                esph[l] += dtf * desph[l];
+                rho[l] += dtf * drho[l];
+                let fi = f[l];
+                let vi = &mut v[l];
+                vest[l] = [
+                    vi[0] + 2.0 * dtfm * fi[0],
+                    vi[1] + 2.0 * dtfm * fi[1],
+                    vi[2] + 2.0 * dtfm * fi[2],
                 ];
+                let xi = &mut x[l];
                 for d in 0..3 {
-                    v[d] += dtfm * fi[d];
-                    x[d] += dtv * v[d];
+                    vi[d] += dtfm * fi[d];
+                    xi[d] += dtv * vi[d];
                 }
-            });
+            }
+        };
+        if c >= n {
+            body(
+                0,
+                &mut a.x[..n],
+                &mut a.v[..n],
+                &mut a.vest[..n],
+                &mut a.rho[..n],
+                &mut a.esph[..n],
+            );
+        } else {
+            (
+                a.x[..n].par_chunks_mut(c),
+                a.v[..n].par_chunks_mut(c),
+                a.vest[..n].par_chunks_mut(c),
+                a.rho[..n].par_chunks_mut(c),
+                a.esph[..n].par_chunks_mut(c),
+            )
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(k, (x, v, vest, rho, esph))| body(k, x, v, vest, rho, esph));
+        }
         Ok(())
     }
     fn final_integrate(&mut self, sim: &mut Sim) -> CmdResult {
         let (dtf, bit) = (self.dtf, self.b.groupbit);
+        let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
         let a = &mut sim.atoms;
         let n = a.nlocal;
         let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
-        (
-            a.v[..n].par_iter_mut(),
-            a.rho[..n].par_iter_mut(),
-            a.esph[..n].par_iter_mut(),
-        )
-            .into_par_iter()
-            .enumerate()
-            .with_min_len(PAR_MIN)
-            .for_each(|(i, (v, rho, esph))| {
-                if mask[i] & bit == 0 {
-                    return;
+        let body = |k: usize, v: &mut [V3], rho: &mut [f64], esph: &mut [f64]| {
+            let r = k * c..k * c + v.len();
+            let (mask, typ, f) = (&mask[r.clone()], &typ[r.clone()], &f[r.clone()]);
+            let (drho, desph) = (&drho[r.clone()], &desph[r]);
+            for l in 0..v.len() {
+                if mask[l] & bit == 0 {
+                    continue;
                 }
-                let dtfm = dtf / mass[typ[i]];
-                let fi = f[i];
+                let dtfm = dtf / mass[typ[l]];
+                let fi = f[l];
+                let vi = &mut v[l];
                 for d in 0..3 {
-                    v[d] += dtfm * fi[d];
+                    vi[d] += dtfm * fi[d];
                 }
-                *esph += dtf * desph[i];
-                *rho += dtf * drho[i];
-            });
+                esph[l] += dtf * desph[l];
+                rho[l] += dtf * drho[l];
+            }
+        };
+        if c >= n {
+            body(0, &mut a.v[..n], &mut a.rho[..n], &mut a.esph[..n]);
+        } else {
+            (
+                a.v[..n].par_chunks_mut(c),
+                a.rho[..n].par_chunks_mut(c),
+                a.esph[..n].par_chunks_mut(c),
+            )
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(k, (v, rho, esph))| body(k, v, rho, esph));
+        }
         Ok(())
     }
 }
@@ -161,12 +208,28 @@ pub fn create_sph_stationary(
 
 impl FixSphStationary {
     fn half(&self, sim: &mut Sim) {
+        let (dtf, bit) = (self.dtf, self.b.groupbit);
+        let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
         let a = &mut sim.atoms;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit != 0 {
-                a.esph[i] += self.dtf * a.desph[i];
-                a.rho[i] += self.dtf * a.drho[i];
+        let n = a.nlocal;
+        let (mask, drho, desph) = (&a.mask, &a.drho, &a.desph);
+        let body = |k: usize, rho: &mut [f64], esph: &mut [f64]| {
+            let r = k * c..k * c + rho.len();
+            let (mask, drho, desph) = (&mask[r.clone()], &drho[r.clone()], &desph[r]);
+            for l in 0..rho.len() {
+                if mask[l] & bit != 0 {
+                    esph[l] += dtf * desph[l];
+                    rho[l] += dtf * drho[l];
+                }
             }
+        };
+        if c >= n {
+            body(0, &mut a.rho[..n], &mut a.esph[..n]);
+        } else {
+            (a.rho[..n].par_chunks_mut(c), a.esph[..n].par_chunks_mut(c))
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(k, (rho, esph))| body(k, rho, esph));
         }
     }
 }

@@ -149,6 +149,8 @@ fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
     }
     let (id, group, style) = (&args[0], &args[1], canonical(&args[2]));
     sim.find_group(group)?;
+    // LAMMPS has thermo_temp, thermo_press and thermo_pe from the start: a fix may name them
+    super::compute::ensure_thermo_computes(sim);
     let Some(entry) = REGISTRY.iter().find(|e| e.name == style) else {
         let e = CmdError::at(format!("Unrecognized fix style '{}'", args[2]), &args[2]);
         return Err(

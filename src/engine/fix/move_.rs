@@ -216,6 +216,9 @@ impl FixMove {
 
 impl Fix for FixMove {
     base_methods!();
+    fn evaluates_variables(&self) -> bool {
+        matches!(self.motion, Motion::Variable(..))
+    }
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
         super::common::modify_energy(args, &mut self.b, false, false)
     }

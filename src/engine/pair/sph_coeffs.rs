@@ -14,6 +14,18 @@ pub struct PairTable {
     pub set: Vec<Vec<bool>>,
     /// 1/h by type pair, set at init: the same division LAMMPS does per pair, done once.
     pub ih: Vec<Vec<f64>>,
+    /// The same per-pair values, flat (index it·(n+1)+jt) and together in one cache line:
+    /// what the pair loop reads, refreshed by `init_one`.
+    pub pp: Vec<PairParam>,
+}
+
+/// Per-type-pair values a Lucy-kernel pair loop needs, read with a single lookup.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PairParam {
+    pub cutsq: f64,
+    pub cut: f64,
+    pub ih: f64,
+    pub coef: f64,
 }
 
 impl PairTable {
@@ -25,6 +37,23 @@ impl PairTable {
             coef: vec![vec![0.0; n + 1]; n + 1],
             set: vec![vec![false; n + 1]; n + 1],
             ih: vec![vec![0.0; n + 1]; n + 1],
+            pp: vec![PairParam::default(); (n + 1) * (n + 1)],
+        }
+    }
+    /// The flat entry of a type pair.
+    #[inline(always)]
+    pub fn param(&self, it: usize, jt: usize) -> &PairParam {
+        &self.pp[it * (self.n + 1) + jt]
+    }
+    /// Copy the 2-D tables' (a, b) and (b, a) entries into the flat table.
+    fn refresh(&mut self, a: usize, b: usize) {
+        for (x, y) in [(a, b), (b, a)] {
+            self.pp[x * (self.n + 1) + y] = PairParam {
+                cutsq: self.cutsq[x][y],
+                cut: self.cut[x][y],
+                ih: self.ih[x][y],
+                coef: self.coef[x][y],
+            };
         }
     }
     /// Loop i = ilo..ihi, j = max(jlo, i)..jhi as LAMMPS styles do; error if nothing was set.
@@ -74,6 +103,7 @@ impl PairTable {
         self.cutsq[b][a] = c * c;
         self.ih[a][b] = 1.0 / c;
         self.ih[b][a] = 1.0 / c;
+        self.refresh(a, b);
         Ok(c)
     }
     pub fn is_set(&self, i: usize, j: usize) -> bool {
@@ -106,6 +136,33 @@ impl TaitTypes {
             self.b[i] = c0 * c0 * rho0 / 7.0;
         }
     }
+    /// P/ρ² of every atom, ghosts included (the per-atom half of LAMMPS's per-pair Tait
+    /// pressure, done once per atom instead of once per pair; same operations, same bits).
+    pub fn fill_p_over_rho2(
+        &self,
+        atoms: &crate::engine::atoms::Atoms,
+        p: &mut Vec<f64>,
+        nthreads: usize,
+    ) {
+        use rayon::prelude::*;
+        let n = atoms.nall();
+        p.clear();
+        p.resize(n, 0.0);
+        let (typ, rho) = (&atoms.typ[..n], &atoms.rho[..n]);
+        let fill = |k: usize, out: &mut [f64], c: usize| {
+            for (l, o) in out.iter_mut().enumerate() {
+                *o = self.p_over_rho2(typ[k * c + l], rho[k * c + l]);
+            }
+        };
+        if nthreads <= 1 || n < 32_768 {
+            fill(0, p, n.max(1));
+        } else {
+            let c = n.div_ceil(nthreads);
+            p.par_chunks_mut(c)
+                .enumerate()
+                .for_each(|(k, out)| fill(k, out, c));
+        }
+    }
     /// P/ρ² for one particle, computed as LAMMPS does: t = ρ/ρ0; B (t⁷ − 1)/ρ².
     #[inline(always)]
     pub fn p_over_rho2(&self, typ: usize, rho: f64) -> f64 {
@@ -135,6 +192,8 @@ pub struct SphPair {
     pub it: usize,
     pub jt: usize,
     pub h: f64,
+    /// the type pair's viscosity (or diffusion coefficient), as `PairTable::coef[it][jt]`
+    pub coef: f64,
     pub wfd: f64,
     pub imass: f64,
     pub jmass: f64,
@@ -155,17 +214,19 @@ impl SphPair {
         let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
         let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
         let (it, jt) = (at(r.typ, i), at(r.typ, j));
-        if rsq >= t.cutsq[it][jt] {
+        let pp = t.param(it, jt);
+        if rsq >= pp.cutsq {
             return None;
         }
-        let h = t.cut[it][jt];
+        let h = pp.cut;
         Some(SphPair {
             del,
             rsq,
             it,
             jt,
             h,
-            wfd: super::kernel::lucy_wfd_ih(h, t.ih[it][jt], rsq, dim3),
+            coef: pp.coef,
+            wfd: super::kernel::lucy_wfd_ih(h, pp.ih, rsq, dim3),
             imass: r.mass[it],
             jmass: r.mass[jt],
         })

@@ -56,7 +56,7 @@ impl PairStyle for SphHeatConduction {
             };
             let mut de = 2.0 * q.imass * q.jmass / (q.imass + q.jmass);
             de *= (at(r.rho, i) + at(r.rho, j)) / (at(r.rho, i) * at(r.rho, j));
-            de *= t.coef[q.it][q.jt] * (at(r.esph, i) - at(r.esph, j)) * q.wfd;
+            de *= q.coef * (at(r.esph, i) - at(r.esph, j)) * q.wfd;
             acc.ai.desph += de;
             acc.desph[j] -= de;
         });

@@ -102,7 +102,7 @@ impl PairStyle for SphLj {
             let (_, dvdr) = q.vel(i, j, r);
             let fvisc = if dvdr < 0.0 {
                 let mu = q.h * dvdr / (q.rsq + 0.01 * q.h * q.h);
-                -t.coef[q.it][q.jt] * (at(c, i) + at(c, j)) * mu / (at(r.rho, i) + at(r.rho, j))
+                -q.coef * (at(c, i) + at(c, j)) * mu / (at(r.rho, i) + at(r.rho, j))
             } else {
                 0.0
             };

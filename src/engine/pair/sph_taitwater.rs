@@ -6,7 +6,7 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::sph_coeffs::{args_exact, PairTable, SphPair, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
-use crate::engine::neighbor::{Lists, NEIGHMASK};
+use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
 
 #[derive(Default)]
 pub struct SphTaitwater {
@@ -51,21 +51,30 @@ impl PairStyle for SphTaitwater {
         } else {
             &lists.half
         };
-        let dim3 = env.dimension == 3;
+        self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
+        // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
+        if env.dimension == 3 {
+            self.forces::<true>(atoms, list, env.nthreads);
+        } else {
+            self.forces::<false>(atoms, list, env.nthreads);
+        }
+        PairTally::default()
+    }
+}
+
+impl SphTaitwater {
+    fn forces<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
         let tait = &self.tait;
-        self.p.clear();
-        self.p
-            .extend((0..atoms.nall()).map(|i| tait.p_over_rho2(atoms.typ[i], atoms.rho[i])));
         let (p, t) = (&self.p, &self.t);
-        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
+        pair_loop(atoms, list, nthreads, |i, jw, r, acc| {
             let j = (jw & NEIGHMASK) as usize;
-            let Some(q) = SphPair::new(i, j, r, t, dim3) else {
+            let Some(q) = SphPair::new(i, j, r, t, D3) else {
                 return;
             };
             let (_, dvdr) = q.vel(i, j, r);
             let fvisc = if dvdr < 0.0 {
                 let mu = q.h * dvdr / (q.rsq + 0.01 * q.h * q.h);
-                -t.coef[q.it][q.jt] * (tait.soundspeed[q.it] + tait.soundspeed[q.jt]) * mu
+                -q.coef * (tait.soundspeed[q.it] + tait.soundspeed[q.jt]) * mu
                     / (at(r.rho, i) + at(r.rho, j))
             } else {
                 0.0
@@ -74,6 +83,5 @@ impl PairStyle for SphTaitwater {
             acc.central(j, &q.del, fpair);
             acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });
-        PairTally::default()
     }
 }

@@ -6,7 +6,7 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::sph_coeffs::{args_exact, PairTable, SphPair, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
-use crate::engine::neighbor::{Lists, NEIGHMASK};
+use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
 
 #[derive(Default)]
 pub struct SphTaitwaterMorris {
@@ -51,19 +51,27 @@ impl PairStyle for SphTaitwaterMorris {
         } else {
             &lists.half
         };
-        let dim3 = env.dimension == 3;
-        let tait = &self.tait;
-        self.p.clear();
-        self.p
-            .extend((0..atoms.nall()).map(|i| tait.p_over_rho2(atoms.typ[i], atoms.rho[i])));
+        self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
+        // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
+        if env.dimension == 3 {
+            self.forces::<true>(atoms, list, env.nthreads);
+        } else {
+            self.forces::<false>(atoms, list, env.nthreads);
+        }
+        PairTally::default()
+    }
+}
+
+impl SphTaitwaterMorris {
+    fn forces<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
         let (p, t) = (&self.p, &self.t);
-        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
+        pair_loop(atoms, list, nthreads, |i, jw, r, acc| {
             let j = (jw & NEIGHMASK) as usize;
-            let Some(q) = SphPair::new(i, j, r, t, dim3) else {
+            let Some(q) = SphPair::new(i, j, r, t, D3) else {
                 return;
             };
             let (vel, dvdr) = q.vel(i, j, r);
-            let mut fvisc = 2.0 * t.coef[q.it][q.jt] / (at(r.rho, i) * at(r.rho, j));
+            let mut fvisc = 2.0 * q.coef / (at(r.rho, i) * at(r.rho, j));
             fvisc *= q.imass * q.jmass * q.wfd;
             let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j)) * q.wfd;
             let de = -0.5
@@ -77,6 +85,5 @@ impl PairStyle for SphTaitwaterMorris {
             acc.force(j, &fv);
             acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, de);
         });
-        PairTally::default()
     }
 }
