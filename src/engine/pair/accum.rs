@@ -8,6 +8,10 @@ use super::super::neighbor::NeighList;
 use rayon::prelude::*;
 use std::sync::Mutex;
 
+/// Neighbors a batched kernel (`pair_loop_rows`) works on at once: 8 f64 fill one AVX-512
+/// register, two AVX2 ones.
+pub const LANES: usize = 4;
+
 /// Buffers of the extra threads, kept between calls so the step loop does not allocate.
 static POOL: Mutex<Vec<Acc>> = Mutex::new(Vec::new());
 
@@ -66,6 +70,21 @@ impl Acc {
         *at_mut(&mut self.drho, j) += imass * dvdr * wfd;
         self.ai.desph += de;
         *at_mut(&mut self.desph, j) += de;
+    }
+    /// j's side of one pair: f[j] −= fv, drho[j] += drho, desph[j] += de.
+    #[inline(always)]
+    pub fn pair_j(&mut self, j: usize, fv: &V3, drho: f64, de: f64) {
+        let fj = at_mut(&mut self.f, j);
+        for d in 0..3 {
+            fj[d] -= fv[d];
+        }
+        *at_mut(&mut self.drho, j) += drho;
+        *at_mut(&mut self.desph, j) += de;
+    }
+    /// desph[j] −= de (heat conduction's j side).
+    #[inline(always)]
+    pub fn sub_desph(&mut self, j: usize, de: f64) {
+        *at_mut(&mut self.desph, j) -= de;
     }
     fn zeroed(&mut self, n: usize) {
         self.f.clear();
@@ -134,6 +153,20 @@ pub fn pair_loop<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel
 where
     K: Fn(usize, u32, &Read, &mut Acc) + Sync,
 {
+    pair_loop_rows(atoms, list, nthreads, |i, js, read, acc| {
+        for &j in js {
+            kernel(i, j, read, acc);
+        }
+    })
+}
+
+/// Run `kernel(i, neighbors_of_i, read, acc)` once per owned atom of `list`: for kernels that
+/// work on several neighbors at a time (see `Lanes`). The kernel adds i's contributions to
+/// `acc.ai` (zeroed before, added to i after) and j's through `acc.pair_j` or `acc.f`.
+pub fn pair_loop_rows<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel: K) -> f64
+where
+    K: Fn(usize, &[u32], &Read, &mut Acc) + Sync,
+{
     let nall = atoms.nall();
     // the invariant behind `at`: every neighbor index and every array below cover nall atoms
     assert!(
@@ -182,9 +215,7 @@ where
         let run_range = |(a, b): (usize, usize), acc: &mut Acc| {
             for i in a..b {
                 acc.ai = AccI::default();
-                for &j in list.of(i) {
-                    kernel(i, j, &read, acc);
-                }
+                kernel(i, list.of(i), &read, acc);
                 let ai = acc.ai;
                 let fi = at_mut(&mut acc.f, i);
                 for d in 0..3 {

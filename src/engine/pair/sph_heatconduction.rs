@@ -1,16 +1,54 @@
 //! `pair_style sph/heatconduction` — diffusion of esph (heat, or a concentration in DMP).
 //! `pair_coeff I J D h` (spec §5.7). No forces; Σ esph is conserved.
 
-use super::accum::{at, pair_loop};
+use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::sph_coeffs::{args_exact, PairTable, SphPair};
+use super::kernel::lucy_wfd_ih;
+use super::sph_coeffs::{args_exact, PairTable};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
-use crate::engine::neighbor::{Lists, NEIGHMASK};
+use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
 
 #[derive(Default)]
 pub struct SphHeatConduction {
     pub t: PairTable,
+    /// 2 mi mj / (mi + mj) by type pair (flat, as `PairTable::pp`), refreshed per compute
+    mfac: Vec<f64>,
+}
+
+impl SphHeatConduction {
+    /// One row (i and its neighbors) at a time: i's values are read once and its sum stays in
+    /// a register; each pair does LAMMPS's operations in LAMMPS's order (same bits).
+    fn rows<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
+        let (t, mfac) = (&self.t, &self.mfac);
+        let stride = t.n + 1;
+        pair_loop_rows(atoms, list, nthreads, |i, js, r, acc| {
+            let (xi, it) = (at(r.x, i), at(r.typ, i));
+            let (rhoi, ei) = (at(r.rho, i), at(r.esph, i));
+            let row = &t.pp[it * stride..(it + 1) * stride];
+            let mrow = &mfac[it * stride..(it + 1) * stride];
+            let mut dei = acc.ai.desph;
+            for &jw in js {
+                let j = (jw & NEIGHMASK) as usize;
+                let xj = at(r.x, j);
+                let (d0, d1, d2) = (xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]);
+                let rsq = d0 * d0 + d1 * d1 + d2 * d2;
+                let jt = at(r.typ, j);
+                let pp = at(row, jt);
+                if rsq >= pp.cutsq {
+                    continue;
+                }
+                let wfd = lucy_wfd_ih(pp.cut, pp.ih, rsq, D3);
+                let rhoj = at(r.rho, j);
+                let mut de = at(mrow, jt);
+                de *= (rhoi + rhoj) / (rhoi * rhoj);
+                de *= pp.coef * (ei - at(r.esph, j)) * wfd;
+                dei += de;
+                acc.sub_desph(j, de);
+            }
+            acc.ai.desph = dei;
+        });
+    }
 }
 
 impl PairStyle for SphHeatConduction {
@@ -47,19 +85,27 @@ impl PairStyle for SphHeatConduction {
         } else {
             &lists.half
         };
-        let dim3 = env.dimension == 3;
-        let t = &self.t;
-        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
-            let j = (jw & NEIGHMASK) as usize;
-            let Some(q) = SphPair::new(i, j, r, t, dim3) else {
-                return;
-            };
-            let mut de = 2.0 * q.imass * q.jmass / (q.imass + q.jmass);
-            de *= (at(r.rho, i) + at(r.rho, j)) / (at(r.rho, i) * at(r.rho, j));
-            de *= q.coef * (at(r.esph, i) - at(r.esph, j)) * q.wfd;
-            acc.ai.desph += de;
-            acc.desph[j] -= de;
-        });
+        // 2 mi mj / (mi + mj) by type pair: the first factor LAMMPS computes per pair, with
+        // the same operations, so it is the same number
+        let stride = self.t.n + 1;
+        assert_eq!(
+            atoms.mass.len(),
+            stride,
+            "per-type masses and pair table disagree"
+        );
+        self.mfac.clear();
+        self.mfac.resize(stride * stride, 0.0);
+        for it in 1..stride {
+            for jt in 1..stride {
+                let (mi, mj) = (atoms.mass[it], atoms.mass[jt]);
+                self.mfac[it * stride + jt] = 2.0 * mi * mj / (mi + mj);
+            }
+        }
+        if env.dimension == 3 {
+            self.rows::<true>(atoms, list, env.nthreads);
+        } else {
+            self.rows::<false>(atoms, list, env.nthreads);
+        }
         PairTally::default()
     }
 }

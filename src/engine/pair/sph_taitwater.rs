@@ -1,9 +1,10 @@
 //! `pair_style sph/taitwater` — Tait EOS pressure with Monaghan artificial viscosity.
 //! `pair_coeff I J rho0 c0 alpha h` (spec §5.3–5.4). Velocities are `vest`.
 
-use super::accum::{at, pair_loop};
+use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::sph_coeffs::{args_exact, PairTable, SphPair, TaitTypes};
+use super::kernel::lucy_wfd_ih;
+use super::sph_coeffs::{args_exact, PairTable, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -63,25 +64,60 @@ impl PairStyle for SphTaitwater {
 }
 
 impl SphTaitwater {
+    /// One row (i and its neighbors) at a time, as sph/taitwater/morris: i's values read
+    /// once, i's sums in registers, LAMMPS's operations in LAMMPS's order (same bits).
     fn forces<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
-        let tait = &self.tait;
-        let (p, t) = (&self.p, &self.t);
-        pair_loop(atoms, list, nthreads, |i, jw, r, acc| {
-            let j = (jw & NEIGHMASK) as usize;
-            let Some(q) = SphPair::new(i, j, r, t, D3) else {
-                return;
-            };
-            let (_, dvdr) = q.vel(i, j, r);
-            let fvisc = if dvdr < 0.0 {
-                let mu = q.h * dvdr / (q.rsq + 0.01 * q.h * q.h);
-                -q.coef * (tait.soundspeed[q.it] + tait.soundspeed[q.jt]) * mu
-                    / (at(r.rho, i) + at(r.rho, j))
-            } else {
-                0.0
-            };
-            let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j) + fvisc) * q.wfd;
-            acc.central(j, &q.del, fpair);
-            acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
+        let (p, t, tait) = (&self.p, &self.t, &self.tait);
+        let stride = t.n + 1;
+        assert_eq!(
+            atoms.mass.len(),
+            stride,
+            "per-type masses and pair table disagree"
+        );
+        assert_eq!(
+            tait.soundspeed.len(),
+            stride,
+            "per-type sound speeds and pair table disagree"
+        );
+        pair_loop_rows(atoms, list, nthreads, |i, js, r, acc| {
+            let (xi, vi) = (at(r.x, i), at(r.vest, i));
+            let (rhoi, pi, it) = (at(r.rho, i), at(p, i), at(r.typ, i));
+            let (imass, ci) = (at(r.mass, it), at(&tait.soundspeed, it));
+            let row = &t.pp[it * stride..(it + 1) * stride];
+            let mut ai = acc.ai;
+            for &jw in js {
+                let j = (jw & NEIGHMASK) as usize;
+                let xj = at(r.x, j);
+                let (d0, d1, d2) = (xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]);
+                let rsq = d0 * d0 + d1 * d1 + d2 * d2;
+                let jt = at(r.typ, j);
+                let pp = at(row, jt);
+                if rsq >= pp.cutsq {
+                    continue;
+                }
+                let h = pp.cut;
+                let wfd = lucy_wfd_ih(h, pp.ih, rsq, D3);
+                let vj = at(r.vest, j);
+                let (v0, v1, v2) = (vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]);
+                let dvdr = d0 * v0 + d1 * v1 + d2 * v2;
+                let jmass = at(r.mass, jt);
+                let fvisc = if dvdr < 0.0 {
+                    let mu = h * dvdr / (rsq + 0.01 * h * h);
+                    -pp.coef * (ci + at(&tait.soundspeed, jt)) * mu / (rhoi + at(r.rho, j))
+                } else {
+                    0.0
+                };
+                let fpair = -imass * jmass * (pi + at(p, j) + fvisc) * wfd;
+                let f = [d0 * fpair, d1 * fpair, d2 * fpair];
+                for d in 0..3 {
+                    ai.f[d] += f[d];
+                }
+                let de = -0.5 * fpair * dvdr;
+                ai.drho += jmass * dvdr * wfd;
+                ai.desph += de;
+                acc.pair_j(j, &f, imass * dvdr * wfd, de);
+            }
+            acc.ai = ai;
         });
     }
 }

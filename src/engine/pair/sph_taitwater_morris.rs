@@ -1,9 +1,10 @@
 //! `pair_style sph/taitwater/morris` — Tait EOS pressure with Morris (1997) laminar viscosity.
 //! `pair_coeff I J rho0 c0 mu h`, mu the dynamic viscosity (spec §5.5). Velocities are `vest`.
 
-use super::accum::{at, pair_loop};
+use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::sph_coeffs::{args_exact, PairTable, SphPair, TaitTypes};
+use super::kernel::lucy_wfd_ih;
+use super::sph_coeffs::{args_exact, PairTable, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -63,27 +64,55 @@ impl PairStyle for SphTaitwaterMorris {
 }
 
 impl SphTaitwaterMorris {
+    /// The pair loop, one row (i and its neighbors) at a time so that everything about i is
+    /// read once; each pair does LAMMPS's operations in LAMMPS's order (bit-identical to a
+    /// pair-by-pair loop), i's sums stay in registers until its row ends.
     fn forces<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
         let (p, t) = (&self.p, &self.t);
-        pair_loop(atoms, list, nthreads, |i, jw, r, acc| {
-            let j = (jw & NEIGHMASK) as usize;
-            let Some(q) = SphPair::new(i, j, r, t, D3) else {
-                return;
-            };
-            let (vel, dvdr) = q.vel(i, j, r);
-            let mut fvisc = 2.0 * q.coef / (at(r.rho, i) * at(r.rho, j));
-            fvisc *= q.imass * q.jmass * q.wfd;
-            let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j)) * q.wfd;
-            let de = -0.5
-                * (fpair * dvdr + fvisc * (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]));
-            let d = &q.del;
-            let fv = [
-                d[0] * fpair + vel[0] * fvisc,
-                d[1] * fpair + vel[1] * fvisc,
-                d[2] * fpair + vel[2] * fvisc,
-            ];
-            acc.force(j, &fv);
-            acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, de);
+        let stride = t.n + 1;
+        assert_eq!(
+            atoms.mass.len(),
+            stride,
+            "per-type masses and pair table disagree"
+        );
+        pair_loop_rows(atoms, list, nthreads, |i, js, r, acc| {
+            let (xi, vi) = (at(r.x, i), at(r.vest, i));
+            let (rhoi, pi, it) = (at(r.rho, i), at(p, i), at(r.typ, i));
+            let imass = at(r.mass, it);
+            let row = &t.pp[it * stride..(it + 1) * stride];
+            let mut ai = acc.ai;
+            for &jw in js {
+                let j = (jw & NEIGHMASK) as usize;
+                let xj = at(r.x, j);
+                let (d0, d1, d2) = (xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]);
+                let rsq = d0 * d0 + d1 * d1 + d2 * d2;
+                let jt = at(r.typ, j);
+                let pp = at(row, jt);
+                if rsq >= pp.cutsq {
+                    continue;
+                }
+                let wfd = lucy_wfd_ih(pp.cut, pp.ih, rsq, D3);
+                let vj = at(r.vest, j);
+                let (v0, v1, v2) = (vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]);
+                let dvdr = d0 * v0 + d1 * v1 + d2 * v2;
+                let jmass = at(r.mass, jt);
+                let mut fvisc = 2.0 * pp.coef / (rhoi * at(r.rho, j));
+                fvisc *= imass * jmass * wfd;
+                let fpair = -imass * jmass * (pi + at(p, j)) * wfd;
+                let de = -0.5 * (fpair * dvdr + fvisc * (v0 * v0 + v1 * v1 + v2 * v2));
+                let f = [
+                    d0 * fpair + v0 * fvisc,
+                    d1 * fpair + v1 * fvisc,
+                    d2 * fpair + v2 * fvisc,
+                ];
+                for d in 0..3 {
+                    ai.f[d] += f[d];
+                }
+                ai.drho += jmass * dvdr * wfd;
+                ai.desph += de;
+                acc.pair_j(j, &f, imass * dvdr * wfd, de);
+            }
+            acc.ai = ai;
         });
     }
 }
