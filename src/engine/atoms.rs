@@ -42,6 +42,8 @@ pub struct Atoms {
     pub cv: Vec<f64>,
     pub molecule: Vec<i64>,
     /// Bonds owned by each atom (owned atoms only; ghosts have empty lists).
+    /// Bonds, special lists: per atom only for styles with bonds (`style.bonds`), empty
+    /// otherwise (72 bytes an atom an SPH-only run does not need).
     pub bonds: Vec<Vec<Bond>>,
     /// Special neighbours by tag: [1-2..., 1-3..., 1-4...] with counts in `nspecial`.
     pub special: Vec<Vec<i64>>,
@@ -124,9 +126,11 @@ impl Atoms {
         self.desph.push(0.0);
         self.cv.push(a.cv);
         self.molecule.push(a.molecule);
-        self.bonds.push(Vec::new());
-        self.special.push(Vec::new());
-        self.nspecial.push([0; 3]);
+        if self.style.bonds {
+            self.bonds.push(Vec::new());
+            self.special.push(Vec::new());
+            self.nspecial.push([0; 3]);
+        }
         self.nlocal += 1;
         self.map_valid = false;
     }
@@ -201,9 +205,11 @@ impl Atoms {
         self.desph.push(0.0);
         self.cv.push(self.cv[src]);
         self.molecule.push(self.molecule[src]);
-        self.bonds.push(Vec::new());
-        self.special.push(Vec::new());
-        self.nspecial.push([0; 3]);
+        if self.style.bonds {
+            self.bonds.push(Vec::new());
+            self.special.push(Vec::new());
+            self.nspecial.push([0; 3]);
+        }
         self.ghost_src.push(src);
         self.ghost_shift.push(shift);
     }
@@ -226,9 +232,11 @@ impl Atoms {
         self.desph.swap_remove(i);
         self.cv.swap_remove(i);
         self.molecule.swap_remove(i);
-        self.bonds.swap_remove(i);
-        self.special.swap_remove(i);
-        self.nspecial.swap_remove(i);
+        if self.style.bonds {
+            self.bonds.swap_remove(i);
+            self.special.swap_remove(i);
+            self.nspecial.swap_remove(i);
+        }
         self.nlocal -= 1;
         self.map_valid = false;
     }
@@ -253,9 +261,11 @@ impl Atoms {
         p(&mut self.desph, order);
         p(&mut self.cv, order);
         p(&mut self.molecule, order);
-        p(&mut self.bonds, order);
-        p(&mut self.special, order);
-        p(&mut self.nspecial, order);
+        if self.style.bonds {
+            p(&mut self.bonds, order);
+            p(&mut self.special, order);
+            p(&mut self.nspecial, order);
+        }
         self.map_valid = false;
     }
 
@@ -288,6 +298,6 @@ impl Atoms {
     }
 
     pub fn nbonds(&self) -> usize {
-        self.bonds[..self.nlocal].iter().map(|b| b.len()).sum()
+        self.bonds.iter().take(self.nlocal).map(|b| b.len()).sum()
     }
 }

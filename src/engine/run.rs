@@ -528,7 +528,9 @@ pub fn memory_mb(sim: &Sim) -> f64 {
         + list(&n.lists.half)
         + n.lists.full.as_ref().map_or(0, list)
         + n.xhold.capacity() * v3
-        + n.bondlist.capacity() * size_of::<(usize, usize, i32)>();
+        + n.bondlist.capacity() * size_of::<(usize, usize, i32)>()
+        + sim.pair.as_ref().map_or(0, |p| p.scratch_bytes())
+        + super::pair::accum::pool_bytes();
     bytes as f64 / 1024.0 / 1024.0
 }
 

@@ -85,7 +85,7 @@ impl Compute for CountType {
                 continue;
             }
             if self.bonds {
-                for b in &a.bonds[k] {
+                for b in a.bonds.get(k).into_iter().flatten() {
                     let both = ingroup.contains(&b.partner);
                     if b.btype as usize == i && both {
                         c += 1;

@@ -15,6 +15,14 @@ pub const LANES: usize = 4;
 /// Buffers of the extra threads, kept between calls so the step loop does not allocate.
 static POOL: Mutex<Vec<Acc>> = Mutex::new(Vec::new());
 
+/// Bytes held by the extra threads' accumulators (for the log's memory line).
+pub fn pool_bytes() -> usize {
+    let pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
+    pool.iter()
+        .map(|a| a.f.capacity() * 24 + (a.drho.capacity() + a.desph.capacity()) * 8)
+        .sum()
+}
+
 /// Per-thread accumulators of f, drho, desph and energy.
 #[derive(Default)]
 pub struct Acc {

@@ -45,6 +45,10 @@ pub trait PairStyle: Send {
     /// `full_list()`); f, drho, desph were cleared.
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally;
     /// Coefficient lines for write_data ("Pair Coeffs" section); None if the style writes none.
+    /// Bytes of per-atom scratch the style keeps between steps (for the log's memory line).
+    fn scratch_bytes(&self) -> usize {
+        0
+    }
     fn data_coeffs(&self) -> Option<Vec<String>> {
         None
     }

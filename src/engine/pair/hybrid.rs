@@ -175,6 +175,15 @@ impl PairStyle for Hybrid {
     fn full_list(&self) -> bool {
         self.styles.iter().any(|s| s.full_list())
     }
+    fn scratch_bytes(&self) -> usize {
+        let list = |l: &NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 8;
+        let subs: usize = self
+            .sublists
+            .iter()
+            .map(|l| list(&l.half) + l.full.as_ref().map_or(0, list))
+            .sum();
+        subs + self.styles.iter().map(|s| s.scratch_bytes()).sum::<usize>()
+    }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         if self.cache_id != lists.build_id {
             self.sublists.clear();

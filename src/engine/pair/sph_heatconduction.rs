@@ -76,6 +76,9 @@ impl PairStyle for SphHeatConduction {
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
         self.t.init_one(i, j, "sph/heatconduction", true)
     }
+    fn scratch_bytes(&self) -> usize {
+        self.mfac.capacity() * 8
+    }
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
     }

@@ -43,6 +43,9 @@ impl PairStyle for SphTaitwater {
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
         self.t.init_one(i, j, "sph/taitwater", true)
     }
+    fn scratch_bytes(&self) -> usize {
+        self.p.capacity() * 8
+    }
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
     }
