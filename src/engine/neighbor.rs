@@ -212,19 +212,30 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
     let prd = domain.prd();
     let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
     let any_special = atoms.style.molecular;
-    let has_excl = !p.exclude_types.is_empty()
-        || !p.exclude_groups.is_empty()
+
+    // (cut + skin)² by type pair, flat, with excluded type pairs as −1 (never accepted)
+    let nt = p.cutneighsq.len();
+    let mut cutsq_flat = vec![0.0; nt * nt];
+    for a in 0..nt {
+        for b in 0..nt {
+            let excl = p
+                .exclude_types
+                .iter()
+                .any(|&(u, v)| (a == u && b == v) || (a == v && b == u));
+            cutsq_flat[a * nt + b] = if excl { -1.0 } else { p.cutneighsq[a][b] };
+        }
+    }
+    let has_excl = !p.exclude_groups.is_empty()
         || !p.exclude_mol_intra.is_empty()
         || !p.exclude_mol_inter.is_empty();
 
-    // candidate test shared by half and full lists; returns the stored index or None
-    let accept = |i: usize, j: usize| -> Option<u32> {
-        let xi = atoms.x[i];
+    // candidate test shared by half and full lists (i's position and cutoff row given);
+    // returns the stored index or None
+    let accept = |i: usize, xi: &V3, row: &[f64], j: usize| -> Option<u32> {
         let xj = atoms.x[j];
         let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let (ti, tj) = (atoms.typ[i], atoms.typ[j]);
-        if rsq > p.cutneighsq[ti][tj] {
+        if rsq > row[atoms.typ[j]] {
             return None;
         }
         if has_excl && excluded(atoms, p, i, j) {
@@ -270,6 +281,9 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
     };
     let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {
         let c = bins.cell[i];
+        let xi = atoms.x[i];
+        let ti = atoms.typ[i];
+        let row = &cutsq_flat[ti * nt..(ti + 1) * nt];
         for dz in -reach[2]..=reach[2] {
             let z = c[2] as isize + dz;
             if z < 0 || z >= bins.n[2] as isize {
@@ -295,7 +309,7 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
                     while j != NONE {
                         let ju = j as usize;
                         if ju != i && (full || !same || same_bin_keep(i, ju)) {
-                            if let Some(e) = accept(i, ju) {
+                            if let Some(e) = accept(i, &xi, row, ju) {
                                 out.push(e);
                             }
                         }
@@ -385,13 +399,8 @@ fn half_from_full(atoms: &Atoms, full: &NeighList) -> NeighList {
     out
 }
 
+/// Group and molecule exclusions (type exclusions are folded into the cutoff table).
 fn excluded(atoms: &Atoms, p: &BuildParams, i: usize, j: usize) -> bool {
-    let (ti, tj) = (atoms.typ[i], atoms.typ[j]);
-    for &(a, b) in p.exclude_types {
-        if (ti == a && tj == b) || (ti == b && tj == a) {
-            return true;
-        }
-    }
     let (mi, mj) = (atoms.mask[i], atoms.mask[j]);
     for &(a, b) in p.exclude_groups {
         if (mi & a != 0 && mj & b != 0) || (mi & b != 0 && mj & a != 0) {
