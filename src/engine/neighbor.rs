@@ -421,21 +421,30 @@ fn excluded(atoms: &Atoms, p: &BuildParams, i: usize, j: usize) -> bool {
 }
 
 /// Whether any owned atom moved more than half the skin since the last build.
-pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64) -> bool {
+pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64, nthreads: usize) -> bool {
     let trigger = 0.25 * skin * skin;
     if xhold.len() != atoms.nlocal {
         return true;
     }
-    // serial, in blocks: each block's largest displacement is a branch-free (vectorized) max,
-    // and the loop exits after the first block with a far mover
+    // in blocks: each block's largest displacement is a branch-free (vectorized) max, and the
+    // scan stops after the first block with a far mover; large systems split over threads
+    let far = |x: &[V3], h: &[V3]| {
+        x.chunks(512).zip(h.chunks(512)).any(|(xb, hb)| {
+            let mut m = 0.0f64;
+            for (x, h) in xb.iter().zip(hb) {
+                let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
+                let dsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                m = if dsq > m { dsq } else { m };
+            }
+            m > trigger
+        })
+    };
     let x = &atoms.x[..atoms.nlocal];
-    x.chunks(512).zip(xhold.chunks(512)).any(|(xb, hb)| {
-        let mut m = 0.0f64;
-        for (x, h) in xb.iter().zip(hb) {
-            let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
-            let dsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            m = if dsq > m { dsq } else { m };
-        }
-        m > trigger
-    })
+    if nthreads <= 1 || x.len() < 65_536 {
+        return far(x, xhold);
+    }
+    let c = x.len().div_ceil(nthreads);
+    x.par_chunks(c)
+        .zip(xhold.par_chunks(c))
+        .any(|(xb, hb)| far(xb, hb))
 }

@@ -364,10 +364,25 @@ fn sort_atoms(sim: &mut Sim) {
 
 fn force_clear(sim: &mut Sim) {
     let a = &mut sim.atoms;
-    a.f.iter_mut().for_each(|f| *f = [0.0; 3]);
-    if a.style.sph {
-        a.drho.iter_mut().for_each(|v| *v = 0.0);
-        a.desph.iter_mut().for_each(|v| *v = 0.0);
+    let sph = a.style.sph;
+    if sim.nthreads > 1 && a.f.len() >= 65_536 {
+        use rayon::prelude::*;
+        let c = a.f.len().div_ceil(sim.nthreads);
+        rayon::join(
+            || a.f.par_chunks_mut(c).for_each(|f| f.fill([0.0; 3])),
+            || {
+                if sph {
+                    a.drho.fill(0.0);
+                    a.desph.fill(0.0);
+                }
+            },
+        );
+        return;
+    }
+    a.f.fill([0.0; 3]);
+    if sph {
+        a.drho.fill(0.0);
+        a.desph.fill(0.0);
     }
 }
 
@@ -549,7 +564,12 @@ fn decide(sim: &mut Sim) -> bool {
         if !sim.neigh.check {
             return true;
         }
-        let flag = neighbor::moved_too_far(&sim.atoms, &sim.neighbor.xhold, sim.neigh.skin);
+        let flag = neighbor::moved_too_far(
+            &sim.atoms,
+            &sim.neighbor.xhold,
+            sim.neigh.skin,
+            sim.nthreads,
+        );
         if flag && sim.neighbor.ago == every.max(delay) {
             sim.neighbor.ndanger_run += 1;
         }

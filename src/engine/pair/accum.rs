@@ -37,6 +37,8 @@ pub struct Acc {
     /// Contributions to the current i, kept in registers while its neighbors are visited and
     /// added to f[i], drho[i], desph[i] when its list ends.
     pub ai: AccI,
+    /// Atom index range [lo, hi) this buffer's thread writes (its i's and their j's).
+    touched: (usize, usize),
 }
 
 /// i-side accumulators of one atom's neighbor loop.
@@ -94,12 +96,11 @@ impl Acc {
     pub fn sub_desph(&mut self, j: usize, de: f64) {
         *at_mut(&mut self.desph, j) -= de;
     }
-    fn zeroed(&mut self, n: usize) {
-        self.f.clear();
+    /// Size the buffers to n atoms. They are zero between calls (the summation zeroes what it
+    /// adds), so only new entries need it.
+    fn prepare(&mut self, n: usize) {
         self.f.resize(n, [0.0; 3]);
-        self.drho.clear();
         self.drho.resize(n, 0.0);
-        self.desph.clear();
         self.desph.resize(n, 0.0);
         self.evdwl = 0.0;
         self.cur_i = usize::MAX;
@@ -131,6 +132,20 @@ pub struct Read<'a> {
     pub cv: &'a [f64],
     pub typ: &'a [usize],
     pub mass: &'a [f64],
+}
+
+/// The atoms a thread working on rows a..b writes: its i's and every j in their lists.
+fn touched(list: &NeighList, (a, b): (usize, usize)) -> (usize, usize) {
+    if a >= b {
+        return (0, 0);
+    }
+    let (mut lo, mut hi) = (a as u32, (b - 1) as u32);
+    for &jw in &list.neigh[list.offsets[a]..list.offsets[b]] {
+        let j = jw & super::super::neighbor::NEIGHMASK;
+        lo = lo.min(j);
+        hi = hi.max(j);
+    }
+    (lo as usize, hi as usize + 1)
 }
 
 /// Split `0..inum` into `n` ranges with about equal neighbor counts.
@@ -207,6 +222,7 @@ where
         cur_i: usize::MAX,
         cur: [0.0; 2],
         ai: AccI::default(),
+        touched: (0, 0),
     };
     let energy;
     {
@@ -254,7 +270,8 @@ where
                     let r = ranges[k + 1];
                     let runk = &run_range;
                     s.spawn(move |_| {
-                        acc.zeroed(nall);
+                        acc.prepare(nall);
+                        acc.touched = touched(list, r);
                         runk(r, acc);
                     });
                 }
@@ -264,24 +281,36 @@ where
                 e += acc.evdwl;
             }
             energy = e;
-            // sum the other threads' buffers into the main one, in parallel over atoms
-            let extra_ref = &extra;
-            main.f
-                .par_iter_mut()
-                .zip(main.drho.par_iter_mut())
-                .zip(main.desph.par_iter_mut())
-                .enumerate()
-                .with_min_len(4096)
-                .for_each(|(k, ((f, dr), de))| {
-                    for acc in extra_ref {
-                        let g = acc.f[k];
-                        f[0] += g[0];
-                        f[1] += g[1];
-                        f[2] += g[2];
-                        *dr += acc.drho[k];
-                        *de += acc.desph[k];
-                    }
-                });
+            // add each other thread's buffer into the main one over the atoms it touched, in
+            // parallel, zeroing it on the way (the buffers are all zero between calls)
+            for acc in extra.iter_mut() {
+                let (lo, hi) = acc.touched;
+                if lo >= hi {
+                    continue;
+                }
+                let c = (hi - lo).div_ceil(nthreads).max(4096);
+                (
+                    main.f[lo..hi].par_chunks_mut(c),
+                    main.drho[lo..hi].par_chunks_mut(c),
+                    main.desph[lo..hi].par_chunks_mut(c),
+                    acc.f[lo..hi].par_chunks_mut(c),
+                    acc.drho[lo..hi].par_chunks_mut(c),
+                    acc.desph[lo..hi].par_chunks_mut(c),
+                )
+                    .into_par_iter()
+                    .for_each(|(f, dr, de, g, gr, ge)| {
+                        for k in 0..f.len() {
+                            for d in 0..3 {
+                                f[k][d] += g[k][d];
+                            }
+                            dr[k] += gr[k];
+                            de[k] += ge[k];
+                            g[k] = [0.0; 3];
+                            gr[k] = 0.0;
+                            ge[k] = 0.0;
+                        }
+                    });
+            }
             POOL.lock()
                 .unwrap_or_else(|e| e.into_inner())
                 .append(&mut extra);
