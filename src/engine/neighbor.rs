@@ -232,10 +232,15 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
     // candidate test shared by half and full lists (i's position and cutoff row given);
     // returns the stored index or None
     let accept = |i: usize, xi: &V3, row: &[f64], j: usize| -> Option<u32> {
+        // the type first: an excluded type pair (wall-wall) never needs j's position
+        let cut = row[atoms.typ[j]];
+        if cut < 0.0 {
+            return None;
+        }
         let xj = atoms.x[j];
         let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if rsq > row[atoms.typ[j]] {
+        if rsq > cut {
             return None;
         }
         if has_excl && excluded(atoms, p, i, j) {
