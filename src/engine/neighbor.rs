@@ -39,12 +39,26 @@ impl NeighList {
         self.neigh.len()
     }
     /// Keep only pairs whose type pair passes `keep` (hybrid sub-lists, LAMMPS skip lists).
+    /// The predicates are asked once per type (pair) and read from a table per pair.
     pub fn filtered(
         &self,
         typ: &[usize],
         keep: &dyn Fn(usize, usize) -> bool,
         keep_i: &dyn Fn(usize) -> bool,
     ) -> NeighList {
+        let nt = typ[..self.nall.min(typ.len())]
+            .iter()
+            .copied()
+            .max()
+            .unwrap_or(0)
+            + 1;
+        let mut pair_ok = vec![false; nt * nt];
+        for a in 0..nt {
+            for b in 0..nt {
+                pair_ok[a * nt + b] = keep(a, b);
+            }
+        }
+        let i_ok: Vec<bool> = (0..nt).map(keep_i).collect();
         let mut out = NeighList {
             full: self.full,
             nall: self.nall,
@@ -54,15 +68,18 @@ impl NeighList {
         };
         out.offsets.push(0);
         for i in 0..self.inum() {
-            if keep_i(typ[i]) {
-                for &j in self.of(i) {
-                    if keep(typ[i], typ[(j & NEIGHMASK) as usize]) {
-                        out.neigh.push(j);
-                    }
-                }
+            let ti = typ[i];
+            if i_ok[ti] {
+                let row = &pair_ok[ti * nt..(ti + 1) * nt];
+                out.neigh.extend(
+                    self.of(i)
+                        .iter()
+                        .filter(|&&j| row[typ[(j & NEIGHMASK) as usize]]),
+                );
             }
             out.offsets.push(out.neigh.len());
         }
+        out.neigh.shrink_to_fit();
         out
     }
 }
@@ -109,15 +126,18 @@ pub struct BuildParams<'a> {
     pub binsize_user: f64,
 }
 
+/// Atoms sorted by bin (a counting sort): bin b holds `order[start[b]..start[b + 1]]`, in
+/// increasing atom index as LAMMPS's bin lists are; positions and types are copied into the
+/// same order so a stencil sweep reads contiguous memory.
 struct Bins {
     inv: V3,
     n: [usize; 3],
-    head: Vec<u32>,
-    next: Vec<u32>,
+    start: Vec<u32>,
+    order: Vec<u32>,
+    xs: Vec<V3>,
+    ts: Vec<u32>,
     cell: Vec<[usize; 3]>,
 }
-
-const NONE: u32 = u32::MAX;
 
 /// Bins as LAMMPS's NBinStandard lays them out: `nbin = int(prd / binsize)` bins over the box,
 /// each prd/nbin wide, extended by whole bins for ghosts (coord2bin), so that pair ownership in
@@ -167,25 +187,42 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
         n[d] = ((cmax[d] - cmin[d] + 1) as usize).min(1 << 12);
     }
     let nbins = n[0] * n[1] * n[2];
-    let mut head = vec![NONE; nbins];
-    let mut next = vec![NONE; nall];
     let mut cell = vec![[0usize; 3]; nall];
-    // insert in reverse so each bin lists atoms in increasing index
-    for i in (0..nall).rev() {
+    let mut bin_of = vec![0u32; nall];
+    let mut start = vec![0u32; nbins + 1];
+    for i in 0..nall {
         let mut c = [0usize; 3];
         for d in 0..3 {
             c[d] = ((coords[i][d] - cmin[d]).max(0) as usize).min(n[d] - 1);
         }
         cell[i] = c;
         let b = (c[2] * n[1] + c[1]) * n[0] + c[0];
-        next[i] = head[b];
-        head[b] = i as u32;
+        bin_of[i] = b as u32;
+        start[b + 1] += 1;
     }
+    for b in 0..nbins {
+        start[b + 1] += start[b];
+    }
+    // stable placement in increasing index: each bin lists its atoms in index order
+    let mut fill = start.clone();
+    let mut order = vec![0u32; nall];
+    for (i, &b) in bin_of.iter().enumerate() {
+        let k = &mut fill[b as usize];
+        order[*k as usize] = i as u32;
+        *k += 1;
+    }
+    let xs = order.iter().map(|&i| atoms.x[i as usize]).collect();
+    let ts = order
+        .iter()
+        .map(|&i| atoms.typ[i as usize] as u32)
+        .collect();
     Bins {
         inv,
         n,
-        head,
-        next,
+        start,
+        order,
+        xs,
+        ts,
         cell,
     }
 }
@@ -231,13 +268,13 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
 
     // candidate test shared by half and full lists (i's position and cutoff row given);
     // returns the stored index or None
-    let accept = |i: usize, xi: &V3, row: &[f64], j: usize| -> Option<u32> {
+    let accept = |i: usize, xi: &V3, row: &[f64], j: usize, k: usize| -> Option<u32> {
         // the type first: an excluded type pair (wall-wall) never needs j's position
-        let cut = row[atoms.typ[j]];
+        let cut = row[bins.ts[k] as usize];
         if cut < 0.0 {
             return None;
         }
-        let xj = atoms.x[j];
+        let xj = bins.xs[k];
         let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         if rsq > cut {
@@ -310,15 +347,14 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
                         continue;
                     }
                     let b = ((z as usize) * bins.n[1] + y as usize) * bins.n[0] + x as usize;
-                    let mut j = bins.head[b];
-                    while j != NONE {
+                    let (s0, s1) = (bins.start[b] as usize, bins.start[b + 1] as usize);
+                    for (k, &j) in bins.order[s0..s1].iter().enumerate() {
                         let ju = j as usize;
                         if ju != i && (full || !same || same_bin_keep(i, ju)) {
-                            if let Some(e) = accept(i, &xi, row, ju) {
+                            if let Some(e) = accept(i, &xi, row, ju, s0 + k) {
                                 out.push(e);
                             }
                         }
-                        j = bins.next[ju];
                     }
                 }
             }
