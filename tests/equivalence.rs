@@ -177,4 +177,5 @@ deck_tests! {
     membrane_ring_band => "membrane.in",
     paddle_noslip_and_stock => "paddle.in",
     virial_tallied_on_reading_steps => "virial_schedule.in",
+    pe_atom_soft_bond_hybrid_periodic => "pe_atom.in",
 }

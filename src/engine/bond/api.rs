@@ -13,6 +13,10 @@ pub trait BondStyle: Send {
     fn single(&self, t: usize, rsq: f64) -> (f64, f64);
     /// Equilibrium length (for create_bonds checks, bond/break messages).
     fn equilibrium_distance(&self, t: usize) -> f64;
+    /// Checks of LAMMPS's `init_style` at the start of a run (hybrid: every sub-style used).
+    fn init_style(&self) -> CmdResult {
+        Ok(())
+    }
     /// Coefficient lines for write_data ("Bond Coeffs" section).
     fn data_coeffs(&self) -> Option<Vec<String>> {
         None

@@ -101,6 +101,19 @@ impl BondStyle for Hybrid {
             None => (0.0, 0.0),
         }
     }
+    fn init_style(&self) -> CmdResult {
+        // BondHybrid::init_style
+        for (k, st) in self.styles.iter().enumerate() {
+            if !self.map.contains(&Some(k)) {
+                return Err(CmdError::new(format!(
+                    "Bond hybrid sub-style {} is not used",
+                    st.name()
+                ))
+                .hint("assign it to a bond type with bond_coeff T NAME ..., or leave it out of bond_style hybrid"));
+            }
+        }
+        Ok(())
+    }
     fn equilibrium_distance(&self, t: usize) -> f64 {
         match self.map[t] {
             Some(k) => self.styles[k].equilibrium_distance(t),

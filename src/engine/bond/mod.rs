@@ -263,6 +263,9 @@ pub fn build_list(sim: &mut Sim) -> CmdResult {
                 )));
             }
         }
+        if setup_build {
+            b.init_style()?;
+        }
     } else if setup_build && sim.atoms.nbonds() > 0 {
         sim.print("WARNING: Bonds are defined but no bond style is set\n");
         if sim.special_lj[1] != 1.0 || sim.special_coul[1] != 1.0 {
@@ -347,6 +350,26 @@ pub fn compute(sim: &mut Sim) -> CmdResult {
     }
     sim.bond = Some(style);
     Ok(())
+}
+
+/// Per-atom bond energies from the current positions, added to `eatom` (owned + ghost atoms)
+/// as LAMMPS's `Bond::ev_tally` does with newton_bond on: half of each bond's energy to each
+/// of its two atoms (ghost entries are folded into their owners by the caller). The bonds are
+/// those `compute` sums (the bond list of the last neighbor build, turned-off bonds left out).
+pub fn energy_atom(sim: &Sim, eatom: &mut [f64]) {
+    let Some(style) = sim.bond.as_ref() else {
+        return;
+    };
+    let x = &sim.atoms.x;
+    for &(i, j, t) in &sim.neighbor.bondlist {
+        let (xi, xj) = (x[i], x[j]);
+        let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+        let (_, ebond) = style.single(t as usize, rsq);
+        let half = 0.5 * ebond;
+        eatom[i] += half;
+        eatom[j] += half;
+    }
 }
 
 /// Rebuild 1-2, 1-3, 1-4 special lists from the bond topology (after read_data, create_bonds,

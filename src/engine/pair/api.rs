@@ -44,6 +44,12 @@ pub trait PairStyle: Send {
     /// Compute forces (and drho/desph) for the pairs in the half list (or the full one when
     /// `full_list()`); f, drho, desph were cleared.
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally;
+    /// Per-atom energies of the pairs in the lists, from the current positions, added to
+    /// `eatom` (owned + ghost atoms) as LAMMPS's `ev_tally` does with newton on: half of each
+    /// pair's energy to i and half to j, ghosts included (the caller folds them into their
+    /// owners). The default adds nothing: right for styles that tally no energy (the SPH
+    /// styles, zero).
+    fn energy_atom(&mut self, _atoms: &Atoms, _lists: &Lists, _env: &PairEnv, _eatom: &mut [f64]) {}
     /// Coefficient lines for write_data ("Pair Coeffs" section); None if the style writes none.
     /// Bytes of per-atom scratch the style keeps between steps (for the log's memory line).
     fn scratch_bytes(&self) -> usize {

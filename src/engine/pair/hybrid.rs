@@ -34,6 +34,45 @@ impl Hybrid {
             sublists: Vec::new(),
         }
     }
+    /// The per-sub-style skip lists for the current neighbor build (rebuilt when it changed).
+    fn ensure_sublists(&mut self, atoms: &Atoms, lists: &Lists) {
+        if self.cache_id != lists.build_id {
+            self.sublists.clear();
+            for k in 0..self.styles.len() {
+                let n = self.ntypes;
+                let mut involved = vec![false; n + 1];
+                for i in 1..=n {
+                    for j in 1..=n {
+                        if self.assigned(k, i, j) {
+                            involved[i] = true;
+                        }
+                    }
+                }
+                let keep = |ti: usize, tj: usize| self.assigned(k, ti, tj);
+                let keep_i = |ti: usize| involved[ti];
+                let filter = |l: &NeighList| {
+                    let mut s = l.filtered(&atoms.typ, &keep, &keep_i);
+                    s.skip_type = involved.iter().map(|&b| !b).collect();
+                    s
+                };
+                let sub = if self.styles[k].full_list() {
+                    Lists {
+                        half: NeighList::default(),
+                        full: lists.full.as_ref().map(filter),
+                        build_id: lists.build_id,
+                    }
+                } else {
+                    Lists {
+                        half: filter(&lists.half),
+                        full: None,
+                        build_id: lists.build_id,
+                    }
+                };
+                self.sublists.push(sub);
+            }
+            self.cache_id = lists.build_id;
+        }
+    }
     fn assigned(&self, k: usize, i: usize, j: usize) -> bool {
         let (a, b) = (i.min(j), i.max(j));
         self.map[a][b].contains(&k)
@@ -185,48 +224,21 @@ impl PairStyle for Hybrid {
         subs + self.styles.iter().map(|s| s.scratch_bytes()).sum::<usize>()
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        if self.cache_id != lists.build_id {
-            self.sublists.clear();
-            for k in 0..self.styles.len() {
-                let n = self.ntypes;
-                let mut involved = vec![false; n + 1];
-                for i in 1..=n {
-                    for j in 1..=n {
-                        if self.assigned(k, i, j) {
-                            involved[i] = true;
-                        }
-                    }
-                }
-                let keep = |ti: usize, tj: usize| self.assigned(k, ti, tj);
-                let keep_i = |ti: usize| involved[ti];
-                let filter = |l: &NeighList| {
-                    let mut s = l.filtered(&atoms.typ, &keep, &keep_i);
-                    s.skip_type = involved.iter().map(|&b| !b).collect();
-                    s
-                };
-                let sub = if self.styles[k].full_list() {
-                    Lists {
-                        half: NeighList::default(),
-                        full: lists.full.as_ref().map(filter),
-                        build_id: lists.build_id,
-                    }
-                } else {
-                    Lists {
-                        half: filter(&lists.half),
-                        full: None,
-                        build_id: lists.build_id,
-                    }
-                };
-                self.sublists.push(sub);
-            }
-            self.cache_id = lists.build_id;
-        }
+        self.ensure_sublists(atoms, lists);
         let mut tally = PairTally::default();
         for (k, st) in self.styles.iter_mut().enumerate() {
             let t = st.compute(atoms, &self.sublists[k], env);
             tally.evdwl += t.evdwl;
         }
         tally
+    }
+    fn energy_atom(&mut self, atoms: &Atoms, lists: &Lists, env: &PairEnv, eatom: &mut [f64]) {
+        // PairHybrid::compute: each sub-style tallies on its own skip list, and the
+        // sub-styles' eatom arrays are summed
+        self.ensure_sublists(atoms, lists);
+        for (k, st) in self.styles.iter_mut().enumerate() {
+            st.energy_atom(atoms, &self.sublists[k], env, eatom);
+        }
     }
     fn as_hybrid(&mut self) -> Option<&mut Hybrid> {
         Some(self)

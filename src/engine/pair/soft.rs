@@ -146,6 +146,31 @@ impl PairStyle for Soft {
         });
         PairTally { evdwl }
     }
+    fn energy_atom(&mut self, atoms: &Atoms, lists: &Lists, env: &PairEnv, eatom: &mut [f64]) {
+        // the pairs, cutoff test and energy of `compute` (PairSoft::compute + ev_tally)
+        let list = &lists.half;
+        let (x, typ) = (&atoms.x, &atoms.typ);
+        for i in 0..list.inum() {
+            let xi = x[i];
+            let it = typ[i];
+            for &jw in list.of(i) {
+                let factor_lj = env.special_lj[sbmask(jw)];
+                let j = (jw & NEIGHMASK) as usize;
+                let xj = x[j];
+                let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                let jt = typ[j];
+                if rsq >= self.cutsq[it][jt] {
+                    continue;
+                }
+                let arg = PI * rsq.sqrt() / self.cut[it][jt];
+                let evdwl = factor_lj * self.prefactor[it][jt] * (1.0 + arg.cos());
+                let half = 0.5 * evdwl;
+                eatom[i] += half;
+                eatom[j] += half;
+            }
+        }
+    }
     fn data_coeffs(&self) -> Option<Vec<String>> {
         let g = |v: f64| crate::format::fmt_g(v, 6);
         Some(
