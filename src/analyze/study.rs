@@ -263,13 +263,14 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
             Some((w.first()?.parse().ok()?, w.get(2)?.parse().ok()?))
         })
         .collect();
+    // said in every summary, 0 included (the job runs with `lost warn`, so a loss does not stop it)
     let lost = match (counts.first(), counts.last()) {
         (Some(a), Some(b)) => format!(
             "; {} atoms lost (of {}; see log.lammps)",
             a.0.saturating_sub(b.1),
             a.0
         ),
-        _ => String::new(),
+        _ => "; 0 atoms lost".to_string(),
     };
     let summary = format!(
         "wall time {wall:.1} s for {total} steps{lost}; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
