@@ -137,7 +137,7 @@ fn tablet_in_still_fluid_small_vs_lammps() {
     equivalence("still");
 }
 
-/// `dmp analyze release` and `shear` read LAMMPS's own outputs (fix ave/time file, log, dump).
+/// `dmp analyze release`, `shear` and `midplane` read LAMMPS's own outputs (fix ave/time file, log, dump).
 #[test]
 fn analyze_reads_lammps_outputs() {
     let r = root().join("reference/study/miniusp2");
@@ -186,6 +186,21 @@ fn analyze_reads_lammps_outputs() {
         last[4] > 50.0 && last[5].is_finite() && last[5] >= 0.0,
         "{csv}"
     );
+    // the mid-plane field of the stirred vessel, from LAMMPS's midplane.dump
+    let o = dmp()
+        .args(["analyze", "midplane"])
+        .arg(root().join("reference/study/stirred/midplane.dump"))
+        .args(["--bin", "0.004", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let so = String::from_utf8_lossy(&o.stdout);
+    assert!(so.contains("jet off the blade tip"), "{so}");
+    let csv = std::fs::read_to_string(out.join("midplane.csv")).unwrap();
+    assert!(csv.starts_with("r_m,z_m,samples,u_r_m_s,u_z_m_s"), "{csv}");
+    assert!(csv.lines().count() > 10, "{csv}");
+    assert!(out.join("midplane.png").exists() && out.join("midplane.svg").exists());
     // fit from a points table
     let pts = out.join("pts.csv");
     let mut s = String::from("X,D,phi\n");

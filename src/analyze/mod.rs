@@ -9,6 +9,7 @@
 //! - [`study`]: the main job, the coarse mini-USP II dissolution end to end (`dmp study`).
 
 pub mod fit;
+pub mod midplane;
 pub mod plot;
 pub mod release;
 pub mod shear;
@@ -22,6 +23,7 @@ Usage: dmp analyze release FILE [--t0 S] [--mass KG] [--out DIR]
        dmp analyze shear DUMP... [--tablet-type T] [--fluid-type T[,T]] [--h H] [--t0 S] [--out DIR]
        dmp analyze fit --run X D FILE [--run X D FILE]... [--points CSV] [--mass KG]
                        [--rpm N] [--d M] [--exp PE PHI] [--out DIR]
+       dmp analyze midplane DUMP... [--from S] [--bin M] [--dt S] [--out DIR]
 FILE: a fix ave/time file, a log (log.lammps of lmp or dmp) or a CSV with a header line.
 Every command writes CSV and PNG + SVG plots into --out (default: the current folder).";
 
@@ -31,14 +33,15 @@ pub fn main(args: &[String]) -> i32 {
         Some("release") => release::main(&args[1..]),
         Some("shear") => shear::main(&args[1..]),
         Some("fit") => fit::main(&args[1..]),
+        Some("midplane") => midplane::main(&args[1..]),
         Some("-h") | Some("--help") | Some("help") => {
             println!("{USAGE}");
             return 0;
         }
         Some(other) => Err(format!(
-            "unknown analysis '{other}': expected release, shear or fit"
+            "unknown analysis '{other}': expected release, shear, fit or midplane"
         )),
-        None => Err("dmp analyze needs an analysis: release, shear or fit".into()),
+        None => Err("dmp analyze needs an analysis: release, shear, fit or midplane".into()),
     };
     match r {
         Ok(()) => 0,
