@@ -248,7 +248,7 @@ enum Cmd {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
-    /// Post-process a study run: dmp analyze release|shear|fit ... (dmp analyze --help)
+    /// Post-process a study run: dmp analyze release|shear|fit|midplane ... (dmp analyze --help)
     #[command(disable_help_flag = true)]
     Analyze {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
