@@ -178,4 +178,5 @@ deck_tests! {
     paddle_noslip_and_stock => "paddle.in",
     virial_tallied_on_reading_steps => "virial_schedule.in",
     pe_atom_soft_bond_hybrid_periodic => "pe_atom.in",
+    random_normal_atom_and_equal_streams => "random_atom.in",
 }

@@ -227,7 +227,7 @@ fn check_keyword(sim: &Sim, kw: &str) -> CmdResult {
 }
 
 /// Values of one column for all owned atoms.
-fn column_values(sim: &mut Sim, kw: &str) -> CmdResult<Vec<f64>> {
+fn column_values(sim: &mut Sim, kw: &str, groupbit: u32) -> CmdResult<Vec<f64>> {
     let n = sim.atoms.nlocal;
     if kw == "element" {
         return Ok((0..n).map(|i| sim.atoms.typ[i] as f64).collect());
@@ -249,7 +249,7 @@ fn column_values(sim: &mut Sim, kw: &str) -> CmdResult<Vec<f64>> {
             kw,
         ));
     };
-    let v = compute::peratom_ref(sim, kind, &id, idx, "dump custom")?;
+    let v = compute::peratom_ref(sim, kind, &id, idx, "dump custom", groupbit)?;
     if v.len() < n {
         return Err(CmdError::at(
             format!("dump custom: {kw} returned too few per-atom values"),
@@ -311,16 +311,25 @@ fn thresh_pass(t: &Thresh, v: f64) -> bool {
 /// The text of one snapshot of dump `d` at the current step.
 fn snapshot(sim: &mut Sim, d: &mut Dump) -> CmdResult<String> {
     let cols = d.columns();
-    let mut vals = Vec::with_capacity(cols.len());
-    for kw in &cols {
-        vals.push(column_values(sim, kw)?);
+    let mut vals: Vec<Vec<f64>> = Vec::with_capacity(cols.len());
+    // each distinct attribute once per snapshot, columns first, then thresholds (LAMMPS
+    // evaluates each distinct variable once: random() draws once per atom per snapshot)
+    for (c, kw) in cols.iter().enumerate() {
+        let v = match cols[..c].iter().position(|k| k == kw) {
+            Some(p) => vals[p].clone(),
+            None => column_values(sim, kw, d.groupbit)?,
+        };
+        vals.push(v);
     }
     let n = sim.atoms.nlocal;
     let mut sel: Vec<usize> = (0..n)
         .filter(|&i| sim.atoms.mask[i] & d.groupbit != 0)
         .collect();
     for t in &d.thresh {
-        let tv = column_values(sim, &t.key)?;
+        let tv = match cols.iter().position(|k| *k == t.key) {
+            Some(p) => vals[p].clone(),
+            None => column_values(sim, &t.key, d.groupbit)?,
+        };
         sel.retain(|&i| thresh_pass(t, tv[i]));
     }
     match d.sort {

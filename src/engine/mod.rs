@@ -367,10 +367,22 @@ impl Sim {
         let mut vars = self.vars.clone();
         vars.compute_equal(name, self)
     }
-    /// Evaluate an atom-style variable by name (one value per owned atom).
+    /// Evaluate an atom-style variable by name (one value per owned atom), for group all.
     pub fn eval_atom(&mut self, name: &str) -> CmdResult<Vec<f64>> {
         let mut vars = self.vars.clone();
         vars.compute_atom(name, self)
+    }
+    /// Evaluate an atom-style variable for the atoms of a group, as LAMMPS's
+    /// `compute_atom(ivar, igroup, ...)`: random()/normal() draw only for the group's atoms,
+    /// which get the values (others 0 when the formula draws). The copy of the variables
+    /// shares the random generators, so draws carry on from one evaluation to the next.
+    pub fn eval_atom_group(&mut self, name: &str, groupbit: u32) -> CmdResult<Vec<f64>> {
+        let sel: Vec<bool> = self.atoms.mask[..self.atoms.nlocal]
+            .iter()
+            .map(|&m| m & groupbit != 0)
+            .collect();
+        let mut vars = self.vars.clone();
+        vars.compute_atom_in(name, self, Some(&sel))
     }
     pub fn var_style(&self, name: &str) -> Option<crate::input::variables::VarStyle> {
         self.vars.style(name)

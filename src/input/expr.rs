@@ -11,6 +11,7 @@ use nom::character::complete::{char as nchar, multispace0, satisfy};
 use nom::combinator::{opt, recognize};
 use nom::sequence::pair;
 use nom::{IResult, Parser};
+use std::collections::{HashMap, HashSet};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BOp {
@@ -431,6 +432,14 @@ fn invalid_math(name: &str) -> CmdError {
         "check the number and values of the arguments of {name}()"
     ))
 }
+/// A generator error (bad seed) pointing at the function.
+fn rng_err(name: &str, e: CmdError) -> CmdError {
+    if e.msg.starts_with("Invalid math function") {
+        invalid_math(name)
+    } else {
+        CmdError::at(e.msg, name)
+    }
+}
 const BOX_ERR: &str = "Variable evaluation before simulation box is defined";
 const MAXBIGINT: f64 = i64::MAX as f64;
 
@@ -515,7 +524,213 @@ fn scalar(v: Val, what: &str) -> CmdResult<f64> {
     }
 }
 
+/// Whether evaluating `e` in an atom-style formula draws random numbers: a random() or
+/// normal() in it, or in an atom-style variable it references (LAMMPS builds those into the
+/// same tree). Marks every such node (by address) in `marked`.
+fn mark_random(
+    e: &Expr,
+    vars: &mut Variables,
+    marked: &mut HashSet<usize>,
+    visiting: &mut HashSet<String>,
+) -> bool {
+    let mut any = false;
+    match e {
+        Expr::Unary(_, a) => any = mark_random(a, vars, marked, visiting),
+        Expr::Bin(_, a, c) => {
+            let x = mark_random(a, vars, marked, visiting);
+            let y = mark_random(c, vars, marked, visiting);
+            any = x || y;
+        }
+        Expr::Math(name, args) => {
+            for a in args {
+                any |= mark_random(a, vars, marked, visiting);
+            }
+            any |= name == "random" || name == "normal";
+        }
+        Expr::Ref('v', name, None)
+            if vars.style(name) == Some(VarStyle::Atom) && visiting.insert(name.clone()) =>
+        {
+            if let Ok((_, ast)) = vars.ast(name) {
+                any = mark_random(&ast, vars, marked, visiting);
+            }
+            visiting.remove(name);
+        }
+        _ => {}
+    }
+    if any {
+        marked.insert(key(e));
+    }
+    any
+}
+
+fn key(e: &Expr) -> usize {
+    e as *const Expr as usize
+}
+
+/// Whether an atom-style formula draws random numbers (see `mark_random`).
+pub fn draws_random(e: &Expr, vars: &mut Variables) -> bool {
+    mark_random(e, vars, &mut HashSet::new(), &mut HashSet::new())
+}
+
+/// State of one atom-by-atom evaluation: nodes that draw, and the values of the others
+/// (evaluated once for all atoms, by node address).
+#[derive(Default)]
+struct PerAtom {
+    marked: HashSet<usize>,
+    cache: HashMap<usize, Val>,
+}
+
 impl Cx<'_> {
+    /// Atom-style formula with random()/normal(), LAMMPS's way (Variable::compute_atom with a
+    /// parse tree): the tree is collapsed first, which creates the atom-style generator from
+    /// the first random()/normal() it meets, then evaluated for each selected atom in index
+    /// order (eval_tree), each random()/normal() node drawing once per atom.
+    pub fn eval_per_atom(
+        &mut self,
+        ast: &Expr,
+        n: usize,
+        sel: Option<&[bool]>,
+    ) -> CmdResult<Vec<f64>> {
+        let mut pa = PerAtom::default();
+        mark_random(ast, self.vars, &mut pa.marked, &mut HashSet::new());
+        self.preseed(ast, &pa)?;
+        let mut out = vec![0.0; n];
+        for (i, o) in out.iter_mut().enumerate() {
+            if sel.is_none_or(|s| s.get(i).copied().unwrap_or(false)) {
+                *o = self.eval_at(ast, i, &mut pa)?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// collapse_tree's side effect: the first random()/normal() met (arguments before the
+    /// function itself) creates the atom-style generator from its seed argument.
+    fn preseed(&mut self, e: &Expr, pa: &PerAtom) -> CmdResult {
+        if !pa.marked.contains(&key(e)) {
+            return Ok(());
+        }
+        match e {
+            Expr::Unary(_, a) => self.preseed(a, pa),
+            Expr::Bin(_, a, c) => {
+                self.preseed(a, pa)?;
+                self.preseed(c, pa)
+            }
+            Expr::Math(name, args) => {
+                for a in args {
+                    self.preseed(a, pa)?;
+                }
+                if (name == "random" || name == "normal") && !self.vars.atom_rng_seeded() {
+                    if args.len() != 3 {
+                        return Err(invalid_math(name));
+                    }
+                    // a seed that is not one value collapses to 0: invalid
+                    let seed = match self.eval(&args[2])? {
+                        Val::S(x) => x,
+                        Val::A(_) => 0.0,
+                    };
+                    self.vars.seed_atom(seed).map_err(|e| rng_err(name, e))?;
+                }
+                Ok(())
+            }
+            Expr::Ref('v', name, None) => {
+                let (_, ast) = self.vars.ast(name)?;
+                self.preseed(&ast, pa)
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Value of `e` for atom `i` (eval_tree's order: both operands left to right, except that
+    /// /, % and ^ evaluate their right operand first, && and || stop early, ternary evaluates
+    /// only the chosen branch).
+    fn eval_at(&mut self, e: &Expr, i: usize, pa: &mut PerAtom) -> CmdResult<f64> {
+        let k = key(e);
+        if !pa.marked.contains(&k) {
+            if let std::collections::hash_map::Entry::Vacant(slot) = pa.cache.entry(k) {
+                slot.insert(self.eval(e)?);
+            }
+            return Ok(match &pa.cache[&k] {
+                Val::S(x) => *x,
+                Val::A(a) => a.get(i).copied().unwrap_or(0.0),
+            });
+        }
+        match e {
+            Expr::Unary(UOp::Neg, a) => Ok(-self.eval_at(a, i, pa)?),
+            Expr::Unary(UOp::Not, a) => Ok(b(self.eval_at(a, i, pa)? == 0.0)),
+            Expr::Bin(op, a, c) => match op {
+                BOp::Div | BOp::Mod | BOp::Pow => {
+                    let y = self.eval_at(c, i, pa)?;
+                    let x = self.eval_at(a, i, pa)?;
+                    apply_bin(*op, x, y)
+                }
+                BOp::And => {
+                    let x = self.eval_at(a, i, pa)? != 0.0;
+                    Ok(b(x && self.eval_at(c, i, pa)? != 0.0))
+                }
+                BOp::Or => {
+                    let x = self.eval_at(a, i, pa)? != 0.0;
+                    Ok(b(x || self.eval_at(c, i, pa)? != 0.0))
+                }
+                BOp::Xor => {
+                    // (first == 0 && second != 0) || (first != 0 && second == 0), each operand
+                    // evaluated afresh
+                    let one = self.eval_at(a, i, pa)? == 0.0 && self.eval_at(c, i, pa)? != 0.0;
+                    let two =
+                        one || (self.eval_at(a, i, pa)? != 0.0 && self.eval_at(c, i, pa)? == 0.0);
+                    Ok(b(two))
+                }
+                _ => {
+                    let x = self.eval_at(a, i, pa)?;
+                    let y = self.eval_at(c, i, pa)?;
+                    apply_bin(*op, x, y)
+                }
+            },
+            Expr::Math(name, args) => match name.as_str() {
+                "random" | "normal" => {
+                    if args.len() != 3 {
+                        return Err(invalid_math(name));
+                    }
+                    let normal = name == "normal";
+                    let lo = self.eval_at(&args[0], i, pa)?;
+                    let hi = self.eval_at(&args[1], i, pa)?;
+                    if normal && hi < 0.0 {
+                        return Err(invalid_math(name));
+                    }
+                    if !self.vars.atom_rng_seeded() {
+                        let seed = self.eval_at(&args[2], i, pa)?;
+                        self.vars.seed_atom(seed).map_err(|e| rng_err(name, e))?;
+                    }
+                    self.vars.draw_atom(normal, lo, hi)
+                }
+                "ternary" => {
+                    if args.len() != 3 {
+                        return Err(invalid_math(name));
+                    }
+                    if self.eval_at(&args[0], i, pa)? != 0.0 {
+                        self.eval_at(&args[1], i, pa)
+                    } else {
+                        self.eval_at(&args[2], i, pa)
+                    }
+                }
+                _ => {
+                    let mut vals = Vec::with_capacity(args.len());
+                    for a in args {
+                        vals.push(Expr::Num(self.eval_at(a, i, pa)?));
+                    }
+                    scalar(self.math(name, &vals)?, name)
+                }
+            },
+            Expr::Ref('v', name, None) => {
+                let (_, ast) = self.vars.ast(name)?;
+                self.eval_at(&ast, i, pa)
+            }
+            _ => match self.eval(e)? {
+                Val::S(x) => Ok(x),
+                Val::A(a) => Ok(a.get(i).copied().unwrap_or(0.0)),
+            },
+        }
+    }
+
     fn timestep(&mut self) -> f64 {
         match self.env.thermo_keyword("step") {
             Some(Ok(v)) => v,
@@ -831,29 +1046,34 @@ impl Cx<'_> {
                     .into_iter()
                     .map(|x| scalar(x, name))
                     .collect::<CmdResult<_>>()?;
-                let seed = v[2] as i64;
-                if seed <= 0 || seed > 900_000_000 {
+                let normal = name == "normal";
+                if normal && v[1] < 0.0 {
                     return Err(invalid_math(name));
                 }
-                if name == "normal" && v[1] < 0.0 {
-                    return Err(invalid_math(name));
+                if self.mode == Mode::Equal {
+                    return Ok(Val::S(
+                        self.vars
+                            .draw_equal(normal, v[0], v[1], v[2])
+                            .map_err(|e| rng_err(name, e))?,
+                    ));
                 }
+                // atom- and vector-style formulas draw from the atom-style generator (atom-style
+                // ones with random() are evaluated atom by atom in eval_per_atom; this is the
+                // whole-vector form, one draw per element in index order)
+                self.vars.seed_atom(v[2]).map_err(|e| rng_err(name, e))?;
                 let n = if self.mode == Mode::Atom {
-                    Some(self.env.nlocal())
+                    self.env.nlocal()
                 } else {
-                    None
+                    1
                 };
-                let rng = self.vars.rng(seed as i32);
-                let mut draw = || {
-                    if name == "random" {
-                        rng.uniform() * (v[1] - v[0]) + v[0]
-                    } else {
-                        v[0] + v[1] * rng.gaussian()
-                    }
-                };
-                Ok(match n {
-                    Some(n) => Val::A((0..n).map(|_| draw()).collect()),
-                    None => Val::S(draw()),
+                let mut out = Vec::with_capacity(n);
+                for _ in 0..n {
+                    out.push(self.vars.draw_atom(normal, v[0], v[1])?);
+                }
+                Ok(if self.mode == Mode::Atom {
+                    Val::A(out)
+                } else {
+                    Val::S(out[0])
                 })
             }
             "ramp" => {

@@ -5,6 +5,7 @@
 use super::expr::{self, Cx, Expr, Mode, Val};
 use crate::api::{CmdError, CmdResult, EvalEnv};
 use crate::format;
+use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
 use std::rc::Rc;
 
@@ -167,11 +168,35 @@ impl RanMars {
     }
 }
 
+/// The two generators of LAMMPS's `Variable` class: `randomequal` for random()/normal() in
+/// equal-style formulas (seeded with the seed of the first call), `randomatom` for atom-style
+/// ones (seeded with seed + rank, rank 0 here). Each is created at its first use and then
+/// draws on through every later evaluation, whatever seed later calls give.
+#[derive(Default, Debug)]
+pub struct RandomGens {
+    pub equal: Option<RanMars>,
+    pub atom: Option<RanMars>,
+}
+
+/// `new RanMars(lmp, seed)`: LAMMPS's seed check, then the generator.
+pub fn ranmars_checked(seed: f64) -> CmdResult<RanMars> {
+    // static_cast<int>: truncation toward zero (seeds beyond int range are out of range anyway)
+    let s = seed.trunc();
+    if !(1.0..=900_000_000.0).contains(&s) {
+        return Err(CmdError::new(
+            "Invalid seed for Marsaglia random # generator",
+        ));
+    }
+    Ok(RanMars::new(s as i32))
+}
+
 #[derive(Default, Clone)]
 pub struct Variables {
     vars: HashMap<String, Var>,
     in_progress: HashSet<String>,
-    rng: Option<RanMars>,
+    /// Shared by every copy (the engine's snapshots and the interpreter's table), as LAMMPS has
+    /// one `Variable` instance whose generators persist across evaluations.
+    random: Rc<RefCell<RandomGens>>,
 }
 
 fn is_id(s: &str) -> bool {
@@ -263,8 +288,52 @@ impl Variables {
         self.vars.remove(name);
     }
 
-    pub(crate) fn rng(&mut self, seed: i32) -> &mut RanMars {
-        self.rng.get_or_insert_with(|| RanMars::new(seed))
+    /// One draw of random(lo,hi,seed) / normal(mu,sigma,seed) from the equal-style generator
+    /// (Variable::math_function): the seed is read, and checked, only when it is created.
+    pub(crate) fn draw_equal(&self, normal: bool, a: f64, b: f64, seed: f64) -> CmdResult<f64> {
+        let mut g = self.random.borrow_mut();
+        if g.equal.is_none() {
+            if (seed.trunc() as i64) <= 0 {
+                return Err(CmdError::new("Invalid math function in variable formula"));
+            }
+            g.equal = Some(ranmars_checked(seed)?);
+        }
+        let r = g.equal.as_mut().expect("just created");
+        Ok(if normal {
+            a + b * r.gaussian()
+        } else {
+            r.uniform() * (b - a) + a
+        })
+    }
+
+    /// Whether the atom-style generator exists yet.
+    pub(crate) fn atom_rng_seeded(&self) -> bool {
+        self.random.borrow().atom.is_some()
+    }
+
+    /// Create the atom-style generator with `seed` + rank (rank 0) if it does not exist yet.
+    pub(crate) fn seed_atom(&self, seed: f64) -> CmdResult {
+        let mut g = self.random.borrow_mut();
+        if g.atom.is_none() {
+            if (seed.trunc() as i64) <= 0 {
+                return Err(CmdError::new("Invalid math function in variable formula"));
+            }
+            g.atom = Some(ranmars_checked(seed)?);
+        }
+        Ok(())
+    }
+
+    /// One draw from the atom-style generator (seeded before).
+    pub(crate) fn draw_atom(&self, normal: bool, a: f64, b: f64) -> CmdResult<f64> {
+        let mut g = self.random.borrow_mut();
+        let Some(r) = g.atom.as_mut() else {
+            return Err(CmdError::new("Invalid math function in variable formula"));
+        };
+        Ok(if normal {
+            a + b * r.gaussian()
+        } else {
+            r.uniform() * (b - a) + a
+        })
     }
 
     /// The `variable` command (`args` after the command name). `substitute` is the
@@ -668,7 +737,7 @@ impl Variables {
         Ok(x)
     }
 
-    fn ast(&mut self, name: &str) -> CmdResult<(VarStyle, Rc<Expr>)> {
+    pub(crate) fn ast(&mut self, name: &str) -> CmdResult<(VarStyle, Rc<Expr>)> {
         let Some(v) = self.vars.get_mut(name) else {
             return Err(CmdError::new(format!("Variable {name} not found")));
         };
@@ -732,8 +801,23 @@ impl Variables {
         }
     }
 
-    /// Per-atom values of an atom-style variable (one per owned atom).
+    /// Per-atom values of an atom-style variable (one per owned atom), over all atoms.
     pub fn compute_atom(&mut self, name: &str, env: &mut dyn EvalEnv) -> CmdResult<Vec<f64>> {
+        self.compute_atom_in(name, env, None)
+    }
+
+    /// Per-atom values of an atom-style variable for the atoms `sel` selects (None: all), as
+    /// Variable::compute_atom(ivar, igroup, ...) does for its caller's group. A formula with
+    /// random() or normal() is evaluated atom by atom in index order, one draw per call per
+    /// selected atom from the shared atom-style generator, with LAMMPS's evaluation order
+    /// (eval_tree); atoms not selected get 0 and draw nothing. Other formulas are evaluated
+    /// for all atoms at once (the values of unselected atoms are then left as computed).
+    pub fn compute_atom_in(
+        &mut self,
+        name: &str,
+        env: &mut dyn EvalEnv,
+        sel: Option<&[bool]>,
+    ) -> CmdResult<Vec<f64>> {
         let n = env.nlocal();
         let Some(style) = self.style(name) else {
             return Err(CmdError::at(format!("Variable {name} not found"), name));
@@ -741,6 +825,22 @@ impl Variables {
         if style != VarStyle::Atom {
             let x = self.compute_equal(name, env)?;
             return Ok(vec![x; n]);
+        }
+        let (_, ast) = self.ast(name)?;
+        if expr::draws_random(&ast, self) {
+            if !self.in_progress.insert(name.to_string()) {
+                return Err(CmdError::new(format!(
+                    "Variable {name}: has a circular dependency"
+                )));
+            }
+            let r = (Cx {
+                vars: self,
+                env,
+                mode: Mode::Atom,
+            })
+            .eval_per_atom(&ast, n, sel);
+            self.in_progress.remove(name);
+            return r.map_err(|e| prefixed(name, e));
         }
         match self.eval_named(name, Mode::Atom, env)? {
             Val::S(x) => Ok(vec![x; n]),

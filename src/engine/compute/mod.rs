@@ -234,13 +234,15 @@ pub fn parse_ref(word: &str) -> Option<(char, String, Option<usize>)> {
     }
 }
 
-/// Per-atom values of a reference (owned atoms), for dumps and reduce.
+/// Per-atom values of a reference (owned atoms), for dumps and reduce; atom-style variables
+/// are evaluated for the caller's group (`groupbit`), as LAMMPS does.
 pub fn peratom_ref(
     sim: &mut Sim,
     kind: char,
     id: &str,
     idx: Option<usize>,
     who: &str,
+    groupbit: u32,
 ) -> CmdResult<Vec<f64>> {
     match kind {
         'c' => {
@@ -298,7 +300,7 @@ pub fn peratom_ref(
                     format!("Could not find {who} variable name {id}"),
                     id,
                 )),
-                Some(VarStyle::Atom) => sim.eval_atom(id),
+                Some(VarStyle::Atom) => sim.eval_atom_group(id, groupbit),
                 Some(_) => Err(CmdError::at(
                     format!("{who} variable {id} is not atom-style variable"),
                     id,

@@ -228,6 +228,7 @@ impl Reduce {
                 id,
                 *idx,
                 &format!("compute {}", self.base.style),
+                self.base.groupbit,
             ),
         }
     }
