@@ -177,6 +177,7 @@ deck_tests! {
     membrane_ring_band => "membrane.in",
     paddle_noslip_and_stock => "paddle.in",
     virial_tallied_on_reading_steps => "virial_schedule.in",
+    random_drawn_for_fix_groups => "random_fix.in",
     pe_atom_soft_bond_hybrid_periodic => "pe_atom.in",
     random_normal_atom_and_equal_streams => "random_atom.in",
 }

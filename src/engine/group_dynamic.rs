@@ -45,7 +45,7 @@ impl FixGroupDynamic {
                         v,
                     ));
                 }
-                Some(sim.eval_atom(v)?)
+                Some(sim.eval_atom_group(v, self.parentbit)?)
             }
             None => None,
         };

@@ -377,7 +377,7 @@ fn cmd_velocity(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdRes
                         }
                         // LAMMPS scales only constant components by the lattice
                         // spacing, never a variable's value.
-                        Some(VarStyle::Atom) => sim.eval_atom(&name)?,
+                        Some(VarStyle::Atom) => sim.eval_atom_group(&name, bit)?,
                         Some(VarStyle::Equal) => vec![sim.eval_equal(&name)?; nlocal],
                         Some(_) => {
                             return Err(CmdError::at(

@@ -109,13 +109,14 @@ impl Fix for FixAddForce {
         if !sim.ntimestep.is_multiple_of(self.every) {
             return Ok(());
         }
+        let bit = self.b.groupbit;
         let ev: Vec<Evaluated> = self
             .vals
             .iter()
-            .map(|v| v.eval(sim))
+            .map(|v| v.eval(sim, bit))
             .collect::<CmdResult<_>>()?;
         let eatom = match &self.energy {
-            Some(e) => Some(e.eval(sim)?),
+            Some(e) => Some(e.eval(sim, bit)?),
             None => None,
         };
         let sel = self.region.mask(sim, self.b.groupbit);

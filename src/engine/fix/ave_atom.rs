@@ -144,7 +144,7 @@ impl FixAveAtom {
                             ))
                         })?
                 }
-                Val::Var(name) => sim.eval_atom(name)?,
+                Val::Var(name) => sim.eval_atom_group(name, self.b.groupbit)?,
             };
             cols.push(col);
         }

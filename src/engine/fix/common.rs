@@ -92,13 +92,15 @@ impl Val {
         }
         Ok(())
     }
-    /// Evaluate now: None for NULL, else one value per owned atom (constant ones repeated lazily).
-    pub fn eval(&self, sim: &mut Sim) -> CmdResult<Evaluated> {
+    /// Evaluate now for the atoms of a group (LAMMPS `compute_atom(ivar, igroup, ...)`: a
+    /// formula with random() draws only for them): None for NULL, else one value per owned
+    /// atom (constant ones repeated lazily).
+    pub fn eval(&self, sim: &mut Sim, groupbit: u32) -> CmdResult<Evaluated> {
         Ok(match self {
             Val::Null => Evaluated::Null,
             Val::Const(c) => Evaluated::Scalar(*c),
             Val::Var(name, false) => Evaluated::Scalar(sim.eval_equal(name)?),
-            Val::Var(name, true) => Evaluated::PerAtom(sim.eval_atom(name)?),
+            Val::Var(name, true) => Evaluated::PerAtom(sim.eval_atom_group(name, groupbit)?),
         })
     }
 }

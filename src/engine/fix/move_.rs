@@ -255,7 +255,7 @@ impl Fix for FixMove {
             Motion::Variable(d, v) => {
                 let mut e = Vec::with_capacity(6);
                 for x in d.iter().chain(v.iter()) {
-                    e.push(x.eval(sim)?);
+                    e.push(x.eval(sim, bit)?);
                 }
                 Some(e)
             }

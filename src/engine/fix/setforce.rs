@@ -47,10 +47,11 @@ impl Fix for FixSetForce {
         self.post_force(sim)
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
+        let bit = self.b.groupbit;
         let ev: Vec<Evaluated> = self
             .vals
             .iter()
-            .map(|v| v.eval(sim))
+            .map(|v| v.eval(sim, bit))
             .collect::<CmdResult<_>>()?;
         let sel = self.region.mask(sim, self.b.groupbit);
         let a = &mut sim.atoms;

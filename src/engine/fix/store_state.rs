@@ -203,7 +203,7 @@ impl FixStoreState {
                             })?,
                     )
                 }
-                Attr::Var(name) if cfv => Some(sim.eval_atom(name)?),
+                Attr::Var(name) if cfv => Some(sim.eval_atom_group(name, self.b.groupbit)?),
                 _ => None,
             };
             cols.push(col);
