@@ -15,7 +15,7 @@
 
 use super::plot::PixFont;
 use super::{write_csv, Opts};
-use crate::compare::dumpread::{self, Snapshot};
+use crate::compare::dumpread::Snapshot;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -275,16 +275,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
                 .into(),
         );
     }
-    let mut snaps = Vec::new();
-    for f in &o.positional {
-        let s = if f.contains('*') {
-            dumpread::read_dump_pattern(f)
-        } else {
-            dumpread::read_dump(f)
-        }
-        .map_err(|e| e.to_string())?;
-        snaps.extend(s);
-    }
+    let snaps = super::read_dumps(&o.positional)?;
     if snaps.is_empty() {
         return Err("no snapshots in the dump".into());
     }
@@ -355,7 +346,9 @@ mod tests {
                 .map(|(k, r)| format!("{} 1 {} 0 {} {} {} {}\n", k + 1, r[0], r[1], r[2], r[3], r[4]))
                 .collect::<String>()
         );
-        dumpread::parse_dump(&text, "t").unwrap().remove(0)
+        crate::compare::dumpread::parse_dump(&text, "t")
+            .unwrap()
+            .remove(0)
     }
 
     #[test]

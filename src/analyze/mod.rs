@@ -247,6 +247,21 @@ pub fn read_table(path: &Path, need: &[&[&str]]) -> Result<Table, String> {
 }
 
 /// Write a CSV: header and rows (full precision).
+/// Every snapshot of the dumps named (each a file, or a pattern with `*`), in order.
+pub fn read_dumps(paths: &[String]) -> Result<Vec<crate::compare::Snapshot>, String> {
+    let mut snaps = Vec::new();
+    for f in paths {
+        let s = if f.contains('*') {
+            crate::compare::read_dump_pattern(f)
+        } else {
+            crate::compare::read_dump(f)
+        }
+        .map_err(|e| e.to_string())?;
+        snaps.extend(s);
+    }
+    Ok(snaps)
+}
+
 pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<(), String> {
     let mut s = header.join(",");
     s.push('\n');

@@ -19,7 +19,7 @@
 
 use super::plot::{write_plots, Panel, Series};
 use super::{write_csv, Opts};
-use crate::compare::dumpread::{self, Snapshot};
+use crate::compare::dumpread::Snapshot;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -226,16 +226,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
             "dmp analyze shear needs at least one dump (a pattern with * is allowed)".into(),
         );
     }
-    let mut snaps = Vec::new();
-    for f in &o.positional {
-        let s = if f.contains('*') {
-            dumpread::read_dump_pattern(f)
-        } else {
-            dumpread::read_dump(f)
-        }
-        .map_err(|e| e.to_string())?;
-        snaps.extend(s);
-    }
+    let snaps = super::read_dumps(&o.positional)?;
     let st = Settings {
         tablet: types(o.get("tablet-type").unwrap_or("4"))?,
         fluid: types(o.get("fluid-type").unwrap_or("1"))?,

@@ -93,6 +93,18 @@ pub struct Lists {
     pub build_id: u64,
 }
 
+impl Lists {
+    /// The list a pair style works on: the full list when it asks for one (and one was
+    /// built), the half list otherwise.
+    pub fn get(&self, full: bool) -> &NeighList {
+        if full {
+            self.full.as_ref().unwrap_or(&self.half)
+        } else {
+            &self.half
+        }
+    }
+}
+
 /// State of the neighbor machinery across steps of a run.
 #[derive(Debug, Clone, Default)]
 pub struct Neighbor {

@@ -4,14 +4,7 @@
 /// Lucy kernel derivative over r, for r² < h².
 #[inline(always)]
 pub fn lucy_wfd(h: f64, rsq: f64, dim3: bool) -> f64 {
-    let ih = 1.0 / h;
-    let ihsq = ih * ih;
-    let w = h - rsq.sqrt();
-    if dim3 {
-        -25.066903536973515383e0 * w * w * ihsq * ihsq * ihsq * ih
-    } else {
-        -19.098593171027440292e0 * w * w * ihsq * ihsq * ihsq
-    }
+    lucy_wfd_ih(h, 1.0 / h, rsq, dim3)
 }
 
 /// `lucy_wfd` with 1/h given (bit-identical: the division is the same, done once per type pair).

@@ -45,6 +45,20 @@ impl PairTable {
     pub fn param(&self, it: usize, jt: usize) -> &PairParam {
         &self.pp[it * (self.n + 1) + jt]
     }
+    /// The flat entries of every (it, jt), jt = 0..=n.
+    #[inline(always)]
+    pub fn row(&self, it: usize) -> &[PairParam] {
+        &self.pp[it * (self.n + 1)..(it + 1) * (self.n + 1)]
+    }
+    /// The invariant the row kernels' unchecked per-type reads rely on: one mass per type
+    /// 0..=n, as the table has.
+    pub fn check_types(&self, atoms: &crate::engine::atoms::Atoms) {
+        assert_eq!(
+            atoms.mass.len(),
+            self.n + 1,
+            "per-type masses and pair table disagree"
+        );
+    }
     /// Copy the 2-D tables' (a, b) and (b, a) entries into the flat table.
     fn refresh(&mut self, a: usize, b: usize) {
         for (x, y) in [(a, b), (b, a)] {
@@ -173,6 +187,17 @@ impl TaitTypes {
     }
 }
 
+/// `pair_style NAME` with no settings: any argument is LAMMPS's error.
+pub fn no_args(style: &str, args: &[String]) -> CmdResult {
+    if args.is_empty() {
+        Ok(())
+    } else {
+        Err(CmdError::new(format!(
+            "Illegal number of arguments for pair_style {style}"
+        )))
+    }
+}
+
 /// Parse the numeric arguments of a pair_coeff line, requiring exactly `n` of them.
 pub fn args_exact(style: &str, args: &[String], n: usize) -> CmdResult<Vec<f64>> {
     if args.len() != n {
@@ -182,6 +207,57 @@ pub fn args_exact(style: &str, args: &[String], n: usize) -> CmdResult<Vec<f64>>
         )));
     }
     args.iter().map(|a| crate::engine::parse_f64(a)).collect()
+}
+
+/// What a row kernel (one i, all its neighbors) knows about i once: its position, type and
+/// the type-pair parameters of its row. `pair` does for each j what `SphPair::new` does,
+/// with the same operations in the same order.
+pub struct SphRow<'a> {
+    pub xi: [f64; 3],
+    pub it: usize,
+    row: &'a [PairParam],
+}
+
+/// One pair of a row inside its cutoff.
+pub struct RowPair {
+    pub d: [f64; 3],
+    pub rsq: f64,
+    pub jt: usize,
+    pub pp: PairParam,
+    pub wfd: f64,
+}
+
+impl<'a> SphRow<'a> {
+    #[inline(always)]
+    pub fn new(i: usize, r: &super::accum::Read, t: &'a PairTable) -> Self {
+        use super::accum::at;
+        let it = at(r.typ, i);
+        SphRow {
+            xi: at(r.x, i),
+            it,
+            row: t.row(it),
+        }
+    }
+    /// `None` when r² ≥ h² (no interaction).
+    #[inline(always)]
+    pub fn pair<const D3: bool>(&self, j: usize, r: &super::accum::Read) -> Option<RowPair> {
+        use super::accum::at;
+        let (xi, xj) = (self.xi, at(r.x, j));
+        let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let jt = at(r.typ, j);
+        let pp = at(self.row, jt);
+        if rsq >= pp.cutsq {
+            return None;
+        }
+        Some(RowPair {
+            d,
+            rsq,
+            jt,
+            pp,
+            wfd: super::kernel::lucy_wfd_ih(pp.cut, pp.ih, rsq, D3),
+        })
+    }
 }
 
 /// One SPH pair inside its cutoff: separation, types, support, Lucy kernel gradient, masses.

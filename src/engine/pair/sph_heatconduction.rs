@@ -3,8 +3,7 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::kernel::lucy_wfd_ih;
-use super::sph_coeffs::{args_exact, PairTable};
+use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -23,26 +22,19 @@ impl SphHeatConduction {
         let (t, mfac) = (&self.t, &self.mfac);
         let stride = t.n + 1;
         pair_loop_rows(atoms, list, nthreads, |i, js, r, acc| {
-            let (xi, it) = (at(r.x, i), at(r.typ, i));
+            let row = SphRow::new(i, r, t);
             let (rhoi, ei) = (at(r.rho, i), at(r.esph, i));
-            let row = &t.pp[it * stride..(it + 1) * stride];
-            let mrow = &mfac[it * stride..(it + 1) * stride];
+            let mrow = &mfac[row.it * stride..(row.it + 1) * stride];
             let mut dei = acc.ai.desph;
             for &jw in js {
                 let j = (jw & NEIGHMASK) as usize;
-                let xj = at(r.x, j);
-                let (d0, d1, d2) = (xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]);
-                let rsq = d0 * d0 + d1 * d1 + d2 * d2;
-                let jt = at(r.typ, j);
-                let pp = at(row, jt);
-                if rsq >= pp.cutsq {
+                let Some(q) = row.pair::<D3>(j, r) else {
                     continue;
-                }
-                let wfd = lucy_wfd_ih(pp.cut, pp.ih, rsq, D3);
+                };
                 let rhoj = at(r.rho, j);
-                let mut de = at(mrow, jt);
+                let mut de = at(mrow, q.jt);
                 de *= (rhoi + rhoj) / (rhoi * rhoj);
-                de *= pp.coef * (ei - at(r.esph, j)) * wfd;
+                de *= q.pp.coef * (ei - at(r.esph, j)) * q.wfd;
                 dei += de;
                 acc.sub_desph(j, de);
             }
@@ -56,9 +48,7 @@ impl PairStyle for SphHeatConduction {
         "sph/heatconduction"
     }
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        if !args.is_empty() {
-            return Err("Illegal number of arguments for pair_style sph/heatconduction".into());
-        }
+        no_args("sph/heatconduction", args)?;
         self.t = PairTable::new(ntypes);
         Ok(())
     }
@@ -83,11 +73,7 @@ impl PairStyle for SphHeatConduction {
         self.t.is_set(i, j)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() {
-            lists.full.as_ref().unwrap_or(&lists.half)
-        } else {
-            &lists.half
-        };
+        let list = lists.get(self.full_list());
         // 2 mi mj / (mi + mj) by type pair: the first factor LAMMPS computes per pair, with
         // the same operations, so it is the same number
         let stride = self.t.n + 1;

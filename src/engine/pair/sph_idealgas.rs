@@ -58,11 +58,7 @@ impl PairStyle for SphIdealGas {
         self.t.is_set(i, j)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() {
-            lists.full.as_ref().unwrap_or(&lists.half)
-        } else {
-            &lists.half
-        };
+        let list = lists.get(self.full_list());
         let dim3 = env.dimension == 3;
         let n = atoms.nall();
         self.p.clear();

@@ -7,7 +7,7 @@
 
 use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::sph_coeffs::{args_exact, PairTable, SphPair};
+use super::sph_coeffs::{args_exact, no_args, PairTable, SphPair};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NEIGHMASK};
@@ -49,9 +49,7 @@ impl PairStyle for SphLj {
         "sph/lj"
     }
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        if !args.is_empty() {
-            return Err("Illegal number of arguments for pair_style sph/lj".into());
-        }
+        no_args("sph/lj", args)?;
         self.t = PairTable::new(ntypes);
         Ok(())
     }

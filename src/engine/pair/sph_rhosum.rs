@@ -52,11 +52,7 @@ impl PairStyle for SphRhoSum {
         true
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() {
-            lists.full.as_ref().unwrap_or(&lists.half)
-        } else {
-            &lists.half
-        };
+        let list = lists.get(self.full_list());
         if self.nstep == 0 || env.ntimestep % self.nstep != 0 {
             return PairTally::default();
         }

@@ -3,8 +3,7 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::kernel::lucy_wfd_ih;
-use super::sph_coeffs::{args_exact, PairTable, TaitTypes};
+use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -21,9 +20,7 @@ impl PairStyle for SphTaitwater {
         "sph/taitwater"
     }
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        if !args.is_empty() {
-            return Err("Illegal number of arguments for pair_style sph/taitwater".into());
-        }
+        no_args("sph/taitwater", args)?;
         self.t = PairTable::new(ntypes);
         self.tait = TaitTypes::new(ntypes);
         Ok(())
@@ -50,11 +47,7 @@ impl PairStyle for SphTaitwater {
         self.t.is_set(i, j)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() {
-            lists.full.as_ref().unwrap_or(&lists.half)
-        } else {
-            &lists.half
-        };
+        let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
         // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
         if env.dimension == 3 {
@@ -71,49 +64,38 @@ impl SphTaitwater {
     /// once, i's sums in registers, LAMMPS's operations in LAMMPS's order (same bits).
     fn forces<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
         let (p, t, tait) = (&self.p, &self.t, &self.tait);
-        let stride = t.n + 1;
-        assert_eq!(
-            atoms.mass.len(),
-            stride,
-            "per-type masses and pair table disagree"
-        );
+        t.check_types(atoms);
         assert_eq!(
             tait.soundspeed.len(),
-            stride,
+            t.n + 1,
             "per-type sound speeds and pair table disagree"
         );
         pair_loop_rows(atoms, list, nthreads, |i, js, r, acc| {
-            let (xi, vi) = (at(r.x, i), at(r.vest, i));
-            let (rhoi, pi, it) = (at(r.rho, i), at(p, i), at(r.typ, i));
-            let (imass, ci) = (at(r.mass, it), at(&tait.soundspeed, it));
-            let row = &t.pp[it * stride..(it + 1) * stride];
+            let row = SphRow::new(i, r, t);
+            let vi = at(r.vest, i);
+            let (rhoi, pi) = (at(r.rho, i), at(p, i));
+            let (imass, ci) = (at(r.mass, row.it), at(&tait.soundspeed, row.it));
             let mut ai = acc.ai;
             for &jw in js {
                 let j = (jw & NEIGHMASK) as usize;
-                let xj = at(r.x, j);
-                let (d0, d1, d2) = (xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]);
-                let rsq = d0 * d0 + d1 * d1 + d2 * d2;
-                let jt = at(r.typ, j);
-                let pp = at(row, jt);
-                if rsq >= pp.cutsq {
+                let Some(q) = row.pair::<D3>(j, r) else {
                     continue;
-                }
-                let h = pp.cut;
-                let wfd = lucy_wfd_ih(h, pp.ih, rsq, D3);
+                };
+                let (d, wfd, h) = (q.d, q.wfd, q.pp.cut);
                 let vj = at(r.vest, j);
                 let (v0, v1, v2) = (vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]);
-                let dvdr = d0 * v0 + d1 * v1 + d2 * v2;
-                let jmass = at(r.mass, jt);
+                let dvdr = d[0] * v0 + d[1] * v1 + d[2] * v2;
+                let jmass = at(r.mass, q.jt);
                 let fvisc = if dvdr < 0.0 {
-                    let mu = h * dvdr / (rsq + 0.01 * h * h);
-                    -pp.coef * (ci + at(&tait.soundspeed, jt)) * mu / (rhoi + at(r.rho, j))
+                    let mu = h * dvdr / (q.rsq + 0.01 * h * h);
+                    -q.pp.coef * (ci + at(&tait.soundspeed, q.jt)) * mu / (rhoi + at(r.rho, j))
                 } else {
                     0.0
                 };
                 let fpair = -imass * jmass * (pi + at(p, j) + fvisc) * wfd;
-                let f = [d0 * fpair, d1 * fpair, d2 * fpair];
-                for d in 0..3 {
-                    ai.f[d] += f[d];
+                let f = [d[0] * fpair, d[1] * fpair, d[2] * fpair];
+                for k in 0..3 {
+                    ai.f[k] += f[k];
                 }
                 let de = -0.5 * fpair * dvdr;
                 ai.drho += jmass * dvdr * wfd;

@@ -3,8 +3,7 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::kernel::lucy_wfd_ih;
-use super::sph_coeffs::{args_exact, PairTable, TaitTypes};
+use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -21,9 +20,7 @@ impl PairStyle for SphTaitwaterMorris {
         "sph/taitwater/morris"
     }
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        if !args.is_empty() {
-            return Err("Illegal number of arguments for pair_style sph/taitwater/morris".into());
-        }
+        no_args("sph/taitwater/morris", args)?;
         self.t = PairTable::new(ntypes);
         self.tait = TaitTypes::new(ntypes);
         Ok(())
@@ -50,11 +47,7 @@ impl PairStyle for SphTaitwaterMorris {
         self.t.is_set(i, j)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = if self.full_list() {
-            lists.full.as_ref().unwrap_or(&lists.half)
-        } else {
-            &lists.half
-        };
+        let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
         // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
         if env.dimension == 3 {
@@ -72,44 +65,33 @@ impl SphTaitwaterMorris {
     /// pair-by-pair loop), i's sums stay in registers until its row ends.
     fn forces<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
         let (p, t) = (&self.p, &self.t);
-        let stride = t.n + 1;
-        assert_eq!(
-            atoms.mass.len(),
-            stride,
-            "per-type masses and pair table disagree"
-        );
+        t.check_types(atoms);
         pair_loop_rows(atoms, list, nthreads, |i, js, r, acc| {
-            let (xi, vi) = (at(r.x, i), at(r.vest, i));
-            let (rhoi, pi, it) = (at(r.rho, i), at(p, i), at(r.typ, i));
-            let imass = at(r.mass, it);
-            let row = &t.pp[it * stride..(it + 1) * stride];
+            let row = SphRow::new(i, r, t);
+            let vi = at(r.vest, i);
+            let (rhoi, pi, imass) = (at(r.rho, i), at(p, i), at(r.mass, row.it));
             let mut ai = acc.ai;
             for &jw in js {
                 let j = (jw & NEIGHMASK) as usize;
-                let xj = at(r.x, j);
-                let (d0, d1, d2) = (xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]);
-                let rsq = d0 * d0 + d1 * d1 + d2 * d2;
-                let jt = at(r.typ, j);
-                let pp = at(row, jt);
-                if rsq >= pp.cutsq {
+                let Some(q) = row.pair::<D3>(j, r) else {
                     continue;
-                }
-                let wfd = lucy_wfd_ih(pp.cut, pp.ih, rsq, D3);
+                };
+                let (d, wfd) = (q.d, q.wfd);
                 let vj = at(r.vest, j);
                 let (v0, v1, v2) = (vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]);
-                let dvdr = d0 * v0 + d1 * v1 + d2 * v2;
-                let jmass = at(r.mass, jt);
-                let mut fvisc = 2.0 * pp.coef / (rhoi * at(r.rho, j));
+                let dvdr = d[0] * v0 + d[1] * v1 + d[2] * v2;
+                let jmass = at(r.mass, q.jt);
+                let mut fvisc = 2.0 * q.pp.coef / (rhoi * at(r.rho, j));
                 fvisc *= imass * jmass * wfd;
                 let fpair = -imass * jmass * (pi + at(p, j)) * wfd;
                 let de = -0.5 * (fpair * dvdr + fvisc * (v0 * v0 + v1 * v1 + v2 * v2));
                 let f = [
-                    d0 * fpair + v0 * fvisc,
-                    d1 * fpair + v1 * fvisc,
-                    d2 * fpair + v2 * fvisc,
+                    d[0] * fpair + v0 * fvisc,
+                    d[1] * fpair + v1 * fvisc,
+                    d[2] * fpair + v2 * fvisc,
                 ];
-                for d in 0..3 {
-                    ai.f[d] += f[d];
+                for k in 0..3 {
+                    ai.f[k] += f[k];
                 }
                 ai.drho += jmass * dvdr * wfd;
                 ai.desph += de;
