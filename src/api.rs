@@ -1,9 +1,8 @@
 //! The boundary between the input language (`crate::input`) and the particle engine
 //! (`crate::engine`). The interpreter knows nothing about atoms: it asks the engine through
-//! these traits, so either side can be tested alone.
-
-use crate::input::variables::Variables;
-use crate::output::Output;
+//! these traits, so either side can be tested alone. This file holds what both sides share and
+//! what sits below the input layer (errors, the formula environment `EvalEnv`, style docs);
+//! the `Engine` trait that the interpreter drives lives with it in `input::boundary`.
 
 /// An error raised by one command. The interpreter adds file, line, the line text and a caret.
 #[derive(Debug, Clone, PartialEq)]
@@ -175,39 +174,6 @@ pub trait EvalEnv {
 pub struct NoEngine;
 impl EvalEnv for NoEngine {}
 
-/// What a command executed by the engine can reach of the interpreter.
-pub struct CommandCtx<'a> {
-    pub vars: &'a mut Variables,
-    pub out: &'a mut Output,
-    /// Current input file name and line, for messages the engine prints.
-    pub file: &'a str,
-    pub line: usize,
-    /// `-skiprun`: `run` and `minimize` do nothing.
-    pub skiprun: bool,
-}
-
-/// The engine side of the boundary: every command the input layer does not handle itself.
-pub trait Engine {
-    /// Execute `name args...` (words already substituted and unquoted).
-    /// Return `Ok(false)` when `name` is not an engine command (the interpreter then reports
-    /// an unknown command with suggestions).
-    fn command(&mut self, name: &str, args: &[String], ctx: &mut CommandCtx) -> CmdResult<bool>;
-    /// `clear`: back to the state before the first command.
-    fn clear(&mut self);
-    /// The formula environment over the engine's current state.
-    fn env(&mut self) -> &mut dyn EvalEnv;
-    /// Every engine command name, for "did you mean".
-    fn command_names(&self) -> Vec<&'static str>;
-    /// Every style the engine supports, with a one-line doc (for `dmp styles`, `dmp check`).
-    fn styles(&self) -> Vec<StyleDoc> {
-        Vec::new()
-    }
-    /// Called once when the input ends (flush dumps, close files).
-    fn finish(&mut self, out: &mut Output) {
-        let _ = out;
-    }
-}
-
 /// One supported name of one kind, with its one-line doc.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StyleDoc {
@@ -215,28 +181,6 @@ pub struct StyleDoc {
     pub kind: &'static str,
     pub name: &'static str,
     pub doc: &'static str,
-}
-
-/// An engine that knows no commands (input-language tests, `dmp check` of the input layer).
-#[derive(Default)]
-pub struct NullEngine {
-    env: NoEngineEnv,
-}
-#[derive(Default)]
-struct NoEngineEnv;
-impl EvalEnv for NoEngineEnv {}
-
-impl Engine for NullEngine {
-    fn command(&mut self, _: &str, _: &[String], _: &mut CommandCtx) -> CmdResult<bool> {
-        Ok(false)
-    }
-    fn clear(&mut self) {}
-    fn env(&mut self) -> &mut dyn EvalEnv {
-        &mut self.env
-    }
-    fn command_names(&self) -> Vec<&'static str> {
-        Vec::new()
-    }
 }
 
 /// Closest name within edit distance 2 (or a prefix match), for "did you mean".

@@ -5,9 +5,9 @@
 
 #![allow(clippy::excessive_precision)]
 
-use dmp::api::{CommandCtx, Engine};
-use dmp::engine::atoms::Bond;
+use dmp::engine::system::atoms::Bond;
 use dmp::engine::{NativeEngine, Sim};
+use dmp::input::boundary::{CommandCtx, Engine};
 use dmp::input::variables::Variables;
 use dmp::output::{Output, SharedBuf};
 
@@ -155,7 +155,7 @@ fn b1_chain_defaults() {
     let mut chain_pairs = 0;
     for i in 0..sim.atoms.nlocal {
         for &jw in lst.of(i) {
-            let j = (jw & dmp::engine::neighbor::NEIGHMASK) as usize;
+            let j = (jw & dmp::engine::system::neighbor::NEIGHMASK) as usize;
             if sim.atoms.typ[i] == 2 && sim.atoms.typ[j] == 2 {
                 chain_pairs += 1;
                 let mut ts = [sim.atoms.tag[i], sim.atoms.tag[j]];

@@ -2,9 +2,11 @@
 //! way the deck under tests/decks/fixes/ does (box, atoms and groups set directly, other
 //! commands through the engine) and compares with the lmp output quoted in the comment.
 
-use dmp::api::{CmdResult, CommandCtx, Engine};
-use dmp::engine::atoms::NewAtom;
-use dmp::engine::{settings, NativeEngine, Sim};
+use dmp::api::CmdResult;
+use dmp::engine::setup::settings;
+use dmp::engine::system::atoms::NewAtom;
+use dmp::engine::{NativeEngine, Sim};
+use dmp::input::boundary::{CommandCtx, Engine};
 use dmp::input::variables::Variables;
 use dmp::output::Output;
 

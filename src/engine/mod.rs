@@ -2,41 +2,24 @@
 //! outputs, and a registry of the commands it executes. Modules are named after the physics
 //! (pair/, bond/, fix/, compute/) and each style's file reads like its LAMMPS doc page.
 
-pub mod atoms;
-pub mod bond;
-pub mod comm;
-pub mod compute;
-pub mod create;
-pub mod data_file;
-pub mod domain;
-pub mod dump;
-pub mod fix;
-pub mod group;
-pub mod group_cmd;
-pub mod group_dynamic;
-pub mod lattice;
-pub mod neighbor;
-pub mod pair;
-pub mod region;
+pub mod output;
 pub mod run;
-pub mod set;
-pub mod settings;
-pub mod thermo;
-pub mod timer;
-pub mod units;
-pub mod velocity;
+pub mod setup;
+pub mod styles;
+pub mod system;
 
-use crate::api::{CmdError, CmdResult, CommandCtx, Engine, EvalEnv, StyleDoc};
+use crate::api::{CmdError, CmdResult, EvalEnv, StyleDoc};
+use crate::input::boundary::{CommandCtx, Engine};
 use crate::input::variables::Variables;
 use crate::output::Output;
-use atoms::Atoms;
-use bond::api::BondStyle;
-use compute::api::Compute;
-use domain::Domain;
-use fix::api::Fix;
-use group::Groups;
-use pair::api::PairStyle;
-use units::Units;
+use styles::bond::api::BondStyle;
+use styles::compute::api::Compute;
+use styles::fix::api::Fix;
+use styles::pair::api::PairStyle;
+use system::atoms::Atoms;
+use system::domain::Domain;
+use system::group::Groups;
+use system::units::Units;
 
 /// One engine command: name, handler, one-line doc.
 pub struct CmdEntry {
@@ -150,19 +133,19 @@ pub struct Sim {
     pub newton_pair: Newton,
     pub newton_bond: Newton,
     pub neigh: NeighSettings,
-    pub neighbor: neighbor::Neighbor,
+    pub neighbor: system::neighbor::Neighbor,
     pub sort_every: u64,
     pub sort_binsize: f64,
     pub fixes: Vec<Option<Box<dyn Fix>>>,
     pub computes: Vec<Option<Box<dyn Compute>>>,
-    pub regions: Vec<region::Region>,
-    pub lattice: Option<lattice::Lattice>,
-    pub thermo: thermo::Thermo,
-    pub dumps: Vec<dump::Dump>,
+    pub regions: Vec<setup::region::Region>,
+    pub lattice: Option<setup::lattice::Lattice>,
+    pub thermo: output::thermo::Thermo,
+    pub dumps: Vec<output::dump::Dump>,
     /// A snapshot of the interpreter's variables, taken at each engine command, for formulas
     /// evaluated by fixes, computes, thermo and dumps.
     pub vars: Variables,
-    pub timer: timer::Timer,
+    pub timer: system::timer::Timer,
     pub nthreads: usize,
     /// Energies and virial of the last force evaluation.
     pub eng_vdwl: f64,
@@ -185,7 +168,7 @@ pub struct Sim {
     pub cur_line: usize,
     pub comm_vel: bool,
     pub comm_cutoff: f64,
-    pub lost_check: thermo::LostPolicy,
+    pub lost_check: output::thermo::LostPolicy,
     /// Per-type-pair force cutoff (index [i][j], 1-based), set at run init.
     pub cutforce: Vec<Vec<f64>>,
     pub cutforce_max: f64,
@@ -238,17 +221,17 @@ impl Sim {
                 skin: units.skin,
                 ..NeighSettings::default()
             },
-            neighbor: neighbor::Neighbor::default(),
+            neighbor: system::neighbor::Neighbor::default(),
             sort_every: 1000,
             sort_binsize: 0.0,
             fixes: Vec::new(),
             computes: Vec::new(),
             regions: Vec::new(),
             lattice: None,
-            thermo: thermo::Thermo::default(),
+            thermo: output::thermo::Thermo::default(),
             dumps: Vec::new(),
             vars: Variables::new(),
-            timer: timer::Timer::default(),
+            timer: system::timer::Timer::default(),
             nthreads: rayon::current_num_threads().max(1),
             eng_vdwl: 0.0,
             eng_bond: 0.0,
@@ -263,7 +246,7 @@ impl Sim {
             cur_line: 0,
             comm_vel: false,
             comm_cutoff: 0.0,
-            lost_check: thermo::LostPolicy::Error,
+            lost_check: output::thermo::LostPolicy::Error,
             cutforce: Vec::new(),
             cutforce_max: 0.0,
             idealgas_symmetric: false,
@@ -276,20 +259,20 @@ impl Sim {
 
     /// Every command the engine executes, from each module's table.
     pub fn command_table() -> impl Iterator<Item = &'static CmdEntry> {
-        settings::COMMANDS
+        setup::settings::COMMANDS
             .iter()
-            .chain(create::COMMANDS)
-            .chain(data_file::COMMANDS)
-            .chain(set::COMMANDS)
-            .chain(group_cmd::COMMANDS)
-            .chain(velocity::COMMANDS)
-            .chain(region::COMMANDS)
-            .chain(lattice::COMMANDS)
-            .chain(fix::COMMANDS)
-            .chain(compute::COMMANDS)
-            .chain(thermo::COMMANDS)
-            .chain(dump::COMMANDS)
-            .chain(bond::COMMANDS)
+            .chain(setup::create::COMMANDS)
+            .chain(setup::data_file::COMMANDS)
+            .chain(setup::set::COMMANDS)
+            .chain(setup::group_cmd::COMMANDS)
+            .chain(setup::velocity::COMMANDS)
+            .chain(setup::region::COMMANDS)
+            .chain(setup::lattice::COMMANDS)
+            .chain(styles::fix::COMMANDS)
+            .chain(styles::compute::COMMANDS)
+            .chain(output::thermo::COMMANDS)
+            .chain(output::dump::COMMANDS)
+            .chain(styles::bond::COMMANDS)
             .chain(run::COMMANDS)
     }
 
@@ -523,37 +506,37 @@ impl Engine for NativeEngine {
                 doc: c.doc,
             })
             .collect();
-        v.extend(settings::ATOM_STYLES.iter().map(|(n, d)| StyleDoc {
+        v.extend(setup::settings::ATOM_STYLES.iter().map(|(n, d)| StyleDoc {
             kind: "atom_style",
             name: n,
             doc: d,
         }));
-        v.extend(pair::registry().iter().map(|p| StyleDoc {
+        v.extend(styles::pair::registry().iter().map(|p| StyleDoc {
             kind: "pair_style",
             name: p.name,
             doc: p.doc,
         }));
-        v.extend(bond::registry().iter().map(|p| StyleDoc {
+        v.extend(styles::bond::registry().iter().map(|p| StyleDoc {
             kind: "bond_style",
             name: p.name,
             doc: p.doc,
         }));
-        v.extend(fix::registry().iter().map(|p| StyleDoc {
+        v.extend(styles::fix::registry().iter().map(|p| StyleDoc {
             kind: "fix",
             name: p.name,
             doc: p.doc,
         }));
-        v.extend(compute::registry().iter().map(|p| StyleDoc {
+        v.extend(styles::compute::registry().iter().map(|p| StyleDoc {
             kind: "compute",
             name: p.name,
             doc: p.doc,
         }));
-        v.extend(region::STYLES.iter().map(|(n, d)| StyleDoc {
+        v.extend(setup::region::STYLES.iter().map(|(n, d)| StyleDoc {
             kind: "region",
             name: n,
             doc: d,
         }));
-        v.extend(dump::STYLES.iter().map(|(n, d)| StyleDoc {
+        v.extend(output::dump::STYLES.iter().map(|(n, d)| StyleDoc {
             kind: "dump",
             name: n,
             doc: d,
@@ -579,10 +562,10 @@ pub fn new_engine() -> Box<dyn Engine> {
 /// Formula access to the engine state.
 impl EvalEnv for Sim {
     fn thermo_keyword(&mut self, name: &str) -> Option<CmdResult<f64>> {
-        thermo::keyword_value(self, name)
+        output::thermo::keyword_value(self, name)
     }
     fn group_function(&mut self, func: &str, args: &[String]) -> Option<CmdResult<f64>> {
-        compute::group_fn::group_function(self, func, args)
+        styles::compute::group_fn::group_function(self, func, args)
     }
     fn compute_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
         let k = self.find_compute(id).ok_or_else(|| {
@@ -614,7 +597,7 @@ impl EvalEnv for Sim {
         }
     }
     fn atom_by_id(&mut self, name: &str, id: i64) -> Option<CmdResult<f64>> {
-        if !settings::is_atom_keyword(name) {
+        if !setup::settings::is_atom_keyword(name) {
             return None;
         }
         if !self.atoms.has_map() {
@@ -627,17 +610,17 @@ impl EvalEnv for Sim {
                 "Variable atom ID {id} is too large or does not exist"
             ))));
         };
-        Some(Ok(settings::atom_value(self, name, i)))
+        Some(Ok(setup::settings::atom_value(self, name, i)))
     }
     fn nlocal(&self) -> usize {
         self.atoms.nlocal
     }
     fn atom_vector(&mut self, name: &str) -> Option<CmdResult<Vec<f64>>> {
-        if !settings::is_atom_keyword(name) {
+        if !setup::settings::is_atom_keyword(name) {
             return None;
         }
         Some(Ok((0..self.atoms.nlocal)
-            .map(|i| settings::atom_value(self, name, i))
+            .map(|i| setup::settings::atom_value(self, name, i))
             .collect()))
     }
     fn compute_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
@@ -693,7 +676,7 @@ impl EvalEnv for Sim {
         let reg = &self.regions[k];
         Ok((0..self.atoms.nlocal)
             .map(|i| {
-                if region::inside(&self.regions, reg, self.atoms.x[i]) {
+                if setup::region::inside(&self.regions, reg, self.atoms.x[i]) {
                     1.0
                 } else {
                     0.0
@@ -713,10 +696,16 @@ impl EvalEnv for Sim {
             ("is_active", "pair") => b(self.pair.as_ref().is_some_and(|p| p.name() == name)),
             ("is_active", "atom_style") => b(self.atoms.style.name == name),
             ("is_available", "command") => b(Sim::command_table().any(|c| c.name == name)),
-            ("is_available", "pair_style") => b(pair::registry().iter().any(|p| p.name == name)),
-            ("is_available", "fix") => b(fix::registry().iter().any(|p| p.name == name)),
-            ("is_available", "compute") => b(compute::registry().iter().any(|p| p.name == name)),
-            ("is_available", "bond_style") => b(bond::registry().iter().any(|p| p.name == name)),
+            ("is_available", "pair_style") => {
+                b(styles::pair::registry().iter().any(|p| p.name == name))
+            }
+            ("is_available", "fix") => b(styles::fix::registry().iter().any(|p| p.name == name)),
+            ("is_available", "compute") => {
+                b(styles::compute::registry().iter().any(|p| p.name == name))
+            }
+            ("is_available", "bond_style") => {
+                b(styles::bond::registry().iter().any(|p| p.name == name))
+            }
             _ => None,
         }
     }

@@ -3,12 +3,14 @@
 //! rebuild) → force clear → pre_force → pair → bond → reverse comm → post_force →
 //! final_integrate → end_of_step → output.
 
-use super::fix::api::hook;
-use super::neighbor::{self, BuildParams};
-use super::timer::{Stage, STAGE_NAMES};
-use super::{comm, illegal, parse_i64, CmdEntry, Sim};
-use crate::api::{CmdError, CmdResult, CommandCtx};
-use crate::engine::pair::api::PairEnv;
+use super::system::comm;
+use super::{illegal, parse_i64, CmdEntry, Sim};
+use crate::api::{CmdError, CmdResult};
+use crate::engine::styles::fix::api::hook;
+use crate::engine::styles::pair::api::PairEnv;
+use crate::engine::system::neighbor::{self, BuildParams};
+use crate::engine::system::timer::{Stage, STAGE_NAMES};
+use crate::input::boundary::CommandCtx;
 use std::time::Instant;
 
 fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
@@ -101,8 +103,8 @@ fn run_body(sim: &mut Sim, nsteps: u64, pre: bool, post: bool, ctx: &mut Command
         init(sim)?;
         setup(sim)?;
     } else {
-        super::thermo::setup(sim)?;
-        super::dump::setup(sim)?;
+        crate::engine::output::thermo::setup(sim)?;
+        crate::engine::output::dump::setup(sim)?;
     }
     sim.first_run = false;
     flush(sim, ctx);
@@ -263,7 +265,7 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
         sim.neighbor.nbuild_run += 1;
     }
     if sim.atoms.style.bonds {
-        super::bond::build_list(sim)?;
+        crate::engine::styles::bond::build_list(sim)?;
     }
     Ok(())
 }
@@ -300,14 +302,14 @@ pub fn lost_check(sim: &mut Sim) -> CmdResult {
         return Ok(());
     }
     match sim.lost_check {
-        super::thermo::LostPolicy::Ignore => {}
-        super::thermo::LostPolicy::Warn => {
+        crate::engine::output::thermo::LostPolicy::Ignore => {}
+        crate::engine::output::thermo::LostPolicy::Warn => {
             sim.print(&format!(
                 "WARNING: Lost atoms: original {} current {}\n",
                 sim.natoms, now
             ));
         }
-        super::thermo::LostPolicy::Error => {
+        crate::engine::output::thermo::LostPolicy::Error => {
             return Err(CmdError::new(format!(
                 "Lost atoms: original {} current {} at step {} (atoms left a non-periodic box; outputs written so far are complete)",
                 sim.natoms, now, sim.ntimestep
@@ -389,7 +391,7 @@ fn force_clear(sim: &mut Sim) {
 fn hook_all(
     sim: &mut Sim,
     mask: u32,
-    f: fn(&mut dyn super::fix::api::Fix, &mut Sim) -> CmdResult,
+    f: fn(&mut dyn crate::engine::styles::fix::api::Fix, &mut Sim) -> CmdResult,
 ) -> CmdResult {
     for k in 0..sim.fixes.len() {
         let uses = sim.fixes[k]
@@ -473,7 +475,7 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
     sim.timer.stamp(Stage::Pair);
     sim.eng_bond = 0.0;
     if sim.atoms.style.bonds {
-        super::bond::compute(sim)?;
+        crate::engine::styles::bond::compute(sim)?;
         sim.timer.stamp(Stage::Bond);
     }
     comm::reverse(&mut sim.atoms);
@@ -502,8 +504,8 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
         "Per MPI rank memory allocation (min/avg/max) = {0:.4} | {0:.4} | {0:.4} Mbytes\n",
         memory_mb(sim)
     ));
-    super::thermo::setup(sim)?;
-    super::dump::setup(sim)?;
+    crate::engine::output::thermo::setup(sim)?;
+    crate::engine::output::dump::setup(sim)?;
     Ok(())
 }
 
@@ -527,17 +529,19 @@ pub fn memory_mb(sim: &Sim) -> f64 {
         + a.mask.capacity() * 4
         + a.image.capacity() * 12
         + a.molecule.capacity() * 8
-        + a.bonds.capacity() * size_of::<Vec<super::atoms::Bond>>()
+        + a.bonds.capacity() * size_of::<Vec<crate::engine::system::atoms::Bond>>()
         + a.bonds
             .iter()
-            .map(|b| b.capacity() * size_of::<super::atoms::Bond>())
+            .map(|b| b.capacity() * size_of::<crate::engine::system::atoms::Bond>())
             .sum::<usize>()
         + a.special.capacity() * size_of::<Vec<i64>>()
         + a.special.iter().map(|s| s.capacity() * 8).sum::<usize>()
         + a.nspecial.capacity() * 24
         + a.ghost_src.capacity() * 8
         + a.ghost_shift.capacity() * v3;
-    let list = |l: &super::neighbor::NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 8;
+    let list = |l: &crate::engine::system::neighbor::NeighList| {
+        l.neigh.capacity() * 4 + l.offsets.capacity() * 8
+    };
     let n = &sim.neighbor;
     let bytes = arrays
         + list(&n.lists.half)
@@ -545,7 +549,7 @@ pub fn memory_mb(sim: &Sim) -> f64 {
         + n.xhold.capacity() * v3
         + n.bondlist.capacity() * size_of::<(usize, usize, i32)>()
         + sim.pair.as_ref().map_or(0, |p| p.scratch_bytes())
-        + super::pair::accum::pool_bytes();
+        + crate::engine::styles::pair::accum::pool_bytes();
     bytes as f64 / 1024.0 / 1024.0
 }
 
@@ -624,8 +628,8 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
                 sim.ntimestep, bad
             )));
         }
-        super::thermo::step(sim)?;
-        super::dump::step(sim)?;
+        crate::engine::output::thermo::step(sim)?;
+        crate::engine::output::dump::step(sim)?;
         sim.timer.stamp(Stage::Output);
         if !sim.pending_out.is_empty() {
             flush(sim, ctx);

@@ -580,7 +580,7 @@ impl Interpreter {
             ];
             a.extend(passthru.iter().cloned());
             let file = self.cur_file.clone();
-            let mut ctx = crate::api::CommandCtx {
+            let mut ctx = crate::input::boundary::CommandCtx {
                 vars: &mut self.vars,
                 out: &mut self.out,
                 file: &file,

@@ -2,6 +2,7 @@
 //! variables, formulas and flow control, executed one line at a time as `lmp` does.
 //! Every command that is not part of the input language goes to the `Engine`.
 
+pub mod boundary;
 pub mod commands;
 pub mod error;
 pub mod expr;
@@ -11,7 +12,8 @@ pub mod variables;
 
 pub use error::DeckError;
 
-use crate::api::{CmdError, Engine};
+use crate::api::CmdError;
+use crate::input::boundary::Engine;
 use crate::output::Output;
 use lexer::{split_words, strip_comment, LineReader, Word};
 use std::io::BufRead;
@@ -374,7 +376,7 @@ impl Interpreter {
             return Ok(());
         }
         let file = self.cur_file.clone();
-        let mut ctx = crate::api::CommandCtx {
+        let mut ctx = crate::input::boundary::CommandCtx {
             vars: &mut self.vars,
             out: &mut self.out,
             file: &file,

@@ -1,0 +1,543 @@
+//! `region ID style args [side in|out] [units lattice|box] [open f]`: geometric volumes for
+//! create_atoms, group, set, delete_atoms and variables. Inside tests are inclusive of the
+//! surface, as LAMMPS's `Region::match`.
+
+#![allow(clippy::needless_range_loop)]
+
+use crate::api::{CmdError, CmdResult};
+use crate::engine::system::atoms::V3;
+use crate::engine::{illegal, parse_f64, parse_usize, CmdEntry, Sim};
+use crate::input::boundary::CommandCtx;
+
+/// LAMMPS `BIG` for INF bounds.
+const BIG: f64 = 1.0e20;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    Block {
+        lo: V3,
+        hi: V3,
+    },
+    Sphere {
+        c: V3,
+        r: f64,
+    },
+    /// axis 0/1/2; c1,c2 the centre in the other two dims (in order); lo/hi along the axis
+    Cylinder {
+        axis: usize,
+        c1: f64,
+        c2: f64,
+        r: f64,
+        lo: f64,
+        hi: f64,
+    },
+    Cone {
+        axis: usize,
+        c1: f64,
+        c2: f64,
+        rlo: f64,
+        rhi: f64,
+        lo: f64,
+        hi: f64,
+    },
+    Plane {
+        p: V3,
+        n: V3,
+    },
+    Union(Vec<String>),
+    Intersect(Vec<String>),
+}
+
+#[derive(Debug, Clone)]
+pub struct Region {
+    pub id: String,
+    pub style: String,
+    pub shape: Shape,
+    /// `side in` (default) or `out`.
+    pub inside: bool,
+    /// Bounding box when the region is finite and `side in` (LAMMPS bboxflag/extent).
+    pub extent: Option<(V3, V3)>,
+}
+
+fn other_dims(axis: usize) -> (usize, usize) {
+    match axis {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    }
+}
+
+fn shape_inside(all: &[Region], s: &Shape, x: V3) -> bool {
+    match s {
+        Shape::Block { lo, hi } => (0..3).all(|d| x[d] >= lo[d] && x[d] <= hi[d]),
+        Shape::Sphere { c, r } => {
+            let d2 = (x[0] - c[0]).powi(2) + (x[1] - c[1]).powi(2) + (x[2] - c[2]).powi(2);
+            d2 <= r * r
+        }
+        Shape::Cylinder {
+            axis,
+            c1,
+            c2,
+            r,
+            lo,
+            hi,
+        } => {
+            let (a, b) = other_dims(*axis);
+            let d2 = (x[a] - c1).powi(2) + (x[b] - c2).powi(2);
+            d2.sqrt() <= *r && x[*axis] >= *lo && x[*axis] <= *hi
+        }
+        Shape::Cone {
+            axis,
+            c1,
+            c2,
+            rlo,
+            rhi,
+            lo,
+            hi,
+        } => {
+            let (a, b) = other_dims(*axis);
+            let t = x[*axis];
+            if t < *lo || t > *hi {
+                return false;
+            }
+            let rc = rlo + (t - lo) * (rhi - rlo) / (hi - lo);
+            ((x[a] - c1).powi(2) + (x[b] - c2).powi(2)).sqrt() <= rc
+        }
+        Shape::Plane { p, n } => {
+            (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2] >= 0.0
+        }
+        Shape::Union(ids) => ids.iter().any(|id| {
+            all.iter()
+                .find(|r| &r.id == id)
+                .is_some_and(|r| inside(all, r, x))
+        }),
+        Shape::Intersect(ids) => ids.iter().all(|id| {
+            all.iter()
+                .find(|r| &r.id == id)
+                .is_some_and(|r| inside(all, r, x))
+        }),
+    }
+}
+
+/// Whether point x is inside region `r` (sub-regions of union/intersect looked up in `all`).
+pub fn inside(all: &[Region], r: &Region, x: V3) -> bool {
+    shape_inside(all, &r.shape, x) == r.inside
+}
+
+pub static STYLES: &[(&str, &str)] = &[
+    ("block", "block xlo xhi ylo yhi zlo zhi (INF, -INF, EDGE)"),
+    ("sphere", "sphere x y z R"),
+    ("cylinder", "cylinder x|y|z c1 c2 R lo hi"),
+    ("cone", "cone x|y|z c1 c2 radlo radhi lo hi"),
+    ("plane", "plane px py pz nx ny nz (inside = normal side)"),
+    ("union", "union N reg1 reg2 ..."),
+    ("intersect", "intersect N reg1 reg2 ..."),
+    ("delete", "region ID delete"),
+];
+
+fn nargs_err(style: &str) -> CmdError {
+    CmdError::new(format!(
+        "Illegal region {style} command: missing argument(s)"
+    ))
+}
+
+/// Parse a bound word: INF/-INF/EDGE need a box; numbers are scaled.
+fn bound(sim: &Sim, w: &str, d: usize, hi: bool, scale: f64) -> CmdResult<f64> {
+    match w {
+        "INF" | "-INF" | "EDGE" => {
+            if !sim.domain.box_exist {
+                return Err(CmdError::at(
+                    "Cannot use region INF or EDGE when box does not exist",
+                    w,
+                ));
+            }
+            // INF means "unbounded on this side" (LAMMPS: -BIG for a lo bound, BIG for hi)
+            Ok(match w {
+                "INF" | "-INF" => {
+                    if hi {
+                        BIG
+                    } else {
+                        -BIG
+                    }
+                }
+                _ => {
+                    if hi {
+                        sim.domain.boxhi[d]
+                    } else {
+                        sim.domain.boxlo[d]
+                    }
+                }
+            })
+        }
+        _ => Ok(scale * parse_f64(w)?),
+    }
+}
+
+fn axis_of(w: &str) -> CmdResult<usize> {
+    match w {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        "z" => Ok(2),
+        _ => Err(CmdError::at(
+            format!("Illegal region axis {w}: expected x, y or z"),
+            w,
+        )),
+    }
+}
+
+pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if args.len() < 2 {
+        return Err(illegal("region", "expected ID and style"));
+    }
+    let id = args[0].clone();
+    let style = args[1].as_str();
+    if style == "delete" {
+        let k = sim
+            .find_region(&id)
+            .ok_or_else(|| CmdError::at(format!("Delete region {id} does not exist"), &id))?;
+        sim.regions.remove(k);
+        return Ok(());
+    }
+    if sim.find_region(&id).is_some() {
+        return Err(CmdError::at(format!("Reuse of region ID {id}"), &id));
+    }
+    if !id.chars().all(|c| c.is_alphanumeric() || c == '_') {
+        return Err(CmdError::at(
+            "Region ID must be alphanumeric or underscore characters",
+            &id,
+        ));
+    }
+    let nparams = match style {
+        "block" | "cylinder" | "plane" => 6,
+        "sphere" => 4,
+        "cone" => 7,
+        "prism" => {
+            return Err(CmdError::at(
+                "region style prism (triclinic) is not supported by dmp",
+                style,
+            ))
+        }
+        "union" | "intersect" => {
+            let n = parse_usize(args.get(2).ok_or_else(|| nargs_err(style))?)?;
+            if n < 1 {
+                return Err(CmdError::new(format!(
+                    "Illegal region {style} command: N must be >= 1"
+                )));
+            }
+            n + 1
+        }
+        _ => {
+            let names: Vec<&str> = STYLES.iter().map(|(n, _)| *n).collect();
+            let e = CmdError::at(format!("Unrecognized region style {style}"), style);
+            return Err(match crate::api::suggest(style, names) {
+                Some(s) => e.hint(format!("did you mean '{s}'?")),
+                None => e,
+            });
+        }
+    };
+    if args.len() < 2 + nparams {
+        return Err(nargs_err(style));
+    }
+    let p = &args[2..2 + nparams];
+    // keywords
+    let mut side_in = true;
+    let mut lattice_units = true;
+    let mut i = 2 + nparams;
+    while i < args.len() {
+        let kw = args[i].as_str();
+        let val = args.get(i + 1).map(|s| s.as_str());
+        match (kw, val) {
+            ("side", Some("in")) => side_in = true,
+            ("side", Some("out")) => side_in = false,
+            ("units", Some("box")) => lattice_units = false,
+            ("units", Some("lattice")) => lattice_units = true,
+            ("open", Some(_)) => {}
+            ("move" | "rotate", _) => {
+                return Err(CmdError::at(
+                    "dynamic regions (move/rotate) are not supported by dmp",
+                    kw,
+                ))
+            }
+            (_, None) => {
+                return Err(CmdError::at(
+                    format!("Illegal region command: missing value after {kw}"),
+                    kw,
+                ))
+            }
+            (_, Some(v)) => {
+                return Err(CmdError::at(
+                    format!("Illegal region {kw} value or keyword: {v}"),
+                    kw,
+                ))
+            }
+        }
+        i += 2;
+    }
+    let sc = if lattice_units {
+        sim.domain.lattice_scale()
+    } else {
+        [1.0; 3]
+    };
+    let shape = match style {
+        "block" => {
+            let mut lo = [0.0; 3];
+            let mut hi = [0.0; 3];
+            for d in 0..3 {
+                lo[d] = bound(sim, &p[2 * d], d, false, sc[d])?;
+                hi[d] = bound(sim, &p[2 * d + 1], d, true, sc[d])?;
+                if lo[d] > hi[d] {
+                    return Err(CmdError::new("Illegal region block command: lo > hi"));
+                }
+            }
+            Shape::Block { lo, hi }
+        }
+        "sphere" => {
+            let c = [
+                sc[0] * parse_f64(&p[0])?,
+                sc[1] * parse_f64(&p[1])?,
+                sc[2] * parse_f64(&p[2])?,
+            ];
+            let r = sc[0] * parse_f64(&p[3])?;
+            if r < 0.0 {
+                return Err(CmdError::at("Illegal region sphere radius", &p[3]));
+            }
+            Shape::Sphere { c, r }
+        }
+        "cylinder" | "cone" => {
+            let axis = axis_of(&p[0])?;
+            let (a, b) = other_dims(axis);
+            let c1 = sc[a] * parse_f64(&p[1])?;
+            let c2 = sc[b] * parse_f64(&p[2])?;
+            let nr = if style == "cone" { 2 } else { 1 };
+            let mut rs = [0.0; 2];
+            for k in 0..nr {
+                rs[k] = sc[a] * parse_f64(&p[3 + k])?;
+                if rs[k] < 0.0 {
+                    return Err(CmdError::at(
+                        format!("Illegal region {style} radius"),
+                        &p[3 + k],
+                    ));
+                }
+            }
+            let lo = bound(sim, &p[3 + nr], axis, false, sc[axis])?;
+            let hi = bound(sim, &p[4 + nr], axis, true, sc[axis])?;
+            if lo > hi {
+                return Err(CmdError::new(format!(
+                    "Illegal region {style} command: lo > hi"
+                )));
+            }
+            if style == "cone" {
+                if lo == hi || lo <= -BIG || hi >= BIG {
+                    return Err(CmdError::new(
+                        "Illegal region cone command: lo and hi must be finite and differ",
+                    ));
+                }
+                Shape::Cone {
+                    axis,
+                    c1,
+                    c2,
+                    rlo: rs[0],
+                    rhi: rs[1],
+                    lo,
+                    hi,
+                }
+            } else {
+                Shape::Cylinder {
+                    axis,
+                    c1,
+                    c2,
+                    r: rs[0],
+                    lo,
+                    hi,
+                }
+            }
+        }
+        "plane" => {
+            let pp = [
+                sc[0] * parse_f64(&p[0])?,
+                sc[1] * parse_f64(&p[1])?,
+                sc[2] * parse_f64(&p[2])?,
+            ];
+            let mut n = [
+                sc[0] * parse_f64(&p[3])?,
+                sc[1] * parse_f64(&p[4])?,
+                sc[2] * parse_f64(&p[5])?,
+            ];
+            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            if len == 0.0 {
+                return Err(CmdError::new("Illegal region plane normal vector"));
+            }
+            for v in &mut n {
+                *v /= len;
+            }
+            Shape::Plane { p: pp, n }
+        }
+        _ => {
+            let ids: Vec<String> = p[1..].to_vec();
+            for s in &ids {
+                if sim.find_region(s).is_none() {
+                    return Err(CmdError::at(
+                        format!("Region {style} region ID {s} does not exist"),
+                        s,
+                    ));
+                }
+            }
+            if style == "union" {
+                Shape::Union(ids)
+            } else {
+                Shape::Intersect(ids)
+            }
+        }
+    };
+    let extent = if side_in {
+        extent_of(&sim.regions, &shape)
+    } else {
+        None
+    };
+    sim.regions.push(Region {
+        id,
+        style: style.to_string(),
+        shape,
+        inside: side_in,
+        extent,
+    });
+    Ok(())
+}
+
+fn extent_of(all: &[Region], s: &Shape) -> Option<(V3, V3)> {
+    match s {
+        Shape::Block { lo, hi } => Some((*lo, *hi)),
+        Shape::Sphere { c, r } => Some((
+            [c[0] - r, c[1] - r, c[2] - r],
+            [c[0] + r, c[1] + r, c[2] + r],
+        )),
+        Shape::Cylinder {
+            axis,
+            c1,
+            c2,
+            r,
+            lo,
+            hi,
+        } => {
+            let (a, b) = other_dims(*axis);
+            let mut l = [0.0; 3];
+            let mut h = [0.0; 3];
+            l[a] = c1 - r;
+            h[a] = c1 + r;
+            l[b] = c2 - r;
+            h[b] = c2 + r;
+            l[*axis] = *lo;
+            h[*axis] = *hi;
+            Some((l, h))
+        }
+        Shape::Cone {
+            axis,
+            c1,
+            c2,
+            rlo,
+            rhi,
+            lo,
+            hi,
+        } => {
+            let r = rlo.max(*rhi);
+            extent_of(
+                all,
+                &Shape::Cylinder {
+                    axis: *axis,
+                    c1: *c1,
+                    c2: *c2,
+                    r,
+                    lo: *lo,
+                    hi: *hi,
+                },
+            )
+        }
+        Shape::Plane { .. } => None,
+        Shape::Union(ids) => {
+            let mut l = [f64::INFINITY; 3];
+            let mut h = [f64::NEG_INFINITY; 3];
+            for id in ids {
+                let (sl, sh) = all.iter().find(|r| &r.id == id)?.extent?;
+                for d in 0..3 {
+                    l[d] = l[d].min(sl[d]);
+                    h[d] = h[d].max(sh[d]);
+                }
+            }
+            Some((l, h))
+        }
+        Shape::Intersect(ids) => {
+            let mut l = [f64::NEG_INFINITY; 3];
+            let mut h = [f64::INFINITY; 3];
+            let mut any = false;
+            for id in ids {
+                if let Some((sl, sh)) = all.iter().find(|r| &r.id == id).and_then(|r| r.extent) {
+                    any = true;
+                    for d in 0..3 {
+                        l[d] = l[d].max(sl[d]);
+                        h[d] = h[d].min(sh[d]);
+                    }
+                }
+            }
+            any.then_some((l, h))
+        }
+    }
+}
+
+pub static COMMANDS: &[CmdEntry] = &[CmdEntry {
+    name: "region",
+    run: cmd_region,
+    doc: "region ID block|sphere|cylinder|cone|plane|union|intersect args [side in|out] [units lattice|box]",
+}];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reg(shape: Shape, inside: bool) -> Region {
+        Region {
+            id: "r".into(),
+            style: "x".into(),
+            shape,
+            inside,
+            extent: None,
+        }
+    }
+
+    #[test]
+    fn inclusive_block_and_side_out() {
+        let r = reg(
+            Shape::Block {
+                lo: [0.0; 3],
+                hi: [1.0; 3],
+            },
+            true,
+        );
+        assert!(inside(&[], &r, [1.0, 1.0, 0.0]));
+        assert!(!inside(&[], &r, [1.0 + 1e-12, 0.5, 0.5]));
+        let o = reg(
+            Shape::Block {
+                lo: [0.0; 3],
+                hi: [1.0; 3],
+            },
+            false,
+        );
+        assert!(!inside(&[], &o, [1.0, 1.0, 0.0]));
+    }
+
+    #[test]
+    fn cylinder_axis() {
+        let r = reg(
+            Shape::Cylinder {
+                axis: 2,
+                c1: 0.0,
+                c2: 0.0,
+                r: 1.0,
+                lo: 0.0,
+                hi: 2.0,
+            },
+            true,
+        );
+        assert!(inside(&[], &r, [1.0, 0.0, 2.0]));
+        assert!(!inside(&[], &r, [0.8, 0.8, 1.0]));
+    }
+}

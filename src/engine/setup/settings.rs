@@ -1,0 +1,644 @@
+//! Global settings commands: units, dimension, boundary, atom_style, timestep, mass,
+//! neighbor/neigh_modify, comm/atom/processor settings, pair_style/pair_coeff, reset_timestep.
+
+use crate::api::{CmdError, CmdResult};
+use crate::engine::styles::pair;
+use crate::engine::{illegal, parse_bool, parse_f64, parse_i64, parse_usize, CmdEntry, Sim};
+use crate::input::boundary::CommandCtx;
+
+pub static ATOM_STYLES: &[(&str, &str)] = &[
+    ("sph", "SPH particles: rho, esph, cv, vest (per-type mass)"),
+    ("meso", "old USER-SPH name of atom_style sph"),
+    ("atomic", "point particles"),
+    ("bond", "molecular: molecule ID and bonds"),
+    (
+        "molecular",
+        "molecule ID, bonds (angles etc. not used by dmp)",
+    ),
+    ("hybrid", "union of sub-styles, e.g. hybrid sph bond"),
+];
+
+fn cmd_units(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.len() != 1 {
+        return Err(illegal("units", "expected one unit style"));
+    }
+    if sim.domain.box_exist {
+        return Err(CmdError::new(
+            "Units command after simulation box is defined",
+        ));
+    }
+    let u = crate::engine::system::units::Units::lookup(&args[0]).ok_or_else(|| {
+        CmdError::at(
+            format!("Illegal units command: unknown style {}", args[0]),
+            &args[0],
+        )
+        .hint("dmp supports lj, si, cgs, micro, nano, metal, real")
+    })?;
+    sim.units = u;
+    sim.units_set = true;
+    sim.dt = u.dt;
+    sim.dt_set = false;
+    sim.neigh.skin = u.skin;
+    sim.neigh.skin_set = false;
+    sim.thermo.norm = u.norm;
+    Ok(())
+}
+
+fn cmd_dimension(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.len() != 1 {
+        return Err(illegal("dimension", "expected 2 or 3"));
+    }
+    if sim.domain.box_exist {
+        return Err(CmdError::new(
+            "Dimension command after simulation box is defined",
+        ));
+    }
+    sim.domain.dimension = match args[0].as_str() {
+        "2" => 2,
+        "3" => 3,
+        w => return Err(CmdError::at(format!("Illegal dimension command: {w}"), w)),
+    };
+    Ok(())
+}
+
+fn cmd_boundary(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if sim.domain.box_exist {
+        return Err(CmdError::new(
+            "Boundary command after simulation box is defined",
+        ));
+    }
+    sim.domain.set_boundary(args).map_err(CmdError::new)
+}
+
+/// Set the atom style flags from `atom_style` words.
+pub fn set_atom_style(sim: &mut Sim, args: &[String]) -> CmdResult {
+    if args.is_empty() {
+        return Err(illegal("atom_style", "expected a style"));
+    }
+    if sim.domain.box_exist {
+        return Err(CmdError::new(
+            "Atom_style command after simulation box is defined",
+        ));
+    }
+    let subs: Vec<String> = if args[0] == "hybrid" {
+        if args.len() < 2 {
+            return Err(illegal("atom_style", "hybrid needs sub-styles"));
+        }
+        args[1..].to_vec()
+    } else {
+        if args.len() > 1 {
+            return Err(CmdError::at(
+                format!("Illegal atom_style {} command: extra argument", args[0]),
+                &args[1],
+            ));
+        }
+        vec![args[0].clone()]
+    };
+    let mut fl = crate::engine::system::atoms::StyleFlags {
+        name: if args[0] == "hybrid" {
+            "hybrid".into()
+        } else {
+            canonical_atom_style(&args[0]).into()
+        },
+        ..Default::default()
+    };
+    for s in &subs {
+        match canonical_atom_style(s) {
+            "sph" => fl.sph = true,
+            "atomic" => {}
+            "bond" | "molecular" | "angle" | "full" => {
+                fl.molecular = true;
+                fl.bonds = true;
+            }
+            other => {
+                let known = ["sph", "atomic", "bond", "molecular", "hybrid"];
+                let e = CmdError::at(format!("Unrecognized atom style '{other}'"), s.as_str());
+                return Err(match crate::api::suggest(other, known) {
+                    Some(k) => e.hint(format!("did you mean '{k}'?")),
+                    None => e.hint("dmp supports sph, atomic, bond, molecular and hybrid of these"),
+                });
+            }
+        }
+        fl.substyles.push(canonical_atom_style(s).to_string());
+    }
+    sim.atoms.style = fl;
+    sim.atom_style_set = true;
+    Ok(())
+}
+
+pub fn canonical_atom_style(s: &str) -> &str {
+    if s == "meso" {
+        "sph"
+    } else {
+        s
+    }
+}
+
+fn cmd_atom_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    set_atom_style(sim, args)
+}
+
+fn cmd_timestep(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.len() != 1 {
+        return Err(illegal("timestep", "expected one value"));
+    }
+    let dt = parse_f64(&args[0])?;
+    // time accumulated so far stays; later steps use the new dt (Update::update_time)
+    sim.atime = sim.time();
+    sim.atimestep = sim.ntimestep;
+    let old = sim.dt;
+    sim.dt = dt;
+    // as Input::timestep: fixes hear of the change only once a run has initialised them
+    // (fix move forbids it then)
+    if !sim.first_run {
+        for k in 0..sim.fixes.len() {
+            if let Some(Err(e)) = sim.with_fix(k, |f, s| f.reset_dt(s)) {
+                sim.dt = old;
+                return Err(e);
+            }
+        }
+    }
+    sim.dt_set = true;
+    Ok(())
+}
+
+fn cmd_reset_timestep(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.is_empty() {
+        return Err(illegal("reset_timestep", "expected a step"));
+    }
+    let n = parse_i64(&args[0])?;
+    if n < 0 {
+        return Err(CmdError::at("Timestep must be >= 0", &args[0]));
+    }
+    let mut i = 1;
+    let mut time = None;
+    while i < args.len() {
+        if args[i] == "time" && i + 1 < args.len() {
+            time = Some(parse_f64(&args[i + 1])?);
+            i += 2;
+        } else {
+            return Err(CmdError::at(
+                format!("Illegal reset_timestep keyword {}", args[i]),
+                &args[i],
+            ));
+        }
+    }
+    sim.ntimestep = n as u64;
+    sim.atimestep = n as u64;
+    sim.atime = time.unwrap_or(sim.atime);
+    for d in &mut sim.dumps {
+        d.reset_timestep();
+    }
+    Ok(())
+}
+
+fn cmd_mass(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.len() != 2 {
+        return Err(illegal("mass", "expected: mass I value"));
+    }
+    sim.require_box("Mass")?;
+    let (lo, hi) = pair::api::bounds(&args[0], sim.atoms.ntypes)?;
+    let m = parse_f64(&args[1])?;
+    if m <= 0.0 {
+        return Err(CmdError::at("Invalid mass value", &args[1]));
+    }
+    for t in lo..=hi {
+        sim.atoms.mass[t] = m;
+        sim.atoms.mass_set[t] = true;
+    }
+    Ok(())
+}
+
+fn cmd_neighbor(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.len() != 2 {
+        return Err(illegal("neighbor", "expected: neighbor skin bin|nsq|multi"));
+    }
+    let skin = parse_f64(&args[0])?;
+    if skin < 0.0 {
+        return Err(CmdError::at("Invalid neighbor command: skin < 0", &args[0]));
+    }
+    match args[1].as_str() {
+        "bin" | "nsq" | "multi" | "multi/old" => {}
+        w => return Err(CmdError::at(format!("Unknown neighbor style {w}"), w)),
+    }
+    sim.neigh.skin = skin;
+    sim.neigh.skin_set = true;
+    Ok(())
+}
+
+fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    let mut i = 0;
+    let need = |i: usize, n: usize| -> CmdResult {
+        if i + n > args.len() {
+            Err(illegal(
+                "neigh_modify",
+                &format!("missing value after {}", args[i]),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    while i < args.len() {
+        let k = args[i].as_str();
+        match k {
+            "every" => {
+                need(i, 2)?;
+                sim.neigh.every = parse_usize(&args[i + 1])?.max(1) as u64;
+                i += 2;
+            }
+            "delay" => {
+                need(i, 2)?;
+                sim.neigh.delay = parse_usize(&args[i + 1])? as u64;
+                i += 2;
+            }
+            "check" => {
+                need(i, 2)?;
+                sim.neigh.check = parse_bool(&args[i + 1])?;
+                i += 2;
+            }
+            "once" => {
+                need(i, 2)?;
+                sim.neigh.once = parse_bool(&args[i + 1])?;
+                i += 2;
+            }
+            "one" | "page" | "cluster" => {
+                need(i, 2)?;
+                i += 2;
+            }
+            "binsize" => {
+                need(i, 2)?;
+                sim.neigh.binsize_user = parse_f64(&args[i + 1])?;
+                i += 2;
+            }
+            "include" => {
+                need(i, 2)?;
+                sim.note_once(
+                    "neigh_include",
+                    "neigh_modify include is accepted and ignored (all atoms are listed)",
+                );
+                i += 2;
+            }
+            "exclude" => {
+                need(i, 2)?;
+                match args[i + 1].as_str() {
+                    "type" => {
+                        need(i, 4)?;
+                        let a = parse_usize(&args[i + 2])?;
+                        let b = parse_usize(&args[i + 3])?;
+                        sim.neigh.exclude_types.push((a, b));
+                        i += 4;
+                    }
+                    "group" => {
+                        need(i, 4)?;
+                        let a = sim.find_group(&args[i + 2])?;
+                        let b = sim.find_group(&args[i + 3])?;
+                        sim.neigh.exclude_groups.push((a, b));
+                        i += 4;
+                    }
+                    "molecule/intra" | "molecule" => {
+                        need(i, 3)?;
+                        let a = sim.find_group(&args[i + 2])?;
+                        sim.neigh.exclude_mol_intra.push(a);
+                        i += 3;
+                    }
+                    "molecule/inter" => {
+                        need(i, 3)?;
+                        let a = sim.find_group(&args[i + 2])?;
+                        sim.neigh.exclude_mol_inter.push(a);
+                        i += 3;
+                    }
+                    "none" => {
+                        sim.neigh.exclude_types.clear();
+                        sim.neigh.exclude_groups.clear();
+                        sim.neigh.exclude_mol_intra.clear();
+                        sim.neigh.exclude_mol_inter.clear();
+                        i += 2;
+                    }
+                    w => {
+                        return Err(CmdError::at(
+                            format!("Illegal neigh_modify exclude style {w}"),
+                            w,
+                        ))
+                    }
+                }
+            }
+            _ => return Err(CmdError::at(format!("Illegal neigh_modify keyword {k}"), k)),
+        }
+    }
+    Ok(())
+}
+
+fn cmd_comm_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "vel" if i + 1 < args.len() => {
+                sim.comm_vel = parse_bool(&args[i + 1])?;
+                i += 2;
+            }
+            "cutoff" if i + 1 < args.len() => {
+                sim.comm_cutoff = parse_f64(&args[i + 1])?;
+                i += 2;
+            }
+            "mode" | "group" | "cutoff/multi" | "reduce/multi" if i + 1 < args.len() => i += 2,
+            w => return Err(CmdError::at(format!("Illegal comm_modify keyword {w}"), w)),
+        }
+    }
+    Ok(())
+}
+
+fn cmd_atom_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "map" if i + 1 < args.len() => {
+                if sim.domain.box_exist {
+                    return Err(CmdError::new(
+                        "Atom_modify map command after simulation box is defined",
+                    ));
+                }
+                match args[i + 1].as_str() {
+                    "array" | "hash" | "yes" => sim.atoms.map_user = true,
+                    w => {
+                        return Err(CmdError::at(
+                            format!("Illegal atom_modify map value {w}"),
+                            w,
+                        ))
+                    }
+                }
+                i += 2;
+            }
+            "sort" if i + 2 < args.len() => {
+                sim.sort_every = parse_usize(&args[i + 1])? as u64;
+                sim.sort_binsize = parse_f64(&args[i + 2])?;
+                i += 3;
+            }
+            "first" if i + 1 < args.len() => {
+                sim.find_group(&args[i + 1])?;
+                i += 2;
+            }
+            "id" if i + 1 < args.len() => {
+                parse_bool(&args[i + 1])?;
+                i += 2;
+            }
+            w => return Err(CmdError::at(format!("Illegal atom_modify keyword {w}"), w)),
+        }
+    }
+    Ok(())
+}
+
+fn cmd_newton(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.is_empty() || args.len() > 2 {
+        return Err(illegal("newton", "expected on|off [on|off]"));
+    }
+    let p = parse_bool(&args[0])?;
+    let b = if args.len() == 2 {
+        parse_bool(&args[1])?
+    } else {
+        p
+    };
+    let nv = |x| {
+        if x {
+            crate::engine::Newton::On
+        } else {
+            crate::engine::Newton::Off
+        }
+    };
+    sim.newton_pair = nv(p);
+    sim.newton_bond = nv(b);
+    Ok(())
+}
+
+fn cmd_accept_parallel(sim: &mut Sim, name: &str) {
+    sim.note_once(
+        name,
+        &format!("'{name}' is accepted with its one-process meaning (dmp runs one process; use `dmp run --engine lammps --np N` for MPI)"),
+    );
+}
+
+fn cmd_processors(sim: &mut Sim, _: &[String], _: &mut CommandCtx) -> CmdResult {
+    cmd_accept_parallel(sim, "processors");
+    Ok(())
+}
+fn cmd_comm_style(sim: &mut Sim, _: &[String], _: &mut CommandCtx) -> CmdResult {
+    cmd_accept_parallel(sim, "comm_style");
+    Ok(())
+}
+fn cmd_balance(sim: &mut Sim, _: &[String], _: &mut CommandCtx) -> CmdResult {
+    cmd_accept_parallel(sim, "balance");
+    Ok(())
+}
+fn cmd_package(sim: &mut Sim, _: &[String], _: &mut CommandCtx) -> CmdResult {
+    cmd_accept_parallel(sim, "package");
+    Ok(())
+}
+fn cmd_suffix(sim: &mut Sim, _: &[String], _: &mut CommandCtx) -> CmdResult {
+    cmd_accept_parallel(sim, "suffix");
+    Ok(())
+}
+
+fn cmd_pair_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if args.is_empty() {
+        return Err(illegal("pair_style", "expected a style"));
+    }
+    if args[0] == "none" {
+        sim.pair = None;
+        return Ok(());
+    }
+    // re-issuing the same style keeps coefficients (LAMMPS calls settings again)
+    if let Some(p) = sim.pair.as_mut() {
+        if p.name() == args[0] && !args[0].starts_with("hybrid") {
+            return p.settings(&args[1..], sim.atoms.ntypes);
+        }
+    }
+    let mut p = pair::create(&args[0])?;
+    p.settings(&args[1..], sim.atoms.ntypes)?;
+    sim.pair = Some(p);
+    Ok(())
+}
+
+fn cmd_pair_coeff(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    sim.require_box("Pair_coeff")?;
+    let Some(p) = sim.pair.as_mut() else {
+        return Err(CmdError::new("Pair_coeff command without a pair style"));
+    };
+    if args.len() < 2 {
+        return Err(illegal("pair_coeff", "expected: pair_coeff I J args"));
+    }
+    let n = sim.atoms.ntypes;
+    let (mut a, mut b) = (args[0].clone(), args[1].clone());
+    // LAMMPS swaps numeric I > J so the style always sees I <= J
+    if let (Ok(i), Ok(j)) = (a.parse::<usize>(), b.parse::<usize>()) {
+        if i > j {
+            std::mem::swap(&mut a, &mut b);
+        }
+    }
+    let (ilo, ihi) = pair::api::bounds(&a, n)?;
+    let (jlo, jhi) = pair::api::bounds(&b, n)?;
+    p.coeff(ilo, ihi, jlo, jhi, &args[2..])
+}
+
+fn cmd_pair_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    if sim.pair.is_none() {
+        return Err(CmdError::new(
+            "Pair_modify command before pair_style is defined",
+        ));
+    }
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "mix" | "shift" | "table" | "tail" | "compute" | "nofdotr" | "special"
+            | "compute/tally" => {
+                i += 2;
+            }
+            "pair" => i += 2,
+            w => return Err(CmdError::at(format!("Illegal pair_modify keyword {w}"), w)),
+        }
+    }
+    Ok(())
+}
+
+/// Whether `name` is a per-atom keyword of formulas (`x`, `vx`, `mass`, `type`, ...).
+pub fn is_atom_keyword(name: &str) -> bool {
+    matches!(
+        name,
+        "id" | "mass"
+            | "type"
+            | "mol"
+            | "x"
+            | "y"
+            | "z"
+            | "vx"
+            | "vy"
+            | "vz"
+            | "fx"
+            | "fy"
+            | "fz"
+            | "q"
+            | "radius"
+    )
+}
+
+/// Value of a per-atom keyword for owned atom i.
+pub fn atom_value(sim: &Sim, name: &str, i: usize) -> f64 {
+    let a = &sim.atoms;
+    match name {
+        "id" => a.tag[i] as f64,
+        "mass" => a.mass[a.typ[i]],
+        "type" => a.typ[i] as f64,
+        "mol" => a.molecule[i] as f64,
+        "x" => a.x[i][0],
+        "y" => a.x[i][1],
+        "z" => a.x[i][2],
+        "vx" => a.v[i][0],
+        "vy" => a.v[i][1],
+        "vz" => a.v[i][2],
+        "fx" => a.f[i][0],
+        "fy" => a.f[i][1],
+        "fz" => a.f[i][2],
+        _ => 0.0,
+    }
+}
+
+pub static COMMANDS: &[CmdEntry] = &[
+    CmdEntry {
+        name: "units",
+        run: cmd_units,
+        doc: "unit style: lj (default), si, cgs, micro, nano, metal, real",
+    },
+    CmdEntry {
+        name: "dimension",
+        run: cmd_dimension,
+        doc: "2 or 3 (default 3)",
+    },
+    CmdEntry {
+        name: "boundary",
+        run: cmd_boundary,
+        doc: "p f s m per box side",
+    },
+    CmdEntry {
+        name: "atom_style",
+        run: cmd_atom_style,
+        doc: "sph, bond, hybrid sph bond, atomic (meso accepted)",
+    },
+    CmdEntry {
+        name: "timestep",
+        run: cmd_timestep,
+        doc: "set the timestep size",
+    },
+    CmdEntry {
+        name: "reset_timestep",
+        run: cmd_reset_timestep,
+        doc: "set the current step number",
+    },
+    CmdEntry {
+        name: "mass",
+        run: cmd_mass,
+        doc: "per-type mass: mass I value (ranges allowed)",
+    },
+    CmdEntry {
+        name: "neighbor",
+        run: cmd_neighbor,
+        doc: "neighbor skin and style",
+    },
+    CmdEntry {
+        name: "neigh_modify",
+        run: cmd_neigh_modify,
+        doc: "every, delay, check, once, exclude ...",
+    },
+    CmdEntry {
+        name: "comm_modify",
+        run: cmd_comm_modify,
+        doc: "vel yes / cutoff (ghosts always carry vest, rho, esph)",
+    },
+    CmdEntry {
+        name: "atom_modify",
+        run: cmd_atom_modify,
+        doc: "map array|hash, sort Nfreq binsize, first",
+    },
+    CmdEntry {
+        name: "newton",
+        run: cmd_newton,
+        doc: "newton on|off (accepted; results equal up to round-off)",
+    },
+    CmdEntry {
+        name: "processors",
+        run: cmd_processors,
+        doc: "accepted: one process",
+    },
+    CmdEntry {
+        name: "comm_style",
+        run: cmd_comm_style,
+        doc: "accepted: one process",
+    },
+    CmdEntry {
+        name: "balance",
+        run: cmd_balance,
+        doc: "accepted: one process",
+    },
+    CmdEntry {
+        name: "package",
+        run: cmd_package,
+        doc: "accepted: dmp uses its own threads",
+    },
+    CmdEntry {
+        name: "suffix",
+        run: cmd_suffix,
+        doc: "accepted: dmp uses its own kernels",
+    },
+    CmdEntry {
+        name: "pair_style",
+        run: cmd_pair_style,
+        doc: "choose the pair style (see the pair_style list)",
+    },
+    CmdEntry {
+        name: "pair_coeff",
+        run: cmd_pair_coeff,
+        doc: "pair coefficients with * and i*j ranges",
+    },
+    CmdEntry {
+        name: "pair_modify",
+        run: cmd_pair_modify,
+        doc: "accepted (mix, shift ...)",
+    },
+];

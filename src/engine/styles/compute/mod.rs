@@ -1,0 +1,450 @@
+//! Compute styles: registry and the `compute`, `uncompute`, `compute_modify` commands.
+//! Each style lives in its own file; values are computed lazily when thermo, dumps or
+//! variables ask for them.
+
+pub mod api;
+pub mod com;
+pub mod count_type;
+pub mod group_fn;
+pub mod ke;
+pub mod ke_atom;
+pub mod pe;
+pub mod pe_atom;
+pub mod pressure;
+pub mod property_atom;
+pub mod reduce;
+pub mod sph_atom;
+pub mod temp;
+
+use crate::api::{CmdError, CmdResult};
+use crate::engine::{CmdEntry, Sim};
+use crate::input::boundary::CommandCtx;
+use api::Compute;
+
+/// Constructor of a compute style: (sim, id, group, style args).
+pub type CreateFn = fn(&mut Sim, &str, &str, &[String]) -> CmdResult<Box<dyn Compute>>;
+
+pub struct ComputeEntry {
+    pub name: &'static str,
+    pub doc: &'static str,
+    pub create: CreateFn,
+}
+
+/// Fields every compute carries.
+#[derive(Debug, Clone)]
+pub struct Base {
+    pub id: String,
+    pub style: String,
+    pub group: String,
+    pub groupbit: u32,
+}
+
+impl Base {
+    pub fn new(sim: &Sim, id: &str, style: &str, group: &str) -> CmdResult<Base> {
+        Ok(Base {
+            id: id.to_string(),
+            style: style.to_string(),
+            group: group.to_string(),
+            groupbit: sim.find_group(group)?,
+        })
+    }
+}
+
+static REGISTRY: &[ComputeEntry] = &[
+    ComputeEntry {
+        name: "ke",
+        doc: "total kinetic energy of the group (global, extensive)",
+        create: ke::create,
+    },
+    ComputeEntry {
+        name: "ke/atom",
+        doc: "per-atom kinetic energy",
+        create: ke_atom::create,
+    },
+    ComputeEntry {
+        name: "pe",
+        doc: "potential energy (global, group all)",
+        create: pe::create,
+    },
+    ComputeEntry {
+        name: "pe/atom",
+        doc: "per-atom potential energy (0 for SPH pair styles)",
+        create: pe_atom::create,
+    },
+    ComputeEntry {
+        name: "temp",
+        doc: "temperature of the group (scalar) and KE tensor (vector 6)",
+        create: temp::create,
+    },
+    ComputeEntry {
+        name: "pressure",
+        doc: "pressure: compute ID all pressure temp-ID [ke pair bond virial fix]",
+        create: pressure::create,
+    },
+    ComputeEntry {
+        name: "reduce",
+        doc: "reduce sum|min|max|ave|sumsq|avesq|sumabs|aveabs inputs...",
+        create: reduce::create,
+    },
+    ComputeEntry {
+        name: "reduce/region",
+        doc: "reduce over atoms in a region: reduce/region regionID mode inputs...",
+        create: reduce::create_region,
+    },
+    ComputeEntry {
+        name: "property/atom",
+        doc: "per-atom properties: id type mass x y z vx ... rho drho esph desph cv",
+        create: property_atom::create,
+    },
+    ComputeEntry {
+        name: "com",
+        doc: "center of mass of the group (vector 3)",
+        create: com::create,
+    },
+    ComputeEntry {
+        name: "count/type",
+        doc: "count/type atom|bond: number of atoms (bonds) per type",
+        create: count_type::create,
+    },
+    ComputeEntry {
+        name: "sph/rho/atom",
+        doc: "per-atom SPH density",
+        create: sph_atom::create_rho,
+    },
+    ComputeEntry {
+        name: "sph/e/atom",
+        doc: "per-atom SPH internal energy",
+        create: sph_atom::create_e,
+    },
+    ComputeEntry {
+        name: "sph/t/atom",
+        doc: "per-atom SPH temperature esph/cv",
+        create: sph_atom::create_t,
+    },
+    ComputeEntry {
+        name: "meso/rho/atom",
+        doc: "old USER-SPH name of sph/rho/atom",
+        create: sph_atom::create_rho,
+    },
+    ComputeEntry {
+        name: "meso/e/atom",
+        doc: "old USER-SPH name of sph/e/atom",
+        create: sph_atom::create_e,
+    },
+    ComputeEntry {
+        name: "meso/t/atom",
+        doc: "old USER-SPH name of sph/t/atom",
+        create: sph_atom::create_t,
+    },
+];
+
+pub fn registry() -> &'static [ComputeEntry] {
+    REGISTRY
+}
+
+/// Mass of owned atom i (per-type mass; atom styles here have no per-atom mass).
+#[inline]
+pub fn mass(sim: &Sim, i: usize) -> f64 {
+    sim.atoms.mass.get(sim.atoms.typ[i]).copied().unwrap_or(0.0)
+}
+
+/// Per-atom property by keyword (dump custom, compute property/atom, compute reduce).
+pub fn atom_prop(sim: &Sim, name: &str, i: usize) -> Option<f64> {
+    let a = &sim.atoms;
+    let unwrap = |d: usize| sim.domain.unmap(a.x[i], a.image[i])[d];
+    let lo = sim.domain.boxlo;
+    let prd = sim.domain.prd();
+    Some(match name {
+        "id" => a.tag[i] as f64,
+        "type" => a.typ[i] as f64,
+        "mass" => mass(sim, i),
+        "mol" => a.molecule.get(i).copied().unwrap_or(0) as f64,
+        // bonds stored on the atom (LAMMPS num_bond: with newton_bond each bond sits on one atom)
+        "nbonds" => a.bonds.get(i).map_or(0, |b| b.len()) as f64,
+        "x" => a.x[i][0],
+        "y" => a.x[i][1],
+        "z" => a.x[i][2],
+        "xs" => (a.x[i][0] - lo[0]) / prd[0],
+        "ys" => (a.x[i][1] - lo[1]) / prd[1],
+        "zs" => (a.x[i][2] - lo[2]) / prd[2],
+        "xu" => unwrap(0),
+        "yu" => unwrap(1),
+        "zu" => unwrap(2),
+        "xsu" => (a.x[i][0] - lo[0]) / prd[0] + a.image[i][0] as f64,
+        "ysu" => (a.x[i][1] - lo[1]) / prd[1] + a.image[i][1] as f64,
+        "zsu" => (a.x[i][2] - lo[2]) / prd[2] + a.image[i][2] as f64,
+        "ix" => a.image[i][0] as f64,
+        "iy" => a.image[i][1] as f64,
+        "iz" => a.image[i][2] as f64,
+        "vx" => a.v[i][0],
+        "vy" => a.v[i][1],
+        "vz" => a.v[i][2],
+        "fx" => a.f[i][0],
+        "fy" => a.f[i][1],
+        "fz" => a.f[i][2],
+        "rho" => a.rho[i],
+        "drho" => a.drho[i],
+        "esph" => a.esph[i],
+        "desph" => a.desph[i],
+        "cv" => a.cv[i],
+        _ => return None,
+    })
+}
+
+/// Keywords `atom_prop` knows.
+pub const ATOM_PROPS: &[&str] = &[
+    "id", "type", "mass", "mol", "x", "y", "z", "xs", "ys", "zs", "xu", "yu", "zu", "xsu", "ysu",
+    "zsu", "ix", "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "rho", "drho", "esph", "desph",
+    "cv",
+];
+
+pub fn is_atom_prop(name: &str) -> bool {
+    ATOM_PROPS.contains(&name)
+}
+
+/// Keywords `atom_prop` knows that are integers (for dump formats).
+pub fn atom_prop_is_int(name: &str) -> bool {
+    matches!(name, "id" | "type" | "mol" | "ix" | "iy" | "iz")
+}
+
+/// Which SPH properties need `atom_style sph`.
+pub fn atom_prop_needs_sph(name: &str) -> bool {
+    matches!(name, "rho" | "drho" | "esph" | "desph" | "cv")
+}
+
+/// A reference `c_ID`, `c_ID[i]`, `f_ID`, `f_ID[i]`, `v_name` split into (kind, id, index).
+pub fn parse_ref(word: &str) -> Option<(char, String, Option<usize>)> {
+    let kind = match word.get(..2)? {
+        "c_" => 'c',
+        "f_" => 'f',
+        "v_" => 'v',
+        "i_" => 'i',
+        "d_" => 'd',
+        _ => return None,
+    };
+    let rest = &word[2..];
+    if let Some(open) = rest.find('[') {
+        let close = rest.rfind(']')?;
+        if close != rest.len() - 1 || close < open {
+            return None;
+        }
+        let idx: usize = rest[open + 1..close].parse().ok()?;
+        Some((kind, rest[..open].to_string(), Some(idx)))
+    } else {
+        Some((kind, rest.to_string(), None))
+    }
+}
+
+/// Per-atom values of a reference (owned atoms), for dumps and reduce; atom-style variables
+/// are evaluated for the caller's group (`groupbit`), as LAMMPS does.
+pub fn peratom_ref(
+    sim: &mut Sim,
+    kind: char,
+    id: &str,
+    idx: Option<usize>,
+    who: &str,
+    groupbit: u32,
+) -> CmdResult<Vec<f64>> {
+    match kind {
+        'c' => {
+            let k = sim
+                .find_compute(id)
+                .ok_or_else(|| CmdError::at(format!("Could not find {who} compute ID {id}"), id))?;
+            let cols = sim.computes[k].as_ref().and_then(|c| c.peratom_cols());
+            match (cols, idx) {
+                (None, _) => {
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} does not calculate per-atom values"),
+                        id,
+                    ))
+                }
+                (Some(0), Some(_)) => {
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} does not calculate a per-atom array"),
+                        id,
+                    ))
+                }
+                (Some(n), None) if n > 0 => {
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} does not calculate a per-atom vector"),
+                        id,
+                    ))
+                }
+                (Some(n), Some(i)) if i == 0 || i > n => {
+                    return Err(CmdError::at(
+                        format!("{who} compute {id} array is accessed out-of-range"),
+                        id,
+                    ))
+                }
+                _ => {}
+            }
+            sim.with_compute(k, |c, s| c.peratom(s, idx))
+                .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
+        }
+        'f' => {
+            let k = sim
+                .find_fix(id)
+                .ok_or_else(|| CmdError::at(format!("Could not find {who} fix ID {id}"), id))?;
+            sim.with_fix(k, |f, s| f.peratom(s, idx))
+                .flatten()
+                .ok_or_else(|| {
+                    CmdError::at(
+                        format!("{who} fix {id} does not calculate per-atom values"),
+                        id,
+                    )
+                })
+        }
+        'v' => {
+            use crate::input::variables::VarStyle;
+            match sim.var_style(id) {
+                None => Err(CmdError::at(
+                    format!("Could not find {who} variable name {id}"),
+                    id,
+                )),
+                Some(VarStyle::Atom) => sim.eval_atom_group(id, groupbit),
+                Some(_) => Err(CmdError::at(
+                    format!("{who} variable {id} is not atom-style variable"),
+                    id,
+                )),
+            }
+        }
+        _ => Err(CmdError::at(
+            format!("Invalid {who} reference {kind}_{id}"),
+            id,
+        )),
+    }
+}
+
+/// Degrees of freedom fixes remove from atoms in `groupbit` (rigid bodies).
+pub fn fix_dof(sim: &Sim, groupbit: u32) -> f64 {
+    sim.fixes
+        .iter()
+        .flatten()
+        .map(|f| f.dof(sim, groupbit))
+        .sum()
+}
+
+/// Number of owned atoms in a group.
+pub fn group_count(sim: &Sim, bit: u32) -> usize {
+    (0..sim.atoms.nlocal)
+        .filter(|&i| sim.atoms.mask[i] & bit != 0)
+        .count()
+}
+
+/// Create the computes thermo uses by default (thermo_temp, thermo_press, thermo_pe) if absent.
+pub fn ensure_thermo_computes(sim: &mut Sim) {
+    if sim.find_compute("thermo_temp").is_none() {
+        if let Ok(c) = temp::create(sim, "thermo_temp", "all", &[]) {
+            sim.computes.push(Some(c));
+        }
+    }
+    if sim.find_compute("thermo_press").is_none() {
+        if let Ok(c) = pressure::create(sim, "thermo_press", "all", &["thermo_temp".to_string()]) {
+            sim.computes.push(Some(c));
+        }
+    }
+    if sim.find_compute("thermo_pe").is_none() {
+        if let Ok(c) = pe::create(sim, "thermo_pe", "all", &[]) {
+            sim.computes.push(Some(c));
+        }
+    }
+}
+
+fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if args.len() < 3 {
+        return Err(CmdError::new(
+            "Illegal compute command: missing argument(s)",
+        ));
+    }
+    let (id, group, style) = (&args[0], &args[1], &args[2]);
+    if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(CmdError::at(
+            format!("Compute ID {id} must only have alphanumeric or underscore characters"),
+            id,
+        ));
+    }
+    if sim.find_compute(id).is_some() {
+        return Err(CmdError::at(format!("Reuse of compute ID '{id}'"), id));
+    }
+    sim.require_box("Compute")?;
+    ensure_thermo_computes(sim);
+    if sim.find_compute(id).is_some() {
+        return Err(CmdError::at(format!("Reuse of compute ID '{id}'"), id));
+    }
+    let Some(entry) = REGISTRY.iter().find(|e| e.name == style.as_str()) else {
+        let e = CmdError::at(format!("Unrecognized compute style '{style}'"), style);
+        return Err(
+            match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
+                Some(s) => e.hint(format!("did you mean '{s}'?")),
+                None => e,
+            },
+        );
+    };
+    sim.find_group(group)?;
+    let c = (entry.create)(sim, id, group, &args[3..])?;
+    sim.computes.push(Some(c));
+    Ok(())
+}
+
+fn cmd_uncompute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if args.len() != 1 {
+        return Err(CmdError::new(
+            "Illegal uncompute command: expected 1 argument",
+        ));
+    }
+    let k = sim.find_compute(&args[0]).ok_or_else(|| {
+        CmdError::at(
+            format!("Could not find compute ID {} to delete", args[0]),
+            &args[0],
+        )
+    })?;
+    sim.computes.remove(k);
+    Ok(())
+}
+
+fn cmd_compute_modify(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if args.len() < 2 {
+        return Err(CmdError::new(
+            "Illegal compute_modify command: missing argument(s)",
+        ));
+    }
+    ensure_thermo_computes(sim);
+    let k = sim.find_compute(&args[0]).ok_or_else(|| {
+        CmdError::at(
+            format!("Could not find compute_modify ID {}", args[0]),
+            &args[0],
+        )
+    })?;
+    let rest = args[1..].to_vec();
+    let r = sim
+        .with_compute(k, |c, _s| c.modify_param(&rest))
+        .unwrap_or(Ok(false))?;
+    if !r {
+        return Err(CmdError::at(
+            format!(
+                "Illegal compute_modify command: unknown keyword {}",
+                args[1]
+            ),
+            &args[1],
+        ));
+    }
+    Ok(())
+}
+
+pub static COMMANDS: &[CmdEntry] = &[
+    CmdEntry {
+        name: "compute",
+        run: cmd_compute,
+        doc: "compute ID group style args",
+    },
+    CmdEntry {
+        name: "uncompute",
+        run: cmd_uncompute,
+        doc: "uncompute ID",
+    },
+    CmdEntry {
+        name: "compute_modify",
+        run: cmd_compute_modify,
+        doc: "compute_modify ID extra/dof N | dynamic/dof yes|no",
+    },
+];

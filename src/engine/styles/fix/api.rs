@@ -1,0 +1,132 @@
+//! The fix trait: one method per hook of the Verlet step (LAMMPS `Fix` masks). A fix says
+//! which hooks it uses with `hooks()`, so the run loop calls only those.
+
+use crate::api::CmdResult;
+use crate::engine::Sim;
+
+/// Hook bits (LAMMPS FixConst).
+pub mod hook {
+    pub const INITIAL_INTEGRATE: u32 = 1 << 0;
+    pub const POST_INTEGRATE: u32 = 1 << 1;
+    pub const PRE_EXCHANGE: u32 = 1 << 2;
+    pub const PRE_NEIGHBOR: u32 = 1 << 3;
+    pub const PRE_FORCE: u32 = 1 << 4;
+    pub const POST_FORCE: u32 = 1 << 5;
+    pub const FINAL_INTEGRATE: u32 = 1 << 6;
+    pub const END_OF_STEP: u32 = 1 << 7;
+    pub const SETUP_PRE_FORCE: u32 = 1 << 8;
+    /// `setup()` is called at the end of run setup (force fixes apply post_force there).
+    pub const SETUP: u32 = 1 << 9;
+    pub const POST_NEIGHBOR: u32 = 1 << 10;
+}
+
+pub trait Fix: Send {
+    fn id(&self) -> &str;
+    fn style(&self) -> &str;
+    /// Bitmask of the fix group.
+    fn groupbit(&self) -> u32;
+    /// Which hooks this fix uses (bits of `hook`).
+    fn hooks(&self) -> u32;
+    /// Period of `end_of_step` (LAMMPS nevery; 1 for most).
+    fn nevery(&self) -> u64 {
+        1
+    }
+    /// Whether the fix evaluates variables (which may read computes, the pressure among them)
+    /// in a hook other than a due end_of_step; then the virial is tallied on every step.
+    fn evaluates_variables(&self) -> bool {
+        false
+    }
+    /// A time-integration fix (counts for "No fixes with time integration").
+    fn time_integrate(&self) -> bool {
+        false
+    }
+    fn init(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn setup_pre_force(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    /// End of run setup; force fixes call their post_force here.
+    fn setup(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn initial_integrate(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn post_integrate(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn pre_exchange(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn pre_neighbor(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn post_neighbor(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn pre_force(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn post_force(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn final_integrate(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    fn end_of_step(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    /// `timestep` changed (fix sph, nve refresh dtv/dtf). Err to forbid (fix move).
+    fn reset_dt(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    /// f_ID
+    fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
+        None
+    }
+    /// f_ID[i] (1-based)
+    fn vector(&mut self, _sim: &mut Sim, _i: usize) -> Option<f64> {
+        None
+    }
+    /// Length of the global vector (0 if none).
+    fn vector_len(&self) -> usize {
+        0
+    }
+    /// Whether the global scalar/vector is extensive (normalised by N in lj thermo).
+    fn extensive(&self) -> bool {
+        false
+    }
+    /// Per-atom values (f_ID as per-atom vector, or column `col` 1-based); None if the fix has none.
+    fn peratom(&mut self, _sim: &mut Sim, _col: Option<usize>) -> Option<Vec<f64>> {
+        None
+    }
+    /// Energy contributed to pe with `fix_modify energy yes`.
+    fn energy(&mut self, _sim: &mut Sim) -> f64 {
+        0.0
+    }
+    /// Degrees of freedom removed from temperature computes for atoms in `groupbit`.
+    fn dof(&self, _sim: &Sim, _groupbit: u32) -> f64 {
+        0.0
+    }
+    /// Extra `fix_modify` keywords; Ok(false) if the keyword is not known.
+    fn modify_param(&mut self, _args: &[String]) -> CmdResult<bool> {
+        Ok(false)
+    }
+    /// Atoms were deleted/reordered or types changed: drop cached per-atom state keyed by index.
+    fn atoms_changed(&mut self, _sim: &Sim) {}
+    /// Write final state when the run ends (fix ave/time flush, fix print files).
+    fn post_run(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+}
+
+/// Common fields every fix has, and `fix_modify energy` / `virial` flags.
+#[derive(Debug, Clone)]
+pub struct FixBase {
+    pub id: String,
+    pub style: String,
+    pub group: String,
+    pub groupbit: u32,
+    pub energy_flag: bool,
+}

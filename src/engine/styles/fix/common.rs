@@ -1,0 +1,299 @@
+//! Helpers shared by the fix styles: the common fields, per-component values that may be
+//! constants, `NULL` or `v_name` variables (equal- or atom-style), the `region` keyword,
+//! unwrapped coordinates and the `fix_modify energy` flag.
+#![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
+
+use super::api::FixBase;
+use crate::api::{CmdError, CmdResult};
+use crate::engine::setup::region;
+use crate::engine::system::atoms::V3;
+use crate::engine::{parse_f64, Sim};
+use crate::input::variables::VarStyle;
+
+/// The boilerplate `id`, `style`, `groupbit` methods reading `self.b`.
+macro_rules! base_methods {
+    () => {
+        fn id(&self) -> &str {
+            &self.b.id
+        }
+        fn style(&self) -> &str {
+            &self.b.style
+        }
+        fn groupbit(&self) -> u32 {
+            self.b.groupbit
+        }
+    };
+}
+pub(crate) use base_methods;
+
+pub fn base(sim: &Sim, id: &str, group: &str, style: &str) -> CmdResult<FixBase> {
+    Ok(FixBase {
+        id: id.to_string(),
+        style: style.to_string(),
+        group: group.to_string(),
+        groupbit: sim.find_group(group)?,
+        energy_flag: false,
+    })
+}
+
+/// "Illegal fix STYLE command: why" pointing at `word` when there is one.
+pub fn illegal(style: &str, why: &str, word: Option<&String>) -> CmdError {
+    let msg = format!("Illegal fix {style} command: {why}");
+    match word {
+        Some(w) => CmdError::at(msg, w),
+        None => CmdError::new(msg),
+    }
+}
+
+/// Argument `i` or an error naming what is missing.
+pub fn arg<'a>(args: &'a [String], i: usize, style: &str, what: &str) -> CmdResult<&'a String> {
+    args.get(i)
+        .ok_or_else(|| illegal(style, &format!("missing {what}"), args.last()))
+}
+
+/// One per-component value of a force fix.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Val {
+    Null,
+    Const(f64),
+    /// `v_name`; equal or atom style is resolved at `init`.
+    Var(String, bool),
+}
+
+impl Val {
+    pub fn parse(word: &str, allow_null: bool) -> CmdResult<Val> {
+        if allow_null && word == "NULL" {
+            return Ok(Val::Null);
+        }
+        if let Some(v) = word.strip_prefix("v_") {
+            return Ok(Val::Var(v.to_string(), false));
+        }
+        Ok(Val::Const(parse_f64(word)?))
+    }
+    pub fn is_null(&self) -> bool {
+        matches!(self, Val::Null)
+    }
+    /// Check the variable exists and has a usable style; remember whether it is atom-style.
+    pub fn init(&mut self, sim: &Sim, style: &str, allow_atom: bool) -> CmdResult {
+        if let Val::Var(name, atom) = self {
+            match sim.var_style(name) {
+                None => {
+                    return Err(CmdError::new(format!(
+                        "Variable name {name} for fix {style} does not exist"
+                    )))
+                }
+                Some(VarStyle::Equal) => *atom = false,
+                Some(VarStyle::Atom) if allow_atom => *atom = true,
+                Some(_) => {
+                    return Err(CmdError::new(format!(
+                        "Variable {name} for fix {style} is invalid style"
+                    )))
+                }
+            }
+        }
+        Ok(())
+    }
+    /// Evaluate now for the atoms of a group (LAMMPS `compute_atom(ivar, igroup, ...)`: a
+    /// formula with random() draws only for them): None for NULL, else one value per owned
+    /// atom (constant ones repeated lazily).
+    pub fn eval(&self, sim: &mut Sim, groupbit: u32) -> CmdResult<Evaluated> {
+        Ok(match self {
+            Val::Null => Evaluated::Null,
+            Val::Const(c) => Evaluated::Scalar(*c),
+            Val::Var(name, false) => Evaluated::Scalar(sim.eval_equal(name)?),
+            Val::Var(name, true) => Evaluated::PerAtom(sim.eval_atom_group(name, groupbit)?),
+        })
+    }
+}
+
+/// A value evaluated for this step.
+#[derive(Debug, Clone)]
+pub enum Evaluated {
+    Null,
+    Scalar(f64),
+    PerAtom(Vec<f64>),
+}
+
+impl Evaluated {
+    #[inline]
+    pub fn get(&self, i: usize) -> Option<f64> {
+        match self {
+            Evaluated::Null => None,
+            Evaluated::Scalar(v) => Some(*v),
+            Evaluated::PerAtom(v) => Some(v.get(i).copied().unwrap_or(0.0)),
+        }
+    }
+}
+
+/// An optional `region R` keyword.
+#[derive(Debug, Clone, Default)]
+pub struct RegionSel {
+    pub name: Option<String>,
+    idx: Option<usize>,
+}
+
+impl RegionSel {
+    pub fn set(&mut self, sim: &Sim, word: &str, style: &str) -> CmdResult {
+        if sim.find_region(word).is_none() {
+            return Err(CmdError::at(
+                format!("Region {word} for fix {style} does not exist"),
+                word,
+            ));
+        }
+        self.name = Some(word.to_string());
+        Ok(())
+    }
+    pub fn init(&mut self, sim: &Sim, style: &str) -> CmdResult {
+        self.idx = None;
+        if let Some(n) = &self.name {
+            self.idx = Some(sim.find_region(n).ok_or_else(|| {
+                CmdError::new(format!("Region {n} for fix {style} does not exist"))
+            })?);
+        }
+        Ok(())
+    }
+    /// Per owned atom: in group and (if a region was given) inside it at the current x.
+    pub fn mask(&self, sim: &Sim, groupbit: u32) -> Vec<bool> {
+        let a = &sim.atoms;
+        let reg = self
+            .idx
+            .or_else(|| self.name.as_ref().and_then(|n| sim.find_region(n)))
+            .map(|k| &sim.regions[k]);
+        (0..a.nlocal)
+            .map(|i| {
+                a.mask[i] & groupbit != 0
+                    && reg.is_none_or(|r| region::inside(&sim.regions, r, a.x[i]))
+            })
+            .collect()
+    }
+}
+
+/// Unwrapped position of owned atom i.
+#[inline]
+pub fn unwrapped(sim: &Sim, i: usize) -> V3 {
+    sim.domain.unmap(sim.atoms.x[i], sim.atoms.image[i])
+}
+
+/// Shift `x` by periodic box lengths so it lies closest to `xold` (LAMMPS remap_near).
+pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {
+    let p = sim.domain.prd();
+    for d in 0..3 {
+        if sim.domain.periodic(d) && p[d] > 0.0 {
+            let n = ((x[d] - xold[d]) / p[d]).round();
+            x[d] -= n * p[d];
+        }
+    }
+}
+
+/// `fix_modify ID energy|virial yes|no`: `yes` is an error for a fix that does not
+/// contribute (LAMMPS: "Fix ID style does not support fix_modify energy command").
+pub fn modify_energy(
+    args: &[String],
+    b: &mut FixBase,
+    energy: bool,
+    virial: bool,
+) -> CmdResult<bool> {
+    let kw = match args.first().map(String::as_str) {
+        Some(k @ ("energy" | "virial")) => k,
+        _ => return Ok(false),
+    };
+    let w = args.get(1).ok_or_else(|| {
+        CmdError::new(format!(
+            "Illegal fix_modify command: missing value for {kw}"
+        ))
+    })?;
+    let v = crate::engine::parse_bool(w)?;
+    let supported = if kw == "energy" { energy } else { virial };
+    if v && !supported {
+        return Err(CmdError::at(
+            format!(
+                "Fix {} {} does not support fix_modify {kw} command",
+                b.id, b.style
+            ),
+            &args[0],
+        ));
+    }
+    if kw == "energy" {
+        b.energy_flag = v;
+    }
+    Ok(true)
+}
+
+/// Scale factors for `units lattice|box` (lattice default).
+pub fn units_scale(sim: &Sim, lattice: bool) -> V3 {
+    if lattice {
+        [
+            sim.domain.xlattice,
+            sim.domain.ylattice,
+            sim.domain.zlattice,
+        ]
+    } else {
+        [1.0; 3]
+    }
+}
+
+/// Parse `units box|lattice` at args[i]; returns whether lattice units were chosen.
+pub fn parse_units(args: &[String], i: usize, style: &str) -> CmdResult<bool> {
+    match args.get(i + 1).map(String::as_str) {
+        Some("box") => Ok(false),
+        Some("lattice") => Ok(true),
+        Some(w) => Err(CmdError::at(
+            format!("Illegal fix {style} command: units must be box or lattice"),
+            w,
+        )),
+        None => Err(illegal(style, "missing value for units", args.get(i))),
+    }
+}
+
+/// The shared syntax of setforce and aveforce: `fx fy fz [region R]`, each component a
+/// constant, NULL or a variable.
+pub fn parse_xyz_region(sim: &Sim, st: &str, args: &[String]) -> CmdResult<([Val; 3], RegionSel)> {
+    if args.len() < 3 {
+        return Err(illegal(
+            st,
+            &format!("expected: fix ID group {st} fx fy fz [region R]"),
+            args.last(),
+        ));
+    }
+    let vals = [
+        Val::parse(&args[0], true)?,
+        Val::parse(&args[1], true)?,
+        Val::parse(&args[2], true)?,
+    ];
+    let mut region = RegionSel::default();
+    let mut i = 3;
+    while i < args.len() {
+        match args[i].as_str() {
+            "region" => {
+                let w = arg(args, i + 1, st, "region ID")?;
+                region.set(sim, w, st)?;
+                i += 2;
+            }
+            _ => {
+                return Err(illegal(
+                    st,
+                    &format!("unknown keyword {}", args[i]),
+                    Some(&args[i]),
+                ))
+            }
+        }
+    }
+    Ok((vals, region))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_parse() {
+        assert_eq!(Val::parse("NULL", true).unwrap(), Val::Null);
+        assert!(Val::parse("NULL", false).is_err());
+        assert_eq!(
+            Val::parse("v_a", false).unwrap(),
+            Val::Var("a".into(), false)
+        );
+        assert_eq!(Val::parse("2.5", false).unwrap(), Val::Const(2.5));
+        assert_eq!(Evaluated::PerAtom(vec![1.0, 2.0]).get(1), Some(2.0));
+    }
+}

@@ -1,0 +1,329 @@
+//! Time integration of particles: `fix sph`, `fix sph/stationary`, `fix nve` (spec §4.1–4.3).
+//!
+//! fix sph is the only writer of `vest`: at each run setup vest = v, and in initial_integrate
+//! vest = v + dt·f/m (the predicted velocity at t+dt) before v is kicked.
+
+use super::api::{hook, Fix, FixBase};
+use super::common::{base, base_methods};
+use crate::api::{CmdError, CmdResult};
+use crate::engine::system::atoms::V3;
+use crate::engine::Sim;
+use rayon::prelude::*;
+
+/// Below this many atoms per task the loops stay on one thread (rayon start-up dominates).
+const PAR_MIN: usize = 16_384;
+
+/// Atoms per chunk of an integration loop: all of them (a plain loop, no rayon) on one thread
+/// or for small systems, else one chunk per thread. Each chunk is a plain indexed loop over
+/// slices of equal length, which the compiler keeps free of bounds checks.
+fn chunk_len(n: usize, nthreads: usize) -> usize {
+    if nthreads <= 1 || n < 2 * PAR_MIN {
+        n.max(1)
+    } else {
+        n.div_ceil(nthreads).max(PAR_MIN)
+    }
+}
+
+pub struct FixSph {
+    b: FixBase,
+    dtv: f64,
+    dtf: f64,
+}
+
+pub fn create_sph(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Fix>> {
+    if !args.is_empty() {
+        return Err(CmdError::at(
+            "Illegal fix sph command: it takes no arguments",
+            &args[0],
+        ));
+    }
+    if !sim.atoms.style.sph {
+        return Err(CmdError::new(
+            "Fix sph requires atom attributes energy, density, and velocity estimates (atom_style sph)",
+        ));
+    }
+    Ok(Box::new(FixSph {
+        b: base(sim, id, group, "sph")?,
+        dtv: sim.dt,
+        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+    }))
+}
+
+impl Fix for FixSph {
+    base_methods!();
+    fn hooks(&self) -> u32 {
+        hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE | hook::SETUP_PRE_FORCE
+    }
+    fn time_integrate(&self) -> bool {
+        true
+    }
+    fn init(&mut self, sim: &mut Sim) -> CmdResult {
+        self.reset_dt(sim)
+    }
+    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
+        self.dtv = sim.dt;
+        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        Ok(())
+    }
+    fn setup_pre_force(&mut self, sim: &mut Sim) -> CmdResult {
+        let a = &mut sim.atoms;
+        for i in 0..a.nlocal {
+            if a.mask[i] & self.b.groupbit != 0 {
+                a.vest[i] = a.v[i];
+            }
+        }
+        Ok(())
+    }
+    fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        let (dtf, dtv, bit) = (self.dtf, self.dtv, self.b.groupbit);
+        let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
+        let a = &mut sim.atoms;
+        let n = a.nlocal;
+        let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        let body = |k: usize,
+                    x: &mut [V3],
+                    v: &mut [V3],
+                    vest: &mut [V3],
+                    rho: &mut [f64],
+                    esph: &mut [f64]| {
+            let r = k * c..k * c + x.len();
+            let (mask, typ, f) = (&mask[r.clone()], &typ[r.clone()], &f[r.clone()]);
+            let (drho, desph) = (&drho[r.clone()], &desph[r]);
+            for l in 0..x.len() {
+                if mask[l] & bit == 0 {
+                    continue;
+                }
+                let dtfm = dtf / mass[typ[l]];
+                esph[l] += dtf * desph[l];
+                rho[l] += dtf * drho[l];
+                let fi = f[l];
+                let vi = &mut v[l];
+                vest[l] = [
+                    vi[0] + 2.0 * dtfm * fi[0],
+                    vi[1] + 2.0 * dtfm * fi[1],
+                    vi[2] + 2.0 * dtfm * fi[2],
+                ];
+                let xi = &mut x[l];
+                for d in 0..3 {
+                    vi[d] += dtfm * fi[d];
+                    xi[d] += dtv * vi[d];
+                }
+            }
+        };
+        if c >= n {
+            body(
+                0,
+                &mut a.x[..n],
+                &mut a.v[..n],
+                &mut a.vest[..n],
+                &mut a.rho[..n],
+                &mut a.esph[..n],
+            );
+        } else {
+            (
+                a.x[..n].par_chunks_mut(c),
+                a.v[..n].par_chunks_mut(c),
+                a.vest[..n].par_chunks_mut(c),
+                a.rho[..n].par_chunks_mut(c),
+                a.esph[..n].par_chunks_mut(c),
+            )
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(k, (x, v, vest, rho, esph))| body(k, x, v, vest, rho, esph));
+        }
+        Ok(())
+    }
+    fn final_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        let (dtf, bit) = (self.dtf, self.b.groupbit);
+        let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
+        let a = &mut sim.atoms;
+        let n = a.nlocal;
+        let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        let body = |k: usize, v: &mut [V3], rho: &mut [f64], esph: &mut [f64]| {
+            let r = k * c..k * c + v.len();
+            let (mask, typ, f) = (&mask[r.clone()], &typ[r.clone()], &f[r.clone()]);
+            let (drho, desph) = (&drho[r.clone()], &desph[r]);
+            for l in 0..v.len() {
+                if mask[l] & bit == 0 {
+                    continue;
+                }
+                let dtfm = dtf / mass[typ[l]];
+                let fi = f[l];
+                let vi = &mut v[l];
+                for d in 0..3 {
+                    vi[d] += dtfm * fi[d];
+                }
+                esph[l] += dtf * desph[l];
+                rho[l] += dtf * drho[l];
+            }
+        };
+        if c >= n {
+            body(0, &mut a.v[..n], &mut a.rho[..n], &mut a.esph[..n]);
+        } else {
+            (
+                a.v[..n].par_chunks_mut(c),
+                a.rho[..n].par_chunks_mut(c),
+                a.esph[..n].par_chunks_mut(c),
+            )
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(k, (v, rho, esph))| body(k, v, rho, esph));
+        }
+        Ok(())
+    }
+}
+
+pub struct FixSphStationary {
+    b: FixBase,
+    dtf: f64,
+}
+
+pub fn create_sph_stationary(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Fix>> {
+    if !args.is_empty() {
+        return Err(CmdError::at(
+            "Illegal fix sph/stationary command: it takes no arguments",
+            &args[0],
+        ));
+    }
+    if !sim.atoms.style.sph {
+        return Err(CmdError::new(
+            "Fix sph/stationary requires atom attributes energy and density (atom_style sph)",
+        ));
+    }
+    Ok(Box::new(FixSphStationary {
+        b: base(sim, id, group, "sph/stationary")?,
+        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+    }))
+}
+
+impl FixSphStationary {
+    fn half(&self, sim: &mut Sim) {
+        let (dtf, bit) = (self.dtf, self.b.groupbit);
+        let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
+        let a = &mut sim.atoms;
+        let n = a.nlocal;
+        let (mask, drho, desph) = (&a.mask, &a.drho, &a.desph);
+        let body = |k: usize, rho: &mut [f64], esph: &mut [f64]| {
+            let r = k * c..k * c + rho.len();
+            let (mask, drho, desph) = (&mask[r.clone()], &drho[r.clone()], &desph[r]);
+            for l in 0..rho.len() {
+                if mask[l] & bit != 0 {
+                    esph[l] += dtf * desph[l];
+                    rho[l] += dtf * drho[l];
+                }
+            }
+        };
+        if c >= n {
+            body(0, &mut a.rho[..n], &mut a.esph[..n]);
+        } else {
+            (a.rho[..n].par_chunks_mut(c), a.esph[..n].par_chunks_mut(c))
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(k, (rho, esph))| body(k, rho, esph));
+        }
+    }
+}
+
+impl Fix for FixSphStationary {
+    base_methods!();
+    fn hooks(&self) -> u32 {
+        hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
+    }
+    fn init(&mut self, sim: &mut Sim) -> CmdResult {
+        self.reset_dt(sim)
+    }
+    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
+        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        Ok(())
+    }
+    fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        self.half(sim);
+        Ok(())
+    }
+    fn final_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        self.half(sim);
+        Ok(())
+    }
+}
+
+pub struct FixNve {
+    b: FixBase,
+    dtv: f64,
+    dtf: f64,
+}
+
+pub fn create_nve(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Fix>> {
+    if !args.is_empty() {
+        return Err(CmdError::at(
+            "Illegal fix nve command: it takes no arguments",
+            &args[0],
+        ));
+    }
+    Ok(Box::new(FixNve {
+        b: base(sim, id, group, "nve")?,
+        dtv: sim.dt,
+        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+    }))
+}
+
+impl Fix for FixNve {
+    base_methods!();
+    fn hooks(&self) -> u32 {
+        hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
+    }
+    fn time_integrate(&self) -> bool {
+        true
+    }
+    fn init(&mut self, sim: &mut Sim) -> CmdResult {
+        self.reset_dt(sim)
+    }
+    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
+        self.dtv = sim.dt;
+        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        Ok(())
+    }
+    fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        let a = &mut sim.atoms;
+        for i in 0..a.nlocal {
+            if a.mask[i] & self.b.groupbit == 0 {
+                continue;
+            }
+            let dtfm = self.dtf / a.mass[a.typ[i]];
+            let f = a.f[i];
+            for d in 0..3 {
+                a.v[i][d] += dtfm * f[d];
+                a.x[i][d] += self.dtv * a.v[i][d];
+            }
+        }
+        Ok(())
+    }
+    fn final_integrate(&mut self, sim: &mut Sim) -> CmdResult {
+        let a = &mut sim.atoms;
+        for i in 0..a.nlocal {
+            if a.mask[i] & self.b.groupbit == 0 {
+                continue;
+            }
+            let dtfm = self.dtf / a.mass[a.typ[i]];
+            let f = a.f[i];
+            for d in 0..3 {
+                a.v[i][d] += dtfm * f[d];
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,323 @@
+//! The threaded pair loop shared by every pair style: owned atoms are split into one
+//! contiguous range per thread with equal neighbor counts; each thread adds its pair
+//! contributions (to i and, newton on, to j — ghosts included) into its own buffers, which are
+//! summed afterwards. Thread 0 works directly in the atoms' arrays.
+
+use crate::engine::system::atoms::{Atoms, V3};
+use crate::engine::system::neighbor::NeighList;
+use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// Neighbors a batched kernel (`pair_loop_rows`) works on at once: 8 f64 fill one AVX-512
+/// register, two AVX2 ones.
+pub const LANES: usize = 4;
+
+/// Buffers of the extra threads, kept between calls so the step loop does not allocate.
+static POOL: Mutex<Vec<Acc>> = Mutex::new(Vec::new());
+
+/// Bytes held by the extra threads' accumulators (for the log's memory line).
+pub fn pool_bytes() -> usize {
+    let pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
+    pool.iter()
+        .map(|a| a.f.capacity() * 24 + (a.drho.capacity() + a.desph.capacity()) * 8)
+        .sum()
+}
+
+/// Per-thread accumulators of f, drho, desph and energy.
+#[derive(Default)]
+pub struct Acc {
+    pub f: Vec<V3>,
+    pub drho: Vec<f64>,
+    pub desph: Vec<f64>,
+    pub evdwl: f64,
+    /// Per-i state a kernel may carry across i's neighbors (sph/lj's accumulating pressure):
+    /// the i it belongs to (usize::MAX: none) and two values.
+    pub cur_i: usize,
+    pub cur: [f64; 2],
+    /// Contributions to the current i, kept in registers while its neighbors are visited and
+    /// added to f[i], drho[i], desph[i] when its list ends.
+    pub ai: AccI,
+    /// Atom index range [lo, hi) this buffer's thread writes (its i's and their j's).
+    touched: (usize, usize),
+}
+
+/// i-side accumulators of one atom's neighbor loop.
+#[derive(Default, Clone, Copy)]
+pub struct AccI {
+    pub f: V3,
+    pub drho: f64,
+    pub desph: f64,
+}
+
+impl Acc {
+    /// The current i gets +del·fpair (in `ai`), j gets −del·fpair.
+    #[inline(always)]
+    pub fn central(&mut self, j: usize, del: &V3, fpair: f64) {
+        for d in 0..3 {
+            self.ai.f[d] += del[d] * fpair;
+        }
+        let fj = at_mut(&mut self.f, j);
+        for d in 0..3 {
+            fj[d] -= del[d] * fpair;
+        }
+    }
+    /// The current i gets +fv (in `ai`), j gets −fv (a pair force summed in LAMMPS's order).
+    #[inline(always)]
+    pub fn force(&mut self, j: usize, fv: &V3) {
+        for d in 0..3 {
+            self.ai.f[d] += fv[d];
+        }
+        let fj = at_mut(&mut self.f, j);
+        for d in 0..3 {
+            fj[d] -= fv[d];
+        }
+    }
+    /// Continuity and energy of an SPH pair: drho_i += m_j v·∇W, drho_j += m_i v·∇W,
+    /// desph_i = desph_j += de.
+    #[inline(always)]
+    pub fn continuity(&mut self, j: usize, imass: f64, jmass: f64, dvdr: f64, wfd: f64, de: f64) {
+        self.ai.drho += jmass * dvdr * wfd;
+        *at_mut(&mut self.drho, j) += imass * dvdr * wfd;
+        self.ai.desph += de;
+        *at_mut(&mut self.desph, j) += de;
+    }
+    /// j's side of one pair: f[j] −= fv, drho[j] += drho, desph[j] += de.
+    #[inline(always)]
+    pub fn pair_j(&mut self, j: usize, fv: &V3, drho: f64, de: f64) {
+        let fj = at_mut(&mut self.f, j);
+        for d in 0..3 {
+            fj[d] -= fv[d];
+        }
+        *at_mut(&mut self.drho, j) += drho;
+        *at_mut(&mut self.desph, j) += de;
+    }
+    /// desph[j] −= de (heat conduction's j side).
+    #[inline(always)]
+    pub fn sub_desph(&mut self, j: usize, de: f64) {
+        *at_mut(&mut self.desph, j) -= de;
+    }
+    /// Size the buffers to n atoms. They are zero between calls (the summation zeroes what it
+    /// adds), so only new entries need it.
+    fn prepare(&mut self, n: usize) {
+        self.f.resize(n, [0.0; 3]);
+        self.drho.resize(n, 0.0);
+        self.desph.resize(n, 0.0);
+        self.evdwl = 0.0;
+        self.cur_i = usize::MAX;
+    }
+}
+
+/// Read a per-atom array at an index the caller has proven in range (neighbor indices are
+/// below `NeighList::nall`, and `pair_loop` asserts every array it hands out has that length).
+#[inline(always)]
+pub fn at<T: Copy>(v: &[T], k: usize) -> T {
+    debug_assert!(k < v.len());
+    // SAFETY: see above; pair_loop checks the lengths before the loop.
+    unsafe { *v.get_unchecked(k) }
+}
+
+#[inline(always)]
+fn at_mut<T>(v: &mut [T], k: usize) -> &mut T {
+    debug_assert!(k < v.len());
+    // SAFETY: as for `at`; Acc buffers are sized to nall.
+    unsafe { v.get_unchecked_mut(k) }
+}
+
+/// What kernels read.
+pub struct Read<'a> {
+    pub x: &'a [V3],
+    pub vest: &'a [V3],
+    pub rho: &'a [f64],
+    pub esph: &'a [f64],
+    pub cv: &'a [f64],
+    pub typ: &'a [usize],
+    pub mass: &'a [f64],
+}
+
+/// The atoms a thread working on rows a..b writes: its i's and every j in their lists.
+fn touched(list: &NeighList, (a, b): (usize, usize)) -> (usize, usize) {
+    if a >= b {
+        return (0, 0);
+    }
+    let (mut lo, mut hi) = (a as u32, (b - 1) as u32);
+    for &jw in &list.neigh[list.offsets[a]..list.offsets[b]] {
+        let j = jw & crate::engine::system::neighbor::NEIGHMASK;
+        lo = lo.min(j);
+        hi = hi.max(j);
+    }
+    (lo as usize, hi as usize + 1)
+}
+
+/// Split `0..inum` into `n` ranges with about equal neighbor counts.
+fn partition(list: &NeighList, n: usize) -> Vec<(usize, usize)> {
+    let inum = list.inum();
+    let total = list.total().max(1);
+    let mut out = Vec::with_capacity(n);
+    let mut start = 0;
+    for t in 1..=n {
+        let target = total * t / n;
+        let mut end = start;
+        if t == n {
+            end = inum;
+        } else {
+            while end < inum && list.offsets[end] < target {
+                end += 1;
+            }
+        }
+        out.push((start, end));
+        start = end;
+    }
+    out
+}
+
+/// Run `kernel(i, jword, read, acc)` over every (i, j) of `list`. `jword` keeps the special
+/// bits; mask with NEIGHMASK for the index. Returns the summed energy.
+pub fn pair_loop<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel: K) -> f64
+where
+    K: Fn(usize, u32, &Read, &mut Acc) + Sync,
+{
+    pair_loop_rows(atoms, list, nthreads, |i, js, read, acc| {
+        for &j in js {
+            kernel(i, j, read, acc);
+        }
+    })
+}
+
+/// Run `kernel(i, neighbors_of_i, read, acc)` once per owned atom of `list`: for kernels that
+/// work on several neighbors at a time (see `Lanes`). The kernel adds i's contributions to
+/// `acc.ai` (zeroed before, added to i after) and j's through `acc.pair_j` or `acc.f`.
+pub fn pair_loop_rows<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel: K) -> f64
+where
+    K: Fn(usize, &[u32], &Read, &mut Acc) + Sync,
+{
+    let nall = atoms.nall();
+    // the invariant behind `at`: every neighbor index and every array below cover nall atoms
+    assert!(
+        list.nall <= nall || list.total() == 0,
+        "neighbor list built over a different atom set"
+    );
+    assert!([
+        atoms.x.len(),
+        atoms.vest.len(),
+        atoms.rho.len(),
+        atoms.esph.len(),
+        atoms.cv.len(),
+        atoms.typ.len(),
+        atoms.f.len(),
+        atoms.drho.len(),
+        atoms.desph.len()
+    ]
+    .iter()
+    .all(|&n| n == nall));
+    let nthreads = if list.total() < 20_000 {
+        1
+    } else {
+        nthreads.max(1)
+    };
+    let mut main = Acc {
+        f: std::mem::take(&mut atoms.f),
+        drho: std::mem::take(&mut atoms.drho),
+        desph: std::mem::take(&mut atoms.desph),
+        evdwl: 0.0,
+        cur_i: usize::MAX,
+        cur: [0.0; 2],
+        ai: AccI::default(),
+        touched: (0, 0),
+    };
+    let energy;
+    {
+        let read = Read {
+            x: &atoms.x,
+            vest: &atoms.vest,
+            rho: &atoms.rho,
+            esph: &atoms.esph,
+            cv: &atoms.cv,
+            typ: &atoms.typ,
+            mass: &atoms.mass,
+        };
+        let ranges = partition(list, nthreads);
+        let run_range = |(a, b): (usize, usize), acc: &mut Acc| {
+            for i in a..b {
+                acc.ai = AccI::default();
+                kernel(i, list.of(i), &read, acc);
+                let ai = acc.ai;
+                let fi = at_mut(&mut acc.f, i);
+                for d in 0..3 {
+                    fi[d] += ai.f[d];
+                }
+                *at_mut(&mut acc.drho, i) += ai.drho;
+                *at_mut(&mut acc.desph, i) += ai.desph;
+            }
+        };
+        if nthreads == 1 {
+            run_range(ranges[0], &mut main);
+            energy = main.evdwl;
+        } else {
+            let mut extra: Vec<Acc> = {
+                let mut pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
+                let mut v: Vec<Acc> = Vec::with_capacity(nthreads - 1);
+                while v.len() < nthreads - 1 {
+                    v.push(pool.pop().unwrap_or_default());
+                }
+                v
+            };
+            rayon::scope(|s| {
+                let main_ref = &mut main;
+                let r0 = ranges[0];
+                let run0 = &run_range;
+                s.spawn(move |_| run0(r0, main_ref));
+                for (k, acc) in extra.iter_mut().enumerate() {
+                    let r = ranges[k + 1];
+                    let runk = &run_range;
+                    s.spawn(move |_| {
+                        acc.prepare(nall);
+                        acc.touched = touched(list, r);
+                        runk(r, acc);
+                    });
+                }
+            });
+            let mut e = main.evdwl;
+            for acc in &extra {
+                e += acc.evdwl;
+            }
+            energy = e;
+            // add each other thread's buffer into the main one over the atoms it touched, in
+            // parallel, zeroing it on the way (the buffers are all zero between calls)
+            for acc in extra.iter_mut() {
+                let (lo, hi) = acc.touched;
+                if lo >= hi {
+                    continue;
+                }
+                let c = (hi - lo).div_ceil(nthreads).max(4096);
+                (
+                    main.f[lo..hi].par_chunks_mut(c),
+                    main.drho[lo..hi].par_chunks_mut(c),
+                    main.desph[lo..hi].par_chunks_mut(c),
+                    acc.f[lo..hi].par_chunks_mut(c),
+                    acc.drho[lo..hi].par_chunks_mut(c),
+                    acc.desph[lo..hi].par_chunks_mut(c),
+                )
+                    .into_par_iter()
+                    .for_each(|(f, dr, de, g, gr, ge)| {
+                        for k in 0..f.len() {
+                            for d in 0..3 {
+                                f[k][d] += g[k][d];
+                            }
+                            dr[k] += gr[k];
+                            de[k] += ge[k];
+                            g[k] = [0.0; 3];
+                            gr[k] = 0.0;
+                            ge[k] = 0.0;
+                        }
+                    });
+            }
+            POOL.lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .append(&mut extra);
+        }
+    }
+    atoms.f = main.f;
+    atoms.drho = main.drho;
+    atoms.desph = main.desph;
+    energy
+}

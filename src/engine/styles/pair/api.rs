@@ -1,0 +1,96 @@
+//! The pair-style trait (LAMMPS `Pair`: settings, coeff, init_one, compute).
+
+use crate::api::CmdResult;
+use crate::engine::system::atoms::Atoms;
+use crate::engine::system::neighbor::Lists;
+
+/// What a pair compute can read besides the atoms.
+pub struct PairEnv {
+    pub dimension: usize,
+    /// special_lj weights by level (index 0 = ordinary pair = 1.0).
+    pub special_lj: [f64; 4],
+    pub ntimestep: u64,
+    pub nthreads: usize,
+}
+
+/// Energy tallied by one compute.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PairTally {
+    pub evdwl: f64,
+}
+
+pub trait PairStyle: Send {
+    fn name(&self) -> &str;
+    /// `pair_style NAME args...`
+    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult;
+    /// `pair_coeff I J args...` with I, J already expanded to ranges (1-based, inclusive) and
+    /// swapped so that the I range is the lower one, as LAMMPS does for numeric I > J.
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult;
+    /// Cutoff of type pair (i, j) at run init; Err if coefficients are missing.
+    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64>;
+    /// Whether coefficients for (i, j) were set explicitly (i <= j).
+    fn is_set(&self, i: usize, j: usize) -> bool;
+    /// A full neighbor list instead of a half one (sph/rhosum).
+    fn full_list(&self) -> bool {
+        false
+    }
+    /// Compute forces (and drho/desph) for the pairs in the half list (or the full one when
+    /// `full_list()`); f, drho, desph were cleared.
+    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally;
+    /// Per-atom energies of the pairs in the lists, from the current positions, added to
+    /// `eatom` (owned + ghost atoms) as LAMMPS's `ev_tally` does with newton on: half of each
+    /// pair's energy to i and half to j, ghosts included (the caller folds them into their
+    /// owners). The default adds nothing: right for styles that tally no energy (the SPH
+    /// styles, zero).
+    fn energy_atom(&mut self, _atoms: &Atoms, _lists: &Lists, _env: &PairEnv, _eatom: &mut [f64]) {}
+    /// Coefficient lines for write_data ("Pair Coeffs" section); None if the style writes none.
+    /// Bytes of per-atom scratch the style keeps between steps (for the log's memory line).
+    fn scratch_bytes(&self) -> usize {
+        0
+    }
+    fn data_coeffs(&self) -> Option<Vec<String>> {
+        None
+    }
+    /// A hybrid's own neighbor-list cutoff per sub-style (its largest cutoff over the type
+    /// pairs assigned to it, without skin); empty for a plain style. lmp counts them in
+    /// `create_bonds many`'s minimum cutoff.
+    fn sublist_cutoffs(&mut self) -> Vec<f64> {
+        Vec::new()
+    }
+}
+
+/// Expand a type bound `*`, `n*`, `*n`, `m*n` or `n` into an inclusive range within 1..=n.
+pub fn bounds(word: &str, nmax: usize) -> CmdResult<(usize, usize)> {
+    let bad = || {
+        crate::api::CmdError::at(
+            format!("Numeric index {word} is out of bounds (1-{nmax})"),
+            word,
+        )
+    };
+    let parse = |s: &str| -> CmdResult<usize> { s.parse::<usize>().map_err(|_| bad()) };
+    let (lo, hi) = if let Some(p) = word.find('*') {
+        let (a, b) = (&word[..p], &word[p + 1..]);
+        let lo = if a.is_empty() { 1 } else { parse(a)? };
+        let hi = if b.is_empty() { nmax } else { parse(b)? };
+        (lo, hi)
+    } else {
+        let v = parse(word)?;
+        (v, v)
+    };
+    if lo < 1 || hi > nmax || lo > hi {
+        return Err(bad());
+    }
+    Ok((lo, hi))
+}
+
+/// Parse a float argument with LAMMPS's message on failure.
+pub fn num(word: &str) -> CmdResult<f64> {
+    crate::engine::parse_f64(word)
+}

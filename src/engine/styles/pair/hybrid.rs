@@ -1,0 +1,257 @@
+//! `pair_style hybrid` and `hybrid/overlay` (spec §6.2): sub-styles compute in the order
+//! listed, each on a skip list holding only its assigned type pairs. `pair_coeff I J none`
+//! gives a pair no interaction.
+
+use super::api::{PairEnv, PairStyle, PairTally};
+use crate::api::{CmdError, CmdResult};
+use crate::engine::system::atoms::Atoms;
+use crate::engine::system::neighbor::{Lists, NeighList};
+
+pub struct Hybrid {
+    pub overlay: bool,
+    pub styles: Vec<Box<dyn PairStyle>>,
+    /// Sub-style names (with duplicates) for `pair_coeff I J name [k]`.
+    pub names: Vec<String>,
+    /// map[i][j] = sub-styles assigned to type pair (i <= j).
+    pub map: Vec<Vec<Vec<usize>>>,
+    /// pair set to `none`.
+    pub none: Vec<Vec<bool>>,
+    ntypes: usize,
+    cache_id: u64,
+    sublists: Vec<Lists>,
+}
+
+impl Hybrid {
+    pub fn new(overlay: bool) -> Self {
+        Hybrid {
+            overlay,
+            styles: Vec::new(),
+            names: Vec::new(),
+            map: Vec::new(),
+            none: Vec::new(),
+            ntypes: 0,
+            cache_id: u64::MAX,
+            sublists: Vec::new(),
+        }
+    }
+    /// The per-sub-style skip lists for the current neighbor build (rebuilt when it changed).
+    fn ensure_sublists(&mut self, atoms: &Atoms, lists: &Lists) {
+        if self.cache_id != lists.build_id {
+            self.sublists.clear();
+            for k in 0..self.styles.len() {
+                let n = self.ntypes;
+                let mut involved = vec![false; n + 1];
+                for i in 1..=n {
+                    for j in 1..=n {
+                        if self.assigned(k, i, j) {
+                            involved[i] = true;
+                        }
+                    }
+                }
+                let keep = |ti: usize, tj: usize| self.assigned(k, ti, tj);
+                let keep_i = |ti: usize| involved[ti];
+                let filter = |l: &NeighList| {
+                    let mut s = l.filtered(&atoms.typ, &keep, &keep_i);
+                    s.skip_type = involved.iter().map(|&b| !b).collect();
+                    s
+                };
+                let sub = if self.styles[k].full_list() {
+                    Lists {
+                        half: NeighList::default(),
+                        full: lists.full.as_ref().map(filter),
+                        build_id: lists.build_id,
+                    }
+                } else {
+                    Lists {
+                        half: filter(&lists.half),
+                        full: None,
+                        build_id: lists.build_id,
+                    }
+                };
+                self.sublists.push(sub);
+            }
+            self.cache_id = lists.build_id;
+        }
+    }
+    fn assigned(&self, k: usize, i: usize, j: usize) -> bool {
+        let (a, b) = (i.min(j), i.max(j));
+        self.map[a][b].contains(&k)
+    }
+}
+
+impl PairStyle for Hybrid {
+    fn name(&self) -> &str {
+        if self.overlay {
+            "hybrid/overlay"
+        } else {
+            "hybrid"
+        }
+    }
+    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
+        if args.is_empty() {
+            return Err("Illegal pair_style hybrid command: no sub-styles".into());
+        }
+        self.styles.clear();
+        self.names.clear();
+        let mut i = 0;
+        while i < args.len() {
+            let name = &args[i];
+            if name.starts_with("hybrid") {
+                return Err(CmdError::at(
+                    "Pair style hybrid cannot have hybrid as a sub-style",
+                    name.as_str(),
+                ));
+            }
+            if name == "none" {
+                return Err(CmdError::at(
+                    "Pair style hybrid cannot have none as a sub-style",
+                    name.as_str(),
+                ));
+            }
+            let mut st = super::create(name)?;
+            let mut j = i + 1;
+            while j < args.len() && !super::is_style_name(&args[j]) {
+                j += 1;
+            }
+            st.settings(&args[i + 1..j], ntypes)?;
+            self.styles.push(st);
+            self.names.push(name.clone());
+            i = j;
+        }
+        self.ntypes = ntypes;
+        self.map = vec![vec![Vec::new(); ntypes + 1]; ntypes + 1];
+        self.none = vec![vec![false; ntypes + 1]; ntypes + 1];
+        self.cache_id = u64::MAX;
+        Ok(())
+    }
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
+        let Some(sub) = args.first() else {
+            return Err("Incorrect args for pair coefficients: missing sub-style name".into());
+        };
+        if sub == "none" {
+            for i in ilo..=ihi {
+                for j in jlo.max(i)..=jhi {
+                    self.map[i][j].clear();
+                    self.none[i][j] = true;
+                }
+            }
+            return Ok(());
+        }
+        let matches: Vec<usize> = (0..self.names.len())
+            .filter(|&k| self.names[k] == *sub)
+            .collect();
+        if matches.is_empty() {
+            let e = CmdError::at(
+                format!("Pair coeff for hybrid has invalid style: {sub}"),
+                sub.as_str(),
+            );
+            return Err(
+                match crate::api::suggest(sub, self.names.iter().map(|s| s.as_str())) {
+                    Some(s) => e.hint(format!("did you mean '{s}'?")),
+                    None => e.hint(format!(
+                        "the hybrid sub-styles are: {}",
+                        self.names.join(", ")
+                    )),
+                },
+            );
+        }
+        let (k, rest) = if matches.len() > 1 {
+            let idx = args
+                .get(1)
+                .and_then(|w| w.parse::<usize>().ok())
+                .filter(|&n| n >= 1 && n <= matches.len())
+                .ok_or_else(|| {
+                    CmdError::at(
+                        format!("Pair coeff for hybrid has invalid style index for {sub}"),
+                        sub.as_str(),
+                    )
+                })?;
+            (matches[idx - 1], &args[2..])
+        } else {
+            (matches[0], &args[1..])
+        };
+        self.styles[k].coeff(ilo, ihi, jlo, jhi, rest)?;
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                self.none[i][j] = false;
+                if self.overlay {
+                    if !self.map[i][j].contains(&k) {
+                        self.map[i][j].push(k);
+                    }
+                } else {
+                    self.map[i][j] = vec![k];
+                }
+            }
+        }
+        self.cache_id = u64::MAX;
+        Ok(())
+    }
+    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
+        let (a, b) = (i.min(j), i.max(j));
+        if self.none[a][b] {
+            return Ok(0.0);
+        }
+        if self.map[a][b].is_empty() {
+            return Err(CmdError::new("All pair coeffs are not set"));
+        }
+        let mut cut: f64 = 0.0;
+        for &k in &self.map[a][b].clone() {
+            cut = cut.max(self.styles[k].init_one(a, b)?);
+        }
+        Ok(cut)
+    }
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        let (a, b) = (i.min(j), i.max(j));
+        self.none[a][b] || !self.map[a][b].is_empty()
+    }
+    fn full_list(&self) -> bool {
+        self.styles.iter().any(|s| s.full_list())
+    }
+    fn scratch_bytes(&self) -> usize {
+        let list = |l: &NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 8;
+        let subs: usize = self
+            .sublists
+            .iter()
+            .map(|l| list(&l.half) + l.full.as_ref().map_or(0, list))
+            .sum();
+        subs + self.styles.iter().map(|s| s.scratch_bytes()).sum::<usize>()
+    }
+    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
+        self.ensure_sublists(atoms, lists);
+        let mut tally = PairTally::default();
+        for (k, st) in self.styles.iter_mut().enumerate() {
+            let t = st.compute(atoms, &self.sublists[k], env);
+            tally.evdwl += t.evdwl;
+        }
+        tally
+    }
+    fn energy_atom(&mut self, atoms: &Atoms, lists: &Lists, env: &PairEnv, eatom: &mut [f64]) {
+        // PairHybrid::compute: each sub-style tallies on its own skip list, and the
+        // sub-styles' eatom arrays are summed
+        self.ensure_sublists(atoms, lists);
+        for (k, st) in self.styles.iter_mut().enumerate() {
+            st.energy_atom(atoms, &self.sublists[k], env, eatom);
+        }
+    }
+    fn sublist_cutoffs(&mut self) -> Vec<f64> {
+        let nt = self.ntypes;
+        let mut cut_style = vec![0.0f64; self.styles.len()];
+        for i in 1..=nt {
+            for j in i..=nt {
+                for &k in self.map.get(i).and_then(|r| r.get(j)).into_iter().flatten() {
+                    if let Ok(c) = self.styles[k].init_one(i, j) {
+                        cut_style[k] = cut_style[k].max(c);
+                    }
+                }
+            }
+        }
+        cut_style
+    }
+}

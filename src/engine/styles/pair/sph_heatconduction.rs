@@ -1,0 +1,100 @@
+//! `pair_style sph/heatconduction` — diffusion of esph (heat, or a concentration in DMP).
+//! `pair_coeff I J D h` (spec §5.7). No forces; Σ esph is conserved.
+
+use super::accum::{at, pair_loop_rows};
+use super::api::{PairEnv, PairStyle, PairTally};
+use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow};
+use crate::api::CmdResult;
+use crate::engine::system::atoms::Atoms;
+use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
+
+#[derive(Default)]
+pub struct SphHeatConduction {
+    pub t: PairTable,
+    /// 2 mi mj / (mi + mj) by type pair (flat, as `PairTable::pp`), refreshed per compute
+    mfac: Vec<f64>,
+}
+
+impl SphHeatConduction {
+    /// One row (i and its neighbors) at a time: i's values are read once and its sum stays in
+    /// a register; each pair does LAMMPS's operations in LAMMPS's order (same bits).
+    fn rows<const D3: bool>(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize) {
+        let (t, mfac) = (&self.t, &self.mfac);
+        let stride = t.n + 1;
+        pair_loop_rows(atoms, list, nthreads, |i, js, r, acc| {
+            let row = SphRow::new(i, r, t);
+            let (rhoi, ei) = (at(r.rho, i), at(r.esph, i));
+            let mrow = &mfac[row.it * stride..(row.it + 1) * stride];
+            let mut dei = acc.ai.desph;
+            for &jw in js {
+                let j = (jw & NEIGHMASK) as usize;
+                let Some(q) = row.pair::<D3>(j, r) else {
+                    continue;
+                };
+                let rhoj = at(r.rho, j);
+                let mut de = at(mrow, q.jt);
+                de *= (rhoi + rhoj) / (rhoi * rhoj);
+                de *= q.pp.coef * (ei - at(r.esph, j)) * q.wfd;
+                dei += de;
+                acc.sub_desph(j, de);
+            }
+            acc.ai.desph = dei;
+        });
+    }
+}
+
+impl PairStyle for SphHeatConduction {
+    fn name(&self) -> &str {
+        "sph/heatconduction"
+    }
+    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
+        no_args("sph/heatconduction", args)?;
+        self.t = PairTable::new(ntypes);
+        Ok(())
+    }
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
+        let v = args_exact("sph/heatconduction", args, 2)?;
+        self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
+    }
+    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
+        self.t.init_one(i, j, "sph/heatconduction", true)
+    }
+    fn scratch_bytes(&self) -> usize {
+        self.mfac.capacity() * 8
+    }
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.t.is_set(i, j)
+    }
+    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
+        let list = lists.get(self.full_list());
+        // 2 mi mj / (mi + mj) by type pair: the first factor LAMMPS computes per pair, with
+        // the same operations, so it is the same number
+        let stride = self.t.n + 1;
+        assert_eq!(
+            atoms.mass.len(),
+            stride,
+            "per-type masses and pair table disagree"
+        );
+        self.mfac.clear();
+        self.mfac.resize(stride * stride, 0.0);
+        for it in 1..stride {
+            for jt in 1..stride {
+                let (mi, mj) = (atoms.mass[it], atoms.mass[jt]);
+                self.mfac[it * stride + jt] = 2.0 * mi * mj / (mi + mj);
+            }
+        }
+        if env.dimension == 3 {
+            self.rows::<true>(atoms, list, env.nthreads);
+        } else {
+            self.rows::<false>(atoms, list, env.nthreads);
+        }
+        PairTally::default()
+    }
+}

@@ -1,0 +1,113 @@
+//! `pair_style sph/lj` — SPH with the Lennard-Jones equation of state of Ree (1980) and
+//! Monaghan artificial viscosity; `pair_coeff I J alpha h` (spec §5.9). T = esph/cv.
+//!
+//! LAMMPS adds the long-range correction `lrc` to i's pressure term inside the neighbor loop,
+//! so it accumulates over i's neighbors in list order (and is added once to each j). dmp's
+//! half list has LAMMPS's pair ownership and order, and keeps that running sum per i.
+
+use super::accum::{at, pair_loop};
+use super::api::{PairEnv, PairStyle, PairTally};
+use super::sph_coeffs::{args_exact, no_args, PairTable, SphPair};
+use crate::api::CmdResult;
+use crate::engine::system::atoms::Atoms;
+use crate::engine::system::neighbor::{Lists, NEIGHMASK};
+
+#[derive(Default)]
+pub struct SphLj {
+    pub t: PairTable,
+    /// P/ρ² and sound speed per atom (LJEOS2 of rho, esph, cv)
+    p: Vec<f64>,
+    c: Vec<f64>,
+}
+
+/// Ree's LJ equation of state: pressure and sound speed (0 when c² ≤ 0), as LJEOS2.
+pub fn lj_eos(rho: f64, e: f64, cv: f64) -> (f64, f64) {
+    let t = e / cv;
+    let beta = 1.0 / t;
+    let beta_sqrt = beta.sqrt();
+    let x = rho * beta_sqrt.sqrt();
+    let xsq = x * x;
+    let xpow3 = xsq * x;
+    let xpow4 = xsq * xsq;
+    let diff_a_nkt = 3.629 + 7.264 * x
+        - beta * (3.492 - 18.698 * x + 35.505 * xsq - 31.816 * xpow3 + 11.195 * xpow4)
+        - beta_sqrt * (5.369 + 13.16 * x + 18.525 * xsq - 17.076 * xpow3 + 9.32 * xpow4)
+        + 10.4925 * xsq
+        + 11.46 * xpow3
+        + 2.176 * xpow4 * xpow4 * x;
+    let d2a_dx2 = 7.264 + 20.985 * x + beta * (18.698 - 71.01 * x + 95.448 * xsq - 44.78 * xpow3)
+        - beta_sqrt * (13.16 + 37.05 * x - 51.228 * xsq + 37.28 * xpow3)
+        + 34.38 * xsq
+        + 19.584 * xpow4 * xpow4;
+    let p = rho * t * (1.0 + diff_a_nkt * x);
+    let csq = t * (1.0 + 2.0 * diff_a_nkt * x + d2a_dx2 * x * x);
+    (p, if csq > 0.0 { csq.sqrt() } else { 0.0 })
+}
+
+impl PairStyle for SphLj {
+    fn name(&self) -> &str {
+        "sph/lj"
+    }
+    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
+        no_args("sph/lj", args)?;
+        self.t = PairTable::new(ntypes);
+        Ok(())
+    }
+    fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        args: &[String],
+    ) -> CmdResult {
+        let v = args_exact("sph/lj", args, 2)?;
+        self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
+    }
+    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
+        self.t.init_one(i, j, "sph/lj", true)
+    }
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.t.is_set(i, j)
+    }
+    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
+        let list = &lists.half;
+        let dim3 = env.dimension == 3;
+        self.p.clear();
+        self.c.clear();
+        for i in 0..atoms.nall() {
+            let (p, c) = lj_eos(atoms.rho[i], atoms.esph[i], atoms.cv[i]);
+            self.p.push(p / (atoms.rho[i] * atoms.rho[i]));
+            self.c.push(c);
+        }
+        let (p, c, t) = (&self.p, &self.c, &self.t);
+        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
+            let j = (jw & NEIGHMASK) as usize;
+            if acc.cur_i != i {
+                acc.cur_i = i;
+                acc.cur[0] = at(p, i);
+            }
+            let Some(q) = SphPair::new(i, j, r, t, dim3) else {
+                return;
+            };
+            let ih = 1.0 / q.h;
+            let ihsq = ih * ih;
+            let ihcub = ihsq * ih;
+            let lrc = -11.1701 * (ihcub * ihcub * ihcub - 1.5 * ihcub);
+            acc.cur[0] += lrc;
+            let fi = acc.cur[0];
+            let fj = at(p, j) + lrc;
+            let (_, dvdr) = q.vel(i, j, r);
+            let fvisc = if dvdr < 0.0 {
+                let mu = q.h * dvdr / (q.rsq + 0.01 * q.h * q.h);
+                -q.coef * (at(c, i) + at(c, j)) * mu / (at(r.rho, i) + at(r.rho, j))
+            } else {
+                0.0
+            };
+            let fpair = -q.imass * q.jmass * (fi + fj + fvisc) * q.wfd;
+            acc.central(j, &q.del, fpair);
+            acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
+        });
+        PairTally::default()
+    }
+}

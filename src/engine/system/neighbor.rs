@@ -1,0 +1,503 @@
+//! Neighbor lists: cell binning with a skin, half lists (each pair once, newton on) and full
+//! lists, per-type-pair cutoffs, special-bond exclusion, `neigh_modify exclude`, and the
+//! rebuild decision of LAMMPS's `Neighbor::decide()` (every / delay / check / once).
+
+use crate::engine::system::atoms::{Atoms, V3};
+use crate::engine::system::domain::Domain;
+use rayon::prelude::*;
+
+/// Special level stored in the two top bits of a neighbor index (LAMMPS SBBITS).
+pub const SBBITS: u32 = 30;
+pub const NEIGHMASK: u32 = (1 << SBBITS) - 1;
+
+#[inline]
+pub fn sbmask(j: u32) -> usize {
+    (j >> SBBITS) as usize
+}
+
+/// Compressed list: neighbors of owned atom i are `neigh[offsets[i]..offsets[i+1]]`.
+#[derive(Debug, Clone, Default)]
+pub struct NeighList {
+    pub full: bool,
+    /// Types whose atoms this (skip) list leaves out entirely (empty: none).
+    pub skip_type: Vec<bool>,
+    pub offsets: Vec<usize>,
+    pub neigh: Vec<u32>,
+    /// Number of atoms (owned + ghost) the list was built over: every neighbor index is below it.
+    pub nall: usize,
+}
+
+impl NeighList {
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.neigh[self.offsets[i]..self.offsets[i + 1]]
+    }
+    pub fn inum(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+    pub fn total(&self) -> usize {
+        self.neigh.len()
+    }
+    /// Keep only pairs whose type pair passes `keep` (hybrid sub-lists, LAMMPS skip lists).
+    /// The predicates are asked once per type (pair) and read from a table per pair.
+    pub fn filtered(
+        &self,
+        typ: &[usize],
+        keep: &dyn Fn(usize, usize) -> bool,
+        keep_i: &dyn Fn(usize) -> bool,
+    ) -> NeighList {
+        let nt = typ[..self.nall.min(typ.len())]
+            .iter()
+            .copied()
+            .max()
+            .unwrap_or(0)
+            + 1;
+        let mut pair_ok = vec![false; nt * nt];
+        for a in 0..nt {
+            for b in 0..nt {
+                pair_ok[a * nt + b] = keep(a, b);
+            }
+        }
+        let i_ok: Vec<bool> = (0..nt).map(keep_i).collect();
+        let mut out = NeighList {
+            full: self.full,
+            nall: self.nall,
+            skip_type: Vec::new(),
+            offsets: Vec::with_capacity(self.offsets.len()),
+            neigh: Vec::with_capacity(self.neigh.len()),
+        };
+        out.offsets.push(0);
+        for i in 0..self.inum() {
+            let ti = typ[i];
+            if i_ok[ti] {
+                let row = &pair_ok[ti * nt..(ti + 1) * nt];
+                out.neigh.extend(
+                    self.of(i)
+                        .iter()
+                        .filter(|&&j| row[typ[(j & NEIGHMASK) as usize]]),
+                );
+            }
+            out.offsets.push(out.neigh.len());
+        }
+        out.neigh.shrink_to_fit();
+        out
+    }
+}
+
+/// The lists a pair style may use, built together.
+#[derive(Debug, Clone, Default)]
+pub struct Lists {
+    pub half: NeighList,
+    pub full: Option<NeighList>,
+    /// Incremented at every build (hybrid caches its sub-lists by it).
+    pub build_id: u64,
+}
+
+impl Lists {
+    /// The list a pair style works on: the full list when it asks for one (and one was
+    /// built), the half list otherwise.
+    pub fn get(&self, full: bool) -> &NeighList {
+        if full {
+            self.full.as_ref().unwrap_or(&self.half)
+        } else {
+            &self.half
+        }
+    }
+}
+
+/// State of the neighbor machinery across steps of a run.
+#[derive(Debug, Clone, Default)]
+pub struct Neighbor {
+    /// Positions at the last build (owned atoms).
+    pub xhold: Vec<V3>,
+    pub ago: u64,
+    pub nbuild_run: u64,
+    pub ndanger_run: u64,
+    pub last_build: u64,
+    /// (cut_ij + skin)² by type pair, 1-based.
+    pub cutneighsq: Vec<Vec<f64>>,
+    pub cutneighmax: f64,
+    pub cutghost: f64,
+    pub want_full: bool,
+    pub lists: Lists,
+    /// Bond list from the last build: (i, j, type) with j the closest image.
+    pub bondlist: Vec<(usize, usize, i32)>,
+}
+
+/// What decides which pairs enter the lists.
+pub struct BuildParams<'a> {
+    pub cutneighsq: &'a [Vec<f64>],
+    pub cutneighmax: f64,
+    pub want_full: bool,
+    pub special_lj: [f64; 4],
+    pub special_coul: [f64; 4],
+    pub exclude_types: &'a [(usize, usize)],
+    pub exclude_groups: &'a [(u32, u32)],
+    pub exclude_mol_intra: &'a [u32],
+    pub exclude_mol_inter: &'a [u32],
+    pub binsize_user: f64,
+}
+
+/// Atoms sorted by bin (a counting sort): bin b holds `order[start[b]..start[b + 1]]`, in
+/// increasing atom index as LAMMPS's bin lists are; positions and types are copied into the
+/// same order so a stencil sweep reads contiguous memory.
+struct Bins {
+    inv: V3,
+    n: [usize; 3],
+    start: Vec<u32>,
+    order: Vec<u32>,
+    xs: Vec<V3>,
+    ts: Vec<u32>,
+    cell: Vec<[usize; 3]>,
+}
+
+/// Bins as LAMMPS's NBinStandard lays them out: `nbin = int(prd / binsize)` bins over the box,
+/// each prd/nbin wide, extended by whole bins for ghosts (coord2bin), so that pair ownership in
+/// the half list (same bin: the later owned atom or the ghost "above"; otherwise the upper half
+/// of the stencil) is the same as in a 1-rank LAMMPS run.
+fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
+    let nall = atoms.nall();
+    let prd = domain.prd();
+    let mut nb = [1i64; 3];
+    let mut inv = [0.0; 3];
+    for d in 0..3 {
+        if dim2 && d == 2 {
+            continue;
+        }
+        // LAMMPS: nbin = static_cast<int>(bbox * binsizeinv)
+        nb[d] = ((prd[d] * (1.0 / binsize)) as i64).clamp(1, 1 << 20);
+        inv[d] = 1.0 / (prd[d] / nb[d] as f64);
+    }
+    let (lo, hi) = (domain.boxlo, domain.boxhi);
+    let coord = |x: &V3| -> [i64; 3] {
+        let mut c = [0i64; 3];
+        for d in 0..3 {
+            if dim2 && d == 2 {
+                continue;
+            }
+            c[d] = if x[d] >= hi[d] {
+                ((x[d] - hi[d]) * inv[d]) as i64 + nb[d]
+            } else if x[d] >= lo[d] {
+                (((x[d] - lo[d]) * inv[d]) as i64).min(nb[d] - 1)
+            } else {
+                ((x[d] - lo[d]) * inv[d]) as i64 - 1
+            };
+        }
+        c
+    };
+    let coords: Vec<[i64; 3]> = atoms.x.iter().map(coord).collect();
+    let mut cmin = [0i64; 3];
+    let mut cmax = [0i64; 3];
+    for c in &coords {
+        for d in 0..3 {
+            cmin[d] = cmin[d].min(c[d]);
+            cmax[d] = cmax[d].max(c[d]);
+        }
+    }
+    let mut n = [1usize; 3];
+    for d in 0..3 {
+        n[d] = ((cmax[d] - cmin[d] + 1) as usize).min(1 << 12);
+    }
+    let nbins = n[0] * n[1] * n[2];
+    let mut cell = vec![[0usize; 3]; nall];
+    let mut bin_of = vec![0u32; nall];
+    let mut start = vec![0u32; nbins + 1];
+    for i in 0..nall {
+        let mut c = [0usize; 3];
+        for d in 0..3 {
+            c[d] = ((coords[i][d] - cmin[d]).max(0) as usize).min(n[d] - 1);
+        }
+        cell[i] = c;
+        let b = (c[2] * n[1] + c[1]) * n[0] + c[0];
+        bin_of[i] = b as u32;
+        start[b + 1] += 1;
+    }
+    for b in 0..nbins {
+        start[b + 1] += start[b];
+    }
+    // stable placement in increasing index: each bin lists its atoms in index order
+    let mut fill = start.clone();
+    let mut order = vec![0u32; nall];
+    for (i, &b) in bin_of.iter().enumerate() {
+        let k = &mut fill[b as usize];
+        order[*k as usize] = i as u32;
+        *k += 1;
+    }
+    let xs = order.iter().map(|&i| atoms.x[i as usize]).collect();
+    let ts = order
+        .iter()
+        .map(|&i| atoms.typ[i as usize] as u32)
+        .collect();
+    Bins {
+        inv,
+        n,
+        start,
+        order,
+        xs,
+        ts,
+        cell,
+    }
+}
+
+/// Build the half (and optionally full) list over owned atoms with ghosts present.
+pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Option<NeighList>) {
+    let nlocal = atoms.nlocal;
+    let dim2 = domain.dimension == 2;
+    let binsize = if p.binsize_user > 0.0 {
+        p.binsize_user
+    } else {
+        (0.5 * p.cutneighmax).max(1e-300)
+    };
+    let bins = bin_atoms(atoms, domain, binsize, dim2);
+    let reach: [isize; 3] = [
+        (p.cutneighmax * bins.inv[0]).ceil() as isize,
+        (p.cutneighmax * bins.inv[1]).ceil() as isize,
+        if dim2 {
+            0
+        } else {
+            (p.cutneighmax * bins.inv[2]).ceil() as isize
+        },
+    ];
+    let prd = domain.prd();
+    let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
+    let any_special = atoms.style.molecular;
+
+    // (cut + skin)² by type pair, flat, with excluded type pairs as −1 (never accepted)
+    let nt = p.cutneighsq.len();
+    let mut cutsq_flat = vec![0.0; nt * nt];
+    for a in 0..nt {
+        for b in 0..nt {
+            let excl = p
+                .exclude_types
+                .iter()
+                .any(|&(u, v)| (a == u && b == v) || (a == v && b == u));
+            cutsq_flat[a * nt + b] = if excl { -1.0 } else { p.cutneighsq[a][b] };
+        }
+    }
+    let has_excl = !p.exclude_groups.is_empty()
+        || !p.exclude_mol_intra.is_empty()
+        || !p.exclude_mol_inter.is_empty();
+
+    // candidate test shared by half and full lists (i's position and cutoff row given);
+    // returns the stored index or None
+    let accept = |i: usize, xi: &V3, row: &[f64], j: usize, k: usize| -> Option<u32> {
+        // the type first: an excluded type pair (wall-wall) never needs j's position
+        let cut = row[bins.ts[k] as usize];
+        if cut < 0.0 {
+            return None;
+        }
+        let xj = bins.xs[k];
+        let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if rsq > cut {
+            return None;
+        }
+        if has_excl && excluded(atoms, p, i, j) {
+            return None;
+        }
+        let mut level = 0u32;
+        if any_special && !atoms.special[i].is_empty() {
+            let tj_tag = atoms.tag[j];
+            let ns = atoms.nspecial[i];
+            if let Some(pos) = atoms.special[i].iter().position(|&t| t == tj_tag) {
+                let lv = if pos < ns[0] {
+                    1
+                } else if pos < ns[1] {
+                    2
+                } else {
+                    3
+                };
+                // a far periodic image is not the bonded partner
+                let far = (0..3).any(|k| periodic[k] && d[k].abs() > 0.5 * prd[k]);
+                if !far {
+                    if p.special_lj[lv] == 0.0 && p.special_coul[lv] == 0.0 {
+                        return None;
+                    }
+                    if !(p.special_lj[lv] == 1.0 && p.special_coul[lv] == 1.0) {
+                        level = lv as u32;
+                    }
+                }
+            }
+        }
+        Some(j as u32 | (level << SBBITS))
+    };
+
+    // LAMMPS half/bin/newton: in i's own bin, owned j after i or a ghost "above" i;
+    // otherwise only bins in the upper half of the stencil
+    let same_bin_keep = |i: usize, j: usize| -> bool {
+        if j < nlocal {
+            j > i
+        } else {
+            let (xi, xj) = (atoms.x[i], atoms.x[j]);
+            xj[2] > xi[2]
+                || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
+        }
+    };
+    let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {
+        let c = bins.cell[i];
+        let xi = atoms.x[i];
+        let ti = atoms.typ[i];
+        let row = &cutsq_flat[ti * nt..(ti + 1) * nt];
+        for dz in -reach[2]..=reach[2] {
+            let z = c[2] as isize + dz;
+            if z < 0 || z >= bins.n[2] as isize {
+                continue;
+            }
+            for dy in -reach[1]..=reach[1] {
+                let y = c[1] as isize + dy;
+                if y < 0 || y >= bins.n[1] as isize {
+                    continue;
+                }
+                for dx in -reach[0]..=reach[0] {
+                    let x = c[0] as isize + dx;
+                    if x < 0 || x >= bins.n[0] as isize {
+                        continue;
+                    }
+                    let upper = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
+                    let same = dz == 0 && dy == 0 && dx == 0;
+                    if !full && !upper && !same {
+                        continue;
+                    }
+                    let b = ((z as usize) * bins.n[1] + y as usize) * bins.n[0] + x as usize;
+                    let (s0, s1) = (bins.start[b] as usize, bins.start[b + 1] as usize);
+                    for (k, &j) in bins.order[s0..s1].iter().enumerate() {
+                        let ju = j as usize;
+                        if ju != i && (full || !same || same_bin_keep(i, ju)) {
+                            if let Some(e) = accept(i, &xi, row, ju, s0 + k) {
+                                out.push(e);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    };
+
+    let make = |full: bool| -> NeighList {
+        let chunk = 512;
+        let parts: Vec<(Vec<usize>, Vec<u32>)> = (0..nlocal.div_ceil(chunk))
+            .into_par_iter()
+            .map(|c| {
+                let (a, b) = (c * chunk, ((c + 1) * chunk).min(nlocal));
+                let mut counts = Vec::with_capacity(b - a);
+                let mut v = Vec::new();
+                for i in a..b {
+                    let before = v.len();
+                    per_atom(i, full, &mut v);
+                    counts.push(v.len() - before);
+                }
+                (counts, v)
+            })
+            .collect();
+        let mut list = NeighList {
+            full,
+            nall: atoms.nall(),
+            skip_type: Vec::new(),
+            offsets: Vec::with_capacity(nlocal + 1),
+            neigh: Vec::new(),
+        };
+        list.offsets.push(0);
+        let total: usize = parts.iter().map(|p| p.1.len()).sum();
+        list.neigh.reserve(total);
+        for (counts, v) in parts {
+            for c in counts {
+                let last = *list.offsets.last().unwrap_or(&0);
+                list.offsets.push(last + c);
+            }
+            list.neigh.extend_from_slice(&v);
+        }
+        list
+    };
+
+    if p.want_full {
+        // LAMMPS builds the half list from the full one (halffull/newton) when a full list
+        // exists: owned j with j > i, or a ghost j "above" i (z, then y, then x). Pair
+        // ownership then differs from the binned half list, which matters for the setup vest.
+        let full = make(true);
+        let half = half_from_full(atoms, &full);
+        (half, Some(full))
+    } else {
+        (make(false), None)
+    }
+}
+
+/// The half list LAMMPS derives from a full list (npair_halffull_newton), in the full list's order.
+fn half_from_full(atoms: &Atoms, full: &NeighList) -> NeighList {
+    let nlocal = atoms.nlocal;
+    let mut out = NeighList {
+        full: false,
+        nall: full.nall,
+        skip_type: Vec::new(),
+        offsets: Vec::with_capacity(full.offsets.len()),
+        neigh: Vec::with_capacity(full.neigh.len() / 2 + 1),
+    };
+    out.offsets.push(0);
+    for i in 0..full.inum() {
+        let xi = atoms.x[i];
+        for &jw in full.of(i) {
+            let j = (jw & NEIGHMASK) as usize;
+            let keep = if j < nlocal {
+                j > i
+            } else {
+                let xj = atoms.x[j];
+                xj[2] > xi[2]
+                    || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
+            };
+            if keep {
+                out.neigh.push(jw);
+            }
+        }
+        out.offsets.push(out.neigh.len());
+    }
+    out
+}
+
+/// Group and molecule exclusions (type exclusions are folded into the cutoff table).
+fn excluded(atoms: &Atoms, p: &BuildParams, i: usize, j: usize) -> bool {
+    let (mi, mj) = (atoms.mask[i], atoms.mask[j]);
+    for &(a, b) in p.exclude_groups {
+        if (mi & a != 0 && mj & b != 0) || (mi & b != 0 && mj & a != 0) {
+            return true;
+        }
+    }
+    for &g in p.exclude_mol_intra {
+        if mi & g != 0 && mj & g != 0 && atoms.molecule[i] == atoms.molecule[j] {
+            return true;
+        }
+    }
+    for &g in p.exclude_mol_inter {
+        if mi & g != 0 && mj & g != 0 && atoms.molecule[i] != atoms.molecule[j] {
+            return true;
+        }
+    }
+    false
+}
+
+/// Whether any owned atom moved more than half the skin since the last build.
+pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64, nthreads: usize) -> bool {
+    let trigger = 0.25 * skin * skin;
+    if xhold.len() != atoms.nlocal {
+        return true;
+    }
+    // in blocks: each block's largest displacement is a branch-free (vectorized) max, and the
+    // scan stops after the first block with a far mover; large systems split over threads
+    let far = |x: &[V3], h: &[V3]| {
+        x.chunks(512).zip(h.chunks(512)).any(|(xb, hb)| {
+            let mut m = 0.0f64;
+            for (x, h) in xb.iter().zip(hb) {
+                let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
+                let dsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                m = if dsq > m { dsq } else { m };
+            }
+            m > trigger
+        })
+    };
+    let x = &atoms.x[..atoms.nlocal];
+    if nthreads <= 1 || x.len() < 65_536 {
+        return far(x, xhold);
+    }
+    let c = x.len().div_ceil(nthreads);
+    x.par_chunks(c)
+        .zip(xhold.par_chunks(c))
+        .any(|(xb, hb)| far(xb, hb))
+}
