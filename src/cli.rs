@@ -26,6 +26,8 @@ pub struct LmpArgs {
     pub skiprun: bool,
     pub help: bool,
     pub allow_shell: bool,
+    /// `-sf/-suffix NAME`: the accelerator suffix (dmp: `opt`).
+    pub suffix: Option<String>,
 }
 
 pub const LMP_USAGE: &str = "\
@@ -39,6 +41,9 @@ Options (as lmp):
   -echo/-e none|screen|log|both   echo input lines (default log)
   -nocite/-nc              accepted and ignored (dmp prints no citations)
   -skiprun/-sr             run and minimize do nothing
+  -sf/-suffix opt          fast engine: styles with an opt loop run it (gather over full
+                           neighbor lists, SIMD; the same bits on any thread count)
+  -pk/-package NAME ...    accepted (no package options apply to dmp)
   -help/-h                 this text
   --allow-shell            let the deck run the shell command
 Subcommands: run, check, styles, compare, upgrade, analyze, study (dmp help <subcommand>)";
@@ -92,6 +97,21 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
                 a.echo = Some(v);
                 i += 2;
             }
+            "-sf" | "-suffix" => {
+                a.suffix = Some(need(i, s)?);
+                i += 2;
+            }
+            "-pk" | "-package" => {
+                // `-pk style args...`: the args run up to the next option
+                let style = need(i, s)?;
+                if style == "gpu" {
+                    return Err("-pk gpu: this dmp build has no GPU engine; -sf opt is dmp's fast CPU engine".into());
+                }
+                i += 2;
+                while i < args.len() && !args[i].starts_with('-') {
+                    i += 1;
+                }
+            }
             "-nocite" | "-nc" => {
                 a.nocite = true;
                 i += 1;
@@ -121,6 +141,8 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
                     "-echo",
                     "-nocite",
                     "-skiprun",
+                    "-sf",
+                    "-pk",
                     "-help",
                     "--allow-shell",
                 ];
@@ -131,10 +153,6 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
                     s,
                     "-partition"
                         | "-p"
-                        | "-package"
-                        | "-pk"
-                        | "-suffix"
-                        | "-sf"
                         | "-kokkos"
                         | "-k"
                         | "-restart2data"
@@ -183,6 +201,15 @@ pub fn run_lmp(a: &LmpArgs) -> i32 {
     }
     let has_screen = out.screen.is_some();
     let mut it = Interpreter::new(crate::engine::new_engine(), out);
+    if let Some(sf) = &a.suffix {
+        if let Err(e) = it
+            .engine()
+            .command_line_switch("suffix", std::slice::from_ref(sf))
+        {
+            eprintln!("ERROR: -sf {sf}: {e}");
+            return 1;
+        }
+    }
     for (n, v) in &a.vars {
         it.set_command_line_var(n, v.clone());
     }

@@ -181,6 +181,11 @@ pub struct Sim {
     pub force_reneighbor: bool,
     /// Inside `run` (between setup and the end of the last step).
     pub in_run: bool,
+    /// `suffix`/`-sf`: the accelerator suffix ("opt") and whether it is on (`suffix off`).
+    pub suffix: Option<String>,
+    pub suffix_on: bool,
+    /// The loop report already printed for this pair style (printed once per style).
+    pub loops_reported: Vec<String>,
 }
 
 impl Default for Sim {
@@ -254,6 +259,9 @@ impl Sim {
             next_sort: 0,
             force_reneighbor: false,
             in_run: false,
+            suffix: None,
+            suffix_on: false,
+            loops_reported: Vec::new(),
         }
     }
 
@@ -490,7 +498,17 @@ impl Engine for NativeEngine {
         r.map(|_| true)
     }
     fn clear(&mut self) {
+        // as in LAMMPS, the command-line suffix survives `clear`
+        let (suffix, on) = (self.sim.suffix.take(), self.sim.suffix_on);
         self.sim = Sim::new();
+        self.sim.suffix = suffix;
+        self.sim.suffix_on = on;
+    }
+    fn command_line_switch(&mut self, name: &str, args: &[String]) -> CmdResult {
+        match name {
+            "suffix" => setup::settings::set_suffix(&mut self.sim, args),
+            _ => Err(CmdError::new(format!("unknown command-line switch {name}"))),
+        }
     }
     fn env(&mut self) -> &mut dyn EvalEnv {
         &mut self.sim

@@ -206,6 +206,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     if !sim.fixes.iter().flatten().any(|f| f.time_integrate()) {
         sim.print("WARNING: No fixes with time integration, atoms won't move\n");
     }
+    report_loops(sim);
     if sim.pair.is_some() {
         let pname = sim
             .pair
@@ -425,21 +426,27 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
     sim.timer.stamp(Stage::Modify);
     sim.eng_vdwl = 0.0;
     sim.virial = [0.0; 6];
+    let mut pair_virial = None;
     if let Some(mut p) = sim.pair.take() {
         let env = PairEnv {
             dimension: sim.domain.dimension,
             special_lj: sim.special_lj,
             ntimestep: sim.ntimestep,
             nthreads: sim.nthreads,
+            virial,
         };
         let t = p.compute(&mut sim.atoms, &sim.neighbor.lists, &env);
         sim.pair = Some(p);
         sim.eng_vdwl = t.evdwl;
+        pair_virial = t.virial;
     }
     if virial {
         sim.virial_step = Some(sim.ntimestep);
     }
-    if let (Some(_), true) = (&sim.pair, virial) {
+    if let (Some(w), true) = (pair_virial, virial) {
+        // an opt (gather) loop tallied the virial per pair: its ghosts hold no force
+        sim.virial = w;
+    } else if let (Some(_), true) = (&sim.pair, virial) {
         let a = &sim.atoms;
         let (x, f) = (&a.x[..], &a.f[..]);
         let add = |mut v: [f64; 6], i: usize| {
@@ -483,6 +490,29 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
     Ok(())
 }
 
+/// Under `-sf opt`, say once per pair style which loop each style runs (LAMMPS prints the
+/// accelerated style names in its neighbor-list info; dmp names the loop).
+fn report_loops(sim: &mut Sim) {
+    let Some(p) = sim.pair.as_ref() else {
+        return;
+    };
+    if !p.runs_opt() && !crate::engine::setup::settings::opt_on(sim) {
+        return;
+    }
+    let lines = p.loops();
+    if lines != sim.loops_reported {
+        let mut s = String::from("dmp -sf opt: pair loops:\n");
+        for l in &lines {
+            s.push_str(&format!("  {l}\n"));
+        }
+        s.push_str(
+            "  bonds, fixes and computes: exact loops (per atom or per bond; the same bits on any thread count)\n",
+        );
+        sim.print(&s);
+        sim.loops_reported = lines;
+    }
+}
+
 /// Verlet::setup.
 pub fn setup(sim: &mut Sim) -> CmdResult {
     sim.timer.start();
@@ -497,6 +527,11 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     hook_all(sim, hook::POST_NEIGHBOR, |f, s| f.post_neighbor(s))?;
     force_clear(sim);
     hook_all(sim, hook::SETUP_PRE_FORCE, |f, s| f.setup_pre_force(s))?;
+    if sim.pair.as_ref().is_some_and(|p| p.runs_opt()) {
+        // LAMMPS's ghosts keep their old vest in the first force evaluation of a run (the
+        // exact engine matches that); the gather engine refreshes them
+        comm::forward_vest(&mut sim.atoms);
+    }
     sim.virial_every_step = sim.fixes.iter().flatten().any(|f| f.evaluates_variables());
     compute_forces(sim, true)?;
     hook_all(sim, hook::SETUP, |f, s| f.setup(s))?;

@@ -34,6 +34,13 @@ pub trait Engine {
     fn styles(&self) -> Vec<StyleDoc> {
         Vec::new()
     }
+    /// A command-line switch that configures the engine before the deck (`-sf opt`).
+    fn command_line_switch(&mut self, name: &str, args: &[String]) -> CmdResult {
+        let _ = args;
+        Err(crate::api::CmdError::new(format!(
+            "this engine does not take -{name}"
+        )))
+    }
     /// Called once when the input ends (flush dumps, close files).
     fn finish(&mut self, out: &mut Output) {
         let _ = out;

@@ -432,9 +432,59 @@ fn cmd_package(sim: &mut Sim, _: &[String], _: &mut CommandCtx) -> CmdResult {
     cmd_accept_parallel(sim, "package");
     Ok(())
 }
-fn cmd_suffix(sim: &mut Sim, _: &[String], _: &mut CommandCtx) -> CmdResult {
-    cmd_accept_parallel(sim, "suffix");
+fn cmd_suffix(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
+    set_suffix(sim, args)
+}
+
+/// `suffix off|on|opt|...` and `-sf opt` (LAMMPS's suffix convention): styles created while a
+/// suffix is on run their accelerated variant when they have one, the base style otherwise.
+/// dmp has one accelerated variant, `opt` (the gather engine); other LAMMPS suffixes are
+/// accepted and run the base styles, as LAMMPS does for a style without that variant.
+pub fn set_suffix(sim: &mut Sim, args: &[String]) -> CmdResult {
+    let Some(w) = args.first() else {
+        return Err(illegal("suffix", "expected off, on or a suffix name"));
+    };
+    if args.len() > 1 && w != "hybrid" {
+        return Err(CmdError::at("Illegal suffix command", args[1].as_str()));
+    }
+    match w.as_str() {
+        "off" => sim.suffix_on = false,
+        "on" => {
+            if sim.suffix.is_none() {
+                return Err(CmdError::new("May only enable suffixes after defining one"));
+            }
+            sim.suffix_on = true;
+        }
+        "opt" => {
+            sim.suffix = Some("opt".into());
+            sim.suffix_on = true;
+        }
+        "gpu" => {
+            return Err(
+                CmdError::at("suffix gpu: this dmp build has no GPU engine", w.as_str()).hint(
+                    "use -sf opt (the CPU gather engine that the GPU engine is built to match)",
+                ),
+            );
+        }
+        "omp" | "intel" | "kk" | "hybrid" => {
+            sim.suffix = Some(w.clone());
+            sim.suffix_on = true;
+            sim.note_once(
+                "suffix",
+                &format!("suffix {w}: dmp has no '{w}' styles; the styles run their base (exact) loops; -sf opt is dmp's fast engine"),
+            );
+        }
+        _ => {
+            return Err(CmdError::at(format!("Unknown suffix {w}"), w.as_str())
+                .hint("dmp knows 'opt' (and accepts omp, intel, kk as base styles)"));
+        }
+    }
     Ok(())
+}
+
+/// Whether styles created now run their opt loops.
+pub fn opt_on(sim: &Sim) -> bool {
+    sim.suffix_on && sim.suffix.as_deref() == Some("opt")
 }
 
 fn cmd_pair_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
@@ -453,6 +503,9 @@ fn cmd_pair_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
     }
     let mut p = pair::create(&args[0])?;
     p.settings(&args[1..], sim.atoms.ntypes)?;
+    if opt_on(sim) {
+        p.set_opt(true);
+    }
     sim.pair = Some(p);
     Ok(())
 }

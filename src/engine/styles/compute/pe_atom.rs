@@ -75,6 +75,7 @@ pub fn energies(sim: &mut Sim, pair: bool, bond: bool, who: &str) -> CmdResult<V
             special_lj: sim.special_lj,
             ntimestep: sim.ntimestep,
             nthreads: sim.nthreads,
+            virial: false,
         };
         if let Some(mut p) = sim.pair.take() {
             p.energy_atom(&sim.atoms, &sim.neighbor.lists, &env, &mut eatom);

@@ -11,12 +11,30 @@ pub struct PairEnv {
     pub special_lj: [f64; 4],
     pub ntimestep: u64,
     pub nthreads: usize,
+    /// The virial is tallied on this step (opt styles then return it per pair).
+    pub virial: bool,
 }
 
 /// Energy tallied by one compute.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PairTally {
     pub evdwl: f64,
+    /// The pair virial, tallied per pair by an opt (gather) loop; `None`: the caller derives
+    /// it from Σ x·f over owned and ghost atoms (exact loops, LAMMPS's fdotr).
+    pub virial: Option<[f64; 6]>,
+}
+
+impl PairTally {
+    /// Sum of two sub-styles' tallies (hybrid).
+    pub fn add(&mut self, o: PairTally) {
+        self.evdwl += o.evdwl;
+        if let Some(w) = o.virial {
+            let v = self.virial.get_or_insert([0.0; 6]);
+            for k in 0..6 {
+                v[k] += w[k];
+            }
+        }
+    }
 }
 
 pub trait PairStyle: Send {
@@ -37,7 +55,25 @@ pub trait PairStyle: Send {
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64>;
     /// Whether coefficients for (i, j) were set explicitly (i <= j).
     fn is_set(&self, i: usize, j: usize) -> bool;
-    /// A full neighbor list instead of a half one (sph/rhosum).
+    /// Run the opt loop (`-sf opt`, a gather over a full list) when `on`; returns whether the
+    /// style now runs it. Styles without an opt version keep the exact loop (the default).
+    fn set_opt(&mut self, on: bool) -> bool {
+        let _ = on;
+        false
+    }
+    /// Whether the style (or a hybrid's sub-style) runs an opt loop now.
+    fn runs_opt(&self) -> bool {
+        false
+    }
+    /// The style adds no force (rhosum, zero): it may run its exact loop under opt.
+    fn force_free(&self) -> bool {
+        false
+    }
+    /// "name: loop" lines for the log (which loop each style runs).
+    fn loops(&self) -> Vec<String> {
+        vec![format!("{}: exact", self.name())]
+    }
+    /// A full neighbor list instead of a half one (sph/rhosum, and every opt loop).
     fn full_list(&self) -> bool {
         false
     }

@@ -55,18 +55,16 @@ impl Hybrid {
                     s.skip_type = involved.iter().map(|&b| !b).collect();
                     s
                 };
-                let sub = if self.styles[k].full_list() {
-                    Lists {
-                        half: NeighList::default(),
-                        full: lists.full.as_ref().map(filter),
-                        build_id: lists.build_id,
-                    }
-                } else {
-                    Lists {
-                        half: filter(&lists.half),
-                        full: None,
-                        build_id: lists.build_id,
-                    }
+                // the half list always (exact loops, per-atom energies); the full one for styles
+                // that ask for it (sph/rhosum, every opt loop)
+                let sub = Lists {
+                    half: filter(&lists.half),
+                    full: if self.styles[k].full_list() {
+                        lists.full.as_ref().map(filter)
+                    } else {
+                        None
+                    },
+                    build_id: lists.build_id,
                 };
                 self.sublists.push(sub);
             }
@@ -214,6 +212,28 @@ impl PairStyle for Hybrid {
     fn full_list(&self) -> bool {
         self.styles.iter().any(|s| s.full_list())
     }
+    /// Opt only when every sub-style that adds forces has an opt loop: the opt loops tally
+    /// their virial per pair, which cannot be mixed with an exact loop's Σ x·f.
+    fn set_opt(&mut self, on: bool) -> bool {
+        let all = on
+            && self
+                .styles
+                .iter_mut()
+                .all(|s| s.set_opt(true) || s.force_free());
+        if !all {
+            for s in self.styles.iter_mut() {
+                s.set_opt(false);
+            }
+        }
+        self.cache_id = u64::MAX;
+        all
+    }
+    fn runs_opt(&self) -> bool {
+        self.styles.iter().any(|s| s.runs_opt())
+    }
+    fn loops(&self) -> Vec<String> {
+        self.styles.iter().flat_map(|s| s.loops()).collect()
+    }
     fn scratch_bytes(&self) -> usize {
         let list = |l: &NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 8;
         let subs: usize = self
@@ -228,7 +248,7 @@ impl PairStyle for Hybrid {
         let mut tally = PairTally::default();
         for (k, st) in self.styles.iter_mut().enumerate() {
             let t = st.compute(atoms, &self.sublists[k], env);
-            tally.evdwl += t.evdwl;
+            tally.add(t);
         }
         tally
     }

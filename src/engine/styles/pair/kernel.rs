@@ -1,21 +1,24 @@
 //! SPH kernels exactly as LAMMPS evaluates them (same constants, same operation order).
 //! Lucy: only wfd = (1/r)·dW/dr is used; the missing r is folded into x_ij.
 
+use super::real::Real;
+
 /// Lucy kernel derivative over r, for r² < h².
 #[inline(always)]
 pub fn lucy_wfd(h: f64, rsq: f64, dim3: bool) -> f64 {
     lucy_wfd_ih(h, 1.0 / h, rsq, dim3)
 }
 
-/// `lucy_wfd` with 1/h given (bit-identical: the division is the same, done once per type pair).
+/// `lucy_wfd` with 1/h given (bit-identical: the division is the same, done once per type
+/// pair). Generic over the lane type: one pair (`f64`) or four (`f64x4`), same bits per lane.
 #[inline(always)]
-pub fn lucy_wfd_ih(h: f64, ih: f64, rsq: f64, dim3: bool) -> f64 {
+pub fn lucy_wfd_ih<T: Real>(h: T, ih: T, rsq: T, dim3: bool) -> T {
     let ihsq = ih * ih;
     let w = h - rsq.sqrt();
     if dim3 {
-        -25.066903536973515383e0 * w * w * ihsq * ihsq * ihsq * ih
+        T::splat(-25.066903536973515383e0) * w * w * ihsq * ihsq * ihsq * ih
     } else {
-        -19.098593171027440292e0 * w * w * ihsq * ihsq * ihsq
+        T::splat(-19.098593171027440292e0) * w * w * ihsq * ihsq * ihsq
     }
 }
 

@@ -2,8 +2,10 @@
 
 pub mod accum;
 pub mod api;
+pub mod gather;
 pub mod hybrid;
 pub mod kernel;
+pub mod real;
 pub mod soft;
 pub mod sph_coeffs;
 pub mod sph_heatconduction;

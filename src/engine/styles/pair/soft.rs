@@ -5,10 +5,11 @@
 
 use super::accum::pair_loop;
 use super::api::{PairEnv, PairStyle, PairTally};
+use super::gather::{self, RowOut};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::parse_f64;
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{sbmask, Lists, NEIGHMASK};
+use crate::engine::system::neighbor::{sbmask, Lists, NeighList, NEIGHMASK};
 use std::f64::consts::PI;
 
 #[derive(Default)]
@@ -19,6 +20,22 @@ pub struct Soft {
     pub cut: Vec<Vec<f64>>,
     pub cutsq: Vec<Vec<f64>>,
     pub set: Vec<Vec<bool>>,
+    /// `-sf opt`: the gather loop
+    pub opt: bool,
+}
+
+/// One pair (LAMMPS PairSoft::compute, its operations in its order): fpair (the force on i
+/// is del·fpair) and the pair energy, for r² < rc².
+#[inline(always)]
+pub fn soft_pair(rsq: f64, cut: f64, prefactor: f64, factor_lj: f64) -> (f64, f64) {
+    let rr = rsq.sqrt();
+    let arg = PI * rr / cut;
+    let fpair = if rr > 0.0 {
+        factor_lj * prefactor * arg.sin() * PI / cut / rr
+    } else {
+        0.0
+    };
+    (fpair, factor_lj * prefactor * (1.0 + arg.cos()))
 }
 
 impl Soft {
@@ -118,7 +135,15 @@ impl PairStyle for Soft {
         let (a, b) = (i.min(j), i.max(j));
         a >= 1 && b <= self.n && self.set[a][b]
     }
+    gather::opt_methods!("opt (gather, scalar: libm sin/cos per pair)");
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
+        if let (true, Some(full)) = (self.opt, lists.full.as_ref()) {
+            return if env.virial {
+                self.gather::<true>(atoms, full, env)
+            } else {
+                self.gather::<false>(atoms, full, env)
+            };
+        }
         let (pre, cut, cutsq) = (&self.prefactor, &self.cut, &self.cutsq);
         let special_lj = env.special_lj;
         let evdwl = pair_loop(atoms, &lists.half, env.nthreads, |i, jw, r, acc| {
@@ -131,20 +156,17 @@ impl PairStyle for Soft {
             if rsq >= cutsq[it][jt] {
                 return;
             }
-            let rr = rsq.sqrt();
-            let arg = PI * rr / cut[it][jt];
-            let fpair = if rr > 0.0 {
-                factor_lj * pre[it][jt] * arg.sin() * PI / cut[it][jt] / rr
-            } else {
-                0.0
-            };
+            let (fpair, e) = soft_pair(rsq, cut[it][jt], pre[it][jt], factor_lj);
             for d in 0..3 {
                 acc.ai.f[d] += del[d] * fpair;
                 acc.f[j][d] -= del[d] * fpair;
             }
-            acc.evdwl += factor_lj * pre[it][jt] * (1.0 + arg.cos());
+            acc.evdwl += e;
         });
-        PairTally { evdwl }
+        PairTally {
+            evdwl,
+            virial: None,
+        }
     }
     fn energy_atom(&mut self, atoms: &Atoms, lists: &Lists, env: &PairEnv, eatom: &mut [f64]) {
         // the pairs, cutoff test and energy of `compute` (PairSoft::compute + ev_tally)
@@ -179,6 +201,60 @@ impl PairStyle for Soft {
                 .map(|i| format!("{} {}", i, g(self.prefactor[i][i])))
                 .collect(),
         )
+    }
+}
+
+impl Soft {
+    /// The opt loop: each owned atom gathers its full list (scalar: sin and cos are libm's,
+    /// as in the exact loop, so each pair has the exact loop's bits); half of each pair's
+    /// energy and virial from each side.
+    fn gather<const V: bool>(
+        &self,
+        atoms: &mut Atoms,
+        list: &NeighList,
+        env: &PairEnv,
+    ) -> PairTally {
+        let (pre, cut, cutsq) = (&self.prefactor, &self.cut, &self.cutsq);
+        let special_lj = env.special_lj;
+        let Atoms {
+            x,
+            typ,
+            f,
+            drho,
+            desph,
+            ..
+        } = atoms;
+        let (x, typ) = (&*x, &*typ);
+        gather::rows(f, drho, desph, list, |i, js, _| {
+            let (xi, it) = (x[i], typ[i]);
+            let mut o = RowOut::default();
+            for &jw in js {
+                let j = (jw & NEIGHMASK) as usize;
+                let xj = x[j];
+                let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                let jt = typ[j];
+                if rsq >= cutsq[it][jt] {
+                    continue;
+                }
+                let (fpair, e) = soft_pair(rsq, cut[it][jt], pre[it][jt], special_lj[sbmask(jw)]);
+                let fv = [del[0] * fpair, del[1] * fpair, del[2] * fpair];
+                for d in 0..3 {
+                    o.f[d] += fv[d];
+                }
+                o.evdwl += 0.5 * e;
+                if V {
+                    let w = &mut o.virial;
+                    w[0] += 0.5 * (del[0] * fv[0]);
+                    w[1] += 0.5 * (del[1] * fv[1]);
+                    w[2] += 0.5 * (del[2] * fv[2]);
+                    w[3] += 0.5 * (del[1] * fv[0]);
+                    w[4] += 0.5 * (del[2] * fv[0]);
+                    w[5] += 0.5 * (del[2] * fv[1]);
+                }
+            }
+            o
+        })
     }
 }
 

@@ -3,6 +3,8 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
+use super::gather::{self, Pack, RowAcc};
+use super::real::{f64x4, Real};
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
@@ -13,6 +15,18 @@ pub struct SphHeatConduction {
     pub t: PairTable,
     /// 2 mi mj / (mi + mj) by type pair (flat, as `PairTable::pp`), refreshed per compute
     mfac: Vec<f64>,
+    /// `-sf opt`: the gather loop
+    pub opt: bool,
+    pack: Pack,
+}
+
+/// One pair (LAMMPS PairSPHHeatConduction::compute, its operations in its order): i's esph
+/// change; j's is its negative. `mfac` = 2 m_i m_j / (m_i + m_j), `kappa` the diffusivity.
+#[inline(always)]
+pub fn heat_pair<T: Real>(mfac: T, (rhoi, rhoj): (T, T), kappa: T, (ei, ej): (T, T), wfd: T) -> T {
+    let mut de = mfac;
+    de = de * ((rhoi + rhoj) / (rhoi * rhoj));
+    de * (kappa * (ei - ej) * wfd)
 }
 
 impl SphHeatConduction {
@@ -31,10 +45,13 @@ impl SphHeatConduction {
                 let Some(q) = row.pair::<D3>(j, r) else {
                     continue;
                 };
-                let rhoj = at(r.rho, j);
-                let mut de = at(mrow, q.jt);
-                de *= (rhoi + rhoj) / (rhoi * rhoj);
-                de *= q.pp.coef * (ei - at(r.esph, j)) * q.wfd;
+                let de = heat_pair(
+                    at(mrow, q.jt),
+                    (rhoi, at(r.rho, j)),
+                    q.pp.coef,
+                    (ei, at(r.esph, j)),
+                    q.wfd,
+                );
                 dei += de;
                 acc.sub_desph(j, de);
             }
@@ -72,6 +89,7 @@ impl PairStyle for SphHeatConduction {
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
     }
+    gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         // 2 mi mj / (mi + mj) by type pair: the first factor LAMMPS computes per pair, with
@@ -90,11 +108,48 @@ impl PairStyle for SphHeatConduction {
                 self.mfac[it * stride + jt] = 2.0 * mi * mj / (mi + mj);
             }
         }
+        if self.opt && list.full {
+            return gather::gather_dispatch!(self, atoms, list, env);
+        }
         if env.dimension == 3 {
             self.rows::<true>(atoms, list, env.nthreads);
         } else {
             self.rows::<false>(atoms, list, env.nthreads);
         }
         PairTally::default()
+    }
+}
+
+impl SphHeatConduction {
+    /// The opt loop: each owned atom gathers its full list, four neighbours at a time (no
+    /// forces, so no virial: `V` is unused).
+    fn gather<const D3: bool, const V: bool>(
+        &mut self,
+        atoms: &mut Atoms,
+        list: &NeighList,
+    ) -> PairTally {
+        self.t.check_types(atoms);
+        let esph = &atoms.esph;
+        self.pack.fill(atoms, |k| esph[k]);
+        let (pack, t, mfac) = (&self.pack, &self.t, &self.mfac);
+        let stride = t.n + 1;
+        let uniform = gather::uniform_rows(t);
+        let Atoms { f, drho, desph, .. } = atoms;
+        let mut tally = gather::rows(f, drho, desph, list, |i, js, buf| {
+            let pa = pack.pk[i];
+            let s = f64x4::splat;
+            let it = pack.typ[i] as usize;
+            let (rhoi, ei) = (s(pa.a[3]), s(pa.b[3]));
+            let mrow = &mfac[it * stride..(it + 1) * stride];
+            let mut acc = RowAcc::default();
+            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
+                let m = gather::of4(mrow, &q.jt);
+                let de = heat_pair(m, (rhoi, q.rho), q.coef, (ei, q.term), q.wfd);
+                acc.desph += de;
+            });
+            acc.finish()
+        });
+        tally.virial = V.then_some([0.0; 6]);
+        tally
     }
 }

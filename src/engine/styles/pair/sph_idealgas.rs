@@ -7,10 +7,13 @@
 
 use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
+use super::gather::{self, Pack, RowAcc};
+use super::real::f64x4;
 use super::sph_coeffs::{args_exact, PairTable, SphPair};
+use super::sph_taitwater::monaghan_pair;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{Lists, NEIGHMASK};
+use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
 
 #[derive(Default)]
 pub struct SphIdealGas {
@@ -18,6 +21,9 @@ pub struct SphIdealGas {
     pub symmetric: bool,
     p: Vec<f64>,
     c: Vec<f64>,
+    /// `-sf opt`: the gather loop (when the viscosity table is symmetric; see `compute`)
+    pub opt: bool,
+    pack: Pack,
 }
 
 impl PairStyle for SphIdealGas {
@@ -57,8 +63,9 @@ impl PairStyle for SphIdealGas {
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
     }
+    gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = lists.get(self.full_list());
+        let list = &lists.half;
         let dim3 = env.dimension == 3;
         let n = atoms.nall();
         self.p.clear();
@@ -68,23 +75,108 @@ impl PairStyle for SphIdealGas {
             self.p.push(0.4 * atoms.esph[i] / m / atoms.rho[i]);
             self.c.push((0.4 * atoms.esph[i] / m).sqrt());
         }
+        if self.opt {
+            if let Some(full) = lists.full.as_ref() {
+                if self.viscosity_symmetric() {
+                    return gather::gather_dispatch!(self, atoms, full, env);
+                }
+                // LAMMPS's one-sided viscosity depends on which atom of a pair owns it: the
+                // exact half-list loop, with its own Σ x·f so that it sums with opt styles
+                // (one thread: the same bits on any thread count, as every opt loop)
+                let f0 = atoms.f.clone();
+                self.exact(atoms, list, 1, dim3);
+                let mut w = [0.0; 6];
+                for k in 0..atoms.nall() {
+                    let (x, f) = (atoms.x[k], atoms.f[k]);
+                    let df = [f[0] - f0[k][0], f[1] - f0[k][1], f[2] - f0[k][2]];
+                    w[0] += x[0] * df[0];
+                    w[1] += x[1] * df[1];
+                    w[2] += x[2] * df[2];
+                    w[3] += x[1] * df[0];
+                    w[4] += x[2] * df[0];
+                    w[5] += x[2] * df[1];
+                }
+                return PairTally {
+                    evdwl: 0.0,
+                    virial: Some(w),
+                };
+            }
+        }
+        self.exact(atoms, list, env.nthreads, dim3);
+        PairTally::default()
+    }
+}
+
+impl SphIdealGas {
+    /// Whether viscosity[i][j] == viscosity[j][i] for every type pair (then no pair depends
+    /// on its owner and the gather loop gives LAMMPS's physics).
+    fn viscosity_symmetric(&self) -> bool {
+        let n = self.t.n;
+        (1..=n).all(|i| (1..=n).all(|j| self.t.coef[i][j].to_bits() == self.t.coef[j][i].to_bits()))
+    }
+    /// The exact loop over the half list, LAMMPS's order.
+    fn exact(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize, dim3: bool) {
         let (p, c, t) = (&self.p, &self.c, &self.t);
-        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
+        pair_loop(atoms, list, nthreads, |i, jw, r, acc| {
             let j = (jw & NEIGHMASK) as usize;
             let Some(q) = SphPair::new(i, j, r, t, dim3) else {
                 return;
             };
-            let (_, dvdr) = q.vel(i, j, r);
-            let fvisc = if dvdr < 0.0 {
-                let mu = q.h * dvdr / (q.rsq + 0.01 * q.h * q.h);
-                -q.coef * (at(c, i) + at(c, j)) * mu / (at(r.rho, i) + at(r.rho, j))
-            } else {
-                0.0
-            };
-            let fpair = -q.imass * q.jmass * (at(p, i) + at(p, j) + fvisc) * q.wfd;
+            let (dv, _) = q.vel(i, j, r);
+            let (fpair, dvdr) = monaghan_pair(
+                q.del,
+                dv,
+                (q.rsq, q.wfd, q.h, q.coef),
+                (at(r.rho, i), at(r.rho, j)),
+                (at(p, i), at(p, j)),
+                (at(c, i), at(c, j)),
+                (q.imass, q.jmass),
+            );
             acc.central(j, &q.del, fpair);
             acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });
-        PairTally::default()
+    }
+    /// The opt loop: each owned atom gathers its full list, four neighbours at a time.
+    fn gather<const D3: bool, const V: bool>(
+        &mut self,
+        atoms: &mut Atoms,
+        list: &NeighList,
+    ) -> PairTally {
+        self.t.check_types(atoms);
+        let p = &self.p;
+        self.pack.fill(atoms, |k| p[k]);
+        let (pack, t, c) = (&self.pack, &self.t, &self.c);
+        let uniform = gather::uniform_rows(t);
+        let Atoms { f, drho, desph, .. } = atoms;
+        gather::rows(f, drho, desph, list, |i, js, buf| {
+            let pa = pack.pk[i];
+            let s = f64x4::splat;
+            let it = pack.typ[i] as usize;
+            let (rhoi, pi, imass, ci) = (s(pa.a[3]), s(pa.b[3]), s(pack.mass[i]), s(c[i]));
+            let vi = [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])];
+            let mut acc = RowAcc::default();
+            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
+                let dv = [vi[0] - q.v[0], vi[1] - q.v[1], vi[2] - q.v[2]];
+                let (fpair, dvdr) = monaghan_pair(
+                    q.d,
+                    dv,
+                    (q.rsq, q.wfd, q.cut, q.coef),
+                    (rhoi, q.rho),
+                    (pi, q.term),
+                    (ci, gather::of4(c, &q.j)),
+                    (imass, q.mass),
+                );
+                let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
+                for k in 0..3 {
+                    acc.f[k] += fv[k];
+                }
+                acc.drho += q.mass * dvdr * q.wfd;
+                acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
+                if V {
+                    acc.virial(&q.d, &fv);
+                }
+            });
+            acc.finish()
+        })
     }
 }

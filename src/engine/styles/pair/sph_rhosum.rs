@@ -51,6 +51,9 @@ impl PairStyle for SphRhoSum {
     fn full_list(&self) -> bool {
         true
     }
+    fn force_free(&self) -> bool {
+        true
+    }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         if self.nstep == 0 || env.ntimestep % self.nstep != 0 {

@@ -3,6 +3,8 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
+use super::gather::{self, Pack, RowAcc};
+use super::real::{f64x4, Real};
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
@@ -13,6 +15,36 @@ pub struct SphTaitwater {
     pub t: PairTable,
     pub tait: TaitTypes,
     pub p: Vec<f64>,
+    /// `-sf opt`: the gather loop
+    pub opt: bool,
+    pack: Pack,
+}
+
+/// One pair of the Monaghan-viscosity SPH styles (LAMMPS PairSPHTaitwater::compute and
+/// PairSPHIdealGas::compute, their operations in their order): d = x_i − x_j,
+/// dv = vest_i − vest_j, p = the per-atom pressure term, c = sound speeds, h = the pair's
+/// cutoff, alpha its viscosity. Returns fpair (the force on i is d·fpair) and dv·d; i's density
+/// change is m_j (dv·d) wfd and both atoms' energy change is −½ fpair (dv·d).
+#[inline(always)]
+pub fn monaghan_pair<T: Real>(
+    d: [T; 3],
+    dv: [T; 3],
+    (rsq, wfd, h, alpha): (T, T, T, T),
+    (rhoi, rhoj): (T, T),
+    (pi, pj): (T, T),
+    (ci, cj): (T, T),
+    (imass, jmass): (T, T),
+) -> (T, T) {
+    let dvdr = d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2];
+    let fvisc = dvdr.if_neg(
+        || {
+            let mu = h * dvdr / (rsq + T::splat(0.01) * h * h);
+            -alpha * (ci + cj) * mu / (rhoi + rhoj)
+        },
+        T::splat(0.0),
+    );
+    let fpair = -imass * jmass * (pi + pj + fvisc) * wfd;
+    (fpair, dvdr)
 }
 
 impl PairStyle for SphTaitwater {
@@ -46,9 +78,13 @@ impl PairStyle for SphTaitwater {
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
     }
+    gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
+        if self.opt && list.full {
+            return gather::gather_dispatch!(self, atoms, list, env);
+        }
         // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
         if env.dimension == 3 {
             self.forces::<true>(atoms, list, env.nthreads);
@@ -83,16 +119,17 @@ impl SphTaitwater {
                 };
                 let (d, wfd, h) = (q.d, q.wfd, q.pp.cut);
                 let vj = at(r.vest, j);
-                let (v0, v1, v2) = (vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]);
-                let dvdr = d[0] * v0 + d[1] * v1 + d[2] * v2;
+                let dv = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                 let jmass = at(r.mass, q.jt);
-                let fvisc = if dvdr < 0.0 {
-                    let mu = h * dvdr / (q.rsq + 0.01 * h * h);
-                    -q.pp.coef * (ci + at(&tait.soundspeed, q.jt)) * mu / (rhoi + at(r.rho, j))
-                } else {
-                    0.0
-                };
-                let fpair = -imass * jmass * (pi + at(p, j) + fvisc) * wfd;
+                let (fpair, dvdr) = monaghan_pair(
+                    d,
+                    dv,
+                    (q.rsq, wfd, h, q.pp.coef),
+                    (rhoi, at(r.rho, j)),
+                    (pi, at(p, j)),
+                    (ci, at(&tait.soundspeed, q.jt)),
+                    (imass, jmass),
+                );
                 let f = [d[0] * fpair, d[1] * fpair, d[2] * fpair];
                 for k in 0..3 {
                     ai.f[k] += f[k];
@@ -104,5 +141,52 @@ impl SphTaitwater {
             }
             acc.ai = ai;
         });
+    }
+}
+
+impl SphTaitwater {
+    /// The opt loop: each owned atom gathers its full list, four neighbours at a time.
+    fn gather<const D3: bool, const V: bool>(
+        &mut self,
+        atoms: &mut Atoms,
+        list: &NeighList,
+    ) -> PairTally {
+        self.t.check_types(atoms);
+        let p = &self.p;
+        self.pack.fill(atoms, |k| p[k]);
+        let (pack, t, c) = (&self.pack, &self.t, &self.tait.soundspeed);
+        let uniform = gather::uniform_rows(t);
+        let Atoms { f, drho, desph, .. } = atoms;
+        gather::rows(f, drho, desph, list, |i, js, buf| {
+            let pa = pack.pk[i];
+            let s = f64x4::splat;
+            let it = pack.typ[i] as usize;
+            let (rhoi, pi, imass, ci) = (s(pa.a[3]), s(pa.b[3]), s(pack.mass[i]), s(c[it]));
+            let vi = [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])];
+            let mut acc = RowAcc::default();
+            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
+                let dv = [vi[0] - q.v[0], vi[1] - q.v[1], vi[2] - q.v[2]];
+                let cj = gather::of4(c, &q.jt);
+                let (fpair, dvdr) = monaghan_pair(
+                    q.d,
+                    dv,
+                    (q.rsq, q.wfd, q.cut, q.coef),
+                    (rhoi, q.rho),
+                    (pi, q.term),
+                    (ci, cj),
+                    (imass, q.mass),
+                );
+                let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
+                for k in 0..3 {
+                    acc.f[k] += fv[k];
+                }
+                acc.drho += q.mass * dvdr * q.wfd;
+                acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
+                if V {
+                    acc.virial(&q.d, &fv);
+                }
+            });
+            acc.finish()
+        })
     }
 }

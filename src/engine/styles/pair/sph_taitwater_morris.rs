@@ -3,6 +3,8 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
+use super::gather::{self, Pack, RowAcc};
+use super::real::{f64x4, Real};
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
@@ -13,6 +15,36 @@ pub struct SphTaitwaterMorris {
     pub t: PairTable,
     pub tait: TaitTypes,
     pub p: Vec<f64>,
+    /// `-sf opt`: the gather loop
+    pub opt: bool,
+    pack: Pack,
+}
+
+/// One pair (LAMMPS PairSPHTaitwaterMorris::compute, its operations in its order), with
+/// d = x_i − x_j, dv = vest_i − vest_j, p = P/ρ²: the force on i, dv·d, and the energy
+/// change de (added to both atoms). i's density change is m_j (dv·d) wfd.
+#[inline(always)]
+pub fn morris_pair<T: Real>(
+    d: [T; 3],
+    dv: [T; 3],
+    wfd: T,
+    coef: T,
+    (rhoi, rhoj): (T, T),
+    (pi, pj): (T, T),
+    (imass, jmass): (T, T),
+) -> ([T; 3], T, T) {
+    let dvdr = d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2];
+    let mut fvisc = T::splat(2.0) * coef / (rhoi * rhoj);
+    fvisc = fvisc * (imass * jmass * wfd);
+    let fpair = -imass * jmass * (pi + pj) * wfd;
+    let de =
+        T::splat(-0.5) * (fpair * dvdr + fvisc * (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]));
+    let f = [
+        d[0] * fpair + dv[0] * fvisc,
+        d[1] * fpair + dv[1] * fvisc,
+        d[2] * fpair + dv[2] * fvisc,
+    ];
+    (f, dvdr, de)
 }
 
 impl PairStyle for SphTaitwaterMorris {
@@ -46,9 +78,13 @@ impl PairStyle for SphTaitwaterMorris {
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
     }
+    gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
+        if self.opt && list.full {
+            return gather::gather_dispatch!(self, atoms, list, env);
+        }
         // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
         if env.dimension == 3 {
             self.forces::<true>(atoms, list, env.nthreads);
@@ -78,18 +114,17 @@ impl SphTaitwaterMorris {
                 };
                 let (d, wfd) = (q.d, q.wfd);
                 let vj = at(r.vest, j);
-                let (v0, v1, v2) = (vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]);
-                let dvdr = d[0] * v0 + d[1] * v1 + d[2] * v2;
+                let dv = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                 let jmass = at(r.mass, q.jt);
-                let mut fvisc = 2.0 * q.pp.coef / (rhoi * at(r.rho, j));
-                fvisc *= imass * jmass * wfd;
-                let fpair = -imass * jmass * (pi + at(p, j)) * wfd;
-                let de = -0.5 * (fpair * dvdr + fvisc * (v0 * v0 + v1 * v1 + v2 * v2));
-                let f = [
-                    d[0] * fpair + v0 * fvisc,
-                    d[1] * fpair + v1 * fvisc,
-                    d[2] * fpair + v2 * fvisc,
-                ];
+                let (f, dvdr, de) = morris_pair(
+                    d,
+                    dv,
+                    wfd,
+                    q.pp.coef,
+                    (rhoi, at(r.rho, j)),
+                    (pi, at(p, j)),
+                    (imass, jmass),
+                );
                 for k in 0..3 {
                     ai.f[k] += f[k];
                 }
@@ -99,5 +134,50 @@ impl SphTaitwaterMorris {
             }
             acc.ai = ai;
         });
+    }
+}
+
+impl SphTaitwaterMorris {
+    /// The opt loop: each owned atom gathers its full list, four neighbours at a time.
+    fn gather<const D3: bool, const V: bool>(
+        &mut self,
+        atoms: &mut Atoms,
+        list: &NeighList,
+    ) -> PairTally {
+        self.t.check_types(atoms);
+        let p = &self.p;
+        self.pack.fill(atoms, |k| p[k]);
+        let (pack, t) = (&self.pack, &self.t);
+        let uniform = gather::uniform_rows(t);
+        let Atoms { f, drho, desph, .. } = atoms;
+        gather::rows(f, drho, desph, list, |i, js, buf| {
+            let pa = pack.pk[i];
+            let s = f64x4::splat;
+            let (rhoi, pi, imass) = (s(pa.a[3]), s(pa.b[3]), s(pack.mass[i]));
+            let vi = [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])];
+            let mut acc = RowAcc::default();
+            let it = pack.typ[i] as usize;
+            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
+                let dv = [vi[0] - q.v[0], vi[1] - q.v[1], vi[2] - q.v[2]];
+                let (fv, dvdr, de) = morris_pair(
+                    q.d,
+                    dv,
+                    q.wfd,
+                    q.coef,
+                    (rhoi, q.rho),
+                    (pi, q.term),
+                    (imass, q.mass),
+                );
+                for k in 0..3 {
+                    acc.f[k] += fv[k];
+                }
+                acc.drho += q.mass * dvdr * q.wfd;
+                acc.desph += de;
+                if V {
+                    acc.virial(&q.d, &fv);
+                }
+            });
+            acc.finish()
+        })
     }
 }

@@ -67,6 +67,9 @@ impl PairStyle for Zero {
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
     }
+    fn force_free(&self) -> bool {
+        true
+    }
     fn compute(&mut self, _atoms: &mut Atoms, _lists: &Lists, _env: &PairEnv) -> PairTally {
         PairTally::default()
     }

@@ -1,0 +1,410 @@
+//! The opt loop strategy (`-sf opt`): a gather over a full neighbor list. Each owned atom sums
+//! its own neighbours' contributions, in its list's order, four neighbours at a time
+//! (`f64x4` lanes); nothing is scattered to j. So
+//! - the result of an atom depends only on its own row: the same bits on any thread count
+//!   (rows are cut into fixed chunks; energy and virial partial sums are added chunk by chunk
+//!   in chunk order), and a GPU thread per atom computes the same sums;
+//! - ghost atoms receive no pair force (their owner's row has the pair), so there is nothing
+//!   to communicate back for pair terms; the virial is tallied per pair, ½ d⊗F from each side.
+//!
+//! The per-pair formulas are the styles' own (`sph_*::*_pair`), evaluated lane-wise: every
+//! pair term has the bits of the exact engine's; only the summation order differs.
+
+use super::api::PairTally;
+use super::real::{f64x4, hsum, lanes};
+use super::sph_coeffs::{PairParam, PairTable};
+use crate::engine::system::atoms::{Atoms, V3};
+use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
+use rayon::prelude::*;
+
+/// The `PairStyle` methods of a style with an `opt: bool` field and a gather loop.
+macro_rules! opt_methods {
+    () => {
+        $crate::engine::styles::pair::gather::opt_methods!("opt (gather, f64x4)");
+    };
+    ($label:literal) => {
+        fn set_opt(&mut self, on: bool) -> bool {
+            self.opt = on;
+            on
+        }
+        fn full_list(&self) -> bool {
+            self.opt
+        }
+        fn runs_opt(&self) -> bool {
+            self.opt
+        }
+        fn loops(&self) -> Vec<String> {
+            vec![format!(
+                "{}: {}",
+                self.name(),
+                if self.opt { $label } else { "exact" }
+            )]
+        }
+    };
+}
+pub(crate) use opt_methods;
+
+/// Dispatch a style's gather loop on (dimension, virial) as const generics.
+macro_rules! gather_dispatch {
+    ($self:ident, $atoms:ident, $list:ident, $env:ident) => {
+        match ($env.dimension == 3, $env.virial) {
+            (true, true) => $self.gather::<true, true>($atoms, $list),
+            (true, false) => $self.gather::<true, false>($atoms, $list),
+            (false, true) => $self.gather::<false, true>($atoms, $list),
+            (false, false) => $self.gather::<false, false>($atoms, $list),
+        }
+    };
+}
+pub(crate) use gather_dispatch;
+
+/// Rows per work item: fixed, so partial sums never depend on the thread count.
+const CHUNK: usize = 64;
+
+/// What one atom's row adds to that atom.
+#[derive(Default, Clone, Copy)]
+pub struct RowOut {
+    pub f: V3,
+    pub drho: f64,
+    pub desph: f64,
+    /// The row's share of the energy (½ of each pair's).
+    pub evdwl: f64,
+    /// The row's share of the virial (½ d⊗F of each pair), when asked for.
+    pub virial: [f64; 6],
+}
+
+/// Per-atom values a Lucy-kernel row reads of a neighbour, packed in one cache line:
+/// `a` = position and density, `b` = velocity estimate and the style's per-atom term
+/// (P/ρ² for the Tait styles, esph for heat conduction).
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(64))]
+pub struct Packed {
+    pub a: [f64; 4],
+    pub b: [f64; 4],
+}
+
+/// Packed neighbour data, per-atom mass and type, rebuilt each compute (owned + ghosts).
+#[derive(Default)]
+pub struct Pack {
+    pub pk: Vec<Packed>,
+    pub mass: Vec<f64>,
+    pub typ: Vec<u32>,
+}
+
+impl Pack {
+    /// Fill from the atoms with `term(k)` as each atom's fourth `b` value.
+    pub fn fill(&mut self, atoms: &Atoms, term: impl Fn(usize) -> f64 + Sync) {
+        let n = atoms.nall();
+        self.pk.resize(n, Packed::default());
+        self.mass.resize(n, 0.0);
+        self.typ.resize(n, 0);
+        let (x, v, rho, typ, mass) = (&atoms.x, &atoms.vest, &atoms.rho, &atoms.typ, &atoms.mass);
+        let fill = |base: usize, pk: &mut [Packed], m: &mut [f64], t: &mut [u32]| {
+            for k in 0..pk.len() {
+                let i = base + k;
+                let (xi, vi) = (x[i], v[i]);
+                pk[k] = Packed {
+                    a: [xi[0], xi[1], xi[2], rho[i]],
+                    b: [vi[0], vi[1], vi[2], term(i)],
+                };
+                m[k] = mass[typ[i]];
+                t[k] = typ[i] as u32;
+            }
+        };
+        const C: usize = 4096;
+        self.pk
+            .par_chunks_mut(C)
+            .zip(self.mass.par_chunks_mut(C))
+            .zip(self.typ.par_chunks_mut(C))
+            .enumerate()
+            .for_each(|(c, ((pk, m), t))| fill(c * C, pk, m, t));
+    }
+    pub fn bytes(&self) -> usize {
+        self.pk.capacity() * 64 + self.mass.capacity() * 8 + self.typ.capacity() * 4
+    }
+}
+
+/// Four neighbours of one atom inside their cutoffs, as lanes.
+pub struct Quad {
+    pub j: [usize; 4],
+    pub jt: [usize; 4],
+    /// i − j
+    pub d: [f64x4; 3],
+    pub rsq: f64x4,
+    /// The Lucy kernel gradient, 0 in padding lanes (which zeroes every SPH term of the lane).
+    pub wfd: f64x4,
+    pub cut: f64x4,
+    pub coef: f64x4,
+    /// neighbour density, velocity estimate, packed term and mass
+    pub rho: f64x4,
+    pub v: [f64x4; 3],
+    pub term: f64x4,
+    pub mass: f64x4,
+    /// 1.0 in real lanes, 0.0 in padding lanes
+    pub live: f64x4,
+}
+
+/// Per-type-pair parameters by lane: one splat when the row's parameters do not depend on
+/// j's type (a single type, or `pair_coeff * *`), four lookups otherwise.
+#[inline(always)]
+fn params(row: &[PairParam], uniform: Option<PairParam>, jt: [usize; 4]) -> [f64x4; 3] {
+    match uniform {
+        Some(p) => [
+            f64x4::splat(p.cut),
+            f64x4::splat(p.ih),
+            f64x4::splat(p.coef),
+        ],
+        None => {
+            let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
+            [
+                lanes(q[0].cut, q[1].cut, q[2].cut, q[3].cut),
+                lanes(q[0].ih, q[1].ih, q[2].ih, q[3].ih),
+                lanes(q[0].coef, q[1].coef, q[2].coef, q[3].coef),
+            ]
+        }
+    }
+}
+
+/// A row's parameters are uniform when every type's entry is the same.
+pub fn uniform_rows(t: &PairTable) -> Vec<Option<PairParam>> {
+    (0..=t.n)
+        .map(|it| {
+            let row = t.row(it);
+            let first = row.get(1).copied()?;
+            let same = row[1..].iter().all(|p| {
+                p.cut.to_bits() == first.cut.to_bits()
+                    && p.cutsq.to_bits() == first.cutsq.to_bits()
+                    && p.ih.to_bits() == first.ih.to_bits()
+                    && p.coef.to_bits() == first.coef.to_bits()
+            });
+            same.then_some(first)
+        })
+        .collect()
+}
+
+/// Visit i's neighbours inside their cutoff in list order, four at a time: `visit(quad)`.
+/// `buf` is scratch for the neighbours that pass the cutoff test.
+#[inline(always)]
+pub fn lucy_quads<const D3: bool>(
+    i: usize,
+    js: &[u32],
+    pack: &Pack,
+    t: &PairTable,
+    uniform: Option<PairParam>,
+    buf: &mut Vec<u32>,
+    mut visit: impl FnMut(&Quad),
+) {
+    let pk = &pack.pk;
+    let it = pack.typ[i] as usize;
+    let row = t.row(it);
+    let xi = pk[i].a;
+    // pass 1: the neighbours inside the cutoff (the list has the skin shell too), kept in
+    // list order; branch-free (the test result is a store offset, not a jump)
+    buf.clear();
+    buf.resize(js.len() + 1, 0);
+    let mut n = 0;
+    for &jw in js {
+        let j = jw & NEIGHMASK;
+        let xj = pk[j as usize].a;
+        let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let cutsq = match uniform {
+            Some(p) => p.cutsq,
+            None => row[pack.typ[j as usize] as usize].cutsq,
+        };
+        buf[n] = j;
+        n += usize::from(rsq < cutsq);
+    }
+    buf.truncate(n);
+    let xi4 = [
+        f64x4::splat(xi[0]),
+        f64x4::splat(xi[1]),
+        f64x4::splat(xi[2]),
+    ];
+    for c in buf.chunks(4) {
+        let n = c.len();
+        let jj = |k: usize| c[k.min(n - 1)] as usize;
+        let j = [jj(0), jj(1), jj(2), jj(3)];
+        let [a0, a1, a2, rho] = f64x4::transpose([
+            f64x4::from(pk[j[0]].a),
+            f64x4::from(pk[j[1]].a),
+            f64x4::from(pk[j[2]].a),
+            f64x4::from(pk[j[3]].a),
+        ]);
+        let [v0, v1, v2, term] = f64x4::transpose([
+            f64x4::from(pk[j[0]].b),
+            f64x4::from(pk[j[1]].b),
+            f64x4::from(pk[j[2]].b),
+            f64x4::from(pk[j[3]].b),
+        ]);
+        let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let jt = [
+            pack.typ[j[0]] as usize,
+            pack.typ[j[1]] as usize,
+            pack.typ[j[2]] as usize,
+            pack.typ[j[3]] as usize,
+        ];
+        let [cut, ih, coef] = params(row, uniform, jt);
+        let live = if n == 4 {
+            f64x4::splat(1.0)
+        } else {
+            lanes(
+                1.0,
+                if n > 1 { 1.0 } else { 0.0 },
+                if n > 2 { 1.0 } else { 0.0 },
+                0.0,
+            )
+        };
+        let wfd = super::kernel::lucy_wfd_ih(cut, ih, rsq, D3) * live;
+        let mass = lanes(
+            pack.mass[j[0]],
+            pack.mass[j[1]],
+            pack.mass[j[2]],
+            pack.mass[j[3]],
+        );
+        visit(&Quad {
+            j,
+            jt,
+            d,
+            rsq,
+            wfd,
+            cut,
+            coef,
+            rho,
+            v: [v0, v1, v2],
+            term,
+            mass,
+            live,
+        });
+    }
+}
+
+/// `v[j]` of the quad's four neighbours, as lanes.
+#[inline(always)]
+pub fn of4(v: &[f64], j: &[usize; 4]) -> f64x4 {
+    lanes(v[j[0]], v[j[1]], v[j[2]], v[j[3]])
+}
+
+/// Lane accumulators of one row.
+#[derive(Clone, Copy)]
+pub struct RowAcc {
+    pub f: [f64x4; 3],
+    pub drho: f64x4,
+    pub desph: f64x4,
+    pub evdwl: f64x4,
+    pub w: [f64x4; 6],
+}
+
+impl Default for RowAcc {
+    fn default() -> Self {
+        let z = f64x4::splat(0.0);
+        RowAcc {
+            f: [z; 3],
+            drho: z,
+            desph: z,
+            evdwl: z,
+            w: [z; 6],
+        }
+    }
+}
+
+impl RowAcc {
+    /// ½ d⊗F of the lanes' pairs (each pair is visited from both of its atoms).
+    #[inline(always)]
+    pub fn virial(&mut self, d: &[f64x4; 3], f: &[f64x4; 3]) {
+        let h = f64x4::splat(0.5);
+        self.w[0] += h * (d[0] * f[0]);
+        self.w[1] += h * (d[1] * f[1]);
+        self.w[2] += h * (d[2] * f[2]);
+        self.w[3] += h * (d[1] * f[0]);
+        self.w[4] += h * (d[2] * f[0]);
+        self.w[5] += h * (d[2] * f[1]);
+    }
+    pub fn finish(&self) -> RowOut {
+        RowOut {
+            f: [hsum(self.f[0]), hsum(self.f[1]), hsum(self.f[2])],
+            drho: hsum(self.drho),
+            desph: hsum(self.desph),
+            evdwl: hsum(self.evdwl),
+            virial: [
+                hsum(self.w[0]),
+                hsum(self.w[1]),
+                hsum(self.w[2]),
+                hsum(self.w[3]),
+                hsum(self.w[4]),
+                hsum(self.w[5]),
+            ],
+        }
+    }
+}
+
+/// Run `row(i, neighbours, scratch)` for every owned atom of `list` and add its result to
+/// f[i], drho[i], desph[i]. Returns the energy and virial, summed chunk by chunk in order.
+pub fn rows<K>(
+    f: &mut [V3],
+    drho: &mut [f64],
+    desph: &mut [f64],
+    list: &NeighList,
+    row: K,
+) -> PairTally
+where
+    K: Fn(usize, &[u32], &mut Vec<u32>) -> RowOut + Sync,
+{
+    let n = list.inum();
+    assert!(f.len() >= n && drho.len() >= n && desph.len() >= n);
+    let parts: Vec<(f64, [f64; 6])> = f[..n]
+        .par_chunks_mut(CHUNK)
+        .zip(drho[..n].par_chunks_mut(CHUNK))
+        .zip(desph[..n].par_chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(c, ((f, dr), de))| {
+            let mut buf = Vec::with_capacity(128);
+            let mut e = 0.0;
+            let mut w = [0.0; 6];
+            for k in 0..f.len() {
+                let i = c * CHUNK + k;
+                let o = row(i, list.of(i), &mut buf);
+                for d in 0..3 {
+                    f[k][d] += o.f[d];
+                }
+                dr[k] += o.drho;
+                de[k] += o.desph;
+                e += o.evdwl;
+                for m in 0..6 {
+                    w[m] += o.virial[m];
+                }
+            }
+            (e, w)
+        })
+        .collect();
+    let mut t = PairTally::default();
+    let mut w = [0.0; 6];
+    for (e, pw) in parts {
+        t.evdwl += e;
+        for m in 0..6 {
+            w[m] += pw[m];
+        }
+    }
+    t.virial = Some(w);
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn transpose_is_a_transpose() {
+        let m = [
+            f64x4::from([0.0, 1.0, 2.0, 3.0]),
+            f64x4::from([10.0, 11.0, 12.0, 13.0]),
+            f64x4::from([20.0, 21.0, 22.0, 23.0]),
+            f64x4::from([30.0, 31.0, 32.0, 33.0]),
+        ];
+        let t = f64x4::transpose(m);
+        for r in 0..4 {
+            for c in 0..4 {
+                assert_eq!(t[r].to_array()[c], m[c].to_array()[r]);
+            }
+        }
+    }
+}

@@ -1,0 +1,268 @@
+//! The fast engine (`-sf opt`) against the exact one, on every equivalence deck:
+//! - thermo within 1e-9 relative (no absolute floor) of the exact run after its <= 200 steps;
+//! - a 1-thread and a 2-thread opt run give byte-identical logs (timings aside), dumps and
+//!   written files;
+//! - the log says which loop each pair style ran.
+//!
+//! Decks whose first run starts with velocities set since the last run on a periodic box
+//! (`SETUP_VEST`) meet LAMMPS's setup quirk: a 1-rank LAMMPS run (and the exact engine) uses
+//! the ghosts' old `vest` in the first force evaluation, the gather engine refreshes them.
+//! For those the comparison runs the deck with a `run 0` in front (which removes the quirk
+//! from the trajectory, as the README says for multi-rank LAMMPS), skips that `run 0`'s own
+//! thermo block, and skips the setup row of every later run: each run's setup sets vest = v
+//! again, and the pressure printed at that row comes from those setup forces (measured:
+//! 6e-7 relative on lsm_dissolve, whose runs follow each other with vest != v), while every
+//! other row agrees to 1e-14.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const DECKS: &[&str] = &[
+    "cavity.in",
+    "dambreak3d.in",
+    "heat2d.in",
+    "heat3d.in",
+    "lsm_block.in",
+    "lsm_dissolve.in",
+    "membrane.in",
+    "paddle.in",
+    "pe_atom.in",
+    "random_atom.in",
+    "random_fix.in",
+    "shock2d.in",
+    "shock2d_twotype.in",
+    "sphlj.in",
+    "taitbox_dtreset.in",
+    "virial_schedule.in",
+];
+const SETUP_VEST: &[&str] = &["cavity.in", "lsm_block.in", "lsm_dissolve.in"];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Run `deck_text` in a fresh folder with `threads` threads and extra arguments.
+fn run(label: &str, deck: &str, deck_text: &str, threads: usize, extra: &[&str]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dmp-opt-{}-{label}-{deck}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::write(dir.join(deck), deck_text).expect("write deck");
+    let out = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .current_dir(&dir)
+        .args([
+            "-in",
+            deck,
+            "-log",
+            "log.lammps",
+            "-screen",
+            "none",
+            "-var",
+            "lib",
+        ])
+        .arg(root().join("decks/fragments"))
+        .args(extra)
+        .env("RAYON_NUM_THREADS", threads.to_string())
+        .output()
+        .expect("start dmp");
+    assert!(
+        out.status.success(),
+        "{label} {deck} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir
+}
+
+/// The log without the lines that carry timings (they differ run to run).
+fn log_body(dir: &Path) -> String {
+    let s = std::fs::read_to_string(dir.join("log.lammps")).expect("log");
+    s.lines()
+        .filter(|l| {
+            let t = l.trim_start();
+            !(l.starts_with("Loop time")
+                || l.contains("CPU =")
+                || l.contains("Performance")
+                || l.contains("CPU use")
+                || l.contains("Total wall time")
+                || l.contains('|')
+                || t.starts_with("Per MPI rank memory"))
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Drop the first thermo block (header line through its "Loop time" line) and the setup row
+/// (the first row) of every other block.
+fn without_setup_rows(log: &str) -> String {
+    let lines: Vec<&str> = log.lines().collect();
+    let start = lines
+        .iter()
+        .position(|l| l.trim_start().starts_with("Step"));
+    let end = lines.iter().position(|l| l.starts_with("Loop time"));
+    let rest = match (start, end) {
+        (Some(a), Some(b)) if b > a => {
+            let mut v = lines[..a].to_vec();
+            v.extend_from_slice(&lines[b + 1..]);
+            v
+        }
+        _ => lines,
+    };
+    let mut out = Vec::with_capacity(rest.len());
+    let mut skip_next = false;
+    for l in rest {
+        if skip_next {
+            skip_next = false;
+            continue;
+        }
+        skip_next = l.trim_start().starts_with("Step");
+        out.push(l);
+    }
+    out.join("\n") + "\n"
+}
+
+fn compare_logs(a: &Path, b: &Path, what: &str) {
+    let out = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .args(["compare", "--logs"])
+        .arg(a)
+        .arg(b)
+        .args(["--rtol", "1e-9", "--atol", "0"])
+        .output()
+        .expect("start dmp compare");
+    assert!(
+        out.status.success(),
+        "{what}: opt and exact differ by more than 1e-9:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("dir")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "log.lammps" && !n.ends_with(".in"))
+        .collect();
+    v.sort();
+    v
+}
+
+fn check(deck: &str) {
+    let text = std::fs::read_to_string(root().join("tests/decks/equiv").join(deck)).expect("deck");
+    let quirk = SETUP_VEST.contains(&deck);
+    let text = if quirk {
+        // a `run 0` before the first run: both engines then start the compared runs alike
+        let mut done = false;
+        text.lines()
+            .map(|l| {
+                if !done && l.trim_start().starts_with("run ") {
+                    done = true;
+                    format!("run 0\n{l}")
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n"
+    } else {
+        text
+    };
+    let exact = run("exact", deck, &text, 1, &[]);
+    let opt1 = run("opt1", deck, &text, 1, &["-sf", "opt"]);
+    let opt2 = run("opt2", deck, &text, 2, &["-sf", "opt"]);
+
+    // thread-count independence: everything but timings byte for byte
+    assert_eq!(
+        log_body(&opt1),
+        log_body(&opt2),
+        "{deck}: -sf opt log differs between 1 and 2 threads"
+    );
+    let names = files(&opt1);
+    assert_eq!(names, files(&opt2), "{deck}: different output files");
+    for n in &names {
+        let a = std::fs::read(opt1.join(n)).expect("read");
+        let b = std::fs::read(opt2.join(n)).expect("read");
+        assert!(
+            a == b,
+            "{deck}: {n} differs between 1 and 2 threads under -sf opt"
+        );
+    }
+    assert!(
+        log_body(&opt1).contains("dmp -sf opt: pair loops:"),
+        "{deck}: the log does not say which loops ran"
+    );
+
+    // accuracy against the exact engine
+    let (la, lb) = (exact.join("log.cmp"), opt1.join("log.cmp"));
+    let (ta, tb) = (
+        std::fs::read_to_string(exact.join("log.lammps")).expect("log"),
+        std::fs::read_to_string(opt1.join("log.lammps")).expect("log"),
+    );
+    if quirk {
+        std::fs::write(&la, without_setup_rows(&ta)).expect("write");
+        std::fs::write(&lb, without_setup_rows(&tb)).expect("write");
+    } else {
+        std::fs::write(&la, ta).expect("write");
+        std::fs::write(&lb, tb).expect("write");
+    }
+    compare_logs(&la, &lb, deck);
+    for d in [exact, opt1, opt2] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn opt_matches_exact_and_is_thread_count_independent() {
+    let mut failures = Vec::new();
+    for deck in DECKS {
+        if let Err(e) = std::panic::catch_unwind(|| check(deck)) {
+            let msg = e
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            failures.push(format!("{deck}: {msg}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn every_equivalence_deck_is_listed() {
+    let mut on_disk: Vec<String> = std::fs::read_dir(root().join("tests/decks/equiv"))
+        .expect("equiv decks")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".in"))
+        .collect();
+    on_disk.sort();
+    let listed: Vec<String> = DECKS.iter().map(|s| s.to_string()).collect();
+    assert_eq!(
+        on_disk, listed,
+        "tests/opt.rs must run every equivalence deck"
+    );
+}
+
+#[test]
+fn suffix_command_and_errors() {
+    let deck = "units lj\natom_style sph\nregion b block 0 4 0 4 0 4\ncreate_box 1 b\n\
+                lattice sc 1.0\ncreate_atoms 1 box\nmass 1 1.0\nset group all sph/rho 1.0\n\
+                suffix opt\npair_style sph/taitwater/morris\npair_coeff * * 1.0 1.0 0.1 1.3\n\
+                suffix off\nfix 1 all sph\nrun 2\n";
+    let dir = run("suffix", "suffix.in", deck, 1, &[]);
+    let log = log_body(&dir);
+    assert!(
+        log.contains("sph/taitwater/morris: opt (gather, f64x4)"),
+        "{log}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    // a suffix dmp has no engine for is one clear line, not a panic
+    let out = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .args(["-sf", "gpu", "-in", "/dev/null", "-log", "none"])
+        .output()
+        .expect("start dmp");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no GPU engine"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
