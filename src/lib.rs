@@ -10,6 +10,7 @@ pub mod analyze;
 pub mod api;
 pub mod cli;
 pub mod compare;
+pub mod embed;
 pub mod engine;
 pub mod format;
 pub mod input;

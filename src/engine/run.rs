@@ -635,6 +635,7 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
             flush(sim, ctx);
         }
         let _ = done;
+        crate::embed::poll_interrupt()?;
     }
     Ok(n)
 }
