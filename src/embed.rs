@@ -841,7 +841,7 @@ mod tests {
         s.commands_string(
             "units lj\natom_style atomic\nlattice sc 1.0\nregion b block 0 ${n} 0 4 0 4\n\
              create_box 1 b\ncreate_atoms 1 box\nmass 1 1.0\nvelocity all create 1.0 87287\n\
-             pair_style lj/cut 2.5\npair_coeff 1 1 1.0 1.0 2.5\nfix 1 all nve\nthermo 10\n",
+             pair_style soft 1.0\npair_coeff 1 1 1.0\nfix 1 all nve\nthermo 10\n",
         )
         .expect("setup");
         s
