@@ -26,6 +26,8 @@ pub struct LmpArgs {
     pub skiprun: bool,
     pub help: bool,
     pub allow_shell: bool,
+    /// `-restart2data in out`: convert a restart file to a data file and exit.
+    pub restart2data: Option<(String, String)>,
 }
 
 pub const LMP_USAGE: &str = "\
@@ -41,6 +43,7 @@ Options (as lmp):
   -skiprun/-sr             run and minimize do nothing
   -help/-h                 this text
   --allow-shell            let the deck run the shell command
+  -restart2data/-r2data in out   convert a binary restart file to a data file
 Subcommands: run, check, styles, compare, upgrade, analyze, study (dmp help <subcommand>)";
 
 /// Walk an `lmp` argv (without the program name). `positional`: accept one bare word as
@@ -108,6 +111,12 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
                 a.allow_shell = true;
                 i += 1;
             }
+            "-restart2data" | "-r2data" => {
+                let input = need(i, s)?;
+                let output = need(i + 1, s)?;
+                a.restart2data = Some((input, output));
+                i += 3;
+            }
             _ if positional && !s.starts_with('-') && a.input.is_none() => {
                 a.input = Some(s.to_string());
                 i += 1;
@@ -137,8 +146,6 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
                         | "-sf"
                         | "-kokkos"
                         | "-k"
-                        | "-restart2data"
-                        | "-r2data"
                         | "-restart2dump"
                         | "-r2dump"
                         | "-mpicolor"
@@ -163,6 +170,9 @@ pub fn run_lmp(a: &LmpArgs) -> i32 {
     if a.help {
         say(&format!("{LMP_USAGE}\n"));
         return 0;
+    }
+    if let Some((input, output)) = &a.restart2data {
+        return restart2data(input, output);
     }
     let mut out = Output::default();
     match a.screen.as_deref() {
@@ -254,6 +264,8 @@ enum Cmd {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
+    /// Convert a binary restart file (dmp's or lmp's) to a data file: dmp restart2data in out
+    Restart2data { input: String, output: String },
     /// The main job: the coarse mini-USP II dissolution end to end (dmp study miniusp2)
     #[command(disable_help_flag = true)]
     Study {
@@ -270,6 +282,7 @@ const SUBCOMMANDS: &[&str] = &[
     "upgrade",
     "analyze",
     "study",
+    "restart2data",
     "help",
     "--help",
     "--version",
@@ -327,6 +340,22 @@ pub fn main_with(args: Vec<String>) -> i32 {
         Cmd::Upgrade { args } => crate::compare::upgrade_main(&args),
         Cmd::Analyze { args } => crate::analyze::main(&args),
         Cmd::Study { args } => crate::analyze::study::main(&args),
+        Cmd::Restart2data { input, output } => restart2data(&input, &output),
+    }
+}
+
+/// lmp -restart2data: read the restart file, write it as a data file.
+fn restart2data(input: &str, output: &str) -> i32 {
+    match crate::engine::setup::restart::restart2data(input, output) {
+        Ok(text) => {
+            say(&text);
+            say(&format!("Wrote data file {output}\n"));
+            0
+        }
+        Err(e) => {
+            eprintln!("ERROR: {e}");
+            1
+        }
     }
 }
 

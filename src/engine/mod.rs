@@ -33,9 +33,6 @@ pub const KNOWN_UNSUPPORTED: &[&str] = &[
     "minimize",
     "min_style",
     "min_modify",
-    "read_restart",
-    "write_restart",
-    "restart",
     "kspace_style",
     "kspace_modify",
     "angle_style",
@@ -181,6 +178,8 @@ pub struct Sim {
     pub force_reneighbor: bool,
     /// Inside `run` (between setup and the end of the last step).
     pub in_run: bool,
+    /// The `restart N file` schedule.
+    pub restart: setup::restart::Schedule,
 }
 
 impl Default for Sim {
@@ -254,6 +253,7 @@ impl Sim {
             next_sort: 0,
             force_reneighbor: false,
             in_run: false,
+            restart: Default::default(),
         }
     }
 
@@ -268,6 +268,7 @@ impl Sim {
             .chain(setup::velocity::COMMANDS)
             .chain(setup::region::COMMANDS)
             .chain(setup::lattice::COMMANDS)
+            .chain(setup::restart::COMMANDS)
             .chain(styles::fix::COMMANDS)
             .chain(styles::compute::COMMANDS)
             .chain(output::thermo::COMMANDS)

@@ -110,7 +110,9 @@ fn run_body(sim: &mut Sim, nsteps: u64, pre: bool, post: bool, ctx: &mut Command
     flush(sim, ctx);
     sim.timer.reset();
     let t0 = Instant::now();
+    let signals = crate::engine::setup::restart::signal_guard(sim);
     let r = run_steps(sim, nsteps, ctx);
+    drop(signals);
     let wall = t0.elapsed().as_secs_f64();
     for k in 0..sim.fixes.len() {
         if let Some(Err(e)) = sim.with_fix(k, |f, s| f.post_run(s)) {
@@ -558,6 +560,9 @@ fn decide(sim: &mut Sim) -> bool {
         sim.force_reneighbor = false;
         return true;
     }
+    if crate::engine::setup::restart::reneighbor_due(sim) {
+        return true;
+    }
     let nb = &mut sim.neighbor;
     nb.ago += 1;
     let (every, delay) = (sim.neigh.every, sim.neigh.delay);
@@ -630,6 +635,7 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
         }
         crate::engine::output::thermo::step(sim)?;
         crate::engine::output::dump::step(sim)?;
+        crate::engine::setup::restart::step(sim)?;
         sim.timer.stamp(Stage::Output);
         if !sim.pending_out.is_empty() {
             flush(sim, ctx);

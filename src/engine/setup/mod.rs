@@ -8,6 +8,7 @@ pub mod group_cmd;
 pub mod group_dynamic;
 pub mod lattice;
 pub mod region;
+pub mod restart;
 pub mod set;
 pub mod settings;
 pub mod velocity;

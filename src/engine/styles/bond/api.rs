@@ -1,6 +1,7 @@
 //! The bond-style trait (LAMMPS `Bond`).
 
 use crate::api::CmdResult;
+use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 
 pub trait BondStyle: Send {
     fn name(&self) -> &str;
@@ -20,5 +21,20 @@ pub trait BondStyle: Send {
     /// Coefficient lines for write_data ("Bond Coeffs" section).
     fn data_coeffs(&self) -> Option<Vec<String>> {
         None
+    }
+    /// This style's section of a binary restart file (LAMMPS `Bond::write_restart`); every
+    /// LAMMPS bond style writes one, so a style without it cannot be written.
+    fn write_restart(&self, _w: &mut RestartWriter, _nbondtypes: usize) -> Result<(), String> {
+        Err(format!(
+            "bond style {} cannot be written to a restart file by dmp",
+            self.name()
+        ))
+    }
+    /// Restore the style from its restart section (LAMMPS `Bond::read_restart`).
+    fn read_restart(&mut self, _r: &mut RestartReader, _nbondtypes: usize) -> Result<(), String> {
+        Err(format!(
+            "bond style {} cannot be read from a restart file by dmp",
+            self.name()
+        ))
     }
 }

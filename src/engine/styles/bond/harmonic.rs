@@ -3,6 +3,7 @@
 use super::api::BondStyle;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::parse_f64;
+use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 
 #[derive(Default)]
 pub struct Harmonic {
@@ -61,6 +62,26 @@ impl BondStyle for Harmonic {
     }
     fn equilibrium_distance(&self, t: usize) -> f64 {
         self.r0[t]
+    }
+    /// BondHarmonic::write_restart: K of every type, then r0 of every type.
+    fn write_restart(&self, w: &mut RestartWriter, n: usize) -> Result<(), String> {
+        let get = |v: &Vec<f64>, t: usize| v.get(t).copied().unwrap_or(0.0);
+        for t in 1..=n {
+            w.double(get(&self.k, t));
+        }
+        for t in 1..=n {
+            w.double(get(&self.r0, t));
+        }
+        Ok(())
+    }
+    /// Every type counts as set afterwards, as in LAMMPS.
+    fn read_restart(&mut self, r: &mut RestartReader, n: usize) -> Result<(), String> {
+        let k = r.doubles(n)?;
+        let r0 = r.doubles(n)?;
+        self.k = std::iter::once(0.0).chain(k).collect();
+        self.r0 = std::iter::once(0.0).chain(r0).collect();
+        self.set = (0..=n).map(|t| t > 0).collect();
+        Ok(())
     }
     fn data_coeffs(&self) -> Option<Vec<String>> {
         let g = |v: f64| crate::format::fmt_g(v, 6);

@@ -3,6 +3,7 @@
 
 use super::api::BondStyle;
 use crate::api::{CmdError, CmdResult};
+use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 
 #[derive(Default)]
 pub struct Hybrid {
@@ -113,6 +114,20 @@ impl BondStyle for Hybrid {
             }
         }
         Ok(())
+    }
+    /// BondHybrid::write_restart: the sub-style names only; coefficients are re-specified
+    /// after read_restart, as in LAMMPS.
+    fn write_restart(&self, w: &mut RestartWriter, _n: usize) -> Result<(), String> {
+        w.int(self.styles.len() as i32);
+        for st in &self.styles {
+            w.string(st.name());
+        }
+        Ok(())
+    }
+    fn read_restart(&mut self, r: &mut RestartReader, n: usize) -> Result<(), String> {
+        let k = r.count(4, "bond sub-style")?;
+        let names: Vec<String> = (0..k).map(|_| r.string()).collect::<Result<_, _>>()?;
+        self.settings(&names, n).map_err(|e| e.to_string())
     }
     fn equilibrium_distance(&self, t: usize) -> f64 {
         match self.map[t] {

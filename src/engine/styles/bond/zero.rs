@@ -3,6 +3,7 @@
 use super::api::BondStyle;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::parse_f64;
+use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 
 #[derive(Default)]
 pub struct Zero {
@@ -54,6 +55,18 @@ impl BondStyle for Zero {
     }
     fn is_set(&self, t: usize) -> bool {
         self.set.get(t).copied().unwrap_or(false)
+    }
+    /// BondZero::write_restart: r0 of every type.
+    fn write_restart(&self, w: &mut RestartWriter, n: usize) -> Result<(), String> {
+        for t in 1..=n {
+            w.double(self.r0.get(t).copied().unwrap_or(0.0));
+        }
+        Ok(())
+    }
+    fn read_restart(&mut self, r: &mut RestartReader, n: usize) -> Result<(), String> {
+        self.r0 = std::iter::once(0.0).chain(r.doubles(n)?).collect();
+        self.set = (0..=n).map(|t| t > 0).collect();
+        Ok(())
     }
     fn single(&self, _t: usize, _rsq: f64) -> (f64, f64) {
         (0.0, 0.0)

@@ -3,6 +3,7 @@
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::Lists;
+use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 
 /// What a pair compute can read besides the atoms.
 pub struct PairEnv {
@@ -63,6 +64,18 @@ pub trait PairStyle: Send {
     /// `create_bonds many`'s minimum cutoff.
     fn sublist_cutoffs(&mut self) -> Vec<f64> {
         Vec::new()
+    }
+    /// LAMMPS's `restartinfo`: whether restart files store this style's settings and
+    /// coefficients (the SPH styles store none, so a deck re-specifies them after
+    /// read_restart).
+    fn restart_info(&self) -> bool {
+        false
+    }
+    /// The style's restart section (LAMMPS `Pair::write_restart`), when `restart_info`.
+    fn write_restart(&self, _w: &mut RestartWriter) {}
+    /// Restore settings and coefficients from the restart section (`Pair::read_restart`).
+    fn read_restart(&mut self, _r: &mut RestartReader, _ntypes: usize) -> Result<(), String> {
+        Ok(())
     }
 }
 

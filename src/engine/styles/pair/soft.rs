@@ -9,6 +9,7 @@ use crate::api::{CmdError, CmdResult};
 use crate::engine::parse_f64;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{sbmask, Lists, NEIGHMASK};
+use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 use std::f64::consts::PI;
 
 #[derive(Default)]
@@ -170,6 +171,45 @@ impl PairStyle for Soft {
                 eatom[j] += half;
             }
         }
+    }
+    fn restart_info(&self) -> bool {
+        true
+    }
+    /// PairSoft::write_restart: settings (cut_global, mix flag) then, for each I <= J, the
+    /// set flag and, when set, prefactor and cutoff.
+    fn write_restart(&self, w: &mut RestartWriter) {
+        w.double(self.cut_global);
+        w.int(0); // mix geometric
+        for i in 1..=self.n {
+            for j in i..=self.n {
+                w.int(i32::from(self.set[i][j]));
+                if self.set[i][j] {
+                    w.double(self.prefactor[i][j]);
+                    w.double(self.cut[i][j]);
+                }
+            }
+        }
+    }
+    fn read_restart(&mut self, r: &mut RestartReader, ntypes: usize) -> Result<(), String> {
+        self.allocate(ntypes);
+        self.cut_global = r.double()?;
+        let mix = r.int()?;
+        if mix != 0 {
+            return Err(format!(
+                "pair_modify mix {mix} is not supported by dmp (geometric only)"
+            ));
+        }
+        for i in 1..=ntypes {
+            for j in i..=ntypes {
+                let set = r.int()?;
+                self.set[i][j] = set != 0;
+                if set != 0 {
+                    self.prefactor[i][j] = r.double()?;
+                    self.cut[i][j] = r.double()?;
+                }
+            }
+        }
+        Ok(())
     }
     fn data_coeffs(&self) -> Option<Vec<String>> {
         let g = |v: f64| crate::format::fmt_g(v, 6);

@@ -1,0 +1,389 @@
+//! Restart files: continuing a run through `write_restart` / `read_restart` gives the thermo
+//! and dumps of LAMMPS doing the same (rtol 1e-10), in every combination of writer and reader
+//! (dmp→dmp, lmp→dmp always, from the committed lmp-written files; dmp→lmp and lmp→lmp when
+//! DMP_LMP names the lmp binary); the SIGTERM checkpoint; clear one-line errors for bad
+//! files (golden files in tests/data/restart/); restart2data against lmp -restart2data.
+
+use dmp::compare::diff::{compare_dumps, compare_logs, Report, Tolerance};
+use dmp::compare::{dumpread, logread};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+fn dmp() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_dmp"))
+}
+fn lmp() -> Option<PathBuf> {
+    std::env::var_os("DMP_LMP").map(PathBuf::from)
+}
+
+fn temp(label: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dmp-restart-{}-{label}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+fn run(program: &Path, dir: &Path, deck: &str, log: &str, vars: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(program);
+    c.current_dir(dir)
+        .arg("-in")
+        .arg(root().join("tests/decks/restart").join(deck))
+        .args(["-log", log, "-screen", "none"])
+        .env("OMP_NUM_THREADS", "1");
+    for (n, v) in vars {
+        c.args(["-var", n, v]);
+    }
+    c.output().expect("start engine")
+}
+
+fn ok(o: &Output, what: &str, dir: &Path, log: &str) {
+    let tail = std::fs::read_to_string(dir.join(log)).unwrap_or_default();
+    assert!(
+        o.status.success(),
+        "{what} failed: {}{}\n--- log ---\n{tail}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// The run's log (and the reference's dumps) against the committed lmp output.
+fn check(dir: &Path, log: &str, refdir: &Path, reflog: &str, dumps: bool, what: &str) {
+    let tol = Tolerance::default();
+    let mut rep = Report::new("per-step", tol, what, "reference lmp");
+    let a = logread::read_log(dir.join(log)).expect("run log");
+    let b = logread::read_log(refdir.join(reflog)).expect("reference log");
+    assert!(b.n_rows() > 1, "reference has no thermo");
+    compare_logs(&a, &b, &tol, None, &mut rep);
+    if dumps {
+        for e in std::fs::read_dir(refdir).expect("reference dir").flatten() {
+            let n = e.file_name().to_string_lossy().to_string();
+            if n.starts_with("dump.") {
+                let sa = dumpread::read_dump(dir.join(&n))
+                    .unwrap_or_else(|e| panic!("{what}: dump {n}: {e}"));
+                let sb = dumpread::read_dump(refdir.join(&n)).expect("reference dump");
+                compare_dumps(&n, &sa, &sb, &tol, false, &mut rep);
+            }
+        }
+    }
+    rep.finish();
+    assert!(rep.pass, "{what} differs from LAMMPS:\n{}", rep.render());
+}
+
+/// Run part A with `writer` and part B with `reader` in one folder; B's restart file is
+/// `rfile` as the deck finds it (or the committed lmp file when `writer` is None).
+fn combo(deck: &str, writer: Option<&Path>, reader: &Path, label: &str) {
+    let dir = temp(&format!("{deck}-{label}"));
+    let refdir = root().join("reference/restart").join(deck);
+    let mut vars = Vec::new();
+    match writer {
+        Some(w) => {
+            let o = run(w, &dir, &format!("{deck}_a.in"), "la.log", &[]);
+            ok(&o, &format!("{deck} part A ({label})"), &dir, "la.log");
+            check(
+                &dir,
+                "la.log",
+                &refdir,
+                "la.log",
+                false,
+                &format!("{deck} A ({label})"),
+            );
+        }
+        None => {
+            std::fs::copy(refdir.join("lmp.restart"), dir.join("lmp.restart")).expect("copy");
+            vars.push(("rfile", "lmp.restart"));
+        }
+    }
+    let o = run(reader, &dir, &format!("{deck}_b.in"), "lb.log", &vars);
+    ok(&o, &format!("{deck} part B ({label})"), &dir, "lb.log");
+    check(
+        &dir,
+        "lb.log",
+        &refdir,
+        "lb.log",
+        true,
+        &format!("{deck} B ({label})"),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn all_combos(deck: &str) {
+    combo(deck, Some(&dmp()), &dmp(), "dmp-dmp");
+    combo(deck, None, &dmp(), "lmpfile-dmp");
+    if let Some(l) = lmp() {
+        combo(deck, Some(&l), &dmp(), "lmp-dmp");
+        combo(deck, Some(&dmp()), &l, "dmp-lmp");
+        combo(deck, Some(&l), &l, "lmp-lmp");
+    }
+}
+
+#[test]
+fn sph_walls_continues_as_lammps() {
+    all_combos("walls");
+}
+
+#[test]
+fn bonded_block_continues_as_lammps() {
+    all_combos("block");
+}
+
+#[test]
+fn periodic_2d_continues_as_lammps() {
+    all_combos("periodic2d");
+}
+
+#[test]
+fn restart_schedule_writes_the_files_lammps_writes() {
+    let dir = temp("schedule");
+    let o = run(&dmp(), &dir, "walls_a.in", "la.log", &[]);
+    ok(&o, "walls A", &dir, "la.log");
+    let lmp_file = root().join("reference/restart/walls/lmp.restart");
+    let natoms = dmp::engine::setup::restart::load(lmp_file.to_str().unwrap())
+        .unwrap()
+        .atoms
+        .len();
+    for f in ["walls.25.restart", "walls.50.restart", "walls.60.restart"] {
+        let r = dmp::engine::setup::restart::load(dir.join(f).to_str().unwrap())
+            .unwrap_or_else(|e| panic!("{f}: {e}"));
+        let step: i64 = f.split('.').nth(1).unwrap().parse().unwrap();
+        assert_eq!(r.ntimestep, step, "{f}");
+        assert_eq!(r.atoms.len(), natoms, "{f}");
+        assert_eq!(r.groups[1].as_deref(), Some("water"));
+    }
+    let o = run(&dmp(), &dir, "periodic2d_a.in", "p.log", &[]);
+    ok(&o, "periodic2d A", &dir, "p.log");
+    let a = dmp::engine::setup::restart::load(dir.join("p2d.a.restart").to_str().unwrap()).unwrap();
+    let b = dmp::engine::setup::restart::load(dir.join("p2d.b.restart").to_str().unwrap()).unwrap();
+    assert_eq!((a.ntimestep, b.ntimestep), (20, 40), "toggled files");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// dmp writes the layout lmp writes: same size and identical bytes up to the per-atom values.
+#[test]
+fn dmp_file_layout_matches_lmp() {
+    let dir = temp("layout");
+    let o = run(&dmp(), &dir, "block_a.in", "la.log", &[]);
+    ok(&o, "block A", &dir, "la.log");
+    let ours = std::fs::read(dir.join("block.restart")).unwrap();
+    let theirs = std::fs::read(root().join("reference/restart/block/lmp.restart")).unwrap();
+    assert_eq!(ours.len(), theirs.len());
+    // MULTIPROC 0, end of layout (-1), PERPROC: where the per-atom values start
+    let mut mark = Vec::new();
+    for v in [44i32, 0, -1, 47] {
+        mark.extend_from_slice(&v.to_le_bytes());
+    }
+    let atoms_at = theirs
+        .windows(mark.len())
+        .position(|w| w == mark)
+        .expect("PERPROC");
+    assert_eq!(
+        ours[..atoms_at],
+        theirs[..atoms_at],
+        "header, groups, styles, fixes"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sigterm_writes_a_checkpoint_to_continue_from() {
+    let dir = temp("sigterm");
+    let deck = dir.join("long.in");
+    let text = std::fs::read_to_string(root().join("tests/decks/restart/periodic2d_a.in"))
+        .unwrap()
+        .replace("run             50", "run             100000000")
+        .replace(
+            "restart         20 p2d.a.restart p2d.b.restart",
+            "restart 1000000 ck.*.restart",
+        );
+    std::fs::write(&deck, text).unwrap();
+    let child = Command::new(dmp())
+        .current_dir(&dir)
+        .args(["-in", "long.in", "-log", "log.lammps", "-screen", "none"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn dmp");
+    // wait until the run is under way (thermo past step 0 in the log)
+    let t0 = std::time::Instant::now();
+    loop {
+        let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
+        if log.lines().any(|l| l.trim_start().starts_with("20 ")) {
+            break;
+        }
+        assert!(t0.elapsed().as_secs() < 60, "run did not start:\n{log}");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let st = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        !out.status.success(),
+        "dmp must exit non-zero after SIGTERM"
+    );
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.contains("caught SIGTERM at step"))
+        .unwrap_or_else(|| panic!("no checkpoint line:\n{err}\n{log}"));
+    let step: u64 = line
+        .split("at step ")
+        .nth(1)
+        .and_then(|s| s.split(':').next())
+        .and_then(|s| s.parse().ok())
+        .expect("step in message");
+    let file = format!("ck.{step}.restart");
+    assert!(
+        line.contains(&format!("continue with read_restart {file}")),
+        "{line}"
+    );
+    // the thermo of the last written step is in the log (flushed) and the file continues
+    let r = dmp::engine::setup::restart::load(dir.join(&file).to_str().unwrap()).unwrap();
+    assert_eq!(r.ntimestep as u64, step);
+    let o = run(
+        &dmp(),
+        &dir,
+        "periodic2d_b.in",
+        "b.log",
+        &[("rfile", &file)],
+    );
+    ok(&o, "continue after SIGTERM", &dir, "b.log");
+    let b = logread::read_log(dir.join("b.log")).unwrap();
+    assert_eq!(b.runs[0].steps().unwrap()[0] as u64, step);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn read_restart_error(file: &Path) -> String {
+    let dir = temp("bad");
+    std::fs::write(
+        dir.join("r.in"),
+        format!("read_restart {}\n", file.display()),
+    )
+    .unwrap();
+    let o = Command::new(dmp())
+        .current_dir(&dir)
+        .args(["-in", "r.in", "-log", "none", "-screen", "none"])
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(1), "{}: {err}", file.display());
+    assert!(!err.contains("panicked"), "{err}");
+    err.lines().next().unwrap_or("").to_string()
+}
+
+#[test]
+fn bad_restart_files_give_one_clear_line() {
+    let data = root().join("tests/data/restart");
+    let golden = [
+        (
+            "truncated",
+            "is larger than the rest of the file (truncated or corrupt)",
+        ),
+        ("corrupt", "unknown header field 999 at offset 44"),
+        ("bigendian", "wrong byte order"),
+        ("revision9", "format revision 9 is not supported"),
+        ("charge", "atom style 'charge' is not supported by dmp"),
+        ("notrestart", "not a LAMMPS binary restart file"),
+        (
+            "hugecount",
+            "count 2147483647 at offset 862 is larger than the rest of the file",
+        ),
+    ];
+    for (name, want) in golden {
+        let f = data.join(format!("{name}.restart"));
+        let line = read_restart_error(&f);
+        assert!(
+            line.starts_with(&format!("ERROR: Invalid restart file {}: ", f.display()))
+                && line.contains(want),
+            "{name}: got '{line}', want '{want}'"
+        );
+    }
+    let line = read_restart_error(&data.join("missing.restart"));
+    assert!(line.contains("Cannot open restart file"), "{line}");
+}
+
+#[test]
+fn every_truncation_is_an_error_not_a_panic() {
+    let d = std::fs::read(root().join("tests/data/restart/tiny.restart")).unwrap();
+    assert!(dmp::engine::setup::restart::format::decode(&d).is_ok());
+    for n in 0..d.len() {
+        assert!(
+            dmp::engine::setup::restart::format::decode(&d[..n]).is_err(),
+            "truncated at {n}"
+        );
+    }
+    // single flipped bytes: errors or valid files, never a panic
+    for i in 0..d.len() {
+        let mut c = d.clone();
+        c[i] ^= 0xff;
+        let _ = dmp::engine::setup::restart::format::decode(&c);
+    }
+}
+
+#[test]
+fn writing_into_a_missing_folder_or_a_full_disk_fails() {
+    let dir = temp("write");
+    for (target, want) in [
+        (
+            "nosuchdir/x.restart",
+            "Cannot write restart file nosuchdir/x.restart",
+        ),
+        ("/dev/full", "Cannot write restart file /dev/full"),
+    ] {
+        if target == "/dev/full" && !Path::new("/dev/full").exists() {
+            continue;
+        }
+        std::fs::write(
+            dir.join("w.in"),
+            format!(
+                "read_restart {}\nwrite_restart {target}\n",
+                root().join("tests/data/restart/tiny.restart").display()
+            ),
+        )
+        .unwrap();
+        let o = Command::new(dmp())
+            .current_dir(&dir)
+            .args(["-in", "w.in", "-log", "none", "-screen", "none"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{target}: {err}");
+        assert!(err.contains(want), "{target}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn restart2data_matches_lmp() {
+    let dir = temp("r2data");
+    let input = root().join("reference/restart/block/lmp.restart");
+    let want = std::fs::read_to_string(root().join("reference/restart/block/r2data.data")).unwrap();
+    for args in [
+        vec!["restart2data".to_string()],
+        vec!["-restart2data".to_string()],
+        vec!["-r2data".to_string()],
+    ] {
+        let out = dir.join("out.data");
+        let o = Command::new(dmp())
+            .args(&args)
+            .arg(&input)
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let got = std::fs::read_to_string(&out).unwrap();
+        // the first line names the writer's version string only
+        let body = |s: &str| s.lines().skip(1).collect::<Vec<_>>().join("\n");
+        assert_eq!(body(&got), body(&want), "{args:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
