@@ -195,7 +195,7 @@ const IMGMAX: i32 = 512;
 const IMGMASK: i64 = 1023;
 
 fn pack_image(im: [i32; 3]) -> i64 {
-    let f = |v: i32| (((v + IMGMAX) as i64) & IMGMASK) as i64;
+    let f = |v: i32| ((v + IMGMAX) as i64) & IMGMASK;
     f(im[0]) | (f(im[1]) << 10) | (f(im[2]) << 20)
 }
 
