@@ -33,9 +33,6 @@ pub const KNOWN_UNSUPPORTED: &[&str] = &[
     "minimize",
     "min_style",
     "min_modify",
-    "read_restart",
-    "write_restart",
-    "restart",
     "kspace_style",
     "kspace_modify",
     "angle_style",
@@ -186,6 +183,8 @@ pub struct Sim {
     pub suffix_on: bool,
     /// The loop report already printed for this pair style (printed once per style).
     pub loops_reported: Vec<String>,
+    /// The `restart N file` schedule.
+    pub restart: setup::restart::Schedule,
 }
 
 impl Default for Sim {
@@ -262,6 +261,7 @@ impl Sim {
             suffix: None,
             suffix_on: false,
             loops_reported: Vec::new(),
+            restart: Default::default(),
         }
     }
 
@@ -276,6 +276,7 @@ impl Sim {
             .chain(setup::velocity::COMMANDS)
             .chain(setup::region::COMMANDS)
             .chain(setup::lattice::COMMANDS)
+            .chain(setup::restart::COMMANDS)
             .chain(styles::fix::COMMANDS)
             .chain(styles::compute::COMMANDS)
             .chain(output::thermo::COMMANDS)
