@@ -676,7 +676,7 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
             flush(sim, ctx);
         }
         let _ = done;
-        crate::embed::poll_interrupt()?;
+        crate::engine::system::interrupt::poll_interrupt()?;
     }
     Ok(n)
 }

@@ -6,6 +6,7 @@ pub mod atoms;
 pub mod comm;
 pub mod domain;
 pub mod group;
+pub mod interrupt;
 pub mod neighbor;
 pub mod restart_io;
 pub mod timer;
