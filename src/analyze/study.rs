@@ -29,6 +29,8 @@ pub struct Setup {
     pub rpm: f64,
     /// Extra `-var name value` pairs passed through.
     pub extra: Vec<(String, String)>,
+    /// Run the exact (LAMMPS-order) engine instead of the fast one (`-sf opt`).
+    pub exact: bool,
 }
 
 impl Default for Setup {
@@ -44,6 +46,7 @@ impl Default for Setup {
             x: 0.35,
             rpm: 50.0,
             extra: vec![],
+            exact: false,
         }
     }
 }
@@ -176,6 +179,10 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
         "-screen",
         "none",
     ]);
+    if !setup.exact {
+        // the fast engine: every style of the study deck has an opt loop
+        cmd.args(["-sf", "opt"]);
+    }
     for (k, v) in setup.vars() {
         cmd.args(["-var", &k, &v]);
     }
@@ -284,8 +291,9 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
 
 pub const USAGE: &str = "\
 Usage: dmp study miniusp2 [--out DIR] [--quick] [--scale S] [--time T] [--spinup T] [--D D]
-                          [--X X] [--rpm N] [--var NAME VALUE]...
-Runs the coarse mini-USP II dissolution (embedded deck) with a progress bar and writes
+                          [--X X] [--rpm N] [--var NAME VALUE]... [--exact]
+Runs the coarse mini-USP II dissolution (embedded deck) on the fast engine (-sf opt; --exact:
+the LAMMPS-order engine) with a progress bar and writes
 release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump and the log into DIR
 (default study-miniusp2-YYYYMMDD-HHMMSS).";
 
@@ -318,6 +326,7 @@ fn main_inner(args: &[String]) -> Result<(), String> {
             ("rpm", 1),
             ("var", 2),
             ("no-progress", 0),
+            ("exact", 0),
         ],
     )?;
     match o.positional.first().map(String::as_str) {
@@ -354,6 +363,7 @@ fn main_inner(args: &[String]) -> Result<(), String> {
     for v in o.all("var") {
         s.extra.push((v[0].clone(), v[1].clone()));
     }
+    s.exact = o.kv.iter().any(|k| k.0 == "exact");
     let out = PathBuf::from(
         o.get("out")
             .map(String::from)
