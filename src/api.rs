@@ -186,9 +186,15 @@ pub struct StyleDoc {
 /// Closest name within edit distance 2 (or a prefix match), for "did you mean".
 pub fn suggest<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let mut best: Option<(usize, &str)> = None;
+    let len = word.chars().count();
     for n in names {
-        let d = levenshtein(word, n);
         let limit = if word.len() <= 3 { 1 } else { 2 };
+        // the distance is at least the difference in length: skip the quadratic table when
+        // that alone rules the name out (a 10 MB word must not take seconds)
+        if len.abs_diff(n.chars().count()) > limit {
+            continue;
+        }
+        let d = levenshtein(word, n);
         if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, n));
         }

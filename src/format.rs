@@ -16,6 +16,38 @@ pub struct Spec {
     pub conv: char,
 }
 
+/// Largest field width or precision a format may ask for.
+pub const MAX_FIELD: usize = 100_000;
+
+/// Digits after the point beyond which the decimal expansion of any f64 is all zeros (the
+/// smallest subnormal has 1074): longer `%f` precisions are those digits plus zeros.
+const EXACT_DECIMALS: usize = 1100;
+/// Significant digits beyond which the expansion of any f64 is all zeros (at most 767).
+const EXACT_DIGITS: usize = 800;
+
+/// A format as shown in a message: at most 40 characters of it.
+fn shorten(fmt: &str) -> String {
+    if fmt.chars().count() <= 40 {
+        fmt.to_string()
+    } else {
+        let head: String = fmt.chars().take(40).collect();
+        format!("{head}...")
+    }
+}
+
+/// `s` cut to at most `n` bytes at a character boundary (what C's snprintf into a buffer of
+/// n + 1 bytes keeps).
+pub fn truncate(mut s: String, n: usize) -> String {
+    if s.len() > n {
+        let mut k = n;
+        while !s.is_char_boundary(k) {
+            k -= 1;
+        }
+        s.truncate(k);
+    }
+    s
+}
+
 /// Parse a format holding exactly one conversion (`%%` allowed as literal).
 pub fn parse(fmt: &str) -> Result<Spec, String> {
     let b: Vec<char> = fmt.chars().collect();
@@ -50,7 +82,9 @@ pub fn parse(fmt: &str) -> Result<Spec, String> {
     }
     let mut width = 0usize;
     while i < b.len() && b[i].is_ascii_digit() {
-        width = width * 10 + (b[i] as usize - '0' as usize);
+        width = width
+            .saturating_mul(10)
+            .saturating_add(b[i] as usize - '0' as usize);
         i += 1;
     }
     let mut prec = None;
@@ -58,10 +92,30 @@ pub fn parse(fmt: &str) -> Result<Spec, String> {
         i += 1;
         let mut p = 0usize;
         while i < b.len() && b[i].is_ascii_digit() {
-            p = p * 10 + (b[i] as usize - '0' as usize);
+            p = p
+                .saturating_mul(10)
+                .saturating_add(b[i] as usize - '0' as usize);
             i += 1;
         }
         prec = Some(p);
+    }
+    // C's printf fails on fields beyond INT_MAX (lmp then prints nothing); fields that large
+    // are never meant, and one of a few megabytes per number is no format either: refuse both
+    if width > MAX_FIELD || prec.is_some_and(|p| p > MAX_FIELD) {
+        let (what, n) = if width > MAX_FIELD {
+            ("width", width)
+        } else {
+            ("precision", prec.unwrap_or(0))
+        };
+        let n = if n == usize::MAX {
+            "beyond 2^64".to_string()
+        } else {
+            n.to_string()
+        };
+        return Err(format!(
+            "format '{}' has a field {what} of {n}: at most {MAX_FIELD} is allowed",
+            shorten(fmt)
+        ));
     }
     // length modifiers are accepted and ignored
     while i < b.len() && "hlLqjzt".contains(b[i]) {
@@ -117,8 +171,8 @@ pub fn apply(s: &Spec, v: f64) -> String {
             let iv = if v.is_finite() { v.trunc() } else { 0.0 };
             let mut t = format!("{}", iv.abs() as i128);
             if let Some(p) = s.prec {
-                while t.len() < p {
-                    t.insert(0, '0');
+                if t.len() < p {
+                    t = "0".repeat(p - t.len()) + &t;
                 }
             }
             sign(iv < 0.0, s) + &t
@@ -144,7 +198,7 @@ pub fn apply(s: &Spec, v: f64) -> String {
                 }
             } else {
                 match s.conv {
-                    'f' | 'F' => format!("{:.*}", s.prec.unwrap_or(6), a),
+                    'f' | 'F' => fmt_f(a, s.prec.unwrap_or(6)),
                     'e' | 'E' => fmt_e(a, s.prec.unwrap_or(6), s.conv == 'E'),
                     _ => fmt_g_abs(a, s.prec.unwrap_or(6), s.alt, s.conv == 'G'),
                 }
@@ -187,9 +241,29 @@ fn pad(body: &str, s: &Spec) -> String {
     }
 }
 
+/// C `%.{prec}f` of a non-negative finite number (Rust's formatter takes at most 65535
+/// digits; past the exact expansion every digit is 0).
+fn fmt_f(a: f64, prec: usize) -> String {
+    if prec <= EXACT_DECIMALS {
+        return format!("{:.*}", prec, a);
+    }
+    let mut s = format!("{:.*}", EXACT_DECIMALS, a);
+    s.extend(std::iter::repeat_n('0', prec - EXACT_DECIMALS));
+    s
+}
+
 /// C `%.{prec}e` of a non-negative finite number.
 fn fmt_e(a: f64, prec: usize, upper: bool) -> String {
-    let s = format!("{:.*e}", prec, a);
+    let (p, extra) = if prec > EXACT_DIGITS {
+        (EXACT_DIGITS, prec - EXACT_DIGITS)
+    } else {
+        (prec, 0)
+    };
+    let mut s = format!("{:.*e}", p, a);
+    if extra > 0 {
+        let at = s.find('e').unwrap_or(s.len());
+        s.insert_str(at, &"0".repeat(extra));
+    }
     // Rust gives "1.5e-7"; C gives "1.5e-07"
     let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
     let ev: i32 = e.parse().unwrap_or(0);
@@ -217,6 +291,19 @@ pub fn fmt_g(v: f64, prec: usize) -> String {
 fn fmt_g_abs(a: f64, prec: usize, alt: bool, upper: bool) -> String {
     if a.is_infinite() {
         return if upper { "INF" } else { "inf" }.into();
+    }
+    if prec > EXACT_DIGITS {
+        // the digits past EXACT_DIGITS are zeros: stripped without '#', appended with it
+        // (the exponent is below EXACT_DIGITS, so the style chosen is the same)
+        let mut s = fmt_g_abs(a, EXACT_DIGITS, alt, upper);
+        if alt {
+            let zeros = "0".repeat(prec - EXACT_DIGITS);
+            match s.find(['e', 'E']) {
+                Some(at) => s.insert_str(at, &zeros),
+                None => s.push_str(&zeros),
+            }
+        }
+        return s;
     }
     let p = if prec == 0 { 1 } else { prec };
     if a == 0.0 {
@@ -260,6 +347,55 @@ fn strip_zeros(m: &str) -> &str {
     } else {
         m
     }
+}
+
+/// Whether a `$(x:fmt)` / format-style format is one LAMMPS accepts
+/// (`%[0-9 ]*\.[0-9]+[efgEFG]` somewhere in it).
+pub fn valid_float_format(f: &str) -> bool {
+    let b = f.as_bytes();
+    for s in 0..b.len() {
+        if b[s] != b'%' {
+            continue;
+        }
+        let mut i = s + 1;
+        while i < b.len() && (b[i].is_ascii_digit() || b[i] == b' ') {
+            i += 1;
+        }
+        if i >= b.len() || b[i] != b'.' {
+            continue;
+        }
+        i += 1;
+        let ds = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        if i > ds && i < b.len() && b"efgEFG".contains(&b[i]) {
+            return true;
+        }
+    }
+    false
+}
+
+/// Whether a format-style variable's format is one LAMMPS accepts: the whole text must be
+/// `%[0-9 -]*\.[0-9]+[efgEFG]` (no literal text around it).
+pub fn valid_format_style(f: &str) -> bool {
+    let Some(r) = f.strip_prefix('%') else {
+        return false;
+    };
+    let Some((flags, rest)) = r.split_once('.') else {
+        return false;
+    };
+    if !flags
+        .chars()
+        .all(|c| c.is_ascii_digit() || c == ' ' || c == '-')
+    {
+        return false;
+    }
+    let Some(conv) = rest.chars().last() else {
+        return false;
+    };
+    let digits = &rest[..rest.len() - 1];
+    "efgEFG".contains(conv) && !digits.is_empty() && digits.chars().all(|c| c.is_ascii_digit())
 }
 
 #[cfg(test)]

@@ -6,49 +6,7 @@ use super::{Interpreter, Origin, Source, Stop, R};
 use crate::api::CmdError;
 use std::io::Write;
 
-/// Input-language commands with their one-line docs (for `dmp styles` and "did you mean").
-pub const INPUT_COMMANDS: &[(&str, &str)] = &[
-    (
-        "clear",
-        "delete the simulation (variables survive) and start over",
-    ),
-    ("echo", "echo input lines to none, screen, log or both"),
-    (
-        "if",
-        "if \"cond\" then \"cmd\"… [elif \"cond\" \"cmd\"…]… [else \"cmd\"…]",
-    ),
-    (
-        "include",
-        "read and execute another input file, then continue",
-    ),
-    (
-        "jump",
-        "jump SELF|file [label]: continue reading from a file (at a label)",
-    ),
-    ("label", "mark a place in the input for jump"),
-    (
-        "log",
-        "log file [append]: switch the log file (none closes it)",
-    ),
-    (
-        "next",
-        "advance index, loop, world, universe and file variables",
-    ),
-    (
-        "partition",
-        "run a command on some partitions (refused: dmp runs one partition)",
-    ),
-    (
-        "print",
-        "print \"text\" [file f|append f] [screen yes|no] [universe yes|no]",
-    ),
-    ("quit", "quit [status]: stop reading input now"),
-    ("shell", "run a shell command (only with --allow-shell)"),
-    (
-        "variable",
-        "define, redefine or delete a variable of any style",
-    ),
-];
+pub use super::names::INPUT_COMMANDS;
 
 fn logical(s: &str) -> Result<bool, CmdError> {
     match s {
@@ -361,7 +319,12 @@ impl Interpreter {
                     ))
                 }
             };
-            self.files[top] = fresh;
+            let (trusted, ran) = (self.files[top].trusted, self.files[top].ran);
+            self.files[top] = Source {
+                trusted,
+                ran,
+                ..fresh
+            };
         } else {
             let s = Source::open(&args[0]).map_err(|e| {
                 CmdError::at(

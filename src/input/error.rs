@@ -75,6 +75,7 @@ impl fmt::Display for DeckError {
             let num = self.line.to_string();
             let pad = " ".repeat(num.len());
             for (k, l) in self.text.split('\n').enumerate() {
+                let l = clip(l);
                 if k == 0 {
                     write!(f, "\n {num} | {l}")?;
                 } else {
@@ -83,7 +84,7 @@ impl fmt::Display for DeckError {
             }
             if let Some(w) = self.word.as_deref().filter(|w| !w.is_empty()) {
                 let first = self.text.split('\n').next().unwrap_or("");
-                if let Some(pos) = find_word(first, w) {
+                if let Some(pos) = find_word(first, w).filter(|p| p + w.len() <= SHOWN) {
                     let col = first[..pos].chars().count();
                     let n = w.chars().count().max(1);
                     write!(f, "\n {pad} | {}{}", " ".repeat(col), "^".repeat(n))?;
@@ -95,6 +96,30 @@ impl fmt::Display for DeckError {
 }
 
 impl std::error::Error for DeckError {}
+
+/// Bytes of an input line an error shows (a 10 MB line is not worth echoing).
+const SHOWN: usize = 200;
+
+fn clip(l: &str) -> std::borrow::Cow<'_, str> {
+    if l.len() <= SHOWN {
+        return l.into();
+    }
+    let mut k = SHOWN;
+    while !l.is_char_boundary(k) {
+        k -= 1;
+    }
+    format!("{} ... ({} more bytes)", &l[..k], l.len() - k).into()
+}
+
+/// A user's word for a message: at most 40 characters of it.
+pub fn shorten(w: &str) -> String {
+    if w.chars().count() <= 40 {
+        w.to_string()
+    } else {
+        let head: String = w.chars().take(40).collect();
+        format!("{head}... ({} bytes)", w.len())
+    }
+}
 
 /// Position of `w` in `line`, preferring an occurrence delimited by non-identifier chars.
 fn find_word(line: &str, w: &str) -> Option<usize> {

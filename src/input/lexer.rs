@@ -39,11 +39,17 @@ impl LineReader {
         }
         let mut line: Vec<u8> = Vec::new();
         let mut start = None;
+        // whether the line read so far ended in a continuation `&`
+        let mut continued = false;
         loop {
             let mut buf = Vec::new();
             let n = self.src.read_until(b'\n', &mut buf).unwrap_or(0);
             if n == 0 {
                 self.eof = true;
+                if continued {
+                    // lmp joins nothing at the end of the input: the `&` stays a word
+                    line.push(b'&');
+                }
                 return if start.is_some() {
                     Some(RawLine {
                         lineno: start.unwrap_or(1),
@@ -72,8 +78,10 @@ impl LineReader {
             trim_end(&mut line);
             if line.last() == Some(&b'&') {
                 line.pop();
+                continued = true;
                 continue;
             }
+            continued = false;
             if count_triple(&line) % 2 == 1 {
                 line.push(b'\n');
                 continue;

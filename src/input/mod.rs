@@ -7,6 +7,7 @@ pub mod commands;
 pub mod error;
 pub mod expr;
 pub mod lexer;
+pub mod names;
 pub mod subst;
 pub mod variables;
 
@@ -55,6 +56,19 @@ pub(crate) struct Source {
     pub name: String,
     pub reader: LineReader,
     pub origin: Origin,
+    /// The deck itself (not a file it includes or jumps to): its lines appear in errors.
+    pub trusted: bool,
+    /// Whether a command of it has run: a file that `include` or `jump` opens is echoed in
+    /// errors only from then on, so that an include of a file that is no deck (a key,
+    /// `/etc/passwd`) does not print its content.
+    pub ran: bool,
+    /// Tells a source from the one `jump` puts in its place.
+    pub id: u64,
+}
+
+fn next_source_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl Source {
@@ -64,6 +78,9 @@ impl Source {
             name: path.to_string(),
             reader: LineReader::new(Box::new(std::io::BufReader::new(f))),
             origin: Origin::File(PathBuf::from(path)),
+            trusted: false,
+            ran: false,
+            id: next_source_id(),
         })
     }
     fn text(name: &str, text: Rc<str>) -> Source {
@@ -72,8 +89,27 @@ impl Source {
             name: name.to_string(),
             reader: LineReader::new(Box::new(std::io::Cursor::new(bytes))),
             origin: Origin::Text(text),
+            trusted: true,
+            ran: false,
+            id: next_source_id(),
         }
     }
+}
+
+/// The error for a line of an included file that has run no command yet: file and line
+/// only, never its content (see `Source::ran`).
+fn withheld(file: &str, line: usize) -> DeckError {
+    let mut d = DeckError::bare(format!(
+        "{file} line {line} is not a command this input accepts (the line is not shown)"
+    ));
+    d.file = file.to_string();
+    d.line = u32::try_from(line).unwrap_or(u32::MAX);
+    d.hint = Some(
+        "is it an input deck? Lines of a file that include or jump opened appear in errors \
+         only after one of its commands has run"
+            .into(),
+    );
+    d
 }
 
 pub struct Interpreter {
@@ -197,11 +233,12 @@ impl Interpreter {
     }
 
     pub fn run_file(&mut self, path: &str) -> Result<(), DeckError> {
-        let src = Source::open(path).map_err(|e| {
+        let mut src = Source::open(path).map_err(|e| {
             let mut d = DeckError::bare(format!("Cannot open input script {path}: {e}"));
             d.file = path.to_string();
             d
         })?;
+        src.trusted = true;
         self.run_source(src)
     }
 
@@ -215,6 +252,9 @@ impl Interpreter {
             name: name.to_string(),
             reader: LineReader::new(Box::new(reader)),
             origin: Origin::Stream,
+            trusted: true,
+            ran: false,
+            id: next_source_id(),
         })
     }
 
@@ -263,8 +303,13 @@ impl Interpreter {
                 continue;
             };
             let name = self.files[top].name.clone();
+            let shown = self.files[top].trusted || self.files[top].ran;
+            let id = self.files[top].id;
             let text = match String::from_utf8(raw.bytes) {
                 Ok(t) => t,
+                Err(_) if !shown => {
+                    return Err(withheld(&name, raw.lineno));
+                }
                 Err(e) => {
                     let bytes = e.as_bytes();
                     let pos = e.utf8_error().valid_up_to();
@@ -289,7 +334,14 @@ impl Interpreter {
             self.cur_line = raw.lineno;
             self.cur_text = text.clone();
             match self.one(&text) {
-                Ok(()) => {}
+                Ok(()) => {
+                    if let Some(src) = self.files.get_mut(top).filter(|s| s.id == id) {
+                        src.ran = true;
+                    }
+                }
+                Err(Stop::Err(_)) if !shown => {
+                    return Err(withheld(&name, raw.lineno));
+                }
                 Err(Stop::Quit(c)) => {
                     self.quit = Some(c);
                     self.files.truncate(base);
@@ -390,11 +442,11 @@ impl Interpreter {
     }
 
     fn unknown_command(&self, name: &str) -> CmdError {
-        let mut names: Vec<&str> = commands::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
+        let mut names: Vec<&str> = names::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
         names.push("run");
         let eng = self.engine.command_names();
         names.extend(eng.iter().copied());
-        let mut e = CmdError::at(format!("unknown command '{name}'"), name);
+        let mut e = CmdError::at(format!("unknown command '{}'", error::shorten(name)), name);
         if let Some(s) = crate::api::suggest(name, names.iter().copied()) {
             e = e.hint(format!("did you mean '{s}'?"));
         }
@@ -430,7 +482,7 @@ impl Interpreter {
         };
         let mut reader = src.reader;
         let styles = self.engine.styles();
-        let mut known: Vec<&str> = commands::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
+        let mut known: Vec<&str> = names::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
         known.push("run");
         let eng = self.engine.command_names();
         known.extend(eng.iter().copied());

@@ -1,15 +1,15 @@
 //! `$x`, `${name}`, `$(expr)` and `$(expr:fmt)` substitution, left to right, outside quotes,
 //! not recursive (an inserted value is never scanned again), as `Input::substitute` does it.
 
-use super::variables::{valid_float_format, Variables};
+use super::expr::{eval_formula, VarScope};
 use crate::api::{CmdError, CmdResult, EvalEnv};
-use crate::format;
+use crate::format::{self, valid_float_format};
 
 /// Substitute `text`. After each substitution `progress` gets the line as it stands (LAMMPS
 /// echoes that when substituting a command line).
 pub fn substitute(
     text: &str,
-    vars: &mut Variables,
+    vars: &mut dyn VarScope,
     env: &mut dyn EvalEnv,
     progress: &mut dyn FnMut(&str),
 ) -> CmdResult<String> {
@@ -57,8 +57,10 @@ pub fn substitute(
                     return Err(CmdError::at("Incorrect conversion in format string", fmt)
                         .hint("immediate variables take a %f, %e or %g format with a precision, e.g. $(v_x:%.3f)"));
                 }
-                let v = vars.eval_formula(formula, env)?;
+                let v = eval_formula(formula, vars, env)?;
                 let s = format::sprintf(fmt, v).map_err(|e| CmdError::at(e, fmt))?;
+                // lmp formats an immediate into a buffer of 256 bytes
+                let s = format::truncate(s, 255);
                 (s, &body[end + 1..])
             } else {
                 let mut it = after.char_indices();
@@ -124,7 +126,7 @@ fn unmatched(rest: &str) -> CmdResult {
     }
 }
 
-fn lookup(name: &str, vars: &mut Variables, env: &mut dyn EvalEnv) -> CmdResult<String> {
+fn lookup(name: &str, vars: &mut dyn VarScope, env: &mut dyn EvalEnv) -> CmdResult<String> {
     if vars.style(name).is_none() {
         let mut e = CmdError::at(format!("Substitution for illegal variable {name}"), name);
         let names = vars.names();
@@ -136,53 +138,4 @@ fn lookup(name: &str, vars: &mut Variables, env: &mut dyn EvalEnv) -> CmdResult<
         return Err(e);
     }
     vars.string_value(name, env)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::api::NoEngine;
-
-    fn sub(vars: &mut Variables, s: &str) -> CmdResult<String> {
-        substitute(s, vars, &mut NoEngine, &mut |_| {})
-    }
-
-    #[test]
-    fn forms() {
-        let mut v = Variables::new();
-        v.set_index("a", vec!["2".into()]);
-        v.set_index("s", vec!["${a}".into()]);
-        assert_eq!(
-            sub(&mut v, "x $abc ${a} '$a' \"${a}\"").unwrap(),
-            "x 2bc 2 '$a' \"${a}\""
-        );
-        assert_eq!(sub(&mut v, "$(1/3)").unwrap(), "0.33333333333333331483");
-        assert_eq!(sub(&mut v, "$(1/3:%.3f)").unwrap(), "0.333");
-        assert_eq!(sub(&mut v, "$((1+2)*3)").unwrap(), "9");
-        assert_eq!(sub(&mut v, "${s}").unwrap(), "${a}");
-        assert_eq!(
-            sub(&mut v, "\"\"\"$a\"\"\" $a").unwrap(),
-            "\"\"\"$a\"\"\" 2"
-        );
-        assert!(sub(&mut v, "${b").is_err());
-        assert!(sub(&mut v, "$(1").is_err());
-        assert!(sub(&mut v, "$").is_err());
-        assert!(sub(&mut v, "$(1:%d)").is_err());
-        assert!(sub(&mut v, "${zz}")
-            .unwrap_err()
-            .msg
-            .contains("illegal variable zz"));
-    }
-
-    #[test]
-    fn progress_lines() {
-        let mut v = Variables::new();
-        v.set_index("a", vec!["1".into()]);
-        let mut seen = Vec::new();
-        substitute("p $a $a", &mut v, &mut NoEngine, &mut |s| {
-            seen.push(s.to_string())
-        })
-        .unwrap();
-        assert_eq!(seen, vec!["p 1 $a", "p 1 1"]);
-    }
 }
