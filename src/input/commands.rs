@@ -302,6 +302,15 @@ impl Interpreter {
         }
         let top = self.files.len() - 1;
         if args[0] == "SELF" {
+            // a file is rewound in place (one seek per jump of a loop, as lmp's rewind)
+            if self.files[top].reader.rewind() {
+                if let Some(l) = args.get(1) {
+                    self.label = Some(l.clone());
+                    self.jump_from =
+                        Some((self.cur_file.clone(), self.cur_line, self.cur_text.clone()));
+                }
+                return Ok(());
+            }
             let src = &self.files[top];
             let fresh = match &src.origin {
                 Origin::File(p) => {

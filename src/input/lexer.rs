@@ -15,9 +15,15 @@ pub struct RawLine {
     pub bytes: Vec<u8>,
 }
 
+/// Where lines come from: a file can be rewound (`jump SELF`), as lmp rewinds its FILE.
+enum Src {
+    File(std::io::BufReader<std::fs::File>),
+    Other(Box<dyn BufRead>),
+}
+
 /// Reads logical lines from any byte source.
 pub struct LineReader {
-    src: Box<dyn BufRead>,
+    src: Src,
     /// Physical lines read so far.
     pub physical: usize,
     eof: bool,
@@ -26,10 +32,32 @@ pub struct LineReader {
 impl LineReader {
     pub fn new(src: Box<dyn BufRead>) -> Self {
         LineReader {
-            src,
+            src: Src::Other(src),
             physical: 0,
             eof: false,
         }
+    }
+
+    pub fn from_file(f: std::fs::File) -> Self {
+        LineReader {
+            src: Src::File(std::io::BufReader::new(f)),
+            physical: 0,
+            eof: false,
+        }
+    }
+
+    /// Back to the first line of a file (false: not a file, or the seek failed).
+    pub fn rewind(&mut self) -> bool {
+        use std::io::Seek;
+        let Src::File(r) = &mut self.src else {
+            return false;
+        };
+        if r.rewind().is_err() {
+            return false;
+        }
+        self.physical = 0;
+        self.eof = false;
+        true
     }
 
     /// Next logical line, `None` at end of input. Read errors end the input.
@@ -43,7 +71,11 @@ impl LineReader {
         let mut continued = false;
         loop {
             let mut buf = Vec::new();
-            let n = self.src.read_until(b'\n', &mut buf).unwrap_or(0);
+            let src: &mut dyn BufRead = match &mut self.src {
+                Src::File(r) => r,
+                Src::Other(r) => r.as_mut(),
+            };
+            let n = src.read_until(b'\n', &mut buf).unwrap_or(0);
             if n == 0 {
                 self.eof = true;
                 if continued {

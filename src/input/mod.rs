@@ -76,7 +76,7 @@ impl Source {
         let f = std::fs::File::open(path).map_err(|e| e.to_string())?;
         Ok(Source {
             name: path.to_string(),
-            reader: LineReader::new(Box::new(std::io::BufReader::new(f))),
+            reader: LineReader::from_file(f),
             origin: Origin::File(PathBuf::from(path)),
             trusted: false,
             ran: false,
@@ -330,7 +330,9 @@ impl Interpreter {
                     });
                 }
             };
-            self.cur_file = name.clone();
+            if self.cur_file != name {
+                self.cur_file = name.clone();
+            }
             self.cur_line = raw.lineno;
             self.cur_text = text.clone();
             match self.one(&text) {
@@ -361,11 +363,14 @@ impl Interpreter {
         if self.label.is_some() {
             return;
         }
-        if self.echo_screen {
-            self.out.screen(&format!("{s}\n"));
+        // two writes instead of a formatted copy: a loop echoes every line it runs
+        if self.echo_screen && self.out.screen.is_some() {
+            self.out.screen(s);
+            self.out.screen("\n");
         }
-        if self.echo_log {
-            self.out.log(&format!("{s}\n"));
+        if self.echo_log && self.out.log.is_some() {
+            self.out.log(s);
+            self.out.log("\n");
         }
     }
 
