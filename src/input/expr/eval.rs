@@ -168,7 +168,7 @@ fn mark_leaf(
 
 /// The operator nodes from `e` down its chain of first operands while `take` accepts them
 /// (`e` itself first); empty when `e` is no operator node.
-fn left_spine<'e>(e: &'e Expr, take: impl Fn(&Expr) -> bool) -> Vec<&'e Expr> {
+fn left_spine(e: &Expr, take: impl Fn(&Expr) -> bool) -> Vec<&Expr> {
     let mut spine = Vec::new();
     let mut cur = e;
     while matches!(cur, Expr::Unary(..) | Expr::Bin(..)) && take(cur) {
