@@ -2,4 +2,5 @@
 //! `thermo_modify`) and dump files (`dump`, `dump_modify`, `write_dump`).
 
 pub mod dump;
+pub mod run_summary;
 pub mod thermo;

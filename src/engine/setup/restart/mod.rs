@@ -8,6 +8,7 @@
 //! and SPH pair styles are not stored, so a deck re-specifies them (as with LAMMPS).
 
 pub mod format;
+pub mod records;
 pub mod signal;
 
 use crate::api::{CmdError, CmdResult};
