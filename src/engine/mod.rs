@@ -138,7 +138,7 @@ pub struct Sim {
     pub sort_binsize: f64,
     pub fixes: Vec<Option<Box<dyn Fix>>>,
     pub computes: Vec<Option<Box<dyn Compute>>>,
-    pub regions: Vec<setup::region::Region>,
+    pub regions: Vec<system::region::Region>,
     pub lattice: Option<setup::lattice::Lattice>,
     pub thermo: output::thermo::Thermo,
     pub dumps: Vec<output::dump::Dump>,
@@ -261,8 +261,12 @@ impl Sim {
     pub fn command_table() -> impl Iterator<Item = &'static CmdEntry> {
         setup::settings::COMMANDS
             .iter()
-            .chain(setup::create::COMMANDS)
-            .chain(setup::data_file::COMMANDS)
+            .chain(setup::create_box::COMMANDS)
+            .chain(setup::create_atoms::COMMANDS)
+            .chain(setup::delete_atoms::COMMANDS)
+            .chain(setup::displace_atoms::COMMANDS)
+            .chain(setup::read_data::COMMANDS)
+            .chain(setup::write_data::COMMANDS)
             .chain(setup::set::COMMANDS)
             .chain(setup::group_cmd::COMMANDS)
             .chain(setup::velocity::COMMANDS)
@@ -597,7 +601,7 @@ impl EvalEnv for Sim {
         }
     }
     fn atom_by_id(&mut self, name: &str, id: i64) -> Option<CmdResult<f64>> {
-        if !setup::settings::is_atom_keyword(name) {
+        if !system::atoms::is_atom_keyword(name) {
             return None;
         }
         if !self.atoms.has_map() {
@@ -610,17 +614,17 @@ impl EvalEnv for Sim {
                 "Variable atom ID {id} is too large or does not exist"
             ))));
         };
-        Some(Ok(setup::settings::atom_value(self, name, i)))
+        Some(Ok(system::atoms::atom_value(&self.atoms, name, i)))
     }
     fn nlocal(&self) -> usize {
         self.atoms.nlocal
     }
     fn atom_vector(&mut self, name: &str) -> Option<CmdResult<Vec<f64>>> {
-        if !setup::settings::is_atom_keyword(name) {
+        if !system::atoms::is_atom_keyword(name) {
             return None;
         }
         Some(Ok((0..self.atoms.nlocal)
-            .map(|i| setup::settings::atom_value(self, name, i))
+            .map(|i| system::atoms::atom_value(&self.atoms, name, i))
             .collect()))
     }
     fn compute_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
@@ -676,7 +680,7 @@ impl EvalEnv for Sim {
         let reg = &self.regions[k];
         Ok((0..self.atoms.nlocal)
             .map(|i| {
-                if setup::region::inside(&self.regions, reg, self.atoms.x[i]) {
+                if system::region::inside(&self.regions, reg, self.atoms.x[i]) {
                     1.0
                 } else {
                     0.0

@@ -119,7 +119,7 @@ fn cmd_group(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult
                     .find_region(r)
                     .ok_or_else(|| CmdError::at(format!("Group region {r} does not exist"), r))?;
                 for (i, a) in add.iter_mut().enumerate() {
-                    if crate::engine::setup::region::inside(
+                    if crate::engine::system::region::inside(
                         &sim.regions,
                         &sim.regions[k],
                         sim.atoms.x[i],

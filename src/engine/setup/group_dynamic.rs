@@ -53,7 +53,7 @@ impl FixGroupDynamic {
             let mut inside = sim.atoms.mask[i] & self.parentbit != 0;
             if inside {
                 if let Some(k) = reg {
-                    inside = crate::engine::setup::region::inside(
+                    inside = crate::engine::system::region::inside(
                         &sim.regions,
                         &sim.regions[k],
                         sim.atoms.x[i],

@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::api::{CmdError, CmdResult};
-use crate::engine::setup::create::RanPark;
+use crate::engine::setup::random::RanPark;
 use crate::engine::{illegal, parse_f64, parse_i64, CmdEntry, NumOrVar, Sim};
 use crate::input::boundary::CommandCtx;
 use crate::input::variables::VarStyle;
@@ -74,7 +74,7 @@ fn select(sim: &mut Sim, style: &str, id: &str) -> CmdResult<Vec<bool>> {
                 .ok_or_else(|| CmdError::at(format!("Set region ID {id} does not exist"), id))?;
             (0..n)
                 .map(|i| {
-                    crate::engine::setup::region::inside(
+                    crate::engine::system::region::inside(
                         &sim.regions,
                         &sim.regions[k],
                         sim.atoms.x[i],

@@ -498,48 +498,6 @@ fn cmd_pair_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRes
     Ok(())
 }
 
-/// Whether `name` is a per-atom keyword of formulas (`x`, `vx`, `mass`, `type`, ...).
-pub fn is_atom_keyword(name: &str) -> bool {
-    matches!(
-        name,
-        "id" | "mass"
-            | "type"
-            | "mol"
-            | "x"
-            | "y"
-            | "z"
-            | "vx"
-            | "vy"
-            | "vz"
-            | "fx"
-            | "fy"
-            | "fz"
-            | "q"
-            | "radius"
-    )
-}
-
-/// Value of a per-atom keyword for owned atom i.
-pub fn atom_value(sim: &Sim, name: &str, i: usize) -> f64 {
-    let a = &sim.atoms;
-    match name {
-        "id" => a.tag[i] as f64,
-        "mass" => a.mass[a.typ[i]],
-        "type" => a.typ[i] as f64,
-        "mol" => a.molecule[i] as f64,
-        "x" => a.x[i][0],
-        "y" => a.x[i][1],
-        "z" => a.x[i][2],
-        "vx" => a.v[i][0],
-        "vy" => a.v[i][1],
-        "vz" => a.v[i][2],
-        "fx" => a.f[i][0],
-        "fy" => a.f[i][1],
-        "fz" => a.f[i][2],
-        _ => 0.0,
-    }
-}
-
 pub static COMMANDS: &[CmdEntry] = &[
     CmdEntry {
         name: "units",

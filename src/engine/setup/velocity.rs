@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::api::{CmdError, CmdResult};
-use crate::engine::setup::create::RanPark;
+use crate::engine::setup::random::RanPark;
 use crate::engine::system::atoms::V3;
 use crate::engine::{illegal, parse_f64, parse_i64, CmdEntry, NumOrVar, Sim};
 use crate::input::boundary::CommandCtx;

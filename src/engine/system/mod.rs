@@ -7,5 +7,6 @@ pub mod comm;
 pub mod domain;
 pub mod group;
 pub mod neighbor;
+pub mod region;
 pub mod timer;
 pub mod units;

@@ -13,7 +13,7 @@ fn members(sim: &Sim, bit: u32, reg: Option<usize>) -> Vec<usize> {
         .filter(|&i| {
             sim.atoms.mask[i] & bit != 0
                 && reg.is_none_or(|k| {
-                    crate::engine::setup::region::inside(
+                    crate::engine::system::region::inside(
                         &sim.regions,
                         &sim.regions[k],
                         sim.atoms.x[i],

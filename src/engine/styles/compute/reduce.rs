@@ -248,7 +248,7 @@ impl Reduce {
             .map(|i| {
                 sim.atoms.mask[i] & bit != 0
                     && reg.is_none_or(|k| {
-                        crate::engine::setup::region::inside(
+                        crate::engine::system::region::inside(
                             &sim.regions,
                             &sim.regions[k],
                             sim.atoms.x[i],

@@ -5,8 +5,8 @@
 
 use super::api::FixBase;
 use crate::api::{CmdError, CmdResult};
-use crate::engine::setup::region;
 use crate::engine::system::atoms::V3;
+use crate::engine::system::region;
 use crate::engine::{parse_f64, Sim};
 use crate::input::variables::VarStyle;
 

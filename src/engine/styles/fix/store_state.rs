@@ -163,7 +163,7 @@ pub(crate) fn keyword_value(sim: &Sim, w: &str, i: usize) -> f64 {
         "ix" => a.image[i][0] as f64,
         "iy" => a.image[i][1] as f64,
         "iz" => a.image[i][2] as f64,
-        w => crate::engine::setup::settings::atom_value(sim, w, i),
+        w => crate::engine::system::atoms::atom_value(&sim.atoms, w, i),
     }
 }
 

@@ -1,0 +1,318 @@
+//! The `create_atoms type box|region R|single x y z|random N seed R [basis ...] [units ...]
+//! [overlap d]` command: lattice points of the box or a region, single atoms and random
+//! insertions, tagged in creation order (`add_atoms`).
+
+use super::create_box::fmt3;
+use super::random::RanPark;
+use crate::api::{CmdError, CmdResult};
+use crate::engine::system::atoms::{NewAtom, V3};
+use crate::engine::{illegal, parse_f64, parse_i64, parse_usize, CmdEntry, Sim};
+use crate::input::boundary::CommandCtx;
+
+/// Add new atoms (tags 0 are given max tag + 1, ... in order) and report.
+pub fn add_atoms(sim: &mut Sim, new: Vec<NewAtom>) -> usize {
+    sim.atoms.clear_ghosts();
+    let mut next = sim.atoms.max_tag();
+    let n = new.len();
+    for mut a in new {
+        if a.tag == 0 {
+            next += 1;
+            a.tag = next;
+        }
+        sim.atoms.push(a);
+    }
+    sim.natoms = sim.atoms.nlocal;
+    sim.atoms.map_valid = false;
+    n
+}
+
+fn type_arg(sim: &Sim, w: &str) -> CmdResult<usize> {
+    let t = parse_i64(w)?;
+    if t <= 0 || t as usize > sim.atoms.ntypes {
+        return Err(CmdError::at("Invalid atom type in create_atoms command", w));
+    }
+    Ok(t as usize)
+}
+
+fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
+    if !sim.domain.box_exist {
+        return Err(CmdError::new(
+            "Create_atoms command before simulation box is defined",
+        ));
+    }
+    if args.len() < 2 {
+        return Err(illegal("create_atoms", "expected type and style"));
+    }
+    let itype = type_arg(sim, &args[0])?;
+    enum St {
+        Box,
+        Region(usize),
+        Single(V3),
+        Random(usize, i32, Option<usize>),
+    }
+    let find_reg = |sim: &Sim, w: &str| {
+        sim.find_region(w)
+            .ok_or_else(|| CmdError::at(format!("Create_atoms region {w} does not exist"), w))
+    };
+    let need = |n: usize| {
+        if args.len() < n {
+            Err(illegal("create_atoms", "missing argument(s)"))
+        } else {
+            Ok(())
+        }
+    };
+    let (style, mut i) = match args[1].as_str() {
+        "box" => (St::Box, 2),
+        "region" => {
+            need(3)?;
+            (St::Region(find_reg(sim, &args[2])?), 3)
+        }
+        "single" => {
+            need(5)?;
+            (
+                St::Single([
+                    parse_f64(&args[2])?,
+                    parse_f64(&args[3])?,
+                    parse_f64(&args[4])?,
+                ]),
+                5,
+            )
+        }
+        "random" => {
+            need(5)?;
+            let n = parse_usize(&args[2])?;
+            let seed = parse_i64(&args[3])?;
+            if seed <= 0 || seed > i32::MAX as i64 {
+                return Err(CmdError::at(
+                    "Illegal create_atoms random seed: must be > 0",
+                    &args[3],
+                ));
+            }
+            let reg = if args[4] == "NULL" {
+                None
+            } else {
+                Some(find_reg(sim, &args[4])?)
+            };
+            (St::Random(n, seed as i32, reg), 5)
+        }
+        w => return Err(CmdError::at(format!("Unknown create_atoms style {w}"), w)),
+    };
+    let nbasis = sim.lattice.as_ref().map_or(0, |l| l.basis.len());
+    let mut basistype = vec![itype; nbasis];
+    let mut scale_lattice = true;
+    let mut remap = false;
+    let mut overlap: Option<f64> = None;
+    let mut maxtry = 1000usize;
+    while i < args.len() {
+        let kw = args[i].as_str();
+        match kw {
+            "basis" => {
+                need(i + 3)?;
+                if sim.lattice.is_none() {
+                    return Err(CmdError::at(
+                        "Cannot create atoms with undefined lattice",
+                        kw,
+                    ));
+                }
+                let b = parse_usize(&args[i + 1])?;
+                if b == 0 || b > nbasis {
+                    return Err(CmdError::at(
+                        "Illegal create_atoms basis index",
+                        &args[i + 1],
+                    ));
+                }
+                basistype[b - 1] = type_arg(sim, &args[i + 2])?;
+                i += 3;
+            }
+            "units" => {
+                need(i + 2)?;
+                scale_lattice = match args[i + 1].as_str() {
+                    "box" => false,
+                    "lattice" => true,
+                    w => return Err(CmdError::at(format!("Illegal create_atoms units {w}"), w)),
+                };
+                i += 2;
+            }
+            "remap" => {
+                need(i + 2)?;
+                remap = crate::engine::parse_bool(&args[i + 1])?;
+                i += 2;
+            }
+            "overlap" => {
+                need(i + 2)?;
+                overlap = Some(parse_f64(&args[i + 1])?);
+                i += 2;
+            }
+            "maxtry" => {
+                need(i + 2)?;
+                maxtry = parse_usize(&args[i + 1])?;
+                i += 2;
+            }
+            _ => {
+                return Err(CmdError::at(
+                    format!("Unknown create_atoms keyword: {kw}"),
+                    kw,
+                ))
+            }
+        }
+    }
+    let dom = sim.domain.clone();
+    let prd = dom.prd();
+    let mut new: Vec<NewAtom> = Vec::new();
+    match style {
+        St::Box | St::Region(_) => {
+            let Some(lat) = sim.lattice.clone() else {
+                return Err(CmdError::new("Cannot create atoms with undefined lattice"));
+            };
+            let reg = if let St::Region(k) = style {
+                Some(k)
+            } else {
+                None
+            };
+            let (mn, mx) = lat.bbox_lattice(dom.boxlo, dom.boxhi);
+            let lo_of = |v: f64| v as i64 - 1 - i64::from(v < 0.0);
+            let hi_of = |v: f64| v as i64 + 1;
+            let mut sublo = dom.boxlo;
+            let mut subhi = dom.boxhi;
+            for d in 0..3 {
+                if dom.periodic(d) {
+                    let eps = prd[d] * 1.0e-6;
+                    sublo[d] -= eps;
+                    subhi[d] -= 2.0 * eps;
+                }
+            }
+            for k in lo_of(mn[2])..=hi_of(mx[2]) {
+                for j in lo_of(mn[1])..=hi_of(mx[1]) {
+                    for ii in lo_of(mn[0])..=hi_of(mx[0]) {
+                        for (m, b) in lat.basis.iter().enumerate() {
+                            let x =
+                                lat.to_box([ii as f64 + b[0], j as f64 + b[1], k as f64 + b[2]]);
+                            if let Some(r) = reg {
+                                if !crate::engine::system::region::inside(
+                                    &sim.regions,
+                                    &sim.regions[r],
+                                    x,
+                                ) {
+                                    continue;
+                                }
+                            }
+                            if (0..3).any(|d| x[d] < sublo[d] || x[d] >= subhi[d]) {
+                                continue;
+                            }
+                            if dom.dimension == 2 && x[2] != 0.0 {
+                                continue;
+                            }
+                            new.push(NewAtom::at(basistype[m], x));
+                        }
+                    }
+                }
+            }
+        }
+        St::Single(mut x) => {
+            if scale_lattice {
+                let s = dom.lattice_scale();
+                for d in 0..3 {
+                    x[d] *= s[d];
+                }
+            }
+            if dom.dimension == 2 && x[2] != 0.0 {
+                return Err(CmdError::new(
+                    "Create_atoms single for 2d simulation requires z coord = 0.0",
+                ));
+            }
+            let mut img = [0; 3];
+            if remap {
+                dom.remap(&mut x, &mut img);
+            }
+            if (0..3).all(|d| x[d] >= dom.boxlo[d] && x[d] < dom.boxhi[d]) {
+                let mut a = NewAtom::at(itype, x);
+                a.image = img;
+                new.push(a);
+            } else {
+                sim.print("WARNING: Could not create single atom\n");
+            }
+        }
+        St::Random(n, seed, reg) => {
+            let mut rng = RanPark::new(seed);
+            for _ in 0..30 {
+                rng.uniform();
+            }
+            let mut lo = dom.boxlo;
+            let mut hi = dom.boxhi;
+            if let Some(r) = reg {
+                if let Some((el, eh)) = sim.regions[r].extent {
+                    for d in 0..3 {
+                        lo[d] = lo[d].max(el[d]);
+                        hi[d] = hi[d].min(eh[d]);
+                    }
+                }
+            }
+            let zmid = dom.boxlo[2] + 0.5 * (dom.boxhi[2] - dom.boxlo[2]);
+            let nlocal = sim.atoms.nlocal;
+            let mut ntry_fail = 0usize;
+            for _ in 0..n {
+                let mut placed = None;
+                let mut tries = 0usize;
+                loop {
+                    let mut x = [0.0; 3];
+                    for d in 0..3 {
+                        x[d] = lo[d] + rng.uniform() * (hi[d] - lo[d]);
+                    }
+                    if dom.dimension == 2 {
+                        x[2] = zmid;
+                    }
+                    tries += 1;
+                    let mut ok = reg.is_none_or(|r| {
+                        crate::engine::system::region::inside(&sim.regions, &sim.regions[r], x)
+                    });
+                    if ok {
+                        if let Some(d) = overlap {
+                            let d2 = d * d;
+                            let close = |y: &V3| {
+                                let dx = dom.minimum_image([x[0] - y[0], x[1] - y[1], x[2] - y[2]]);
+                                dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < d2
+                            };
+                            ok = !sim.atoms.x[..nlocal].iter().any(close)
+                                && !new.iter().any(|a| close(&a.x));
+                        }
+                    }
+                    if ok {
+                        placed = Some(x);
+                        break;
+                    }
+                    if overlap.is_some() && tries >= maxtry {
+                        break;
+                    }
+                }
+                match placed {
+                    Some(x) => new.push(NewAtom::at(itype, x)),
+                    None => ntry_fail += 1,
+                }
+            }
+            if ntry_fail > 0 {
+                sim.print(&format!(
+                    "WARNING: Only inserted {} particles out of {}\n",
+                    n - ntry_fail,
+                    n
+                ));
+            }
+        }
+    }
+    let n = add_atoms(sim, new);
+    let units = if scale_lattice { "lattice" } else { "box" };
+    sim.print(&format!(
+        "Created {n} atoms\n  using {units} units in orthogonal box = ({}) to ({})\n  create_atoms CPU = 0.000 seconds\n",
+        fmt3(sim.domain.boxlo),
+        fmt3(sim.domain.boxhi)
+    ));
+    sim.atoms_changed();
+    Ok(())
+}
+
+pub static COMMANDS: &[CmdEntry] = &[
+    CmdEntry {
+        name: "create_atoms",
+        run: cmd_create_atoms,
+        doc: "create_atoms type box|region R|single x y z|random N seed R [basis b t] [units box|lattice] [overlap d]",
+    },
+];
