@@ -260,3 +260,65 @@ fn delete_atoms_overlap_random() {
     has(&s, "Deleted 1141 atoms, new total = 2359");
     has(&s, "Deleted 841 atoms, new total = 1518");
 }
+
+/// Rows of a data file's Velocities section: (id, vx, vy, vz).
+fn velocities(data: &str) -> Vec<(i64, [f64; 3])> {
+    let mut rows = Vec::new();
+    let mut inside = false;
+    for l in data.lines() {
+        let t = l.trim();
+        if t == "Velocities" {
+            inside = true;
+            continue;
+        }
+        if inside {
+            if t.is_empty() {
+                if rows.is_empty() {
+                    continue;
+                }
+                break;
+            }
+            let w: Vec<&str> = t.split_whitespace().collect();
+            let id: i64 = w[0].parse().unwrap();
+            let v = [1, 2, 3].map(|k| w[k].parse::<f64>().unwrap());
+            rows.push((id, v));
+        }
+    }
+    rows
+}
+
+/// `velocity zero angular` on two atoms and on three collinear atoms (a singular inertia
+/// tensor): lmp diagonalises it and removes the rotation about the other two axes. The
+/// eigen-solver differs from lmp's, so the velocities agree to round-off, not bit for bit.
+#[test]
+fn zero_angular_singular_inertia() {
+    let (screen, data) = run("zero_angular_pair");
+    let got = velocities(&data);
+    let want = velocities(&golden("zero_angular_pair"));
+    assert_eq!(got.len(), 4, "{screen}\n{data}");
+    assert_eq!(got.len(), want.len());
+    for ((gi, gv), (wi, wv)) in got.iter().zip(&want) {
+        assert_eq!(gi, wi);
+        for d in 0..3 {
+            assert!(
+                (gv[d] - wv[d]).abs() < 1e-13,
+                "atom {gi} v[{d}]: dmp {} lmp {}",
+                gv[d],
+                wv[d]
+            );
+        }
+    }
+    // and the velocities did change: the pair's own angular momentum is gone
+    assert!((got[0].1[0] - 0.3).abs() > 0.05, "{:?}", got[0]);
+}
+
+/// A small region in a 4000^3 fcc lattice box: only the region's bounding box is scanned,
+/// and the atoms (IDs, order, positions) are exactly lmp's.
+#[test]
+fn create_atoms_small_region_in_huge_box() {
+    let t = std::time::Instant::now();
+    let s = same_as_lmp("region_small_big_box");
+    let secs = t.elapsed().as_secs_f64();
+    assert!(secs < 5.0, "took {secs:.1} s: the whole box was scanned?");
+    assert!(s.contains("Created "), "{s}");
+}

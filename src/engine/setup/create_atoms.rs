@@ -2,10 +2,12 @@
 //! [overlap d]` command: lattice points of the box or a region, single atoms and random
 //! insertions, tagged in creation order (`add_atoms`).
 
-use super::create_box::fmt3;
+use super::create_box::{fmt3, parse_int_count};
+use super::lattice::Lattice;
 use super::random::RanPark;
 use crate::api::{CmdError, CmdResult};
-use crate::engine::system::atoms::{NewAtom, V3};
+use crate::engine::system::atoms::{NewAtom, BYTES_PER_ATOM, V3};
+use crate::engine::system::{alloc_guard, memory, region};
 use crate::engine::{illegal, parse_f64, parse_i64, parse_usize, CmdEntry, Sim};
 use crate::input::boundary::CommandCtx;
 
@@ -32,6 +34,95 @@ fn type_arg(sim: &Sim, w: &str) -> CmdResult<usize> {
         return Err(CmdError::at("Invalid atom type in create_atoms command", w));
     }
     Ok(t as usize)
+}
+
+/// The lattice points `create_atoms box|region` visits: lattice indices spanning the box, or
+/// only the part of it inside the region's bounding box (lmp narrows the same way), looped
+/// z slowest, then y, x and the basis, as lmp does, so atoms are created in lmp's order.
+struct LatticeScan {
+    /// Inclusive lattice index ranges per dimension.
+    lo: [i64; 3],
+    hi: [i64; 3],
+    /// Points on or above these (periodic upper faces) or below `sublo` are outside.
+    sublo: V3,
+    subhi: V3,
+    region: Option<usize>,
+    nbasis: usize,
+}
+
+impl LatticeScan {
+    fn new(sim: &Sim, lat: &Lattice, region: Option<usize>) -> LatticeScan {
+        let dom = &sim.domain;
+        let prd = dom.prd();
+        let (mut blo, mut bhi) = (dom.boxlo, dom.boxhi);
+        if let Some((el, eh)) = region.and_then(|r| sim.regions[r].extent) {
+            for d in 0..3 {
+                if el[d] > blo[d] {
+                    blo[d] = el[d].min(bhi[d]);
+                }
+                if eh[d] < bhi[d] {
+                    bhi[d] = eh[d].max(blo[d]);
+                }
+            }
+        }
+        let (mn, mx) = lat.bbox_lattice(blo, bhi);
+        let lo_of = |v: f64| v as i64 - 1 - i64::from(v < 0.0);
+        let hi_of = |v: f64| v as i64 + 1;
+        let mut sublo = dom.boxlo;
+        let mut subhi = dom.boxhi;
+        for d in 0..3 {
+            if dom.periodic(d) {
+                let eps = prd[d] * 1.0e-6;
+                sublo[d] -= eps;
+                subhi[d] -= 2.0 * eps;
+            }
+        }
+        LatticeScan {
+            lo: [lo_of(mn[0]), lo_of(mn[1]), lo_of(mn[2])],
+            hi: [hi_of(mx[0]), hi_of(mx[1]), hi_of(mx[2])],
+            sublo,
+            subhi,
+            region,
+            nbasis: lat.basis.len(),
+        }
+    }
+
+    /// How many lattice points (cells x basis) the scan visits.
+    fn points(&self) -> u128 {
+        (0..3)
+            .map(|d| (self.hi[d] as i128 - self.lo[d] as i128 + 1).max(0) as u128)
+            .product::<u128>()
+            * self.nbasis as u128
+    }
+
+    /// Call `visit(basis index, position)` for each point that gets an atom, in creation
+    /// order, until it returns false.
+    fn run(&self, sim: &Sim, lat: &Lattice, mut visit: impl FnMut(usize, V3) -> bool) {
+        let dim = sim.domain.dimension;
+        for k in self.lo[2]..=self.hi[2] {
+            for j in self.lo[1]..=self.hi[1] {
+                for ii in self.lo[0]..=self.hi[0] {
+                    for (m, b) in lat.basis.iter().enumerate() {
+                        let x = lat.to_box([ii as f64 + b[0], j as f64 + b[1], k as f64 + b[2]]);
+                        if let Some(r) = self.region {
+                            if !region::inside(&sim.regions, &sim.regions[r], x) {
+                                continue;
+                            }
+                        }
+                        if (0..3).any(|d| x[d] < self.sublo[d] || x[d] >= self.subhi[d]) {
+                            continue;
+                        }
+                        if dim == 2 && x[2] != 0.0 {
+                            continue;
+                        }
+                        if !visit(m, x) {
+                            return;
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
@@ -80,7 +171,12 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
         }
         "random" => {
             need(5)?;
-            let n = parse_usize(&args[2])?;
+            let n = parse_int_count(&args[2])?;
+            alloc_guard(
+                n as u64,
+                BYTES_PER_ATOM + std::mem::size_of::<NewAtom>(),
+                "create_atoms: random atoms",
+            )?;
             let seed = parse_i64(&args[3])?;
             if seed <= 0 || seed > i32::MAX as i64 {
                 return Err(CmdError::at(
@@ -157,7 +253,6 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
         }
     }
     let dom = sim.domain.clone();
-    let prd = dom.prd();
     let mut new: Vec<NewAtom> = Vec::new();
     match style {
         St::Box | St::Region(_) => {
@@ -169,44 +264,24 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             } else {
                 None
             };
-            let (mn, mx) = lat.bbox_lattice(dom.boxlo, dom.boxhi);
-            let lo_of = |v: f64| v as i64 - 1 - i64::from(v < 0.0);
-            let hi_of = |v: f64| v as i64 + 1;
-            let mut sublo = dom.boxlo;
-            let mut subhi = dom.boxhi;
-            for d in 0..3 {
-                if dom.periodic(d) {
-                    let eps = prd[d] * 1.0e-6;
-                    sublo[d] -= eps;
-                    subhi[d] -= 2.0 * eps;
-                }
+            let scan = LatticeScan::new(sim, &lat, reg);
+            // the scan's size bounds the atoms it can create: only when that bound does not
+            // fit is it worth counting exactly (stopping as soon as the count cannot fit)
+            let bytes = BYTES_PER_ATOM + std::mem::size_of::<NewAtom>();
+            let budget = memory::Budget::now();
+            let limit = budget.max_items(bytes);
+            if scan.points() > limit as u128 {
+                let mut count = 0u64;
+                scan.run(sim, &lat, |_, _| {
+                    count += 1;
+                    count <= limit
+                });
+                budget.check(count, bytes, "create_atoms: lattice atoms")?;
             }
-            for k in lo_of(mn[2])..=hi_of(mx[2]) {
-                for j in lo_of(mn[1])..=hi_of(mx[1]) {
-                    for ii in lo_of(mn[0])..=hi_of(mx[0]) {
-                        for (m, b) in lat.basis.iter().enumerate() {
-                            let x =
-                                lat.to_box([ii as f64 + b[0], j as f64 + b[1], k as f64 + b[2]]);
-                            if let Some(r) = reg {
-                                if !crate::engine::system::region::inside(
-                                    &sim.regions,
-                                    &sim.regions[r],
-                                    x,
-                                ) {
-                                    continue;
-                                }
-                            }
-                            if (0..3).any(|d| x[d] < sublo[d] || x[d] >= subhi[d]) {
-                                continue;
-                            }
-                            if dom.dimension == 2 && x[2] != 0.0 {
-                                continue;
-                            }
-                            new.push(NewAtom::at(basistype[m], x));
-                        }
-                    }
-                }
-            }
+            scan.run(sim, &lat, |m, x| {
+                new.push(NewAtom::at(basistype[m], x));
+                true
+            });
         }
         St::Single(mut x) => {
             if scale_lattice {
@@ -262,9 +337,8 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
                         x[2] = zmid;
                     }
                     tries += 1;
-                    let mut ok = reg.is_none_or(|r| {
-                        crate::engine::system::region::inside(&sim.regions, &sim.regions[r], x)
-                    });
+                    let mut ok =
+                        reg.is_none_or(|r| region::inside(&sim.regions, &sim.regions[r], x));
                     if ok {
                         if let Some(d) = overlap {
                             let d2 = d * d;

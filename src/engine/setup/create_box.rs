@@ -2,14 +2,33 @@
 //! region's extent, the number of atom (and bond) types and the per-atom storage they need.
 
 use crate::api::{CmdError, CmdResult};
+use crate::engine::system::alloc_guard;
 use crate::engine::system::atoms::V3;
-use crate::engine::{illegal, parse_usize, CmdEntry, Sim};
+use crate::engine::{illegal, parse_i64, CmdEntry, Sim};
 use crate::format::fmt_g;
 use crate::input::boundary::CommandCtx;
 
 /// A point as LAMMPS prints box corners (`%g`-like, 8 digits).
 pub(super) fn fmt3(v: V3) -> String {
     format!("{} {} {}", fmt_g(v[0], 8), fmt_g(v[1], 8), fmt_g(v[2], 8))
+}
+
+/// A non-negative count that lmp reads as a C `int` (utils::inumeric): larger values are
+/// "out of range" there, so they are here too (before anything is sized by them).
+pub(super) fn parse_int_count(w: &str) -> CmdResult<usize> {
+    let v = parse_i64(w)?;
+    if v > i32::MAX as i64 || v < i32::MIN as i64 {
+        return Err(CmdError::at(
+            format!("Integer {w} in input script or data file is out of range"),
+            w,
+        ));
+    }
+    usize::try_from(v).map_err(|_| {
+        CmdError::at(
+            format!("Expected a non-negative integer instead of '{w}'"),
+            w,
+        )
+    })
 }
 
 fn cmd_create_box(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
@@ -21,7 +40,7 @@ fn cmd_create_box(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
     if args.len() < 2 {
         return Err(illegal("create_box", "expected N and region ID"));
     }
-    let ntypes = parse_usize(&args[0])?;
+    let ntypes = parse_int_count(&args[0])?;
     if ntypes == 0 {
         return Err(CmdError::at(
             "Illegal create_box command: number of atom types must be > 0",
@@ -55,7 +74,7 @@ fn cmd_create_box(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
                 kw,
             )
         })?;
-        let n = parse_usize(v)?;
+        let n = parse_int_count(v)?;
         match kw {
             "bond/types" => nbondtypes = n,
             "extra/bond/per/atom" => extra_bond = n,
@@ -85,6 +104,12 @@ fn cmd_create_box(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
             sim.atoms.style.name
         )));
     }
+    // per-type mass and its set flag (pair styles size their per-type-pair tables later)
+    alloc_guard(
+        ntypes as u64 + 1,
+        std::mem::size_of::<f64>() + std::mem::size_of::<bool>(),
+        "create_box: per-type arrays",
+    )?;
     sim.atoms.set_ntypes(ntypes);
     sim.atoms.nbondtypes = nbondtypes;
     sim.atoms.extra_bond_per_atom = extra_bond;

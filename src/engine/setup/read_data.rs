@@ -7,6 +7,7 @@
 use super::create_box::fmt3;
 use super::data_file::{atom_columns, style_name, Col};
 use crate::api::{CmdError, CmdResult};
+use crate::engine::system::alloc_guard;
 use crate::engine::system::atoms::{Bond, NewAtom};
 use crate::engine::{illegal, parse_f64, parse_i64, parse_usize, CmdEntry, Sim};
 use crate::input::boundary::CommandCtx;
@@ -55,6 +56,14 @@ const SECTIONS: &[&str] = &[
 
 fn ferr(file: &str, no: usize, msg: impl std::fmt::Display) -> CmdError {
     CmdError::new(format!("{msg} in data file {file} line {no}"))
+}
+
+/// The words of a section line that must have exactly `n` of them (`msg` otherwise).
+fn row<'a>(file: &str, l: &'a Line<'a>, n: usize, msg: &str) -> CmdResult<&'a [&'a str]> {
+    if l.words.len() != n {
+        return Err(ferr(file, l.no, msg));
+    }
+    Ok(&l.words)
 }
 
 fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
@@ -181,6 +190,13 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
     }
     let text = std::fs::read_to_string(&file)
         .map_err(|e| CmdError::at(format!("Cannot open file {file}: {e}"), &file))?;
+    // lmp needs at least the title line: a zero-byte file is an error, not a box of 0 atoms
+    if text.is_empty() {
+        return Err(CmdError::at(
+            format!("Unexpected end of data file {file}"),
+            &file,
+        ));
+    }
     let adding = add.is_some();
     if add == Some("append") {
         id_offset = sim.atoms.max_tag();
@@ -291,7 +307,13 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
                 "Read_data zlo/zhi for 2d simulation must straddle 0.0",
             ));
         }
-        sim.atoms.set_ntypes(ntypes + extra_types);
+        let nt = ntypes.saturating_add(extra_types);
+        alloc_guard(
+            nt as u64 + 1,
+            std::mem::size_of::<f64>() + std::mem::size_of::<bool>(),
+            "read_data: per-type arrays",
+        )?;
+        sim.atoms.set_ntypes(nt);
         sim.atoms.nbondtypes = nbtypes + extra_btypes;
         sim.atoms.extra_bond_per_atom = extra_bond.unwrap_or(hdr_extra_bond);
         sim.atoms.extra_special_per_atom = extra_special.unwrap_or(hdr_extra_special);
@@ -485,14 +507,12 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
             "Velocities" => {
                 sim.print("  reading velocities ...\n");
                 for l in &body {
-                    let w = &l.words;
-                    if w.len() != 4 {
-                        return Err(ferr(
-                            &file,
-                            l.no,
-                            "Incorrect format in Velocities section of data file",
-                        ));
-                    }
+                    let w = row(
+                        &file,
+                        l,
+                        4,
+                        "Incorrect format in Velocities section of data file",
+                    )?;
                     let e = |e: CmdError| ferr(&file, l.no, e.to_string());
                     let tag = parse_i64(w[0]).map_err(e)? + id_offset;
                     let Some(m) = sim.atoms.local_of(tag) else {
@@ -510,14 +530,7 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
             }
             "Masses" => {
                 for l in &body {
-                    let w = &l.words;
-                    if w.len() != 2 {
-                        return Err(ferr(
-                            &file,
-                            l.no,
-                            "Invalid line in Masses section of data file",
-                        ));
-                    }
+                    let w = row(&file, l, 2, "Invalid line in Masses section of data file")?;
                     let e = |e: CmdError| ferr(&file, l.no, e.to_string());
                     let t = parse_i64(w[0]).map_err(e)? + toff as i64;
                     if t <= 0 || t as usize > ntypes_all {
@@ -542,14 +555,12 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
                 sim.print("  scanning bonds ...\n");
                 let mut parsed = Vec::with_capacity(count);
                 for l in &body {
-                    let w = &l.words;
-                    if w.len() != 4 {
-                        return Err(ferr(
-                            &file,
-                            l.no,
-                            "Incorrect format in Bonds section of data file",
-                        ));
-                    }
+                    let w = row(
+                        &file,
+                        l,
+                        4,
+                        "Incorrect format in Bonds section of data file",
+                    )?;
                     let e = |e: CmdError| ferr(&file, l.no, e.to_string());
                     let bt = parse_i64(w[1]).map_err(e)? + boff as i64;
                     let a1 = parse_i64(w[2]).map_err(e)? + id_offset;

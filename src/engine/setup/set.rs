@@ -10,7 +10,8 @@ use crate::engine::{illegal, parse_f64, parse_i64, CmdEntry, NumOrVar, Sim};
 use crate::input::boundary::CommandCtx;
 use crate::input::variables::VarStyle;
 
-/// Expand an ID bound `n`, `*`, `n*`, `*m`, `n*m` within 1..=nmax.
+/// Expand an ID bound `n`, `*`, `n*`, `*m`, `n*m` within 1..=nmax, with lmp's checks
+/// (utils::bounds): IDs start at 1, and the range must be ordered and inside 1..=nmax.
 pub fn id_bounds(w: &str, nmax: i64) -> CmdResult<(i64, i64)> {
     let bad = || CmdError::at(format!("Invalid range string: {w}"), w);
     let (lo, hi) = match w.split_once('*') {
@@ -32,8 +33,16 @@ pub fn id_bounds(w: &str, nmax: i64) -> CmdResult<(i64, i64)> {
             (lo, hi)
         }
     };
-    if lo < 0 || hi < lo {
+    if lo <= 0 || hi <= 0 {
         return Err(bad());
+    }
+    let out =
+        |n: i64, top: i64| CmdError::at(format!("Numeric index {n} is out of bounds (1-{top})"), w);
+    if hi > nmax {
+        return Err(out(hi, nmax));
+    }
+    if lo > hi {
+        return Err(out(lo, hi));
     }
     Ok((lo, hi))
 }
@@ -43,7 +52,8 @@ fn select(sim: &mut Sim, style: &str, id: &str) -> CmdResult<Vec<bool>> {
     let n = sim.atoms.nlocal;
     Ok(match style {
         "atom" => {
-            let (lo, hi) = id_bounds(id, sim.atoms.max_tag())?;
+            // lmp bounds atom IDs by MAXTAGINT only: an ID that no atom has selects nothing
+            let (lo, hi) = id_bounds(id, i64::MAX)?;
             (0..n)
                 .map(|i| (lo..=hi).contains(&sim.atoms.tag[i]))
                 .collect()
@@ -58,8 +68,7 @@ fn select(sim: &mut Sim, style: &str, id: &str) -> CmdResult<Vec<bool>> {
             if !sim.atoms.style.molecular {
                 return Err(CmdError::new("Cannot use set mol with no molecule IDs"));
             }
-            let maxm = sim.atoms.molecule[..n].iter().copied().max().unwrap_or(0);
-            let (lo, hi) = id_bounds(id, maxm)?;
+            let (lo, hi) = id_bounds(id, i64::MAX)?;
             (0..n)
                 .map(|i| (lo..=hi).contains(&sim.atoms.molecule[i]))
                 .collect()
@@ -359,5 +368,10 @@ mod tests {
         assert_eq!(id_bounds("2*", 10).unwrap(), (2, 10));
         assert_eq!(id_bounds("*4", 10).unwrap(), (1, 4));
         assert!(id_bounds("x", 10).is_err());
+        // lmp: IDs start at 1; ranges must be ordered and within 1..=nmax
+        assert!(id_bounds("0", 10).is_err());
+        assert!(id_bounds("0*3", 10).is_err());
+        assert!(id_bounds("11", 10).is_err());
+        assert!(id_bounds("3*2", 10).is_err());
     }
 }

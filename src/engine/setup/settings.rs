@@ -243,12 +243,26 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
         match k {
             "every" => {
                 need(i, 2)?;
-                sim.neigh.every = parse_usize(&args[i + 1])?.max(1) as u64;
+                let n = parse_i64(&args[i + 1])?;
+                if n <= 0 {
+                    return Err(CmdError::at(
+                        format!("Invalid neigh_modify every argument: {n}"),
+                        &args[i + 1],
+                    ));
+                }
+                sim.neigh.every = n as u64;
                 i += 2;
             }
             "delay" => {
                 need(i, 2)?;
-                sim.neigh.delay = parse_usize(&args[i + 1])? as u64;
+                let n = parse_i64(&args[i + 1])?;
+                if n < 0 {
+                    return Err(CmdError::at(
+                        format!("Invalid neigh_modify delay argument: {n}"),
+                        &args[i + 1],
+                    ));
+                }
+                sim.neigh.delay = n as u64;
                 i += 2;
             }
             "check" => {
@@ -369,8 +383,22 @@ fn cmd_atom_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRes
                 i += 2;
             }
             "sort" if i + 2 < args.len() => {
-                sim.sort_every = parse_usize(&args[i + 1])? as u64;
-                sim.sort_binsize = parse_f64(&args[i + 2])?;
+                let every = parse_i64(&args[i + 1])?;
+                if every < 0 {
+                    return Err(CmdError::at(
+                        format!("Illegal atom_modify sort frequency {every}"),
+                        &args[i + 1],
+                    ));
+                }
+                let bin = parse_f64(&args[i + 2])?;
+                if bin < 0.0 {
+                    return Err(CmdError::at(
+                        format!("Illegal atom_modify sort bin size {}", args[i + 2]),
+                        &args[i + 2],
+                    ));
+                }
+                sim.sort_every = every as u64;
+                sim.sort_binsize = bin;
                 i += 3;
             }
             "first" if i + 1 < args.len() => {

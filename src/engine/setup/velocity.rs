@@ -115,45 +115,8 @@ fn zero_rotation(sim: &mut Sim, bit: u32) {
     inertia[1][0] = inertia[0][1];
     inertia[2][1] = inertia[1][2];
     inertia[2][0] = inertia[0][2];
-    // omega = I^-1 L with the cofactor inverse LAMMPS's Group::omega uses
-    let i3 = inertia;
-    let det = i3[0][0] * i3[1][1] * i3[2][2]
-        + i3[0][1] * i3[1][2] * i3[2][0]
-        + i3[0][2] * i3[1][0] * i3[2][1]
-        - i3[0][0] * i3[1][2] * i3[2][1]
-        - i3[0][1] * i3[1][0] * i3[2][2]
-        - i3[2][0] * i3[1][1] * i3[0][2];
-    if det <= 1.0e-6 {
-        // LAMMPS diagonalises a singular inertia tensor (linear/planar groups); not done here
-        return;
-    }
-    let mut inv = [
-        [
-            i3[1][1] * i3[2][2] - i3[1][2] * i3[2][1],
-            -(i3[0][1] * i3[2][2] - i3[0][2] * i3[2][1]),
-            i3[0][1] * i3[1][2] - i3[0][2] * i3[1][1],
-        ],
-        [
-            -(i3[1][0] * i3[2][2] - i3[1][2] * i3[2][0]),
-            i3[0][0] * i3[2][2] - i3[0][2] * i3[2][0],
-            -(i3[0][0] * i3[1][2] - i3[0][2] * i3[1][0]),
-        ],
-        [
-            i3[1][0] * i3[2][1] - i3[1][1] * i3[2][0],
-            -(i3[0][0] * i3[2][1] - i3[0][1] * i3[2][0]),
-            i3[0][0] * i3[1][1] - i3[0][1] * i3[1][0],
-        ],
-    ];
-    for row in inv.iter_mut() {
-        for v in row.iter_mut() {
-            *v /= det;
-        }
-    }
-    let w = [
-        inv[0][0] * l[0] + inv[0][1] * l[1] + inv[0][2] * l[2],
-        inv[1][0] * l[0] + inv[1][1] * l[1] + inv[1][2] * l[2],
-        inv[2][0] * l[0] + inv[2][1] * l[1] + inv[2][2] * l[2],
-    ];
+    // LAMMPS Group::omega: cofactor inverse, or principal axes for a singular tensor
+    let w = crate::engine::system::inertia::omega(inertia, l);
     for (k, &i) in idx.iter().enumerate() {
         let r = [xs[k][0] - xcm[0], xs[k][1] - xcm[1], xs[k][2] - xcm[2]];
         sim.atoms.v[i][0] -= w[1] * r[2] - w[2] * r[1];
@@ -248,6 +211,15 @@ fn cmd_velocity(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdRes
     }
     if args.len() < 2 {
         return Err(illegal("velocity", "expected group and style"));
+    }
+    // lmp's order: atoms must exist and every type needs a mass (else NaN velocities)
+    if sim.atoms.nlocal == 0 {
+        return Err(CmdError::new("Velocity command with no atoms existing"));
+    }
+    if let Some(t) = sim.atoms.missing_mass() {
+        return Err(CmdError::new(format!(
+            "Not all per-type masses are set. Type {t} is missing"
+        )));
     }
     let bit = sim.find_group(&args[0])?;
     let style = args[1].as_str();

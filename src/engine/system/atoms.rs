@@ -65,6 +65,17 @@ pub struct Atoms {
     pub map_valid: bool,
 }
 
+/// Bytes every owned atom takes in the arrays every atom style carries (tag, type, mask, image,
+/// x v f vest, the five SPH scalars, molecule): the per-atom size the memory guard
+/// (`system::memory`) charges a request for new atoms. Bonds, ghosts and neighbor lists come
+/// on top, so a request over the limit with this size certainly cannot fit.
+pub const BYTES_PER_ATOM: usize = 2 * std::mem::size_of::<i64>()
+    + std::mem::size_of::<usize>()
+    + std::mem::size_of::<u32>()
+    + std::mem::size_of::<[i32; 3]>()
+    + 4 * std::mem::size_of::<V3>()
+    + 5 * std::mem::size_of::<f64>();
+
 /// Values for one new atom.
 #[derive(Debug, Clone)]
 pub struct NewAtom {
@@ -295,6 +306,11 @@ impl Atoms {
     #[inline]
     pub fn mass_of(&self, i: usize) -> f64 {
         self.mass[self.typ[i]]
+    }
+
+    /// The first atom type without a mass (`mass` or a Masses section), if any.
+    pub fn missing_mass(&self) -> Option<usize> {
+        (1..=self.ntypes).find(|&t| !self.mass_set[t])
     }
 
     pub fn nbonds(&self) -> usize {

@@ -1,12 +1,17 @@
 //! The state every step touches and the machinery that moves it: atoms (structure of arrays),
-//! the box and its boundaries, ghost-atom communication, neighbor lists, unit systems, groups
-//! and the per-stage timers. Nothing here parses a deck command.
+//! the box and its boundaries, region geometry, ghost-atom communication, neighbor lists, unit
+//! systems, groups, rigid-body inertia, the per-stage timers and the memory guard for
+//! deck-sized allocations. Nothing here parses a deck command.
 
 pub mod atoms;
 pub mod comm;
 pub mod domain;
 pub mod group;
+pub mod inertia;
+pub mod memory;
 pub mod neighbor;
 pub mod region;
 pub mod timer;
 pub mod units;
+
+pub use memory::alloc_guard;

@@ -62,6 +62,11 @@ pub fn other_dims(axis: usize) -> (usize, usize) {
     }
 }
 
+/// A union/intersect member by ID (the region command checked it existed).
+fn find<'a>(all: &'a [Region], id: &str) -> Option<&'a Region> {
+    all.iter().find(|r| r.id == id)
+}
+
 fn shape_inside(all: &[Region], s: &Shape, x: V3) -> bool {
     match s {
         Shape::Block { lo, hi } => (0..3).all(|d| x[d] >= lo[d] && x[d] <= hi[d]),
@@ -101,16 +106,12 @@ fn shape_inside(all: &[Region], s: &Shape, x: V3) -> bool {
         Shape::Plane { p, n } => {
             (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2] >= 0.0
         }
-        Shape::Union(ids) => ids.iter().any(|id| {
-            all.iter()
-                .find(|r| &r.id == id)
-                .is_some_and(|r| inside(all, r, x))
-        }),
-        Shape::Intersect(ids) => ids.iter().all(|id| {
-            all.iter()
-                .find(|r| &r.id == id)
-                .is_some_and(|r| inside(all, r, x))
-        }),
+        Shape::Union(ids) => ids
+            .iter()
+            .any(|id| find(all, id).is_some_and(|r| inside(all, r, x))),
+        Shape::Intersect(ids) => ids
+            .iter()
+            .all(|id| find(all, id).is_some_and(|r| inside(all, r, x))),
     }
 }
 
@@ -173,7 +174,7 @@ pub fn extent_of(all: &[Region], s: &Shape) -> Option<(V3, V3)> {
             let mut l = [f64::INFINITY; 3];
             let mut h = [f64::NEG_INFINITY; 3];
             for id in ids {
-                let (sl, sh) = all.iter().find(|r| &r.id == id)?.extent?;
+                let (sl, sh) = find(all, id)?.extent?;
                 for d in 0..3 {
                     l[d] = l[d].min(sl[d]);
                     h[d] = h[d].max(sh[d]);
@@ -186,7 +187,7 @@ pub fn extent_of(all: &[Region], s: &Shape) -> Option<(V3, V3)> {
             let mut h = [f64::INFINITY; 3];
             let mut any = false;
             for id in ids {
-                if let Some((sl, sh)) = all.iter().find(|r| &r.id == id).and_then(|r| r.extent) {
+                if let Some((sl, sh)) = find(all, id).and_then(|r| r.extent) {
                     any = true;
                     for d in 0..3 {
                         l[d] = l[d].max(sl[d]);

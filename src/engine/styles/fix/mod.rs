@@ -152,6 +152,13 @@ fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
         ));
     }
     let (id, group, style) = (&args[0], &args[1], canonical(&args[2]));
+    // lmp checks the ID first (Fix::Fix), before the group and the style
+    if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(CmdError::at(
+            "Fix ID must be alphanumeric or underscore characters",
+            id,
+        ));
+    }
     sim.find_group(group)?;
     // LAMMPS has thermo_temp, thermo_press and thermo_pe from the start: a fix may name them
     crate::engine::styles::compute::ensure_thermo_computes(sim);
