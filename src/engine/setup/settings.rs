@@ -243,12 +243,26 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
         match k {
             "every" => {
                 need(i, 2)?;
-                sim.neigh.every = parse_usize(&args[i + 1])?.max(1) as u64;
+                let n = parse_i64(&args[i + 1])?;
+                if n <= 0 {
+                    return Err(CmdError::at(
+                        format!("Invalid neigh_modify every argument: {n}"),
+                        &args[i + 1],
+                    ));
+                }
+                sim.neigh.every = n as u64;
                 i += 2;
             }
             "delay" => {
                 need(i, 2)?;
-                sim.neigh.delay = parse_usize(&args[i + 1])? as u64;
+                let n = parse_i64(&args[i + 1])?;
+                if n < 0 {
+                    return Err(CmdError::at(
+                        format!("Invalid neigh_modify delay argument: {n}"),
+                        &args[i + 1],
+                    ));
+                }
+                sim.neigh.delay = n as u64;
                 i += 2;
             }
             "check" => {
@@ -369,8 +383,22 @@ fn cmd_atom_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRes
                 i += 2;
             }
             "sort" if i + 2 < args.len() => {
-                sim.sort_every = parse_usize(&args[i + 1])? as u64;
-                sim.sort_binsize = parse_f64(&args[i + 2])?;
+                let every = parse_i64(&args[i + 1])?;
+                if every < 0 {
+                    return Err(CmdError::at(
+                        format!("Illegal atom_modify sort frequency {every}"),
+                        &args[i + 1],
+                    ));
+                }
+                let bin = parse_f64(&args[i + 2])?;
+                if bin < 0.0 {
+                    return Err(CmdError::at(
+                        format!("Illegal atom_modify sort bin size {}", args[i + 2]),
+                        &args[i + 2],
+                    ));
+                }
+                sim.sort_every = every as u64;
+                sim.sort_binsize = bin;
                 i += 3;
             }
             "first" if i + 1 < args.len() => {
@@ -549,48 +577,6 @@ fn cmd_pair_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRes
         }
     }
     Ok(())
-}
-
-/// Whether `name` is a per-atom keyword of formulas (`x`, `vx`, `mass`, `type`, ...).
-pub fn is_atom_keyword(name: &str) -> bool {
-    matches!(
-        name,
-        "id" | "mass"
-            | "type"
-            | "mol"
-            | "x"
-            | "y"
-            | "z"
-            | "vx"
-            | "vy"
-            | "vz"
-            | "fx"
-            | "fy"
-            | "fz"
-            | "q"
-            | "radius"
-    )
-}
-
-/// Value of a per-atom keyword for owned atom i.
-pub fn atom_value(sim: &Sim, name: &str, i: usize) -> f64 {
-    let a = &sim.atoms;
-    match name {
-        "id" => a.tag[i] as f64,
-        "mass" => a.mass[a.typ[i]],
-        "type" => a.typ[i] as f64,
-        "mol" => a.molecule[i] as f64,
-        "x" => a.x[i][0],
-        "y" => a.x[i][1],
-        "z" => a.x[i][2],
-        "vx" => a.v[i][0],
-        "vy" => a.v[i][1],
-        "vz" => a.v[i][2],
-        "fx" => a.f[i][0],
-        "fy" => a.f[i][1],
-        "fz" => a.f[i][2],
-        _ => 0.0,
-    }
 }
 
 pub static COMMANDS: &[CmdEntry] = &[

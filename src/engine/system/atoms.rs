@@ -65,6 +65,17 @@ pub struct Atoms {
     pub map_valid: bool,
 }
 
+/// Bytes every owned atom takes in the arrays every atom style carries (tag, type, mask, image,
+/// x v f vest, the five SPH scalars, molecule): the per-atom size the memory guard
+/// (`system::memory`) charges a request for new atoms. Bonds, ghosts and neighbor lists come
+/// on top, so a request over the limit with this size certainly cannot fit.
+pub const BYTES_PER_ATOM: usize = 2 * std::mem::size_of::<i64>()
+    + std::mem::size_of::<usize>()
+    + std::mem::size_of::<u32>()
+    + std::mem::size_of::<[i32; 3]>()
+    + 4 * std::mem::size_of::<V3>()
+    + 5 * std::mem::size_of::<f64>();
+
 /// Values for one new atom.
 #[derive(Debug, Clone)]
 pub struct NewAtom {
@@ -297,7 +308,53 @@ impl Atoms {
         self.mass[self.typ[i]]
     }
 
+    /// The first atom type without a mass (`mass` or a Masses section), if any.
+    pub fn missing_mass(&self) -> Option<usize> {
+        (1..=self.ntypes).find(|&t| !self.mass_set[t])
+    }
+
     pub fn nbonds(&self) -> usize {
         self.bonds.iter().take(self.nlocal).map(|b| b.len()).sum()
+    }
+}
+
+/// Whether `name` is a per-atom keyword of formulas (`x`, `vx`, `mass`, `type`, ...).
+pub fn is_atom_keyword(name: &str) -> bool {
+    matches!(
+        name,
+        "id" | "mass"
+            | "type"
+            | "mol"
+            | "x"
+            | "y"
+            | "z"
+            | "vx"
+            | "vy"
+            | "vz"
+            | "fx"
+            | "fy"
+            | "fz"
+            | "q"
+            | "radius"
+    )
+}
+
+/// Value of a per-atom keyword for owned atom i (0 for keywords the atom style lacks: q, radius).
+pub fn atom_value(a: &Atoms, name: &str, i: usize) -> f64 {
+    match name {
+        "id" => a.tag[i] as f64,
+        "mass" => a.mass[a.typ[i]],
+        "type" => a.typ[i] as f64,
+        "mol" => a.molecule[i] as f64,
+        "x" => a.x[i][0],
+        "y" => a.x[i][1],
+        "z" => a.x[i][2],
+        "vx" => a.v[i][0],
+        "vy" => a.v[i][1],
+        "vz" => a.v[i][2],
+        "fx" => a.f[i][0],
+        "fy" => a.f[i][1],
+        "fz" => a.f[i][2],
+        _ => 0.0,
     }
 }

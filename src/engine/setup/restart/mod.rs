@@ -424,7 +424,7 @@ pub fn restart2data(input: &str, output: &str) -> CmdResult<String> {
     let mut sim = Sim::new();
     let r = load(input)?;
     apply(&mut sim, r)?;
-    let text = crate::engine::setup::data_file::write_data_string(&sim, false);
+    let text = crate::engine::setup::write_data::write_data_string(&sim, false);
     std::fs::write(output, text)
         .map_err(|e| CmdError::at(format!("Cannot open data file {output}: {e}"), output))?;
     Ok(std::mem::take(&mut sim.pending_out))
