@@ -583,11 +583,15 @@ fn end_to_end_changed_parameter_for_one_engine() {
     assert!(out.contains("thermo:Press"), "{out}");
 }
 
-/// Debian's LAMMPS (`apt-get install lammps`: /usr/bin/lmp, LAMMPS 29 Sep 2021 - Update 2, built
-/// without the SPH package), or `$DMP_DEBIAN_LMP`; None (test skipped) when not installed or when
-/// the binary there has SPH (then it is not the Debian build these tests are about).
+/// Debian's LAMMPS (`apt-get install lammps`: /usr/bin/lmp, Debian's 20220106 build, which calls
+/// itself "29 Sep 2021 - Update 2", without the SPH package). scripts/test installs it and sets
+/// `DMP_DEBIAN_LMP`: then a missing or wrong binary is a failure, not a skip. Without the variable
+/// (a plain `cargo test`) the tests use /usr/bin/lmp when it is there and are skipped, saying so,
+/// when it is not.
 fn debian_lmp() -> Option<(PathBuf, String)> {
-    let p = std::env::var_os("DMP_DEBIAN_LMP")
+    let required = std::env::var_os("DMP_DEBIAN_LMP").filter(|v| !v.is_empty());
+    let p = required
+        .clone()
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("/usr/bin/lmp"));
     let help = p.is_file().then(|| {
@@ -598,6 +602,11 @@ fn debian_lmp() -> Option<(PathBuf, String)> {
             .ok()
     });
     let Some(Some(out)) = help else {
+        assert!(
+            required.is_none(),
+            "DMP_DEBIAN_LMP={} is not a runnable lmp (scripts/test: apt-get install -y lammps)",
+            p.display()
+        );
         eprintln!(
             "skipped: no Debian lmp at {} (apt-get install lammps)",
             p.display()
@@ -611,6 +620,11 @@ fn debian_lmp() -> Option<(PathBuf, String)> {
         .and_then(|t| t.split("List of individual").next())
         .unwrap_or("");
     if packages.split_whitespace().any(|w| w == "SPH") || !help.contains("Atom styles") {
+        assert!(
+            required.is_none(),
+            "DMP_DEBIAN_LMP={} is not a LAMMPS without SPH",
+            p.display()
+        );
         eprintln!("skipped: {} is not a LAMMPS without SPH", p.display());
         return None;
     }

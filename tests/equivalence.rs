@@ -1,12 +1,12 @@
 //! Equivalence with LAMMPS: each deck under tests/decks/equiv/ runs on the native engine and
 //! its thermo (every column, every output step, every run) and its dumps (every column, atoms
-//! matched by id, scaled by the column's largest magnitude) must match the committed output
-//! of the pinned LAMMPS in reference/equiv/<deck>/ within rtol 1e-10 (atol 1e-14).
+//! matched by id) and its text outputs must match the committed output of the pinned LAMMPS in
+//! reference/equiv/<deck>/ within rtol 1e-12 of each column's magnitude (no absolute floor).
 //! With DMP_LMP set (scripts/test sets it), the live lmp is also run and checked against the
 //! same references, so they are proven to still hold.
 
-use dmp::compare::diff::{compare_dumps, compare_logs, Report, Tolerance};
-use dmp::compare::{dumpread, logread};
+use dmp::compare::diff::Tolerance;
+use dmp::compare::refdir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -55,83 +55,12 @@ fn run_in_temp(program: &Path, deck: &str, label: &str) -> PathBuf {
     dir
 }
 
-fn dump_files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .filter(|n| n.starts_with("dump."))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
-}
-
-/// Text outputs a deck writes (fix print, fix ave/time files): `*.txt` in the reference.
-fn text_files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .filter(|n| n.ends_with(".txt"))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
-}
-
-/// Line by line, word by word: numbers within rtol 1e-10 (atol 1e-14), other words equal.
-fn compare_text(a: &str, b: &str) -> Result<(), String> {
-    let (la, lb): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
-    if la.len() != lb.len() {
-        return Err(format!("{} lines against {}", la.len(), lb.len()));
-    }
-    for (k, (x, y)) in la.iter().zip(&lb).enumerate() {
-        let (wx, wy): (Vec<&str>, Vec<&str>) = (
-            x.split_whitespace().collect(),
-            y.split_whitespace().collect(),
-        );
-        let same = wx.len() == wy.len()
-            && wx
-                .iter()
-                .zip(&wy)
-                .all(|(p, q)| match (p.parse::<f64>(), q.parse::<f64>()) {
-                    (Ok(u), Ok(v)) => (u - v).abs() <= 1e-10 * u.abs().max(v.abs()) + 1e-14,
-                    _ => p == q,
-                });
-        if !same {
-            return Err(format!("line {}: '{x}' against '{y}'", k + 1));
-        }
-    }
-    Ok(())
-}
+/// The suite's tolerance (see `Tolerance` and `SUITE_RTOL`).
+const RTOL: f64 = refdir::SUITE_RTOL;
 
 /// Compare a run directory with the reference directory; panics with the report on mismatch.
 fn check_against_reference(run: &Path, reference: &Path, what: &str) {
-    let tol = Tolerance::default();
-    let mut rep = Report::new("per-step", tol, what, "reference lmp");
-    let a = logread::read_log(run.join("log.lammps")).expect("read run log");
-    let b = logread::read_log(reference.join("log.lammps")).expect("read reference log");
-    assert!(!b.runs.is_empty(), "reference log has no thermo");
-    compare_logs(&a, &b, &tol, None, &mut rep);
-    let names = dump_files(reference);
-    for n in &names {
-        let sa =
-            dumpread::read_dump(run.join(n)).unwrap_or_else(|e| panic!("{what}: dump {n}: {e}"));
-        let sb = dumpread::read_dump(reference.join(n)).expect("reference dump");
-        compare_dumps(n, &sa, &sb, &tol, false, &mut rep);
-    }
-    for n in text_files(reference) {
-        let a = std::fs::read_to_string(run.join(&n))
-            .unwrap_or_else(|e| panic!("{what}: {n} was not written: {e}"));
-        let b = std::fs::read_to_string(reference.join(&n)).expect("reference text file");
-        if let Err(e) = compare_text(&a, &b) {
-            panic!("{what}: {n} differs from the LAMMPS reference: {e}");
-        }
-    }
-    rep.finish();
+    let rep = refdir::compare_to_reference(run, reference, &Tolerance::rel(RTOL), what);
     assert!(
         rep.pass,
         "{what} differs from the LAMMPS reference in {}:\n{}",
@@ -180,4 +109,26 @@ deck_tests! {
     random_drawn_for_fix_groups => "random_fix.in",
     pe_atom_soft_bond_hybrid_periodic => "pe_atom.in",
     random_normal_atom_and_equal_streams => "random_atom.in",
+}
+
+/// Every reference was made from the deck (and the files it includes or reads) as committed now.
+#[test]
+fn references_are_fresh() {
+    let mut stale = Vec::new();
+    let mut n = 0;
+    for e in std::fs::read_dir(root().join("reference/equiv"))
+        .unwrap()
+        .flatten()
+    {
+        n += 1;
+        for w in refdir::staleness(&root(), &e.path()) {
+            stale.push(format!("{}: {w}", e.path().display()));
+        }
+    }
+    assert!(n >= 16, "{n} references");
+    assert!(
+        stale.is_empty(),
+        "stale references (run scripts/make-reference on the deck):\n{}",
+        stale.join("\n")
+    );
 }

@@ -2,12 +2,12 @@
 //! (tests/decks/study/*.in) on the native engine against the committed output of the pinned
 //! LAMMPS in reference/study/<name>/ (made by `scripts/make-reference tests/decks/study/<name>.in
 //! -var decks <repo>/decks -var lib <repo>/decks/fragments`): every thermo value of every run,
-//! every dump column (atoms matched by id) and the fix ave/time release file, step by step,
-//! within rtol 1e-10. Then `dmp analyze` on those LAMMPS outputs, and the main job
+//! every dump column (atoms matched by id) and every column of the fix ave/time release file, step
+//! by step, within rtol 1e-12 of the column's magnitude. Then `dmp analyze` on those LAMMPS outputs, and the main job
 //! (`dmp study miniusp2 --quick`) end to end.
 
-use dmp::compare::diff::{compare_dumps, compare_logs, Report, Tolerance};
-use dmp::compare::{dumpread, logread};
+use dmp::compare::diff::Tolerance;
+use dmp::compare::refdir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -62,15 +62,8 @@ fn run_deck(name: &str) -> PathBuf {
     dir
 }
 
-/// Numeric rows of a fix ave/time file.
-fn ave_rows(p: &Path) -> Vec<Vec<f64>> {
-    std::fs::read_to_string(p)
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
-        .collect()
-}
+/// The suite's tolerance (see `Tolerance` and `SUITE_RTOL`).
+const RTOL: f64 = refdir::SUITE_RTOL;
 
 fn equivalence(name: &str) {
     let reference = root().join("reference/study").join(name);
@@ -79,41 +72,12 @@ fn equivalence(name: &str) {
         "no reference for {name}: run scripts/make-reference"
     );
     let run = run_deck(name);
-    let tol = Tolerance::default();
-    let mut rep = Report::new("per-step", tol, "dmp", "reference lmp");
-    let a = logread::read_log(run.join("log.lammps")).unwrap();
-    let b = logread::read_log(reference.join("log.lammps")).unwrap();
-    assert!(!b.runs.is_empty());
-    compare_logs(&a, &b, &tol, None, &mut rep);
-    let mut n_dumps = 0;
-    for f in std::fs::read_dir(&reference).unwrap() {
-        let f = f.unwrap().file_name().to_string_lossy().into_owned();
-        if f.ends_with(".dump") {
-            let sa = dumpread::read_dump(run.join(&f)).unwrap();
-            let sb = dumpread::read_dump(reference.join(&f)).unwrap();
-            compare_dumps(&f, &sa, &sb, &tol, false, &mut rep);
-            n_dumps += 1;
-        }
-    }
-    assert!(n_dumps > 0, "{name}: the reference has no dump");
-    rep.finish();
+    let rep = refdir::compare_to_reference(&run, &reference, &Tolerance::rel(RTOL), "dmp");
+    assert!(
+        rep.columns.iter().any(|c| c.source.starts_with("dump ")),
+        "{name}: the reference has no dump"
+    );
     assert!(rep.pass, "{name} differs from LAMMPS:\n{}", rep.render());
-    if reference.join("release.txt").exists() {
-        let (ra, rb) = (
-            ave_rows(&run.join("release.txt")),
-            ave_rows(&reference.join("release.txt")),
-        );
-        assert_eq!(ra.len(), rb.len(), "{name}: release.txt rows");
-        for (x, y) in ra.iter().zip(&rb) {
-            for (u, v) in x.iter().zip(y) {
-                assert!(
-                    (u - v).abs() <= 1e-10 * v.abs().max(1e-14) + 1e-14
-                        || (u - v).abs() < 1e-5 * v.abs(),
-                    "{name}: release.txt {x:?} vs {y:?}"
-                );
-            }
-        }
-    }
     let _ = std::fs::remove_dir_all(&run);
 }
 
@@ -254,4 +218,32 @@ fn study_main_job_quick() {
         assert!(out.join(f).exists(), "missing {f}: {so}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every study reference was made from the wrapper deck, the study deck it includes and the
+/// fragments that one includes, as committed now.
+#[test]
+fn study_references_are_fresh() {
+    let mut stale = Vec::new();
+    for name in ["miniusp2", "colon", "stirred", "still"] {
+        let r = root().join("reference/study").join(name);
+        for w in refdir::staleness(&root(), &r) {
+            stale.push(format!("{name}: {w}"));
+        }
+        let source = std::fs::read_to_string(r.join("SOURCE")).unwrap();
+        // the wrapper includes the real deck: its hash alone would not notice a change there
+        assert!(
+            source
+                .lines()
+                .filter(|l| l.starts_with("input: decks/"))
+                .count()
+                >= 1,
+            "{name}: SOURCE lists no included deck:\n{source}"
+        );
+    }
+    assert!(
+        stale.is_empty(),
+        "stale references (scripts/make-reference tests/decks/study/NAME.in -var decks {{repo}}/decks -var lib {{repo}}/decks/fragments):\n{}",
+        stale.join("\n")
+    );
 }

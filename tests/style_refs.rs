@@ -10,6 +10,7 @@
 
 use dmp::compare::diff::periodic_length;
 use dmp::compare::dumpread::{parse_dump, Snapshot};
+use dmp::compare::sha256::sha256_hex;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -279,6 +280,45 @@ fn every_deck_is_tested_and_has_a_current_reference() {
             header.iter().any(|l| *l == format!("# deck sha256: {sha}")),
             "{d}: deck changed since its reference was made; run scripts/make-style-reference {d}"
         );
+        // nor the data file it reads: `# data: PATH sha256 HEX`, one line per file read
+        let data: Vec<&String> = header
+            .iter()
+            .filter(|l| l.starts_with("# data: "))
+            .collect();
+        assert!(!data.is_empty(), "{d}: no '# data:' line in its reference");
+        for l in data {
+            let w: Vec<&str> = l["# data: ".len()..].split_whitespace().collect();
+            assert!(w.len() == 3 && w[1] == "sha256", "{d}: malformed '{l}'");
+            let bytes =
+                std::fs::read(root().join(w[0])).unwrap_or_else(|e| panic!("{d}: {}: {e}", w[0]));
+            assert_eq!(
+                sha256_hex(&bytes),
+                w[2],
+                "{d}: {} changed since its reference was made; run scripts/make-style-reference {d}",
+                w[0]
+            );
+        }
+        // the deck reads exactly the data files the header names
+        let text = String::from_utf8_lossy(&deck).into_owned();
+        for l in text
+            .lines()
+            .filter(|l| l.trim_start().starts_with("read_data"))
+        {
+            let f = l.split_whitespace().nth(1).unwrap_or("");
+            let name = f.rsplit('/').next().unwrap_or(f);
+            assert!(
+                header
+                    .iter()
+                    .any(|h| h.starts_with("# data: ") && h.contains(&format!("/{name} "))),
+                "{d}: reads {f} but its reference has no '# data:' line for it"
+            );
+        }
+        assert!(
+            !header
+                .iter()
+                .any(|l| l.contains("/work/") || l.contains("/home/") || l.contains("/tmp/")),
+            "{d}: machine path in the reference header"
+        );
         // a real configuration: something interacts after setup
         let s0 = &snaps[0];
         assert!(s0.natoms >= 2, "{d}");
@@ -318,79 +358,4 @@ fn golden_two_particle_morris() {
             );
         }
     }
-}
-
-/// SHA-256 (FIPS 180-4) of a small file, to tie each reference to its deck.
-fn sha256_hex(data: &[u8]) -> String {
-    const K: [u32; 64] = [
-        0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4,
-        0xab1c5ed5, 0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe,
-        0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f,
-        0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7,
-        0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc,
-        0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b,
-        0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116,
-        0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-        0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7,
-        0xc67178f2,
-    ];
-    let mut h: [u32; 8] = [
-        0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab,
-        0x5be0cd19,
-    ];
-    let mut m = data.to_vec();
-    m.push(0x80);
-    while m.len() % 64 != 56 {
-        m.push(0);
-    }
-    m.extend_from_slice(&((data.len() as u64) * 8).to_be_bytes());
-    for chunk in m.chunks(64) {
-        let mut w = [0u32; 64];
-        for i in 0..16 {
-            w[i] = u32::from_be_bytes(chunk[4 * i..4 * i + 4].try_into().unwrap());
-        }
-        for i in 16..64 {
-            let s0 = w[i - 15].rotate_right(7) ^ w[i - 15].rotate_right(18) ^ (w[i - 15] >> 3);
-            let s1 = w[i - 2].rotate_right(17) ^ w[i - 2].rotate_right(19) ^ (w[i - 2] >> 10);
-            w[i] = w[i - 16]
-                .wrapping_add(s0)
-                .wrapping_add(w[i - 7])
-                .wrapping_add(s1);
-        }
-        let mut v = h;
-        for i in 0..64 {
-            let s1 = v[4].rotate_right(6) ^ v[4].rotate_right(11) ^ v[4].rotate_right(25);
-            let ch = (v[4] & v[5]) ^ (!v[4] & v[6]);
-            let t1 = v[7]
-                .wrapping_add(s1)
-                .wrapping_add(ch)
-                .wrapping_add(K[i])
-                .wrapping_add(w[i]);
-            let s0 = v[0].rotate_right(2) ^ v[0].rotate_right(13) ^ v[0].rotate_right(22);
-            let maj = (v[0] & v[1]) ^ (v[0] & v[2]) ^ (v[1] & v[2]);
-            let t2 = s0.wrapping_add(maj);
-            v = [
-                t1.wrapping_add(t2),
-                v[0],
-                v[1],
-                v[2],
-                v[3].wrapping_add(t1),
-                v[4],
-                v[5],
-                v[6],
-            ];
-        }
-        for (a, b) in h.iter_mut().zip(v) {
-            *a = a.wrapping_add(b);
-        }
-    }
-    h.iter().map(|x| format!("{x:08x}")).collect()
-}
-
-#[test]
-fn sha256_known_value() {
-    assert_eq!(
-        sha256_hex(b"abc"),
-        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
-    );
 }

@@ -10,7 +10,19 @@ use serde::Serialize;
 use super::dumpread::Snapshot;
 use super::logread::Log;
 
-/// Tolerances: a value passes if `abs ≤ atol` or `rel ≤ rtol`.
+/// Tolerances: a value passes if `|a − b| ≤ atol` or `|a − b| ≤ rtol · scale`, where `scale` is
+/// the magnitude of the *column*, not of the value: the largest finite `|a|`, `|b|` of that column
+/// over the whole run (thermo), over the snapshot (dumps: per-atom columns, and the box bounds as
+/// one column), or over the file (text outputs).
+///
+/// Why the column's magnitude: round-off in a computed quantity is relative to the terms it is
+/// built from, so a column that passes through zero (`Press`, a momentum, a signed force) carries
+/// errors of its typical size even at its small values, and dividing by the value itself would
+/// fail correct runs there. And why not a fixed absolute floor: a fixed `atol` means nothing
+/// without units — 1e-14 is below round-off for LJ pressures but above every value of an SI
+/// kinetic energy of order 1e-11 J, so it silently turned `rtol` into a pass for whole columns.
+/// Scaling by the column makes `rtol` mean "relative to what this column measures" in every
+/// unit system. `atol` (0 by default) remains for an explicit, user-chosen floor.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Tolerance {
     pub rtol: f64,
@@ -21,9 +33,26 @@ impl Default for Tolerance {
     fn default() -> Self {
         Tolerance {
             rtol: 1e-10,
-            atol: 1e-14,
+            atol: 0.0,
         }
     }
+}
+
+impl Tolerance {
+    /// Relative tolerance `rtol` against the column's magnitude, no absolute floor.
+    pub fn rel(rtol: f64) -> Self {
+        Tolerance { rtol, atol: 0.0 }
+    }
+}
+
+/// The largest finite magnitude among `values`: the scale a column's differences are measured
+/// against (see [`Tolerance`]).
+pub fn column_scale<'a>(values: impl IntoIterator<Item = &'a f64>) -> f64 {
+    values
+        .into_iter()
+        .map(|v| v.abs())
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
 }
 
 /// Thermo columns that measure the machine, not the physics.
@@ -57,7 +86,7 @@ pub struct ColumnDiff {
 }
 
 impl ColumnDiff {
-    fn new(source: &str, column: &str) -> Self {
+    pub fn new(source: &str, column: &str) -> Self {
         ColumnDiff {
             source: source.to_string(),
             column: column.to_string(),
@@ -70,7 +99,14 @@ impl ColumnDiff {
     }
 
     /// Adds one comparison; `scale` is the magnitude the difference is measured against.
-    fn add(&mut self, a: f64, b: f64, scale: f64, tol: &Tolerance, at: impl FnOnce() -> FailAt) {
+    pub fn add(
+        &mut self,
+        a: f64,
+        b: f64,
+        scale: f64,
+        tol: &Tolerance,
+        at: impl FnOnce() -> FailAt,
+    ) {
         self.compared += 1;
         let (abs, rel) = if a.is_nan() && b.is_nan() || a == b {
             (0.0, 0.0)
@@ -86,7 +122,7 @@ impl ColumnDiff {
         if rel > self.max_rel {
             self.max_rel = rel;
         }
-        if !(abs <= tol.atol || rel <= tol.rtol) {
+        if !(abs <= tol.atol || abs <= tol.rtol * scale) {
             self.pass = false;
             if self.first_fail.is_none() {
                 self.first_fail = Some(at());
@@ -155,7 +191,7 @@ impl Report {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "mode: {} (rtol {:e}, atol {:e}; A = {}, B = {})",
+            "mode: {} (rtol {:e} of each column's magnitude, atol {:e}; A = {}, B = {})",
             if self.mode == "stats" {
                 "stats: window means and standard deviations"
             } else {
@@ -196,6 +232,10 @@ impl Report {
                             let _ = write!(t, "run {r} ");
                         }
                         match &f.window {
+                            // text outputs name their line ("line 12")
+                            Some(win) if win.starts_with("line ") => {
+                                let _ = write!(t, "{win}");
+                            }
                             Some(win) => {
                                 let _ = write!(t, "window {win}");
                             }
@@ -261,7 +301,7 @@ impl Report {
 }
 
 /// Adds a column's result to `out`, merging with an earlier entry of the same source and name.
-fn merge(out: &mut Vec<ColumnDiff>, d: ColumnDiff) {
+pub fn merge(out: &mut Vec<ColumnDiff>, d: ColumnDiff) {
     if let Some(e) = out
         .iter_mut()
         .find(|e| e.source == d.source && e.column == d.column)
@@ -357,9 +397,15 @@ pub fn compare_logs(a: &Log, b: &Log, tol: &Tolerance, stats: Option<usize>, rep
                 for c in ca.iter().filter(|c| cb.contains(*c)) {
                     let (ia, ib) = (ra.col(c).unwrap_or(0), rb.col(c).unwrap_or(0));
                     let mut d = ColumnDiff::new(src, c);
+                    // the column's magnitude over the run (see Tolerance)
+                    let scale = column_scale(
+                        ra.rows
+                            .iter()
+                            .map(|r| &r[ia])
+                            .chain(rb.rows.iter().map(|r| &r[ib])),
+                    );
                     for (k, (xa, xb)) in ra.rows.iter().zip(&rb.rows).enumerate() {
                         let (va, vb) = (xa[ia], xb[ib]);
-                        let scale = va.abs().max(vb.abs());
                         d.add(va, vb, scale, tol, || FailAt {
                             run: Some(run),
                             step: steps_a[k],
@@ -536,8 +582,9 @@ pub fn compare_dumps(
         let mut bvb: Vec<f64> = y.bbox.lo.iter().chain(&y.bbox.hi).copied().collect();
         bva.extend(x.bbox.tilt.unwrap_or_default());
         bvb.extend(y.bbox.tilt.unwrap_or_default());
+        let bscale = column_scale(bva.iter().chain(&bvb));
         for (va, vb) in bva.into_iter().zip(bvb) {
-            bd.add(va, vb, va.abs().max(vb.abs()), tol, || FailAt {
+            bd.add(va, vb, bscale, tol, || FailAt {
                 run: None,
                 step: x.step,
                 atom: None,
@@ -577,13 +624,12 @@ pub fn compare_dumps(
                 merge(&mut rep.columns, ds);
                 continue;
             }
-            let scale = x
-                .rows
-                .iter()
-                .map(|r| r[ia].abs())
-                .chain(y.rows.iter().map(|r| r[ib].abs()))
-                .filter(|v| v.is_finite())
-                .fold(0.0, f64::max);
+            let scale = column_scale(
+                x.rows
+                    .iter()
+                    .map(|r| &r[ia])
+                    .chain(y.rows.iter().map(|r| &r[ib])),
+            );
             let mut d = ColumnDiff::new(&src, c);
             let period = periodic_length(x, c);
             for &(ka, kb, id) in &pairs {

@@ -5,7 +5,9 @@
 //! - [`logread`]: thermo blocks of every run of a log (one/custom, multi, yaml), loop times.
 //! - [`dumpread`]: text dumps (atom, custom; gzip; `*` patterns; triclinic boxes).
 //! - [`diff`]: column-by-column comparison and the report.
+//! - [`refdir`]: a run folder against a committed reference folder (every file it holds).
 //! - [`upgrade`]: the meso → sph renaming table and the deck rewrite.
+//! - [`cli`]: `dmp compare`; [`run_lammps`]: `dmp run --engine lammps`.
 //! - [`lmp`]: finding the reference binary, its styles (`lmp -h`), the static deck scan.
 
 pub mod cli;
@@ -13,6 +15,9 @@ pub mod diff;
 pub mod dumpread;
 pub mod lmp;
 pub mod logread;
+pub mod refdir;
+pub mod run_lammps;
+pub mod sha256;
 pub mod upgrade;
 
 pub use cli::compare_with;
@@ -31,5 +36,5 @@ pub fn upgrade_main(args: &[String]) -> i32 {
 
 /// `dmp run --engine lammps [--np N] [--launcher '...'] deck.in [-var ...]` (all args after `run`).
 pub fn run_lammps_main(args: &[String]) -> i32 {
-    cli::run_lammps_main(args)
+    run_lammps::run_lammps_main(args)
 }

@@ -1,0 +1,292 @@
+//! A run's output folder against a committed reference folder (`reference/<group>/<name>/`): the
+//! comparison the equivalence and study suites make, and the one the yardstick test perturbs.
+//! Every file of the reference is compared or named as uncompared: `log.lammps` (every thermo
+//! column of every run), every text dump (every column, atoms by id), every `*.txt` written by
+//! `print … file` / `fix print` / `fix ave/time` (every numeric word position as a column, other
+//! words exactly). Nothing is skipped silently: a reference file of another kind, a missing run
+//! file, a row or word count mismatch is a problem in the report.
+
+use std::path::Path;
+
+use super::diff::{column_scale, compare_dumps, compare_logs, merge, ColumnDiff, FailAt};
+use super::diff::{Report, Tolerance};
+use super::dumpread::{is_dump_file, read_dump};
+use super::logread::{parse_num, read_log};
+
+/// The tolerance of the equivalence and study suites (tests/equivalence.rs, tests/study.rs) and of
+/// the test of that yardstick (tests/yardstick.rs): relative to each column's magnitude, no
+/// absolute floor. Measured agreement of dmp with the references (2026-12-14): worst thermo
+/// 7.0e-13, worst dump 9.8e-14 of the column's magnitude.
+pub const SUITE_RTOL: f64 = 1e-12;
+
+/// Files of a reference folder that are not outputs: its provenance.
+pub const NOT_OUTPUTS: &[&str] = &["SOURCE"];
+
+/// Compares the run folder `run` with the reference folder `reference` into a finished report
+/// (`a_label` names the run, the reference is "reference lmp").
+pub fn compare_to_reference(
+    run: &Path,
+    reference: &Path,
+    tol: &Tolerance,
+    a_label: &str,
+) -> Report {
+    let mut rep = Report::new("per-step", *tol, a_label, "reference lmp");
+    let mut names: Vec<String> = match std::fs::read_dir(reference) {
+        Ok(rd) => rd
+            .flatten()
+            .filter(|e| e.path().is_file())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !NOT_OUTPUTS.contains(&n.as_str()))
+            .collect(),
+        Err(e) => {
+            rep.problems
+                .push(format!("reference {}: {e}", reference.display()));
+            rep.finish();
+            return rep;
+        }
+    };
+    names.sort();
+    if !names.iter().any(|n| n == "log.lammps") {
+        rep.problems.push(format!(
+            "reference {} has no log.lammps",
+            reference.display()
+        ));
+    }
+    for n in &names {
+        let (pa, pb) = (run.join(n), reference.join(n));
+        if !pa.is_file() {
+            rep.problems.push(format!("{a_label} did not write {n}"));
+            continue;
+        }
+        if n == "log.lammps" {
+            match (read_log(&pa), read_log(&pb)) {
+                (Ok(a), Ok(b)) if !b.runs.is_empty() => compare_logs(&a, &b, tol, None, &mut rep),
+                (Ok(_), Ok(_)) => rep.problems.push(format!("reference {n} has no thermo")),
+                (Err(e), _) | (_, Err(e)) => rep.problems.push(format!("{n}: {e}")),
+            }
+        } else if is_dump_file(&pb) {
+            match (read_dump(&pa), read_dump(&pb)) {
+                (Ok(a), Ok(b)) => compare_dumps(n, &a, &b, tol, false, &mut rep),
+                (Err(e), _) | (_, Err(e)) => rep.problems.push(format!("{n}: {e}")),
+            }
+        } else if n.ends_with(".txt") {
+            match (std::fs::read_to_string(&pa), std::fs::read_to_string(&pb)) {
+                (Ok(a), Ok(b)) => compare_text(n, &a, &b, tol, &mut rep),
+                (Err(e), _) | (_, Err(e)) => rep.problems.push(format!("{n}: {e}")),
+            }
+        } else {
+            rep.problems.push(format!(
+                "reference file {n} is of no kind this comparison reads (log, dump, .txt)"
+            ));
+        }
+    }
+    rep.finish();
+    rep
+}
+
+/// The data lines of a text output: not blank, not `#` comments. With their 1-based line numbers.
+fn data_lines(text: &str) -> Vec<(usize, Vec<&str>)> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+        .map(|(k, l)| (k + 1, l.split_whitespace().collect()))
+        .collect()
+}
+
+/// Column names of a text output: the last `#` comment line's words when it has one per data word
+/// (`fix ave/time`'s `# TimeStep v_a v_b`), else the nearest non-numeric word before a number
+/// (`print "step ${s} press ${p}"` → `step`, `press`), else `word K`.
+fn word_names(text: &str, first: &[&str]) -> Vec<String> {
+    let header: Option<Vec<&str>> = text
+        .lines()
+        .take_while(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
+        .filter(|l| l.trim_start().starts_with('#'))
+        .last()
+        .map(|l| l.trim_start()[1..].split_whitespace().collect());
+    if let Some(h) = header.filter(|h| h.len() == first.len()) {
+        return h.into_iter().map(String::from).collect();
+    }
+    let mut label: Option<&str> = None;
+    first
+        .iter()
+        .enumerate()
+        .map(|(k, w)| {
+            if parse_num(w).is_none() {
+                label = Some(w);
+                return format!("word {}", k + 1);
+            }
+            match label.take() {
+                Some(l) => l.to_string(),
+                None => format!("word {}", k + 1),
+            }
+        })
+        .collect()
+}
+
+/// Compares two text outputs into `rep` as source `name`: equal line structure, equal non-numeric
+/// words, and each numeric word position a column measured against its magnitude over the file.
+pub fn compare_text(name: &str, a: &str, b: &str, tol: &Tolerance, rep: &mut Report) {
+    let (la, lb) = (data_lines(a), data_lines(b));
+    if la.len() != lb.len() {
+        rep.problems.push(format!(
+            "{name}: {} has {} data lines, {} has {}",
+            rep.a_label,
+            la.len(),
+            rep.b_label,
+            lb.len()
+        ));
+        return;
+    }
+    let Some((_, first)) = lb.first() else {
+        return;
+    };
+    let names = word_names(b, first);
+    for ((na, wa), (nb, wb)) in la.iter().zip(&lb) {
+        if wa.len() != wb.len() {
+            rep.problems.push(format!(
+                "{name}: line {na} of {} has {} words, line {nb} of {} has {}",
+                rep.a_label,
+                wa.len(),
+                rep.b_label,
+                wb.len()
+            ));
+            return;
+        }
+        for (x, y) in wa.iter().zip(wb) {
+            if (parse_num(x).is_some() != parse_num(y).is_some())
+                || (parse_num(y).is_none() && x != y)
+            {
+                rep.problems.push(format!(
+                    "{name}: line {nb}: '{x}' against '{y}' in the reference"
+                ));
+                return;
+            }
+        }
+    }
+    for k in 0..first.len() {
+        let col = |l: &[(usize, Vec<&str>)]| -> Option<Vec<f64>> {
+            l.iter()
+                .map(|(_, w)| w.get(k).and_then(|t| parse_num(t)))
+                .collect()
+        };
+        let (Some(va), Some(vb)) = (col(&la), col(&lb)) else {
+            continue; // a word position that is not numeric on every line: compared as words
+        };
+        let label = names
+            .get(k)
+            .cloned()
+            .unwrap_or_else(|| format!("word {}", k + 1));
+        let column = if names.iter().filter(|n| **n == label).count() > 1 {
+            format!("{label} (word {})", k + 1)
+        } else {
+            label
+        };
+        let scale = column_scale(va.iter().chain(&vb));
+        let mut d = ColumnDiff::new(name, &column);
+        for (i, (x, y)) in va.iter().zip(&vb).enumerate() {
+            d.add(*x, *y, scale, tol, || FailAt {
+                run: None,
+                step: lb[i].0 as i64,
+                atom: None,
+                window: Some(format!("line {}", lb[i].0)),
+                a: *x,
+                b: *y,
+            });
+        }
+        merge(&mut rep.columns, d);
+    }
+}
+
+/// Why the reference folder `reference` no longer matches what made it (empty when fresh): its
+/// `SOURCE` (see reference/README.md) must name the deck, hold the deck's sha256 and one
+/// `input: PATH sha256 HEX` line for every file the deck includes or reads — each still matching
+/// the committed file — and no path of the machine that made it. The list of inputs is checked
+/// against the reading commands (`include`, `read_data`, `read_restart`, `read_dump`, `molecule`,
+/// `variable … file|atomfile`) that lmp echoed, substituted, into the reference's log.
+pub fn staleness(repo: &Path, reference: &Path) -> Vec<String> {
+    let mut why = Vec::new();
+    let Ok(source) = std::fs::read_to_string(reference.join("SOURCE")) else {
+        return vec!["no SOURCE".into()];
+    };
+    let field = |key: &str| -> Option<&str> {
+        source
+            .lines()
+            .find_map(|l| l.strip_prefix(key).and_then(|r| r.strip_prefix(": ")))
+    };
+    for (k, l) in source.lines().enumerate() {
+        if l.split_whitespace().any(|w| w.starts_with('/')) {
+            why.push(format!("SOURCE line {}: a machine path in '{l}'", k + 1));
+        }
+    }
+    let Some(deck) = field("deck") else {
+        why.push("SOURCE has no 'deck:' line".into());
+        return why;
+    };
+    let sha_of = |rel: &str| -> Result<String, String> {
+        std::fs::read(repo.join(rel))
+            .map(|b| super::sha256::sha256_hex(&b))
+            .map_err(|e| format!("{rel}: {e}"))
+    };
+    match (sha_of(deck), field("deck sha256")) {
+        (Err(e), _) => why.push(e),
+        (_, None) => why.push("SOURCE has no 'deck sha256:' line".into()),
+        (Ok(h), Some(want)) if h != want => {
+            why.push(format!("{deck} changed (sha256 {h}, SOURCE {want})"))
+        }
+        _ => {}
+    }
+    let mut listed = Vec::new();
+    for l in source.lines().filter_map(|l| l.strip_prefix("input: ")) {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        let [path, "sha256", want] = w[..] else {
+            why.push(format!("malformed 'input: {l}'"));
+            continue;
+        };
+        match sha_of(path) {
+            Err(e) => why.push(e),
+            Ok(h) if h != want => why.push(format!("{path} changed (sha256 {h}, SOURCE {want})")),
+            _ => {}
+        }
+        listed.push(path.to_string());
+    }
+    // every file the run read is listed
+    let deck_dir = Path::new(deck).parent().unwrap_or(Path::new(""));
+    let log = std::fs::read_to_string(reference.join("log.lammps")).unwrap_or_default();
+    for p in read_paths(&log) {
+        let rel = match p.strip_prefix("_repo/") {
+            Some(r) => r.to_string(),
+            None if p.starts_with('/') => {
+                why.push(format!(
+                    "log.lammps reads {p}: a machine path (use {{repo}} in args)"
+                ));
+                continue;
+            }
+            None => deck_dir.join(&p).to_string_lossy().into_owned(),
+        };
+        if rel != deck && !listed.contains(&rel) {
+            why.push(format!(
+                "the run read {rel}, which SOURCE does not list as an input"
+            ));
+        }
+    }
+    why
+}
+
+/// The file arguments of the reading commands lmp echoed into a log, after substitution (lines
+/// still holding a `$` are the unsubstituted echo).
+pub fn read_paths(log: &str) -> Vec<String> {
+    let mut v: Vec<String> = Vec::new();
+    for l in log.lines() {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        let p = match w.as_slice() {
+            ["include" | "read_data" | "read_restart" | "read_dump", p, ..] => *p,
+            ["molecule", _, p, ..] => *p,
+            ["variable", _, "file" | "atomfile", p, ..] => *p,
+            _ => continue,
+        };
+        if !p.contains('$') && !v.iter().any(|x| x == p) {
+            v.push(p.to_string());
+        }
+    }
+    v
+}
