@@ -55,12 +55,18 @@ fn run_in_temp(program: &Path, deck: &str, label: &str) -> PathBuf {
     dir
 }
 
-/// The suite's tolerance (see `Tolerance` and `SUITE_RTOL`).
-const RTOL: f64 = refdir::SUITE_RTOL;
-
-/// Compare a run directory with the reference directory; panics with the report on mismatch.
+/// Compare a run directory with the reference directory at the suite's tolerance (see
+/// `Tolerance`, `refdir::suite_rtol`); panics with the report on mismatch, prints the worst
+/// difference of each file on success (`--nocapture` shows them).
 fn check_against_reference(run: &Path, reference: &Path, what: &str) {
-    let rep = refdir::compare_to_reference(run, reference, &Tolerance::rel(RTOL), what);
+    let rtol = refdir::suite_rtol(reference);
+    let rep = refdir::compare_to_reference(run, reference, &Tolerance::rel(rtol), what);
+    for (src, col, rel) in refdir::worst_by_source(&rep) {
+        eprintln!(
+            "measured {what} vs {}: {src}: worst {col} {rel:.2e} (rtol {rtol:e})",
+            reference.display()
+        );
+    }
     assert!(
         rep.pass,
         "{what} differs from the LAMMPS reference in {}:\n{}",

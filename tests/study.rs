@@ -8,7 +8,7 @@
 
 use dmp::compare::diff::Tolerance;
 use dmp::compare::refdir;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 fn root() -> PathBuf {
@@ -62,9 +62,6 @@ fn run_deck(name: &str) -> PathBuf {
     dir
 }
 
-/// The suite's tolerance (see `Tolerance` and `SUITE_RTOL`).
-const RTOL: f64 = refdir::SUITE_RTOL;
-
 fn equivalence(name: &str) {
     let reference = root().join("reference/study").join(name);
     assert!(
@@ -72,7 +69,12 @@ fn equivalence(name: &str) {
         "no reference for {name}: run scripts/make-reference"
     );
     let run = run_deck(name);
-    let rep = refdir::compare_to_reference(&run, &reference, &Tolerance::rel(RTOL), "dmp");
+    // the suite's tolerance (see `Tolerance`; colon is an exception, see `RTOL_EXCEPTIONS`)
+    let rtol = refdir::suite_rtol(&reference);
+    let rep = refdir::compare_to_reference(&run, &reference, &Tolerance::rel(rtol), "dmp");
+    for (src, col, rel) in refdir::worst_by_source(&rep) {
+        eprintln!("measured dmp vs {name}: {src}: worst {col} {rel:.2e} (rtol {rtol:e})");
+    }
     assert!(
         rep.columns.iter().any(|c| c.source.starts_with("dump ")),
         "{name}: the reference has no dump"
@@ -216,6 +218,55 @@ fn study_main_job_quick() {
         "summary.txt",
     ] {
         assert!(out.join(f).exists(), "missing {f}: {so}");
+    }
+    // the files hold what they claim, and agree with each other
+    let csv = std::fs::read_to_string(out.join("release.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t_s,tau,released_fraction,released_mass_kg,undissolved")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|w| w.parse::<f64>().expect(l)).collect())
+        .collect();
+    assert!(rows.len() >= 2, "{csv}");
+    for w in rows.windows(2) {
+        assert!(w[1][0] > w[0][0], "time goes forward: {csv}");
+        assert!(w[1][4] <= w[0][4], "particles only dissolve: {csv}");
+    }
+    for r in &rows {
+        assert!(
+            r.len() == 5 && (0.0..=1.0).contains(&r[2]) && r[3] >= 0.0,
+            "{csv}"
+        );
+        assert!(r[4] <= 582.0 && r[4] >= 0.0, "{csv}");
+    }
+    let last = rows.last().unwrap();
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
+    assert!(
+        summary.contains(&format!("released {:.2} %", 100.0 * last[2])),
+        "summary vs release.csv {last:?}: {summary}"
+    );
+    assert!(
+        summary.contains(&format!("{} tablet particles left", last[4])),
+        "summary vs release.csv {last:?}: {summary}"
+    );
+    let snaps = dmp::compare::dumpread::read_dump(out.join("ovito.dump")).unwrap();
+    assert!(!snaps.is_empty() && snaps[0].natoms > 582, "ovito.dump");
+    for c in ["x", "y", "z"] {
+        assert!(snaps[0].col(c).is_some(), "ovito.dump has no {c}");
+    }
+    let shear = std::fs::read_to_string(out.join("shear.csv")).unwrap();
+    assert!(shear.lines().count() >= 2, "{shear}");
+    for l in shear.lines().skip(1) {
+        assert!(
+            l.split(',').all(|w| w.parse::<f64>().is_ok() || w == "nan"),
+            "{l}"
+        );
+    }
+    for png in ["release.png", "shear.png"] {
+        let b = std::fs::read(out.join(png)).unwrap();
+        assert!(b.starts_with(b"\x89PNG"), "{png} is not a PNG");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,5 +1,5 @@
 //! A test of the yardstick itself: the comparison the equivalence and study suites make
-//! (`refdir::compare_to_reference` at `refdir::SUITE_RTOL`) must catch a 1e-9 relative change in
+//! (`refdir::compare_to_reference` at `refdir::suite_rtol`) must catch a 1e-9 relative change in
 //! any single compared column. For every reference folder under reference/equiv/ and
 //! reference/study/, and for every column the comparison reports (each thermo column, each dump
 //! column and the box, each numeric column of each `.txt`), a temporary copy of the folder gets
@@ -10,7 +10,7 @@
 
 use dmp::compare::diff::{Tolerance, UNCOMPARED_COLUMNS};
 use dmp::compare::logread::{parse_num, read_log, LineStyle};
-use dmp::compare::refdir::{compare_to_reference, SUITE_RTOL};
+use dmp::compare::refdir::{compare_to_reference, suite_rtol};
 use std::path::{Path, PathBuf};
 
 const FACTOR: f64 = 1.0 + 1e-9;
@@ -188,7 +188,10 @@ fn copy_dir(src: &Path, dst: &Path) {
 
 /// Every compared column of `reference` is caught at 1e-9 relative; returns the all-zero columns.
 fn yardstick(reference: &Path) -> Vec<String> {
-    let tol = Tolerance::rel(SUITE_RTOL);
+    // the tolerance the suites use on this reference
+    let rtol = suite_rtol(reference);
+    assert!(rtol <= 1e-11, "{}: rtol {rtol}", reference.display());
+    let tol = Tolerance::rel(rtol);
     let base = compare_to_reference(reference, reference, &tol, "copy");
     assert!(
         base.pass,

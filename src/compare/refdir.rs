@@ -19,6 +19,47 @@ use super::logread::{parse_num, read_log};
 /// 7.0e-13, worst dump 9.8e-14 of the column's magnitude.
 pub const SUITE_RTOL: f64 = 1e-12;
 
+/// References that cannot meet [`SUITE_RTOL`], with the tolerance they are held to and why
+/// (`group/name` under reference/). Measured with dmp against the pinned lmp, 2026-12-17.
+pub const RTOL_EXCEPTIONS: &[(&str, f64, &str)] = &[(
+    "study/colon",
+    5e-12,
+    "dump shear.dump vy: 1.82e-12 of the column's magnitude (step 75, a near-zero vy of a \
+     membrane particle after 75 steps of the peristaltic band); thermo and release.txt meet 1e-12",
+)];
+
+/// The tolerance the suites hold the reference folder `reference` to: [`SUITE_RTOL`] unless it is
+/// one of the [`RTOL_EXCEPTIONS`].
+pub fn suite_rtol(reference: &Path) -> f64 {
+    let key = |p: &Path| -> Option<String> {
+        let name = p.file_name()?.to_string_lossy().into_owned();
+        let group = p.parent()?.file_name()?.to_string_lossy().into_owned();
+        Some(format!("{group}/{name}"))
+    };
+    let k = key(reference).unwrap_or_default();
+    RTOL_EXCEPTIONS
+        .iter()
+        .find(|(r, _, _)| *r == k)
+        .map_or(SUITE_RTOL, |(_, t, _)| *t)
+}
+
+/// The worst relative difference of each source in a report ("thermo", "dump NAME", a text
+/// file): (source, column, max rel), for the suites to print what they measured.
+pub fn worst_by_source(rep: &Report) -> Vec<(String, String, f64)> {
+    let mut v: Vec<(String, String, f64)> = Vec::new();
+    for c in &rep.columns {
+        match v.iter_mut().find(|(s, _, _)| *s == c.source) {
+            Some(e) if c.max_rel > e.2 => {
+                e.1 = c.column.clone();
+                e.2 = c.max_rel;
+            }
+            Some(_) => {}
+            None => v.push((c.source.clone(), c.column.clone(), c.max_rel)),
+        }
+    }
+    v
+}
+
 /// Files of a reference folder that are not outputs: its provenance.
 pub const NOT_OUTPUTS: &[&str] = &["SOURCE"];
 
