@@ -2,13 +2,13 @@
 //! (tests/decks/study/*.in) on the native engine against the committed output of the pinned
 //! LAMMPS in reference/study/<name>/ (made by `scripts/make-reference tests/decks/study/<name>.in
 //! -var decks <repo>/decks -var lib <repo>/decks/fragments`): every thermo value of every run,
-//! every dump column (atoms matched by id) and the fix ave/time release file, step by step,
-//! within rtol 1e-10. Then `dmp analyze` on those LAMMPS outputs, and the main job
+//! every dump column (atoms matched by id) and every column of the fix ave/time release file, step
+//! by step, within rtol 1e-12 of the column's magnitude. Then `dmp analyze` on those LAMMPS outputs, and the main job
 //! (`dmp study miniusp2 --quick`) end to end.
 
-use dmp::compare::diff::{compare_dumps, compare_logs, Report, Tolerance};
-use dmp::compare::{dumpread, logread};
-use std::path::{Path, PathBuf};
+use dmp::compare::diff::Tolerance;
+use dmp::compare::refdir;
+use std::path::PathBuf;
 use std::process::Command;
 
 fn root() -> PathBuf {
@@ -62,16 +62,6 @@ fn run_deck(name: &str) -> PathBuf {
     dir
 }
 
-/// Numeric rows of a fix ave/time file.
-fn ave_rows(p: &Path) -> Vec<Vec<f64>> {
-    std::fs::read_to_string(p)
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
-        .collect()
-}
-
 fn equivalence(name: &str) {
     let reference = root().join("reference/study").join(name);
     assert!(
@@ -79,41 +69,17 @@ fn equivalence(name: &str) {
         "no reference for {name}: run scripts/make-reference"
     );
     let run = run_deck(name);
-    let tol = Tolerance::default();
-    let mut rep = Report::new("per-step", tol, "dmp", "reference lmp");
-    let a = logread::read_log(run.join("log.lammps")).unwrap();
-    let b = logread::read_log(reference.join("log.lammps")).unwrap();
-    assert!(!b.runs.is_empty());
-    compare_logs(&a, &b, &tol, None, &mut rep);
-    let mut n_dumps = 0;
-    for f in std::fs::read_dir(&reference).unwrap() {
-        let f = f.unwrap().file_name().to_string_lossy().into_owned();
-        if f.ends_with(".dump") {
-            let sa = dumpread::read_dump(run.join(&f)).unwrap();
-            let sb = dumpread::read_dump(reference.join(&f)).unwrap();
-            compare_dumps(&f, &sa, &sb, &tol, false, &mut rep);
-            n_dumps += 1;
-        }
+    // the suite's tolerance (see `Tolerance`; colon is an exception, see `RTOL_EXCEPTIONS`)
+    let rtol = refdir::suite_rtol(&reference);
+    let rep = refdir::compare_to_reference(&run, &reference, &Tolerance::rel(rtol), "dmp");
+    for (src, col, rel) in refdir::worst_by_source(&rep) {
+        eprintln!("measured dmp vs {name}: {src}: worst {col} {rel:.2e} (rtol {rtol:e})");
     }
-    assert!(n_dumps > 0, "{name}: the reference has no dump");
-    rep.finish();
+    assert!(
+        rep.columns.iter().any(|c| c.source.starts_with("dump ")),
+        "{name}: the reference has no dump"
+    );
     assert!(rep.pass, "{name} differs from LAMMPS:\n{}", rep.render());
-    if reference.join("release.txt").exists() {
-        let (ra, rb) = (
-            ave_rows(&run.join("release.txt")),
-            ave_rows(&reference.join("release.txt")),
-        );
-        assert_eq!(ra.len(), rb.len(), "{name}: release.txt rows");
-        for (x, y) in ra.iter().zip(&rb) {
-            for (u, v) in x.iter().zip(y) {
-                assert!(
-                    (u - v).abs() <= 1e-10 * v.abs().max(1e-14) + 1e-14
-                        || (u - v).abs() < 1e-5 * v.abs(),
-                    "{name}: release.txt {x:?} vs {y:?}"
-                );
-            }
-        }
-    }
     let _ = std::fs::remove_dir_all(&run);
 }
 
@@ -253,5 +219,82 @@ fn study_main_job_quick() {
     ] {
         assert!(out.join(f).exists(), "missing {f}: {so}");
     }
+    // the files hold what they claim, and agree with each other
+    let csv = std::fs::read_to_string(out.join("release.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t_s,tau,released_fraction,released_mass_kg,undissolved")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|w| w.parse::<f64>().expect(l)).collect())
+        .collect();
+    assert!(rows.len() >= 2, "{csv}");
+    for w in rows.windows(2) {
+        assert!(w[1][0] > w[0][0], "time goes forward: {csv}");
+        assert!(w[1][4] <= w[0][4], "particles only dissolve: {csv}");
+    }
+    for r in &rows {
+        assert!(
+            r.len() == 5 && (0.0..=1.0).contains(&r[2]) && r[3] >= 0.0,
+            "{csv}"
+        );
+        assert!(r[4] <= 582.0 && r[4] >= 0.0, "{csv}");
+    }
+    let last = rows.last().unwrap();
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
+    assert!(
+        summary.contains(&format!("released {:.2} %", 100.0 * last[2])),
+        "summary vs release.csv {last:?}: {summary}"
+    );
+    assert!(
+        summary.contains(&format!("{} tablet particles left", last[4])),
+        "summary vs release.csv {last:?}: {summary}"
+    );
+    let snaps = dmp::compare::dumpread::read_dump(out.join("ovito.dump")).unwrap();
+    assert!(!snaps.is_empty() && snaps[0].natoms > 582, "ovito.dump");
+    for c in ["x", "y", "z"] {
+        assert!(snaps[0].col(c).is_some(), "ovito.dump has no {c}");
+    }
+    let shear = std::fs::read_to_string(out.join("shear.csv")).unwrap();
+    assert!(shear.lines().count() >= 2, "{shear}");
+    for l in shear.lines().skip(1) {
+        assert!(
+            l.split(',').all(|w| w.parse::<f64>().is_ok() || w == "nan"),
+            "{l}"
+        );
+    }
+    for png in ["release.png", "shear.png"] {
+        let b = std::fs::read(out.join(png)).unwrap();
+        assert!(b.starts_with(b"\x89PNG"), "{png} is not a PNG");
+    }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every study reference was made from the wrapper deck, the study deck it includes and the
+/// fragments that one includes, as committed now.
+#[test]
+fn study_references_are_fresh() {
+    let mut stale = Vec::new();
+    for name in ["miniusp2", "colon", "stirred", "still"] {
+        let r = root().join("reference/study").join(name);
+        for w in refdir::staleness(&root(), &r) {
+            stale.push(format!("{name}: {w}"));
+        }
+        let source = std::fs::read_to_string(r.join("SOURCE")).unwrap();
+        // the wrapper includes the real deck: its hash alone would not notice a change there
+        assert!(
+            source
+                .lines()
+                .filter(|l| l.starts_with("input: decks/"))
+                .count()
+                >= 1,
+            "{name}: SOURCE lists no included deck:\n{source}"
+        );
+    }
+    assert!(
+        stale.is_empty(),
+        "stale references (scripts/make-reference tests/decks/study/NAME.in -var decks {{repo}}/decks -var lib {{repo}}/decks/fragments):\n{}",
+        stale.join("\n")
+    );
 }
