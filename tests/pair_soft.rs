@@ -18,6 +18,7 @@ fn env(special: f64) -> PairEnv {
         special_lj: [1.0, special, special, special],
         ntimestep: 0,
         nthreads: 1,
+        virial: false,
     }
 }
 

@@ -303,7 +303,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn golden_force_and_mixing() {
+    fn mixing_rules() {
         let mut s = Soft::default();
         s.settings(&["0.15".into()], 2).unwrap();
         s.coeff(1, 1, 1, 1, &["5.0".into()]).unwrap();
@@ -312,9 +312,25 @@ mod tests {
         let c12 = s.init_one(1, 2).unwrap();
         assert!((c12 - (0.15f64 * 0.6).sqrt()).abs() < 1e-15);
         assert!((s.prefactor[1][2] - 10.0).abs() < 1e-14);
-        let (r, rc, a) = (0.08f64, 0.15f64, 5.0f64);
-        let f = a * (PI * r / rc).sin() * PI / rc / r * r;
-        assert!((f - 104.14608934410549).abs() < 1e-10);
+    }
+
+    /// The style's own pair function: the force is −dE/dr of its energy (tests/pair_soft.rs
+    /// checks the style's compute through the PairStyle trait).
+    #[test]
+    fn soft_pair_force_is_minus_the_energy_derivative() {
+        let (rc, a) = (0.15f64, 5.0f64);
+        for r in [0.01, 0.08, 0.149] {
+            let (fpair, _) = soft_pair(r * r, rc, a, 1.0);
+            let e = |r: f64| soft_pair(r * r, rc, a, 1.0).1;
+            let h = 1e-7;
+            let dedr = (e(r + h) - e(r - h)) / (2.0 * h);
+            assert!((fpair * r + dedr).abs() < 1e-6 * dedr.abs().max(1.0), "{r}");
+        }
+        assert_eq!(soft_pair(0.0, rc, a, 1.0).0, 0.0);
+        assert_eq!(
+            soft_pair(0.01, rc, a, 0.5).1,
+            0.5 * soft_pair(0.01, rc, a, 1.0).1
+        );
     }
 
     /// lmp 22 Jul 2025 `write_data` after `pair_coeff 1 1 2.0`, `2 2 3.0 0.8`, `3 3 4.0`:
