@@ -140,15 +140,39 @@ fn vars() -> Variables {
     v
 }
 
-/// Run a deck with a budget of input lines so that jump loops end.
+/// Seconds one fuzz case may take: "no hang" is asserted, not assumed.
+const CASE_LIMIT: std::time::Duration = std::time::Duration::from_secs(20);
+
+/// Run `f` on a worker thread and fail (naming the input) if it does not finish in time.
+fn with_deadline(what: String, f: impl FnOnce() + Send + 'static) {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        f();
+        let _ = tx.send(());
+    });
+    match rx.recv_timeout(CASE_LIMIT) {
+        Ok(()) => {}
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+            panic!("fuzz case still running after {CASE_LIMIT:?} (a hang): {what}")
+        }
+        // the worker panicked: re-raise so proptest shrinks the case
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+            panic!("fuzz case panicked: {what}")
+        }
+    }
+}
+
+/// Run a deck with a budget of input lines so that jump loops end, within CASE_LIMIT.
 fn run_bounded(deck: &str) {
-    in_scratch();
-    let mut it = Interpreter::new(dmp::engine::new_engine(), Output::silent());
     let lines: Vec<&str> = deck.lines().take(40).collect();
     let text = lines.join("\n");
-    // jump SELF would re-read the text; stream input refuses SELF, which keeps this bounded
-    let _ = it.run_reader("fuzz", std::io::Cursor::new(text.into_bytes()));
-    it.finish();
+    with_deadline(format!("{text:?}"), move || {
+        in_scratch();
+        let mut it = Interpreter::new(dmp::engine::new_engine(), Output::silent());
+        // jump SELF would re-read the text; stream input refuses SELF, which keeps it bounded
+        let _ = it.run_reader("fuzz", std::io::Cursor::new(text.into_bytes()));
+        it.finish();
+    });
 }
 
 proptest! {
@@ -203,9 +227,11 @@ proptest! {
 
     #[test]
     fn random_byte_decks_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..300)) {
-        in_scratch();
-        let mut it = Interpreter::new(dmp::engine::new_engine(), Output::silent());
-        let _ = it.run_reader("bytes", std::io::Cursor::new(bytes));
+        with_deadline(format!("{bytes:?}"), move || {
+            in_scratch();
+            let mut it = Interpreter::new(dmp::engine::new_engine(), Output::silent());
+            let _ = it.run_reader("bytes", std::io::Cursor::new(bytes));
+        });
     }
 }
 

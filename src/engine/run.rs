@@ -69,6 +69,10 @@ fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
         }
         n as u64
     };
+    // LAMMPS keeps the step in a 64-bit signed integer (Update::ntimestep, bigint)
+    if (sim.ntimestep as u128) + (nsteps as u128) > i64::MAX as u128 {
+        return Err(CmdError::new("Too many timesteps"));
+    }
     if let Some(s) = start {
         if s < 0 || s as u64 > sim.ntimestep {
             return Err(CmdError::new(

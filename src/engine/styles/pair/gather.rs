@@ -338,6 +338,53 @@ impl RowAcc {
     }
 }
 
+/// What a Lucy-kernel row knows of its own atom, as splats.
+pub struct RowI {
+    pub i: usize,
+    pub it: usize,
+    pub rho: f64x4,
+    /// the packed per-atom term (P/ρ², esph, ...)
+    pub term: f64x4,
+    pub mass: f64x4,
+    pub v: [f64x4; 3],
+}
+
+/// The rows of a Lucy-kernel SPH style: for every owned atom, `quad(row, quad, acc)` for each
+/// four of its neighbours inside the cutoff; the lanes are then summed (`RowAcc::finish`).
+/// `pack` was filled by the caller with the style's per-atom term.
+pub fn sph_rows<const D3: bool, K>(
+    atoms: &mut Atoms,
+    list: &NeighList,
+    pack: &Pack,
+    t: &PairTable,
+    quad: K,
+) -> PairTally
+where
+    K: Fn(&RowI, &Quad, &mut RowAcc) + Sync,
+{
+    t.check_types(atoms);
+    let uniform = uniform_rows(t);
+    let Atoms { f, drho, desph, .. } = atoms;
+    rows(f, drho, desph, list, |i, js, buf| {
+        let pa = pack.pk[i];
+        let s = f64x4::splat;
+        let it = pack.typ[i] as usize;
+        let row = RowI {
+            i,
+            it,
+            rho: s(pa.a[3]),
+            term: s(pa.b[3]),
+            mass: s(pack.mass[i]),
+            v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
+        };
+        let mut acc = RowAcc::default();
+        lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
+            quad(&row, q, &mut acc)
+        });
+        acc.finish()
+    })
+}
+
 /// Run `row(i, neighbours, scratch)` for every owned atom of `list` and add its result to
 /// f[i], drho[i], desph[i]. Returns the energy and virial, summed chunk by chunk in order.
 pub fn rows<K>(

@@ -3,8 +3,8 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack, RowAcc};
-use super::real::{f64x4, Real};
+use super::gather::{self, Pack};
+use super::real::Real;
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
@@ -128,28 +128,13 @@ impl SphHeatConduction {
         atoms: &mut Atoms,
         list: &NeighList,
     ) -> PairTally {
-        self.t.check_types(atoms);
         let esph = &atoms.esph;
         self.pack.fill(atoms, |k| esph[k]);
-        let (pack, t, mfac) = (&self.pack, &self.t, &self.mfac);
-        let stride = t.n + 1;
-        let uniform = gather::uniform_rows(t);
-        let Atoms { f, drho, desph, .. } = atoms;
-        let mut tally = gather::rows(f, drho, desph, list, |i, js, buf| {
-            let pa = pack.pk[i];
-            let s = f64x4::splat;
-            let it = pack.typ[i] as usize;
-            let (rhoi, ei) = (s(pa.a[3]), s(pa.b[3]));
-            let mrow = &mfac[it * stride..(it + 1) * stride];
-            let mut acc = RowAcc::default();
-            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
-                let m = gather::of4(mrow, &q.jt);
-                let de = heat_pair(m, (rhoi, q.rho), q.coef, (ei, q.term), q.wfd);
-                acc.desph += de;
-            });
-            acc.finish()
-        });
-        tally.virial = V.then_some([0.0; 6]);
-        tally
+        let (mfac, stride) = (&self.mfac, self.t.n + 1);
+        // no forces: the virial rows sums are zero whether or not `V` asks for them
+        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
+            let m = gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt);
+            acc.desph += heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);
+        })
     }
 }

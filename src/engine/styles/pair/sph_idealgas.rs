@@ -7,7 +7,7 @@
 
 use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack, RowAcc};
+use super::gather::{self, Pack};
 use super::real::f64x4;
 use super::sph_coeffs::{args_exact, PairTable, SphPair};
 use super::sph_taitwater::monaghan_pair;
@@ -142,41 +142,29 @@ impl SphIdealGas {
         atoms: &mut Atoms,
         list: &NeighList,
     ) -> PairTally {
-        self.t.check_types(atoms);
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
-        let (pack, t, c) = (&self.pack, &self.t, &self.c);
-        let uniform = gather::uniform_rows(t);
-        let Atoms { f, drho, desph, .. } = atoms;
-        gather::rows(f, drho, desph, list, |i, js, buf| {
-            let pa = pack.pk[i];
-            let s = f64x4::splat;
-            let it = pack.typ[i] as usize;
-            let (rhoi, pi, imass, ci) = (s(pa.a[3]), s(pa.b[3]), s(pack.mass[i]), s(c[i]));
-            let vi = [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])];
-            let mut acc = RowAcc::default();
-            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
-                let dv = [vi[0] - q.v[0], vi[1] - q.v[1], vi[2] - q.v[2]];
-                let (fpair, dvdr) = monaghan_pair(
-                    q.d,
-                    dv,
-                    (q.rsq, q.wfd, q.cut, q.coef),
-                    (rhoi, q.rho),
-                    (pi, q.term),
-                    (ci, gather::of4(c, &q.j)),
-                    (imass, q.mass),
-                );
-                let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
-                for k in 0..3 {
-                    acc.f[k] += fv[k];
-                }
-                acc.drho += q.mass * dvdr * q.wfd;
-                acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
-                if V {
-                    acc.virial(&q.d, &fv);
-                }
-            });
-            acc.finish()
+        let c = &self.c;
+        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
+            let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
+            let (fpair, dvdr) = monaghan_pair(
+                q.d,
+                dv,
+                (q.rsq, q.wfd, q.cut, q.coef),
+                (r.rho, q.rho),
+                (r.term, q.term),
+                (f64x4::splat(c[r.i]), gather::of4(c, &q.j)),
+                (r.mass, q.mass),
+            );
+            let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
+            for k in 0..3 {
+                acc.f[k] += fv[k];
+            }
+            acc.drho += q.mass * dvdr * q.wfd;
+            acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
+            if V {
+                acc.virial(&q.d, &fv);
+            }
         })
     }
 }

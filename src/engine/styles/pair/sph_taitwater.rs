@@ -3,7 +3,7 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack, RowAcc};
+use super::gather::{self, Pack};
 use super::real::{f64x4, Real};
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
 use crate::api::CmdResult;
@@ -151,42 +151,29 @@ impl SphTaitwater {
         atoms: &mut Atoms,
         list: &NeighList,
     ) -> PairTally {
-        self.t.check_types(atoms);
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
-        let (pack, t, c) = (&self.pack, &self.t, &self.tait.soundspeed);
-        let uniform = gather::uniform_rows(t);
-        let Atoms { f, drho, desph, .. } = atoms;
-        gather::rows(f, drho, desph, list, |i, js, buf| {
-            let pa = pack.pk[i];
-            let s = f64x4::splat;
-            let it = pack.typ[i] as usize;
-            let (rhoi, pi, imass, ci) = (s(pa.a[3]), s(pa.b[3]), s(pack.mass[i]), s(c[it]));
-            let vi = [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])];
-            let mut acc = RowAcc::default();
-            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
-                let dv = [vi[0] - q.v[0], vi[1] - q.v[1], vi[2] - q.v[2]];
-                let cj = gather::of4(c, &q.jt);
-                let (fpair, dvdr) = monaghan_pair(
-                    q.d,
-                    dv,
-                    (q.rsq, q.wfd, q.cut, q.coef),
-                    (rhoi, q.rho),
-                    (pi, q.term),
-                    (ci, cj),
-                    (imass, q.mass),
-                );
-                let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
-                for k in 0..3 {
-                    acc.f[k] += fv[k];
-                }
-                acc.drho += q.mass * dvdr * q.wfd;
-                acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
-                if V {
-                    acc.virial(&q.d, &fv);
-                }
-            });
-            acc.finish()
+        let c = &self.tait.soundspeed;
+        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
+            let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
+            let (fpair, dvdr) = monaghan_pair(
+                q.d,
+                dv,
+                (q.rsq, q.wfd, q.cut, q.coef),
+                (r.rho, q.rho),
+                (r.term, q.term),
+                (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)),
+                (r.mass, q.mass),
+            );
+            let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
+            for k in 0..3 {
+                acc.f[k] += fv[k];
+            }
+            acc.drho += q.mass * dvdr * q.wfd;
+            acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
+            if V {
+                acc.virial(&q.d, &fv);
+            }
         })
     }
 }

@@ -3,8 +3,8 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack, RowAcc};
-use super::real::{f64x4, Real};
+use super::gather::{self, Pack};
+use super::real::Real;
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
@@ -144,40 +144,27 @@ impl SphTaitwaterMorris {
         atoms: &mut Atoms,
         list: &NeighList,
     ) -> PairTally {
-        self.t.check_types(atoms);
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
-        let (pack, t) = (&self.pack, &self.t);
-        let uniform = gather::uniform_rows(t);
-        let Atoms { f, drho, desph, .. } = atoms;
-        gather::rows(f, drho, desph, list, |i, js, buf| {
-            let pa = pack.pk[i];
-            let s = f64x4::splat;
-            let (rhoi, pi, imass) = (s(pa.a[3]), s(pa.b[3]), s(pack.mass[i]));
-            let vi = [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])];
-            let mut acc = RowAcc::default();
-            let it = pack.typ[i] as usize;
-            gather::lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
-                let dv = [vi[0] - q.v[0], vi[1] - q.v[1], vi[2] - q.v[2]];
-                let (fv, dvdr, de) = morris_pair(
-                    q.d,
-                    dv,
-                    q.wfd,
-                    q.coef,
-                    (rhoi, q.rho),
-                    (pi, q.term),
-                    (imass, q.mass),
-                );
-                for k in 0..3 {
-                    acc.f[k] += fv[k];
-                }
-                acc.drho += q.mass * dvdr * q.wfd;
-                acc.desph += de;
-                if V {
-                    acc.virial(&q.d, &fv);
-                }
-            });
-            acc.finish()
+        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
+            let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
+            let (fv, dvdr, de) = morris_pair(
+                q.d,
+                dv,
+                q.wfd,
+                q.coef,
+                (r.rho, q.rho),
+                (r.term, q.term),
+                (r.mass, q.mass),
+            );
+            for k in 0..3 {
+                acc.f[k] += fv[k];
+            }
+            acc.drho += q.mass * dvdr * q.wfd;
+            acc.desph += de;
+            if V {
+                acc.virial(&q.d, &fv);
+            }
         })
     }
 }
