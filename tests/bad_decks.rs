@@ -303,7 +303,13 @@ fn live_lmp_says_what_the_goldens_record() {
     };
     let goldens = lmp_goldens();
     let scratch = tempfile::tempdir().expect("scratch");
-    let names: Vec<&String> = goldens.keys().collect();
+    // a deck recorded with exit 124 ran into the recording's 60 s limit on lmp (lmp has no
+    // allocation guard: the memory decks): re-running it would take as long, or longer
+    let names: Vec<&String> = goldens
+        .iter()
+        .filter(|(_, g)| g.exit != 124)
+        .map(|(n, _)| n)
+        .collect();
     let results: Vec<(String, i32, String)> = std::thread::scope(|sc| {
         let hs: Vec<_> = (0..4)
             .map(|k| {
