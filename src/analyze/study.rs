@@ -29,7 +29,9 @@ pub struct Setup {
     pub rpm: f64,
     /// Extra `-var name value` pairs passed through.
     pub extra: Vec<(String, String)>,
-    /// Run the exact (LAMMPS-order) engine instead of the fast one (`-sf opt`).
+    /// Run the exact (LAMMPS-order) engine, not the gather engine (`-sf opt`). The default
+    /// while the gather engine is slower per core than the exact one (scripts/bench, dam
+    /// break: opt 0.92x lmp on one thread, exact 1.50x); `--opt` selects it.
     pub exact: bool,
 }
 
@@ -46,7 +48,7 @@ impl Default for Setup {
             x: 0.35,
             rpm: 50.0,
             extra: vec![],
-            exact: false,
+            exact: true,
         }
     }
 }
@@ -291,9 +293,9 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
 
 pub const USAGE: &str = "\
 Usage: dmp study miniusp2 [--out DIR] [--quick] [--scale S] [--time T] [--spinup T] [--D D]
-                          [--X X] [--rpm N] [--var NAME VALUE]... [--exact]
-Runs the coarse mini-USP II dissolution (embedded deck) on the fast engine (-sf opt; --exact:
-the LAMMPS-order engine) with a progress bar and writes
+                          [--X X] [--rpm N] [--var NAME VALUE]... [--opt|--exact]
+Runs the coarse mini-USP II dissolution (embedded deck) on the exact engine (--opt: the
+gather engine, -sf opt) with a progress bar and writes
 release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump and the log into DIR
 (default study-miniusp2-YYYYMMDD-HHMMSS).";
 
@@ -327,6 +329,7 @@ fn main_inner(args: &[String]) -> Result<(), String> {
             ("var", 2),
             ("no-progress", 0),
             ("exact", 0),
+            ("opt", 0),
         ],
     )?;
     match o.positional.first().map(String::as_str) {
@@ -363,7 +366,7 @@ fn main_inner(args: &[String]) -> Result<(), String> {
     for v in o.all("var") {
         s.extra.push((v[0].clone(), v[1].clone()));
     }
-    s.exact = o.kv.iter().any(|k| k.0 == "exact");
+    s.exact = !o.kv.iter().any(|k| k.0 == "opt") || o.kv.iter().any(|k| k.0 == "exact");
     let out = PathBuf::from(
         o.get("out")
             .map(String::from)
