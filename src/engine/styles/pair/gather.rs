@@ -72,6 +72,20 @@ pub struct RowOut {
     pub virial: [f64; 6],
 }
 
+impl RowOut {
+    /// ½ d⊗F of one pair (scalar rows; `RowAcc::virial` is the lane version).
+    #[inline(always)]
+    pub fn virial_half(&mut self, d: &V3, f: &V3) {
+        let w = &mut self.virial;
+        w[0] += 0.5 * (d[0] * f[0]);
+        w[1] += 0.5 * (d[1] * f[1]);
+        w[2] += 0.5 * (d[2] * f[2]);
+        w[3] += 0.5 * (d[1] * f[0]);
+        w[4] += 0.5 * (d[2] * f[0]);
+        w[5] += 0.5 * (d[2] * f[1]);
+    }
+}
+
 /// Per-atom values a Lucy-kernel row reads of a neighbour, packed in one cache line:
 /// `a` = position and density, `b` = velocity estimate and the style's per-atom term
 /// (P/ρ² for the Tait styles, esph for heat conduction).
@@ -405,12 +419,16 @@ where
         .zip(desph[..n].par_chunks_mut(CHUNK))
         .enumerate()
         .map(|(c, ((f, dr), de))| {
-            let mut buf = Vec::with_capacity(128);
+            // the cutoff-pass scratch, one per worker thread, kept across steps
+            thread_local! {
+                static BUF: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
+            }
+            BUF.with_borrow_mut(|buf| {
             let mut e = 0.0;
             let mut w = [0.0; 6];
             for k in 0..f.len() {
                 let i = c * CHUNK + k;
-                let o = row(i, list.of(i), &mut buf);
+                let o = row(i, list.of(i), buf);
                 for d in 0..3 {
                     f[k][d] += o.f[d];
                 }
@@ -422,6 +440,7 @@ where
                 }
             }
             (e, w)
+            })
         })
         .collect();
     let mut t = PairTally::default();

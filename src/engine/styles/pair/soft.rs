@@ -284,13 +284,7 @@ impl Soft {
                 }
                 o.evdwl += 0.5 * e;
                 if V {
-                    let w = &mut o.virial;
-                    w[0] += 0.5 * (del[0] * fv[0]);
-                    w[1] += 0.5 * (del[1] * fv[1]);
-                    w[2] += 0.5 * (del[2] * fv[2]);
-                    w[3] += 0.5 * (del[1] * fv[0]);
-                    w[4] += 0.5 * (del[2] * fv[0]);
-                    w[5] += 0.5 * (del[2] * fv[1]);
+                    o.virial_half(&del, &fv);
                 }
             }
             o

@@ -10,7 +10,7 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather::{self, Pack};
 use super::real::f64x4;
 use super::sph_coeffs::{args_exact, PairTable, SphPair};
-use super::sph_taitwater::monaghan_pair;
+use super::sph_taitwater::{monaghan_pair, monaghan_quad};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -146,25 +146,7 @@ impl SphIdealGas {
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.c;
         gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
-            let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
-            let (fpair, dvdr) = monaghan_pair(
-                q.d,
-                dv,
-                (q.rsq, q.wfd, q.cut, q.coef),
-                (r.rho, q.rho),
-                (r.term, q.term),
-                (f64x4::splat(c[r.i]), gather::of4(c, &q.j)),
-                (r.mass, q.mass),
-            );
-            let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
-            for k in 0..3 {
-                acc.f[k] += fv[k];
-            }
-            acc.drho += q.mass * dvdr * q.wfd;
-            acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
-            if V {
-                acc.virial(&q.d, &fv);
-            }
+            monaghan_quad::<V>(r, q, acc, (f64x4::splat(c[r.i]), gather::of4(c, &q.j)))
         })
     }
 }

@@ -144,6 +144,36 @@ impl SphTaitwater {
     }
 }
 
+/// One quad of a Monaghan-viscosity gather row (sph/taitwater and sph/idealgas, which differ
+/// only in where the sound speeds come from): the force, density and energy terms into `acc`.
+#[inline(always)]
+pub fn monaghan_quad<const V: bool>(
+    r: &gather::RowI,
+    q: &gather::Quad,
+    acc: &mut gather::RowAcc,
+    (ci, cj): (f64x4, f64x4),
+) {
+    let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
+    let (fpair, dvdr) = monaghan_pair(
+        q.d,
+        dv,
+        (q.rsq, q.wfd, q.cut, q.coef),
+        (r.rho, q.rho),
+        (r.term, q.term),
+        (ci, cj),
+        (r.mass, q.mass),
+    );
+    let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
+    for k in 0..3 {
+        acc.f[k] += fv[k];
+    }
+    acc.drho += q.mass * dvdr * q.wfd;
+    acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
+    if V {
+        acc.virial(&q.d, &fv);
+    }
+}
+
 impl SphTaitwater {
     /// The opt loop: each owned atom gathers its full list, four neighbours at a time.
     fn gather<const D3: bool, const V: bool>(
@@ -155,25 +185,7 @@ impl SphTaitwater {
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.tait.soundspeed;
         gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
-            let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
-            let (fpair, dvdr) = monaghan_pair(
-                q.d,
-                dv,
-                (q.rsq, q.wfd, q.cut, q.coef),
-                (r.rho, q.rho),
-                (r.term, q.term),
-                (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)),
-                (r.mass, q.mass),
-            );
-            let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
-            for k in 0..3 {
-                acc.f[k] += fv[k];
-            }
-            acc.drho += q.mass * dvdr * q.wfd;
-            acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
-            if V {
-                acc.virial(&q.d, &fv);
-            }
+            monaghan_quad::<V>(r, q, acc, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)))
         })
     }
 }
