@@ -55,10 +55,16 @@ impl Hybrid {
                     s.skip_type = involved.iter().map(|&b| !b).collect();
                     s
                 };
-                // the half list always (exact loops, per-atom energies); the full one for styles
-                // that ask for it (sph/rhosum, every opt loop)
+                // the half list for exact loops and for opt styles (their per-atom energies and
+                // sph/idealgas's one-sided fallback); the full one for styles that ask for it
+                // (sph/rhosum, which needs no half list, and every opt loop)
+                let st = &self.styles[k];
                 let sub = Lists {
-                    half: filter(&lists.half),
+                    half: if !st.full_list() || st.runs_opt() {
+                        filter(&lists.half)
+                    } else {
+                        NeighList::default()
+                    },
                     full: if self.styles[k].full_list() {
                         lists.full.as_ref().map(filter)
                     } else {
