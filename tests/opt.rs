@@ -6,7 +6,7 @@
 //!
 //! Decks whose first run starts with velocities set since the last run on a periodic box
 //! (`SETUP_VEST`) meet LAMMPS's setup quirk: a 1-rank LAMMPS run (and the exact engine) uses
-//! the ghosts' old `vest` in the first force evaluation, the gather engine refreshes them.
+//! the ghosts' old `vest` in the first force evaluation, the opt engine refreshes them.
 //! For those the comparison runs the deck with a `run 0` in front (which removes the quirk
 //! from the trajectory, as the README says for multi-rank LAMMPS), skips that `run 0`'s own
 //! thermo block, and skips the setup row of every later run: each run's setup sets vest = v
@@ -252,7 +252,7 @@ fn suffix_command_and_errors() {
     let dir = run("suffix", "suffix.in", deck, 1, &[]);
     let log = log_body(&dir);
     assert!(
-        log.contains("sph/taitwater/morris: opt (gather, f64x4)"),
+        log.contains("sph/taitwater/morris: opt (newton half list, f64x4, coloured chunks)"),
         "{log}"
     );
     let _ = std::fs::remove_dir_all(&dir);

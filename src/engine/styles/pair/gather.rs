@@ -17,18 +17,24 @@ use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 use rayon::prelude::*;
 
-/// The `PairStyle` methods of a style with an `opt: bool` field and a gather loop.
+/// The `PairStyle` methods of a style with an `opt: bool` field and an opt loop (`full:`: a
+/// gather loop over the full list).
 macro_rules! opt_methods {
     () => {
-        $crate::engine::styles::pair::gather::opt_methods!("opt (gather, f64x4)");
+        $crate::engine::styles::pair::gather::opt_methods!(
+            "opt (newton half list, f64x4, coloured chunks)"
+        );
+    };
+    (full: $label:literal) => {
+        $crate::engine::styles::pair::gather::opt_methods!($label);
+        fn full_list(&self) -> bool {
+            self.opt
+        }
     };
     ($label:literal) => {
         fn set_opt(&mut self, on: bool) -> bool {
             self.opt = on;
             on
-        }
-        fn full_list(&self) -> bool {
-            self.opt
         }
         fn runs_opt(&self) -> bool {
             self.opt
@@ -44,14 +50,14 @@ macro_rules! opt_methods {
 }
 pub(crate) use opt_methods;
 
-/// Dispatch a style's gather loop on (dimension, virial) as const generics.
+/// Dispatch a style's opt loop on (dimension, virial) as const generics.
 macro_rules! gather_dispatch {
-    ($self:ident, $atoms:ident, $list:ident, $env:ident) => {
+    ($self:ident, $atoms:ident, $list:ident, $env:ident, $build:expr) => {
         match ($env.dimension == 3, $env.virial) {
-            (true, true) => $self.gather::<true, true>($atoms, $list),
-            (true, false) => $self.gather::<true, false>($atoms, $list),
-            (false, true) => $self.gather::<false, true>($atoms, $list),
-            (false, false) => $self.gather::<false, false>($atoms, $list),
+            (true, true) => $self.gather::<true, true>($atoms, $list, $build),
+            (true, false) => $self.gather::<true, false>($atoms, $list, $build),
+            (false, true) => $self.gather::<false, true>($atoms, $list, $build),
+            (false, false) => $self.gather::<false, false>($atoms, $list, $build),
         }
     };
 }
@@ -102,6 +108,8 @@ pub struct Pack {
     pub pk: Vec<Packed>,
     pub mass: Vec<f64>,
     pub typ: Vec<u32>,
+    /// The mass of every atom, when all types present have the same one.
+    pub uniform_mass: Option<f64>,
 }
 
 impl Pack {
@@ -112,6 +120,12 @@ impl Pack {
         self.mass.resize(n, 0.0);
         self.typ.resize(n, 0);
         let (x, v, rho, typ, mass) = (&atoms.x, &atoms.vest, &atoms.rho, &atoms.typ, &atoms.mass);
+        // per-type masses (atom_style sph): one value for all when every type's is the same
+        let m1 = mass.get(1).copied().unwrap_or(0.0);
+        self.uniform_mass = mass
+            .get(1..)
+            .is_some_and(|m| m.iter().all(|v| v.to_bits() == m1.to_bits()))
+            .then_some(m1);
         let fill = |base: usize, pk: &mut [Packed], m: &mut [f64], t: &mut [u32]| {
             for k in 0..pk.len() {
                 let i = base + k;
@@ -195,8 +209,10 @@ pub fn uniform_rows(t: &PairTable) -> Vec<Option<PairParam>> {
         .collect()
 }
 
-/// Visit i's neighbours inside their cutoff in list order, four at a time: `visit(quad)`.
-/// `buf` is scratch for the neighbours that pass the cutoff test.
+/// Visit i's neighbours in list order, four list entries at a time: `visit(quad)`. Lanes
+/// outside their pair's cutoff (the list's skin shell) or past the row's end have `wfd` = 0
+/// and `live` = 0, which zeroes every SPH term of the lane; their other values are those of
+/// a real neighbour, so every lane stays finite.
 #[inline(always)]
 pub fn lucy_quads<const D3: bool>(
     i: usize,
@@ -204,79 +220,107 @@ pub fn lucy_quads<const D3: bool>(
     pack: &Pack,
     t: &PairTable,
     uniform: Option<PairParam>,
-    buf: &mut Vec<u32>,
+    visit: impl FnMut(&Quad),
+) {
+    match (uniform, pack.uniform_mass) {
+        (Some(p), Some(m)) => lucy_quads_in::<D3, true, true>(i, js, pack, t, p, m, visit),
+        (Some(p), None) => lucy_quads_in::<D3, true, false>(i, js, pack, t, p, 0.0, visit),
+        (None, Some(m)) => {
+            lucy_quads_in::<D3, false, true>(i, js, pack, t, PairParam::default(), m, visit)
+        }
+        (None, None) => {
+            lucy_quads_in::<D3, false, false>(i, js, pack, t, PairParam::default(), 0.0, visit)
+        }
+    }
+}
+
+/// `lucy_quads` with the row's uniformity as constants: `U`, every j type has the pair
+/// parameters `up`; `M`, every atom has the mass `um`.
+#[inline(always)]
+fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
+    i: usize,
+    js: &[u32],
+    pack: &Pack,
+    t: &PairTable,
+    up: PairParam,
+    um: f64,
     mut visit: impl FnMut(&Quad),
 ) {
-    let pk = &pack.pk;
-    let it = pack.typ[i] as usize;
+    let pk = &pack.pk[..];
+    let n_all = pk.len();
+    let typ = &pack.typ[..n_all];
+    let pmass = &pack.mass[..n_all];
+    let it = typ[i] as usize;
     let row = t.row(it);
     let xi = pk[i].a;
-    // pass 1: the neighbours inside the cutoff (the list has the skin shell too), kept in
-    // list order; branch-free (the test result is a store offset, not a jump)
-    buf.clear();
-    buf.resize(js.len() + 1, 0);
-    let mut n = 0;
-    for &jw in js {
-        let j = jw & NEIGHMASK;
-        let xj = pk[j as usize].a;
-        let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let cutsq = match uniform {
-            Some(p) => p.cutsq,
-            None => row[pack.typ[j as usize] as usize].cutsq,
-        };
-        buf[n] = j;
-        n += usize::from(rsq < cutsq);
-    }
-    buf.truncate(n);
     let xi4 = [
         f64x4::splat(xi[0]),
         f64x4::splat(xi[1]),
         f64x4::splat(xi[2]),
     ];
-    for c in buf.chunks(4) {
-        let n = c.len();
-        let jj = |k: usize| c[k.min(n - 1)] as usize;
-        let j = [jj(0), jj(1), jj(2), jj(3)];
+    // every index of the list is below its `nall` (NeighList's invariant), which the pack
+    // covers; the clamp keeps the loads in bounds whatever a list holds (and lets the
+    // compiler drop the bounds checks)
+    let last = n_all - 1;
+    let idx = |jw: u32| ((jw & NEIGHMASK) as usize).min(last);
+    let all = f64x4::splat(1.0).simd_lt(f64x4::splat(2.0));
+    // one quad of list entries from k on (past the row's end: padded with its last entry,
+    // masked out)
+    let quad_at = |k: usize| -> Quad {
+        let n_in = js.len();
+        let (j, inrow) = if k + 4 <= n_in {
+            (
+                [idx(js[k]), idx(js[k + 1]), idx(js[k + 2]), idx(js[k + 3])],
+                all,
+            )
+        } else {
+            let r = n_in - k;
+            let jj = |m: usize| idx(js[k + m.min(r - 1)]);
+            let on = |m: usize| if m < r { 1.0 } else { 0.0 };
+            (
+                [jj(0), jj(1), jj(2), jj(3)],
+                lanes(on(0), on(1), on(2), on(3)).simd_gt(f64x4::splat(0.5)),
+            )
+        };
         let [a0, a1, a2, rho] = f64x4::transpose([
             f64x4::from(pk[j[0]].a),
             f64x4::from(pk[j[1]].a),
             f64x4::from(pk[j[2]].a),
             f64x4::from(pk[j[3]].a),
         ]);
+        let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let jt = [
+            typ[j[0]] as usize,
+            typ[j[1]] as usize,
+            typ[j[2]] as usize,
+            typ[j[3]] as usize,
+        ];
+        let (cutsq, [cut, ih, coef]) = if U {
+            (f64x4::splat(up.cutsq), params(row, Some(up), jt))
+        } else {
+            let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
+            (
+                lanes(q[0].cutsq, q[1].cutsq, q[2].cutsq, q[3].cutsq),
+                params(row, None, jt),
+            )
+        };
+        let inside = rsq.simd_lt(cutsq) & inrow;
         let [v0, v1, v2, term] = f64x4::transpose([
             f64x4::from(pk[j[0]].b),
             f64x4::from(pk[j[1]].b),
             f64x4::from(pk[j[2]].b),
             f64x4::from(pk[j[3]].b),
         ]);
-        let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
-        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let jt = [
-            pack.typ[j[0]] as usize,
-            pack.typ[j[1]] as usize,
-            pack.typ[j[2]] as usize,
-            pack.typ[j[3]] as usize,
-        ];
-        let [cut, ih, coef] = params(row, uniform, jt);
-        let live = if n == 4 {
-            f64x4::splat(1.0)
+        let zero = f64x4::splat(0.0);
+        let live = inside.select(f64x4::splat(1.0), zero);
+        let wfd = inside.select(super::kernel::lucy_wfd_opt(cut, ih, rsq, D3), zero);
+        let mass = if M {
+            f64x4::splat(um)
         } else {
-            lanes(
-                1.0,
-                if n > 1 { 1.0 } else { 0.0 },
-                if n > 2 { 1.0 } else { 0.0 },
-                0.0,
-            )
+            lanes(pmass[j[0]], pmass[j[1]], pmass[j[2]], pmass[j[3]])
         };
-        let wfd = super::kernel::lucy_wfd_ih(cut, ih, rsq, D3) * live;
-        let mass = lanes(
-            pack.mass[j[0]],
-            pack.mass[j[1]],
-            pack.mass[j[2]],
-            pack.mass[j[3]],
-        );
-        visit(&Quad {
+        Quad {
             j,
             jt,
             d,
@@ -289,7 +333,12 @@ pub fn lucy_quads<const D3: bool>(
             term,
             mass,
             live,
-        });
+        }
+    };
+    let mut k = 0;
+    while k < js.len() {
+        visit(&quad_at(k));
+        k += 4;
     }
 }
 
@@ -392,9 +441,8 @@ where
             v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
         };
         let mut acc = RowAcc::default();
-        lucy_quads::<D3>(i, js, pack, t, uniform[it], buf, |q| {
-            quad(&row, q, &mut acc)
-        });
+        let _ = buf;
+        lucy_quads::<D3>(i, js, pack, t, uniform[it], |q| quad(&row, q, &mut acc));
         acc.finish()
     })
 }

@@ -22,6 +22,23 @@ pub fn lucy_wfd_ih<T: Real>(h: T, ih: T, rsq: T, dim3: bool) -> T {
     }
 }
 
+/// `lucy_wfd_ih` regrouped for the opt loops: the kernel's constant factor C·h⁻⁷ (3-D) or
+/// C·h⁻⁶ (2-D) is formed apart from w = h − r, so only two products follow the square root
+/// (the constant is loop-invariant where h is). Differs from `lucy_wfd_ih` by rounding only
+/// (a few ulp).
+#[inline(always)]
+pub fn lucy_wfd_opt<T: Real>(h: T, ih: T, rsq: T, dim3: bool) -> T {
+    let ihsq = ih * ih;
+    let ih6 = ihsq * ihsq * ihsq;
+    let c = if dim3 {
+        T::splat(-25.066903536973515383e0) * (ih6 * ih)
+    } else {
+        T::splat(-19.098593171027440292e0) * ih6
+    };
+    let w = h - rsq.sqrt();
+    (w * w) * c
+}
+
 /// Quadric kernel value (sph/rhosum), for r² < h².
 #[inline(always)]
 pub fn quadric_w(h: f64, rsq: f64, dim3: bool) -> f64 {

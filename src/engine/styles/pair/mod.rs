@@ -14,6 +14,7 @@ pub mod sph_lj;
 pub mod sph_rhosum;
 pub mod sph_taitwater;
 pub mod sph_taitwater_morris;
+pub mod sym;
 pub mod zero;
 
 use crate::api::{CmdError, CmdResult};

@@ -136,7 +136,7 @@ impl PairStyle for Soft {
         let (a, b) = (i.min(j), i.max(j));
         a >= 1 && b <= self.n && self.set[a][b]
     }
-    gather::opt_methods!("opt (gather, scalar: libm sin/cos per pair)");
+    gather::opt_methods!(full: "opt (gather, scalar: libm sin/cos per pair)");
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         if let (true, Some(full)) = (self.opt, lists.full.as_ref()) {
             return if env.virial {

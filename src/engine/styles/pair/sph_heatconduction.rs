@@ -4,8 +4,10 @@
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather::{self, Pack};
+use super::real::f64x4;
 use super::real::Real;
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow};
+use super::sym::{self, Sym, SymOut};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -18,6 +20,7 @@ pub struct SphHeatConduction {
     /// `-sf opt`: the gather loop
     pub opt: bool,
     pack: Pack,
+    sym: Sym,
 }
 
 /// One pair (LAMMPS PairSPHHeatConduction::compute, its operations in its order): i's esph
@@ -108,8 +111,8 @@ impl PairStyle for SphHeatConduction {
                 self.mfac[it * stride + jt] = 2.0 * mi * mj / (mi + mj);
             }
         }
-        if self.opt && list.full {
-            return gather::gather_dispatch!(self, atoms, list, env);
+        if self.opt {
+            return gather::gather_dispatch!(self, atoms, list, env, lists.build_id);
         }
         if env.dimension == 3 {
             self.rows::<true>(atoms, list, env.nthreads);
@@ -121,20 +124,29 @@ impl PairStyle for SphHeatConduction {
 }
 
 impl SphHeatConduction {
-    /// The opt loop: each owned atom gathers its full list, four neighbours at a time (no
-    /// forces, so no virial: `V` is unused).
+    /// The opt loop: every pair once, four neighbours of a row at a time (no forces, so no
+    /// virial: `V` is unused).
     fn gather<const D3: bool, const V: bool>(
         &mut self,
         atoms: &mut Atoms,
         list: &NeighList,
+        build: u64,
     ) -> PairTally {
         let esph = &atoms.esph;
         self.pack.fill(atoms, |k| esph[k]);
         let (mfac, stride) = (&self.mfac, self.t.n + 1);
-        // no forces: the virial rows sums are zero whether or not `V` asks for them
-        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
+        let (pack, t) = (&self.pack, &self.t);
+        let z = f64x4::splat(0.0);
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
             let m = gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt);
-            acc.desph += heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);
+            let de = heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);
+            SymOut {
+                f: [z; 3],
+                drho_i: z,
+                drho_j: z,
+                desph_i: de,
+                desph_j: -de,
+            }
         })
     }
 }

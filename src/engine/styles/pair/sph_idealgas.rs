@@ -11,6 +11,7 @@ use super::gather::{self, Pack};
 use super::real::f64x4;
 use super::sph_coeffs::{args_exact, PairTable, SphPair};
 use super::sph_taitwater::{monaghan_pair, monaghan_quad};
+use super::sym::{self, Sym};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -24,6 +25,7 @@ pub struct SphIdealGas {
     /// `-sf opt`: the gather loop (when the viscosity table is symmetric; see `compute`)
     pub opt: bool,
     pack: Pack,
+    sym: Sym,
 }
 
 impl PairStyle for SphIdealGas {
@@ -76,31 +78,9 @@ impl PairStyle for SphIdealGas {
             self.c.push((0.4 * atoms.esph[i] / m).sqrt());
         }
         if self.opt {
-            if let Some(full) = lists.full.as_ref() {
-                if self.viscosity_symmetric() {
-                    return gather::gather_dispatch!(self, atoms, full, env);
-                }
-                // LAMMPS's one-sided viscosity depends on which atom of a pair owns it: the
-                // exact half-list loop, with its own Σ x·f so that it sums with opt styles
-                // (one thread: the same bits on any thread count, as every opt loop)
-                let f0 = atoms.f.clone();
-                self.exact(atoms, list, 1, dim3);
-                let mut w = [0.0; 6];
-                for k in 0..atoms.nall() {
-                    let (x, f) = (atoms.x[k], atoms.f[k]);
-                    let df = [f[0] - f0[k][0], f[1] - f0[k][1], f[2] - f0[k][2]];
-                    w[0] += x[0] * df[0];
-                    w[1] += x[1] * df[1];
-                    w[2] += x[2] * df[2];
-                    w[3] += x[1] * df[0];
-                    w[4] += x[2] * df[0];
-                    w[5] += x[2] * df[1];
-                }
-                return PairTally {
-                    evdwl: 0.0,
-                    virial: Some(w),
-                };
-            }
+            // the half list owns each pair as LAMMPS's does: one-sided viscosities
+            // (viscosity[i][j] != viscosity[j][i]) come out as in the exact loop
+            return gather::gather_dispatch!(self, atoms, list, env, lists.build_id);
         }
         self.exact(atoms, list, env.nthreads, dim3);
         PairTally::default()
@@ -108,12 +88,6 @@ impl PairStyle for SphIdealGas {
 }
 
 impl SphIdealGas {
-    /// Whether viscosity[i][j] == viscosity[j][i] for every type pair (then no pair depends
-    /// on its owner and the gather loop gives LAMMPS's physics).
-    fn viscosity_symmetric(&self) -> bool {
-        let n = self.t.n;
-        (1..=n).all(|i| (1..=n).all(|j| self.t.coef[i][j].to_bits() == self.t.coef[j][i].to_bits()))
-    }
     /// The exact loop over the half list, LAMMPS's order.
     fn exact(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize, dim3: bool) {
         let (p, c, t) = (&self.p, &self.c, &self.t);
@@ -136,17 +110,19 @@ impl SphIdealGas {
             acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });
     }
-    /// The opt loop: each owned atom gathers its full list, four neighbours at a time.
+    /// The opt loop: every pair once, four neighbours of a row at a time.
     fn gather<const D3: bool, const V: bool>(
         &mut self,
         atoms: &mut Atoms,
         list: &NeighList,
+        build: u64,
     ) -> PairTally {
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.c;
-        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
-            monaghan_quad::<V>(r, q, acc, (f64x4::splat(c[r.i]), gather::of4(c, &q.j)))
+        let (pack, t) = (&self.pack, &self.t);
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
+            monaghan_quad(r, q, (f64x4::splat(c[r.i]), gather::of4(c, &q.j)))
         })
     }
 }

@@ -6,6 +6,7 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather::{self, Pack};
 use super::real::{f64x4, Real};
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
+use super::sym::{self, Sym, SymOut};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -18,6 +19,7 @@ pub struct SphTaitwater {
     /// `-sf opt`: the gather loop
     pub opt: bool,
     pack: Pack,
+    sym: Sym,
 }
 
 /// One pair of the Monaghan-viscosity SPH styles (LAMMPS PairSPHTaitwater::compute and
@@ -82,8 +84,8 @@ impl PairStyle for SphTaitwater {
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
-        if self.opt && list.full {
-            return gather::gather_dispatch!(self, atoms, list, env);
+        if self.opt {
+            return gather::gather_dispatch!(self, atoms, list, env, lists.build_id);
         }
         // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
         if env.dimension == 3 {
@@ -144,15 +146,10 @@ impl SphTaitwater {
     }
 }
 
-/// One quad of a Monaghan-viscosity gather row (sph/taitwater and sph/idealgas, which differ
-/// only in where the sound speeds come from): the force, density and energy terms into `acc`.
+/// One quad of Monaghan-viscosity pairs (sph/taitwater and sph/idealgas, which differ only
+/// in where the sound speeds come from): what they add to i and to j.
 #[inline(always)]
-pub fn monaghan_quad<const V: bool>(
-    r: &gather::RowI,
-    q: &gather::Quad,
-    acc: &mut gather::RowAcc,
-    (ci, cj): (f64x4, f64x4),
-) {
+pub fn monaghan_quad(r: &gather::RowI, q: &gather::Quad, (ci, cj): (f64x4, f64x4)) -> SymOut {
     let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
     let (fpair, dvdr) = monaghan_pair(
         q.d,
@@ -163,29 +160,30 @@ pub fn monaghan_quad<const V: bool>(
         (ci, cj),
         (r.mass, q.mass),
     );
-    let fv = [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair];
-    for k in 0..3 {
-        acc.f[k] += fv[k];
-    }
-    acc.drho += q.mass * dvdr * q.wfd;
-    acc.desph += f64x4::splat(-0.5) * fpair * dvdr;
-    if V {
-        acc.virial(&q.d, &fv);
+    let de = f64x4::splat(-0.5) * fpair * dvdr;
+    SymOut {
+        f: [q.d[0] * fpair, q.d[1] * fpair, q.d[2] * fpair],
+        drho_i: q.mass * dvdr * q.wfd,
+        drho_j: r.mass * dvdr * q.wfd,
+        desph_i: de,
+        desph_j: de,
     }
 }
 
 impl SphTaitwater {
-    /// The opt loop: each owned atom gathers its full list, four neighbours at a time.
+    /// The opt loop: every pair once, four neighbours of a row at a time.
     fn gather<const D3: bool, const V: bool>(
         &mut self,
         atoms: &mut Atoms,
         list: &NeighList,
+        build: u64,
     ) -> PairTally {
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.tait.soundspeed;
-        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
-            monaghan_quad::<V>(r, q, acc, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)))
+        let (pack, t) = (&self.pack, &self.t);
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
+            monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)))
         })
     }
 }

@@ -6,6 +6,7 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather::{self, Pack};
 use super::real::Real;
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
+use super::sym::{self, Sym, SymOut};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -18,6 +19,7 @@ pub struct SphTaitwaterMorris {
     /// `-sf opt`: the gather loop
     pub opt: bool,
     pack: Pack,
+    sym: Sym,
 }
 
 /// One pair (LAMMPS PairSPHTaitwaterMorris::compute, its operations in its order), with
@@ -82,8 +84,8 @@ impl PairStyle for SphTaitwaterMorris {
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
-        if self.opt && list.full {
-            return gather::gather_dispatch!(self, atoms, list, env);
+        if self.opt {
+            return gather::gather_dispatch!(self, atoms, list, env, lists.build_id);
         }
         // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
         if env.dimension == 3 {
@@ -138,17 +140,19 @@ impl SphTaitwaterMorris {
 }
 
 impl SphTaitwaterMorris {
-    /// The opt loop: each owned atom gathers its full list, four neighbours at a time.
+    /// The opt loop: every pair once, four neighbours of a row at a time.
     fn gather<const D3: bool, const V: bool>(
         &mut self,
         atoms: &mut Atoms,
         list: &NeighList,
+        build: u64,
     ) -> PairTally {
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
-        gather::sph_rows::<D3, _>(atoms, list, &self.pack, &self.t, |r, q, acc| {
+        let (pack, t) = (&self.pack, &self.t);
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
             let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
-            let (fv, dvdr, de) = morris_pair(
+            let (f, dvdr, de) = morris_pair(
                 q.d,
                 dv,
                 q.wfd,
@@ -157,13 +161,12 @@ impl SphTaitwaterMorris {
                 (r.term, q.term),
                 (r.mass, q.mass),
             );
-            for k in 0..3 {
-                acc.f[k] += fv[k];
-            }
-            acc.drho += q.mass * dvdr * q.wfd;
-            acc.desph += de;
-            if V {
-                acc.virial(&q.d, &fv);
+            SymOut {
+                f,
+                drho_i: q.mass * dvdr * q.wfd,
+                drho_j: r.mass * dvdr * q.wfd,
+                desph_i: de,
+                desph_j: de,
             }
         })
     }

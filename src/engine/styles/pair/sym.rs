@@ -1,0 +1,275 @@
+//! The opt loop strategy (`-sf opt`): every pair once, from the half list (newton on, as
+//! LAMMPS's own loops), four neighbours of a row at a time (`f64x4` lanes), j's side scattered.
+//!
+//! Same bits on any thread count: the rows are cut into chunks of consecutive atoms (sized
+//! by the row count, whatever the thread count), and the chunks are coloured greedily, in order, so
+//! that no two chunks of one colour write the same atom (a chunk writes its rows' atoms and
+//! their neighbours; the test is exact, atom by atom). The colours run one after the other,
+//! the chunks of a colour in parallel, each chunk's rows in ascending order: what an atom
+//! receives, and in which order, depends only on the neighbour list, never on the threads.
+//! Atoms in spatial order (`atom_modify sort`, a lattice's creation order) give few colours
+//! and many chunks per colour.
+//!
+//! The per-pair formulas are the styles' own (`sph_*::*_pair`), evaluated lane-wise.
+
+use super::api::PairTally;
+use super::gather::{lucy_quads, uniform_rows, Pack, Quad, RowI};
+use super::real::{f64x4, hsum};
+use super::sph_coeffs::PairTable;
+use crate::engine::system::atoms::Atoms;
+use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
+use rayon::prelude::*;
+
+/// What one pair (four lanes of pairs) adds to its two atoms.
+pub struct SymOut {
+    /// The force on i; j gets −f.
+    pub f: [f64x4; 3],
+    pub drho_i: f64x4,
+    pub drho_j: f64x4,
+    pub desph_i: f64x4,
+    pub desph_j: f64x4,
+}
+
+/// f and drho of one atom, one aligned vector.
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(32))]
+struct A4([f64; 4]);
+
+/// Rows per chunk: from the row count alone (never the thread count), at most `MAX_CHUNKS`
+/// chunks of at least `MIN_CHUNK` rows. Large chunks keep the neighbour data a chunk reads
+/// in cache while its rows reuse it (the colours interleave far-apart chunks).
+const MIN_CHUNK: usize = 512;
+const MAX_CHUNKS: usize = 64;
+
+/// The chunk colouring of the last neighbour build and the scatter buffers (owned + ghosts).
+#[derive(Default)]
+pub struct Sym {
+    /// (build id, list entries, rows) of the list the colouring was made for
+    key: Option<(u64, usize, usize)>,
+    /// row ranges of the chunks, grouped by colour (chunk order within a colour)
+    chunks: Vec<(u32, u32)>,
+    /// chunk ranges of the colours, and whether its chunks may run in parallel (the
+    /// chunks left when 64 colours are used up run one after the other)
+    passes: Vec<(usize, usize, bool)>,
+    /// colours used (for the log and tests)
+    pub colours: usize,
+    a4: Vec<A4>,
+    de: Vec<f64>,
+    /// per atom: the colours of the chunks that write it (colouring scratch)
+    seen: Vec<u64>,
+}
+
+/// A pointer the chunks of one colour share: they write disjoint atoms (module docs).
+#[derive(Clone, Copy)]
+struct Shared(*mut A4, *mut f64);
+// SAFETY: concurrent users write disjoint elements (the colouring), never the same one.
+unsafe impl Sync for Shared {}
+unsafe impl Send for Shared {}
+
+impl Sym {
+    pub fn bytes(&self) -> usize {
+        self.chunks.capacity() * 8
+            + self.a4.capacity() * 32
+            + self.de.capacity() * 8
+            + self.seen.capacity() * 8
+    }
+
+    /// Colour the chunks of `list` (over `nall` atoms).
+    fn build(&mut self, list: &NeighList, nall: usize) {
+        let inum = list.inum();
+        let size = inum.div_ceil(MAX_CHUNKS).max(MIN_CHUNK);
+        let nchunk = inum.div_ceil(size);
+        self.seen.clear();
+        self.seen.resize(nall, 0);
+        let mut colour = vec![64u8; nchunk];
+        for c in 0..nchunk {
+            let (a, b) = (c * size, ((c + 1) * size).min(inum));
+            let mut used = 0u64;
+            for i in a..b {
+                used |= self.seen[i];
+                for &jw in list.of(i) {
+                    used |= self.seen[(jw & NEIGHMASK) as usize];
+                }
+            }
+            if used == u64::MAX {
+                continue; // colour 64: the sequential pass
+            }
+            let k = (!used).trailing_zeros();
+            colour[c] = k as u8;
+            let bit = 1u64 << k;
+            for i in a..b {
+                self.seen[i] |= bit;
+                for &jw in list.of(i) {
+                    self.seen[(jw & NEIGHMASK) as usize] |= bit;
+                }
+            }
+        }
+        self.chunks.clear();
+        self.passes.clear();
+        for k in 0..=64u8 {
+            let start = self.chunks.len();
+            for c in (0..nchunk).filter(|&c| colour[c] == k) {
+                let (a, b) = (c * size, ((c + 1) * size).min(inum));
+                self.chunks.push((a as u32, b as u32));
+            }
+            if self.chunks.len() > start {
+                self.passes.push((start, self.chunks.len(), k < 64));
+            }
+        }
+        self.colours = self.passes.len();
+    }
+}
+
+/// i-side lane accumulators of one row.
+#[derive(Clone, Copy)]
+struct SymAcc {
+    f: [f64x4; 3],
+    drho: f64x4,
+    desph: f64x4,
+    w: [f64x4; 6],
+}
+
+/// The rows of a Lucy-kernel SPH style, each pair once: `kernel(row, quad)` gives what four
+/// pairs add to i and to j. `pack` was filled by the caller with the style's per-atom term.
+/// Adds into f, drho, desph (ghosts too: reverse comm takes them to their owners) and returns
+/// the virial when `V` (d⊗F of every pair, summed chunk by chunk in a fixed order).
+pub fn sym_rows<const D3: bool, const V: bool, K>(
+    sym: &mut Sym,
+    build_id: u64,
+    atoms: &mut Atoms,
+    list: &NeighList,
+    pack: &Pack,
+    t: &PairTable,
+    kernel: K,
+) -> PairTally
+where
+    K: Fn(&RowI, &Quad) -> SymOut + Sync,
+{
+    t.check_types(atoms);
+    let nall = atoms.nall();
+    assert!(list.nall <= nall && pack.pk.len() == nall);
+    let key = (build_id, list.total(), list.inum());
+    if sym.key != Some(key) {
+        sym.build(list, nall);
+        sym.key = Some(key);
+    }
+    sym.a4.clear();
+    sym.a4.resize(nall, A4::default());
+    sym.de.clear();
+    sym.de.resize(nall, 0.0);
+    let uniform = uniform_rows(t);
+    let shared = Shared(sym.a4.as_mut_ptr(), sym.de.as_mut_ptr());
+    let row_of = |i: usize, w: &mut [f64; 6]| {
+        let sh = shared;
+        let pa = pack.pk[i];
+        let s = f64x4::splat;
+        let it = pack.typ[i] as usize;
+        let row = RowI {
+            i,
+            it,
+            rho: s(pa.a[3]),
+            term: s(pa.b[3]),
+            mass: s(pack.mass[i]),
+            v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
+        };
+        let z = s(0.0);
+        let mut acc = SymAcc {
+            f: [z; 3],
+            drho: z,
+            desph: z,
+            w: [z; 6],
+        };
+        let js = list.of(i);
+        if js.is_empty() {
+            return;
+        }
+        lucy_quads::<D3>(i, js, pack, t, uniform[it], |q| {
+            let o = kernel(&row, q);
+            for k in 0..3 {
+                acc.f[k] += o.f[k];
+            }
+            acc.drho += o.drho_i;
+            acc.desph += o.desph_i;
+            if V {
+                let (d, f) = (&q.d, &o.f);
+                acc.w[0] += d[0] * f[0];
+                acc.w[1] += d[1] * f[1];
+                acc.w[2] += d[2] * f[2];
+                acc.w[3] += d[1] * f[0];
+                acc.w[4] += d[2] * f[0];
+                acc.w[5] += d[2] * f[1];
+            }
+            // j's side: (−f, drho_j) per neighbour, one vector each
+            let cols = f64x4::transpose([o.f[0], o.f[1], o.f[2], -o.drho_j]);
+            let dej = o.desph_j.to_array();
+            for k in 0..4 {
+                // SAFETY: j < nall (lucy_quads clamps to the pack, which is nall long and
+                // the buffers too); no other chunk of this colour writes j (module docs).
+                // Padding lanes repeat a real j with zero terms, written one after another.
+                unsafe {
+                    let p = sh.0.add(q.j[k]);
+                    (*p).0 = (f64x4::from((*p).0) - cols[k]).to_array();
+                    *sh.1.add(q.j[k]) += dej[k];
+                }
+            }
+        });
+        // SAFETY: no other chunk of this colour writes i: no concurrent writer.
+        unsafe {
+            let p = sh.0.add(i);
+            let v = &mut (*p).0;
+            v[0] += hsum(acc.f[0]);
+            v[1] += hsum(acc.f[1]);
+            v[2] += hsum(acc.f[2]);
+            v[3] += hsum(acc.drho);
+            *sh.1.add(i) += hsum(acc.desph);
+        }
+        if V {
+            for m in 0..6 {
+                w[m] += hsum(acc.w[m]);
+            }
+        }
+    };
+    let chunk = |&(r0, r1): &(u32, u32)| {
+        let mut w = [0.0; 6];
+        for i in r0 as usize..r1 as usize {
+            row_of(i, &mut w);
+        }
+        w
+    };
+    let mut virial = [0.0; 6];
+    for &(c0, c1, parallel) in &sym.passes {
+        let parts: Vec<[f64; 6]> = if parallel {
+            sym.chunks[c0..c1].par_iter().map(chunk).collect()
+        } else {
+            sym.chunks[c0..c1].iter().map(chunk).collect()
+        };
+        for w in parts {
+            for m in 0..6 {
+                virial[m] += w[m];
+            }
+        }
+    }
+    // the sums into the atoms, atom by atom
+    let Atoms { f, drho, desph, .. } = atoms;
+    const C: usize = 4096;
+    f[..nall]
+        .par_chunks_mut(C)
+        .zip(drho[..nall].par_chunks_mut(C))
+        .zip(desph[..nall].par_chunks_mut(C))
+        .zip(sym.a4.par_chunks(C))
+        .zip(sym.de.par_chunks(C))
+        .for_each(|((((f, dr), de), a), e)| {
+            for k in 0..f.len() {
+                let v = a[k].0;
+                f[k][0] += v[0];
+                f[k][1] += v[1];
+                f[k][2] += v[2];
+                dr[k] += v[3];
+                de[k] += e[k];
+            }
+        });
+    PairTally {
+        evdwl: 0.0,
+        virial: Some(virial),
+    }
+}
