@@ -427,6 +427,23 @@ fn virial_due(sim: &Sim) -> bool {
         .any(|f| f.hooks() & hook::END_OF_STEP != 0 && f.nevery() > 0 && s % f.nevery() == 0)
 }
 
+/// Whether, on a step that tallies no virial (so no output, no due end-of-step fix and no
+/// fix evaluating variables: `virial_due`), the forces of still atoms are read by nobody:
+/// true when every fix is one that ignores them (`sph` integrates its own group, which is
+/// then not still; `sph/stationary` reads drho and desph only; `gravity` and `enforce2d`
+/// write forces, read none). Returns the groupbits of the `sph` fixes (the moving atoms).
+fn still_pairs_unread(sim: &Sim) -> Option<u32> {
+    let mut moving = 0u32;
+    for f in sim.fixes.iter().flatten() {
+        match f.style() {
+            "sph" => moving |= f.groupbit(),
+            "sph/stationary" | "gravity" | "enforce2d" => {}
+            _ => return None,
+        }
+    }
+    Some(moving)
+}
+
 /// Pair and bond forces, with the virial from Σ x·f (LAMMPS fdotr, newton on) when `virial`.
 fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
     sim.timer.stamp(Stage::Modify);
@@ -440,6 +457,11 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
             ntimestep: sim.ntimestep,
             nthreads: sim.nthreads,
             virial,
+            still: if virial {
+                None
+            } else {
+                still_pairs_unread(sim)
+            },
         };
         let t = p.compute(&mut sim.atoms, &sim.neighbor.lists, &env);
         sim.pair = Some(p);

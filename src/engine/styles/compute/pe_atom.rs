@@ -76,6 +76,7 @@ pub fn energies(sim: &mut Sim, pair: bool, bond: bool, who: &str) -> CmdResult<V
             ntimestep: sim.ntimestep,
             nthreads: sim.nthreads,
             virial: false,
+            still: None,
         };
         if let Some(mut p) = sim.pair.take() {
             p.energy_atom(&sim.atoms, &sim.neighbor.lists, &env, &mut eatom);

@@ -14,6 +14,10 @@ pub struct PairEnv {
     pub nthreads: usize,
     /// The virial is tallied on this step (opt styles then return it per pair).
     pub virial: bool,
+    /// `Some(moving)`: on this step nothing reads the forces of still atoms (those in no
+    /// group of the groupbits `moving`, with vest exactly zero) nor the virial, so an opt
+    /// loop may leave out the pairs of two still atoms when their other terms vanish.
+    pub still: Option<u32>,
 }
 
 /// Energy tallied by one compute.

@@ -54,10 +54,10 @@ pub(crate) use opt_methods;
 macro_rules! gather_dispatch {
     ($self:ident, $atoms:ident, $list:ident, $env:ident, $build:expr) => {
         match ($env.dimension == 3, $env.virial) {
-            (true, true) => $self.gather::<true, true>($atoms, $list, $build),
-            (true, false) => $self.gather::<true, false>($atoms, $list, $build),
-            (false, true) => $self.gather::<false, true>($atoms, $list, $build),
-            (false, false) => $self.gather::<false, false>($atoms, $list, $build),
+            (true, true) => $self.gather::<true, true>($atoms, $list, $build, $env.still),
+            (true, false) => $self.gather::<true, false>($atoms, $list, $build, $env.still),
+            (false, true) => $self.gather::<false, true>($atoms, $list, $build, $env.still),
+            (false, false) => $self.gather::<false, false>($atoms, $list, $build, $env.still),
         }
     };
 }

@@ -131,13 +131,16 @@ impl SphHeatConduction {
         atoms: &mut Atoms,
         list: &NeighList,
         build: u64,
+        still: Option<u32>,
     ) -> PairTally {
         let esph = &atoms.esph;
         self.pack.fill(atoms, |k| esph[k]);
         let (mfac, stride) = (&self.mfac, self.t.n + 1);
         let (pack, t) = (&self.pack, &self.t);
         let z = f64x4::splat(0.0);
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
+        // still-still pairs conduct heat: never left out
+        let _ = still;
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, None, |r, q| {
             let m = gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt);
             let de = heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);
             SymOut {

@@ -116,12 +116,13 @@ impl SphIdealGas {
         atoms: &mut Atoms,
         list: &NeighList,
         build: u64,
+        still: Option<u32>,
     ) -> PairTally {
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.c;
         let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, still, |r, q| {
             monaghan_quad(r, q, (f64x4::splat(c[r.i]), gather::of4(c, &q.j)))
         })
     }

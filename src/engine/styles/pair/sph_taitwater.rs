@@ -177,12 +177,13 @@ impl SphTaitwater {
         atoms: &mut Atoms,
         list: &NeighList,
         build: u64,
+        still: Option<u32>,
     ) -> PairTally {
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.tait.soundspeed;
         let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, still, |r, q| {
             monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)))
         })
     }

@@ -146,11 +146,12 @@ impl SphTaitwaterMorris {
         atoms: &mut Atoms,
         list: &NeighList,
         build: u64,
+        still: Option<u32>,
     ) -> PairTally {
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
         let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, |r, q| {
+        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, still, |r, q| {
             let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
             let (f, dvdr, de) = morris_pair(
                 q.d,

@@ -57,7 +57,18 @@ pub struct Sym {
     de: Vec<f64>,
     /// per atom: the colours of the chunks that write it (colouring scratch)
     seen: Vec<u64>,
+    /// Still atoms (`PairEnv::still`) as of the last check, and for each still row the
+    /// neighbours that are not still, in list order (`moving[moff[k]..moff[k + 1]]` for the
+    /// row at `mrow[i]`): what a step that may leave out still-still pairs walks.
+    still: Vec<bool>,
+    still_key: Option<(u64, usize, usize)>,
+    mrow: Vec<u32>,
+    moff: Vec<u32>,
+    moving: Vec<u32>,
 }
+
+/// No moving sub-row (the row is not still).
+const NO_ROW: u32 = u32::MAX;
 
 /// A pointer the chunks of one colour share: they write disjoint atoms (module docs).
 #[derive(Clone, Copy)]
@@ -72,6 +83,41 @@ impl Sym {
             + self.a4.capacity() * 32
             + self.de.capacity() * 8
             + self.seen.capacity() * 8
+    }
+
+    /// Mark the still atoms (in no group of `moving`, vest exactly zero) and, when they
+    /// changed or the list did, list each still row's neighbours that are not still.
+    fn refresh_still(&mut self, atoms: &Atoms, list: &NeighList, moving: u32) {
+        let nall = atoms.nall();
+        let (mask, vest) = (&atoms.mask, &atoms.vest);
+        let is_still = |k: usize| mask[k] & moving == 0 && vest[k] == [0.0; 3];
+        let same = self.still.len() == nall
+            && self.still_key == self.key
+            && (0..nall).all(|k| self.still[k] == is_still(k));
+        if same {
+            return;
+        }
+        self.still.clear();
+        self.still.extend((0..nall).map(is_still));
+        self.still_key = self.key;
+        let inum = list.inum();
+        self.mrow.clear();
+        self.mrow.resize(inum, NO_ROW);
+        self.moff.clear();
+        self.moff.push(0);
+        self.moving.clear();
+        for i in 0..inum {
+            if !self.still[i] {
+                continue;
+            }
+            self.mrow[i] = (self.moff.len() - 1) as u32;
+            for &jw in list.of(i) {
+                if !self.still[(jw & NEIGHMASK) as usize] {
+                    self.moving.push(jw);
+                }
+            }
+            self.moff.push(self.moving.len() as u32);
+        }
     }
 
     /// Colour the chunks of `list` (over `nall` atoms).
@@ -140,6 +186,7 @@ pub fn sym_rows<const D3: bool, const V: bool, K>(
     list: &NeighList,
     pack: &Pack,
     t: &PairTable,
+    still: Option<u32>,
     kernel: K,
 ) -> PairTally
 where
@@ -153,12 +200,20 @@ where
         sym.build(list, nall);
         sym.key = Some(key);
     }
+    // a step whose still-still pair forces nobody reads (`PairEnv::still`): those pairs add
+    // nothing else (their vest are zero, so every drho and desph term vanishes) and are left
+    // out; the kernel must keep that promise (`skips_still` styles only)
+    if let Some(moving) = still {
+        sym.refresh_still(atoms, list, moving);
+    }
+    let skip = still.is_some();
     sym.a4.clear();
     sym.a4.resize(nall, A4::default());
     sym.de.clear();
     sym.de.resize(nall, 0.0);
     let uniform = uniform_rows(t);
     let shared = Shared(sym.a4.as_mut_ptr(), sym.de.as_mut_ptr());
+    let (mrow, moff, moving) = (&sym.mrow, &sym.moff, &sym.moving);
     let row_of = |i: usize, w: &mut [f64; 6]| {
         let sh = shared;
         let pa = pack.pk[i];
@@ -179,7 +234,12 @@ where
             desph: z,
             w: [z; 6],
         };
-        let js = list.of(i);
+        let js = match skip.then(|| mrow[i]) {
+            Some(k) if k != NO_ROW => {
+                &moving[moff[k as usize] as usize..moff[k as usize + 1] as usize]
+            }
+            _ => list.of(i),
+        };
         if js.is_empty() {
             return;
         }
