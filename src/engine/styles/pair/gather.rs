@@ -1,17 +1,17 @@
-//! The opt loop strategy (`-sf opt`): a gather over a full neighbor list. Each owned atom sums
-//! its own neighbours' contributions, in its list's order, four neighbours at a time
-//! (`f64x4` lanes); nothing is scattered to j. So
+//! Shared pieces of the opt loops (`-sf opt`): the packed per-atom data, the row walk four
+//! neighbours at a time (`lucy_quads`, used by `sym.rs`), and a gather over a full neighbor list
+//! (`rows`, used by `soft`). In the gather each owned atom sums its own neighbours'
+//! contributions, in its list's order; nothing is scattered to j. So
 //! - the result of an atom depends only on its own row: the same bits on any thread count
 //!   (rows are cut into fixed chunks; energy and virial partial sums are added chunk by chunk
 //!   in chunk order), and a GPU thread per atom computes the same sums;
 //! - ghost atoms receive no pair force (their owner's row has the pair), so there is nothing
 //!   to communicate back for pair terms; the virial is tallied per pair, ½ d⊗F from each side.
 //!
-//! The per-pair formulas are the styles' own (`sph_*::*_pair`), evaluated lane-wise: every
-//! pair term has the bits of the exact engine's; only the summation order differs.
+//! The per-pair formulas are the styles' own (`sph_*::*_pair`), evaluated lane-wise.
 
 use super::api::PairTally;
-use super::real::{f64x4, hsum, lanes};
+use super::real::{f64x4, lanes};
 use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
@@ -79,7 +79,7 @@ pub struct RowOut {
 }
 
 impl RowOut {
-    /// ½ d⊗F of one pair (scalar rows; `RowAcc::virial` is the lane version).
+    /// ½ d⊗F of one pair (each pair is visited from both of its atoms).
     #[inline(always)]
     pub fn virial_half(&mut self, d: &V3, f: &V3) {
         let w = &mut self.virial;
@@ -348,59 +348,6 @@ pub fn of4(v: &[f64], j: &[usize; 4]) -> f64x4 {
     lanes(v[j[0]], v[j[1]], v[j[2]], v[j[3]])
 }
 
-/// Lane accumulators of one row.
-#[derive(Clone, Copy)]
-pub struct RowAcc {
-    pub f: [f64x4; 3],
-    pub drho: f64x4,
-    pub desph: f64x4,
-    pub evdwl: f64x4,
-    pub w: [f64x4; 6],
-}
-
-impl Default for RowAcc {
-    fn default() -> Self {
-        let z = f64x4::splat(0.0);
-        RowAcc {
-            f: [z; 3],
-            drho: z,
-            desph: z,
-            evdwl: z,
-            w: [z; 6],
-        }
-    }
-}
-
-impl RowAcc {
-    /// ½ d⊗F of the lanes' pairs (each pair is visited from both of its atoms).
-    #[inline(always)]
-    pub fn virial(&mut self, d: &[f64x4; 3], f: &[f64x4; 3]) {
-        let h = f64x4::splat(0.5);
-        self.w[0] += h * (d[0] * f[0]);
-        self.w[1] += h * (d[1] * f[1]);
-        self.w[2] += h * (d[2] * f[2]);
-        self.w[3] += h * (d[1] * f[0]);
-        self.w[4] += h * (d[2] * f[0]);
-        self.w[5] += h * (d[2] * f[1]);
-    }
-    pub fn finish(&self) -> RowOut {
-        RowOut {
-            f: [hsum(self.f[0]), hsum(self.f[1]), hsum(self.f[2])],
-            drho: hsum(self.drho),
-            desph: hsum(self.desph),
-            evdwl: hsum(self.evdwl),
-            virial: [
-                hsum(self.w[0]),
-                hsum(self.w[1]),
-                hsum(self.w[2]),
-                hsum(self.w[3]),
-                hsum(self.w[4]),
-                hsum(self.w[5]),
-            ],
-        }
-    }
-}
-
 /// What a Lucy-kernel row knows of its own atom, as splats.
 pub struct RowI {
     pub i: usize,
@@ -410,41 +357,6 @@ pub struct RowI {
     pub term: f64x4,
     pub mass: f64x4,
     pub v: [f64x4; 3],
-}
-
-/// The rows of a Lucy-kernel SPH style: for every owned atom, `quad(row, quad, acc)` for each
-/// four of its neighbours inside the cutoff; the lanes are then summed (`RowAcc::finish`).
-/// `pack` was filled by the caller with the style's per-atom term.
-pub fn sph_rows<const D3: bool, K>(
-    atoms: &mut Atoms,
-    list: &NeighList,
-    pack: &Pack,
-    t: &PairTable,
-    quad: K,
-) -> PairTally
-where
-    K: Fn(&RowI, &Quad, &mut RowAcc) + Sync,
-{
-    t.check_types(atoms);
-    let uniform = uniform_rows(t);
-    let Atoms { f, drho, desph, .. } = atoms;
-    rows(f, drho, desph, list, |i, js, buf| {
-        let pa = pack.pk[i];
-        let s = f64x4::splat;
-        let it = pack.typ[i] as usize;
-        let row = RowI {
-            i,
-            it,
-            rho: s(pa.a[3]),
-            term: s(pa.b[3]),
-            mass: s(pack.mass[i]),
-            v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
-        };
-        let mut acc = RowAcc::default();
-        let _ = buf;
-        lucy_quads::<D3>(i, js, pack, t, uniform[it], |q| quad(&row, q, &mut acc));
-        acc.finish()
-    })
 }
 
 /// Run `row(i, neighbours, scratch)` for every owned atom of `list` and add its result to
