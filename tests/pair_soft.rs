@@ -19,6 +19,7 @@ fn env(special: f64) -> PairEnv {
         ntimestep: 0,
         nthreads: 1,
         virial: false,
+        still: None,
     }
 }
 
