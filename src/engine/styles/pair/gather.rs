@@ -138,6 +138,10 @@ impl Pack {
                 t[k] = typ[i] as u32;
             }
         };
+        if rayon::current_num_threads() == 1 {
+            fill(0, &mut self.pk, &mut self.mass, &mut self.typ);
+            return;
+        }
         const C: usize = 4096;
         self.pk
             .par_chunks_mut(C)

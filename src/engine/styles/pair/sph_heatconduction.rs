@@ -140,16 +140,25 @@ impl SphHeatConduction {
         let z = f64x4::splat(0.0);
         // still-still pairs conduct heat: never left out
         let _ = still;
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, None, |r, q| {
-            let m = gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt);
-            let de = heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);
-            SymOut {
-                f: [z; 3],
-                drho_i: z,
-                drho_j: z,
-                desph_i: de,
-                desph_j: -de,
-            }
-        })
+        sym::sym_rows::<D3, V, false, _>(
+            &mut self.sym,
+            build,
+            atoms,
+            list,
+            pack,
+            t,
+            None,
+            |r, q| {
+                let m = gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt);
+                let de = heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);
+                SymOut {
+                    f: [z; 3],
+                    drho_i: z,
+                    drho_j: z,
+                    desph_i: de,
+                    desph_j: -de,
+                }
+            },
+        )
     }
 }

@@ -122,8 +122,15 @@ impl SphIdealGas {
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.c;
         let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, still, |r, q| {
-            monaghan_quad(r, q, (f64x4::splat(c[r.i]), gather::of4(c, &q.j)))
-        })
+        sym::sym_rows::<D3, V, true, _>(
+            &mut self.sym,
+            build,
+            atoms,
+            list,
+            pack,
+            t,
+            still,
+            |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.i]), gather::of4(c, &q.j))),
+        )
     }
 }

@@ -183,8 +183,15 @@ impl SphTaitwater {
         self.pack.fill(atoms, |k| p[k]);
         let c = &self.tait.soundspeed;
         let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, still, |r, q| {
-            monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)))
-        })
+        sym::sym_rows::<D3, V, true, _>(
+            &mut self.sym,
+            build,
+            atoms,
+            list,
+            pack,
+            t,
+            still,
+            |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt))),
+        )
     }
 }

@@ -151,24 +151,33 @@ impl SphTaitwaterMorris {
         let p = &self.p;
         self.pack.fill(atoms, |k| p[k]);
         let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, _>(&mut self.sym, build, atoms, list, pack, t, still, |r, q| {
-            let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
-            let (f, dvdr, de) = morris_pair(
-                q.d,
-                dv,
-                q.wfd,
-                q.coef,
-                (r.rho, q.rho),
-                (r.term, q.term),
-                (r.mass, q.mass),
-            );
-            SymOut {
-                f,
-                drho_i: q.mass * dvdr * q.wfd,
-                drho_j: r.mass * dvdr * q.wfd,
-                desph_i: de,
-                desph_j: de,
-            }
-        })
+        sym::sym_rows::<D3, V, true, _>(
+            &mut self.sym,
+            build,
+            atoms,
+            list,
+            pack,
+            t,
+            still,
+            |r, q| {
+                let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
+                let (f, dvdr, de) = morris_pair(
+                    q.d,
+                    dv,
+                    q.wfd,
+                    q.coef,
+                    (r.rho, q.rho),
+                    (r.term, q.term),
+                    (r.mass, q.mass),
+                );
+                SymOut {
+                    f,
+                    drho_i: q.mass * dvdr * q.wfd,
+                    drho_j: r.mass * dvdr * q.wfd,
+                    desph_i: de,
+                    desph_j: de,
+                }
+            },
+        )
     }
 }

@@ -178,8 +178,10 @@ struct SymAcc {
 /// The rows of a Lucy-kernel SPH style, each pair once: `kernel(row, quad)` gives what four
 /// pairs add to i and to j. `pack` was filled by the caller with the style's per-atom term.
 /// Adds into f, drho, desph (ghosts too: reverse comm takes them to their owners) and returns
-/// the virial when `V` (d⊗F of every pair, summed chunk by chunk in a fixed order).
-pub fn sym_rows<const D3: bool, const V: bool, K>(
+/// the virial when `V` (d⊗F of every pair, summed chunk by chunk in a fixed order). `F`: the
+/// kernel has forces or density terms (false: only desph, e.g. heat conduction, whose f and
+/// drho lanes are zero and are neither summed nor scattered).
+pub fn sym_rows<const D3: bool, const V: bool, const F: bool, K>(
     sym: &mut Sym,
     build_id: u64,
     atoms: &mut Atoms,
@@ -245,12 +247,14 @@ where
         }
         lucy_quads::<D3>(i, js, pack, t, uniform[it], |q| {
             let o = kernel(&row, q);
-            for k in 0..3 {
-                acc.f[k] += o.f[k];
+            if F {
+                for k in 0..3 {
+                    acc.f[k] += o.f[k];
+                }
+                acc.drho += o.drho_i;
             }
-            acc.drho += o.drho_i;
             acc.desph += o.desph_i;
-            if V {
+            if V && F {
                 let (d, f) = (&q.d, &o.f);
                 acc.w[0] += d[0] * f[0];
                 acc.w[1] += d[1] * f[1];
@@ -262,6 +266,13 @@ where
             // j's side: (−f, drho_j) per neighbour, one vector each
             let cols = f64x4::transpose([o.f[0], o.f[1], o.f[2], -o.drho_j]);
             let dej = o.desph_j.to_array();
+            if !F {
+                for k in 0..4 {
+                    // SAFETY: as below
+                    unsafe { *sh.1.add(q.j[k]) += dej[k] };
+                }
+                return;
+            }
             for k in 0..4 {
                 // SAFETY: j < nall (lucy_quads clamps to the pack, which is nall long and
                 // the buffers too); no other chunk of this colour writes j (module docs).
@@ -297,8 +308,10 @@ where
         w
     };
     let mut virial = [0.0; 6];
+    // one thread: every pass on the calling thread (no hand-off to the pool per colour)
+    let threads = rayon::current_num_threads() > 1;
     for &(c0, c1, parallel) in &sym.passes {
-        let parts: Vec<[f64; 6]> = if parallel {
+        let parts: Vec<[f64; 6]> = if parallel && threads {
             sym.chunks[c0..c1].par_iter().map(chunk).collect()
         } else {
             sym.chunks[c0..c1].iter().map(chunk).collect()
@@ -311,6 +324,29 @@ where
     }
     // the sums into the atoms, atom by atom
     let Atoms { f, drho, desph, .. } = atoms;
+    let merge = |f: &mut [[f64; 3]], dr: &mut [f64], de: &mut [f64], a: &[A4], e: &[f64]| {
+        for k in 0..f.len() {
+            let v = a[k].0;
+            f[k][0] += v[0];
+            f[k][1] += v[1];
+            f[k][2] += v[2];
+            dr[k] += v[3];
+            de[k] += e[k];
+        }
+    };
+    if !threads {
+        merge(
+            &mut f[..nall],
+            &mut drho[..nall],
+            &mut desph[..nall],
+            &sym.a4,
+            &sym.de,
+        );
+        return PairTally {
+            evdwl: 0.0,
+            virial: Some(virial),
+        };
+    }
     const C: usize = 4096;
     f[..nall]
         .par_chunks_mut(C)
@@ -318,16 +354,7 @@ where
         .zip(desph[..nall].par_chunks_mut(C))
         .zip(sym.a4.par_chunks(C))
         .zip(sym.de.par_chunks(C))
-        .for_each(|((((f, dr), de), a), e)| {
-            for k in 0..f.len() {
-                let v = a[k].0;
-                f[k][0] += v[0];
-                f[k][1] += v[1];
-                f[k][2] += v[2];
-                dr[k] += v[3];
-                de[k] += e[k];
-            }
-        });
+        .for_each(|((((f, dr), de), a), e)| merge(f, dr, de, a, e));
     PairTally {
         evdwl: 0.0,
         virial: Some(virial),
