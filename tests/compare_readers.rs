@@ -22,6 +22,7 @@ fn text(p: &str) -> String {
 fn log_all_runs_and_styles() {
     let log = read_log(data("lj_runs/log.lammps")).unwrap();
     assert_eq!(log.version.as_deref(), Some("22 Jul 2025 - Update 4"));
+    assert_eq!(log.program.as_deref(), Some("LAMMPS"));
     assert_eq!(log.total_wall_time, Some(0.0));
     assert!(log.error.is_none());
     use LineStyle::*;
@@ -374,4 +375,59 @@ fn periodic_length_of_columns() {
     assert_eq!(periodic_length(s, "ys"), None);
     assert_eq!(periodic_length(s, "xu"), None);
     assert_eq!(periodic_length(s, "vx"), None);
+}
+
+/// dmp's banner names dmp, its engine and threads on the line before the `LAMMPS (…)` line;
+/// the reader still finds the version, every run and the loop line, and knows the log is dmp's.
+#[test]
+fn dmp_log_banner_is_read() {
+    let dir = std::env::temp_dir().join(format!("dmp-banner-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let deck = dir.join("in.lj");
+    std::fs::write(
+        &deck,
+        "units lj\nlattice fcc 0.8442\nregion b block 0 3 0 3 0 3\ncreate_box 1 b\n\
+         create_atoms 1 box\nmass 1 1.0\nvelocity all create 1.0 87287\n\
+         pair_style soft 1.12\npair_coeff * * 1.0\nfix 1 all nve\nthermo 10\nrun 20\n",
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .current_dir(&dir)
+        .args(["-in", "in.lj", "-sf", "opt"])
+        .env("RAYON_NUM_THREADS", "2")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let screen = String::from_utf8_lossy(&out.stdout);
+    let first: Vec<&str> = screen.lines().take(2).collect();
+    assert_eq!(
+        first,
+        [
+            &format!(
+                "dmp {}, -sf opt engine (gather loops where a style has one), 2 threads: not LAMMPS; the deck language and log format of",
+                env!("CARGO_PKG_VERSION")
+            )[..],
+            "LAMMPS (22 Jul 2025 - Update 4)"
+        ]
+    );
+    for text in [
+        screen.to_string(),
+        std::fs::read_to_string(dir.join("log.lammps")).unwrap(),
+    ] {
+        let log = parse_log(&text, "dmp").unwrap();
+        assert_eq!(log.version.as_deref(), Some("22 Jul 2025 - Update 4"));
+        assert_eq!(
+            log.program,
+            Some(format!("dmp {}", env!("CARGO_PKG_VERSION")))
+        );
+        assert_eq!(log.runs.len(), 1);
+        assert_eq!(log.runs[0].steps().unwrap(), vec![0, 10, 20]);
+        assert!(log.runs[0].loop_time.is_some());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -54,6 +54,7 @@ fn normalize(s: &str) -> Vec<String> {
     s.lines()
         .filter(|l| {
             !(l.starts_with("LAMMPS (")
+                || (l.starts_with("dmp ") && l.contains(": not LAMMPS;"))
                 || l.contains("OMP_NUM_THREADS")
                 || l.contains("OpenMP thread")
                 || l.starts_with("Total wall time"))

@@ -143,19 +143,19 @@ pub fn best_x(f: &Fit, rpm: f64, d: f64, pe: f64, phi: f64) -> (f64, Vec<(f64, f
     (best, pred)
 }
 
+/// The options of `dmp analyze fit` with their value counts.
+pub const OPTIONS: &[(&str, usize)] = &[
+    ("run", 3),
+    ("points", 1),
+    ("mass", 1),
+    ("rpm", 1),
+    ("d", 1),
+    ("exp", 2),
+    ("out", 1),
+];
+
 pub fn main(args: &[String]) -> Result<(), String> {
-    let o = Opts::parse(
-        args,
-        &[
-            ("run", 3),
-            ("points", 1),
-            ("mass", 1),
-            ("rpm", 1),
-            ("d", 1),
-            ("exp", 2),
-            ("out", 1),
-        ],
-    )?;
+    let o = Opts::parse(args, OPTIONS)?;
     let mass = o.num("mass")?.unwrap_or(566e-6);
     let rpm = o.num("rpm")?.unwrap_or(50.0);
     let d = o.num("d")?.unwrap_or(0.03);

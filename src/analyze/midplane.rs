@@ -267,8 +267,11 @@ fn snap_time(s: &Snapshot, dt: Option<f64>) -> f64 {
         .unwrap_or_else(|| s.step as f64 * dt.unwrap_or(f64::NAN))
 }
 
+/// The options of `dmp analyze midplane` with their value counts.
+pub const OPTIONS: &[(&str, usize)] = &[("from", 1), ("bin", 1), ("dt", 1), ("out", 1)];
+
 pub fn main(args: &[String]) -> Result<(), String> {
-    let o = Opts::parse(args, &[("from", 1), ("bin", 1), ("dt", 1), ("out", 1)])?;
+    let o = Opts::parse(args, OPTIONS)?;
     if o.positional.is_empty() {
         return Err(
             "dmp analyze midplane needs a dump (midplane.dump of decks/validation/stirred.in)"

@@ -39,7 +39,10 @@ pub fn main(args: &[String]) -> i32 {
             return 0;
         }
         Some(other) => Err(format!(
-            "unknown analysis '{other}': expected release, shear, fit or midplane"
+            "unknown analysis '{other}'{}: expected release, shear, fit or midplane",
+            crate::api::suggest(other, ["release", "shear", "fit", "midplane"])
+                .map(|s| format!(" (did you mean '{s}'?)"))
+                .unwrap_or_default()
         )),
         None => Err("dmp analyze needs an analysis: release, shear, fit or midplane".into()),
     };

@@ -104,8 +104,11 @@ impl Release {
     }
 }
 
+/// The options of `dmp analyze release` with their value counts.
+pub const OPTIONS: &[(&str, usize)] = &[("t0", 1), ("mass", 1), ("out", 1)];
+
 pub fn main(args: &[String]) -> Result<(), String> {
-    let o = Opts::parse(args, &[("t0", 1), ("mass", 1), ("out", 1)])?;
+    let o = Opts::parse(args, OPTIONS)?;
     let [file] = o.positional.as_slice() else {
         return Err("dmp analyze release needs one file".into());
     };

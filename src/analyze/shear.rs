@@ -208,19 +208,19 @@ fn types(s: &str) -> Result<Vec<i64>, String> {
         .collect()
 }
 
+/// The options of `dmp analyze shear` with their value counts.
+pub const OPTIONS: &[(&str, usize)] = &[
+    ("tablet-type", 1),
+    ("fluid-type", 1),
+    ("h", 1),
+    ("min-neigh", 1),
+    ("dt", 1),
+    ("t0", 1),
+    ("out", 1),
+];
+
 pub fn main(args: &[String]) -> Result<(), String> {
-    let o = Opts::parse(
-        args,
-        &[
-            ("tablet-type", 1),
-            ("fluid-type", 1),
-            ("h", 1),
-            ("min-neigh", 1),
-            ("dt", 1),
-            ("t0", 1),
-            ("out", 1),
-        ],
-    )?;
+    let o = Opts::parse(args, OPTIONS)?;
     if o.positional.is_empty() {
         return Err(
             "dmp analyze shear needs at least one dump (a pattern with * is allowed)".into(),

@@ -7,7 +7,7 @@
 use super::release::{write_release, Release, RELEASED, TIME};
 use super::shear;
 use super::{read_table, Opts};
-use indicatif::{ProgressBar, ProgressStyle};
+use crate::engine::output::progress::{self, Meter};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -109,7 +109,14 @@ impl Setup {
 }
 
 /// The last thermo step in a log and whether the tablet phase (after `reset_timestep`) began.
+#[cfg(test)]
 fn progress_of(log: &str) -> (bool, u64) {
+    let (phase2, step, _) = progress_atoms(log);
+    (phase2, step)
+}
+
+/// `progress_of` and the atom count of that thermo row (its `Atoms` column; 0 without one).
+fn progress_atoms(log: &str) -> (bool, u64, u64) {
     let phase2 = log.contains("\nreset_timestep");
     let text = if phase2 {
         &log[log.rfind("\nreset_timestep").unwrap_or(0)..]
@@ -117,25 +124,51 @@ fn progress_of(log: &str) -> (bool, u64) {
         log
     };
     let mut last = 0;
+    let mut atoms = 0;
+    let mut atoms_col: Option<usize> = None;
     let mut in_thermo = false;
     for l in text.lines() {
         let t = l.trim_start();
         if t.starts_with("Step ") {
             in_thermo = true;
+            atoms_col = t.split_whitespace().position(|w| w == "Atoms");
             continue;
         }
         if in_thermo {
-            match t
-                .split_whitespace()
-                .next()
-                .and_then(|w| w.parse::<u64>().ok())
-            {
-                Some(s) => last = last.max(s),
+            let w: Vec<&str> = t.split_whitespace().collect();
+            match w.first().and_then(|w| w.parse::<u64>().ok()) {
+                Some(s) if s >= last => {
+                    last = s;
+                    if let Some(n) = atoms_col.and_then(|c| w.get(c)?.parse().ok()) {
+                        atoms = n;
+                    }
+                }
+                Some(_) => {}
                 None => in_thermo = false,
             }
         }
     }
-    (phase2, last)
+    (phase2, last, atoms)
+}
+
+/// Every file the job left in `out` (sub-folders with a trailing `/`), sorted.
+fn files_in(out: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(out)
+        .map(|d| {
+            d.flatten()
+                .map(|e| {
+                    let n = e.file_name().to_string_lossy().into_owned();
+                    if e.path().is_dir() {
+                        format!("{n}/")
+                    } else {
+                        n
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
 }
 
 fn stamp() -> String {
@@ -196,37 +229,34 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
     std::fs::write(out.join("command.txt"), format!("dmp {}\n", args.join(" ")))
         .map_err(|e| e.to_string())?;
     let t_start = Instant::now();
+    // the child reports no progress of its own: this process does, over the whole job
+    cmd.env("DMP_PROGRESS", "off");
     let mut child = cmd
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .map_err(|e| format!("cannot start the run: {e}"))?;
-    let bar = if progress {
-        ProgressBar::new(total)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} steps, ETA {eta_precise} {msg}",
-        )
-        .map_err(|e| e.to_string())?
-        .progress_chars("=> "),
-    );
+    // a bar on a terminal, a line every few seconds otherwise (DMP_PROGRESS sets the interval)
+    let mut meter = progress.then(|| Meter::new(total, true));
     let log_path = out.join("log.lammps");
+    let poll = progress::interval()
+        .unwrap_or(Duration::from_millis(500))
+        .min(Duration::from_millis(500));
     let status = loop {
         if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
             break s;
         }
-        if let Ok(log) = std::fs::read_to_string(&log_path) {
-            let (phase2, step) = progress_of(&log);
+        if let (Some(m), Ok(log)) = (meter.as_mut(), std::fs::read_to_string(&log_path)) {
+            let (phase2, step, atoms) = progress_atoms(&log);
             let pos = if phase2 { nspin + step } else { step };
-            bar.set_position(pos.min(total));
-            bar.set_message(if phase2 { "dissolution" } else { "spin-up" });
+            m.phase = if phase2 { "dissolution" } else { "spin-up" }.to_string();
+            m.update(pos.min(total), pos, atoms);
         }
-        std::thread::sleep(Duration::from_millis(500));
+        std::thread::sleep(poll);
     };
-    bar.finish_and_clear();
+    if let Some(m) = meter.as_mut() {
+        m.finish();
+    }
     let wall = t_start.elapsed().as_secs_f64();
     if !status.success() {
         let mut err = String::new();
@@ -299,6 +329,22 @@ gather engine, -sf opt) with a progress bar and writes
 release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump and the log into DIR
 (default study-miniusp2-YYYYMMDD-HHMMSS).";
 
+/// The options of `dmp study` with their value counts (`-var` is taken as `--var`).
+pub const OPTIONS: &[(&str, usize)] = &[
+    ("out", 1),
+    ("quick", 0),
+    ("scale", 1),
+    ("time", 1),
+    ("spinup", 1),
+    ("D", 1),
+    ("X", 1),
+    ("rpm", 1),
+    ("var", 2),
+    ("no-progress", 0),
+    ("exact", 0),
+    ("opt", 0),
+];
+
 /// `dmp study …` (args after `study`).
 pub fn main(args: &[String]) -> i32 {
     match main_inner(args) {
@@ -315,23 +361,15 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         println!("{USAGE}");
         return Ok(());
     }
-    let o = Opts::parse(
-        args,
-        &[
-            ("out", 1),
-            ("quick", 0),
-            ("scale", 1),
-            ("time", 1),
-            ("spinup", 1),
-            ("D", 1),
-            ("X", 1),
-            ("rpm", 1),
-            ("var", 2),
-            ("no-progress", 0),
-            ("exact", 0),
-            ("opt", 0),
-        ],
-    )?;
+    // lmp's spelling of --var, as `dmp run` takes it
+    let args: Vec<String> = args
+        .iter()
+        .map(|a| match a.as_str() {
+            "-var" | "-v" => "--var".to_string(),
+            _ => a.clone(),
+        })
+        .collect();
+    let o = Opts::parse(&args, OPTIONS)?;
     match o.positional.first().map(String::as_str) {
         Some("miniusp2") | None => {}
         Some(other) => {
@@ -381,8 +419,9 @@ fn main_inner(args: &[String]) -> Result<(), String> {
     let summary = run(&s, &out, progress)?;
     println!("{summary}");
     println!(
-        "output folder: {}  (release.csv release.png shear.csv shear.png ovito.dump log.lammps)",
-        out.display()
+        "output folder: {}  ({})",
+        out.display(),
+        files_in(&out).join(" ")
     );
     Ok(())
 }

@@ -30,6 +30,24 @@ dumps). Default rtol 1e-10, atol 0.
 --stats compares means and standard deviations over W windows per run (default 4).
 Exit: 0 within tolerance, 1 not, 2 when an engine failed or the outputs cannot be compared.";
 
+/// The long options `parse_opts` takes (`dmp compare --help` declares the same).
+pub const OPTIONS: &[&str] = &[
+    "--var",
+    "--var-native",
+    "--var-lmp",
+    "--lmp",
+    "--native",
+    "--np",
+    "--rtol",
+    "--atol",
+    "--json",
+    "--stats",
+    "--windows",
+    "--keep",
+    "--logs",
+    "--dumps",
+];
+
 #[derive(Default)]
 struct Opts {
     deck: Option<String>,
@@ -133,7 +151,13 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
             }
             "-in" | "-i" => o.deck = Some(val(&mut k, 1)?.remove(0)),
             _ if !a.starts_with('-') && o.deck.is_none() => o.deck = Some(a.to_string()),
-            _ => return Err(format!("unknown argument '{a}'")),
+            _ => {
+                let mut m = format!("unknown argument '{a}'");
+                if let Some(s) = crate::api::suggest(a, OPTIONS.iter().copied()) {
+                    m.push_str(&format!("; did you mean '{s}'?"));
+                }
+                return Err(m);
+            }
         }
         k += 1;
     }

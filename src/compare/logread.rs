@@ -116,6 +116,10 @@ pub struct Log {
     pub file: String,
     /// `LAMMPS (22 Jul 2025 - Update 4)` → `22 Jul 2025 - Update 4`.
     pub version: Option<String>,
+    /// Which program wrote the log: `dmp 0.1.0` from dmp's banner line (`dmp 0.1.0, exact
+    /// engine, 2 threads: not LAMMPS; …`, just before the `LAMMPS (…)` line), `LAMMPS` when
+    /// the `LAMMPS (…)` line comes alone, None without a banner.
+    pub program: Option<String>,
     pub runs: Vec<ThermoRun>,
     /// `Total wall time: H:MM:SS`, in seconds.
     pub total_wall_time: Option<f64>,
@@ -193,6 +197,16 @@ struct Parser<'a> {
     log: Log,
 }
 
+/// `dmp 0.1.0, exact engine, 1 thread: not LAMMPS; …` → `dmp 0.1.0`.
+fn dmp_banner(line: &str) -> Option<String> {
+    if !line.contains(": not LAMMPS;") {
+        return None;
+    }
+    let head = line.split([',', ':']).next()?;
+    let mut w = head.split_whitespace();
+    (w.next()? == "dmp").then(|| format!("dmp {}", w.next().unwrap_or("")))
+}
+
 /// Parses log text. `file` is used in messages only.
 pub fn parse_log(text: &str, file: &str) -> Result<Log, ReadError> {
     let mut p = Parser {
@@ -201,6 +215,7 @@ pub fn parse_log(text: &str, file: &str) -> Result<Log, ReadError> {
         log: Log {
             file: file.to_string(),
             version: None,
+            program: None,
             runs: Vec::new(),
             total_wall_time: None,
             warnings: Vec::new(),
@@ -233,6 +248,11 @@ impl<'a> Parser<'a> {
             if self.log.version.is_none() {
                 if let Some(rest) = t.strip_prefix("LAMMPS (") {
                     self.log.version = Some(rest.trim_end_matches(')').to_string());
+                    let prev = i.checked_sub(1).map(|k| self.lines[k].trim());
+                    self.log.program = Some(match prev.and_then(dmp_banner) {
+                        Some(p) => p,
+                        None => "LAMMPS".to_string(),
+                    });
                 }
             }
             if let Some(rest) = t.strip_prefix("Total wall time:") {

@@ -36,6 +36,9 @@ fn shell_words(s: &str) -> Vec<String> {
     out
 }
 
+/// The options `dmp run --engine lammps` adds to lmp's (`dmp run --help` declares them).
+pub const OPTIONS: &[&str] = &["--engine", "--np", "--launcher", "--lmp"];
+
 /// `dmp run --engine lammps [--np N] [--launcher 'srun -n {n}'] [--lmp PATH] deck.in [lmp args…]`.
 pub fn run_lammps_main(args: &[String]) -> i32 {
     let mut np: Option<u32> = None;

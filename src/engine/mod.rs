@@ -518,6 +518,14 @@ impl Engine for NativeEngine {
     fn env(&mut self) -> &mut dyn EvalEnv {
         &mut self.sim
     }
+    fn describe(&self) -> String {
+        let engine = match (&self.sim.suffix, self.sim.suffix_on) {
+            (Some(s), true) => format!("-sf {s} engine (gather loops where a style has one)"),
+            _ => "exact engine".to_string(),
+        };
+        let n = self.sim.nthreads;
+        format!("{engine}, {n} thread{}", if n == 1 { "" } else { "s" })
+    }
     fn command_names(&self) -> Vec<&'static str> {
         Sim::command_table().map(|c| c.name).collect()
     }

@@ -637,6 +637,7 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
         }
         let _ = done;
         crate::engine::system::interrupt::poll_interrupt()?;
+        crate::engine::output::progress::step(sim);
     }
     Ok(n)
 }

@@ -41,6 +41,10 @@ pub trait Engine {
             "this engine does not take -{name}"
         )))
     }
+    /// How the engine runs, for the banner line that names dmp (`exact engine, 2 threads`).
+    fn describe(&self) -> String {
+        String::new()
+    }
     /// Called once when the input ends (flush dumps, close files).
     fn finish(&mut self, out: &mut Output) {
         let _ = out;

@@ -67,6 +67,9 @@ impl fmt::Display for DeckError {
                 self.line,
                 self.line + self.span - 1
             )?;
+        } else if self.line == 0 {
+            // the file itself (it could not be opened): no line to name
+            write!(f, "\n  --> {}", self.file)?;
         } else {
             write!(f, "\n  --> {}:{}", self.file, self.line)?;
         }

@@ -26,6 +26,10 @@ use variables::Variables;
 /// The first line `lmp` prints; decks are checked against this LAMMPS version.
 pub const BANNER: &str = "LAMMPS (22 Jul 2025 - Update 4)";
 
+/// The first word of dmp's banner line (the line before `BANNER`): log readers that meet it
+/// know the log is dmp's.
+pub const DMP_NAME: &str = "dmp";
+
 /// How a command stops the current input.
 #[derive(Debug)]
 pub(crate) enum Stop {
@@ -209,7 +213,13 @@ impl Interpreter {
     pub fn banner(&mut self) {
         if !self.banner_done {
             self.banner_done = true;
-            self.out.both(&format!("{BANNER}\n"));
+            let how = self.engine.describe();
+            self.out.both(&format!(
+                "{} {}{}{how}: not LAMMPS; the deck language and log format of\n{BANNER}\n",
+                DMP_NAME,
+                env!("CARGO_PKG_VERSION"),
+                if how.is_empty() { "" } else { ", " }
+            ));
         }
     }
 

@@ -2,5 +2,6 @@
 //! `thermo_modify`) and dump files (`dump`, `dump_modify`, `write_dump`).
 
 pub mod dump;
+pub mod progress;
 pub mod run_summary;
 pub mod thermo;

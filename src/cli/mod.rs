@@ -1,10 +1,12 @@
 //! The command line: `lmp`-compatible single-dash options walked by hand (`-in`, `-var`,
 //! `-log`, `-screen`, `-echo`, `-nocite`, `-skiprun`, `-help`), and dmp's own subcommands
-//! (`run`, `check`, `styles`, `compare`, `upgrade`, `analyze`, `study`) through clap.
+//! (`run`, `check`, `styles`, `compare`, `upgrade`, `analyze`, `study`); their help is
+//! clap's, from the declarations in `help.rs`.
+
+pub mod help;
 
 use crate::input::Interpreter;
 use crate::output::Output;
-use clap::{Parser, Subcommand};
 use std::io::Write;
 
 /// Print to stdout, ignoring a closed pipe (`dmp styles | head`).
@@ -32,24 +34,23 @@ pub struct LmpArgs {
     pub restart2data: Option<(String, String)>,
 }
 
-pub const LMP_USAGE: &str = "\
-Usage: dmp [options]              (reads the deck from stdin without -in)
-       dmp run deck.in [options]
-Options (as lmp):
-  -in/-i file              input deck
-  -var/-v name v1 v2 ...   define an index-style variable before the deck runs
-  -log/-l file|none        log file (default log.lammps)
-  -screen/-sc file|none    screen output to a file, or none
-  -echo/-e none|screen|log|both   echo input lines (default log)
-  -nocite/-nc              accepted and ignored (dmp prints no citations)
-  -skiprun/-sr             run and minimize do nothing
-  -sf/-suffix opt          fast engine: styles with an opt loop run it (gather over full
-                           neighbor lists, SIMD; the same bits on any thread count)
-  -pk/-package NAME ...    accepted (no package options apply to dmp)
-  -help/-h                 this text
-  --allow-shell            let the deck run the shell command
-  -restart2data/-r2data in out   convert a binary restart file to a data file
-Subcommands: run, check, styles, compare, upgrade, analyze, study (dmp help <subcommand>)";
+/// lmp's options that dmp also accepts with two dashes (`--var`, `--log`, ...), as
+/// `dmp run --help` lists them.
+pub const LMP_LONG: &[&str] = &[
+    "var",
+    "log",
+    "screen",
+    "echo",
+    "suffix",
+    "skiprun",
+    "nocite",
+    "allow-shell",
+];
+
+/// The text of `dmp -h`, `dmp -help`, `dmp --help` and `dmp help` (one text for all).
+pub fn top_help() -> String {
+    help::render(&[]).unwrap_or_default()
+}
 
 /// Walk an `lmp` argv (without the program name). `positional`: accept one bare word as
 /// the deck (for `dmp run deck.in`).
@@ -63,6 +64,11 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
     };
     while i < args.len() {
         let s = args[i].as_str();
+        // `--var` = `-var` (lmp's options with two dashes, as dmp's subcommands spell them)
+        let s = match s.strip_prefix("--") {
+            Some(l) if LMP_LONG.contains(&l) && l != "allow-shell" => &s[1..],
+            _ => s,
+        };
         match s {
             "-in" | "-i" => {
                 a.input = Some(need(i, s)?);
@@ -186,7 +192,7 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
 /// Run a deck as `lmp` would; returns the exit status.
 pub fn run_lmp(a: &LmpArgs) -> i32 {
     if a.help {
-        say(&format!("{LMP_USAGE}\n"));
+        say(&top_help());
         return 0;
     }
     if let Some((input, output)) = &a.restart2data {
@@ -210,6 +216,11 @@ pub fn run_lmp(a: &LmpArgs) -> i32 {
         return 1;
     }
     let has_screen = out.screen.is_some();
+    {
+        use std::io::IsTerminal;
+        let screen_on_tty = a.screen.is_none() && std::io::stdout().is_terminal();
+        crate::engine::output::progress::enable(screen_on_tty);
+    }
     let mut it = Interpreter::new(crate::engine::new_engine(), out);
     if let Some(sf) = &a.suffix {
         if let Err(e) = it
@@ -249,103 +260,137 @@ pub fn run_lmp(a: &LmpArgs) -> i32 {
     }
 }
 
-#[derive(Parser, Debug)]
-#[command(
-    name = "dmp",
-    version,
-    about = "Runs LAMMPS input decks (SPH + lattice-spring solids) natively, and checks itself against LAMMPS",
-    after_help = "Without a subcommand dmp takes lmp's options: dmp -in deck.in -var n 10 -log none"
-)]
-struct Cli {
-    #[command(subcommand)]
-    cmd: Cmd,
+fn is_help(a: &str) -> bool {
+    matches!(a, "-h" | "--help" | "-help")
 }
 
-#[derive(Subcommand, Debug)]
-enum Cmd {
-    /// Run a deck: dmp run deck.in [-var name v…]… [-log f] [--allow-shell] [--engine lammps …]
-    Run {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
-        args: Vec<String>,
-    },
-    /// Check a deck for commands and styles dmp does not support (runs nothing)
-    Check {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
-        args: Vec<String>,
-    },
-    /// List the supported commands and styles, grouped by kind
-    Styles,
-    /// Compare two runs' logs and dumps
-    Compare {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
-        args: Vec<String>,
-    },
-    /// Upgrade a pre-2020 USER-SPH deck
-    Upgrade {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
-        args: Vec<String>,
-    },
-    /// Post-process a study run: dmp analyze release|shear|fit|midplane ... (dmp analyze --help)
-    #[command(disable_help_flag = true)]
-    Analyze {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
-        args: Vec<String>,
-    },
-    /// Convert a binary restart file (dmp's or lmp's) to a data file: dmp restart2data in out
-    Restart2data { input: String, output: String },
-    /// The main job: the coarse mini-USP II dissolution end to end (dmp study miniusp2)
-    #[command(disable_help_flag = true)]
-    Study {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
-        args: Vec<String>,
-    },
+/// `dmp help TOPIC…` / `dmp SUB --help`: the clap help of a subcommand path, or the styles of
+/// one kind (`dmp help pair`).
+fn help_main(topic: &[String]) -> i32 {
+    let path: Vec<&str> = topic.iter().map(String::as_str).collect();
+    if path.is_empty() {
+        say(&top_help());
+        return 0;
+    }
+    if let Some(h) = help::render(&path) {
+        say(&h);
+        return 0;
+    }
+    if path.len() == 1 {
+        if let Some(t) = styles_topic(path[0]) {
+            say(&t);
+            return 0;
+        }
+    }
+    let mut names = help::subcommands();
+    names.extend(TOPICS.iter().map(|t| t.0.to_string()));
+    let mut m = format!("ERROR: no help on '{}'", path.join(" "));
+    if let Some(s) = crate::api::suggest(path[0], names.iter().map(String::as_str)) {
+        m.push_str(&format!("; did you mean 'dmp help {s}'?"));
+    }
+    eprintln!(
+        "{m}\nTopics: the subcommands ({}) and the style kinds ({})",
+        help::subcommands().join(", "),
+        TOPICS.iter().map(|t| t.0).collect::<Vec<_>>().join(", ")
+    );
+    2
 }
 
-const SUBCOMMANDS: &[&str] = &[
-    "run",
-    "check",
-    "styles",
-    "compare",
-    "upgrade",
-    "analyze",
-    "study",
-    "restart2data",
-    "help",
-    "--help",
-    "--version",
-    "-V",
+/// `dmp help KIND`: the words a topic accepts, and the `dmp styles` section(s) it prints.
+const TOPICS: &[(&str, &[&str])] = &[
+    ("pair", &["pair_style"]),
+    ("bond", &["bond_style"]),
+    ("fix", &["fix"]),
+    ("compute", &["compute"]),
+    ("atom", &["atom_style"]),
+    ("region", &["region"]),
+    ("dump", &["dump"]),
+    ("command", &["command"]),
+    ("input", &["input commands (handled by the input language)"]),
 ];
+
+/// The sections of `dmp styles` a topic names (None: not a topic).
+fn styles_topic(topic: &str) -> Option<String> {
+    let t = topic.strip_suffix("_style").unwrap_or(topic);
+    // `pair`, `pairs`, `fixes`, `pair_style`
+    let (_, heads) = [Some(t), t.strip_suffix('s'), t.strip_suffix("es")]
+        .into_iter()
+        .flatten()
+        .find_map(|w| TOPICS.iter().find(|x| x.0 == w))?;
+    let text = styles_text();
+    let mut out = String::new();
+    for sec in text.split("\n\n") {
+        let head = sec.lines().next().unwrap_or("").trim_end_matches(':');
+        if heads.contains(&head) {
+            out.push_str(sec.trim_end());
+            out.push_str("\n\n");
+        }
+    }
+    (!out.is_empty()).then_some(out)
+}
+
+/// `dmp WORD` where WORD is no subcommand: a suggestion, exit 2.
+fn unknown_subcommand(word: &str) -> i32 {
+    let names = help::subcommands();
+    let mut m = format!("ERROR: unknown subcommand '{word}'");
+    if let Some(s) = crate::api::suggest(word, names.iter().map(String::as_str)) {
+        m.push_str(&format!("; did you mean 'dmp {s}'?"));
+    } else if std::path::Path::new(word).is_file() {
+        m.push_str(&format!(
+            "; to run the deck: dmp run {word}  (or, as lmp: dmp -in {word})"
+        ));
+    }
+    eprintln!(
+        "{m}\nSubcommands: {}. Without one dmp takes lmp's options (dmp -in deck.in). dmp --help for more.",
+        names.join(", ")
+    );
+    2
+}
 
 /// `dmp` entry point (args without the program name); returns the exit status.
 pub fn main_with(args: Vec<String>) -> i32 {
     let first = args.first().map(String::as_str).unwrap_or("");
-    if !SUBCOMMANDS.contains(&first) {
+    let rest = args.get(1..).unwrap_or(&[]);
+    match first {
+        "--version" | "-V" => {
+            say(&format!("dmp {}\n", env!("CARGO_PKG_VERSION")));
+            return 0;
+        }
+        "help" => return help_main(rest),
+        _ if is_help(first) => return help_main(&[]),
+        _ => {}
+    }
+    if first.starts_with('-') || first.is_empty() {
         return match parse_lmp_args(&args, false) {
             Ok(a) => run_lmp(&a),
             Err(e) => {
-                eprintln!("ERROR: {e}\n{LMP_USAGE}");
+                eprintln!("ERROR: {e}\n(dmp --help lists the options)");
                 1
             }
         };
     }
-    let mut argv = vec!["dmp".to_string()];
-    argv.extend(args);
-    let cli = match Cli::try_parse_from(&argv) {
-        Ok(c) => c,
-        Err(e) => {
-            let _ = e.print();
-            return if e.use_stderr() { 2 } else { 0 };
+    if !help::subcommands().iter().any(|s| s == first) {
+        return unknown_subcommand(first);
+    }
+    if rest.iter().any(|a| is_help(a)) {
+        // `dmp analyze release --help`: the analysis's own help
+        let mut path = vec![first.to_string()];
+        if first == "analyze" {
+            if let Some(an) = rest.first().filter(|a| help::analyses().contains(a)) {
+                path.push(an.clone());
+            }
         }
-    };
-    match cli.cmd {
-        Cmd::Run { args } => {
-            if let Some(p) = args.iter().position(|a| a == "--engine") {
-                match args.get(p + 1).map(String::as_str) {
-                    Some("lammps") => return crate::compare::run_lammps_main(&args),
+        return help_main(&path);
+    }
+    match first {
+        "run" => {
+            if let Some(p) = rest.iter().position(|a| a == "--engine") {
+                match rest.get(p + 1).map(String::as_str) {
+                    Some("lammps") => return crate::compare::run_lammps_main(rest),
                     Some("native") | Some("dmp") => {
-                        let mut rest = args.clone();
-                        rest.drain(p..p + 2);
-                        return run_subcommand(&rest);
+                        let mut r = rest.to_vec();
+                        r.drain(p..p + 2);
+                        return run_subcommand(&r);
                     }
                     other => {
                         eprintln!(
@@ -356,18 +401,29 @@ pub fn main_with(args: Vec<String>) -> i32 {
                     }
                 }
             }
-            run_subcommand(&args)
+            run_subcommand(rest)
         }
-        Cmd::Check { args } => check(&args),
-        Cmd::Styles => {
+        "check" => check(rest),
+        "styles" => {
+            if let Some(a) = rest.first() {
+                eprintln!("ERROR: dmp styles takes no arguments (got '{a}'); dmp help pair|bond|fix|compute|command|input lists one kind");
+                return 2;
+            }
             say(&styles_text());
             0
         }
-        Cmd::Compare { args } => crate::compare::compare_main(&args),
-        Cmd::Upgrade { args } => crate::compare::upgrade_main(&args),
-        Cmd::Analyze { args } => crate::analyze::main(&args),
-        Cmd::Study { args } => crate::analyze::study::main(&args),
-        Cmd::Restart2data { input, output } => restart2data(&input, &output),
+        "compare" => crate::compare::compare_main(rest),
+        "upgrade" => crate::compare::upgrade_main(rest),
+        "analyze" => crate::analyze::main(rest),
+        "study" => crate::analyze::study::main(rest),
+        "restart2data" => match rest {
+            [i, o] => restart2data(i, o),
+            _ => {
+                eprintln!("ERROR: usage: dmp restart2data IN.restart OUT.data");
+                2
+            }
+        },
+        _ => unknown_subcommand(first),
     }
 }
 
