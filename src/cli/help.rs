@@ -142,11 +142,16 @@ file, line and offending word, and a suggestion where a known name is close.
 Exit: 0 when every deck is OK, 1 when a problem was found.
 
 Example:
-  dmp check decks/miniusp2/miniusp2.in tests/decks/equiv/cavity.in")]
+  dmp check decks/miniusp2/miniusp2.in tests/decks/equiv/cavity.in
+  dmp check deck.in -var scale 2")]
 pub struct CheckHelp {
     /// One or more decks
     #[arg(value_name = "DECK", required = true)]
     decks: Vec<String>,
+    /// A variable the command line would define (repeatable; also -var, -v): its name then
+    /// counts as defined
+    #[arg(long, value_names = ["NAME", "VALUE"], num_args = 2..)]
+    var: Vec<String>,
 }
 
 #[derive(Args, Debug)]

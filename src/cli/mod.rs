@@ -457,14 +457,41 @@ fn run_subcommand(args: &[String]) -> i32 {
 }
 
 fn check(args: &[String]) -> i32 {
-    if args.is_empty() {
-        eprintln!("ERROR: dmp check needs a deck: dmp check deck.in");
+    // decks, and -var/--var NAME VALUE… (names the command line defines)
+    let mut decks = Vec::new();
+    let mut vars = Vec::new();
+    let mut k = 0;
+    while k < args.len() {
+        match args[k].as_str() {
+            "-var" | "-v" | "--var" => {
+                let Some(n) = args.get(k + 1) else {
+                    eprintln!("ERROR: {} needs a name and a value", args[k]);
+                    return 2;
+                };
+                vars.push(n.clone());
+                k += 2;
+                while k < args.len() && !args[k].starts_with('-') {
+                    k += 1;
+                }
+            }
+            a if a.starts_with('-') && a.len() > 1 => {
+                eprintln!("ERROR: dmp check: unknown option '{a}' (dmp check --help)");
+                return 2;
+            }
+            a => {
+                decks.push(a.to_string());
+                k += 1;
+            }
+        }
+    }
+    if decks.is_empty() {
+        eprintln!("ERROR: dmp check needs a deck: dmp check deck.in [-var NAME VALUE]");
         return 2;
     }
     let mut it = Interpreter::new(crate::engine::new_engine(), Output::silent());
     let mut bad = 0;
-    for f in args {
-        let errs = it.check_file(f);
+    for f in &decks {
+        let errs = it.check_file_with(f, &vars);
         for e in &errs {
             say(&format!("{e}\n\n"));
         }

@@ -557,6 +557,11 @@ impl Engine for NativeEngine {
             name: p.name,
             doc: p.doc,
         }));
+        v.extend(styles::fix::ALIASES.iter().map(|(n, d)| StyleDoc {
+            kind: "fix",
+            name: n,
+            doc: d,
+        }));
         v.extend(styles::compute::registry().iter().map(|p| StyleDoc {
             kind: "compute",
             name: p.name,

@@ -3,6 +3,7 @@
 //! Every command that is not part of the input language goes to the `Engine`.
 
 pub mod boundary;
+pub mod check;
 pub mod commands;
 pub mod error;
 pub mod expr;
@@ -466,112 +467,5 @@ impl Interpreter {
             e = e.hint(format!("did you mean '{s}'?"));
         }
         e
-    }
-
-    /// Static pass for `dmp check`: unknown commands and styles, quoting errors, with lines.
-    /// Runs nothing.
-    pub fn check_file(&mut self, path: &str) -> Vec<DeckError> {
-        let mut errs = Vec::new();
-        let mut seen = std::collections::HashSet::new();
-        self.check_one(path, &mut errs, &mut seen);
-        errs
-    }
-
-    fn check_one(
-        &mut self,
-        path: &str,
-        errs: &mut Vec<DeckError>,
-        seen: &mut std::collections::HashSet<String>,
-    ) {
-        if !seen.insert(path.to_string()) {
-            return;
-        }
-        let src = match Source::open(path) {
-            Ok(s) => s,
-            Err(e) => {
-                let mut d = DeckError::bare(format!("Cannot open input script {path}: {e}"));
-                d.file = path.to_string();
-                errs.push(d);
-                return;
-            }
-        };
-        let mut reader = src.reader;
-        let styles = self.engine.styles();
-        let mut known: Vec<&str> = names::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
-        known.push("run");
-        let eng = self.engine.command_names();
-        known.extend(eng.iter().copied());
-        while let Some(raw) = reader.next_line() {
-            let lineno = raw.lineno;
-            let mk = |e: CmdError, text: &str| DeckError::from_cmd(e, path, lineno, text);
-            let text = match String::from_utf8(raw.bytes) {
-                Ok(t) => t,
-                Err(e) => {
-                    let pos = e.utf8_error().valid_up_to();
-                    errs.push(mk(
-                        CmdError::new(format!(
-                            "invalid UTF-8 byte 0x{:02x} at column {}",
-                            e.as_bytes().get(pos).copied().unwrap_or(0),
-                            pos + 1
-                        )),
-                        &String::from_utf8_lossy(e.as_bytes()),
-                    ));
-                    continue;
-                }
-            };
-            let words = match strip_comment(&text).and_then(split_words) {
-                Ok(w) => w,
-                Err(m) => {
-                    errs.push(mk(CmdError::new(m), &text));
-                    continue;
-                }
-            };
-            let Some(cmd) = words.first() else { continue };
-            let cmd = cmd.text.as_str();
-            if cmd.contains('$') {
-                continue;
-            }
-            if !known.contains(&cmd) {
-                errs.push(mk(self.unknown_command(cmd), &text));
-                continue;
-            }
-            let w = |k: usize| words.get(k).map(|w| w.text.as_str());
-            let (kind, style) = match cmd {
-                "atom_style" | "pair_style" | "bond_style" => (cmd, w(1)),
-                "fix" | "compute" | "dump" => (cmd, w(3)),
-                "region" => (cmd, w(2)),
-                "include" => {
-                    if let Some(f) = w(1).filter(|f| !f.contains('$')) {
-                        if std::path::Path::new(f).exists() {
-                            let f = f.to_string();
-                            self.check_one(&f, errs, seen);
-                        } else {
-                            errs.push(mk(
-                                CmdError::at(format!("Cannot open input script {f}"), f),
-                                &text,
-                            ));
-                        }
-                    }
-                    continue;
-                }
-                _ => continue,
-            };
-            let Some(style) = style.filter(|s| !s.contains('$')) else {
-                continue;
-            };
-            let of_kind: Vec<&str> = styles
-                .iter()
-                .filter(|s| s.kind == kind)
-                .map(|s| s.name)
-                .collect();
-            if of_kind.is_empty() || of_kind.contains(&style) {
-                continue;
-            }
-            let mut e = CmdError::at(format!("unsupported {kind} '{style}'"), style);
-            if let Some(s) = crate::api::suggest(style, of_kind.iter().copied()) {
-                e = e.hint(format!("did you mean '{s}'?"));
-            }
-            errs.push(mk(e, &text));
-        }
     }
 }

@@ -94,6 +94,12 @@ pub fn set_atom_style(sim: &mut Sim, args: &[String]) -> CmdResult {
         }
         vec![args[0].clone()]
     };
+    for s in args.iter().filter(|s| *s == "meso") {
+        sim.print(&crate::engine::styles::legacy_warning(
+            &format!("atom_style {s}"),
+            "sph",
+        ));
+    }
     let mut fl = crate::engine::system::atoms::StyleFlags {
         name: if args[0] == "hybrid" {
             "hybrid".into()

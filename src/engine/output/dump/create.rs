@@ -21,6 +21,7 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
     let style = match style.as_str() {
         "atom" => DumpStyle::Atom,
         "custom" => DumpStyle::Custom,
+        "vtk" if with_every => DumpStyle::Vtk,
         "atom/gz" | "custom/gz" => {
             return Err(CmdError::at(
                 format!("dump style {style} is not supported; use a .gz file name"),
@@ -56,7 +57,7 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
             }
             Vec::new()
         }
-        DumpStyle::Custom => {
+        DumpStyle::Custom | DumpStyle::Vtk => {
             let kw: Vec<String> = rest
                 .iter()
                 .take_while(|w| *w != "modify")
@@ -79,6 +80,10 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
             kw
         }
     };
+    if style == DumpStyle::Vtk {
+        super::vtk::check_file(&file)?;
+    }
+    let vtk = style == DumpStyle::Vtk;
     let n = keywords.len().max(8);
     Ok(Dump {
         id: id.clone(),
@@ -86,8 +91,8 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
         groupbit,
         style,
         every,
-        multifile: file.contains('*'),
-        gz: file.ends_with(".gz"),
+        multifile: file.contains('*') && !vtk,
+        gz: file.ends_with(".gz") && !vtk,
         file,
         keywords,
         sort: Sort::Off,
@@ -109,6 +114,7 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
         last_written: None,
         units_written: false,
         snapshots: 0,
+        vtk_series: Vec::new(),
     })
 }
 

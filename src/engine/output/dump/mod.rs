@@ -10,6 +10,7 @@
 mod create;
 mod modify;
 mod snapshot;
+mod vtk;
 
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{CmdEntry, Sim};
@@ -21,6 +22,8 @@ use std::io::{BufWriter, Write};
 pub enum DumpStyle {
     Atom,
     Custom,
+    /// VTK XML files (vtk.rs), with the custom attribute list.
+    Vtk,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,6 +82,8 @@ pub struct Dump {
     pub last_written: Option<u64>,
     units_written: bool,
     pub snapshots: u64,
+    /// vtk: (time, file) of every snapshot written, for the `.pvd` collection.
+    pub vtk_series: Vec<(f64, String)>,
 }
 
 impl Dump {
@@ -95,7 +100,7 @@ impl Dump {
     /// Column keywords as written (atom style derives them from scale/image).
     fn columns(&self) -> Vec<String> {
         match self.style {
-            DumpStyle::Custom => self.keywords.clone(),
+            DumpStyle::Custom | DumpStyle::Vtk => self.keywords.clone(),
             DumpStyle::Atom => {
                 let mut v: Vec<String> = if self.scale {
                     ["id", "type", "xs", "ys", "zs"]
@@ -167,6 +172,9 @@ impl Drop for Dump {
 fn write_one(sim: &mut Sim, k: usize) -> CmdResult {
     let mut d = sim.dumps.remove(k);
     let r = (|| -> CmdResult {
+        if d.style == DumpStyle::Vtk {
+            return vtk::write(sim, &mut d);
+        }
         let text = snapshot(sim, &mut d)?;
         if d.multifile || d.gz || d.writer.is_none() {
             d.close();
@@ -228,10 +236,14 @@ pub static STYLES: &[(&str, &str)] = &[
         "custom",
         "any per-atom keywords, c_ID, c_ID[i], f_ID, f_ID[i], v_name",
     ),
+    (
+        "vtk",
+        "VTK XML for ParaView: file.vtu|.vtp|.pvd + custom attributes; one file a snapshot and a .pvd time series",
+    ),
 ];
 
 pub static COMMANDS: &[CmdEntry] = &[
-    CmdEntry { name: "dump", run: create::cmd_dump, doc: "dump ID group atom|custom N file [keywords]" },
+    CmdEntry { name: "dump", run: create::cmd_dump, doc: "dump ID group atom|custom|vtk N file [keywords]" },
     CmdEntry { name: "undump", run: create::cmd_undump, doc: "undump ID" },
     CmdEntry {
         name: "dump_modify",

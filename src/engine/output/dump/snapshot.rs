@@ -160,7 +160,12 @@ fn thresh_pass(t: &Thresh, v: f64) -> bool {
 }
 
 /// The text of one snapshot of dump `d` at the current step.
-pub(super) fn snapshot(sim: &mut Sim, d: &mut Dump) -> CmdResult<String> {
+/// The columns of a snapshot, their values for every owned atom, and the atoms written (group,
+/// thresholds and sort applied), in order.
+pub(super) fn select(
+    sim: &mut Sim,
+    d: &Dump,
+) -> CmdResult<(Vec<String>, Vec<Vec<f64>>, Vec<usize>)> {
     let cols = d.columns();
     let mut vals: Vec<Vec<f64>> = Vec::with_capacity(cols.len());
     // each distinct attribute once per snapshot, columns first, then thresholds (LAMMPS
@@ -198,6 +203,11 @@ pub(super) fn snapshot(sim: &mut Sim, d: &mut Dump) -> CmdResult<String> {
             });
         }
     }
+    Ok((cols, vals, sel))
+}
+
+pub(super) fn snapshot(sim: &mut Sim, d: &mut Dump) -> CmdResult<String> {
+    let (cols, vals, sel) = select(sim, d)?;
     let specs = column_formats(d, &cols)?;
     let mut s = String::with_capacity(64 * (sel.len() + 10));
     if d.units && !d.units_written {

@@ -136,6 +136,21 @@ static REGISTRY: &[ComputeEntry] = &[
         doc: "old USER-SPH name of sph/t/atom",
         create: sph_atom::create_t,
     },
+    ComputeEntry {
+        name: "meso_rho/atom",
+        doc: "2013 USER-SPH name of sph/rho/atom",
+        create: sph_atom::create_rho,
+    },
+    ComputeEntry {
+        name: "meso_e/atom",
+        doc: "2013 USER-SPH name of sph/e/atom",
+        create: sph_atom::create_e,
+    },
+    ComputeEntry {
+        name: "meso_t/atom",
+        doc: "2013 USER-SPH name of sph/t/atom",
+        create: sph_atom::create_t,
+    },
 ];
 
 pub fn registry() -> &'static [ComputeEntry] {
@@ -370,6 +385,13 @@ fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResu
     ensure_thermo_computes(sim);
     if sim.find_compute(id).is_some() {
         return Err(CmdError::at(format!("Reuse of compute ID '{id}'"), id));
+    }
+    if let Some(new) = style
+        .strip_prefix("meso")
+        .filter(|_| style.ends_with("/atom"))
+    {
+        let new = format!("sph/{}", new.trim_start_matches(['/', '_']));
+        sim.print(&super::legacy_warning(&format!("compute {style}"), &new));
     }
     let Some(entry) = REGISTRY.iter().find(|e| e.name == style.as_str()) else {
         let e = CmdError::at(format!("Unrecognized compute style '{style}'"), style);

@@ -135,6 +135,15 @@ static REGISTRY: &[FixEntry] = &[
     },
 ];
 
+/// Old USER-SPH fix names accepted as aliases (with a warning), for `dmp styles` and `dmp check`.
+pub const ALIASES: &[(&str, &str)] = &[
+    ("meso", "old USER-SPH name of sph (accepted with a warning)"),
+    (
+        "meso/stationary",
+        "old USER-SPH name of sph/stationary (accepted with a warning)",
+    ),
+];
+
 /// Old USER-SPH names accepted as aliases.
 pub fn canonical(style: &str) -> &str {
     match style {
@@ -152,6 +161,9 @@ fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
         ));
     }
     let (id, group, style) = (&args[0], &args[1], canonical(&args[2]));
+    if style != args[2] {
+        sim.print(&super::legacy_warning(&format!("fix {}", args[2]), style));
+    }
     // lmp checks the ID first (Fix::Fix), before the group and the style
     if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
         return Err(CmdError::at(

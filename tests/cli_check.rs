@@ -1,0 +1,143 @@
+//! `dmp check` findings, golden: tests/decks/check/findings.in (one marked problem a line:
+//! argument counts, unknown and misnamed hybrid sub-styles, a LAMMPS-only fix, undefined and
+//! late variables) against findings.expected (`DMP_BLESS=1` rewrites it); the old USER-SPH
+//! names that `dmp run` accepts are no finding; the decks the suites run on lmp give none.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn check(dir: &Path, args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .current_dir(dir)
+        .arg("check")
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr),
+    )
+}
+
+#[test]
+fn findings_golden() {
+    let dir = root().join("tests/decks/check");
+    let (rc, out) = check(&dir, &["findings.in"]);
+    assert_eq!(rc, 1);
+    let golden = dir.join("findings.expected");
+    if std::env::var_os("DMP_BLESS").is_some() {
+        std::fs::write(&golden, &out).unwrap();
+    }
+    let want = std::fs::read_to_string(&golden).expect("findings.expected (DMP_BLESS=1 writes it)");
+    assert_eq!(out, want);
+    // every line marked with a comment in the deck has its finding, and no other line has one
+    let deck = std::fs::read_to_string(dir.join("findings.in")).unwrap();
+    for (k, l) in deck.lines().enumerate().skip(2) {
+        let marked = l.contains("  # ") || l.trim() == "run";
+        let found = out.contains(&format!("--> findings.in:{}\n", k + 1));
+        assert_eq!(marked, found, "line {}: {l}", k + 1);
+    }
+    for want in [
+        "Illegal pair_coeff sph/taitwater/morris command: missing argument(s)",
+        "unsupported pair_style 'sph/heatconduktion'; did you mean 'sph/heatconduction'?",
+        "pair_coeff names 'lj/cut', which is no sub-style",
+        "nvt is a LAMMPS style dmp does not implement",
+        "variable 'rhosum' is not defined",
+        "variable 'late' is used before it is defined",
+        "variable 'dxx' is not defined; did you mean 'dx'?",
+    ] {
+        assert!(out.contains(want), "no {want:?} in:\n{out}");
+    }
+    assert!(!out.contains("did you mean 'nve'"), "{out}");
+    // -var defines a name
+    let (_, out) = check(&dir, &["findings.in", "-var", "dxx", "1"]);
+    assert!(!out.contains("'dxx'"), "{out}");
+}
+
+#[test]
+fn legacy_names_are_accepted_with_a_warning() {
+    let dir = root().join("tests/decks/check");
+    let (rc, out) = check(&dir, &["legacy.in"]);
+    assert_eq!((rc, out.trim()), (0, "legacy.in: OK"));
+    let o = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .current_dir(&dir)
+        .args(["-in", "legacy.in", "-log", "none", "-var", "n", "2"])
+        .output()
+        .unwrap();
+    let screen = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{screen}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for (old, new) in [
+        ("atom_style meso", "sph"),
+        ("compute meso_rho/atom", "sph/rho/atom"),
+        ("compute meso_e/atom", "sph/e/atom"),
+        ("compute meso/t/atom", "sph/t/atom"),
+        ("fix meso/stationary", "sph/stationary"),
+        ("fix meso", "sph"),
+    ] {
+        let w = format!("WARNING: '{old}' is the pre-2020 USER-SPH name of '{new}'");
+        assert!(screen.contains(&w), "no {w:?} in:\n{screen}");
+    }
+}
+
+/// Valid decks (each runs on lmp in the suites) give no finding, given the -var names their
+/// tests pass.
+#[test]
+fn no_findings_on_valid_decks() {
+    let mut n = 0;
+    for dir in [
+        "tests/decks/equiv",
+        "tests/decks/study",
+        "tests/decks/restart",
+        "tests/decks/runs",
+        "decks/examples",
+        "decks/miniusp2",
+        "decks/colon",
+        "decks/validation",
+    ] {
+        let d = root().join(dir);
+        let mut decks: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "in"))
+            .collect();
+        decks.sort();
+        for p in decks {
+            let name = p.file_name().unwrap().to_str().unwrap().to_string();
+            let (rc, out) = check(&d, &[&name, "-var", "out", ".", "-var", "dir", "."]);
+            assert_eq!(rc, 0, "{dir}/{name}:\n{out}");
+            n += 1;
+        }
+    }
+    assert!(n >= 20, "only {n} decks");
+}
+
+/// The argument-count table names styles the engine registers.
+#[test]
+fn argc_table_names_registered_styles() {
+    let engine = dmp::engine::new_engine();
+    use dmp::input::boundary::Engine;
+    let styles = engine.styles();
+    for key in dmp::input::check::argc_keys() {
+        let Some((cmd, style)) = key.split_once(' ') else {
+            continue;
+        };
+        let kind = match cmd {
+            "pair_coeff" => "pair_style",
+            "bond_coeff" => "bond_style",
+            k => k,
+        };
+        assert!(
+            styles.iter().any(|s| s.kind == kind && s.name == style),
+            "{key}: no {kind} {style} registered"
+        );
+    }
+}
