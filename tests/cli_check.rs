@@ -124,7 +124,6 @@ fn no_findings_on_valid_decks() {
 #[test]
 fn argc_table_names_registered_styles() {
     let engine = dmp::engine::new_engine();
-    use dmp::input::boundary::Engine;
     let styles = engine.styles();
     for key in dmp::input::check::argc_keys() {
         let Some((cmd, style)) = key.split_once(' ') else {
