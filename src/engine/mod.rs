@@ -518,6 +518,14 @@ impl Engine for NativeEngine {
     fn env(&mut self) -> &mut dyn EvalEnv {
         &mut self.sim
     }
+    fn describe(&self) -> String {
+        let engine = match (&self.sim.suffix, self.sim.suffix_on) {
+            (Some(s), true) => format!("-sf {s} engine (gather loops where a style has one)"),
+            _ => "exact engine".to_string(),
+        };
+        let n = self.sim.nthreads;
+        format!("{engine}, {n} thread{}", if n == 1 { "" } else { "s" })
+    }
     fn command_names(&self) -> Vec<&'static str> {
         Sim::command_table().map(|c| c.name).collect()
     }
@@ -548,6 +556,11 @@ impl Engine for NativeEngine {
             kind: "fix",
             name: p.name,
             doc: p.doc,
+        }));
+        v.extend(styles::fix::ALIASES.iter().map(|(n, d)| StyleDoc {
+            kind: "fix",
+            name: n,
+            doc: d,
         }));
         v.extend(styles::compute::registry().iter().map(|p| StyleDoc {
             kind: "compute",
