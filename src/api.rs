@@ -88,6 +88,22 @@ pub trait EvalEnv {
             id,
         ))
     }
+    /// `c_ID[i][j]` (1-based) of a global array.
+    fn compute_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
+        let _ = (i, j);
+        Err(CmdError::at(
+            format!("Variable formula compute ID {id} does not exist"),
+            id,
+        ))
+    }
+    /// `f_ID[i][j]` (1-based) of a global array.
+    fn fix_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
+        let _ = (i, j);
+        Err(CmdError::at(
+            format!("Variable formula fix ID {id} does not exist"),
+            id,
+        ))
+    }
     /// `x[ID]`, `vx[ID]`, `mass[ID]`, `type[ID]` ... `None`: `name` is not a per-atom keyword.
     fn atom_by_id(&mut self, name: &str, id: i64) -> Option<CmdResult<f64>> {
         let _ = (name, id);

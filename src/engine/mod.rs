@@ -619,6 +619,21 @@ impl EvalEnv for Sim {
             )),
         }
     }
+    fn compute_array(&mut self, id: &str, _i: usize, _j: usize) -> CmdResult<f64> {
+        match self.find_compute(id) {
+            None => Err(CmdError::at(
+                format!("Invalid compute ID '{id}' in variable formula"),
+                id,
+            )),
+            Some(_) => Err(CmdError::at(
+                format!("Mismatched compute in variable formula: compute {id} has no global array"),
+                id,
+            )),
+        }
+    }
+    fn fix_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
+        styles::fix::fix_array(self, id, i, j, "Variable formula")
+    }
     fn atom_by_id(&mut self, name: &str, id: i64) -> Option<CmdResult<f64>> {
         if !system::atoms::is_atom_keyword(name) {
             return None;
@@ -673,7 +688,7 @@ impl EvalEnv for Sim {
     fn fix_is_peratom(&mut self, id: &str) -> Option<bool> {
         let k = self.find_fix(id)?;
         let mut fx = self.fixes[k].take()?;
-        let has_global = fx.scalar(self).is_some() || fx.vector_len() > 0;
+        let has_global = fx.scalar(self).is_some() || fx.vector_len() > 0 || fx.array_cols() > 0;
         self.fixes[k] = Some(fx);
         Some(!has_global)
     }

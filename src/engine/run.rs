@@ -540,6 +540,7 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     }
     sim.virial_every_step = sim.fixes.iter().flatten().any(|f| f.evaluates_variables());
     compute_forces(sim, true)?;
+    crate::engine::styles::compute::setup_all(sim)?;
     hook_all(sim, hook::SETUP, |f, s| f.setup(s))?;
     sim.print(&format!(
         "Per MPI rank memory allocation (min/avg/max) = {0:.4} | {0:.4} | {0:.4} Mbytes\n",

@@ -415,6 +415,7 @@ impl Cx<'_> {
             Expr::Math(name, args) => self.math(name, args),
             Expr::Call(name, args) => self.call(name, args),
             Expr::Ref(k, id, idx) => self.reference(*k, id, *idx),
+            Expr::Ref2(k, id, i, j) => self.reference2(*k, id, *i, *j),
             Expr::AtomVal(name, id) => {
                 if !self.env.box_exists() {
                     return Err(err(BOX_ERR));

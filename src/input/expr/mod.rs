@@ -58,6 +58,8 @@ pub enum Expr {
     Call(String, Vec<String>),
     /// `c_ID`, `f_ID`, `v_name` (kind `c`, `f`, `v`) with an optional 1-based `[i]`.
     Ref(char, String, Option<usize>),
+    /// `c_ID[i][j]` / `f_ID[i][j]`: element of a global array (1-based).
+    Ref2(char, String, usize, usize),
     /// `x[ID]`-style value of one atom.
     AtomVal(String, i64),
     /// Constant, thermo keyword or per-atom keyword.

@@ -380,6 +380,16 @@ fn word(i: &str) -> PRes<'_, Expr> {
                         nom::error::ErrorKind::Verify,
                     )));
                 }
+                if r.starts_with('[') && k != 'v' {
+                    let (r2, m) = bracket_int(r).map_err(to_failure)?;
+                    if m < 1 {
+                        return Err(nom::Err::Failure(nom::error::Error::new(
+                            r,
+                            nom::error::ErrorKind::Verify,
+                        )));
+                    }
+                    return Ok((r2, Expr::Ref2(k, id.to_string(), n as usize, m as usize)));
+                }
                 return Ok((r, Expr::Ref(k, id.to_string(), Some(n as usize))));
             }
             return Ok((rest, Expr::Ref(k, id.to_string(), None)));

@@ -48,6 +48,19 @@ impl Cx<'_> {
         }
     }
 
+    /// `c_ID[i][j]` / `f_ID[i][j]`: an element of a global array.
+    pub(super) fn reference2(&mut self, k: char, id: &str, i: usize, j: usize) -> CmdResult<Val> {
+        if !self.env.box_exists() {
+            return Err(CmdError::at(BOX_ERR, format!("{k}_{id}")));
+        }
+        let v = if k == 'c' {
+            self.env.compute_array(id, i, j)?
+        } else {
+            self.env.fix_array(id, i, j)?
+        };
+        Ok(Val::S(v))
+    }
+
     fn var_ref(&mut self, name: &str, idx: Option<usize>) -> CmdResult<Val> {
         let Some(style) = self.vars.style(name) else {
             return Err(CmdError::at(

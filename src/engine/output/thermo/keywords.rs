@@ -322,6 +322,16 @@ pub(super) fn field_value(sim: &mut Sim, kw: &str, first: bool) -> CmdResult<f64
     }
     let norm = norm_on(sim);
     let n = natoms(sim).max(1) as f64;
+    if let Some((kind, id, i, j)) = compute::parse_ref2(kw) {
+        if kind == 'c' {
+            return Err(CmdError::at(
+                format!("Thermo compute {id} does not compute array"),
+                kw,
+            ));
+        }
+        // fix arrays are intensive here (fix ave/chunk: extarray = 0)
+        return crate::engine::styles::fix::fix_array(sim, &id, i, j, "Thermo");
+    }
     let Some((kind, id, idx)) = compute::parse_ref(kw) else {
         return Err(CmdError::at(
             format!("Unknown keyword '{kw}' in thermo_style custom command"),

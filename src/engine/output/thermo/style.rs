@@ -87,6 +87,40 @@ fn check_keyword(sim: &Sim, kw: &str) -> CmdResult {
     if header_of(kw).is_some() {
         return Ok(());
     }
+    if let Some((kind, id, _, j)) = compute::parse_ref2(kw) {
+        if kind == 'c' {
+            return match sim.find_compute(&id) {
+                None => Err(CmdError::at(
+                    format!("Could not find thermo custom compute ID: {id}"),
+                    kw,
+                )),
+                Some(_) => Err(CmdError::at(
+                    format!("Thermo compute {id} does not compute array"),
+                    kw,
+                )),
+            };
+        }
+        let Some(k) = sim.find_fix(&id) else {
+            return Err(CmdError::at(
+                format!("Could not find thermo custom fix ID: {id}"),
+                kw,
+            ));
+        };
+        let cols = sim.fixes[k].as_ref().map_or(0, |f| f.array_cols());
+        if cols == 0 {
+            return Err(CmdError::at(
+                format!("Thermo fix {id} does not compute array"),
+                kw,
+            ));
+        }
+        if j == 0 || j > cols {
+            return Err(CmdError::at(
+                "Thermo fix array is accessed out-of-range",
+                kw,
+            ));
+        }
+        return Ok(());
+    }
     match compute::parse_ref(kw) {
         Some(('c', id, idx)) => {
             let Some(k) = sim.find_compute(&id) else {

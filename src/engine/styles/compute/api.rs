@@ -10,6 +10,15 @@ pub trait Compute: Send {
     fn init(&mut self, _sim: &mut Sim) -> CmdResult {
         Ok(())
     }
+    /// Run setup, before the fixes' setup (LAMMPS Modify::setup calls compute->setup()).
+    fn setup(&mut self, _sim: &mut Sim) -> CmdResult {
+        Ok(())
+    }
+    /// The concrete style, for commands that drive a compute of one style (fix ave/chunk and
+    /// compute chunk/atom).
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        None
+    }
     fn has_scalar(&self) -> bool {
         false
     }

@@ -3,6 +3,8 @@
 //! variables ask for them.
 
 pub mod api;
+pub mod chunk_atom;
+pub mod chunk_bins;
 pub mod com;
 pub mod count_type;
 pub mod group_fn;
@@ -95,6 +97,11 @@ static REGISTRY: &[ComputeEntry] = &[
         name: "property/atom",
         doc: "per-atom properties: id type mass x y z vx ... rho drho esph desph cv",
         create: property_atom::create,
+    },
+    ComputeEntry {
+        name: "chunk/atom",
+        doc: "chunk index per atom: chunk/atom bin/1d|bin/2d|bin/3d dim origin delta ...|type|molecule [keywords]",
+        create: chunk_atom::create,
     },
     ComputeEntry {
         name: "com",
@@ -235,6 +242,22 @@ pub fn parse_ref(word: &str) -> Option<(char, String, Option<usize>)> {
     }
 }
 
+/// A two-index reference `c_ID[i][j]` / `f_ID[i][j]` split into (kind, id, i, j).
+pub fn parse_ref2(word: &str) -> Option<(char, String, usize, usize)> {
+    let kind = match word.get(..2)? {
+        "c_" => 'c',
+        "f_" => 'f',
+        _ => return None,
+    };
+    let rest = word[2..].strip_suffix(']')?;
+    let (head, j) = rest.rsplit_once('[')?;
+    let (id, i) = head.strip_suffix(']')?.split_once('[')?;
+    if id.is_empty() {
+        return None;
+    }
+    Some((kind, id.to_string(), i.parse().ok()?, j.parse().ok()?))
+}
+
 /// Per-atom values of a reference (owned atoms), for dumps and reduce; atom-style variables
 /// are evaluated for the caller's group (`groupbit`), as LAMMPS does.
 pub fn peratom_ref(
@@ -313,6 +336,32 @@ pub fn peratom_ref(
             id,
         )),
     }
+}
+
+/// Every compute's run setup, in definition order (Verlet::setup → Modify::setup).
+pub fn setup_all(sim: &mut Sim) -> CmdResult {
+    for k in 0..sim.computes.len() {
+        if let Some(Err(e)) = sim.with_compute(k, |c, s| c.setup(s)) {
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
+/// The compute chunk/atom `id` (None: no compute of that ID and style), taken out of the list
+/// while `f` runs with it.
+pub fn with_chunk<R>(
+    sim: &mut Sim,
+    id: &str,
+    f: impl FnOnce(&mut chunk_atom::ChunkAtom, &mut Sim) -> R,
+) -> Option<R> {
+    let k = sim.find_compute(id)?;
+    sim.with_compute(k, |c, s| {
+        c.as_any_mut()
+            .and_then(|a| a.downcast_mut::<chunk_atom::ChunkAtom>())
+            .map(|ch| f(ch, s))
+    })
+    .flatten()
 }
 
 /// Degrees of freedom fixes remove from atoms in `groupbit` (rigid bodies).

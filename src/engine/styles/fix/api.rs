@@ -89,6 +89,15 @@ pub trait Fix: Send {
     fn vector(&mut self, _sim: &mut Sim, _i: usize) -> Option<f64> {
         None
     }
+    /// f_ID[i][j] (1-based) of a global array; None if the fix has none or j is out of range
+    /// (rows past the current count give 0, as LAMMPS's variable-row arrays).
+    fn array(&mut self, _sim: &mut Sim, _i: usize, _j: usize) -> Option<f64> {
+        None
+    }
+    /// Columns of the global array (0 if none).
+    fn array_cols(&self) -> usize {
+        0
+    }
     /// Length of the global vector (0 if none).
     fn vector_len(&self) -> usize {
         0

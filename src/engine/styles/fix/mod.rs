@@ -3,6 +3,7 @@
 pub mod addforce;
 pub mod api;
 pub mod ave_atom;
+pub mod ave_chunk;
 pub mod ave_time;
 pub mod aveforce;
 pub mod bond_break;
@@ -114,6 +115,11 @@ static REGISTRY: &[FixEntry] = &[
         create: ave_time::create,
     },
     FixEntry {
+        name: "ave/chunk",
+        doc: "chunk-average per-atom values: ave/chunk Nevery Nrepeat Nfreq chunkID values... [norm all|sample|none] [ave one|running|window M] [file f] [overwrite] [format f] [title1/2/3 t] [adof N] [cdof N]",
+        create: ave_chunk::create,
+    },
+    FixEntry {
         name: "ave/atom",
         doc: "time-average per-atom values: ave/atom Nevery Nrepeat Nfreq values...",
         create: ave_atom::create,
@@ -142,6 +148,29 @@ pub fn canonical(style: &str) -> &str {
         "meso/stationary" => "sph/stationary",
         s => s,
     }
+}
+
+/// `f_ID[i][j]` of a fix's global array (1-based), for formulas and thermo.
+pub fn fix_array(sim: &mut Sim, id: &str, i: usize, j: usize, who: &str) -> CmdResult<f64> {
+    let k = sim
+        .find_fix(id)
+        .ok_or_else(|| CmdError::at(format!("Invalid fix ID '{id}' in {who}"), id))?;
+    let cols = sim.fixes[k].as_ref().map_or(0, |f| f.array_cols());
+    if cols == 0 {
+        return Err(CmdError::at(
+            format!("Mismatched fix in {who}: fix {id} does not calculate a global array"),
+            id,
+        ));
+    }
+    if j == 0 || j > cols || i == 0 {
+        return Err(CmdError::at(
+            format!("{who} fix array is accessed out-of-range"),
+            id,
+        ));
+    }
+    sim.with_fix(k, |f, s| f.array(s, i, j))
+        .flatten()
+        .ok_or_else(|| CmdError::at(format!("{who} fix array is accessed out-of-range"), id))
 }
 
 fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
