@@ -122,6 +122,7 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
             )));
         }
     }
+    check_fix_freq(sim)?;
     sim.thermo.t_setup = Some(Instant::now());
     sim.thermo.last_tp = Some((sim.time(), 0.0, sim.ntimestep));
     sim.thermo.next_var_step = None;
@@ -133,6 +134,31 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
         sim.print("...\n");
     }
     update_next_var(sim)?;
+    Ok(())
+}
+
+/// LAMMPS Thermo::init: a fix in a thermo field must produce its value on thermo steps
+/// (thermo every N a multiple of the fix's output period).
+fn check_fix_freq(sim: &Sim) -> CmdResult {
+    let every = sim.thermo.every;
+    if sim.thermo.every_var.is_some() || every == 0 {
+        return Ok(());
+    }
+    for kw in &sim.thermo.keywords {
+        let id = match (compute::parse_ref2(kw), compute::parse_ref(kw)) {
+            (Some(('f', id, _, _)), _) | (None, Some(('f', id, _))) => id,
+            _ => continue,
+        };
+        let freq = sim
+            .find_fix(&id)
+            .and_then(|k| sim.fixes[k].as_ref())
+            .map_or(1, |f| f.global_freq());
+        if freq > 0 && every % freq != 0 {
+            return Err(CmdError::new(format!(
+                "Thermo and fix {id} not computed at compatible times"
+            )));
+        }
+    }
     Ok(())
 }
 

@@ -94,6 +94,10 @@ pub trait Fix: Send {
     fn array(&mut self, _sim: &mut Sim, _i: usize, _j: usize) -> Option<f64> {
         None
     }
+    /// Steps between the global values' updates (LAMMPS global_freq; thermo checks it).
+    fn global_freq(&self) -> u64 {
+        1
+    }
     /// Columns of the global array (0 if none).
     fn array_cols(&self) -> usize {
         0

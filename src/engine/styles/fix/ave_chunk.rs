@@ -890,6 +890,9 @@ impl Fix for FixAveChunk {
     fn array(&mut self, sim: &mut Sim, i: usize, j: usize) -> Option<f64> {
         (j >= 1 && j <= self.array_cols() && i >= 1).then(|| self.array_value(sim, i - 1, j - 1))
     }
+    fn global_freq(&self) -> u64 {
+        self.nfreq
+    }
     fn array_cols(&self) -> usize {
         usize::from(self.compress) + self.ncoord + 1 + self.nvalues()
     }
