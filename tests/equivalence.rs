@@ -115,6 +115,9 @@ deck_tests! {
     random_drawn_for_fix_groups => "random_fix.in",
     pe_atom_soft_bond_hybrid_periodic => "pe_atom.in",
     random_normal_atom_and_equal_streams => "random_atom.in",
+    chunk_sph_channel_profiles => "chunk_poiseuille.in",
+    chunk_soft_2d_bins_molecule_type => "chunk_soft2d.in",
+    chunk_soft_3d_bins => "chunk_bins3d.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.
@@ -131,7 +134,7 @@ fn references_are_fresh() {
             stale.push(format!("{}: {w}", e.path().display()));
         }
     }
-    assert!(n >= 16, "{n} references");
+    assert!(n >= 19, "{n} references");
     assert!(
         stale.is_empty(),
         "stale references (run scripts/make-reference on the deck):\n{}",

@@ -19,6 +19,9 @@ use std::process::Command;
 
 const DECKS: &[&str] = &[
     "cavity.in",
+    "chunk_bins3d.in",
+    "chunk_poiseuille.in",
+    "chunk_soft2d.in",
     "dambreak3d.in",
     "heat2d.in",
     "heat3d.in",

@@ -126,14 +126,18 @@ fn perturb_dump(path: &Path, col: &str) -> (String, usize) {
     (out.join("\n") + "\n", changed)
 }
 
-/// A text output with the numeric word at position `k` (0-based) scaled on every data line.
-fn perturb_text(path: &Path, k: usize) -> (String, usize) {
+/// A text output with the numeric word at position `k` (0-based) scaled on every data line
+/// (only those of `n` words when given).
+fn perturb_text(path: &Path, (k, n): (usize, Option<usize>)) -> (String, usize) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut changed = 0;
     let lines: Vec<String> = text
         .lines()
         .map(|l| {
-            if l.trim().is_empty() || l.trim_start().starts_with('#') {
+            if l.trim().is_empty()
+                || l.trim_start().starts_with('#')
+                || n.is_some_and(|n| l.split_whitespace().count() != n)
+            {
                 l.to_string()
             } else {
                 replace_word(l, k, &mut changed)
@@ -143,38 +147,55 @@ fn perturb_text(path: &Path, k: usize) -> (String, usize) {
     (lines.join("\n") + "\n", changed)
 }
 
-/// Word position of a text column from its report name: the header name, `label (word K)`,
-/// `word K`, or a print label (found on the first data line as the word after the label).
-fn text_word(path: &Path, column: &str) -> usize {
+/// Word position of a text column from its report name, with the word count of the lines it
+/// is on when the file has lines of several word counts: `label (N-word lines, word K)`, the
+/// header name, `label (word K)`, `word K`, or a print label (found on the first data line as
+/// the word after the label).
+fn text_word(path: &Path, column: &str) -> (usize, Option<usize>) {
+    if let Some((n, k)) = column.rsplit_once(" (").and_then(|(_, r)| {
+        let (n, k) = r.trim_end_matches(')').split_once("-word lines, word ")?;
+        Some((n.parse::<usize>().ok()?, k.parse::<usize>().ok()?))
+    }) {
+        return (k - 1, Some(n));
+    }
     if let Some(k) = column
         .rsplit_once("(word ")
         .and_then(|(_, r)| r.trim_end_matches(')').parse::<usize>().ok())
     {
-        return k - 1;
+        return (k - 1, None);
     }
     if let Some(k) = column
         .strip_prefix("word ")
         .and_then(|r| r.parse::<usize>().ok())
     {
-        return k - 1;
+        return (k - 1, None);
     }
     let text = std::fs::read_to_string(path).unwrap();
-    let header: Option<Vec<&str>> = text
+    let headers: Vec<Vec<&str>> = text
         .lines()
         .take_while(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
         .filter(|l| l.trim_start().starts_with('#'))
-        .last()
-        .map(|l| l.trim_start()[1..].split_whitespace().collect());
-    let first: Vec<&str> = text
-        .lines()
-        .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        .unwrap()
-        .split_whitespace()
+        .map(|l| l.trim_start()[1..].split_whitespace().collect())
         .collect();
-    if let Some(h) = header.filter(|h| h.len() == first.len()) {
-        return h.iter().position(|w| *w == column).unwrap();
+    let data: Vec<Vec<&str>> = text
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    let mut counts: Vec<usize> = data.iter().map(|w| w.len()).collect();
+    counts.sort();
+    counts.dedup();
+    let multi = counts.len() > 1;
+    // the header that names the lines of its own word count
+    for &n in &counts {
+        if let Some(h) = headers.iter().rev().find(|h| h.len() == n) {
+            if let Some(k) = h.iter().position(|w| *w == column) {
+                return (k, multi.then_some(n));
+            }
+        }
     }
-    first.iter().position(|w| *w == column).unwrap() + 1
+    let first = &data[0];
+    (first.iter().position(|w| *w == column).unwrap() + 1, None)
 }
 
 fn copy_dir(src: &Path, dst: &Path) {

@@ -2,8 +2,8 @@
 //! comparison the equivalence and study suites make, and the one the yardstick test perturbs.
 //! Every file of the reference is compared or named as uncompared: `log.lammps` (every thermo
 //! column of every run), every text dump (every column, atoms by id), every `*.txt` written by
-//! `print … file` / `fix print` / `fix ave/time` (every numeric word position as a column, other
-//! words exactly). Nothing is skipped silently: a reference file of another kind, a missing run
+//! `print … file` / `fix print` / `fix ave/time` / `fix ave/chunk` (every numeric word position of
+//! the lines of one word count as a column, other words and `#` comment lines exactly). Nothing is skipped silently: a reference file of another kind, a missing run
 //! file, a row or word count mismatch is a problem in the report.
 
 use std::path::Path;
@@ -134,21 +134,30 @@ fn data_lines(text: &str) -> Vec<(usize, Vec<&str>)> {
         .collect()
 }
 
-/// Column names of a text output: the last `#` comment line's words when it has one per data word
-/// (`fix ave/time`'s `# TimeStep v_a v_b`), else the nearest non-numeric word before a number
-/// (`print "step ${s} press ${p}"` → `step`, `press`), else `word K`.
-fn word_names(text: &str, first: &[&str]) -> Vec<String> {
-    let header: Option<Vec<&str>> = text
-        .lines()
+/// The `#` comment lines at the top of a text output (before the first data line), as words.
+fn header_lines(text: &str) -> Vec<Vec<&str>> {
+    text.lines()
         .take_while(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
         .filter(|l| l.trim_start().starts_with('#'))
-        .last()
-        .map(|l| l.trim_start()[1..].split_whitespace().collect());
-    if let Some(h) = header.filter(|h| h.len() == first.len()) {
-        return h.into_iter().map(String::from).collect();
+        .map(|l| l.trim_start()[1..].split_whitespace().collect())
+        .collect()
+}
+
+/// Column names of the data lines with `first.len()` words: the words of the last leading `#`
+/// comment line with one word per data word (`fix ave/time`'s `# TimeStep v_a v_b`, `fix
+/// ave/chunk`'s `# Timestep Number-of-chunks Total-count` and `# Chunk Coord1 Ncount vx`), else
+/// the nearest non-numeric word before a number (`print "step ${s} press ${p}"` → `step`,
+/// `press`), else `word K`. The flag says whether the names came from a header.
+fn word_names(text: &str, first: &[&str]) -> (Vec<String>, bool) {
+    if let Some(h) = header_lines(text)
+        .into_iter()
+        .rev()
+        .find(|h| h.len() == first.len())
+    {
+        return (h.into_iter().map(String::from).collect(), true);
     }
     let mut label: Option<&str> = None;
-    first
+    let names = first
         .iter()
         .enumerate()
         .map(|(k, w)| {
@@ -161,12 +170,42 @@ fn word_names(text: &str, first: &[&str]) -> Vec<String> {
                 None => format!("word {}", k + 1),
             }
         })
-        .collect()
+        .collect();
+    (names, false)
 }
 
-/// Compares two text outputs into `rep` as source `name`: equal line structure, equal non-numeric
-/// words, and each numeric word position a column measured against its magnitude over the file.
+/// Compares two text outputs into `rep` as source `name`: the same `#` comment lines (exactly),
+/// equal line structure, equal non-numeric words, and each numeric word position of the lines
+/// with the same word count (a `fix ave/chunk` file has step lines and chunk rows) a column
+/// measured against its magnitude over the file. With lines of several word counts a column
+/// not named by its own header is `label (N-word lines, word K)`.
 pub fn compare_text(name: &str, a: &str, b: &str, tol: &Tolerance, rep: &mut Report) {
+    let comments = |t: &str| -> Vec<(usize, String)> {
+        t.lines()
+            .enumerate()
+            .filter(|(_, l)| l.trim_start().starts_with('#'))
+            .map(|(k, l)| (k + 1, l.trim_end().to_string()))
+            .collect()
+    };
+    let (ca, cb) = (comments(a), comments(b));
+    if ca.len() != cb.len() {
+        rep.problems.push(format!(
+            "{name}: {} has {} comment lines, {} has {}",
+            rep.a_label,
+            ca.len(),
+            rep.b_label,
+            cb.len()
+        ));
+        return;
+    }
+    for ((_, x), (nb, y)) in ca.iter().zip(&cb) {
+        if x != y {
+            rep.problems.push(format!(
+                "{name}: line {nb}: comment '{x}' against '{y}' in the reference"
+            ));
+            return;
+        }
+    }
     let (la, lb) = (data_lines(a), data_lines(b));
     if la.len() != lb.len() {
         rep.problems.push(format!(
@@ -178,10 +217,9 @@ pub fn compare_text(name: &str, a: &str, b: &str, tol: &Tolerance, rep: &mut Rep
         ));
         return;
     }
-    let Some((_, first)) = lb.first() else {
+    if lb.is_empty() {
         return;
-    };
-    let names = word_names(b, first);
+    }
     for ((na, wa), (nb, wb)) in la.iter().zip(&lb) {
         if wa.len() != wb.len() {
             rep.problems.push(format!(
@@ -204,37 +242,52 @@ pub fn compare_text(name: &str, a: &str, b: &str, tol: &Tolerance, rep: &mut Rep
             }
         }
     }
-    for k in 0..first.len() {
-        let col = |l: &[(usize, Vec<&str>)]| -> Option<Vec<f64>> {
-            l.iter()
-                .map(|(_, w)| w.get(k).and_then(|t| parse_num(t)))
-                .collect()
-        };
-        let (Some(va), Some(vb)) = (col(&la), col(&lb)) else {
-            continue; // a word position that is not numeric on every line: compared as words
-        };
-        let label = names
-            .get(k)
-            .cloned()
-            .unwrap_or_else(|| format!("word {}", k + 1));
-        let column = if names.iter().filter(|n| **n == label).count() > 1 {
-            format!("{label} (word {})", k + 1)
-        } else {
-            label
-        };
-        let scale = column_scale(va.iter().chain(&vb));
-        let mut d = ColumnDiff::new(name, &column);
-        for (i, (x, y)) in va.iter().zip(&vb).enumerate() {
-            d.add(*x, *y, scale, tol, || FailAt {
-                run: None,
-                step: lb[i].0 as i64,
-                atom: None,
-                window: Some(format!("line {}", lb[i].0)),
-                a: *x,
-                b: *y,
-            });
+    let mut counts: Vec<usize> = Vec::new();
+    for (_, w) in &lb {
+        if !counts.contains(&w.len()) {
+            counts.push(w.len());
         }
-        merge(&mut rep.columns, d);
+    }
+    let multi = counts.len() > 1;
+    for &n in &counts {
+        let rows: Vec<usize> = (0..lb.len()).filter(|&i| lb[i].1.len() == n).collect();
+        let (names, from_header) = word_names(b, &lb[rows[0]].1);
+        for k in 0..n {
+            let col = |l: &[(usize, Vec<&str>)]| -> Option<Vec<f64>> {
+                rows.iter()
+                    .map(|&i| l[i].1.get(k).and_then(|t| parse_num(t)))
+                    .collect()
+            };
+            let (Some(va), Some(vb)) = (col(&la), col(&lb)) else {
+                continue; // a word position that is not numeric on every line: compared as words
+            };
+            let label = names
+                .get(k)
+                .cloned()
+                .unwrap_or_else(|| format!("word {}", k + 1));
+            let dup = names.iter().filter(|x| **x == label).count() > 1;
+            let column = if multi && (dup || !from_header) {
+                format!("{label} ({n}-word lines, word {})", k + 1)
+            } else if dup {
+                format!("{label} (word {})", k + 1)
+            } else {
+                label
+            };
+            let scale = column_scale(va.iter().chain(&vb));
+            let mut d = ColumnDiff::new(name, &column);
+            for (r, (x, y)) in va.iter().zip(&vb).enumerate() {
+                let line = lb[rows[r]].0;
+                d.add(*x, *y, scale, tol, || FailAt {
+                    run: None,
+                    step: line as i64,
+                    atom: None,
+                    window: Some(format!("line {line}")),
+                    a: *x,
+                    b: *y,
+                });
+            }
+            merge(&mut rep.columns, d);
+        }
     }
 }
 
