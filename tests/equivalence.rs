@@ -118,6 +118,7 @@ deck_tests! {
     chunk_sph_channel_profiles => "chunk_poiseuille.in",
     chunk_soft_2d_bins_molecule_type => "chunk_soft2d.in",
     chunk_soft_3d_bins => "chunk_bins3d.in",
+    chunk_reduce_sum_min_max => "chunk_reduce.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.
@@ -134,7 +135,7 @@ fn references_are_fresh() {
             stale.push(format!("{}: {w}", e.path().display()));
         }
     }
-    assert!(n >= 19, "{n} references");
+    assert!(n >= 20, "{n} references");
     assert!(
         stale.is_empty(),
         "stale references (run scripts/make-reference on the deck):\n{}",

@@ -21,6 +21,7 @@ const DECKS: &[&str] = &[
     "cavity.in",
     "chunk_bins3d.in",
     "chunk_poiseuille.in",
+    "chunk_reduce.in",
     "chunk_soft2d.in",
     "dambreak3d.in",
     "heat2d.in",

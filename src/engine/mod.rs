@@ -619,17 +619,8 @@ impl EvalEnv for Sim {
             )),
         }
     }
-    fn compute_array(&mut self, id: &str, _i: usize, _j: usize) -> CmdResult<f64> {
-        match self.find_compute(id) {
-            None => Err(CmdError::at(
-                format!("Invalid compute ID '{id}' in variable formula"),
-                id,
-            )),
-            Some(_) => Err(CmdError::at(
-                format!("Mismatched compute in variable formula: compute {id} has no global array"),
-                id,
-            )),
-        }
+    fn compute_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
+        styles::compute::compute_array(self, id, i, j, "Variable formula")
     }
     fn fix_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
         styles::fix::fix_array(self, id, i, j, "Variable formula")

@@ -324,10 +324,7 @@ pub(super) fn field_value(sim: &mut Sim, kw: &str, first: bool) -> CmdResult<f64
     let n = natoms(sim).max(1) as f64;
     if let Some((kind, id, i, j)) = compute::parse_ref2(kw) {
         if kind == 'c' {
-            return Err(CmdError::at(
-                format!("Thermo compute {id} does not compute array"),
-                kw,
-            ));
+            return compute::compute_array(sim, &id, i, j, "Thermo");
         }
         // fix arrays are intensive here (fix ave/chunk: extarray = 0)
         return crate::engine::styles::fix::fix_array(sim, &id, i, j, "Thermo");

@@ -89,15 +89,25 @@ fn check_keyword(sim: &Sim, kw: &str) -> CmdResult {
     }
     if let Some((kind, id, _, j)) = compute::parse_ref2(kw) {
         if kind == 'c' {
-            return match sim.find_compute(&id) {
-                None => Err(CmdError::at(
+            let Some(k) = sim.find_compute(&id) else {
+                return Err(CmdError::at(
                     format!("Could not find thermo custom compute ID: {id}"),
                     kw,
-                )),
-                Some(_) => Err(CmdError::at(
+                ));
+            };
+            let cols = sim.computes[k].as_ref().map_or(0, |c| c.array_cols());
+            return if cols == 0 {
+                Err(CmdError::at(
                     format!("Thermo compute {id} does not compute array"),
                     kw,
-                )),
+                ))
+            } else if j == 0 || j > cols {
+                Err(CmdError::at(
+                    format!("Thermo custom compute {id} array is accessed out-of-range"),
+                    kw,
+                ))
+            } else {
+                Ok(())
             };
         }
         let Some(k) = sim.find_fix(&id) else {
@@ -115,7 +125,7 @@ fn check_keyword(sim: &Sim, kw: &str) -> CmdResult {
         }
         if j == 0 || j > cols {
             return Err(CmdError::at(
-                "Thermo fix array is accessed out-of-range",
+                format!("Thermo custom fix {id} array is accessed out-of-range"),
                 kw,
             ));
         }
@@ -139,10 +149,12 @@ fn check_keyword(sim: &Sim, kw: &str) -> CmdResult {
                     format!("Thermo compute {id} does not compute vector"),
                     kw,
                 )),
-                Some(i) if i == 0 || i > c.vector_len() => Err(CmdError::at(
-                    format!("Thermo compute vector {id} is accessed out-of-range"),
-                    kw,
-                )),
+                Some(i) if i == 0 || (i > c.vector_len() && !c.vector_variable()) => {
+                    Err(CmdError::at(
+                        format!("Thermo compute vector {id} is accessed out-of-range"),
+                        kw,
+                    ))
+                }
                 _ => Ok(()),
             }
         }

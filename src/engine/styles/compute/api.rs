@@ -26,6 +26,19 @@ pub trait Compute: Send {
     fn vector_len(&self) -> usize {
         0
     }
+    /// The global vector's length changes (LAMMPS size_vector_variable: an index past its
+    /// current length reads 0).
+    fn vector_variable(&self) -> bool {
+        false
+    }
+    /// Columns of the global array (0 if none).
+    fn array_cols(&self) -> usize {
+        0
+    }
+    /// Element (i, j) (1-based) of the global array.
+    fn array(&mut self, _sim: &mut Sim, _i: usize, _j: usize) -> CmdResult<f64> {
+        Err(format!("Compute {} does not calculate an array", self.id()).into())
+    }
     /// Per-atom: None = no per-atom output; Some(0) = a vector; Some(n) = an array of n columns.
     fn peratom_cols(&self) -> Option<usize> {
         None

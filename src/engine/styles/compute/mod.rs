@@ -15,6 +15,7 @@ pub mod pe_atom;
 pub mod pressure;
 pub mod property_atom;
 pub mod reduce;
+pub mod reduce_chunk;
 pub mod sph_atom;
 pub mod temp;
 
@@ -92,6 +93,11 @@ static REGISTRY: &[ComputeEntry] = &[
         name: "reduce/region",
         doc: "reduce over atoms in a region: reduce/region regionID mode inputs...",
         create: reduce::create_region,
+    },
+    ComputeEntry {
+        name: "reduce/chunk",
+        doc: "reduce per-atom values over each chunk: reduce/chunk chunkID sum|min|max inputs...",
+        create: reduce_chunk::create,
     },
     ComputeEntry {
         name: "property/atom",
@@ -336,6 +342,28 @@ pub fn peratom_ref(
             id,
         )),
     }
+}
+
+/// `c_ID[i][j]` of a compute's global array (1-based), for formulas and thermo.
+pub fn compute_array(sim: &mut Sim, id: &str, i: usize, j: usize, who: &str) -> CmdResult<f64> {
+    let k = sim
+        .find_compute(id)
+        .ok_or_else(|| CmdError::at(format!("Invalid compute ID '{id}' in {who}"), id))?;
+    let cols = sim.computes[k].as_ref().map_or(0, |c| c.array_cols());
+    if cols == 0 {
+        return Err(CmdError::at(
+            format!("Mismatched compute in {who}: compute {id} does not calculate a global array"),
+            id,
+        ));
+    }
+    if j == 0 || j > cols || i == 0 {
+        return Err(CmdError::at(
+            format!("{who} compute array is accessed out-of-range"),
+            id,
+        ));
+    }
+    sim.with_compute(k, |c, s| c.array(s, i, j))
+        .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
 }
 
 /// Every compute's run setup, in definition order (Verlet::setup → Modify::setup).
