@@ -632,6 +632,12 @@ impl EvalEnv for Sim {
             )),
         }
     }
+    fn compute_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
+        styles::compute::compute_array(self, id, i, j, "Variable formula")
+    }
+    fn fix_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
+        styles::fix::fix_array(self, id, i, j, "Variable formula")
+    }
     fn atom_by_id(&mut self, name: &str, id: i64) -> Option<CmdResult<f64>> {
         if !system::atoms::is_atom_keyword(name) {
             return None;
@@ -686,7 +692,7 @@ impl EvalEnv for Sim {
     fn fix_is_peratom(&mut self, id: &str) -> Option<bool> {
         let k = self.find_fix(id)?;
         let mut fx = self.fixes[k].take()?;
-        let has_global = fx.scalar(self).is_some() || fx.vector_len() > 0;
+        let has_global = fx.scalar(self).is_some() || fx.vector_len() > 0 || fx.array_cols() > 0;
         self.fixes[k] = Some(fx);
         Some(!has_global)
     }

@@ -87,6 +87,50 @@ fn check_keyword(sim: &Sim, kw: &str) -> CmdResult {
     if header_of(kw).is_some() {
         return Ok(());
     }
+    if let Some((kind, id, _, j)) = compute::parse_ref2(kw) {
+        if kind == 'c' {
+            let Some(k) = sim.find_compute(&id) else {
+                return Err(CmdError::at(
+                    format!("Could not find thermo custom compute ID: {id}"),
+                    kw,
+                ));
+            };
+            let cols = sim.computes[k].as_ref().map_or(0, |c| c.array_cols());
+            return if cols == 0 {
+                Err(CmdError::at(
+                    format!("Thermo compute {id} does not compute array"),
+                    kw,
+                ))
+            } else if j == 0 || j > cols {
+                Err(CmdError::at(
+                    format!("Thermo custom compute {id} array is accessed out-of-range"),
+                    kw,
+                ))
+            } else {
+                Ok(())
+            };
+        }
+        let Some(k) = sim.find_fix(&id) else {
+            return Err(CmdError::at(
+                format!("Could not find thermo custom fix ID: {id}"),
+                kw,
+            ));
+        };
+        let cols = sim.fixes[k].as_ref().map_or(0, |f| f.array_cols());
+        if cols == 0 {
+            return Err(CmdError::at(
+                format!("Thermo fix {id} does not compute array"),
+                kw,
+            ));
+        }
+        if j == 0 || j > cols {
+            return Err(CmdError::at(
+                format!("Thermo custom fix {id} array is accessed out-of-range"),
+                kw,
+            ));
+        }
+        return Ok(());
+    }
     match compute::parse_ref(kw) {
         Some(('c', id, idx)) => {
             let Some(k) = sim.find_compute(&id) else {
@@ -105,10 +149,12 @@ fn check_keyword(sim: &Sim, kw: &str) -> CmdResult {
                     format!("Thermo compute {id} does not compute vector"),
                     kw,
                 )),
-                Some(i) if i == 0 || i > c.vector_len() => Err(CmdError::at(
-                    format!("Thermo compute vector {id} is accessed out-of-range"),
-                    kw,
-                )),
+                Some(i) if i == 0 || (i > c.vector_len() && !c.vector_variable()) => {
+                    Err(CmdError::at(
+                        format!("Thermo compute vector {id} is accessed out-of-range"),
+                        kw,
+                    ))
+                }
                 _ => Ok(()),
             }
         }

@@ -3,6 +3,8 @@
 //! variables ask for them.
 
 pub mod api;
+pub mod chunk_atom;
+pub mod chunk_bins;
 pub mod com;
 pub mod count_type;
 pub mod group_fn;
@@ -13,6 +15,7 @@ pub mod pe_atom;
 pub mod pressure;
 pub mod property_atom;
 pub mod reduce;
+pub mod reduce_chunk;
 pub mod sph_atom;
 pub mod temp;
 
@@ -92,9 +95,19 @@ static REGISTRY: &[ComputeEntry] = &[
         create: reduce::create_region,
     },
     ComputeEntry {
+        name: "reduce/chunk",
+        doc: "reduce per-atom values over each chunk: reduce/chunk chunkID sum|min|max inputs...",
+        create: reduce_chunk::create,
+    },
+    ComputeEntry {
         name: "property/atom",
         doc: "per-atom properties: id type mass x y z vx ... rho drho esph desph cv",
         create: property_atom::create,
+    },
+    ComputeEntry {
+        name: "chunk/atom",
+        doc: "chunk index per atom: chunk/atom bin/1d|bin/2d|bin/3d dim origin delta ...|type|molecule [keywords]",
+        create: chunk_atom::create,
     },
     ComputeEntry {
         name: "com",
@@ -250,6 +263,22 @@ pub fn parse_ref(word: &str) -> Option<(char, String, Option<usize>)> {
     }
 }
 
+/// A two-index reference `c_ID[i][j]` / `f_ID[i][j]` split into (kind, id, i, j).
+pub fn parse_ref2(word: &str) -> Option<(char, String, usize, usize)> {
+    let kind = match word.get(..2)? {
+        "c_" => 'c',
+        "f_" => 'f',
+        _ => return None,
+    };
+    let rest = word[2..].strip_suffix(']')?;
+    let (head, j) = rest.rsplit_once('[')?;
+    let (id, i) = head.strip_suffix(']')?.split_once('[')?;
+    if id.is_empty() {
+        return None;
+    }
+    Some((kind, id.to_string(), i.parse().ok()?, j.parse().ok()?))
+}
+
 /// Per-atom values of a reference (owned atoms), for dumps and reduce; atom-style variables
 /// are evaluated for the caller's group (`groupbit`), as LAMMPS does.
 pub fn peratom_ref(
@@ -328,6 +357,54 @@ pub fn peratom_ref(
             id,
         )),
     }
+}
+
+/// `c_ID[i][j]` of a compute's global array (1-based), for formulas and thermo.
+pub fn compute_array(sim: &mut Sim, id: &str, i: usize, j: usize, who: &str) -> CmdResult<f64> {
+    let k = sim
+        .find_compute(id)
+        .ok_or_else(|| CmdError::at(format!("Invalid compute ID '{id}' in {who}"), id))?;
+    let cols = sim.computes[k].as_ref().map_or(0, |c| c.array_cols());
+    if cols == 0 {
+        return Err(CmdError::at(
+            format!("Mismatched compute in {who}: compute {id} does not calculate a global array"),
+            id,
+        ));
+    }
+    if j == 0 || j > cols || i == 0 {
+        return Err(CmdError::at(
+            format!("{who} compute array is accessed out-of-range"),
+            id,
+        ));
+    }
+    sim.with_compute(k, |c, s| c.array(s, i, j))
+        .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
+}
+
+/// Every compute's run setup, in definition order (Verlet::setup → Modify::setup).
+pub fn setup_all(sim: &mut Sim) -> CmdResult {
+    for k in 0..sim.computes.len() {
+        if let Some(Err(e)) = sim.with_compute(k, |c, s| c.setup(s)) {
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
+/// The compute chunk/atom `id` (None: no compute of that ID and style), taken out of the list
+/// while `f` runs with it.
+pub fn with_chunk<R>(
+    sim: &mut Sim,
+    id: &str,
+    f: impl FnOnce(&mut chunk_atom::ChunkAtom, &mut Sim) -> R,
+) -> Option<R> {
+    let k = sim.find_compute(id)?;
+    sim.with_compute(k, |c, s| {
+        c.as_any_mut()
+            .and_then(|a| a.downcast_mut::<chunk_atom::ChunkAtom>())
+            .map(|ch| f(ch, s))
+    })
+    .flatten()
 }
 
 /// Degrees of freedom fixes remove from atoms in `groupbit` (rigid bodies).
