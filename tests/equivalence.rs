@@ -115,6 +115,8 @@ deck_tests! {
     random_drawn_for_fix_groups => "random_fix.in",
     pe_atom_soft_bond_hybrid_periodic => "pe_atom.in",
     random_normal_atom_and_equal_streams => "random_atom.in",
+    lj_cut_shift_arithmetic_mixing => "lj_cut.in",
+    morse_shift_two_types => "morse.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

@@ -238,6 +238,12 @@ style_tests! {
     soft_3d => "soft/3d",
     hybrid_overlay_2d_types => "hybrid_overlay/2d_types",
     hybrid_overlay_3d => "hybrid_overlay/3d",
+    // sph/taitwater + lj/cut (shift through `pair_modify pair lj/cut`) + morse on 1-2
+    hybrid_overlay_2d_lj => "hybrid_overlay/2d_lj",
+    lj_cut_3d_types => "lj_cut/3d_types",
+    lj_cut_2d_arith => "lj_cut/2d_arith",
+    morse_3d => "morse/3d",
+    morse_2d_noshift => "morse/2d_noshift",
     bond_harmonic_2d_lsm => "bond_harmonic/2d_lsm",
     bond_harmonic_3d_nve => "bond_harmonic/3d_nve",
     fix_sph_2d_monaghan => "fix_sph/2d_monaghan",

@@ -560,23 +560,12 @@ fn cmd_pair_coeff(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
 }
 
 fn cmd_pair_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {
-    if sim.pair.is_none() {
+    let Some(p) = sim.pair.as_mut() else {
         return Err(CmdError::new(
             "Pair_modify command before pair_style is defined",
         ));
-    }
-    let mut i = 0;
-    while i < args.len() {
-        match args[i].as_str() {
-            "mix" | "shift" | "table" | "tail" | "compute" | "nofdotr" | "special"
-            | "compute/tally" => {
-                i += 2;
-            }
-            "pair" => i += 2,
-            w => return Err(CmdError::at(format!("Illegal pair_modify keyword {w}"), w)),
-        }
-    }
-    Ok(())
+    };
+    p.modify_params(args)
 }
 
 pub static COMMANDS: &[CmdEntry] = &[

@@ -56,6 +56,23 @@ pub trait PairStyle: Send {
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64>;
     /// Whether coefficients for (i, j) were set explicitly (i <= j).
     fn is_set(&self, i: usize, j: usize) -> bool;
+    /// `pair_modify args...` (LAMMPS `Pair::modify_params`). The default checks the keywords
+    /// and keeps nothing: right for styles that neither shift nor mix (the SPH styles need
+    /// every coefficient set); soft and zero mix geometrically only, so another rule is
+    /// refused for them rather than ignored.
+    fn modify_params(&mut self, args: &[String]) -> CmdResult {
+        let mut m = super::mixing::PairModify::default();
+        m.apply(args)?;
+        if m.mix != super::mixing::Mix::Geometric && matches!(self.name(), "soft" | "zero") {
+            return Err(crate::api::CmdError::new(format!(
+                "pair_modify mix {} is not supported by dmp for pair style {}",
+                m.mix.name(),
+                self.name()
+            )));
+        }
+        // tail yes: these styles have no long-range correction (LAMMPS adds 0)
+        Ok(())
+    }
     /// Run the opt loop (`-sf opt`, a gather over a full list) when `on`; returns whether the
     /// style now runs it. Styles without an opt version keep the exact loop (the default).
     fn set_opt(&mut self, on: bool) -> bool {

@@ -215,6 +215,56 @@ impl PairStyle for Hybrid {
         let (a, b) = (i.min(j), i.max(j));
         self.none[a][b] || !self.map[a][b].is_empty()
     }
+    /// PairHybrid::modify_params: `pair NAME [k] keywords...` applies the keywords to one
+    /// sub-style; without `pair`, to every sub-style.
+    fn modify_params(&mut self, args: &[String]) -> CmdResult {
+        if args.is_empty() {
+            return Err("Illegal pair_modify command".into());
+        }
+        if args[0] != "pair" {
+            for st in self.styles.iter_mut() {
+                st.modify_params(args)?;
+            }
+            return Ok(());
+        }
+        let Some(sub) = args.get(1) else {
+            return Err(CmdError::at("Illegal pair_modify command", "pair"));
+        };
+        let matches: Vec<usize> = (0..self.names.len())
+            .filter(|&k| self.names[k] == *sub)
+            .collect();
+        if matches.is_empty() {
+            return Err(CmdError::at(
+                format!("Unknown pair_modify hybrid sub-style {sub}"),
+                sub.as_str(),
+            ));
+        }
+        let (k, rest) = if matches.len() > 1 {
+            let idx = args
+                .get(2)
+                .and_then(|w| w.parse::<usize>().ok())
+                .filter(|&n| n >= 1 && n <= matches.len())
+                .ok_or_else(|| {
+                    CmdError::at(
+                        "Illegal pair_modify command: invalid sub-style index",
+                        sub.as_str(),
+                    )
+                })?;
+            (matches[idx - 1], &args[3..])
+        } else {
+            (matches[0], &args[2..])
+        };
+        if let Some(w) = rest
+            .first()
+            .filter(|w| *w == "special" || *w == "compute/tally")
+        {
+            return Err(CmdError::at(
+                format!("pair_modify pair {sub} {w} is not supported by dmp"),
+                w.as_str(),
+            ));
+        }
+        self.styles[k].modify_params(rest)
+    }
     fn full_list(&self) -> bool {
         self.styles.iter().any(|s| s.full_list())
     }

@@ -5,6 +5,9 @@ pub mod api;
 pub mod gather;
 pub mod hybrid;
 pub mod kernel;
+pub mod lj_cut;
+pub mod mixing;
+pub mod morse;
 pub mod real;
 pub mod soft;
 pub mod sph_coeffs;
@@ -62,6 +65,16 @@ static REGISTRY: &[PairEntry] = &[
         create: || Box::<soft::Soft>::default(),
     },
     PairEntry {
+        name: "lj/cut",
+        doc: "Lennard-Jones 12-6: pair_coeff I J epsilon sigma [rc] (pair_modify shift, mix)",
+        create: || Box::<lj_cut::LjCut>::default(),
+    },
+    PairEntry {
+        name: "morse",
+        doc: "Morse: pair_coeff I J D0 alpha r0 [rc] (pair_modify shift)",
+        create: || Box::<morse::Morse>::default(),
+    },
+    PairEntry {
         name: "zero",
         doc: "no interaction; only a cutoff for the neighbor list",
         create: || Box::<zero::Zero>::default(),
@@ -80,9 +93,7 @@ static REGISTRY: &[PairEntry] = &[
 
 /// Pair styles that exist in LAMMPS but not in dmp (for a precise error).
 const LAMMPS_ONLY: &[&str] = &[
-    "lj/cut",
     "lj/cut/coul/long",
-    "morse",
     "dpd",
     "sdpd/taitwater/isothermal",
     "table",
