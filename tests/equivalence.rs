@@ -117,6 +117,13 @@ deck_tests! {
     random_normal_atom_and_equal_streams => "random_atom.in",
     lj_cut_shift_arithmetic_mixing => "lj_cut.in",
     morse_shift_two_types => "morse.in",
+    wall_harmonic_edges_energy => "wall_harmonic.in",
+    wall_lj93_lj126_variable => "wall_lj.in",
+    wall_reflect_edge_const_variable => "wall_reflect.in",
+    temp_rescale_ramp_and_variable => "temp_rescale.in",
+    temp_berendsen_group => "temp_berendsen.in",
+    langevin_scale_zero_tally => "langevin.in",
+    langevin_2d_group_dump => "langevin2d.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

@@ -22,8 +22,10 @@ const DECKS: &[&str] = &[
     "dambreak3d.in",
     "heat2d.in",
     "heat3d.in",
-    "lsm_block.in",
+    "langevin.in",
+    "langevin2d.in",
     "lj_cut.in",
+    "lsm_block.in",
     "lsm_dissolve.in",
     "membrane.in",
     "morse.in",
@@ -35,7 +37,12 @@ const DECKS: &[&str] = &[
     "shock2d_twotype.in",
     "sphlj.in",
     "taitbox_dtreset.in",
+    "temp_berendsen.in",
+    "temp_rescale.in",
     "virial_schedule.in",
+    "wall_harmonic.in",
+    "wall_lj.in",
+    "wall_reflect.in",
 ];
 const SETUP_VEST: &[&str] = &["cavity.in", "lsm_block.in", "lsm_dissolve.in"];
 

@@ -36,6 +36,11 @@ pub trait Compute: Send {
     fn peratom(&mut self, _sim: &mut Sim, _col: Option<usize>) -> CmdResult<Vec<f64>> {
         Err(format!("Compute {} does not calculate per-atom values", self.id()).into())
     }
+    /// Degrees of freedom of a temperature compute (LAMMPS `Compute::dof`), as of its last
+    /// scalar; None for other computes.
+    fn dof(&self) -> Option<f64> {
+        None
+    }
     /// `compute_modify` keywords; Ok(false) if not known.
     fn modify_param(&mut self, _args: &[String]) -> CmdResult<bool> {
         Ok(false)

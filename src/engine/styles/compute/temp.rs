@@ -91,6 +91,9 @@ impl Compute for Temp {
     fn has_scalar(&self) -> bool {
         true
     }
+    fn dof(&self) -> Option<f64> {
+        Some(self.dof)
+    }
     fn vector_len(&self) -> usize {
         6
     }

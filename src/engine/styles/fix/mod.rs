@@ -11,6 +11,7 @@ pub mod dt_reset;
 pub mod enforce2d;
 pub mod gravity;
 pub mod integrate;
+pub mod langevin;
 pub mod momentum;
 pub mod move_;
 pub mod print;
@@ -18,7 +19,10 @@ pub mod rigid;
 pub mod setforce;
 pub mod spring_self;
 pub mod store_state;
+pub mod thermostat;
 pub mod viscous;
+pub mod wall;
+pub mod wall_reflect;
 
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{CmdEntry, Sim};
@@ -132,6 +136,41 @@ static REGISTRY: &[FixEntry] = &[
         name: "rigid",
         doc: "rigid bodies: rigid single|molecule|group N g1 ... [force M x y z] [torque M x y z] (vest stays 0)",
         create: rigid::create,
+    },
+    FixEntry {
+        name: "wall/reflect",
+        doc: "reflecting walls: wall/reflect face EDGE|coord|v_name ... [units lattice|box]",
+        create: wall_reflect::create,
+    },
+    FixEntry {
+        name: "wall/harmonic",
+        doc: "harmonic walls: wall/harmonic face coord eps sigma cutoff ... [units lattice|box] [pbc yes|no]",
+        create: wall::create_harmonic,
+    },
+    FixEntry {
+        name: "wall/lj93",
+        doc: "9-3 Lennard-Jones walls: wall/lj93 face coord eps sigma cutoff ... [units lattice|box] [pbc yes|no]",
+        create: wall::create_lj93,
+    },
+    FixEntry {
+        name: "wall/lj126",
+        doc: "12-6 Lennard-Jones walls: wall/lj126 face coord eps sigma cutoff ... [units lattice|box] [pbc yes|no]",
+        create: wall::create_lj126,
+    },
+    FixEntry {
+        name: "temp/rescale",
+        doc: "rescale velocities every N steps: temp/rescale N Tstart Tstop window fraction",
+        create: thermostat::create_rescale,
+    },
+    FixEntry {
+        name: "temp/berendsen",
+        doc: "Berendsen thermostat: temp/berendsen Tstart Tstop Tdamp",
+        create: thermostat::create_berendsen,
+    },
+    FixEntry {
+        name: "langevin",
+        doc: "Langevin thermostat: langevin Tstart Tstop damp seed [scale t r] [zero yes] [tally yes]",
+        create: langevin::create,
     },
 ];
 
