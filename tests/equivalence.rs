@@ -119,6 +119,15 @@ deck_tests! {
     chunk_soft_2d_bins_molecule_type => "chunk_soft2d.in",
     chunk_soft_3d_bins => "chunk_bins3d.in",
     chunk_reduce_sum_min_max => "chunk_reduce.in",
+    lj_cut_shift_arithmetic_mixing => "lj_cut.in",
+    morse_shift_two_types => "morse.in",
+    wall_harmonic_edges_energy => "wall_harmonic.in",
+    wall_lj93_lj126_variable => "wall_lj.in",
+    wall_reflect_edge_const_variable => "wall_reflect.in",
+    temp_rescale_ramp_and_variable => "temp_rescale.in",
+    temp_berendsen_group => "temp_berendsen.in",
+    langevin_scale_zero_tally => "langevin.in",
+    langevin_2d_group_dump => "langevin2d.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.
