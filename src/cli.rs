@@ -26,6 +26,8 @@ pub struct LmpArgs {
     pub skiprun: bool,
     pub help: bool,
     pub allow_shell: bool,
+    /// `--allow-write-anywhere`: lift the write sandbox (writes outside the working folder).
+    pub allow_write_anywhere: bool,
     /// `-sf/-suffix NAME`: the accelerator suffix (dmp: `opt`).
     pub suffix: Option<String>,
     /// `-restart2data in out`: convert a restart file to a data file and exit.
@@ -48,6 +50,8 @@ Options (as lmp):
   -pk/-package NAME ...    accepted (no package options apply to dmp)
   -help/-h                 this text
   --allow-shell            let the deck run the shell command
+  --allow-write-anywhere   let the deck write files outside the working folder (logs, dumps,
+                           print files, write_data, write_restart); also DMP_ALLOW_WRITE_ANYWHERE=1
   -restart2data/-r2data in out   convert a binary restart file to a data file
 Subcommands: run, check, styles, compare, upgrade, analyze, study (dmp help <subcommand>)";
 
@@ -131,6 +135,10 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
                 a.allow_shell = true;
                 i += 1;
             }
+            "--allow-write-anywhere" => {
+                a.allow_write_anywhere = true;
+                i += 1;
+            }
             "-restart2data" | "-r2data" => {
                 let input = need(i, s)?;
                 let output = need(i + 1, s)?;
@@ -154,6 +162,7 @@ pub fn parse_lmp_args(args: &[String], positional: bool) -> Result<LmpArgs, Stri
                     "-pk",
                     "-help",
                     "--allow-shell",
+                    "--allow-write-anywhere",
                 ];
                 let mut m = format!("Invalid command-line argument: {s}");
                 if let Some(k) = crate::api::suggest(s, known) {
@@ -192,11 +201,17 @@ pub fn run_lmp(a: &LmpArgs) -> i32 {
     if let Some((input, output)) = &a.restart2data {
         return restart2data(input, output);
     }
+    if a.allow_write_anywhere {
+        crate::output::set_allow_write_anywhere(true);
+    }
     let mut out = Output::default();
     match a.screen.as_deref() {
         Some("none") => out.screen = None,
-        Some(f) => match std::fs::File::create(f) {
-            Ok(file) => out.screen = Some(Box::new(std::io::BufWriter::new(file))),
+        Some(f) => match crate::output::create_file(f, false) {
+            Ok(file) => {
+                out.screen = Some(Box::new(std::io::BufWriter::new(file)));
+                out.screen_name = f.to_string();
+            }
             Err(e) => {
                 eprintln!("ERROR: Cannot open screen file {f}: {e}");
                 return 1;
@@ -232,18 +247,19 @@ pub fn run_lmp(a: &LmpArgs) -> i32 {
         Some(f) => it.run_file(f),
         None => it.run_reader("-", std::io::BufReader::new(std::io::stdin())),
     };
+    let r = r.and_then(|()| {
+        it.finish();
+        it.out.check().map_err(crate::input::DeckError::bare)
+    });
     match r {
-        Ok(()) => {
-            it.finish();
-            it.quit_status().unwrap_or(0)
-        }
+        Ok(()) => it.quit_status().unwrap_or(0),
         Err(e) => {
             let msg = format!("{e}\n");
             it.out.both(&msg);
-            if !has_screen {
+            it.out.flush();
+            if !has_screen || it.out.screen_failed {
                 eprint!("{msg}");
             }
-            it.out.flush();
             1
         }
     }

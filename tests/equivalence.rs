@@ -115,6 +115,7 @@ deck_tests! {
     random_drawn_for_fix_groups => "random_fix.in",
     pe_atom_soft_bond_hybrid_periodic => "pe_atom.in",
     random_normal_atom_and_equal_streams => "random_atom.in",
+    atoms_lost_from_a_periodic_box => "lost_atoms.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

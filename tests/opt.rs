@@ -34,6 +34,7 @@ const DECKS: &[&str] = &[
     "sphlj.in",
     "taitbox_dtreset.in",
     "virial_schedule.in",
+    "lost_atoms.in",
 ];
 const SETUP_VEST: &[&str] = &["cavity.in", "lsm_block.in", "lsm_dissolve.in"];
 

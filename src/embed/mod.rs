@@ -111,11 +111,14 @@ impl Session {
     /// `-nocite`, `-skiprun`); prints the banner as `lammps_open` does.
     pub fn new(args: &[String]) -> Result<Session, String> {
         let a = crate::cli::parse_lmp_args(args, false)?;
+        if a.allow_write_anywhere {
+            crate::output::set_allow_write_anywhere(true);
+        }
         let mut out = Output::default();
         match a.screen.as_deref() {
             Some("none") => out.screen = None,
             Some(f) => {
-                let file = std::fs::File::create(f)
+                let file = crate::output::create_file(f, false)
                     .map_err(|e| format!("Cannot open screen file {f}: {e}"))?;
                 out.screen = Some(Box::new(std::io::BufWriter::new(file)));
             }

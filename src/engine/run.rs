@@ -250,7 +250,7 @@ fn build_params(sim: &Sim) -> BuildParams<'_> {
 /// pbc → box reset → exchange (lost atoms) → sort → borders → lists → bond list.
 pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
     sim.atoms.clear_ghosts();
-    sim.domain.pbc(&mut sim.atoms);
+    sim.domain.pbc(&mut sim.atoms)?;
     sim.domain.reset_box(&sim.atoms);
     exchange(sim)?;
     if sim.sort_every > 0 && sim.pair.is_some() && (setup || sim.ntimestep >= sim.next_sort) {
@@ -259,7 +259,7 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
     }
     comm::borders(&mut sim.atoms, &sim.domain, sim.neighbor.cutghost);
     if sim.pair.is_some() {
-        let (half, full) = neighbor::build(&sim.atoms, &sim.domain, &build_params(sim));
+        let (half, full) = neighbor::build(&sim.atoms, &sim.domain, &build_params(sim))?;
         let l = &mut sim.neighbor.lists;
         l.half = half;
         l.full = full;
@@ -277,18 +277,16 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
     Ok(())
 }
 
-/// One-process comm->exchange(): atoms outside a non-periodic box are lost.
+/// One-process comm->exchange(): atoms outside the box in a simulated dimension are lost,
+/// periodic or not (pbc moved them by one period at most); `thermo` reports the loss.
 fn exchange(sim: &mut Sim) -> CmdResult {
     let (lo, hi) = (sim.domain.boxlo, sim.domain.boxhi);
     let before = sim.atoms.nlocal;
-    for d in 0..3 {
-        if sim.domain.periodic(d) {
-            continue;
-        }
+    for d in 0..sim.domain.dimension {
         let mut i = 0;
         while i < sim.atoms.nlocal {
             let x = sim.atoms.x[i][d];
-            if x < lo[d] || x >= hi[d] || x.is_nan() {
+            if x < lo[d] || x >= hi[d] {
                 sim.atoms.delete(i);
             } else {
                 i += 1;
@@ -297,33 +295,7 @@ fn exchange(sim: &mut Sim) -> CmdResult {
     }
     if sim.atoms.nlocal != before {
         sim.atoms_changed();
-        lost_check(sim)?;
     }
-    Ok(())
-}
-
-/// `thermo_modify lost`: error (default), warn, or ignore.
-pub fn lost_check(sim: &mut Sim) -> CmdResult {
-    let now = sim.atoms.nlocal;
-    if now == sim.natoms {
-        return Ok(());
-    }
-    match sim.lost_check {
-        crate::engine::output::thermo::LostPolicy::Ignore => {}
-        crate::engine::output::thermo::LostPolicy::Warn => {
-            sim.print(&format!(
-                "WARNING: Lost atoms: original {} current {}\n",
-                sim.natoms, now
-            ));
-        }
-        crate::engine::output::thermo::LostPolicy::Error => {
-            return Err(CmdError::new(format!(
-                "Lost atoms: original {} current {} at step {} (atoms left a non-periodic box; outputs written so far are complete)",
-                sim.natoms, now, sim.ntimestep
-            )));
-        }
-    }
-    sim.natoms = now;
     Ok(())
 }
 
@@ -637,6 +609,7 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
         }
         let _ = done;
         crate::engine::system::interrupt::poll_interrupt()?;
+        ctx.out.check().map_err(CmdError::new)?; // a log or screen that cannot be written
     }
     Ok(n)
 }

@@ -184,7 +184,7 @@ impl Interpreter {
             return Err(illegal("print", "expected at least 1 argument"));
         }
         let text = self.substitute_quiet(&args[0])?;
-        let mut file: Option<std::fs::File> = None;
+        let mut file: Option<(std::fs::File, String)> = None;
         let mut screen = true;
         let mut universe = false;
         let mut i = 1;
@@ -197,17 +197,16 @@ impl Interpreter {
                     };
                     match kw {
                         "file" | "append" => {
-                            let f = if kw == "file" {
-                                std::fs::File::create(v)
-                            } else {
-                                std::fs::OpenOptions::new()
-                                    .create(true)
-                                    .append(true)
-                                    .open(v)
-                            };
-                            file = Some(f.map_err(|e| {
-                                CmdError::at(format!("Cannot open print file {v}: {e}"), v.as_str())
-                            })?);
+                            let f = crate::output::create_file(v, kw == "append");
+                            file = Some((
+                                f.map_err(|e| {
+                                    CmdError::at(
+                                        format!("Cannot open print file {v}: {e}"),
+                                        v.as_str(),
+                                    )
+                                })?,
+                                v.clone(),
+                            ));
                         }
                         "screen" => screen = logical(v)?,
                         _ => universe = logical(v)?,
@@ -229,8 +228,10 @@ impl Interpreter {
         } else {
             self.out.log(&line);
         }
-        if let Some(mut f) = file {
-            let _ = f.write_all(line.as_bytes());
+        if let Some((mut f, v)) = file {
+            f.write_all(line.as_bytes()).map_err(|e| {
+                CmdError::at(format!("Cannot write print file {v}: {e}"), v.as_str())
+            })?;
         }
         if universe {
             self.out.both(&line);

@@ -275,7 +275,8 @@ impl Interpreter {
             self.label = None;
         }
         self.out.flush();
-        r
+        r?;
+        self.out.check().map_err(DeckError::bare)
     }
 
     fn run_loop(&mut self, base: usize) -> Result<(), DeckError> {
@@ -335,7 +336,13 @@ impl Interpreter {
             }
             self.cur_line = raw.lineno;
             self.cur_text = text.clone();
-            match self.one(&text) {
+            // a screen or log that could not be written stops the deck at the command
+            let r = self.one(&text).and_then(|()| {
+                self.out
+                    .check()
+                    .map_err(|m| Stop::Err(crate::api::CmdError::new(m)))
+            });
+            match r {
                 Ok(()) => {
                     if let Some(src) = self.files.get_mut(top).filter(|s| s.id == id) {
                         src.ran = true;

@@ -143,12 +143,12 @@ fn cmd_write_data(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
     sim.atoms.clear_ghosts();
     // LAMMPS wraps atoms into the periodic box at the init before writing
     let dom = sim.domain.clone();
-    dom.pbc(&mut sim.atoms);
+    dom.pbc(&mut sim.atoms)?;
     sim.domain.reset_box(&sim.atoms);
     sim.atoms.map_valid = false;
     let text = write_data_string(sim, nocoeff);
     let file = &args[0];
-    std::fs::write(file, text)
+    crate::output::write_file(file, text.as_bytes())
         .map_err(|e| CmdError::at(format!("Cannot open data file {file}: {e}"), file))?;
     sim.print("System init for write_data ...\n");
     Ok(())

@@ -181,8 +181,19 @@ impl Domain {
         }
     }
 
-    /// Wrap owned atoms into the periodic box, updating image flags (LAMMPS Domain::pbc).
-    pub fn pbc(&self, atoms: &mut Atoms) {
+    /// Wrap owned atoms into the periodic box, updating image flags (LAMMPS Domain::pbc): one
+    /// period at most per call, as LAMMPS, so an atom that moved further than a box length
+    /// since the last reneighboring stays outside and `exchange` loses it. A NaN or infinite
+    /// coordinate is LAMMPS's error "Non-numeric atom coords - simulation unstable".
+    pub fn pbc(&self, atoms: &mut Atoms) -> crate::api::CmdResult {
+        if !atoms.x[..atoms.nlocal]
+            .iter()
+            .all(|x| x.iter().all(|c| c.is_finite()))
+        {
+            return Err(crate::api::CmdError::new(
+                "Non-numeric atom coords - simulation unstable",
+            ));
+        }
         let prd = self.prd();
         for i in 0..atoms.nlocal {
             for d in 0..3 {
@@ -201,6 +212,7 @@ impl Domain {
                 }
             }
         }
+        Ok(())
     }
 
     /// Unwrapped coordinates x + image·L.

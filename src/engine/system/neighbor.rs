@@ -2,8 +2,10 @@
 //! lists, per-type-pair cutoffs, special-bond exclusion, `neigh_modify exclude`, and the
 //! rebuild decision of LAMMPS's `Neighbor::decide()` (every / delay / check / once).
 
+use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::domain::Domain;
+use crate::engine::system::memory::alloc_guard;
 use rayon::prelude::*;
 
 /// Special level stored in the two top bits of a neighbor index (LAMMPS SBBITS).
@@ -155,7 +157,7 @@ struct Bins {
 /// each prd/nbin wide, extended by whole bins for ghosts (coord2bin), so that pair ownership in
 /// the half list (same bin: the later owned atom or the ghost "above"; otherwise the upper half
 /// of the stencil) is the same as in a 1-rank LAMMPS run.
-fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
+fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdResult<Bins> {
     let nall = atoms.nall();
     let prd = domain.prd();
     let mut nb = [1i64; 3];
@@ -198,7 +200,15 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
     for d in 0..3 {
         n[d] = ((cmax[d] - cmin[d] + 1) as usize).min(1 << 12);
     }
+    // LAMMPS NBinStandard: more than MAXSMALLINT bins is "Too many neighbor bins"
+    if n.iter().map(|&k| k as u128).product::<u128>() > i32::MAX as u128 {
+        return Err(CmdError::new(format!(
+            "Too many neighbor bins ({} x {} x {} bins of size {binsize}: the atoms span too much space for the neighbor cutoff)",
+            n[0], n[1], n[2]
+        )));
+    }
     let nbins = n[0] * n[1] * n[2];
+    alloc_guard(nbins as u64 + 1, 4, "neighbor list build: bins")?;
     let mut cell = vec![[0usize; 3]; nall];
     let mut bin_of = vec![0u32; nall];
     let mut start = vec![0u32; nbins + 1];
@@ -228,7 +238,7 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
         .iter()
         .map(|&i| atoms.typ[i as usize] as u32)
         .collect();
-    Bins {
+    Ok(Bins {
         inv,
         n,
         start,
@@ -236,11 +246,15 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> Bins {
         xs,
         ts,
         cell,
-    }
+    })
 }
 
 /// Build the half (and optionally full) list over owned atoms with ghosts present.
-pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Option<NeighList>) {
+pub fn build(
+    atoms: &Atoms,
+    domain: &Domain,
+    p: &BuildParams,
+) -> CmdResult<(NeighList, Option<NeighList>)> {
     let nlocal = atoms.nlocal;
     let dim2 = domain.dimension == 2;
     let binsize = if p.binsize_user > 0.0 {
@@ -248,7 +262,7 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
     } else {
         (0.5 * p.cutneighmax).max(1e-300)
     };
-    let bins = bin_atoms(atoms, domain, binsize, dim2);
+    let bins = bin_atoms(atoms, domain, binsize, dim2)?;
     let reach: [isize; 3] = [
         (p.cutneighmax * bins.inv[0]).ceil() as isize,
         (p.cutneighmax * bins.inv[1]).ceil() as isize,
@@ -415,9 +429,9 @@ pub fn build(atoms: &Atoms, domain: &Domain, p: &BuildParams) -> (NeighList, Opt
         // ownership then differs from the binned half list, which matters for the setup vest.
         let full = make(true);
         let half = half_from_full(atoms, &full);
-        (half, Some(full))
+        Ok((half, Some(full)))
     } else {
-        (make(false), None)
+        Ok((make(false), None))
     }
 }
 

@@ -132,6 +132,7 @@ pub(super) fn cmd_dump(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) ->
             &args[4],
         ));
     }
+    crate::output::write_allowed(&d.file).map_err(|e| CmdError::at(e, &args[4]))?;
     sim.dumps.push(d);
     Ok(())
 }

@@ -14,7 +14,6 @@ mod snapshot;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{CmdEntry, Sim};
 use snapshot::snapshot;
-use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -129,12 +128,8 @@ impl Dump {
         let name = self.file_name(step);
         // gzip: each snapshot is its own complete gzip member appended to the file
         let append = (self.append || (self.gz && self.snapshots > 0)) && !self.multifile;
-        let f = if append {
-            OpenOptions::new().create(true).append(true).open(&name)
-        } else {
-            File::create(&name)
-        }
-        .map_err(|e| CmdError::new(format!("Cannot open dump file {name}: {e}")))?;
+        let f = crate::output::create_file(&name, append)
+            .map_err(|e| CmdError::new(format!("Cannot open dump file {name}: {e}")))?;
         self.writer = Some(if self.gz {
             Box::new(flate2::write::GzEncoder::new(
                 BufWriter::new(f),

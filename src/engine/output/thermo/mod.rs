@@ -111,6 +111,36 @@ impl Thermo {
     }
 }
 
+/// LAMMPS Thermo::lost_check, before every thermo line: atoms lost since the last check
+/// (exchange drops atoms outside the box) are an error by default (`thermo_modify lost
+/// error`), warned about once (`warn`), or silently accepted (`ignore`); the atom count then
+/// becomes the current one.
+fn lost_check(sim: &mut Sim) -> CmdResult {
+    let now = sim.atoms.nlocal;
+    if now == sim.natoms {
+        return Ok(());
+    }
+    match sim.lost_check {
+        LostPolicy::Ignore => {}
+        LostPolicy::Warn if sim.thermo.lost_before => {}
+        LostPolicy::Warn => {
+            sim.print(&format!(
+                "WARNING: Lost atoms: original {} current {}\n",
+                sim.natoms, now
+            ));
+            sim.thermo.lost_before = true;
+        }
+        LostPolicy::Error => {
+            return Err(CmdError::new(format!(
+                "Lost atoms: original {} current {}",
+                sim.natoms, now
+            )));
+        }
+    }
+    sim.natoms = now;
+    Ok(())
+}
+
 /// Run setup: print the header and the first line.
 pub fn setup(sim: &mut Sim) -> CmdResult {
     sim.thermo.norm = sim.thermo.norm_user.unwrap_or(sim.units.norm);
@@ -127,6 +157,7 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     sim.thermo.next_var_step = None;
     let h = header_text(sim);
     sim.print(&h);
+    lost_check(sim)?;
     let l = line_text(sim, true)?;
     sim.print(&l);
     if sim.ntimestep >= sim.laststep && sim.thermo.line == LineStyle::Yaml {
@@ -161,6 +192,7 @@ pub fn step(sim: &mut Sim) -> CmdResult {
     if !(due || last) {
         return Ok(());
     }
+    lost_check(sim)?;
     let l = line_text(sim, false)?;
     sim.print(&l);
     if last && sim.thermo.line == LineStyle::Yaml {

@@ -88,7 +88,7 @@ pub fn signal_guard(sim: &Sim) -> Option<signal::Guard> {
 pub fn write_file(sim: &Sim, file: &str) -> CmdResult {
     let bytes = format::encode(sim)
         .map_err(|e| CmdError::at(format!("Cannot write restart file {file}: {e}"), file))?;
-    std::fs::write(file, bytes)
+    crate::output::write_file(file, &bytes)
         .map_err(|e| CmdError::at(format!("Cannot write restart file {file}: {e}"), file))
 }
 
@@ -130,7 +130,7 @@ fn cmd_write_restart(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdR
     // as LAMMPS: init, then pbc and reset_box before the atoms are written
     sim.atoms.clear_ghosts();
     let dom = sim.domain.clone();
-    dom.pbc(&mut sim.atoms);
+    dom.pbc(&mut sim.atoms)?;
     sim.domain.reset_box(&sim.atoms);
     sim.atoms.map_valid = false;
     sim.print("System init for write_restart ...\n");
@@ -425,7 +425,7 @@ pub fn restart2data(input: &str, output: &str) -> CmdResult<String> {
     let r = load(input)?;
     apply(&mut sim, r)?;
     let text = crate::engine::setup::write_data::write_data_string(&sim, false);
-    std::fs::write(output, text)
+    crate::output::write_file(output, text.as_bytes())
         .map_err(|e| CmdError::at(format!("Cannot open data file {output}: {e}"), output))?;
     Ok(std::mem::take(&mut sim.pending_out))
 }

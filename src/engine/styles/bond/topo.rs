@@ -198,7 +198,7 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
     let limit = bond_per_atom(sim);
     let before = sim.atoms.nbonds();
     sim.atoms.clear_ghosts();
-    sim.domain.pbc(&mut sim.atoms);
+    sim.domain.pbc(&mut sim.atoms)?;
     sim.domain.reset_box(&sim.atoms);
     comm::borders(&mut sim.atoms, &sim.domain, cmax.max(sim.comm_cutoff));
     let params = BuildParams {
@@ -213,7 +213,7 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
         exclude_mol_inter: &sim.neigh.exclude_mol_inter,
         binsize_user: sim.neigh.binsize_user,
     };
-    let (_, full) = neighbor::build(&sim.atoms, &sim.domain, &params);
+    let (_, full) = neighbor::build(&sim.atoms, &sim.domain, &params)?;
     let full = full.unwrap_or_default();
     let (rminsq, rmaxsq) = (rmin * rmin, rmax * rmax);
     let a = &mut sim.atoms;
@@ -346,7 +346,7 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         }
     }
     sim.atoms.clear_ghosts();
-    sim.domain.pbc(&mut sim.atoms);
+    sim.domain.pbc(&mut sim.atoms)?;
     sim.domain.reset_box(&sim.atoms);
     sim.print("Deleting bonds ...\n");
     let a = &mut sim.atoms;

@@ -11,6 +11,9 @@ pub struct Temp {
     pub extra_dof: Option<f64>,
     pub dynamic: bool,
     pub dof: f64,
+    /// Whether `dof` was counted since the last init: LAMMPS counts it once per run (at
+    /// setup) unless `dynamic/dof`, so atoms lost during a run keep their share of the dof.
+    pub dof_current: bool,
 }
 
 pub fn create(
@@ -29,6 +32,7 @@ pub fn create(
         extra_dof: None,
         dynamic: false,
         dof: 0.0,
+        dof_current: false,
     }))
 }
 
@@ -84,8 +88,8 @@ impl Compute for Temp {
     fn groupbit(&self) -> u32 {
         self.base.groupbit
     }
-    fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dof_compute(sim);
+    fn init(&mut self, _sim: &mut Sim) -> CmdResult {
+        self.dof_current = false;
         Ok(())
     }
     fn has_scalar(&self) -> bool {
@@ -95,8 +99,14 @@ impl Compute for Temp {
         6
     }
     fn scalar(&mut self, sim: &mut Sim) -> CmdResult<f64> {
-        // dof follows the current atom count (LAMMPS recomputes it at init and with dynamic/dof)
-        let dof = self.dof_compute(sim);
+        // LAMMPS counts the dof at run setup (the first evaluation after init here) and on
+        // every evaluation with dynamic/dof
+        let dof = if self.dynamic || !self.dof_current {
+            self.dof_current = true;
+            self.dof_compute(sim)
+        } else {
+            self.dof
+        };
         let s = mv2(sim, self.base.groupbit);
         Ok(if dof > 0.0 {
             s / (dof * sim.units.boltz)

@@ -71,6 +71,7 @@ pub struct FixAveTime {
     startstep: u64,
     format: String,
     file: Option<std::fs::File>,
+    path: String,
     nvalid: u64,
     nvalid_last: Option<u64>,
     irepeat: u64,
@@ -167,6 +168,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         startstep: 0,
         format: " %g".into(),
         file: None,
+        path: String::new(),
         nvalid: 0,
         nvalid_last: None,
         irepeat: 0,
@@ -261,12 +263,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         }
     }
     if let Some((p, append)) = path {
-        let mut fp = std::fs::OpenOptions::new()
-            .write(true)
-            .create(true)
-            .append(append)
-            .truncate(!append)
-            .open(&p)
+        let mut fp = crate::output::create_file(&p, append)
             .map_err(|e| CmdError::new(format!("Cannot open fix ave/time file {p}: {e}")))?;
         let t1 = titles[0]
             .clone()
@@ -275,8 +272,9 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             .clone()
             .unwrap_or_else(|| format!("# TimeStep {}", names.join(" ")));
         writeln!(fp, "{t1}\n{t2}")
-            .map_err(|e| CmdError::new(format!("Error writing fix ave/time file: {e}")))?;
+            .map_err(|e| CmdError::new(format!("Error writing fix ave/time file {p}: {e}")))?;
         f.file = Some(fp);
+        f.path = p;
     }
     if f.ave == Ave::Window {
         f.window = vec![vec![0.0; nv]; f.nwindow];
@@ -383,7 +381,12 @@ impl FixAveTime {
             if let Some(fp) = &mut self.file {
                 writeln!(fp, "{line}")
                     .and_then(|_| fp.flush())
-                    .map_err(|e| CmdError::new(format!("Error writing fix ave/time file: {e}")))?;
+                    .map_err(|e| {
+                        CmdError::new(format!(
+                            "Error writing fix ave/time file {}: {e}",
+                            self.path
+                        ))
+                    })?;
             }
         }
         Ok(())

@@ -71,19 +71,18 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         }
     }
     if let Some((path, append)) = open {
-        let file = std::fs::OpenOptions::new()
-            .write(true)
-            .create(true)
-            .append(append)
-            .truncate(!append)
-            .open(&path)
+        let file = crate::output::create_file(&path, append)
             .map_err(|e| CmdError::new(format!("Cannot open fix print file {path}: {e}")))?;
         f.file = Some(file);
         f.path = Some(path);
         let t = title.unwrap_or_else(|| format!("# Fix print output for fix {id}"));
         if let Some(fp) = &mut f.file {
-            writeln!(fp, "{t}")
-                .map_err(|e| CmdError::new(format!("Error writing fix print file: {e}")))?;
+            writeln!(fp, "{t}").map_err(|e| {
+                CmdError::new(format!(
+                    "Error writing fix print file {}: {e}",
+                    f.path.as_deref().unwrap_or("")
+                ))
+            })?;
         }
     }
     Ok(Box::new(f))
@@ -97,9 +96,10 @@ impl FixPrint {
             sim.print(&format!("{s}\n"));
         }
         if let Some(fp) = &mut self.file {
+            let path = self.path.as_deref().unwrap_or("");
             writeln!(fp, "{s}")
                 .and_then(|_| fp.flush())
-                .map_err(|e| CmdError::new(format!("Error writing fix print file: {e}")))?;
+                .map_err(|e| CmdError::new(format!("Error writing fix print file {path}: {e}")))?;
         }
         Ok(())
     }
