@@ -128,6 +128,7 @@ deck_tests! {
     temp_berendsen_group => "temp_berendsen.in",
     langevin_scale_zero_tally => "langevin.in",
     langevin_2d_group_dump => "langevin2d.in",
+    atoms_lost_from_a_periodic_box => "lost_atoms.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

@@ -47,6 +47,7 @@ const DECKS: &[&str] = &[
     "wall_harmonic.in",
     "wall_lj.in",
     "wall_reflect.in",
+    "lost_atoms.in",
 ];
 const SETUP_VEST: &[&str] = &["cavity.in", "lsm_block.in", "lsm_dissolve.in"];
 

@@ -11,6 +11,7 @@ const TOP_AFTER: &str = "\
 Without a subcommand dmp takes lmp's command line (single dash, as lmp):
   dmp -in deck.in [-var NAME V1 V2 ...] [-log FILE|none] [-screen FILE|none]
       [-echo none|screen|log|both] [-sf opt] [-skiprun] [-nocite] [--allow-shell]
+      [--allow-write-anywhere]
   dmp < deck.in                         the deck from stdin
   dmp -restart2data in.restart out.data
   -in/-i FILE              input deck (default: stdin)
@@ -18,11 +19,13 @@ Without a subcommand dmp takes lmp's command line (single dash, as lmp):
   -log/-l FILE|none        log file (default log.lammps)
   -screen/-sc FILE|none    screen output to a file, or none (default: stdout)
   -echo/-e none|screen|log|both   echo input lines (default log)
-  -sf/-suffix opt          the fast (gather, SIMD) engine for every pair style with an opt loop
+  -sf/-suffix opt          the fast (SIMD) engine for every pair style with an opt loop
   -pk/-package NAME ...    accepted (no package options apply to dmp)
   -nocite/-nc              accepted and ignored (dmp prints no citations)
   -skiprun/-sr             run and minimize do nothing
   --allow-shell            let the deck run the shell command
+  --allow-write-anywhere   let the deck write files outside the working folder (logs, dumps,
+                           print files, write_data, write_restart); also DMP_ALLOW_WRITE_ANYWHERE=1
   -help/-h/--help          this text
 Every lmp option is also accepted with two dashes (--var, --log, ...).
 
@@ -102,7 +105,7 @@ pub struct RunHelp {
     /// Echo input lines to none, screen, log or both [default: log]
     #[arg(long, value_name = "WHERE")]
     echo: Option<String>,
-    /// Accelerator suffix: opt runs every pair style that has one on the gather (SIMD) loop
+    /// Accelerator suffix: opt runs every pair style that has one on the SIMD loop
     /// [default: none, the exact LAMMPS-order loops] (lmp: -sf)
     #[arg(long, value_name = "opt")]
     suffix: Option<String>,
@@ -411,7 +414,7 @@ pub struct StudyHelp {
     /// The exact (LAMMPS-order) engine [the default]
     #[arg(long)]
     exact: bool,
-    /// The gather engine (-sf opt) instead of the exact one
+    /// The opt engine (-sf opt) instead of the exact one
     #[arg(long)]
     opt: bool,
 }
