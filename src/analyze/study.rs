@@ -29,9 +29,9 @@ pub struct Setup {
     pub rpm: f64,
     /// Extra `-var name value` pairs passed through.
     pub extra: Vec<(String, String)>,
-    /// Run the exact (LAMMPS-order) engine, not the gather engine (`-sf opt`). The default
-    /// while the gather engine is slower per core than the exact one (scripts/bench, dam
-    /// break: opt 0.92x lmp on one thread, exact 1.50x); `--opt` selects it.
+    /// Run the exact (LAMMPS-order) engine, not the opt engine (`-sf opt`). The default
+    /// until the opt engine is measured faster on the study deck itself (scripts/bench, dam
+    /// break with wall-wall pairs: opt 5.4x lmp on one thread, exact 1.8x); `--opt` selects it.
     pub exact: bool,
 }
 
@@ -325,7 +325,7 @@ pub const USAGE: &str = "\
 Usage: dmp study miniusp2 [--out DIR] [--quick] [--scale S] [--time T] [--spinup T] [--D D]
                           [--X X] [--rpm N] [--var NAME VALUE]... [--opt|--exact]
 Runs the coarse mini-USP II dissolution (embedded deck) on the exact engine (--opt: the
-gather engine, -sf opt) with a progress bar and writes
+opt engine, -sf opt) with a progress bar and writes
 release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump and the log into DIR
 (default study-miniusp2-YYYYMMDD-HHMMSS).";
 
