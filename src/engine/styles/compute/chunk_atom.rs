@@ -534,10 +534,11 @@ impl ChunkAtom {
     /// LAMMPS `compute_ichunk`: every owned atom's chunk (1..Nchunk) or 0.
     pub fn compute_ichunk(&mut self, sim: &mut Sim) -> CmdResult {
         let now = Self::step(sim);
-        if self.invoked_ichunk == now {
+        let n = sim.atoms.nlocal;
+        // (atoms added or deleted since, on the same step: assign again)
+        if self.invoked_ichunk == now && self.ichunk.len() == n {
             return Ok(());
         }
-        let n = sim.atoms.nlocal;
         let restore = (self.idsflag == Freq::Once && self.invoked_ichunk >= 0)
             || (self.idsflag == Freq::Nfreq && self.lockfix.is_some() && now > self.lockstart);
         if restore {
