@@ -124,6 +124,7 @@ deck_tests! {
     temp_berendsen_group => "temp_berendsen.in",
     langevin_scale_zero_tally => "langevin.in",
     langevin_2d_group_dump => "langevin2d.in",
+    msd_com_average_periodic => "msd.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

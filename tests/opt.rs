@@ -29,6 +29,7 @@ const DECKS: &[&str] = &[
     "lsm_dissolve.in",
     "membrane.in",
     "morse.in",
+    "msd.in",
     "paddle.in",
     "pe_atom.in",
     "random_atom.in",

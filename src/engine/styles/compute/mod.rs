@@ -8,6 +8,7 @@ pub mod count_type;
 pub mod group_fn;
 pub mod ke;
 pub mod ke_atom;
+pub mod msd;
 pub mod pe;
 pub mod pe_atom;
 pub mod pressure;
@@ -95,6 +96,11 @@ static REGISTRY: &[ComputeEntry] = &[
         name: "property/atom",
         doc: "per-atom properties: id type mass x y z vx ... rho drho esph desph cv",
         create: property_atom::create,
+    },
+    ComputeEntry {
+        name: "msd",
+        doc: "mean-squared displacement (vector 4): msd [com yes|no] [average yes|no]",
+        create: msd::create,
     },
     ComputeEntry {
         name: "com",
