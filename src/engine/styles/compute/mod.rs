@@ -10,6 +10,7 @@ pub mod count_type;
 pub mod group_fn;
 pub mod ke;
 pub mod ke_atom;
+pub mod msd;
 pub mod pe;
 pub mod pe_atom;
 pub mod pressure;
@@ -108,6 +109,11 @@ static REGISTRY: &[ComputeEntry] = &[
         name: "chunk/atom",
         doc: "chunk index per atom: chunk/atom bin/1d|bin/2d|bin/3d dim origin delta ...|type|molecule [keywords]",
         create: chunk_atom::create,
+    },
+    ComputeEntry {
+        name: "msd",
+        doc: "mean-squared displacement (vector 4): msd [com yes|no] [average yes|no]",
+        create: msd::create,
     },
     ComputeEntry {
         name: "com",
