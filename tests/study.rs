@@ -196,10 +196,27 @@ fn study_main_job_quick() {
     let dir = temp("main");
     let out = dir.join("job");
     let o = dmp()
-        .args(["study", "miniusp2", "--quick", "--no-progress", "--out"])
+        .args(["study", "miniusp2", "--quick", "--out"])
         .arg(&out)
+        .env("DMP_PROGRESS", "0.05")
         .output()
         .unwrap();
+    // not on a terminal: progress lines on stderr (step, %, atom-steps/s, ETA) over the job
+    let se = String::from_utf8_lossy(&o.stderr);
+    let prog: Vec<&str> = se
+        .lines()
+        .filter(|l| l.starts_with("dmp progress: step "))
+        .collect();
+    assert!(!prog.is_empty(), "no progress lines: {se}");
+    for l in &prog {
+        assert!(
+            l.contains(" %) [") && l.contains(" atom-steps/s, elapsed ") && l.contains(", ETA "),
+            "{l}"
+        );
+        let head = &l[..l.find(" atom-steps/s").unwrap()];
+        let rate: f64 = head.rsplit(' ').next().unwrap().parse().unwrap();
+        assert!(rate > 0.0, "{l}");
+    }
     let so = String::from_utf8_lossy(&o.stdout);
     assert!(
         o.status.success(),
@@ -218,6 +235,12 @@ fn study_main_job_quick() {
         "summary.txt",
     ] {
         assert!(out.join(f).exists(), "missing {f}: {so}");
+    }
+    // the closing list names every file the job wrote
+    let listed = so.lines().last().unwrap_or("");
+    for e in std::fs::read_dir(&out).unwrap().flatten() {
+        let n = e.file_name().to_string_lossy().into_owned();
+        assert!(listed.contains(&n), "{n} not in the closing list: {listed}");
     }
     // the files hold what they claim, and agree with each other
     let csv = std::fs::read_to_string(out.join("release.csv")).unwrap();

@@ -250,7 +250,10 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
             let (phase2, step, atoms) = progress_atoms(&log);
             let pos = if phase2 { nspin + step } else { step };
             m.phase = if phase2 { "dissolution" } else { "spin-up" }.to_string();
-            m.update(pos.min(total), pos, atoms);
+            if pos > 0 {
+                // nothing to report before the first thermo row after step 0
+                m.update(pos.min(total), pos, atoms);
+            }
         }
         std::thread::sleep(poll);
     };
