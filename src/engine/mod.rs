@@ -122,6 +122,10 @@ pub struct Sim {
     pub laststep: u64,
     pub first_run: bool,
     pub pair: Option<Box<dyn PairStyle>>,
+    /// `pair_style` words given before the box existed: the style is made again with the
+    /// box's type count when the box is created (LAMMPS allocates a style's per-type tables
+    /// at its first pair_coeff).
+    pub pair_before_box: Option<Vec<String>>,
     pub bond: Option<Box<dyn BondStyle>>,
     pub special_lj: [f64; 4],
     pub special_coul: [f64; 4],
@@ -214,6 +218,7 @@ impl Sim {
             laststep: 0,
             first_run: true,
             pair: None,
+            pair_before_box: None,
             bond: None,
             special_lj: [1.0, 0.0, 0.0, 0.0],
             special_coul: [1.0, 0.0, 0.0, 0.0],

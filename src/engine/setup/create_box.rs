@@ -117,6 +117,7 @@ fn cmd_create_box(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
     sim.domain
         .set_initial_box(lo, hi, true)
         .map_err(CmdError::new)?;
+    crate::engine::setup::settings::box_created(sim)?;
     sim.print(&format!(
         "Created orthogonal box = ({}) to ({})\n  1 by 1 by 1 MPI processor grid\n",
         fmt3(lo),

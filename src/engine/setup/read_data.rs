@@ -320,6 +320,7 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
         sim.domain
             .set_initial_box(lo_s, hi_s, false)
             .map_err(|e| CmdError::new(format!("{e} in data file {file}")))?;
+        crate::engine::setup::settings::box_created(sim)?;
         sim.print(&format!(
             "  orthogonal box = ({}) to ({})\n  1 by 1 by 1 MPI processor grid\n",
             fmt3(lo_s),

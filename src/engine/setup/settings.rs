@@ -521,14 +521,27 @@ fn cmd_pair_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
     }
     if args[0] == "none" {
         sim.pair = None;
+        sim.pair_before_box = None;
         return Ok(());
     }
+    sim.pair_before_box = (!sim.domain.box_exist).then(|| args.to_vec());
     // re-issuing the same style keeps coefficients (LAMMPS calls settings again)
     if let Some(p) = sim.pair.as_mut() {
         if p.name() == args[0] && !args[0].starts_with("hybrid") {
             return p.settings(&args[1..], sim.atoms.ntypes);
         }
     }
+    make_pair(sim, args)
+}
+
+fn make_pair(sim: &mut Sim, args: &[String]) -> CmdResult {
+    let n = sim.atoms.ntypes as u64 + 1;
+    // the per-type-pair tables: cut, cutsq, coef, ih, set flags and the flat copy
+    crate::engine::system::memory::alloc_guard(
+        n.saturating_mul(n),
+        80,
+        "pair_style: per-type-pair tables",
+    )?;
     let mut p = pair::create(&args[0])?;
     p.settings(&args[1..], sim.atoms.ntypes)?;
     if opt_on(sim) {
@@ -536,6 +549,15 @@ fn cmd_pair_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
     }
     sim.pair = Some(p);
     Ok(())
+}
+
+/// The box now exists (create_box, read_data): a pair style defined before it is made again
+/// with the box's type count, as LAMMPS sizes a style's tables at the first pair_coeff.
+pub fn box_created(sim: &mut Sim) -> CmdResult {
+    match sim.pair_before_box.take() {
+        Some(args) if sim.pair.is_some() => make_pair(sim, &args),
+        _ => Ok(()),
+    }
 }
 
 fn cmd_pair_coeff(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {

@@ -320,6 +320,7 @@ pub fn apply(sim: &mut Sim, r: Restart) -> CmdResult {
     sim.domain
         .set_initial_box(lo, hi, false)
         .map_err(CmdError::new)?;
+    crate::engine::setup::settings::box_created(sim)?;
     let g = |v: f64| crate::format::fmt_g(v, 8);
     out += &format!(
         "  orthogonal box = ({} {} {}) to ({} {} {})\n  1 by 1 by 1 MPI processor grid\n",
