@@ -174,8 +174,8 @@ fn resolve(path: &Path) -> Option<PathBuf> {
     parent.canonicalize().ok().map(|p| p.join(name))
 }
 
-/// Ok when the deck may write `path`: inside the working folder (or a subfolder of it),
-/// `/dev/null`, or anywhere with `--allow-write-anywhere`. The error names the path and the flag.
+/// Ok when the deck may write `path`: inside the working folder (or a subfolder of it), the
+/// system's temporary folder, `/dev/null`, or anywhere with `--allow-write-anywhere`. The error names the path and the flag.
 pub fn write_allowed(path: &str) -> Result<(), String> {
     if allow_anywhere() || path == "/dev/null" {
         return Ok(());
@@ -183,8 +183,12 @@ pub fn write_allowed(path: &str) -> Result<(), String> {
     let cwd = std::env::current_dir()
         .and_then(|c| c.canonicalize())
         .map_err(|e| format!("Cannot write {path}: the working folder is unreadable: {e}"))?;
+    // the system's temporary folder is everyone's scratch space: writing there reaches
+    // nothing a deck could not reach anyway (tests and `dmp study` work there too)
+    let tmp = std::env::temp_dir().canonicalize().ok();
     match resolve(Path::new(path)) {
         Some(p) if p.starts_with(&cwd) => Ok(()),
+        Some(p) if tmp.as_ref().is_some_and(|t| p.starts_with(t)) => Ok(()),
         // a path whose folder does not exist: the open fails and says so
         None if !Path::new(path).is_absolute() && !path.split('/').any(|c| c == "..") => Ok(()),
         other => Err(format!(

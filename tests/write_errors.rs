@@ -8,7 +8,9 @@ use std::process::{Command, Output, Stdio};
 const BOX: &str = "units lj\natom_style atomic\nlattice sc 1.0\nregion box block 0 2 0 2 0 2\ncreate_box 1 box\ncreate_atoms 1 box\nmass 1 1.0\npair_style soft 1.0\npair_coeff * * 1.0\nfix 1 all nve\nthermo 1\n";
 
 fn folder(label: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("dmp-write-{label}-{}", std::process::id()));
+    // not under the system temp folder, where every deck may write (output.rs)
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dmp-write-{label}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(d.join("work/sub")).unwrap();
     d.join("work")
