@@ -409,7 +409,7 @@ fn dmp_log_banner_is_read() {
         first,
         [
             &format!(
-                "dmp {}, -sf opt engine (gather loops where a style has one), 2 threads: not LAMMPS; the deck language and log format of",
+                "dmp {}, -sf opt engine (opt loops where a style has one), 2 threads: not LAMMPS; the deck language and log format of",
                 env!("CARGO_PKG_VERSION")
             )[..],
             "LAMMPS (22 Jul 2025 - Update 4)"

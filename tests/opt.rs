@@ -29,6 +29,7 @@ const DECKS: &[&str] = &[
     "langevin.in",
     "langevin2d.in",
     "lj_cut.in",
+    "lost_atoms.in",
     "lsm_block.in",
     "lsm_dissolve.in",
     "membrane.in",
@@ -48,7 +49,6 @@ const DECKS: &[&str] = &[
     "wall_harmonic.in",
     "wall_lj.in",
     "wall_reflect.in",
-    "lost_atoms.in",
 ];
 const SETUP_VEST: &[&str] = &["cavity.in", "lsm_block.in", "lsm_dissolve.in"];
 
@@ -94,6 +94,7 @@ fn log_body(dir: &Path) -> String {
         .filter(|l| {
             let t = l.trim_start();
             !(l.starts_with("Loop time")
+                || (l.starts_with("dmp ") && l.contains("not LAMMPS")) // the banner names the thread count
                 || l.contains("CPU =")
                 || l.contains("Performance")
                 || l.contains("CPU use")

@@ -525,7 +525,7 @@ impl Engine for NativeEngine {
     }
     fn describe(&self) -> String {
         let engine = match (&self.sim.suffix, self.sim.suffix_on) {
-            (Some(s), true) => format!("-sf {s} engine (gather loops where a style has one)"),
+            (Some(s), true) => format!("-sf {s} engine (opt loops where a style has one)"),
             _ => "exact engine".to_string(),
         };
         let n = self.sim.nthreads;
