@@ -344,6 +344,8 @@ fn move_rotate_wiggle() {
 /// tests/decks/fixes/in.avetime: fix print and fix ave/time files, exactly as lmp writes them.
 #[test]
 fn print_and_ave_time_files() {
+    // the files go to the system temp folder, outside the working folder (the repository)
+    dmp::output::set_allow_write_anywhere(true);
     let dir = std::env::temp_dir().join(format!("dmp_fix_avetime_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = |n: &str| dir.join(n).to_string_lossy().to_string();

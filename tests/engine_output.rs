@@ -17,6 +17,7 @@ fn root() -> PathBuf {
 fn run_deck(deck: &str, dir: &Path) -> String {
     let buf = SharedBuf::default();
     {
+        dmp::output::set_allow_write_anywhere(true); // decks write to temp folders
         let mut it = Interpreter::new(dmp::engine::new_engine(), Output::capture(buf.clone()));
         it.set_command_line_var("dir", vec![dir.display().to_string()]);
         let path = root().join("tests/decks/output").join(format!("{deck}.in"));
@@ -31,6 +32,7 @@ fn run_deck(deck: &str, dir: &Path) -> String {
 fn run_text(text: &str) -> Result<String, String> {
     let buf = SharedBuf::default();
     let r = {
+        dmp::output::set_allow_write_anywhere(true); // decks write to temp folders
         let mut it = Interpreter::new(dmp::engine::new_engine(), Output::capture(buf.clone()));
         let r = it.run_string("t", text);
         if r.is_ok() {

@@ -19,6 +19,7 @@ fn run(name: &str) -> (String, String) {
     std::fs::create_dir_all(&out).unwrap();
     let buf = SharedBuf::default();
     {
+        dmp::output::set_allow_write_anywhere(true); // decks write to temp folders
         let mut it = Interpreter::new(dmp::engine::new_engine(), Output::capture(buf.clone()));
         it.set_command_line_var("out", vec![out.to_string_lossy().into_owned()]);
         it.set_command_line_var("dir", vec![dir().to_string_lossy().into_owned()]);
@@ -192,6 +193,7 @@ fn errors() {
     let bad = std::env::temp_dir().join(format!("dmp-setup-bad-{}.data", std::process::id()));
     std::fs::write(&bad, "title\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n1 1 0.5 0.5\n2 1 0.1 0.1 0.1\n").unwrap();
     let buf = SharedBuf::default();
+    dmp::output::set_allow_write_anywhere(true); // decks write to temp folders
     let mut it = Interpreter::new(dmp::engine::new_engine(), Output::capture(buf.clone()));
     let e = it
         .run_string("bad", &format!("read_data {}\n", bad.to_string_lossy()))
@@ -199,6 +201,8 @@ fn errors() {
     let msg = e.to_string();
     assert!(msg.contains("line 11"), "{msg}");
     let _ = std::fs::remove_file(&bad);
+
+    dmp::output::set_allow_write_anywhere(true); // decks write to temp folders
 
     let mut it = Interpreter::new(
         dmp::engine::new_engine(),

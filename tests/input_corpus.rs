@@ -65,6 +65,7 @@ fn normalize(s: &str) -> Vec<String> {
 fn run_native(name: &str) -> String {
     let buf = SharedBuf::default();
     {
+        dmp::output::set_allow_write_anywhere(true); // decks write to temp folders
         let mut it = Interpreter::new(dmp::engine::new_engine(), Output::capture(buf.clone()));
         let opts = dmp::cli::parse_lmp_args(&deck_args(name), false).expect("deck args");
         for (n, v) in opts.vars {

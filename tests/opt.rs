@@ -22,6 +22,7 @@ const DECKS: &[&str] = &[
     "dambreak3d.in",
     "heat2d.in",
     "heat3d.in",
+    "lost_atoms.in",
     "lsm_block.in",
     "lsm_dissolve.in",
     "membrane.in",
@@ -34,7 +35,6 @@ const DECKS: &[&str] = &[
     "sphlj.in",
     "taitbox_dtreset.in",
     "virial_schedule.in",
-    "lost_atoms.in",
 ];
 const SETUP_VEST: &[&str] = &["cavity.in", "lsm_block.in", "lsm_dissolve.in"];
 

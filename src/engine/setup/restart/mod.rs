@@ -426,7 +426,8 @@ pub fn restart2data(input: &str, output: &str) -> CmdResult<String> {
     let r = load(input)?;
     apply(&mut sim, r)?;
     let text = crate::engine::setup::write_data::write_data_string(&sim, false);
-    crate::output::write_file(output, text.as_bytes())
+    // the output named on the command line (not by a deck): outside the write sandbox
+    std::fs::write(output, text)
         .map_err(|e| CmdError::at(format!("Cannot open data file {output}: {e}"), output))?;
     Ok(std::mem::take(&mut sim.pending_out))
 }
