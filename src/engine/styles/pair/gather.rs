@@ -196,21 +196,21 @@ fn params(row: &[PairParam], uniform: Option<PairParam>, jt: [usize; 4]) -> [f64
     }
 }
 
-/// A row's parameters are uniform when every type's entry is the same.
-pub fn uniform_rows(t: &PairTable) -> Vec<Option<PairParam>> {
-    (0..=t.n)
-        .map(|it| {
-            let row = t.row(it);
-            let first = row.get(1).copied()?;
-            let same = row[1..].iter().all(|p| {
-                p.cut.to_bits() == first.cut.to_bits()
-                    && p.cutsq.to_bits() == first.cutsq.to_bits()
-                    && p.ih.to_bits() == first.ih.to_bits()
-                    && p.coef.to_bits() == first.coef.to_bits()
-            });
-            same.then_some(first)
-        })
-        .collect()
+/// A row's parameters are uniform when every type's entry is the same: `out[it]` for every
+/// type it (refilled, its allocation kept).
+pub fn uniform_rows_into(t: &PairTable, out: &mut Vec<Option<PairParam>>) {
+    out.clear();
+    out.extend((0..=t.n).map(|it| {
+        let row = t.row(it);
+        let first = row.get(1).copied()?;
+        let same = row[1..].iter().all(|p| {
+            p.cut.to_bits() == first.cut.to_bits()
+                && p.cutsq.to_bits() == first.cutsq.to_bits()
+                && p.ih.to_bits() == first.ih.to_bits()
+                && p.coef.to_bits() == first.coef.to_bits()
+        });
+        same.then_some(first)
+    }));
 }
 
 /// Visit i's neighbours in list order, four list entries at a time: `visit(quad)`. Lanes

@@ -3,11 +3,11 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack};
+use super::gather;
 use super::real::f64x4;
 use super::real::Real;
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow};
-use super::sym::{self, Sym, SymOut};
+use super::sym::{OptLoop, SymOut};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -19,8 +19,7 @@ pub struct SphHeatConduction {
     mfac: Vec<f64>,
     /// `-sf opt`: the gather loop
     pub opt: bool,
-    pack: Pack,
-    sym: Sym,
+    optl: OptLoop,
 }
 
 /// One pair (LAMMPS PairSPHHeatConduction::compute, its operations in its order): i's esph
@@ -87,7 +86,7 @@ impl PairStyle for SphHeatConduction {
         self.t.init_one(i, j, "sph/heatconduction", true)
     }
     fn scratch_bytes(&self) -> usize {
-        self.mfac.capacity() * 8
+        self.mfac.capacity() * 8 + self.optl.bytes()
     }
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
@@ -133,21 +132,17 @@ impl SphHeatConduction {
         build: u64,
         still: Option<u32>,
     ) -> PairTally {
-        let esph = &atoms.esph;
-        self.pack.fill(atoms, |k| esph[k]);
         let (mfac, stride) = (&self.mfac, self.t.n + 1);
-        let (pack, t) = (&self.pack, &self.t);
         let z = f64x4::splat(0.0);
         // still-still pairs conduct heat: never left out
         let _ = still;
-        sym::sym_rows::<D3, V, false, _>(
-            &mut self.sym,
+        self.optl.run::<D3, V, false, _>(
             build,
             atoms,
             list,
-            pack,
-            t,
+            &self.t,
             None,
+            |a, k| a.esph[k],
             |r, q| {
                 let m = gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt);
                 let de = heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);

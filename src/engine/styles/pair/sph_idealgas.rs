@@ -7,11 +7,11 @@
 
 use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack};
+use super::gather;
 use super::real::f64x4;
 use super::sph_coeffs::{args_exact, PairTable, SphPair};
 use super::sph_taitwater::{monaghan_pair, monaghan_quad};
-use super::sym::{self, Sym};
+use super::sym::OptLoop;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -24,8 +24,7 @@ pub struct SphIdealGas {
     c: Vec<f64>,
     /// `-sf opt`: the gather loop (when the viscosity table is symmetric; see `compute`)
     pub opt: bool,
-    pack: Pack,
-    sym: Sym,
+    optl: OptLoop,
 }
 
 impl PairStyle for SphIdealGas {
@@ -61,6 +60,9 @@ impl PairStyle for SphIdealGas {
     }
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
         self.t.init_one(i, j, "sph/idealgas", self.symmetric)
+    }
+    fn scratch_bytes(&self) -> usize {
+        (self.p.capacity() + self.c.capacity()) * 8 + self.optl.bytes()
     }
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
@@ -118,18 +120,15 @@ impl SphIdealGas {
         build: u64,
         still: Option<u32>,
     ) -> PairTally {
-        let p = &self.p;
-        self.pack.fill(atoms, |k| p[k]);
         let c = &self.c;
-        let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, true, _>(
-            &mut self.sym,
+        let p = &self.p;
+        self.optl.run::<D3, V, true, _>(
             build,
             atoms,
             list,
-            pack,
-            t,
+            &self.t,
             still,
+            |_, k| p[k],
             |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.i]), gather::of4(c, &q.j))),
         )
     }

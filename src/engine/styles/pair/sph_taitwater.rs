@@ -3,10 +3,10 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack};
+use super::gather;
 use super::real::{f64x4, Real};
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
-use super::sym::{self, Sym, SymOut};
+use super::sym::{OptLoop, SymOut};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -18,8 +18,7 @@ pub struct SphTaitwater {
     pub p: Vec<f64>,
     /// `-sf opt`: the gather loop
     pub opt: bool,
-    pack: Pack,
-    sym: Sym,
+    optl: OptLoop,
 }
 
 /// One pair of the Monaghan-viscosity SPH styles (LAMMPS PairSPHTaitwater::compute and
@@ -75,7 +74,7 @@ impl PairStyle for SphTaitwater {
         self.t.init_one(i, j, "sph/taitwater", true)
     }
     fn scratch_bytes(&self) -> usize {
-        self.p.capacity() * 8
+        self.p.capacity() * 8 + self.optl.bytes()
     }
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
@@ -179,18 +178,15 @@ impl SphTaitwater {
         build: u64,
         still: Option<u32>,
     ) -> PairTally {
-        let p = &self.p;
-        self.pack.fill(atoms, |k| p[k]);
         let c = &self.tait.soundspeed;
-        let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, true, _>(
-            &mut self.sym,
+        let p = &self.p;
+        self.optl.run::<D3, V, true, _>(
             build,
             atoms,
             list,
-            pack,
-            t,
+            &self.t,
             still,
+            |_, k| p[k],
             |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt))),
         )
     }

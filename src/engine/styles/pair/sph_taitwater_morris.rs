@@ -3,10 +3,10 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::gather::{self, Pack};
+use super::gather;
 use super::real::Real;
 use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
-use super::sym::{self, Sym, SymOut};
+use super::sym::{OptLoop, SymOut};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
@@ -18,8 +18,7 @@ pub struct SphTaitwaterMorris {
     pub p: Vec<f64>,
     /// `-sf opt`: the gather loop
     pub opt: bool,
-    pack: Pack,
-    sym: Sym,
+    optl: OptLoop,
 }
 
 /// One pair (LAMMPS PairSPHTaitwaterMorris::compute, its operations in its order), with
@@ -75,7 +74,7 @@ impl PairStyle for SphTaitwaterMorris {
         self.t.init_one(i, j, "sph/taitwater/morris", true)
     }
     fn scratch_bytes(&self) -> usize {
-        self.p.capacity() * 8
+        self.p.capacity() * 8 + self.optl.bytes()
     }
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.t.is_set(i, j)
@@ -149,16 +148,13 @@ impl SphTaitwaterMorris {
         still: Option<u32>,
     ) -> PairTally {
         let p = &self.p;
-        self.pack.fill(atoms, |k| p[k]);
-        let (pack, t) = (&self.pack, &self.t);
-        sym::sym_rows::<D3, V, true, _>(
-            &mut self.sym,
+        self.optl.run::<D3, V, true, _>(
             build,
             atoms,
             list,
-            pack,
-            t,
+            &self.t,
             still,
+            |_, k| p[k],
             |r, q| {
                 let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
                 let (f, dvdr, de) = morris_pair(

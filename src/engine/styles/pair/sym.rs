@@ -13,9 +13,9 @@
 //! The per-pair formulas are the styles' own (`sph_*::*_pair`), evaluated lane-wise.
 
 use super::api::PairTally;
-use super::gather::{lucy_quads, uniform_rows, Pack, Quad, RowI};
+use super::gather::{lucy_quads, uniform_rows_into, Pack, Quad, RowI};
 use super::real::{f64x4, hsum};
-use super::sph_coeffs::PairTable;
+use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 use rayon::prelude::*;
@@ -65,6 +65,9 @@ pub struct Sym {
     mrow: Vec<u32>,
     moff: Vec<u32>,
     moving: Vec<u32>,
+    /// per-step scratch kept between steps: the rows' uniform parameters, per-chunk virials
+    uniform: Vec<Option<PairParam>>,
+    parts: Vec<[f64; 6]>,
 }
 
 /// No moving sub-row (the row is not still).
@@ -166,6 +169,47 @@ impl Sym {
     }
 }
 
+/// One opt style's loop state: the packed per-atom data and the colouring and scatter buffers.
+#[derive(Default)]
+pub struct OptLoop {
+    pack: Pack,
+    sym: Sym,
+}
+
+impl OptLoop {
+    pub fn bytes(&self) -> usize {
+        self.pack.bytes() + self.sym.bytes()
+    }
+    /// Pack the atoms with `term(atoms, k)` as each atom's style term (P/ρ², esph, ...) and run
+    /// `sym_rows` over `list`.
+    pub fn run<const D3: bool, const V: bool, const F: bool, K>(
+        &mut self,
+        build_id: u64,
+        atoms: &mut Atoms,
+        list: &NeighList,
+        t: &PairTable,
+        still: Option<u32>,
+        term: impl Fn(&Atoms, usize) -> f64 + Sync,
+        kernel: K,
+    ) -> PairTally
+    where
+        K: Fn(&RowI, &Quad) -> SymOut + Sync,
+    {
+        let a: &Atoms = atoms;
+        self.pack.fill(a, |k| term(a, k));
+        sym_rows::<D3, V, F, K>(
+            &mut self.sym,
+            build_id,
+            atoms,
+            list,
+            &self.pack,
+            t,
+            still,
+            kernel,
+        )
+    }
+}
+
 /// i-side lane accumulators of one row.
 #[derive(Clone, Copy)]
 struct SymAcc {
@@ -213,7 +257,9 @@ where
     sym.a4.resize(nall, A4::default());
     sym.de.clear();
     sym.de.resize(nall, 0.0);
-    let uniform = uniform_rows(t);
+    let mut uniform = std::mem::take(&mut sym.uniform);
+    uniform_rows_into(t, &mut uniform);
+    let mut parts = std::mem::take(&mut sym.parts);
     let shared = Shared(sym.a4.as_mut_ptr(), sym.de.as_mut_ptr());
     let (mrow, moff, moving) = (&sym.mrow, &sym.moff, &sym.moving);
     let row_of = |i: usize, w: &mut [f64; 6]| {
@@ -311,17 +357,24 @@ where
     // one thread: every pass on the calling thread (no hand-off to the pool per colour)
     let threads = rayon::current_num_threads() > 1;
     for &(c0, c1, parallel) in &sym.passes {
-        let parts: Vec<[f64; 6]> = if parallel && threads {
-            sym.chunks[c0..c1].par_iter().map(chunk).collect()
+        if parallel && threads {
+            // per-chunk sums added in chunk order (the same on any thread count)
+            sym.chunks[c0..c1]
+                .par_iter()
+                .map(chunk)
+                .collect_into_vec(&mut parts);
         } else {
-            sym.chunks[c0..c1].iter().map(chunk).collect()
-        };
-        for w in parts {
+            parts.clear();
+            parts.extend(sym.chunks[c0..c1].iter().map(chunk));
+        }
+        for w in &parts {
             for m in 0..6 {
                 virial[m] += w[m];
             }
         }
     }
+    sym.parts = parts;
+    sym.uniform = uniform;
     // the sums into the atoms, atom by atom
     let Atoms { f, drho, desph, .. } = atoms;
     let merge = |f: &mut [[f64; 3]], dr: &mut [f64], de: &mut [f64], a: &[A4], e: &[f64]| {
