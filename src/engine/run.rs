@@ -162,6 +162,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     sim.cutforce = vec![vec![0.0; nt + 1]; nt + 1];
     sim.cutforce_max = 0.0;
     let mut want_full = false;
+    let mut halffull = false;
     if let Some(p) = sim.pair.as_mut() {
         for i in 1..=nt {
             for j in i..=nt {
@@ -172,6 +173,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
             }
         }
         want_full = p.full_list();
+        halffull = p.full_in_exact();
         let nmix = nt * (nt.saturating_sub(1)) / 2;
         sim.print(&format!(
             "Generated 0 of {nmix} mixed pair_coeff terms from geometric mixing rule\n"
@@ -198,6 +200,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     }
     sim.neighbor.lists.full = None;
     sim.neighbor.want_full = want_full;
+    sim.neighbor.halffull = halffull;
     // fixes and computes in definition order
     for k in 0..sim.fixes.len() {
         if let Some(Err(e)) = sim.with_fix(k, |f, s| f.init(s)) {
@@ -237,6 +240,7 @@ fn build_params(sim: &Sim) -> BuildParams<'_> {
         cutneighsq: &sim.neighbor.cutneighsq,
         cutneighmax: sim.neighbor.cutneighmax,
         want_full: sim.neighbor.want_full,
+        halffull: sim.neighbor.halffull,
         special_lj: sim.special_lj,
         special_coul: sim.special_coul,
         exclude_types: &sim.neigh.exclude_types,

@@ -34,6 +34,7 @@ pub fn memory_mb(sim: &Sim) -> f64 {
         + a.special.iter().map(|s| s.capacity() * 8).sum::<usize>()
         + a.nspecial.capacity() * 24
         + a.ghost_src.capacity() * 8
+        + a.ghost_parent.capacity() * 8
         + a.ghost_shift.capacity() * v3;
     let list = |l: &crate::engine::system::neighbor::NeighList| {
         l.neigh.capacity() * 4 + l.offsets.capacity() * 8

@@ -51,6 +51,9 @@ pub struct Atoms {
     /// Ghost bookkeeping: owner index and the periodic shift added to its position.
     pub ghost_src: Vec<usize>,
     pub ghost_shift: Vec<V3>,
+    /// The atom each ghost was copied from (owned, or an earlier ghost: the edge and corner
+    /// images of LAMMPS's later swaps), which reverse comm adds it into.
+    pub ghost_parent: Vec<usize>,
     /// Per-type mass (index 1..=ntypes) and whether it was set.
     pub ntypes: usize,
     pub mass: Vec<f64>,
@@ -173,6 +176,7 @@ impl Atoms {
         self.nspecial.truncate(n);
         self.ghost_src.clear();
         self.ghost_shift.clear();
+        self.ghost_parent.clear();
     }
 
     /// Release spare capacity of every per-atom array (after atoms were created one by one).
@@ -196,10 +200,12 @@ impl Atoms {
         self.nspecial.shrink_to_fit();
         self.ghost_src.shrink_to_fit();
         self.ghost_shift.shrink_to_fit();
+        self.ghost_parent.shrink_to_fit();
     }
 
-    /// Add a ghost image of owned atom `src` shifted by `shift`.
-    pub fn push_ghost(&mut self, src: usize, shift: V3) {
+    /// Add a ghost image of owned atom `src` shifted by `shift`, copied from atom `parent`
+    /// (`src` itself, or a ghost of it).
+    pub fn push_ghost(&mut self, parent: usize, src: usize, shift: V3) {
         let xs = self.x[src];
         self.tag.push(self.tag[src]);
         self.typ.push(self.typ[src]);
@@ -223,6 +229,7 @@ impl Atoms {
         }
         self.ghost_src.push(src);
         self.ghost_shift.push(shift);
+        self.ghost_parent.push(parent);
     }
 
     /// Delete owned atom i the LAMMPS way: the last owned atom moves into the hole.

@@ -35,13 +35,13 @@ pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) {
                 if xi + s < hi + cutghost {
                     let mut sh = base;
                     sh[d] += s;
-                    atoms.push_ghost(src, sh);
+                    atoms.push_ghost(i, src, sh);
                 }
                 // image at −k·L lands within cutghost below lo
                 if xi - s >= lo - cutghost {
                     let mut sh = base;
                     sh[d] -= s;
-                    atoms.push_ghost(src, sh);
+                    atoms.push_ghost(i, src, sh);
                 }
             }
         }
@@ -93,11 +93,14 @@ pub fn forward_type_mask(atoms: &mut Atoms) {
     }
 }
 
-/// Sum ghost f, drho, desph into their owners and zero the ghosts.
+/// Sum ghost f, drho, desph into their owners and zero the ghosts, in LAMMPS's order:
+/// the swaps in reverse (last ghost first), each ghost into the atom it was copied from, so
+/// an edge or corner image reaches its owner through the face image it was made from
+/// (f_s = (f_s + f_y) + (f_x + f_xy), not ((f_s + f_x) + f_y) + f_xy).
 pub fn reverse(atoms: &mut Atoms) {
     let nlocal = atoms.nlocal;
-    for g in 0..atoms.ghost_src.len() {
-        let s = atoms.ghost_src[g];
+    for g in (0..atoms.ghost_src.len()).rev() {
+        let s = atoms.ghost_parent[g];
         let k = nlocal + g;
         let f = atoms.f[k];
         for d in 0..3 {

@@ -121,6 +121,8 @@ pub struct Neighbor {
     pub cutneighmax: f64,
     pub cutghost: f64,
     pub want_full: bool,
+    /// The half list takes LAMMPS's half-from-full pair ownership (`BuildParams::halffull`).
+    pub halffull: bool,
     pub lists: Lists,
     /// Bond list from the last build: (i, j, type) with j the closest image.
     pub bondlist: Vec<(usize, usize, i32)>,
@@ -131,6 +133,10 @@ pub struct BuildParams<'a> {
     pub cutneighsq: &'a [Vec<f64>],
     pub cutneighmax: f64,
     pub want_full: bool,
+    /// The half list has the pair ownership of one LAMMPS derives from a full list (owned
+    /// j > i, or a ghost j "above" i), as in a run whose exact styles ask for a full list,
+    /// whether or not a full list is kept (`PairStyle::full_in_exact`).
+    pub halffull: bool,
     pub special_lj: [f64; 4],
     pub special_coul: [f64; 4],
     pub exclude_types: &'a [(usize, usize)],
@@ -387,8 +393,27 @@ pub fn build(
         }
     };
 
-    let make = |full: bool| -> NeighList {
+    // the half-from-full ownership, asked of a candidate of i's full stencil
+    let halffull_keep = |i: usize, j: usize| -> bool {
+        if j < nlocal {
+            j > i
+        } else {
+            let (xi, xj) = (atoms.x[i], atoms.x[j]);
+            xj[2] > xi[2]
+                || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
+        }
+    };
+    // `Half`: binned half list; `Full`; `HalfFull`: the half-from-full pairs, straight from
+    // the full stencil (no full list kept)
+    #[derive(Clone, Copy, PartialEq)]
+    enum Kind {
+        Half,
+        Full,
+        HalfFull,
+    }
+    let make = |kind: Kind| -> NeighList {
         let chunk = 512;
+        let full = kind != Kind::Half;
         let parts: Vec<(Vec<usize>, Vec<u32>)> = (0..nlocal.div_ceil(chunk))
             .into_par_iter()
             .map(|c| {
@@ -398,13 +423,23 @@ pub fn build(
                 for i in a..b {
                     let before = v.len();
                     per_atom(i, full, &mut v);
+                    if kind == Kind::HalfFull {
+                        let mut w = before;
+                        for r in before..v.len() {
+                            if halffull_keep(i, (v[r] & NEIGHMASK) as usize) {
+                                v[w] = v[r];
+                                w += 1;
+                            }
+                        }
+                        v.truncate(w);
+                    }
                     counts.push(v.len() - before);
                 }
                 (counts, v)
             })
             .collect();
         let mut list = NeighList {
-            full,
+            full: kind == Kind::Full,
             nall: atoms.nall(),
             skip_type: Vec::new(),
             offsets: Vec::with_capacity(nlocal + 1),
@@ -423,15 +458,19 @@ pub fn build(
         list
     };
 
-    if p.want_full {
+    match (p.want_full, p.halffull) {
         // LAMMPS builds the half list from the full one (halffull/newton) when a full list
         // exists: owned j with j > i, or a ghost j "above" i (z, then y, then x). Pair
         // ownership then differs from the binned half list, which matters for the setup vest.
-        let full = make(true);
-        let half = half_from_full(atoms, &full);
-        Ok((half, Some(full)))
-    } else {
-        Ok((make(false), None))
+        (true, true) => {
+            let full = make(Kind::Full);
+            let half = half_from_full(atoms, &full);
+            Ok((half, Some(full)))
+        }
+        // a full list for an opt gather (soft) beside a binned half list
+        (true, false) => Ok((make(Kind::Half), Some(make(Kind::Full)))),
+        (false, true) => Ok((make(Kind::HalfFull), None)),
+        (false, false) => Ok((make(Kind::Half), None)),
     }
 }
 

@@ -205,6 +205,7 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
         cutneighsq: &cutneighsq,
         cutneighmax: cmax,
         want_full: true,
+        halffull: true,
         special_lj: sim.special_lj,
         special_coul: sim.special_coul,
         exclude_types: &sim.neigh.exclude_types,

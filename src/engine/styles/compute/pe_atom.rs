@@ -96,7 +96,8 @@ pub fn energies(sim: &mut Sim, pair: bool, bond: bool, who: &str) -> CmdResult<V
     }
     // reverse communication: ghost energies into their owners
     let a = &sim.atoms;
-    for (g, &s) in a.ghost_src.iter().enumerate() {
+    // (LAMMPS's order: last ghost first, each into the atom it was copied from)
+    for (g, &s) in a.ghost_parent.iter().enumerate().rev() {
         eatom[s] += eatom[nlocal + g];
     }
     eatom.truncate(nlocal);

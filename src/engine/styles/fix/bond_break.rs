@@ -142,8 +142,9 @@ impl FixBondBreak {
             }
         }
         // reverse comm: ghosts hand their candidate to the owner
-        for g in 0..(nall - nlocal) {
-            let (k, s) = (nlocal + g, a.ghost_src[g]);
+        // (LAMMPS's order: last ghost first, each into the atom it was copied from)
+        for g in (0..(nall - nlocal)).rev() {
+            let (k, s) = (nlocal + g, a.ghost_parent[g]);
             if distsq[k] > distsq[s] {
                 partner[s] = partner[k];
                 distsq[s] = distsq[k];

@@ -99,6 +99,15 @@ pub trait PairStyle: Send {
     fn full_list(&self) -> bool {
         false
     }
+    /// Whether the exact loop of this style asks LAMMPS for a full list (sph/rhosum): then
+    /// LAMMPS derives the half list from it (npair_halffull), whose pair ownership (which of
+    /// i, j a pair is listed under) differs from the binned half list's. Styles with one-sided
+    /// coefficients (sph/idealgas's viscosity[i][j] for i < j only) give other numbers under
+    /// the other ownership, so an opt run keeps the exact run's rule even when it stores no
+    /// full list.
+    fn full_in_exact(&self) -> bool {
+        false
+    }
     /// Compute forces (and drho/desph) for the pairs in the half list (or the full one when
     /// `full_list()`); f, drho, desph were cleared.
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally;

@@ -352,6 +352,12 @@ pub fn of4(v: &[f64], j: &[usize; 4]) -> f64x4 {
     lanes(v[j[0]], v[j[1]], v[j[2]], v[j[3]])
 }
 
+/// `v[t]` of the quad's four neighbours' types, as lanes.
+#[inline(always)]
+pub fn of4_t(v: &[f64], t: &[usize; 4]) -> f64x4 {
+    lanes(v[t[0]], v[t[1]], v[t[2]], v[t[3]])
+}
+
 /// What a Lucy-kernel row knows of its own atom, as splats.
 pub struct RowI {
     pub i: usize,

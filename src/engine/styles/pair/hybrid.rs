@@ -268,6 +268,9 @@ impl PairStyle for Hybrid {
     fn full_list(&self) -> bool {
         self.styles.iter().any(|s| s.full_list())
     }
+    fn full_in_exact(&self) -> bool {
+        self.styles.iter().any(|s| s.full_in_exact())
+    }
     /// Opt only when every sub-style that adds forces has an opt loop: the opt loops tally
     /// their virial per pair, which cannot be mixed with an exact loop's Σ x·f.
     fn set_opt(&mut self, on: bool) -> bool {

@@ -2,17 +2,25 @@
 //! every Nstep steps including setup; `pair_coeff I J h` (spec §5.6). Full neighbor list.
 
 use super::api::{PairEnv, PairStyle, PairTally};
+use super::gather;
 use super::kernel::{quadric_self, quadric_w};
+use super::real::{f64x4, lanes};
 use super::sph_coeffs::{args_exact, PairTable};
+use super::sym::OptLoop;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{Lists, NEIGHMASK};
+use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
 use rayon::prelude::*;
 
 #[derive(Default)]
 pub struct SphRhoSum {
     pub nstep: u64,
     pub t: PairTable,
+    /// `-sf opt`: each pair once from the half list, both densities at once
+    pub opt: bool,
+    optl: OptLoop,
+    /// per type pair (flat, it·(n+1)+jt): (h⁻², C·h⁻³ (3-D) or C·h⁻² (2-D), cut²) for the opt loop
+    qp: Vec<[f64; 3]>,
 }
 
 impl PairStyle for SphRhoSum {
@@ -49,7 +57,30 @@ impl PairStyle for SphRhoSum {
         self.t.is_set(i, j)
     }
     fn full_list(&self) -> bool {
+        !self.opt
+    }
+    fn full_in_exact(&self) -> bool {
         true
+    }
+    fn set_opt(&mut self, on: bool) -> bool {
+        self.opt = on;
+        on
+    }
+    fn runs_opt(&self) -> bool {
+        self.opt
+    }
+    fn loops(&self) -> Vec<String> {
+        vec![format!(
+            "sph/rhosum: {}",
+            if self.opt {
+                "opt (newton half list, f64x4, coloured chunks; both densities of a pair at once)"
+            } else {
+                "exact"
+            }
+        )]
+    }
+    fn scratch_bytes(&self) -> usize {
+        self.optl.bytes() + self.qp.capacity() * 24
     }
     fn force_free(&self) -> bool {
         true
@@ -60,6 +91,11 @@ impl PairStyle for SphRhoSum {
             return PairTally::default();
         }
         let dim3 = env.dimension == 3;
+        if self.opt {
+            self.opt_sum(atoms, list, dim3, lists.build_id);
+            crate::engine::system::comm::forward_rho(atoms);
+            return PairTally::default();
+        }
         let t = &self.t;
         let (x, typ, mass) = (&atoms.x, &atoms.typ, &atoms.mass);
         let nlocal = atoms.nlocal;
@@ -89,5 +125,88 @@ impl PairStyle for SphRhoSum {
             });
         crate::engine::system::comm::forward_rho(atoms);
         PairTally::default()
+    }
+}
+
+impl SphRhoSum {
+    /// The opt loop: ρ_i = m_i W(0, h_ii) + Σ_j m_j W(r_ij, h_ij) with each half-list pair
+    /// evaluated once for both atoms (the quadric kernel needs no square root), ghosts' sums
+    /// taken to their owners (LAMMPS's reverse order), then owned atoms of the list's types
+    /// get their new density.
+    fn opt_sum(&mut self, atoms: &mut Atoms, list: &NeighList, dim3: bool, build: u64) {
+        let t = &self.t;
+        let n1 = t.n + 1;
+        self.qp.clear();
+        for it in 0..n1 {
+            for jt in 0..n1 {
+                let h = t.cut[it][jt];
+                let (ih, ok) = if h > 0.0 { (1.0 / h, true) } else { (0.0, false) };
+                let ihsq = ih * ih;
+                let c = if dim3 {
+                    2.1541870227086614782e0 * ihsq * ih
+                } else {
+                    1.5915494309189533576e0 * ihsq
+                };
+                let cutsq = if ok { t.cutsq[it][jt] } else { -1.0 };
+                self.qp.push([ihsq, c, cutsq]);
+            }
+        }
+        let qp = &self.qp;
+        let mass = &atoms.mass;
+        let m_of = |t: usize| mass.get(t).copied().unwrap_or(0.0);
+        let uniform: Vec<bool> = (0..n1)
+            .map(|it| {
+                let r = &qp[it * n1..(it + 1) * n1];
+                r.get(1..).is_some_and(|r| r.iter().all(|q| q == &r[0]))
+            })
+            .collect();
+        let um = {
+            let m1 = m_of(1);
+            mass.get(1..)
+                .is_some_and(|m| m.iter().all(|v| v.to_bits() == m1.to_bits()))
+                .then_some(m1)
+        };
+        let zero = f64x4::splat(0.0);
+        let kernel = |it: usize, jt: [usize; 4], rsq: f64x4| {
+            let row = &qp[it * n1..(it + 1) * n1];
+            let (ihsq, c, cutsq) = if uniform[it] {
+                let q = row[1];
+                (f64x4::splat(q[0]), f64x4::splat(q[1]), f64x4::splat(q[2]))
+            } else {
+                let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
+                (
+                    lanes(q[0][0], q[1][0], q[2][0], q[3][0]),
+                    lanes(q[0][1], q[1][1], q[2][1], q[3][1]),
+                    lanes(q[0][2], q[1][2], q[2][2], q[3][2]),
+                )
+            };
+            let wf = f64x4::splat(1.0) - rsq * ihsq;
+            let wf2 = wf * wf;
+            let w = rsq.simd_lt(cutsq).select(wf2 * wf2 * c, zero);
+            match um {
+                Some(m) => {
+                    let mw = w * f64x4::splat(m);
+                    (mw, mw)
+                }
+                None => (
+                    w * gather::of4_t(mass, &jt),
+                    w * f64x4::splat(m_of(it)),
+                ),
+            }
+        };
+        let sums = self.optl.scalar(build, atoms, list, kernel);
+        let nlocal = atoms.nlocal;
+        for g in (0..atoms.ghost_parent.len()).rev() {
+            let s = atoms.ghost_parent[g];
+            sums[s] += sums[nlocal + g];
+        }
+        let skip = &list.skip_type;
+        for i in 0..nlocal.min(list.inum()) {
+            let it = atoms.typ[i];
+            if !skip.is_empty() && skip[it] {
+                continue;
+            }
+            atoms.rho[i] = atoms.mass[it] * quadric_self(t.cut[it][it], dim3) + sums[i];
+        }
     }
 }

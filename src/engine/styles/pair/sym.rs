@@ -14,7 +14,7 @@
 
 use super::api::PairTally;
 use super::gather::{lucy_quads, uniform_rows_into, Pack, Quad, RowI};
-use super::real::{f64x4, hsum};
+use super::real::{f64x4, hsum, lanes};
 use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
@@ -123,6 +123,31 @@ impl Sym {
         }
     }
 
+    /// Run `chunk` on every chunk, colour after colour (a colour's chunks in parallel when
+    /// there are threads), and return the chunks' results in the fixed order of `chunks`.
+    fn run_passes<'p>(
+        &self,
+        parts: &'p mut Vec<[f64; 6]>,
+        chunk: impl Fn(&(u32, u32)) -> [f64; 6] + Sync,
+    ) -> &'p [[f64; 6]] {
+        parts.clear();
+        // one thread: every pass on the calling thread (no hand-off to the pool per colour)
+        let threads = rayon::current_num_threads() > 1;
+        let mut tmp = Vec::new();
+        for &(c0, c1, parallel) in &self.passes {
+            if parallel && threads {
+                self.chunks[c0..c1]
+                    .par_iter()
+                    .map(&chunk)
+                    .collect_into_vec(&mut tmp);
+                parts.extend_from_slice(&tmp);
+            } else {
+                parts.extend(self.chunks[c0..c1].iter().map(&chunk));
+            }
+        }
+        parts
+    }
+
     /// Colour the chunks of `list` (over `nall` atoms).
     fn build(&mut self, list: &NeighList, nall: usize) {
         let inum = list.inum();
@@ -207,6 +232,102 @@ impl OptLoop {
             still,
             kernel,
         )
+    }
+}
+
+impl OptLoop {
+    /// One scalar per atom summed over the pairs of `list`, every pair once, for both atoms
+    /// (`sph/rhosum`): `kernel(it, jt, rsq)` gives the lanes' (term of i, term of j), zero
+    /// outside the pair's cutoff. Returns the sums of owned atoms and ghosts (the caller
+    /// takes the ghosts' to their owners); each atom's terms come in one fixed order, so the
+    /// bits do not depend on the thread count.
+    pub fn scalar<K>(&mut self, build_id: u64, atoms: &Atoms, list: &NeighList, kernel: K) -> &mut [f64]
+    where
+        K: Fn(usize, [usize; 4], f64x4) -> (f64x4, f64x4) + Sync,
+    {
+        let (pack, sym) = (&mut self.pack, &mut self.sym);
+        pack.fill(atoms, |_| 0.0);
+        let nall = atoms.nall();
+        assert!(list.nall <= nall && pack.pk.len() == nall);
+        let key = (build_id, list.total(), list.inum());
+        if sym.key != Some(key) {
+            sym.build(list, nall);
+            sym.key = Some(key);
+        }
+        sym.de.clear();
+        sym.de.resize(nall, 0.0);
+        let shared = Shared(std::ptr::null_mut(), sym.de.as_mut_ptr());
+        let (pk, typ) = (&pack.pk[..nall], &pack.typ[..nall]);
+        let last = nall - 1;
+        let idx = |jw: u32| ((jw & NEIGHMASK) as usize).min(last);
+        let zero = f64x4::splat(0.0);
+        let row_of = |i: usize| {
+            let sh = shared;
+            let js = list.of(i);
+            if js.is_empty() {
+                return;
+            }
+            let it = typ[i] as usize;
+            let xi = pk[i].a;
+            let xi4 = [
+                f64x4::splat(xi[0]),
+                f64x4::splat(xi[1]),
+                f64x4::splat(xi[2]),
+            ];
+            let mut acc = zero;
+            let mut k = 0;
+            while k < js.len() {
+                let r = js.len() - k;
+                let j = if r >= 4 {
+                    [idx(js[k]), idx(js[k + 1]), idx(js[k + 2]), idx(js[k + 3])]
+                } else {
+                    let jj = |m: usize| idx(js[k + m.min(r - 1)]);
+                    [jj(0), jj(1), jj(2), jj(3)]
+                };
+                let [a0, a1, a2, _] = f64x4::transpose([
+                    f64x4::from(pk[j[0]].a),
+                    f64x4::from(pk[j[1]].a),
+                    f64x4::from(pk[j[2]].a),
+                    f64x4::from(pk[j[3]].a),
+                ]);
+                let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
+                let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                let jt = [
+                    typ[j[0]] as usize,
+                    typ[j[1]] as usize,
+                    typ[j[2]] as usize,
+                    typ[j[3]] as usize,
+                ];
+                let (mut si, mut sj) = kernel(it, jt, rsq);
+                if r < 4 {
+                    // padding lanes repeat the row's last entry: zero them
+                    let on = |m: usize| if m < r { 1.0 } else { 0.0 };
+                    let live = lanes(on(0), on(1), on(2), on(3));
+                    si = si * live;
+                    sj = sj * live;
+                }
+                acc += si;
+                let sj = sj.to_array();
+                for m in 0..4 {
+                    // SAFETY: j < nall (clamped) = the buffer's length; no other chunk of this
+                    // colour writes j (the colouring, module docs)
+                    unsafe { *sh.1.add(j[m]) += sj[m] };
+                }
+                k += 4;
+            }
+            // SAFETY: no other chunk of this colour writes i
+            unsafe { *sh.1.add(i) += hsum(acc) };
+        };
+        let chunk = |&(r0, r1): &(u32, u32)| {
+            for i in r0 as usize..r1 as usize {
+                row_of(i);
+            }
+            [0.0; 6]
+        };
+        let mut parts = std::mem::take(&mut sym.parts);
+        sym.run_passes(&mut parts, chunk);
+        sym.parts = parts;
+        &mut sym.de
     }
 }
 
@@ -354,25 +475,12 @@ where
         w
     };
     let mut virial = [0.0; 6];
-    // one thread: every pass on the calling thread (no hand-off to the pool per colour)
-    let threads = rayon::current_num_threads() > 1;
-    for &(c0, c1, parallel) in &sym.passes {
-        if parallel && threads {
-            // per-chunk sums added in chunk order (the same on any thread count)
-            sym.chunks[c0..c1]
-                .par_iter()
-                .map(chunk)
-                .collect_into_vec(&mut parts);
-        } else {
-            parts.clear();
-            parts.extend(sym.chunks[c0..c1].iter().map(chunk));
-        }
-        for w in &parts {
-            for m in 0..6 {
-                virial[m] += w[m];
-            }
+    for w in sym.run_passes(&mut parts, chunk) {
+        for m in 0..6 {
+            virial[m] += w[m];
         }
     }
+    let threads = rayon::current_num_threads() > 1;
     sym.parts = parts;
     sym.uniform = uniform;
     // the sums into the atoms, atom by atom
