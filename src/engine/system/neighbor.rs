@@ -255,6 +255,14 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
     })
 }
 
+/// Which candidates of a run of bins need the self and same-bin tests.
+#[derive(Clone, Copy)]
+enum Own {
+    No,
+    Full,
+    Half,
+}
+
 /// Build the half (and optionally full) list over owned atoms with ghosts present.
 pub fn build(
     atoms: &Atoms,
@@ -353,11 +361,51 @@ pub fn build(
                 || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
         }
     };
+    // the special-bond and group/molecule tests only where a deck has them
+    let slow = has_excl || any_special;
+    // i's candidates in the sorted bins `s0..s1` (one contiguous run of bins along x), in
+    // order: `own`, the run holds i's own bin (skip i; in a half list, the same-bin rule)
+    let run = |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
+        let (xs, ts, ord) = (&bins.xs[s0..s1], &bins.ts[s0..s1], &bins.order[s0..s1]);
+        for k in 0..xs.len() {
+            let xj = xs[k];
+            let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            // an excluded type pair has cut −1: never accepted
+            if rsq > row[ts[k] as usize] {
+                continue;
+            }
+            let ju = ord[k] as usize;
+            match own {
+                Own::No => {}
+                Own::Full => {
+                    if ju == i {
+                        continue;
+                    }
+                }
+                Own::Half => {
+                    if ju == i || !same_bin_keep(i, ju) {
+                        continue;
+                    }
+                }
+            }
+            if !slow {
+                out.push(ju as u32);
+            } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
+                out.push(e);
+            }
+        }
+    };
     let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {
         let c = bins.cell[i];
         let xi = atoms.x[i];
         let ti = atoms.typ[i];
         let row = &cutsq_flat[ti * nt..(ti + 1) * nt];
+        let nx = bins.n[0] as isize;
+        let (x0, x1) = (
+            (c[0] as isize - reach[0]).max(0) as usize,
+            (c[0] as isize + reach[0]).min(nx - 1) as usize,
+        );
         for dz in -reach[2]..=reach[2] {
             let z = c[2] as isize + dz;
             if z < 0 || z >= bins.n[2] as isize {
@@ -368,26 +416,29 @@ pub fn build(
                 if y < 0 || y >= bins.n[1] as isize {
                     continue;
                 }
-                for dx in -reach[0]..=reach[0] {
-                    let x = c[0] as isize + dx;
-                    if x < 0 || x >= bins.n[0] as isize {
-                        continue;
-                    }
-                    let upper = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
-                    let same = dz == 0 && dy == 0 && dx == 0;
-                    if !full && !upper && !same {
-                        continue;
-                    }
-                    let b = ((z as usize) * bins.n[1] + y as usize) * bins.n[0] + x as usize;
-                    let (s0, s1) = (bins.start[b] as usize, bins.start[b + 1] as usize);
-                    for (k, &j) in bins.order[s0..s1].iter().enumerate() {
-                        let ju = j as usize;
-                        if ju != i && (full || !same || same_bin_keep(i, ju)) {
-                            if let Some(e) = accept(i, &xi, row, ju, s0 + k) {
-                                out.push(e);
-                            }
+                // the half list: only the upper half of the stencil (and i's own bin)
+                if !full && (dz < 0 || (dz == 0 && dy < 0)) {
+                    continue;
+                }
+                let base = ((z as usize) * bins.n[1] + y as usize) * bins.n[0];
+                let span = |a: usize, b: usize| {
+                    (bins.start[base + a] as usize, bins.start[base + b + 1] as usize)
+                };
+                if dz == 0 && dy == 0 {
+                    if full {
+                        let (s0, s1) = span(x0, x1);
+                        run(i, &xi, row, s0, s1, Own::Full, out);
+                    } else {
+                        let (s0, s1) = span(c[0], c[0]);
+                        run(i, &xi, row, s0, s1, Own::Half, out);
+                        if c[0] < x1 {
+                            let (s0, s1) = span(c[0] + 1, x1);
+                            run(i, &xi, row, s0, s1, Own::No, out);
                         }
                     }
+                } else {
+                    let (s0, s1) = span(x0, x1);
+                    run(i, &xi, row, s0, s1, Own::No, out);
                 }
             }
         }
