@@ -52,15 +52,32 @@ fn bit_identical(deck: &str, dumps: &[&str]) {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let file = format!("{deck}.in");
-    std::fs::copy(root().join("tests/decks/equiv").join(&file), dir.join(&file)).unwrap();
+    std::fs::copy(
+        root().join("tests/decks/equiv").join(&file),
+        dir.join(&file),
+    )
+    .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_dmp"))
         .current_dir(&dir)
-        .args(["-in", &file, "-log", "log.lammps", "-screen", "none", "-var", "lib"])
+        .args([
+            "-in",
+            &file,
+            "-log",
+            "log.lammps",
+            "-screen",
+            "none",
+            "-var",
+            "lib",
+        ])
         .arg(root().join("decks/fragments"))
         .env("RAYON_NUM_THREADS", "2")
         .output()
         .expect("run dmp");
-    assert!(out.status.success(), "{deck}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{deck}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for d in dumps {
         let ours = snapshots(&dir.join(d));
         let lmp = snapshots(&root().join("reference/equiv").join(deck).join(d));
@@ -72,8 +89,13 @@ fn bit_identical(deck: &str, dumps: &[&str]) {
                 .unwrap_or_else(|| panic!("{deck}/{d}: no step {step} in dmp's dump"));
             assert_eq!(mine.len(), rows.len(), "{deck}/{d} step {step}: atom count");
             for (id, vals) in rows {
-                let m = mine.get(id).unwrap_or_else(|| panic!("{deck}/{d}: no atom {id}"));
-                assert_eq!(m, vals, "{deck}/{d} step {step} atom {id}: not LAMMPS's bits");
+                let m = mine
+                    .get(id)
+                    .unwrap_or_else(|| panic!("{deck}/{d}: no atom {id}"));
+                assert_eq!(
+                    m, vals,
+                    "{deck}/{d} step {step} atom {id}: not LAMMPS's bits"
+                );
                 compared += vals.len();
             }
         }

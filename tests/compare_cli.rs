@@ -565,6 +565,38 @@ fn end_to_end_agree_deck() {
     assert_eq!(code, 0, "{out}{err}");
 }
 
+/// `--sf opt`: the native side runs the opt engine (noted in the report) at the opt default
+/// rtol 1e-8; a suffix dmp lacks, or `--sf` without a deck, is a usage error.
+#[test]
+fn end_to_end_opt_engine_against_lmp() {
+    let (code, _, err) = compare(&["deck.in", "--sf", "gpu"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("'gpu' is not a suffix dmp has"), "{err}");
+    let (code, _, err) = compare(&["--logs", "a", "b", "--sf", "opt"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--sf opt needs a deck"), "{err}");
+    let Some(lmp) = real_lmp() else { return };
+    let deck = repo("tests/decks/compare/agree.in");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        native(),
+        "--sf",
+        "opt",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("native side: the opt engine (-sf opt)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("rtol 1e-8") || out.contains("rtol=1e-8") || out.contains("1e-8"),
+        "{out}"
+    );
+}
+
 #[test]
 fn end_to_end_changed_parameter_for_one_engine() {
     let Some(lmp) = real_lmp() else { return };

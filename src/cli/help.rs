@@ -176,7 +176,8 @@ Examples:
   dmp compare deck.in --np 2 --rtol 1e-8 --json report.json
   dmp compare deck.in --var-lmp nsteps 100 --var-native nsteps 100
   dmp compare --logs a/log.lammps b/log.lammps --dumps 'a/dump.*' 'b/dump.*'
-  dmp compare long.in --stats --windows 8          (chaotic runs: window means)")]
+  dmp compare long.in --stats --windows 8          (chaotic runs: window means)
+  dmp compare deck.in --sf opt                     (the fast engine against lmp)")]
 pub struct CompareHelp {
     /// The deck to run on both engines (or -in DECK)
     #[arg(value_name = "DECK")]
@@ -223,6 +224,10 @@ pub struct CompareHelp {
     /// Compare two dumps or dump patterns ('dump.*'); repeatable
     #[arg(long, value_names = ["A", "B"], num_args = 2)]
     dumps: Vec<String>,
+    /// Run the native side on the opt engine (dmp -sf opt): agreement to rounding, so the
+    /// default rtol becomes 1e-8 [default: the exact engine]
+    #[arg(long, value_name = "opt")]
+    sf: Option<String>,
 }
 
 #[derive(Args, Debug)]

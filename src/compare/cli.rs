@@ -16,7 +16,7 @@ use super::upgrade::upgrade_deck;
 const USAGE: &str = "\
 usage: dmp compare deck.in [-var NAME VALUE...] [--var-native NAME VALUE...] [--var-lmp NAME VALUE...]
                    [--lmp PATH] [--np N] [--rtol R] [--atol A] [--json FILE] [--stats [--windows W]]
-                   [--keep DIR] [--native PATH]
+                   [--keep DIR] [--native PATH] [--sf opt]
        dmp compare --logs A.log B.log [--dumps 'A.*' 'B.*'] [--rtol R] [--atol A] [--json FILE] [--stats]
        dmp compare --dumps A B ...
 
@@ -28,6 +28,8 @@ dump file both wrote (atoms matched by id). A value passes if |a-b| <= atol or
 dumps). Default rtol 1e-10, atol 0.
 -var applies to both engines, --var-native / --var-lmp to one only.
 --stats compares means and standard deviations over W windows per run (default 4).
+--sf opt runs the native side on the fast engine (`dmp -sf opt`: reordered, vectorised sums),
+which agrees with LAMMPS to rounding, not to the bit: the default rtol is then 1e-8.
 Exit: 0 within tolerance, 1 not, 2 when an engine failed or the outputs cannot be compared.";
 
 /// The long options `parse_opts` takes (`dmp compare --help` declares the same).
@@ -46,6 +48,7 @@ pub const OPTIONS: &[&str] = &[
     "--keep",
     "--logs",
     "--dumps",
+    "--sf",
 ];
 
 #[derive(Default)]
@@ -64,6 +67,8 @@ struct Opts {
     keep: Option<String>,
     logs: Option<(String, String)>,
     dumps: Vec<(String, String)>,
+    /// `--sf opt`: the native run uses the opt engine
+    opt: bool,
 }
 
 /// Takes `NAME VALUE...` after a -var flag: values run until the next argument starting with '-'
@@ -87,6 +92,7 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
         ..Default::default()
     };
     let mut k = 0;
+    let mut rtol_given = false;
     let val = |k: &mut usize, n: usize| -> Result<Vec<String>, String> {
         let flag = args[*k].clone();
         let v: Vec<String> = args
@@ -126,7 +132,20 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
                         .ok_or(format!("--np: '{v}' is not a positive integer"))?,
                 );
             }
-            "--rtol" => o.tol.rtol = num(&val(&mut k, 1)?[0], a)?,
+            "--rtol" => {
+                o.tol.rtol = num(&val(&mut k, 1)?[0], a)?;
+                rtol_given = true;
+            }
+            "--sf" | "-sf" | "--suffix" | "-suffix" => {
+                let v = val(&mut k, 1)?.remove(0);
+                match v.as_str() {
+                    "opt" => o.opt = true,
+                    "off" | "none" => o.opt = false,
+                    _ => return Err(format!(
+                        "{a}: '{v}' is not a suffix dmp has (opt; the GPU engine is not built yet)"
+                    )),
+                }
+            }
             "--atol" => o.tol.atol = num(&val(&mut k, 1)?[0], a)?,
             "--json" => o.json = Some(val(&mut k, 1)?.remove(0)),
             "--stats" => o.stats = true,
@@ -160,6 +179,12 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
             }
         }
         k += 1;
+    }
+    if o.opt && !rtol_given {
+        o.tol.rtol = 1e-8;
+    }
+    if o.opt && o.deck.is_none() {
+        return Err("--sf opt needs a deck (it selects the engine dmp runs it on)".into());
     }
     if o.deck.is_some() && (o.logs.is_some() || !o.dumps.is_empty()) {
         return Err("give either a deck or --logs/--dumps, not both".into());
@@ -567,6 +592,11 @@ fn run_both(
     let before_a = stamp(&dir_a);
     let before_b = stamp(&dir_b);
     let mut cmd_a = Command::new(&native);
+    if o.opt {
+        cmd_a.args(["-sf", "opt"]);
+        rep.notes
+            .push("native side: the opt engine (-sf opt)".into());
+    }
     cmd_a.args(["-in", &deck_name]).args(&native_vars).args([
         "-log",
         "log.lammps",

@@ -531,11 +531,8 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     hook_all(sim, hook::POST_NEIGHBOR, |f, s| f.post_neighbor(s))?;
     force_clear(sim);
     hook_all(sim, hook::SETUP_PRE_FORCE, |f, s| f.setup_pre_force(s))?;
-    if sim.pair.as_ref().is_some_and(|p| p.runs_opt()) {
-        // LAMMPS's ghosts keep their old vest in the first force evaluation of a run (the
-        // exact engine matches that); the gather engine refreshes them
-        comm::forward_vest(&mut sim.atoms);
-    }
+    // LAMMPS's ghosts keep their old vest in the first force evaluation of a run; both
+    // engines match that (the opt loops see each pair once, from the half list, as LAMMPS)
     sim.virial_every_step = sim.fixes.iter().flatten().any(|f| f.evaluates_variables());
     compute_forces(sim, true)?;
     crate::engine::styles::compute::setup_all(sim)?;

@@ -64,16 +64,6 @@ pub fn forward(atoms: &mut Atoms) {
     }
 }
 
-/// Copy only vest to ghosts (`-sf opt` at run setup, after fix sph set vest = v: a gather
-/// sees each pair from both atoms, so both must see the same velocities).
-pub fn forward_vest(atoms: &mut Atoms) {
-    let nlocal = atoms.nlocal;
-    for g in 0..atoms.ghost_src.len() {
-        let s = atoms.ghost_src[g];
-        atoms.vest[nlocal + g] = atoms.vest[s];
-    }
-}
-
 /// Copy only rho to ghosts (after sph/rhosum).
 pub fn forward_rho(atoms: &mut Atoms) {
     let nlocal = atoms.nlocal;

@@ -365,37 +365,38 @@ pub fn build(
     let slow = has_excl || any_special;
     // i's candidates in the sorted bins `s0..s1` (one contiguous run of bins along x), in
     // order: `own`, the run holds i's own bin (skip i; in a half list, the same-bin rule)
-    let run = |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
-        let (xs, ts, ord) = (&bins.xs[s0..s1], &bins.ts[s0..s1], &bins.order[s0..s1]);
-        for k in 0..xs.len() {
-            let xj = xs[k];
-            let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            // an excluded type pair has cut −1: never accepted
-            if rsq > row[ts[k] as usize] {
-                continue;
-            }
-            let ju = ord[k] as usize;
-            match own {
-                Own::No => {}
-                Own::Full => {
-                    if ju == i {
-                        continue;
+    let run =
+        |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
+            let (xs, ts, ord) = (&bins.xs[s0..s1], &bins.ts[s0..s1], &bins.order[s0..s1]);
+            for k in 0..xs.len() {
+                let xj = xs[k];
+                let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                // an excluded type pair has cut −1: never accepted
+                if rsq > row[ts[k] as usize] {
+                    continue;
+                }
+                let ju = ord[k] as usize;
+                match own {
+                    Own::No => {}
+                    Own::Full => {
+                        if ju == i {
+                            continue;
+                        }
+                    }
+                    Own::Half => {
+                        if ju == i || !same_bin_keep(i, ju) {
+                            continue;
+                        }
                     }
                 }
-                Own::Half => {
-                    if ju == i || !same_bin_keep(i, ju) {
-                        continue;
-                    }
+                if !slow {
+                    out.push(ju as u32);
+                } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
+                    out.push(e);
                 }
             }
-            if !slow {
-                out.push(ju as u32);
-            } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
-                out.push(e);
-            }
-        }
-    };
+        };
     let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {
         let c = bins.cell[i];
         let xi = atoms.x[i];
@@ -422,7 +423,10 @@ pub fn build(
                 }
                 let base = ((z as usize) * bins.n[1] + y as usize) * bins.n[0];
                 let span = |a: usize, b: usize| {
-                    (bins.start[base + a] as usize, bins.start[base + b + 1] as usize)
+                    (
+                        bins.start[base + a] as usize,
+                        bins.start[base + b + 1] as usize,
+                    )
                 };
                 if dz == 0 && dy == 0 {
                     if full {

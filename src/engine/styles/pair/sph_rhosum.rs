@@ -140,7 +140,11 @@ impl SphRhoSum {
         for it in 0..n1 {
             for jt in 0..n1 {
                 let h = t.cut[it][jt];
-                let (ih, ok) = if h > 0.0 { (1.0 / h, true) } else { (0.0, false) };
+                let (ih, ok) = if h > 0.0 {
+                    (1.0 / h, true)
+                } else {
+                    (0.0, false)
+                };
                 let ihsq = ih * ih;
                 let c = if dim3 {
                     2.1541870227086614782e0 * ihsq * ih
@@ -188,10 +192,7 @@ impl SphRhoSum {
                     let mw = w * f64x4::splat(m);
                     (mw, mw)
                 }
-                None => (
-                    w * gather::of4_t(mass, &jt),
-                    w * f64x4::splat(m_of(it)),
-                ),
+                None => (w * gather::of4_t(mass, &jt), w * f64x4::splat(m_of(it))),
             }
         };
         let sums = self.optl.scalar(build, atoms, list, kernel);

@@ -241,7 +241,13 @@ impl OptLoop {
     /// outside the pair's cutoff. Returns the sums of owned atoms and ghosts (the caller
     /// takes the ghosts' to their owners); each atom's terms come in one fixed order, so the
     /// bits do not depend on the thread count.
-    pub fn scalar<K>(&mut self, build_id: u64, atoms: &Atoms, list: &NeighList, kernel: K) -> &mut [f64]
+    pub fn scalar<K>(
+        &mut self,
+        build_id: u64,
+        atoms: &Atoms,
+        list: &NeighList,
+        kernel: K,
+    ) -> &mut [f64]
     where
         K: Fn(usize, [usize; 4], f64x4) -> (f64x4, f64x4) + Sync,
     {
