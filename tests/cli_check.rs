@@ -1,7 +1,9 @@
 //! `dmp check` findings, golden: tests/decks/check/findings.in (one marked problem a line:
 //! argument counts, unknown and misnamed hybrid sub-styles, a LAMMPS-only fix, undefined and
 //! late variables) against findings.expected (`DMP_BLESS=1` rewrites it); the old USER-SPH
-//! names that `dmp run` accepts are no finding; the decks the suites run on lmp give none.
+//! names that `dmp run` accepts are no finding; the decks the suites run on lmp give none;
+//! `dmp run` and `dmp check` report a style dmp lacks in the same words
+//! (tests/decks/check/unsupported/*.in against unsupported.expected).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -43,9 +45,9 @@ fn findings_golden() {
     }
     for want in [
         "Illegal pair_coeff sph/taitwater/morris command: missing argument(s)",
-        "unsupported pair_style 'sph/heatconduktion'; did you mean 'sph/heatconduction'?",
+        "Unrecognized pair style 'sph/heatconduktion'; did you mean 'sph/heatconduction'?",
         "pair_coeff names 'lj/cut', which is no sub-style",
-        "nvt is a LAMMPS style dmp does not implement",
+        "fix style 'nvt' exists in LAMMPS but is not supported by dmp; `dmp run --engine lammps` runs the deck on LAMMPS",
         "variable 'rhosum' is not defined",
         "variable 'late' is used before it is defined",
         "variable 'dxx' is not defined; did you mean 'dx'?",
@@ -139,4 +141,50 @@ fn argc_table_names_registered_styles() {
             "{key}: no {kind} {style} registered"
         );
     }
+}
+
+/// A style dmp does not have gets the same message from `dmp run` as from `dmp check` (one
+/// function makes both): a LAMMPS style is said to be one, with no "did you mean" (`fix nvt`
+/// is no typo of `nve`); a typo gets the nearest name. Golden: unsupported.expected holds the
+/// run's report of every deck in tests/decks/check/unsupported (`DMP_BLESS=1` rewrites it).
+#[test]
+fn run_and_check_report_unsupported_styles_alike() {
+    let dir = root().join("tests/decks/check/unsupported");
+    let mut decks: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".in"))
+        .collect();
+    decks.sort();
+    assert!(decks.len() >= 8, "{decks:?}");
+    let mut all = String::new();
+    for d in &decks {
+        let o = Command::new(env!("CARGO_BIN_EXE_dmp"))
+            .current_dir(&dir)
+            .args(["-in", d, "-log", "none", "-screen", "none"])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{d}");
+        let run =
+            String::from_utf8_lossy(&o.stderr).into_owned() + &String::from_utf8_lossy(&o.stdout);
+        let (rc, chk) = check(&dir, &[d]);
+        assert_eq!(rc, 1, "{d}: {chk}");
+        // the error, its place and the caret line: word for word the same
+        let block = |t: &str| -> String {
+            let s = &t[t
+                .find("ERROR: ")
+                .unwrap_or_else(|| panic!("{d}: no ERROR in {t}"))..];
+            s.lines().take(4).collect::<Vec<_>>().join("\n")
+        };
+        assert_eq!(block(&run), block(&chk), "{d}: dmp run vs dmp check");
+        all.push_str(&format!("== {d}\n{}\n", block(&run)));
+    }
+    assert!(!all.contains("did you mean 'nve'"), "{all}");
+    let golden = dir.with_extension("expected");
+    if std::env::var_os("DMP_BLESS").is_some() {
+        std::fs::write(&golden, &all).unwrap();
+    }
+    let want = std::fs::read_to_string(&golden).expect("unsupported.expected (DMP_BLESS=1)");
+    assert_eq!(all, want);
 }

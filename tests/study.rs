@@ -125,10 +125,11 @@ fn analyze_reads_lammps_outputs() {
         let rows: Vec<&str> = csv.lines().collect();
         assert_eq!(
             rows[0],
-            "t_s,tau,released_fraction,released_mass_kg,undissolved"
+            "t_s,tau,released_fraction,released_mass_kg,undissolved,stage"
         );
         assert!(rows.len() >= 3, "{src}: {csv}");
-        assert!(rows[1].ends_with(",582"), "{src}: {}", rows[1]);
+        // undissolved 582, stage 1
+        assert!(rows[1].ends_with(",582,1"), "{src}: {}", rows[1]);
         assert!(out.join("release.png").exists() && out.join("release.svg").exists());
     }
     let o = dmp()
@@ -247,7 +248,7 @@ fn study_main_job_quick() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
-        Some("t_s,tau,released_fraction,released_mass_kg,undissolved")
+        Some("t_s,tau,released_fraction,released_mass_kg,undissolved,stage")
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|w| w.parse::<f64>().expect(l)).collect())
@@ -259,7 +260,7 @@ fn study_main_job_quick() {
     }
     for r in &rows {
         assert!(
-            r.len() == 5 && (0.0..=1.0).contains(&r[2]) && r[3] >= 0.0,
+            r.len() == 6 && (0.0..=1.0).contains(&r[2]) && r[3] >= 0.0,
             "{csv}"
         );
         assert!(r[4] <= 582.0 && r[4] >= 0.0, "{csv}");

@@ -5,7 +5,7 @@
 //! experimental (Pe, φ) point (smallest |ln(φ_fit/φ_exp)| at D = N d²/Pe). The paper's point is
 //! the default: Pe = 9.15e5, φ = 8.29e-9 kg/s (Stamatopoulos et al. 2015, 50 rpm, d = 0.03 m).
 
-use super::plot::{write_plots, Panel, Series};
+use super::plot::{write_plots, Legend, Panel, Series};
 use super::release::{Release, RELEASED, TIME};
 use super::{num, read_table, write_csv, Opts};
 use std::path::Path;
@@ -282,7 +282,7 @@ fn write_fit(
             })
             .collect();
         by_d.push(Series::line(
-            &format!("fit eps = {:.2e}", x.eps_common),
+            &format!("fit ε = {:.2e}", x.eps_common),
             line.clone(),
         ));
         by_pe.push(Series::points(
@@ -291,27 +291,35 @@ fn write_fit(
         ));
     }
     by_pe.push(Series::points("experiment", vec![exp]));
+    let subtitle = format!(
+        "{} runs; N = {rpm} rpm, d = {d} m; experiment: Pe = {:.3e}, φ = {:.3e} kg/s",
+        pts.len(),
+        exp.0,
+        exp.1
+    );
     write_plots(
         &out.join("fit"),
+        &subtitle,
         &[
             Panel {
-                title: format!(
-                    "Mass flow phi* = eps D^alpha, alpha = {:.3}",
-                    f.alpha_common
-                ),
-                xlabel: "D (m^2/s)".into(),
-                ylabel: "phi* (kg/s)".into(),
+                title: format!("Mass flow φ* = ε D^α, α = {:.3}", f.alpha_common),
+                xlabel: "D (m²/s)".into(),
+                ylabel: "φ* (kg/s)".into(),
                 logx: true,
                 logy: true,
                 series: by_d,
+                legend: Legend::LowerRight,
+                ..Default::default()
             },
             Panel {
-                title: "Mass flow against Pe = N d^2/D".into(),
+                title: "Mass flow against Pe = N d²/D".into(),
                 xlabel: "Pe (-)".into(),
-                ylabel: "phi* (kg/s)".into(),
+                ylabel: "φ* (kg/s)".into(),
                 logx: true,
                 logy: true,
                 series: by_pe,
+                legend: Legend::LowerLeft,
+                ..Default::default()
             },
         ],
     )

@@ -13,7 +13,7 @@
 //! make the pattern: the radial jet off the blade tip, and the axial flow along the wall and
 //! near the axis above and below the blade (the upper and lower circulation loops).
 
-use super::plot::PixFont;
+use super::plot::{register_fonts, FONT};
 use super::{write_csv, Opts};
 use crate::compare::dumpread::Snapshot;
 use plotters::coord::Shift;
@@ -145,7 +145,7 @@ fn draw<DB: DrawingBackend>(
     root.fill(&WHITE).map_err(e)?;
     let ztop = g.fill.max(bins.iter().map(|b| b.z).fold(0.0, f64::max)) + bin;
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
+        .caption(title, (FONT, 18))
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(70)
@@ -155,6 +155,8 @@ fn draw<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc("r (mm), both halves of the plane y = 0")
         .y_desc("z (mm)")
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 15))
         .draw()
         .map_err(e)?;
     // arrows: the 90th percentile of |(u_r, u_z)| over the bins spans 1.2 bins (a few fast
@@ -246,12 +248,13 @@ pub fn write_plot(
     bin: f64,
     title: &str,
 ) -> Result<(), String> {
+    register_fonts();
     let (w, h) = (560u32, 900u32);
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     {
         let bm = BitMapBackend::new(&png, (w, h));
-        draw(PixFont(bm).into_drawing_area(), bins, g, bin, title)
+        draw(bm.into_drawing_area(), bins, g, bin, title)
             .map_err(|e| format!("{}: {e}", png.display()))?;
     }
     {

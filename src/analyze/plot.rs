@@ -1,212 +1,28 @@
-//! Line and scatter plots as PNG and SVG (plotters). The bitmap backend is wrapped in
-//! [`PixFont`], which draws text with a built-in 5×7 pixel font (capitals, digits and the
-//! usual punctuation; lower case is drawn as capitals), so no font files or font crates are
-//! needed. SVG text is written as `<text>` elements and keeps its case.
+//! Line and scatter plots as PNG and SVG (plotters), for figures a paper can use: text in
+//! DejaVu Sans (embedded through the `dejavu` crate and plotters' `ab_glyph` feature, so no
+//! system fonts are needed; Bitstream Vera / DejaVu licence, free to embed and redistribute),
+//! a figure subtitle (the run's parameters), axis labels with units as given (normal case),
+//! legends, an optional second y axis on the right, and vertical marks (the release stages).
+//! SVG text is written as `<text>` elements (font family `sans-serif`) and stays searchable.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters_backend::{
-    text_anchor::{HPos, VPos},
-    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
-};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
-/// 5×7 glyphs, rows top to bottom, bit 4 = leftmost column.
-fn glyph(c: char) -> [u8; 7] {
-    match c.to_ascii_uppercase() {
-        '0' => [0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E],
-        '1' => [0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E],
-        '2' => [0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F],
-        '3' => [0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E],
-        '4' => [0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02],
-        '5' => [0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E],
-        '6' => [0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E],
-        '7' => [0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08],
-        '8' => [0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E],
-        '9' => [0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C],
-        'A' => [0x0E, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11],
-        'B' => [0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E],
-        'C' => [0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E],
-        'D' => [0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C],
-        'E' => [0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F],
-        'F' => [0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10],
-        'G' => [0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F],
-        'H' => [0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11],
-        'I' => [0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E],
-        'J' => [0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C],
-        'K' => [0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11],
-        'L' => [0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F],
-        'M' => [0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11],
-        'N' => [0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11],
-        'O' => [0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E],
-        'P' => [0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10],
-        'Q' => [0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D],
-        'R' => [0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11],
-        'S' => [0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E],
-        'T' => [0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04],
-        'U' => [0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E],
-        'V' => [0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04],
-        'W' => [0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A],
-        'X' => [0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11],
-        'Y' => [0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04],
-        'Z' => [0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F],
-        ' ' => [0; 7],
-        '.' => [0, 0, 0, 0, 0, 0x0C, 0x0C],
-        ',' => [0, 0, 0, 0, 0x0C, 0x04, 0x08],
-        '-' => [0, 0, 0, 0x1F, 0, 0, 0],
-        '+' => [0, 0x04, 0x04, 0x1F, 0x04, 0x04, 0],
-        '(' => [0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02],
-        ')' => [0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08],
-        '[' => [0x0E, 0x08, 0x08, 0x08, 0x08, 0x08, 0x0E],
-        ']' => [0x0E, 0x02, 0x02, 0x02, 0x02, 0x02, 0x0E],
-        '/' => [0, 0x01, 0x02, 0x04, 0x08, 0x10, 0],
-        '%' => [0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03],
-        '=' => [0, 0, 0x1F, 0, 0x1F, 0, 0],
-        ':' => [0, 0x0C, 0x0C, 0, 0x0C, 0x0C, 0],
-        '*' => [0, 0x04, 0x15, 0x0E, 0x15, 0x04, 0],
-        '^' => [0x04, 0x0A, 0x11, 0, 0, 0, 0],
-        '_' => [0, 0, 0, 0, 0, 0, 0x1F],
-        '<' => [0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02],
-        '>' => [0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08],
-        '\'' => [0x04, 0x04, 0x08, 0, 0, 0, 0],
-        _ => [0x1F, 0x11, 0x11, 0x11, 0x11, 0x11, 0x1F],
-    }
-}
+/// The font family name every text of the plots uses (registered once from DejaVu Sans).
+pub const FONT: &str = "sans-serif";
 
-fn pix_scale(size: f64) -> i32 {
-    ((size / 11.0).round() as i32).max(1)
-}
-
-/// A bitmap backend with a built-in pixel font.
-pub struct PixFont<B: DrawingBackend>(pub B);
-
-impl<B: DrawingBackend> DrawingBackend for PixFont<B> {
-    type ErrorType = B::ErrorType;
-    fn get_size(&self) -> (u32, u32) {
-        self.0.get_size()
-    }
-    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.ensure_prepared()
-    }
-    fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.present()
-    }
-    fn draw_pixel(
-        &mut self,
-        p: BackendCoord,
-        c: BackendColor,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.draw_pixel(p, c)
-    }
-    fn draw_line<S: BackendStyle>(
-        &mut self,
-        a: BackendCoord,
-        b: BackendCoord,
-        s: &S,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.draw_line(a, b, s)
-    }
-    fn draw_rect<S: BackendStyle>(
-        &mut self,
-        a: BackendCoord,
-        b: BackendCoord,
-        s: &S,
-        fill: bool,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.draw_rect(a, b, s, fill)
-    }
-    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        path: I,
-        s: &S,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.draw_path(path, s)
-    }
-    fn draw_circle<S: BackendStyle>(
-        &mut self,
-        c: BackendCoord,
-        r: u32,
-        s: &S,
-        fill: bool,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.draw_circle(c, r, s, fill)
-    }
-    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        v: I,
-        s: &S,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.fill_polygon(v, s)
-    }
-    fn blit_bitmap(
-        &mut self,
-        pos: BackendCoord,
-        wh: (u32, u32),
-        src: &[u8],
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.0.blit_bitmap(pos, wh, src)
-    }
-    fn estimate_text_size<T: BackendTextStyle>(
-        &self,
-        text: &str,
-        style: &T,
-    ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
-        let s = pix_scale(style.size());
-        let n = text.chars().count() as i32;
-        let (w, h) = ((6 * n * s).max(0) as u32, (8 * s) as u32);
-        Ok(match style.transform() {
-            FontTransform::Rotate90 | FontTransform::Rotate270 => (h, w),
-            _ => (w, h),
-        })
-    }
-    fn draw_text<T: BackendTextStyle>(
-        &mut self,
-        text: &str,
-        style: &T,
-        pos: BackendCoord,
-    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        let color = style.color();
-        if color.alpha == 0.0 {
-            return Ok(());
-        }
-        let s = pix_scale(style.size());
-        let n = text.chars().count() as i32;
-        let (w, h) = (6 * n * s, 8 * s);
-        let dx = match style.anchor().h_pos {
-            HPos::Left => 0,
-            HPos::Right => -w,
-            HPos::Center => -w / 2,
-        };
-        let dy = match style.anchor().v_pos {
-            VPos::Top => 0,
-            VPos::Center => -h / 2,
-            VPos::Bottom => -h,
-        };
-        let trans = style.transform();
-        let (cw, ch) = self.get_size();
-        for (k, c) in text.chars().enumerate() {
-            let g = glyph(c);
-            for (row, bits) in g.iter().enumerate() {
-                for col in 0..5 {
-                    if bits & (0x10 >> col) == 0 {
-                        continue;
-                    }
-                    for sy in 0..s {
-                        for sx in 0..s {
-                            let lx = dx + (k as i32 * 6 + col) * s + sx;
-                            let ly = dy + row as i32 * s + sy;
-                            let (tx, ty) = trans.transform(lx, ly);
-                            let (x, y) = (pos.0 + tx, pos.1 + ty);
-                            if x >= 0 && y >= 0 && x < cw as i32 && y < ch as i32 {
-                                self.0.draw_pixel((x, y), color)?;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
+/// Registers DejaVu Sans (regular and bold) as [`FONT`] with plotters, once per process
+/// (before anything draws text: plotters has no other font).
+pub fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // the embedded fonts are valid TrueType files: a failure would show as missing text
+        // (plotters then reports the font as unavailable when drawing), never as a panic
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold());
+    });
 }
 
 /// One curve or point set.
@@ -235,7 +51,18 @@ impl Series {
     }
 }
 
-/// One panel: axes labels with units, log axes, curves.
+/// Where a panel's legend goes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Legend {
+    #[default]
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+}
+
+/// One panel: a title, axis labels with units, log axes, curves, an optional second y axis
+/// (linear panels only) and vertical marks with a label each.
 #[derive(Debug, Clone, Default)]
 pub struct Panel {
     pub title: String,
@@ -244,6 +71,14 @@ pub struct Panel {
     pub logx: bool,
     pub logy: bool,
     pub series: Vec<Series>,
+    /// The right axis's label (with units) and its curves; drawn when `series2` has points.
+    pub y2label: String,
+    pub series2: Vec<Series>,
+    /// Vertical lines at x with their label (e.g. "stage 2").
+    pub marks: Vec<(f64, String)>,
+    pub legend: Legend,
+    /// The x axis's range; from the data when None.
+    pub xrange: Option<(f64, f64)>,
 }
 
 fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
@@ -281,46 +116,86 @@ const COLORS: [RGBColor; 6] = [
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
 ];
+/// The right axis's curves: greys, so they read as the secondary quantity.
+const COLORS2: [RGBColor; 2] = [RGBColor(90, 90, 90), RGBColor(160, 160, 160)];
+const MARK: RGBColor = RGBColor(120, 120, 120);
+
+/// Finite points inside the axes (positive where the axis is logarithmic).
+fn visible(s: &Series, logx: bool, logy: bool) -> Vec<(f64, f64)> {
+    s.points
+        .iter()
+        .copied()
+        .filter(|q| {
+            q.0.is_finite() && q.1.is_finite() && (!logx || q.0 > 0.0) && (!logy || q.1 > 0.0)
+        })
+        .collect()
+}
 
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), String> {
-    let xs = p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0));
+    let xs = (p.series.iter().chain(&p.series2)).flat_map(|s| s.points.iter().map(|q| q.0));
     let ys = p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1));
-    let (x0, x1) = range(xs, p.logx);
+    let (x0, x1) = p.xrange.unwrap_or_else(|| range(xs, p.logx));
     let (y0, y1) = range(ys, p.logy);
+    let dual = !p.logx && !p.logy && p.series2.iter().any(|s| !s.points.is_empty());
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let mut b = ChartBuilder::on(area);
-    b.caption(&p.title, ("sans-serif", 20))
+    b.caption(&p.title, (FONT, 19, FontStyle::Bold))
         .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(80);
-    macro_rules! body {
-        ($chart:expr) => {{
-            let mut chart = $chart;
+        .margin_right(if dual { 4 } else { 24 })
+        .x_label_area_size(50)
+        .y_label_area_size(78)
+        .right_y_label_area_size(if dual { 78 } else { 0 });
+    let pos = match p.legend {
+        Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+        Legend::UpperRight => SeriesLabelPosition::UpperRight,
+        Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+        Legend::LowerRight => SeriesLabelPosition::LowerRight,
+    };
+    let named = p
+        .series
+        .iter()
+        .chain(&p.series2)
+        .any(|s| !s.name.is_empty());
+    macro_rules! primary {
+        ($chart:expr, $ytop:expr, $ybot:expr) => {{
+            let chart = $chart;
             chart
                 .configure_mesh()
                 .x_desc(p.xlabel.as_str())
                 .y_desc(p.ylabel.as_str())
-                .x_labels(6)
-                .y_labels(6)
-                .label_style(("sans-serif", 12))
-                .axis_desc_style(("sans-serif", 14))
+                .x_labels(7)
+                .y_labels(7)
+                .light_line_style(RGBColor(235, 235, 235))
+                .bold_line_style(RGBColor(215, 215, 215))
+                .label_style((FONT, 14))
+                .axis_desc_style((FONT, 16))
                 .x_label_formatter(&|v| fmt_tick(*v))
                 .y_label_formatter(&|v| fmt_tick(*v))
                 .draw()
                 .map_err(e)?;
+            for (x, label) in &p.marks {
+                if !x.is_finite() {
+                    continue;
+                }
+                let style = ShapeStyle::from(&MARK).stroke_width(1);
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        vec![(*x, $ybot), (*x, $ytop)],
+                        6,
+                        4,
+                        style,
+                    ))
+                    .map_err(e)?;
+                chart
+                    .draw_series(std::iter::once(
+                        EmptyElement::at((*x, $ytop))
+                            + Text::new(label.clone(), (3, 2), (FONT, 13).into_font().color(&MARK)),
+                    ))
+                    .map_err(e)?;
+            }
             for (k, s) in p.series.iter().enumerate() {
                 let c = COLORS[k % COLORS.len()];
-                let pts: Vec<(f64, f64)> = s
-                    .points
-                    .iter()
-                    .copied()
-                    .filter(|q| {
-                        q.0.is_finite()
-                            && q.1.is_finite()
-                            && (!p.logx || q.0 > 0.0)
-                            && (!p.logy || q.1 > 0.0)
-                    })
-                    .collect();
+                let pts = visible(s, p.logx, p.logy);
                 if s.markers {
                     chart
                         .draw_series(pts.iter().map(|q| Circle::new(*q, 4, c.filled())))
@@ -337,29 +212,80 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
                         });
                 }
             }
-            if p.series.len() > 1 || p.series.iter().any(|s| !s.name.is_empty()) {
-                chart
+        }};
+    }
+    macro_rules! legend {
+        ($chart:expr) => {
+            if named {
+                $chart
                     .configure_series_labels()
-                    .label_font(("sans-serif", 12))
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .position(SeriesLabelPosition::UpperLeft)
+                    .label_font((FONT, 14))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(160, 160, 160))
+                    .position(pos)
                     .draw()
                     .map_err(e)?;
             }
-        }};
+        };
     }
     match (p.logx, p.logy) {
-        (false, false) => body!(b.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?),
-        (true, false) => body!(b
-            .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
-            .map_err(e)?),
-        (false, true) => body!(b
-            .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
-            .map_err(e)?),
-        (true, true) => body!(b
-            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-            .map_err(e)?),
+        (false, false) if dual => {
+            let ys2 = p.series2.iter().flat_map(|s| s.points.iter().map(|q| q.1));
+            let (v0, v1) = range(ys2, false);
+            let mut chart = b
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(e)?
+                .set_secondary_coord(x0..x1, v0..v1);
+            primary!(&mut *chart, y1, y0);
+            chart
+                .configure_secondary_axes()
+                .y_desc(p.y2label.as_str())
+                .y_labels(7)
+                .label_style((FONT, 14))
+                .axis_desc_style((FONT, 16))
+                .y_label_formatter(&|v| fmt_tick(*v))
+                .draw()
+                .map_err(e)?;
+            for (k, s) in p.series2.iter().enumerate() {
+                let c = COLORS2[k % COLORS2.len()];
+                let pts = visible(s, false, false);
+                let style = ShapeStyle::from(&c).stroke_width(2);
+                chart
+                    .draw_secondary_series(DashedLineSeries::new(pts, 8, 5, style))
+                    .map_err(e)?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], Color::stroke_width(&c, 2))
+                    });
+            }
+            legend!(chart);
+        }
+        (false, false) => {
+            let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?;
+            primary!(&mut chart, y1, y0);
+            legend!(chart);
+        }
+        (true, false) => {
+            let mut chart = b
+                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .map_err(e)?;
+            primary!(&mut chart, y1, y0);
+            legend!(chart);
+        }
+        (false, true) => {
+            let mut chart = b
+                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+                .map_err(e)?;
+            primary!(&mut chart, y1, y0);
+            legend!(chart);
+        }
+        (true, true) => {
+            let mut chart = b
+                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+                .map_err(e)?;
+            primary!(&mut chart, y1, y0);
+            legend!(chart);
+        }
     }
     Ok(())
 }
@@ -369,8 +295,8 @@ pub fn fmt_tick(v: f64) -> String {
     let a = v.abs();
     if v == 0.0 {
         "0".into()
-    } else if (1e-2..1e4).contains(&a) {
-        let s = format!("{v:.3}");
+    } else if (1e-3..1e4).contains(&a) {
+        let s = format!("{v:.4}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
         s.to_string()
     } else {
@@ -378,33 +304,85 @@ pub fn fmt_tick(v: f64) -> String {
     }
 }
 
+/// Height of the figure's subtitle strip (px), when there is a subtitle.
+const SUBTITLE_H: u32 = 30;
+
 fn draw_all<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
+    subtitle: &str,
     panels: &[Panel],
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let areas = root.split_evenly((panels.len().max(1), 1));
+    let body = if subtitle.is_empty() {
+        root.clone()
+    } else {
+        let (top, body) = root.split_vertically(SUBTITLE_H);
+        let (w, _) = top.dim_in_pixel();
+        let style = (FONT, 15)
+            .into_font()
+            .color(&RGBColor(60, 60, 60))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        top.draw(&Text::new(
+            subtitle.to_string(),
+            ((w / 2) as i32, (SUBTITLE_H / 2) as i32 + 2),
+            style,
+        ))
+        .map_err(|e| e.to_string())?;
+        body
+    };
+    let areas = body.split_evenly((panels.len().max(1), 1));
     for (a, p) in areas.iter().zip(panels) {
         draw_panel(a, p)?;
     }
     root.present().map_err(|e| e.to_string())
 }
 
-/// Write `<stem>.png` and `<stem>.svg` with the panels stacked vertically.
-pub fn write_plots(stem: &Path, panels: &[Panel]) -> Result<(), String> {
-    let (w, h) = (800u32, 420 * panels.len().max(1) as u32);
+/// Write `<stem>.png` and `<stem>.svg`: the subtitle (the run's parameters; none when empty)
+/// over the panels stacked vertically.
+pub fn write_plots(stem: &Path, subtitle: &str, panels: &[Panel]) -> Result<(), String> {
+    register_fonts();
+    let extra = if subtitle.is_empty() { 0 } else { SUBTITLE_H };
+    let (w, h) = (900u32, 430 * panels.len().max(1) as u32 + extra);
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     {
         let bm = BitMapBackend::new(&png, (w, h));
-        draw_all(PixFont(bm).into_drawing_area(), panels)
+        draw_all(bm.into_drawing_area(), subtitle, panels)
             .map_err(|e| format!("{}: {e}", png.display()))?;
     }
     {
         let sv = SVGBackend::new(&svg, (w, h));
-        draw_all(sv.into_drawing_area(), panels).map_err(|e| format!("{}: {e}", svg.display()))?;
+        draw_all(sv.into_drawing_area(), subtitle, panels)
+            .map_err(|e| format!("{}: {e}", svg.display()))?;
     }
     Ok(())
+}
+
+/// The text of every `<text>` element of an SVG, trimmed (entities `&lt;`, `&gt;`, `&amp;`,
+/// `&quot;`, `&apos;` decoded): what a test of a plot's labels reads.
+pub fn svg_texts(svg: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = svg;
+    while let Some(k) = rest.find("<text") {
+        rest = &rest[k..];
+        let Some(open) = rest.find('>') else { break };
+        let Some(close) = rest.find("</text>") else {
+            break;
+        };
+        if open < close {
+            out.push(
+                rest[open + 1..close]
+                    .trim()
+                    .replace("&lt;", "<")
+                    .replace("&gt;", ">")
+                    .replace("&quot;", "\"")
+                    .replace("&apos;", "'")
+                    .replace("&amp;", "&"),
+            );
+        }
+        rest = &rest[close + 7..];
+    }
+    out
 }
 
 #[cfg(test)]
@@ -421,27 +399,45 @@ mod tests {
                 xlabel: "t (s)".into(),
                 ylabel: "released (%)".into(),
                 series: vec![Series::line("sim", pts.clone())],
+                y2label: "particles (-)".into(),
+                series2: vec![Series::line("count", pts.clone())],
+                marks: vec![(10.0, "stage 2".into())],
                 ..Default::default()
             },
             Panel {
                 title: "log".into(),
-                xlabel: "D (m^2/s)".into(),
-                ylabel: "phi (kg/s)".into(),
+                xlabel: "D (m²/s)".into(),
+                ylabel: "φ* (kg/s)".into(),
                 logx: true,
                 logy: true,
                 series: vec![Series::points("pts", pts)],
+                ..Default::default()
             },
         ];
-        write_plots(&stem, &panels).unwrap();
+        write_plots(&stem, "scale 4, D = 1e-4 m²/s", &panels).unwrap();
         let png = std::fs::read(stem.with_extension("png")).unwrap();
         assert_eq!(&png[1..4], b"PNG");
         let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
-        assert!(svg.contains("<svg") && svg.contains("released (%)"));
+        assert!(svg.starts_with("<svg") && svg.contains("font-family=\"sans-serif\""));
+        let texts = svg_texts(&svg);
+        for t in [
+            "released (%)",
+            "particles (-)",
+            "stage 2",
+            "φ* (kg/s)",
+            "scale 4, D = 1e-4 m²/s",
+            "sim",
+            "count",
+        ] {
+            assert!(texts.iter().any(|x| x == t), "{t} missing from {texts:?}");
+        }
     }
     #[test]
     fn ticks() {
         assert_eq!(fmt_tick(0.5), "0.5");
         assert_eq!(fmt_tick(2.0), "2");
         assert_eq!(fmt_tick(8e-6), "8.0e-6");
+        assert_eq!(fmt_tick(5e-3), "0.005");
+        assert_eq!(fmt_tick(2.5e4), "2.5e4");
     }
 }

@@ -17,7 +17,7 @@
 //! near-singular correction matrix are skipped; the series reports the mean, median and
 //! maximum over the wetted particles.
 
-use super::plot::{write_plots, Panel, Series};
+use super::plot::{write_plots, Legend, Panel, Series};
 use super::{write_csv, Opts};
 use crate::compare::dumpread::Snapshot;
 use nalgebra::{Matrix3, Vector3};
@@ -235,7 +235,17 @@ pub fn main(args: &[String]) -> Result<(), String> {
     };
     let (h, rows) = analyse(&snaps, &st, o.num("dt")?)?;
     let out = o.out_dir()?;
-    let csv = write_shear(&rows, o.num("t0")?, &out)?;
+    // the run's parameters from a command.txt beside the (first) dump
+    let dir = Path::new(&o.positional[0])
+        .parent()
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    let csv = write_shear(
+        &rows,
+        o.num("t0")?,
+        &out,
+        &super::runinfo::subtitle_in(&dir),
+    )?;
     let means: Vec<f64> = rows
         .iter()
         .map(|r| r.mean)
@@ -250,10 +260,12 @@ pub fn main(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// shear.csv and shear.png/svg in `out`; `subtitle` names the run's parameters.
 pub fn write_shear(
     rows: &[ShearRow],
     t0: Option<f64>,
     out: &Path,
+    subtitle: &str,
 ) -> Result<std::path::PathBuf, String> {
     let t0v = t0.unwrap_or(f64::NAN);
     let table: Vec<Vec<f64>> = rows
@@ -286,15 +298,29 @@ pub fn write_shear(
         ],
         &table,
     )?;
-    let mean: Vec<(f64, f64)> = rows.iter().map(|r| (r.t, r.mean)).collect();
-    let med: Vec<(f64, f64)> = rows.iter().map(|r| (r.t, r.median)).collect();
+    let of =
+        |f: fn(&ShearRow) -> f64| -> Vec<(f64, f64)> { rows.iter().map(|r| (r.t, f(r))).collect() };
+    let n_tab = rows.iter().map(|r| r.n_tablet).max().unwrap_or(0);
     write_plots(
         &out.join("shear"),
+        subtitle,
         &[Panel {
-            title: "Shear rate acting on the tablet particles".into(),
+            title: format!(
+                "Shear rate on the wetted tablet particles (of {n_tab}: those with fluid neighbours)"
+            ),
             xlabel: "t (s)".into(),
             ylabel: "shear rate (1/s)".into(),
-            series: vec![Series::line("mean", mean), Series::line("median", med)],
+            series: vec![
+                Series::line("mean", of(|r| r.mean)),
+                Series::line("median", of(|r| r.median)),
+                Series::line("max", of(|r| r.max)),
+            ],
+            y2label: "wetted tablet particles (-)".into(),
+            series2: vec![Series::line(
+                "wetted tablet particles (right)",
+                of(|r| r.n_wetted as f64),
+            )],
+            legend: Legend::UpperLeft,
             ..Default::default()
         }],
     )?;

@@ -277,7 +277,9 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
     let table = read_table(&out.join("release.txt"), &[TIME, RELEASED])?;
     let rel = Release::from_table(&table)?;
     let t0 = rel.t0(None);
-    write_release(&rel, t0, 566e-6, out)?;
+    // the figures' subtitle: the run's parameters, from the command line written above
+    let subtitle = super::runinfo::subtitle_in(out);
+    write_release(&rel, t0, 566e-6, out, &subtitle)?;
     let snaps =
         crate::compare::dumpread::read_dump(out.join("shear.dump")).map_err(|e| e.to_string())?;
     let st = shear::Settings {
@@ -287,7 +289,7 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
         min_neigh: 6,
     };
     let (_, rows) = shear::analyse(&snaps, &st, Some(setup.dt()))?;
-    shear::write_shear(&rows, Some(t0.value()), out)?;
+    shear::write_shear(&rows, Some(t0.value()), out, &subtitle)?;
     let means: Vec<f64> = rows
         .iter()
         .map(|r| r.mean)

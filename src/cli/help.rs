@@ -248,7 +248,8 @@ pub struct UpgradeHelp {
 FILE: a fix ave/time file, a log (log.lammps of lmp or dmp) or a CSV with a header line.
 Every analysis writes CSV and PNG + SVG plots into --out (default: the current folder).")]
 pub enum AnalyzeHelp {
-    /// Released fraction, released mass and undissolved particles against t and tau = t/t0
+    /// Released fraction, released mass and undissolved particles against t and tau = t/t0,
+    /// and the paper's four release stages
     Release(ReleaseHelp),
     /// Shear rate on the tablet particles from the SPH velocity gradient of the fluid around
     Shear(ShearHelp),
@@ -263,6 +264,10 @@ pub enum AnalyzeHelp {
 #[command(after_help = "\
 Columns are found by name: time (v_time, Time, time, t, t_s), released fraction
 (v_released, released, released_fraction), undissolved count (c_ntab, ntab, undissolved).
+The paper's four release stages (linear; slower linear; detachment burst; fragments) are
+found from changes of the release rate by 25 % (src/analyze/release.rs): their start times
+are printed, marked on the plot and written as release.csv's stage column. The plot's
+subtitle names the run's parameters from a command.txt beside FILE (dmp study writes one).
 
 Example:
   dmp analyze release study-miniusp2-20260101-120000/release.txt --out plots")]

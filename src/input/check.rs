@@ -1,8 +1,9 @@
 //! `dmp check`: a static pass over a deck and the files it includes, running nothing. Each
 //! finding names file, line and the offending word:
 //!
-//! - an unknown command, or a style dmp does not have (a LAMMPS style it lacks is said to be
-//!   one, with no misleading "did you mean": `fix nvt` is no typo of `nve`);
+//! - an unknown command, or a style dmp does not have, in the words `dmp run` uses
+//!   ([`super::unsupported`]: a LAMMPS style it lacks is said to be one, with no misleading
+//!   "did you mean": `fix nvt` is no typo of `nve`);
 //! - a wrong number of arguments for the commands and styles of [`ARGC`];
 //! - an unknown sub-style of `pair_style hybrid`/`hybrid/overlay` or `bond_style hybrid`, and
 //!   a `pair_coeff` naming a sub-style the hybrid does not have;
@@ -130,88 +131,6 @@ pub const ARGC: &[(&str, usize, Option<usize>)] = &[
     ("pair_coeff soft", 3, Some(4)),
     ("pair_coeff zero", 2, Some(3)),
     ("bond_coeff harmonic", 3, Some(3)),
-];
-
-/// LAMMPS styles dmp does not implement, that a near-miss suggestion would misname.
-const LAMMPS_ONLY: &[(&str, &[&str])] = &[
-    (
-        "fix",
-        &[
-            "nvt",
-            "npt",
-            "nph",
-            "langevin",
-            "temp/berendsen",
-            "temp/rescale",
-            "temp/csvr",
-            "rigid/small",
-            "shake",
-            "rattle",
-            "deform",
-            "wall/lj93",
-            "wall/reflect",
-            "wall/region",
-            "ave/chunk",
-            "ave/histo",
-            "ave/correlate",
-            "efield",
-            "heat",
-            "nve/limit",
-            "nve/sphere",
-            "recenter",
-            "smd",
-            "sph/sdpd",
-            "press/berendsen",
-        ],
-    ),
-    (
-        "compute",
-        &[
-            "msd",
-            "rdf",
-            "chunk/atom",
-            "stress/atom",
-            "cluster/atom",
-            "coord/atom",
-            "centro/atom",
-            "displace/atom",
-            "vacf",
-            "erotate/sphere",
-            "temp/partial",
-        ],
-    ),
-    (
-        "pair_style",
-        &[
-            "lj/cut",
-            "lj/cut/coul/long",
-            "lj/cut/coul/cut",
-            "eam",
-            "eam/alloy",
-            "tersoff",
-            "sw",
-            "dpd",
-            "dpd/tstat",
-            "morse",
-            "buck",
-            "table",
-            "granular",
-            "gran/hooke",
-            "sdpd/taitwater/isothermal",
-            "yukawa",
-            "coul/cut",
-        ],
-    ),
-    (
-        "bond_style",
-        &["fene", "morse", "class2", "table", "quartic", "gromos"],
-    ),
-    (
-        "dump",
-        &[
-            "xyz", "image", "movie", "local", "cfg", "netcdf", "h5md", "yaml",
-        ],
-    ),
 ];
 
 /// One line of the deck, with where it came from.
@@ -523,22 +442,8 @@ impl Checker {
         if of_kind.is_empty() || of_kind.contains(&style) {
             return true;
         }
-        let what = if kind == "region" || kind == "dump" {
-            format!("{kind} style")
-        } else {
-            kind.to_string()
-        };
-        let lammps = LAMMPS_ONLY
-            .iter()
-            .any(|(k, names)| *k == kind && names.contains(&style));
-        let mut e = CmdError::at(format!("unsupported {what} '{style}'"), style);
-        if lammps {
-            e = e.hint(format!(
-                "{style} is a LAMMPS style dmp does not implement; dmp run --engine lammps runs the deck on LAMMPS"
-            ));
-        } else if let Some(s) = crate::api::suggest(style, of_kind.iter().copied()) {
-            e = e.hint(format!("did you mean '{s}'?"));
-        }
+        // the same message as `dmp run` gives (one function for both)
+        let e = super::unsupported::unsupported_style(kind, style, of_kind.iter().copied());
         self.errs.push(l.err(e));
         false
     }

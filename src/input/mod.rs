@@ -10,6 +10,7 @@ pub mod expr;
 pub mod lexer;
 pub mod names;
 pub mod subst;
+pub mod unsupported;
 pub mod variables;
 
 pub use error::DeckError;

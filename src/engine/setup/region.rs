@@ -99,12 +99,6 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
         "block" | "cylinder" | "plane" => 6,
         "sphere" => 4,
         "cone" => 7,
-        "prism" => {
-            return Err(CmdError::at(
-                "region style prism (triclinic) is not supported by dmp",
-                style,
-            ))
-        }
         "union" | "intersect" => {
             let n = parse_usize(args.get(2).ok_or_else(|| nargs_err(style))?)?;
             if n < 1 {
@@ -115,12 +109,11 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
             n + 1
         }
         _ => {
-            let names: Vec<&str> = STYLES.iter().map(|(n, _)| *n).collect();
-            let e = CmdError::at(format!("Unrecognized region style {style}"), style);
-            return Err(match crate::api::suggest(style, names) {
-                Some(s) => e.hint(format!("did you mean '{s}'?")),
-                None => e,
-            });
+            return Err(crate::input::unsupported::unsupported_style(
+                "region",
+                style,
+                STYLES.iter().map(|(n, _)| *n),
+            ));
         }
     };
     if args.len() < 2 + nparams {

@@ -118,11 +118,11 @@ pub fn set_atom_style(sim: &mut Sim, args: &[String]) -> CmdResult {
             }
             other => {
                 let known = ["sph", "atomic", "bond", "molecular", "hybrid"];
-                let e = CmdError::at(format!("Unrecognized atom style '{other}'"), s.as_str());
-                return Err(match crate::api::suggest(other, known) {
-                    Some(k) => e.hint(format!("did you mean '{k}'?")),
-                    None => e.hint("dmp supports sph, atomic, bond, molecular and hybrid of these"),
-                });
+                let mut e =
+                    crate::input::unsupported::unsupported_style("atom_style", other, known);
+                // the word as written (an old alias points at its own place in the line)
+                e.word = Some(s.clone());
+                return Err(e);
             }
         }
         fl.substyles.push(canonical_atom_style(s).to_string());

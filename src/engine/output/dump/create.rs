@@ -29,11 +29,11 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
             ))
         }
         o => {
-            let e = CmdError::at(format!("Unrecognized dump style '{o}'"), o);
-            return Err(match crate::api::suggest(o, STYLES.iter().map(|s| s.0)) {
-                Some(s) => e.hint(format!("did you mean '{s}'?")),
-                None => e,
-            });
+            return Err(crate::input::unsupported::unsupported_style(
+                "dump",
+                o,
+                STYLES.iter().map(|s| s.0),
+            ));
         }
     };
     let (every, file, rest) = if with_every {

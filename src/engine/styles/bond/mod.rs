@@ -39,26 +39,6 @@ static REGISTRY: &[BondEntry] = &[
     },
 ];
 
-/// Bond styles LAMMPS has that dmp does not.
-const LAMMPS_ONLY: &[&str] = &[
-    "fene",
-    "fene/expand",
-    "morse",
-    "class2",
-    "quartic",
-    "table",
-    "harmonic/shift",
-    "harmonic/shift/cut",
-    "gromos",
-    "nonlinear",
-    "bpm/spring",
-    "bpm/rotational",
-    "mm3",
-    "oxdna/fene",
-    "special",
-    "gaussian",
-];
-
 pub fn registry() -> &'static [BondEntry] {
     REGISTRY
 }
@@ -67,20 +47,11 @@ pub fn create(name: &str) -> CmdResult<Box<dyn BondStyle>> {
     if let Some(e) = REGISTRY.iter().find(|e| e.name == name) {
         return Ok((e.create)());
     }
-    if LAMMPS_ONLY.contains(&name) {
-        return Err(CmdError::at(
-            format!("bond style '{name}' exists in LAMMPS but is not supported by dmp"),
-            name,
-        )
-        .hint("run this deck with `dmp run --engine lammps`"));
-    }
-    let e = CmdError::at(format!("Unrecognized bond style '{name}'"), name);
-    Err(
-        match crate::api::suggest(name, REGISTRY.iter().map(|e| e.name)) {
-            Some(s) => e.hint(format!("did you mean '{s}'?")),
-            None => e.hint("see `dmp styles` for the supported bond styles"),
-        },
-    )
+    Err(crate::input::unsupported::unsupported_style(
+        "bond_style",
+        name,
+        REGISTRY.iter().map(|e| e.name),
+    ))
 }
 
 fn cmd_bond_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {

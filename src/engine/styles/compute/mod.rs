@@ -477,13 +477,11 @@ fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResu
         sim.print(&super::legacy_warning(&format!("compute {style}"), &new));
     }
     let Some(entry) = REGISTRY.iter().find(|e| e.name == style.as_str()) else {
-        let e = CmdError::at(format!("Unrecognized compute style '{style}'"), style);
-        return Err(
-            match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
-                Some(s) => e.hint(format!("did you mean '{s}'?")),
-                None => e,
-            },
-        );
+        return Err(crate::input::unsupported::unsupported_style(
+            "compute",
+            style,
+            REGISTRY.iter().map(|e| e.name),
+        ));
     };
     sim.find_group(group)?;
     let c = (entry.create)(sim, id, group, &args[3..])?;

@@ -243,13 +243,11 @@ fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
     // LAMMPS has thermo_temp, thermo_press and thermo_pe from the start: a fix may name them
     crate::engine::styles::compute::ensure_thermo_computes(sim);
     let Some(entry) = REGISTRY.iter().find(|e| e.name == style) else {
-        let e = CmdError::at(format!("Unrecognized fix style '{}'", args[2]), &args[2]);
-        return Err(
-            match crate::api::suggest(style, REGISTRY.iter().map(|e| e.name)) {
-                Some(s) => e.hint(format!("did you mean '{s}'?")),
-                None => e.hint("see `dmp styles` for the supported fixes"),
-            },
-        );
+        return Err(crate::input::unsupported::unsupported_style(
+            "fix",
+            style,
+            REGISTRY.iter().map(|e| e.name),
+        ));
     };
     let fix = (entry.create)(sim, id, group, &args[3..])?;
     match sim.find_fix(id) {

@@ -20,7 +20,7 @@ pub mod sph_taitwater_morris;
 pub mod sym;
 pub mod zero;
 
-use crate::api::{CmdError, CmdResult};
+use crate::api::CmdResult;
 use api::PairStyle;
 
 pub struct PairEntry {
@@ -92,28 +92,6 @@ static REGISTRY: &[PairEntry] = &[
     },
 ];
 
-/// Pair styles that exist in LAMMPS but not in dmp (for a precise error).
-const LAMMPS_ONLY: &[&str] = &[
-    "lj/cut/coul/long",
-    "dpd",
-    "sdpd/taitwater/isothermal",
-    "table",
-    "yukawa",
-    "gauss",
-    "born",
-    "buck",
-    "eam",
-    "tersoff",
-    "sw",
-    "granular",
-    "gran/hooke",
-    "lj/smooth/linear",
-    "coul/cut",
-    "lj96/cut",
-    "mie/cut",
-    "lj/cut/soft",
-];
-
 pub fn registry() -> &'static [PairEntry] {
     REGISTRY
 }
@@ -122,22 +100,14 @@ pub fn create(name: &str) -> CmdResult<Box<dyn PairStyle>> {
     if let Some(e) = REGISTRY.iter().find(|e| e.name == name) {
         return Ok((e.create)());
     }
-    if LAMMPS_ONLY.contains(&name) {
-        return Err(CmdError::at(
-            format!("pair style '{name}' exists in LAMMPS but is not supported by dmp"),
-            name,
-        )
-        .hint("run this deck with `dmp run --engine lammps`"));
-    }
-    let e = CmdError::at(format!("Unrecognized pair style '{name}'"), name);
-    Err(
-        match crate::api::suggest(name, REGISTRY.iter().map(|e| e.name)) {
-            Some(s) => e.hint(format!("did you mean '{s}'?")),
-            None => e.hint("see `dmp styles` for the supported pair styles"),
-        },
-    )
+    Err(crate::input::unsupported::unsupported_style(
+        "pair_style",
+        name,
+        REGISTRY.iter().map(|e| e.name),
+    ))
 }
 
 pub fn is_style_name(name: &str) -> bool {
-    REGISTRY.iter().any(|e| e.name == name) || LAMMPS_ONLY.contains(&name)
+    REGISTRY.iter().any(|e| e.name == name)
+        || crate::input::unsupported::is_lammps_only("pair_style", name)
 }
