@@ -178,9 +178,11 @@ fn run_and_check_report_unsupported_styles_alike() {
             s.lines().take(4).collect::<Vec<_>>().join("\n")
         };
         assert_eq!(block(&run), block(&chk), "{d}: dmp run vs dmp check");
+        if d.as_str() == "fix_nvt.in" {
+            assert!(!block(&run).contains("did you mean"), "{}", block(&run));
+        }
         all.push_str(&format!("== {d}\n{}\n", block(&run)));
     }
-    assert!(!all.contains("did you mean 'nve'"), "{all}");
     let golden = dir.with_extension("expected");
     if std::env::var_os("DMP_BLESS").is_some() {
         std::fs::write(&golden, &all).unwrap();
