@@ -217,3 +217,28 @@ fn docs_name_only_paths_a_clone_has() {
     }
     assert!(n > 30, "only {n} paths checked");
 }
+
+/// The README's set-up says how dmp gets on PATH, what the tests cost, and that `compare` and
+/// `--engine lammps` need the reference LAMMPS installed first, where they are introduced.
+#[test]
+fn readme_states_setup_and_prerequisites() {
+    let r = std::fs::read_to_string(root().join("README.md")).unwrap();
+    for want in [
+        "cargo install --path .",
+        "target/release/dmp",
+        "3.3 GB",
+        "scripts/test",
+    ] {
+        assert!(r.contains(want), "README lacks {want:?}");
+    }
+    for intro in ["dmp compare ", "--engine lammps"] {
+        let first = r
+            .lines()
+            .find(|l| l.contains(intro))
+            .unwrap_or_else(|| panic!("README never shows {intro:?}"));
+        assert!(
+            first.contains("scripts/install-lammps"),
+            "README introduces {intro:?} without saying scripts/install-lammps: {first}"
+        );
+    }
+}

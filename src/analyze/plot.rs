@@ -186,10 +186,15 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
                         style,
                     ))
                     .map_err(e)?;
+                // the label at the foot of the line: a legend sits in a top corner
                 chart
                     .draw_series(std::iter::once(
-                        EmptyElement::at((*x, $ytop))
-                            + Text::new(label.clone(), (3, 2), (FONT, 13).into_font().color(&MARK)),
+                        EmptyElement::at((*x, $ybot))
+                            + Text::new(
+                                label.clone(),
+                                (3, -17),
+                                (FONT, 13).into_font().color(&MARK),
+                            ),
                     ))
                     .map_err(e)?;
             }

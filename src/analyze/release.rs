@@ -302,7 +302,7 @@ pub fn write_release(
     let (ta, tb) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |a, t| {
         (a.0.min(t), a.1.max(t))
     });
-    let xrange = (tb > ta).then(|| (ta - 0.03 * (tb - ta), tb + 0.03 * (tb - ta)));
+    let xrange = (tb > ta).then_some((ta - 0.03 * (tb - ta), tb + 0.03 * (tb - ta)));
     let mut release = Panel {
         title: format!("Drug release ({found}){t0_note}"),
         xlabel: "t (s)".into(),
