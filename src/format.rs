@@ -80,24 +80,11 @@ pub fn parse(fmt: &str) -> Result<Spec, String> {
         }
         i += 1;
     }
-    let mut width = 0usize;
-    while i < b.len() && b[i].is_ascii_digit() {
-        width = width
-            .saturating_mul(10)
-            .saturating_add(b[i] as usize - '0' as usize);
-        i += 1;
-    }
+    let width = digits(&b, &mut i);
     let mut prec = None;
     if i < b.len() && b[i] == '.' {
         i += 1;
-        let mut p = 0usize;
-        while i < b.len() && b[i].is_ascii_digit() {
-            p = p
-                .saturating_mul(10)
-                .saturating_add(b[i] as usize - '0' as usize);
-            i += 1;
-        }
-        prec = Some(p);
+        prec = Some(digits(&b, &mut i));
     }
     // C's printf fails on fields beyond INT_MAX (lmp then prints nothing); fields that large
     // are never meant, and one of a few megabytes per number is no format either: refuse both
@@ -159,6 +146,18 @@ pub fn parse(fmt: &str) -> Result<Spec, String> {
 }
 
 /// Format a float with a one-conversion C format. Integer conversions truncate like a C cast.
+/// The decimal number at b[*i..] (0 if none; saturating), *i moved past it.
+fn digits(b: &[char], i: &mut usize) -> usize {
+    let mut n = 0usize;
+    while *i < b.len() && b[*i].is_ascii_digit() {
+        n = n
+            .saturating_mul(10)
+            .saturating_add(b[*i] as usize - '0' as usize);
+        *i += 1;
+    }
+    n
+}
+
 pub fn sprintf(fmt: &str, v: f64) -> Result<String, String> {
     let s = parse(fmt)?;
     Ok(apply(&s, v))

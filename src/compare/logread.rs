@@ -231,6 +231,25 @@ impl<'a> Parser<'a> {
         ReadError::new(self.file, line0 + 1, msg)
     }
 
+    /// The numbers of one thermo row (line i), each named by its column in an error.
+    fn row(&self, i: usize, words: &[&str], columns: &[String]) -> Result<Vec<f64>, ReadError> {
+        let mut row = Vec::with_capacity(words.len());
+        for (k, w) in words.iter().enumerate() {
+            row.push(parse_num(w).ok_or_else(|| {
+                self.err(
+                    i,
+                    format!(
+                        "column {} ({}): expected a number, found '{}'",
+                        k + 1,
+                        columns[k],
+                        w
+                    ),
+                )
+            })?);
+        }
+        Ok(row)
+    }
+
     fn note_line(&mut self, i: usize) {
         let t = self.lines[i].trim();
         if t.starts_with("WARNING") {
@@ -347,21 +366,7 @@ impl<'a> Parser<'a> {
                             ),
                         ));
                     }
-                    let mut row = Vec::with_capacity(n);
-                    for (k, w) in words.iter().enumerate() {
-                        row.push(parse_num(w).ok_or_else(|| {
-                            self.err(
-                                i,
-                                format!(
-                                    "column {} ({}): expected a number, found '{}'",
-                                    k + 1,
-                                    columns[k],
-                                    w
-                                ),
-                            )
-                        })?);
-                    }
-                    rows.push(row);
+                    rows.push(self.row(i, &words, &columns)?);
                 }
                 _ => self.note_line(i),
             }
@@ -457,21 +462,7 @@ impl<'a> Parser<'a> {
                         ),
                     ));
                 }
-                let mut row = Vec::with_capacity(vals.len());
-                for (k, w) in vals.iter().enumerate() {
-                    row.push(parse_num(w).ok_or_else(|| {
-                        self.err(
-                            i,
-                            format!(
-                                "column {} ({}): expected a number, found '{}'",
-                                k + 1,
-                                columns[k],
-                                w
-                            ),
-                        )
-                    })?);
-                }
-                rows.push(row);
+                rows.push(self.row(i, &vals, &columns)?);
             } else {
                 self.note_line(i);
             }

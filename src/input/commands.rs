@@ -552,15 +552,7 @@ impl Interpreter {
                 if post || nleft <= chunk { "yes" } else { "no" }.to_string(),
             ];
             a.extend(passthru.iter().cloned());
-            let file = self.cur_file.clone();
-            let mut ctx = crate::input::boundary::CommandCtx {
-                vars: &mut self.vars,
-                out: &mut self.out,
-                file: &file,
-                line: self.cur_line,
-                skiprun: self.skiprun,
-            };
-            if !self.engine.command("run", &a, &mut ctx)? {
+            if !self.engine_command("run", &a)? {
                 return Err(Stop::Err(self.unknown_command("run")));
             }
             if self.skiprun {

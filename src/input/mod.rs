@@ -450,6 +450,15 @@ impl Interpreter {
         if self.input_command(name, &args, words)? {
             return Ok(());
         }
+        if self.engine_command(name, &args)? {
+            return Ok(());
+        }
+        Err(Stop::Err(self.unknown_command(name)))
+    }
+
+    /// Run `name args` on the engine, which sees (and may change) the variables, the output
+    /// and where in the deck it is; Ok(false) when the engine does not know the command.
+    fn engine_command(&mut self, name: &str, args: &[String]) -> crate::api::CmdResult<bool> {
         let file = self.cur_file.clone();
         let mut ctx = crate::input::boundary::CommandCtx {
             vars: &mut self.vars,
@@ -458,10 +467,7 @@ impl Interpreter {
             line: self.cur_line,
             skiprun: self.skiprun,
         };
-        if self.engine.command(name, &args, &mut ctx)? {
-            return Ok(());
-        }
-        Err(Stop::Err(self.unknown_command(name)))
+        self.engine.command(name, args, &mut ctx)
     }
 
     fn unknown_command(&self, name: &str) -> CmdError {

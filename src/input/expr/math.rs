@@ -225,6 +225,15 @@ impl Cx<'_> {
 }
 
 /// Timestep-driven functions (`stagger`, `logfreq*`, `stride*`) at timestep `t`.
+/// logfreq / logfreq2: the largest x·z^k <= t (saturating).
+fn decade(t: i64, x: i64, z: i64) -> i64 {
+    let mut lower = x;
+    while t >= z.saturating_mul(lower) {
+        lower = lower.saturating_mul(z);
+    }
+    lower
+}
+
 fn stepped(name: &str, v: &[i64], t: i64) -> CmdResult<f64> {
     let bad = || Err(invalid_math(name));
     match name {
@@ -245,10 +254,7 @@ fn stepped(name: &str, v: &[i64], t: i64) -> CmdResult<f64> {
             if t < x {
                 return Ok(x as f64);
             }
-            let mut lower = x;
-            while t >= z.saturating_mul(lower) {
-                lower = lower.saturating_mul(z);
-            }
+            let lower = decade(t, x, z);
             let multiple = t / lower;
             Ok(if multiple < y {
                 (multiple + 1) * lower
@@ -264,10 +270,7 @@ fn stepped(name: &str, v: &[i64], t: i64) -> CmdResult<f64> {
             if t < x {
                 return Ok(x as f64);
             }
-            let mut lower = x;
-            while t >= z.saturating_mul(lower) {
-                lower = lower.saturating_mul(z);
-            }
+            let lower = decade(t, x, z);
             let delta = ((z - 1) * lower) as f64 / y as f64;
             let count = ((t - lower) as f64 / delta).floor();
             Ok((lower as f64 + (count + 1.0) * delta).ceil())

@@ -633,15 +633,7 @@ impl ChunkAtom {
 }
 
 impl Compute for ChunkAtom {
-    fn id(&self) -> &str {
-        &self.b.id
-    }
-    fn style(&self) -> &str {
-        &self.b.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.b.groupbit
-    }
+    super::base_methods!(b);
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         if let Some(r) = &self.region {
             if sim.find_region(r).is_none() {

@@ -8,32 +8,15 @@ pub struct Com {
     pub base: Base,
 }
 
-pub fn create(
-    sim: &mut Sim,
-    id: &str,
-    group: &str,
-    args: &[String],
-) -> CmdResult<Box<dyn Compute>> {
-    if !args.is_empty() {
-        return Err(CmdError::new(
-            "Illegal compute com command: no arguments expected",
-        ));
+impl super::Plain for Com {
+    const STYLE: &'static str = "com";
+    fn new(base: Base) -> Self {
+        Com { base }
     }
-    Ok(Box::new(Com {
-        base: Base::new(sim, id, "com", group)?,
-    }))
 }
 
 impl Compute for Com {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn vector_len(&self) -> usize {
         3
     }

@@ -49,15 +49,7 @@ pub fn create(
 }
 
 impl Compute for CountType {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn vector_len(&self) -> usize {
         self.n
     }

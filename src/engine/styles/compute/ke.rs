@@ -2,31 +2,22 @@
 //! extensive, so thermo divides it by N with `thermo_modify norm yes`).
 use super::api::Compute;
 use super::{mass, Base};
-use crate::api::{CmdError, CmdResult};
+use crate::api::CmdResult;
 use crate::engine::Sim;
 
 pub struct Ke {
     pub base: Base,
 }
 
-pub fn create(
-    sim: &mut Sim,
-    id: &str,
-    group: &str,
-    args: &[String],
-) -> CmdResult<Box<dyn Compute>> {
-    if !args.is_empty() {
-        return Err(CmdError::new(
-            "Illegal compute ke command: no arguments expected",
-        ));
+impl super::Plain for Ke {
+    const STYLE: &'static str = "ke";
+    fn new(base: Base) -> Self {
+        Ke { base }
     }
-    Ok(Box::new(Ke {
-        base: Base::new(sim, id, "ke", group)?,
-    }))
 }
 
-/// ½ Σ m v² over owned atoms of `bit` (mvv2e applied).
-pub fn kinetic(sim: &Sim, bit: u32) -> f64 {
+/// Σ m v² over owned atoms of `bit`, in atom order (no mvv2e).
+pub fn sum_mv2(sim: &Sim, bit: u32) -> f64 {
     let a = &sim.atoms;
     let mut s = 0.0;
     for i in 0..a.nlocal {
@@ -35,19 +26,16 @@ pub fn kinetic(sim: &Sim, bit: u32) -> f64 {
             s += mass(sim, i) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         }
     }
-    0.5 * sim.units.mvv2e * s
+    s
+}
+
+/// ½ Σ m v² over owned atoms of `bit` (mvv2e applied).
+pub fn kinetic(sim: &Sim, bit: u32) -> f64 {
+    0.5 * sim.units.mvv2e * sum_mv2(sim, bit)
 }
 
 impl Compute for Ke {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn has_scalar(&self) -> bool {
         true
     }

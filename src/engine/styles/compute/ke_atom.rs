@@ -1,39 +1,22 @@
 //! `compute ID group ke/atom`: per-atom kinetic energy ½ m v²·mvv2e (0 outside the group).
 use super::api::Compute;
 use super::{mass, Base};
-use crate::api::{CmdError, CmdResult};
+use crate::api::CmdResult;
 use crate::engine::Sim;
 
 pub struct KeAtom {
     pub base: Base,
 }
 
-pub fn create(
-    sim: &mut Sim,
-    id: &str,
-    group: &str,
-    args: &[String],
-) -> CmdResult<Box<dyn Compute>> {
-    if !args.is_empty() {
-        return Err(CmdError::new(
-            "Illegal compute ke/atom command: no arguments expected",
-        ));
+impl super::Plain for KeAtom {
+    const STYLE: &'static str = "ke/atom";
+    fn new(base: Base) -> Self {
+        KeAtom { base }
     }
-    Ok(Box::new(KeAtom {
-        base: Base::new(sim, id, "ke/atom", group)?,
-    }))
 }
 
 impl Compute for KeAtom {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn peratom_cols(&self) -> Option<usize> {
         Some(0)
     }

@@ -52,18 +52,71 @@ impl Base {
             groupbit: sim.find_group(group)?,
         })
     }
+    /// `new` for a style that takes no arguments after its name.
+    pub fn no_args(
+        sim: &Sim,
+        id: &str,
+        style: &str,
+        group: &str,
+        args: &[String],
+    ) -> CmdResult<Base> {
+        if !args.is_empty() {
+            return Err(CmdError::new(format!(
+                "Illegal compute {style} command: no arguments expected"
+            )));
+        }
+        Base::new(sim, id, style, group)
+    }
 }
+
+/// A compute that keeps nothing but its `Base` and takes no arguments (com, ke, ke/atom).
+pub trait Plain: Compute + Sized + 'static {
+    const STYLE: &'static str;
+    fn new(base: Base) -> Self;
+}
+
+/// The registry's `create` of a `Plain` compute.
+pub fn create_plain<T: Plain>(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Compute>> {
+    Ok(Box::new(T::new(Base::no_args(
+        sim,
+        id,
+        T::STYLE,
+        group,
+        args,
+    )?)))
+}
+
+/// The `id`, `style`, `groupbit` methods of a compute reading the `Base` in field `$f`.
+macro_rules! base_methods {
+    ($f:ident) => {
+        fn id(&self) -> &str {
+            &self.$f.id
+        }
+        fn style(&self) -> &str {
+            &self.$f.style
+        }
+        fn groupbit(&self) -> u32 {
+            self.$f.groupbit
+        }
+    };
+}
+pub(crate) use base_methods;
 
 static REGISTRY: &[ComputeEntry] = &[
     ComputeEntry {
         name: "ke",
         doc: "total kinetic energy of the group (global, extensive)",
-        create: ke::create,
+        create: create_plain::<ke::Ke>,
     },
     ComputeEntry {
         name: "ke/atom",
         doc: "per-atom kinetic energy",
-        create: ke_atom::create,
+        create: create_plain::<ke_atom::KeAtom>,
     },
     ComputeEntry {
         name: "pe",
@@ -118,7 +171,7 @@ static REGISTRY: &[ComputeEntry] = &[
     ComputeEntry {
         name: "com",
         doc: "center of mass of the group (vector 3)",
-        create: com::create,
+        create: create_plain::<com::Com>,
     },
     ComputeEntry {
         name: "count/type",

@@ -131,15 +131,7 @@ impl Msd {
 }
 
 impl Compute for Msd {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         self.nmsd = group_count(sim, self.base.groupbit);
         self.masstotal = mass_total(sim, self.base.groupbit, None);

@@ -57,15 +57,7 @@ pub fn fix_energy(sim: &mut Sim) -> f64 {
 }
 
 impl Compute for Pe {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn has_scalar(&self) -> bool {
         true
     }

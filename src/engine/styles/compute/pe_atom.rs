@@ -104,15 +104,7 @@ pub fn energies(sim: &mut Sim, pair: bool, bond: bool, who: &str) -> CmdResult<V
 }
 
 impl Compute for PeAtom {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn peratom_cols(&self) -> Option<usize> {
         Some(0)
     }

@@ -96,15 +96,7 @@ impl Pressure {
 }
 
 impl Compute for Pressure {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         self.check_temp(sim)
     }

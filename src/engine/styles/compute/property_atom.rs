@@ -66,15 +66,7 @@ pub fn create(
 }
 
 impl Compute for PropertyAtom {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn peratom_cols(&self) -> Option<usize> {
         Some(if self.keys.len() == 1 {
             0

@@ -314,15 +314,7 @@ impl Reduce {
 }
 
 impl Compute for Reduce {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn has_scalar(&self) -> bool {
         self.inputs.len() == 1
     }

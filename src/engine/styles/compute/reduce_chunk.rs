@@ -193,15 +193,7 @@ impl ReduceChunk {
 }
 
 impl Compute for ReduceChunk {
-    fn id(&self) -> &str {
-        &self.b.id
-    }
-    fn style(&self) -> &str {
-        &self.b.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.b.groupbit
-    }
+    super::base_methods!(b);
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         self.invoked = None;
         if with_chunk(sim, &self.idchunk.clone(), |_, _| ()).is_none() {

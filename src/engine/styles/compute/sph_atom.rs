@@ -70,15 +70,7 @@ pub fn create_t(
 }
 
 impl Compute for SphAtom {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn peratom_cols(&self) -> Option<usize> {
         Some(0)
     }

@@ -22,13 +22,8 @@ pub fn create(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Compute>> {
-    if !args.is_empty() {
-        return Err(CmdError::new(
-            "Illegal compute temp command: no arguments expected",
-        ));
-    }
     Ok(Box::new(Temp {
-        base: Base::new(sim, id, "temp", group)?,
+        base: Base::no_args(sim, id, "temp", group, args)?,
         extra_dof: None,
         dynamic: false,
         dof: 0.0,
@@ -48,15 +43,7 @@ impl Temp {
 
 /// Σ m v² (mvv2e applied) over the group.
 pub fn mv2(sim: &Sim, bit: u32) -> f64 {
-    let a = &sim.atoms;
-    let mut s = 0.0;
-    for i in 0..a.nlocal {
-        if a.mask[i] & bit != 0 {
-            let v = a.v[i];
-            s += mass(sim, i) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        }
-    }
-    s * sim.units.mvv2e
+    super::ke::sum_mv2(sim, bit) * sim.units.mvv2e
 }
 
 /// KE tensor Σ m v_a v_b (xx yy zz xy xz yz), mvv2e applied.
@@ -79,15 +66,7 @@ pub fn ke_tensor(sim: &Sim, bit: u32) -> [f64; 6] {
 }
 
 impl Compute for Temp {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn init(&mut self, _sim: &mut Sim) -> CmdResult {
         self.dof_current = false;
         Ok(())

@@ -5,58 +5,48 @@
 //! variable); vector f_ID[1..3] = total force on the atoms before the addition.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, illegal, unwrapped, Evaluated, RegionSel, Val};
+use super::api::{Fix, FixBase};
+use super::common::{
+    base, base_methods, min_args, positive_int, unknown_keyword, unwrapped, xyz_force_methods, Val,
+    XyzForce,
+};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
 
 pub struct FixAddForce {
     b: FixBase,
-    vals: [Val; 3],
+    x: XyzForce,
     every: u64,
-    region: RegionSel,
     energy: Option<Val>,
-    /// [energy, fx, fy, fz]
-    foriginal: [f64; 4],
+    /// f_ID: −Σ F·x_unwrapped or Σ E
+    eng: f64,
+    /// f_ID[1..3]
+    foriginal: [f64; 3],
 }
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "addforce";
-    if args.len() < 3 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group addforce fx fy fz [every N] [region R] [energy v_E]",
-            args.last(),
-        ));
-    }
-    let vals = [
-        Val::parse(&args[0], false)?,
-        Val::parse(&args[1], false)?,
-        Val::parse(&args[2], false)?,
-    ];
+    min_args(args, 3, st, "fx fy fz [every N] [region R] [energy v_E]")?;
+    let x = XyzForce::parse(args, false)?;
     let mut f = FixAddForce {
         b: base(sim, id, group, st)?,
-        vals,
+        x,
         every: 1,
-        region: RegionSel::default(),
         energy: None,
-        foriginal: [0.0; 4],
+        eng: 0.0,
+        foriginal: [0.0; 3],
     };
     let mut i = 3;
     while i < args.len() {
         match args[i].as_str() {
             "every" => {
                 let w = super::common::arg(args, i + 1, st, "every value")?;
-                let n = crate::engine::parse_i64(w)?;
-                if n <= 0 {
-                    return Err(CmdError::at("Illegal fix addforce every value", w));
-                }
-                f.every = n as u64;
+                f.every = positive_int(w, "Illegal fix addforce every value")? as u64;
                 i += 2;
             }
             "region" => {
                 let w = super::common::arg(args, i + 1, st, "region ID")?;
-                f.region.set(sim, w, st)?;
+                f.x.region.set(sim, w, st)?;
                 i += 2;
             }
             "energy" => {
@@ -70,13 +60,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 f.energy = Some(Val::parse(w, false)?);
                 i += 2;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     Ok(Box::new(f))
@@ -84,43 +68,29 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 
 impl Fix for FixAddForce {
     base_methods!();
-    fn evaluates_variables(&self) -> bool {
-        self.vals.iter().any(|v| matches!(v, Val::Var(..)))
-    }
-    fn hooks(&self) -> u32 {
-        hook::POST_FORCE | hook::SETUP
-    }
+    xyz_force_methods!();
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        for v in &mut self.vals {
-            v.init(sim, "addforce", true)?;
-        }
+        self.x.init_vals(sim, "addforce", true)?;
         if let Some(e) = &mut self.energy {
             e.init(sim, "addforce", true)?;
             if !matches!(e, Val::Var(_, true)) {
                 return Err(CmdError::new("Variable for fix addforce is invalid style"));
             }
         }
-        self.region.init(sim, "addforce")
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.post_force(sim)
+        self.x.region.init(sim, "addforce")
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
         if !sim.ntimestep.is_multiple_of(self.every) {
             return Ok(());
         }
         let bit = self.b.groupbit;
-        let ev: Vec<Evaluated> = self
-            .vals
-            .iter()
-            .map(|v| v.eval(sim, bit))
-            .collect::<CmdResult<_>>()?;
+        let (ev, sel) = self.x.eval(sim, bit)?;
         let eatom = match &self.energy {
             Some(e) => Some(e.eval(sim, bit)?),
             None => None,
         };
-        let sel = self.region.mask(sim, self.b.groupbit);
-        self.foriginal = [0.0; 4];
+        self.eng = 0.0;
+        self.foriginal = [0.0; 3];
         for i in 0..sim.atoms.nlocal {
             if !sel[i] {
                 continue;
@@ -131,35 +101,26 @@ impl Fix for FixAddForce {
                 ev[2].get(i).unwrap_or(0.0),
             ];
             match &eatom {
-                Some(e) => self.foriginal[0] += e.get(i).unwrap_or(0.0),
+                Some(e) => self.eng += e.get(i).unwrap_or(0.0),
                 None => {
                     let u = unwrapped(sim, i);
-                    self.foriginal[0] -= add[0] * u[0] + add[1] * u[1] + add[2] * u[2];
+                    self.eng -= add[0] * u[0] + add[1] * u[1] + add[2] * u[2];
                 }
             }
             let f = &mut sim.atoms.f[i];
             for d in 0..3 {
-                self.foriginal[d + 1] += f[d];
+                self.foriginal[d] += f[d];
                 f[d] += add[d];
             }
         }
         Ok(())
     }
     fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
-        Some(self.foriginal[0])
-    }
-    fn vector(&mut self, _sim: &mut Sim, i: usize) -> Option<f64> {
-        (1..=3).contains(&i).then(|| self.foriginal[i])
-    }
-    fn vector_len(&self) -> usize {
-        3
-    }
-    fn extensive(&self) -> bool {
-        true
+        Some(self.eng)
     }
     fn energy(&mut self, _sim: &mut Sim) -> f64 {
         if self.b.energy_flag {
-            self.foriginal[0]
+            self.eng
         } else {
             0.0
         }

@@ -1,7 +1,7 @@
 //! The fix trait: one method per hook of the Verlet step (LAMMPS `Fix` masks). A fix says
 //! which hooks it uses with `hooks()`, so the run loop calls only those.
 
-use crate::api::CmdResult;
+use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
 
 /// Hook bits (LAMMPS FixConst).
@@ -122,9 +122,11 @@ pub trait Fix: Send {
     fn dof(&self, _sim: &Sim, _groupbit: u32) -> f64 {
         0.0
     }
-    /// Extra `fix_modify` keywords; Ok(false) if the keyword is not known.
-    fn modify_param(&mut self, _args: &[String]) -> CmdResult<bool> {
-        Ok(false)
+    /// Extra `fix_modify` keywords; Ok(false) if the keyword is not known. The default knows
+    /// `energy` and `virial` of a fix that contributes to neither: `no` is accepted, `yes` an
+    /// error (LAMMPS `Fix::modify_params`).
+    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+        Ok(energy_virial(args, self.id(), self.style(), false, false)?.is_some())
     }
     /// Atoms were deleted/reordered or types changed: drop cached per-atom state keyed by index.
     fn atoms_changed(&mut self, _sim: &Sim) {}
@@ -142,4 +144,34 @@ pub struct FixBase {
     pub group: String,
     pub groupbit: u32,
     pub energy_flag: bool,
+}
+
+/// `fix_modify ID energy|virial yes|no` for a fix that supports `energy` / `virial` as given:
+/// Some((whether the keyword is energy, the value)), None for another keyword; `yes` where
+/// unsupported is LAMMPS's "Fix ID style does not support fix_modify energy command".
+pub fn energy_virial(
+    args: &[String],
+    id: &str,
+    style: &str,
+    energy: bool,
+    virial: bool,
+) -> CmdResult<Option<(bool, bool)>> {
+    let kw = match args.first().map(String::as_str) {
+        Some(k @ ("energy" | "virial")) => k,
+        _ => return Ok(None),
+    };
+    let w = args.get(1).ok_or_else(|| {
+        CmdError::new(format!(
+            "Illegal fix_modify command: missing value for {kw}"
+        ))
+    })?;
+    let v = crate::engine::parse_bool(w)?;
+    let supported = if kw == "energy" { energy } else { virial };
+    if v && !supported {
+        return Err(CmdError::at(
+            format!("Fix {id} {style} does not support fix_modify {kw} command"),
+            &args[0],
+        ));
+    }
+    Ok(Some((kw == "energy", v)))
 }

@@ -3,21 +3,13 @@
 //! taken every Nevery steps, refreshed every Nfreq steps. f_ID (one value) or f_ID[k].
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::ave_time::{nextvalid, parse_freq};
-use super::common::{base, base_methods, illegal};
-use super::store_state::{keyword_value, parse_ref};
+use super::api::{Fix, FixBase};
+use super::atom_input::AtomInput;
+use super::ave_time::{epoch_done, nextvalid, parse_freq};
+use super::common::{base, base_methods, min_args, sample_hooks};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
 use std::collections::HashMap;
-
-#[derive(Debug, Clone)]
-enum Val {
-    Keyword(String),
-    Compute(String, Option<usize>),
-    FixRef(String, Option<usize>),
-    Var(String),
-}
 
 const KEYWORDS: &[&str] = &[
     "x", "y", "z", "xu", "yu", "zu", "vx", "vy", "vz", "fx", "fy", "fz",
@@ -28,7 +20,7 @@ pub struct FixAveAtom {
     nevery: u64,
     nrepeat: u64,
     nfreq: u64,
-    values: Vec<Val>,
+    values: Vec<AtomInput>,
     /// by atom tag
     array: HashMap<i64, Vec<f64>>,
     nvalid: u64,
@@ -38,53 +30,14 @@ pub struct FixAveAtom {
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "ave/atom";
-    if args.len() < 4 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group ave/atom Nevery Nrepeat Nfreq value ...",
-            args.last(),
-        ));
-    }
+    min_args(args, 4, st, "Nevery Nrepeat Nfreq value ...")?;
     let (nevery, nrepeat, nfreq) = parse_freq(args, st)?;
     let mut values = Vec::new();
     for w in &args[3..] {
-        let v = if let Some(r) = w.strip_prefix("c_") {
-            let (id, k) = parse_ref(r)?;
-            if sim.find_compute(&id).is_none() {
-                return Err(CmdError::at(
-                    format!("Compute ID {id} for fix ave/atom does not exist"),
-                    w,
-                ));
-            }
-            Val::Compute(id, k)
-        } else if let Some(r) = w.strip_prefix("f_") {
-            let (id, k) = parse_ref(r)?;
-            if sim.find_fix(&id).is_none() {
-                return Err(CmdError::at(
-                    format!("Fix ID {id} for fix ave/atom does not exist"),
-                    w,
-                ));
-            }
-            Val::FixRef(id, k)
-        } else if let Some(r) = w.strip_prefix("v_") {
-            match sim.var_style(r) {
-                None => {
-                    return Err(CmdError::at(
-                        format!("Variable name {r} for fix ave/atom does not exist"),
-                        w,
-                    ))
-                }
-                Some(crate::input::variables::VarStyle::Atom) => {}
-                Some(_) => {
-                    return Err(CmdError::at(
-                        format!("Fix ave/atom variable {r} is not atom-style variable"),
-                        w,
-                    ))
-                }
-            }
-            Val::Var(r.to_string())
+        let v = if let Some(v) = AtomInput::parse_ref(sim, w, st)? {
+            v
         } else if KEYWORDS.contains(&w.as_str()) {
-            Val::Keyword(w.clone())
+            AtomInput::Keyword(w.clone())
         } else {
             return Err(CmdError::at(
                 format!("Invalid fix ave/atom argument: {w}"),
@@ -123,29 +76,7 @@ impl FixAveAtom {
         }
         let mut cols = Vec::with_capacity(nv);
         for v in &self.values {
-            let col: Vec<f64> = match v {
-                Val::Keyword(w) => (0..n).map(|i| keyword_value(sim, w, i)).collect(),
-                Val::Compute(id, k) => {
-                    let c = sim.find_compute(id).ok_or_else(|| {
-                        CmdError::new(format!("Compute ID {id} for fix ave/atom does not exist"))
-                    })?;
-                    sim.with_compute(c, |c, s| c.peratom(s, *k))
-                        .unwrap_or_else(|| Err(CmdError::new("compute refers to itself")))?
-                }
-                Val::FixRef(id, k) => {
-                    let f = sim.find_fix(id).ok_or_else(|| {
-                        CmdError::new(format!("Fix ID {id} for fix ave/atom does not exist"))
-                    })?;
-                    sim.with_fix(f, |f, s| f.peratom(s, *k))
-                        .flatten()
-                        .ok_or_else(|| {
-                            CmdError::new(format!(
-                                "Fix ave/atom fix {id} does not calculate per-atom values"
-                            ))
-                        })?
-                }
-                Val::Var(name) => sim.eval_atom_group(name, self.b.groupbit)?,
-            };
+            let col = v.values(sim, self.b.groupbit, "ave/atom")?;
             cols.push(col);
         }
         for i in 0..n {
@@ -159,13 +90,17 @@ impl FixAveAtom {
                 }
             }
         }
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+        let (every, repeat, freq) = (self.nevery, self.nrepeat, self.nfreq);
+        if !epoch_done(
+            step,
+            every,
+            repeat,
+            freq,
+            &mut self.irepeat,
+            &mut self.nvalid,
+        ) {
             return Ok(());
         }
-        self.irepeat = 0;
-        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
         let r = self.nrepeat as f64;
         for row in self.array.values_mut() {
             row.iter_mut().for_each(|v| *v /= r);
@@ -176,18 +111,7 @@ impl FixAveAtom {
 
 impl Fix for FixAveAtom {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
-    fn hooks(&self) -> u32 {
-        hook::END_OF_STEP | hook::SETUP
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.sample(sim)
-    }
-    fn end_of_step(&mut self, sim: &mut Sim) -> CmdResult {
-        self.sample(sim)
-    }
+    sample_hooks!(sample);
     fn peratom(&mut self, sim: &mut Sim, col: Option<usize>) -> Option<Vec<f64>> {
         let nv = self.values.len();
         let k = match (col, nv) {

@@ -4,9 +4,9 @@
 //! optional file in LAMMPS's format ("# Time-averaged data for fix ID", "# TimeStep ...").
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{arg, base, base_methods, illegal};
-use super::store_state::parse_ref;
+use super::api::{Fix, FixBase};
+use super::atom_input::parse_ref;
+use super::common::{arg, base, base_methods, illegal, min_args, sample_hooks, unknown_keyword};
 use crate::api::{CmdError, CmdResult, EvalEnv};
 use crate::engine::{parse_i64, Sim};
 use std::io::Write;
@@ -52,11 +52,23 @@ pub(crate) fn parse_value(sim: &Sim, w: &str, st: &str) -> CmdResult<Ref> {
     }
 }
 
+/// The `ave` keyword of fix ave/time and ave/chunk.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Ave {
+pub(crate) enum Ave {
     One,
     Running,
     Window,
+}
+
+impl Ave {
+    pub(crate) fn parse(w: &str) -> Option<Ave> {
+        match w {
+            "one" => Some(Ave::One),
+            "running" => Some(Ave::Running),
+            "window" => Some(Ave::Window),
+            _ => None,
+        }
+    }
 }
 
 pub struct FixAveTime {
@@ -81,6 +93,27 @@ pub struct FixAveTime {
     window: Vec<Vec<f64>>,
     iwindow: usize,
     window_full: bool,
+}
+
+/// Count the sample taken at `step` (LAMMPS's irepeat / nvalid bookkeeping of fix ave/time,
+/// ave/atom, ave/chunk): true when it completes the Nrepeat samples of an epoch (the next
+/// epoch's first sample is then scheduled), false when the next sample is Nevery later.
+pub(crate) fn epoch_done(
+    step: u64,
+    nevery: u64,
+    nrepeat: u64,
+    nfreq: u64,
+    irepeat: &mut u64,
+    nvalid: &mut u64,
+) -> bool {
+    *irepeat += 1;
+    if *irepeat < nrepeat {
+        *nvalid += nevery;
+        return false;
+    }
+    *irepeat = 0;
+    *nvalid = step + nfreq - (nrepeat - 1) * nevery;
+    true
 }
 
 /// Next step on which a sample is due (LAMMPS FixAveTime::nextvalid).
@@ -132,13 +165,7 @@ pub(crate) fn parse_freq(args: &[String], st: &str) -> CmdResult<(u64, u64, u64)
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "ave/time";
-    if args.len() < 4 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group ave/time Nevery Nrepeat Nfreq value ...",
-            args.last(),
-        ));
-    }
+    min_args(args, 4, st, "Nevery Nrepeat Nfreq value ...")?;
     let (nevery, nrepeat, nfreq) = parse_freq(args, st)?;
     let mut values = Vec::new();
     let mut names = Vec::new();
@@ -190,17 +217,9 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             }
             "ave" => {
                 let w = arg(args, i + 1, st, "ave value")?;
-                f.ave = match w.as_str() {
-                    "one" => Ave::One,
-                    "running" => Ave::Running,
-                    "window" => Ave::Window,
-                    _ => {
-                        return Err(CmdError::at(
-                            format!("Unknown fix ave/time ave keyword {w}"),
-                            w,
-                        ))
-                    }
-                };
+                f.ave = Ave::parse(w).ok_or_else(|| {
+                    CmdError::at(format!("Unknown fix ave/time ave keyword {w}"), w)
+                })?;
                 i += 2;
                 if f.ave == Ave::Window {
                     let m = parse_i64(arg(args, i, st, "window size")?)?;
@@ -253,13 +272,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 titles[k] = Some(arg(args, i + 1, st, "title text")?.clone());
                 i += 2;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {kw}"),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     if let Some((p, append)) = path {
@@ -320,13 +333,17 @@ impl FixAveTime {
                 self.vector[k] += v;
             }
         }
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+        let (every, repeat, freq) = (self.nevery, self.nrepeat, self.nfreq);
+        if !epoch_done(
+            step,
+            every,
+            repeat,
+            freq,
+            &mut self.irepeat,
+            &mut self.nvalid,
+        ) {
             return Ok(());
         }
-        self.irepeat = 0;
-        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
         for k in 0..self.vector.len() {
             if !self.off[k] {
                 self.vector[k] /= self.nrepeat as f64;
@@ -402,18 +419,7 @@ impl FixAveTime {
 
 impl Fix for FixAveTime {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
-    fn hooks(&self) -> u32 {
-        hook::END_OF_STEP | hook::SETUP
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.sample(sim)
-    }
-    fn end_of_step(&mut self, sim: &mut Sim) -> CmdResult {
-        self.sample(sim)
-    }
+    sample_hooks!(sample);
     fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
         (self.values.len() == 1).then(|| self.value(0))
     }

@@ -3,57 +3,35 @@
 //! variables). Vector f_ID[1..3] = total group force before averaging.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, Evaluated, RegionSel, Val};
+use super::api::{Fix, FixBase};
+use super::common::{base, base_methods, xyz_force_methods, XyzForce};
 use crate::api::CmdResult;
 use crate::engine::Sim;
 
 pub struct FixAveForce {
     b: FixBase,
-    vals: [Val; 3],
-    region: RegionSel,
+    x: XyzForce,
     foriginal: [f64; 3],
 }
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "aveforce";
-    let (vals, region) = super::common::parse_xyz_region(sim, st, args)?;
+    let x = super::common::parse_xyz_region(sim, st, args)?;
     Ok(Box::new(FixAveForce {
         b: base(sim, id, group, st)?,
-        vals,
-        region,
+        x,
         foriginal: [0.0; 3],
     }))
 }
 
 impl Fix for FixAveForce {
     base_methods!();
-    fn evaluates_variables(&self) -> bool {
-        self.vals.iter().any(|v| matches!(v, Val::Var(..)))
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
-    fn hooks(&self) -> u32 {
-        hook::POST_FORCE | hook::SETUP
-    }
+    xyz_force_methods!();
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        for v in &mut self.vals {
-            v.init(sim, "aveforce", false)?;
-        }
-        self.region.init(sim, "aveforce")
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.post_force(sim)
+        self.x.init(sim, "aveforce", false)
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
-        let bit = self.b.groupbit;
-        let ev: Vec<Evaluated> = self
-            .vals
-            .iter()
-            .map(|v| v.eval(sim, bit))
-            .collect::<CmdResult<_>>()?;
-        let sel = self.region.mask(sim, self.b.groupbit);
+        let (ev, sel) = self.x.eval(sim, self.b.groupbit)?;
         let a = &mut sim.atoms;
         let mut sum = [0.0; 3];
         let mut n = 0usize;
@@ -83,14 +61,5 @@ impl Fix for FixAveForce {
             }
         }
         Ok(())
-    }
-    fn vector(&mut self, _sim: &mut Sim, i: usize) -> Option<f64> {
-        (1..=3).contains(&i).then(|| self.foriginal[i - 1])
-    }
-    fn vector_len(&self) -> usize {
-        3
-    }
-    fn extensive(&self) -> bool {
-        true
     }
 }

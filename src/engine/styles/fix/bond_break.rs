@@ -37,13 +37,8 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
     if args.len() < 3 {
         return Err(illegal("expected N btype Rmax [prob fraction seed]"));
     }
-    let nevery = parse_i64(&args[0])?;
-    if nevery <= 0 {
-        return Err(CmdError::at(
-            "Illegal fix bond/break command: N must be > 0",
-            &args[0],
-        ));
-    }
+    let nevery =
+        super::common::positive_int(&args[0], "Illegal fix bond/break command: N must be > 0")?;
     let btype = parse_i64(&args[1])?;
     if btype < 1 || btype as usize > sim.atoms.nbondtypes {
         return Err(CmdError::at(
@@ -204,15 +199,7 @@ impl FixBondBreak {
 }
 
 impl Fix for FixBondBreak {
-    fn id(&self) -> &str {
-        &self.b.id
-    }
-    fn style(&self) -> &str {
-        &self.b.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.b.groupbit
-    }
+    super::common::base_methods!();
     fn hooks(&self) -> u32 {
         hook::POST_INTEGRATE
     }

@@ -3,7 +3,7 @@
 //! unwrapped coordinates and the `fix_modify energy` flag.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::FixBase;
+use super::api::{energy_virial, FixBase};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
 use crate::engine::system::region;
@@ -26,6 +26,24 @@ macro_rules! base_methods {
 }
 pub(crate) use base_methods;
 
+/// The `hooks`, `setup` and `end_of_step` of a fix that samples at run setup and at every end
+/// of step, both through `self.$sample(sim)` (ave/atom, ave/time, ave/chunk).
+macro_rules! sample_hooks {
+    ($sample:ident) => {
+        fn hooks(&self) -> u32 {
+            $crate::engine::styles::fix::api::hook::END_OF_STEP
+                | $crate::engine::styles::fix::api::hook::SETUP
+        }
+        fn setup(&mut self, sim: &mut Sim) -> CmdResult {
+            self.$sample(sim)
+        }
+        fn end_of_step(&mut self, sim: &mut Sim) -> CmdResult {
+            self.$sample(sim)
+        }
+    };
+}
+pub(crate) use sample_hooks;
+
 pub fn base(sim: &Sim, id: &str, group: &str, style: &str) -> CmdResult<FixBase> {
     Ok(FixBase {
         id: id.to_string(),
@@ -43,6 +61,32 @@ pub fn illegal(style: &str, why: &str, word: Option<&String>) -> CmdError {
         Some(w) => CmdError::at(msg, w),
         None => CmdError::new(msg),
     }
+}
+
+/// "Illegal fix STYLE command: unknown keyword W" pointing at it.
+pub fn unknown_keyword(style: &str, word: &String) -> CmdError {
+    illegal(style, &format!("unknown keyword {word}"), Some(word))
+}
+
+/// At least `n` arguments, else "Illegal fix STYLE command: expected: fix ID group STYLE usage".
+pub fn min_args(args: &[String], n: usize, style: &str, usage: &str) -> CmdResult {
+    if args.len() < n {
+        return Err(illegal(
+            style,
+            &format!("expected: fix ID group {style} {usage}"),
+            args.last(),
+        ));
+    }
+    Ok(())
+}
+
+/// An integer argument that must be > 0, else `msg` pointing at it.
+pub fn positive_int(word: &String, msg: &str) -> CmdResult<i64> {
+    let n = crate::engine::parse_i64(word)?;
+    if n <= 0 {
+        return Err(CmdError::at(msg, word));
+    }
+    Ok(n)
 }
 
 /// Argument `i` or an error naming what is missing.
@@ -185,38 +229,23 @@ pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {
     }
 }
 
-/// `fix_modify ID energy|virial yes|no`: `yes` is an error for a fix that does not
-/// contribute (LAMMPS: "Fix ID style does not support fix_modify energy command").
+/// `fix_modify ID energy|virial yes|no` of a fix that supports `energy` / `virial` as given
+/// (`super::api::energy_virial`); `energy` sets the fix's energy flag.
 pub fn modify_energy(
     args: &[String],
     b: &mut FixBase,
     energy: bool,
     virial: bool,
 ) -> CmdResult<bool> {
-    let kw = match args.first().map(String::as_str) {
-        Some(k @ ("energy" | "virial")) => k,
-        _ => return Ok(false),
-    };
-    let w = args.get(1).ok_or_else(|| {
-        CmdError::new(format!(
-            "Illegal fix_modify command: missing value for {kw}"
-        ))
-    })?;
-    let v = crate::engine::parse_bool(w)?;
-    let supported = if kw == "energy" { energy } else { virial };
-    if v && !supported {
-        return Err(CmdError::at(
-            format!(
-                "Fix {} {} does not support fix_modify {kw} command",
-                b.id, b.style
-            ),
-            &args[0],
-        ));
+    match energy_virial(args, &b.id, &b.style, energy, virial)? {
+        None => Ok(false),
+        Some((is_energy, v)) => {
+            if is_energy {
+                b.energy_flag = v;
+            }
+            Ok(true)
+        }
     }
-    if kw == "energy" {
-        b.energy_flag = v;
-    }
-    Ok(true)
 }
 
 /// Scale factors for `units lattice|box` (lattice default).
@@ -245,22 +274,95 @@ pub fn parse_units(args: &[String], i: usize, style: &str) -> CmdResult<bool> {
     }
 }
 
+/// The fx fy fz values and the `region` keyword of the force fixes (setforce, aveforce,
+/// addforce).
+#[derive(Debug, Clone)]
+pub struct XyzForce {
+    pub vals: [Val; 3],
+    pub region: RegionSel,
+}
+
+impl XyzForce {
+    /// The three values at args[0..3] (`NULL` allowed where `allow_null`).
+    pub fn parse(args: &[String], allow_null: bool) -> CmdResult<XyzForce> {
+        Ok(XyzForce {
+            vals: [
+                Val::parse(&args[0], allow_null)?,
+                Val::parse(&args[1], allow_null)?,
+                Val::parse(&args[2], allow_null)?,
+            ],
+            region: RegionSel::default(),
+        })
+    }
+    pub fn evaluates_variables(&self) -> bool {
+        self.vals.iter().any(|v| matches!(v, Val::Var(..)))
+    }
+    pub fn init_vals(&mut self, sim: &Sim, style: &str, allow_atom: bool) -> CmdResult {
+        for v in &mut self.vals {
+            v.init(sim, style, allow_atom)?;
+        }
+        Ok(())
+    }
+    /// `init_vals`, then the region.
+    pub fn init(&mut self, sim: &Sim, style: &str, allow_atom: bool) -> CmdResult {
+        self.init_vals(sim, style, allow_atom)?;
+        self.region.init(sim, style)
+    }
+    /// The three values evaluated now for the group, and which owned atoms are selected
+    /// (in the group and the region).
+    pub fn eval(&self, sim: &mut Sim, groupbit: u32) -> CmdResult<(Vec<Evaluated>, Vec<bool>)> {
+        let ev = self
+            .vals
+            .iter()
+            .map(|v| v.eval(sim, groupbit))
+            .collect::<CmdResult<_>>()?;
+        Ok((ev, self.region.mask(sim, groupbit)))
+    }
+}
+
+/// `hooks` and `setup` of a fix that acts in post_force and applies it at run setup too
+/// (LAMMPS's `setup() { post_force(vflag); }`).
+macro_rules! force_hooks {
+    () => {
+        fn hooks(&self) -> u32 {
+            $crate::engine::styles::fix::api::hook::POST_FORCE
+                | $crate::engine::styles::fix::api::hook::SETUP
+        }
+        fn setup(&mut self, sim: &mut Sim) -> CmdResult {
+            self.post_force(sim)
+        }
+    };
+}
+pub(crate) use force_hooks;
+
+/// The `Fix` methods the force fixes share, reading `self.x` (an `XyzForce`) and
+/// `self.foriginal` (the group's total force before the change: f_ID[1..3], extensive):
+/// evaluates_variables, `force_hooks`, vector.
+macro_rules! xyz_force_methods {
+    () => {
+        fn evaluates_variables(&self) -> bool {
+            self.x.evaluates_variables()
+        }
+        $crate::engine::styles::fix::common::force_hooks!();
+        fn vector(&mut self, _sim: &mut Sim, i: usize) -> Option<f64> {
+            (1..=3).contains(&i).then(|| self.foriginal[i - 1])
+        }
+        fn vector_len(&self) -> usize {
+            3
+        }
+        fn extensive(&self) -> bool {
+            true
+        }
+    };
+}
+pub(crate) use xyz_force_methods;
+
 /// The shared syntax of setforce and aveforce: `fx fy fz [region R]`, each component a
 /// constant, NULL or a variable.
-pub fn parse_xyz_region(sim: &Sim, st: &str, args: &[String]) -> CmdResult<([Val; 3], RegionSel)> {
-    if args.len() < 3 {
-        return Err(illegal(
-            st,
-            &format!("expected: fix ID group {st} fx fy fz [region R]"),
-            args.last(),
-        ));
-    }
-    let vals = [
-        Val::parse(&args[0], true)?,
-        Val::parse(&args[1], true)?,
-        Val::parse(&args[2], true)?,
-    ];
-    let mut region = RegionSel::default();
+pub fn parse_xyz_region(sim: &Sim, st: &str, args: &[String]) -> CmdResult<XyzForce> {
+    min_args(args, 3, st, "fx fy fz [region R]")?;
+    let mut x = XyzForce::parse(args, true)?;
+    let region = &mut x.region;
     let mut i = 3;
     while i < args.len() {
         match args[i].as_str() {
@@ -269,16 +371,10 @@ pub fn parse_xyz_region(sim: &Sim, st: &str, args: &[String]) -> CmdResult<([Val
                 region.set(sim, w, st)?;
                 i += 2;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
-    Ok((vals, region))
+    Ok(x)
 }
 
 #[cfg(test)]

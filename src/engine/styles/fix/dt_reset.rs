@@ -5,9 +5,11 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{arg, base, base_methods, illegal, parse_units};
+use super::common::{
+    arg, base, base_methods, min_args, parse_units, positive_int, unknown_keyword,
+};
 use crate::api::{CmdError, CmdResult};
-use crate::engine::{parse_f64, parse_i64, Sim};
+use crate::engine::{parse_f64, Sim};
 
 pub struct FixDtReset {
     b: FixBase,
@@ -21,20 +23,8 @@ pub struct FixDtReset {
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "dt/reset";
-    if args.len() < 4 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group dt/reset N tmin tmax xmax [units box|lattice] [emax E]",
-            args.last(),
-        ));
-    }
-    let n = parse_i64(&args[0])?;
-    if n <= 0 {
-        return Err(CmdError::at(
-            "Illegal fix dt/reset command: N must be > 0",
-            &args[0],
-        ));
-    }
+    min_args(args, 4, st, "N tmin tmax xmax [units box|lattice] [emax E]")?;
+    let n = positive_int(&args[0], "Illegal fix dt/reset command: N must be > 0")?;
     let bound = |w: &String| -> CmdResult<Option<f64>> {
         if w == "NULL" {
             Ok(None)
@@ -86,13 +76,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 }
                 i += 2;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     if lattice {
@@ -162,9 +146,6 @@ impl FixDtReset {
 
 impl Fix for FixDtReset {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
     fn hooks(&self) -> u32 {
         hook::END_OF_STEP | hook::SETUP
     }

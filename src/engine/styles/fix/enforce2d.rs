@@ -2,8 +2,8 @@
 //! Acts where it stands in the fix order (spec §8: defined before addforce, f_z survives).
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, illegal};
+use super::api::{Fix, FixBase};
+use super::common::{base, base_methods, force_hooks, illegal};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
 
@@ -22,20 +22,12 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 
 impl Fix for FixEnforce2d {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
-    fn hooks(&self) -> u32 {
-        hook::POST_FORCE | hook::SETUP
-    }
+    force_hooks!();
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         if sim.domain.dimension == 3 {
             return Err(CmdError::new("Cannot use fix enforce2d with 3d simulation"));
         }
         Ok(())
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.post_force(sim)
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
         let a = &mut sim.atoms;

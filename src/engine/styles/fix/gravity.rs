@@ -4,8 +4,8 @@
 //! atoms; scalar f_ID = −Σ m g·x (wrapped x, as LAMMPS). Any value may be `v_name`.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, illegal};
+use super::api::{Fix, FixBase};
+use super::common::{base, base_methods, force_hooks, illegal, min_args};
 use crate::api::CmdResult;
 use crate::engine::{NumOrVar, Sim};
 
@@ -28,13 +28,7 @@ pub struct FixGravity {
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "gravity";
-    if args.len() < 2 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group gravity mag style args",
-            args.last(),
-        ));
-    }
+    min_args(args, 2, st, "mag style args")?;
     let mag = NumOrVar::parse(&args[0])?;
     let (style, n) = match args[1].as_str() {
         "chute" => (Style::Chute, 1),
@@ -139,9 +133,7 @@ impl Fix for FixGravity {
     fn evaluates_variables(&self) -> bool {
         self.has_vars()
     }
-    fn hooks(&self) -> u32 {
-        hook::POST_FORCE | hook::SETUP
-    }
+    force_hooks!();
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         for v in std::iter::once(&self.mag).chain(self.dir.iter()) {
             if let NumOrVar::Var(name) = v {
@@ -161,9 +153,6 @@ impl Fix for FixGravity {
             }
         }
         self.set_acceleration(sim)
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.post_force(sim)
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
         if self.has_vars() {

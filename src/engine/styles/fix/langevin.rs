@@ -142,6 +142,20 @@ impl FixLangevin {
     }
 }
 
+impl FixLangevin {
+    /// energy_onestep = Σ flangevin·v over the group (LAMMPS FixLangevin::end_of_step).
+    fn tally_onestep(&mut self, sim: &Sim) {
+        let a = &sim.atoms;
+        self.energy_onestep = 0.0;
+        for i in 0..a.nlocal.min(self.flangevin.len()) {
+            if a.mask[i] & self.b.groupbit != 0 {
+                let (f, v) = (self.flangevin[i], a.v[i]);
+                self.energy_onestep += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
+            }
+        }
+    }
+}
+
 impl Fix for FixLangevin {
     base_methods!();
     fn hooks(&self) -> u32 {
@@ -242,14 +256,7 @@ impl Fix for FixLangevin {
         if !self.tally {
             return Ok(());
         }
-        let a = &sim.atoms;
-        self.energy_onestep = 0.0;
-        for i in 0..a.nlocal.min(self.flangevin.len()) {
-            if a.mask[i] & self.b.groupbit != 0 {
-                let (f, v) = (self.flangevin[i], a.v[i]);
-                self.energy_onestep += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
-            }
-        }
+        self.tally_onestep(sim);
         self.energy += self.energy_onestep * sim.dt;
         Ok(())
     }
@@ -259,14 +266,7 @@ impl Fix for FixLangevin {
         }
         if sim.ntimestep == sim.beginstep {
             // the very first energy transfer to the reservoir
-            let a = &sim.atoms;
-            self.energy_onestep = 0.0;
-            for i in 0..a.nlocal.min(self.flangevin.len()) {
-                if a.mask[i] & self.b.groupbit != 0 {
-                    let (f, v) = (self.flangevin[i], a.v[i]);
-                    self.energy_onestep += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
-                }
-            }
+            self.tally_onestep(sim);
             self.energy = 0.5 * self.energy_onestep * sim.dt;
         }
         // the mid-step energy back at the previous full step

@@ -2,6 +2,7 @@
 
 pub mod addforce;
 pub mod api;
+pub mod atom_input;
 pub mod ave_atom;
 pub mod ave_chunk;
 pub mod ave_time;

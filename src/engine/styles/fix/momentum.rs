@@ -4,10 +4,10 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{arg, base, base_methods, illegal, unwrapped};
+use super::common::{arg, base, base_methods, illegal, positive_int, unknown_keyword, unwrapped};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
-use crate::engine::{parse_i64, Sim};
+use crate::engine::Sim;
 
 pub struct FixMomentum {
     b: FixBase,
@@ -26,13 +26,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             None,
         ));
     }
-    let n = parse_i64(&args[0])?;
-    if n <= 0 {
-        return Err(CmdError::at(
-            "Illegal fix momentum command: N must be > 0",
-            &args[0],
-        ));
-    }
+    let n = positive_int(&args[0], "Illegal fix momentum command: N must be > 0")?;
     let mut f = FixMomentum {
         b: base(sim, id, group, st)?,
         nevery: n as u64,
@@ -69,13 +63,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 f.rescale = true;
                 i += 1;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     if f.linear.is_none() && !f.angular {
@@ -146,9 +134,6 @@ fn omega(inertia: [[f64; 3]; 3], l: V3) -> V3 {
 
 impl Fix for FixMomentum {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
     fn hooks(&self) -> u32 {
         hook::END_OF_STEP
     }

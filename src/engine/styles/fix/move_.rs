@@ -7,7 +7,8 @@
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{
-    base, base_methods, illegal, parse_units, remap_near, unwrapped, Evaluated, Val,
+    base, base_methods, illegal, parse_units, remap_near, unknown_keyword, unwrapped, Evaluated,
+    Val,
 };
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
@@ -79,13 +80,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 lattice = parse_units(args, i, st)?;
                 i += 2;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     let s = super::common::units_scale(sim, lattice);
@@ -218,9 +213,6 @@ impl Fix for FixMove {
     base_methods!();
     fn evaluates_variables(&self) -> bool {
         matches!(self.motion, Motion::Variable(..))
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
     }
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE

@@ -4,9 +4,9 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{arg, base, base_methods, illegal};
+use super::common::{arg, base, base_methods, min_args, positive_int, unknown_keyword};
 use crate::api::{CmdError, CmdResult};
-use crate::engine::{parse_i64, Sim};
+use crate::engine::Sim;
 use std::io::Write;
 
 pub struct FixPrint {
@@ -20,20 +20,8 @@ pub struct FixPrint {
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "print";
-    if args.len() < 2 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group print N \"text\" [keywords]",
-            args.last(),
-        ));
-    }
-    let n = parse_i64(&args[0])?;
-    if n <= 0 {
-        return Err(CmdError::at(
-            "Illegal fix print nevery value; must be > 0",
-            &args[0],
-        ));
-    }
+    min_args(args, 2, st, "N \"text\" [keywords]")?;
+    let n = positive_int(&args[0], "Illegal fix print nevery value; must be > 0")?;
     let mut f = FixPrint {
         b: base(sim, id, group, st)?,
         nevery: n as u64,
@@ -61,13 +49,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 title = Some(arg(args, i + 1, st, "title text")?.clone());
                 i += 2;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     if let Some((path, append)) = open {
@@ -107,9 +89,6 @@ impl FixPrint {
 
 impl Fix for FixPrint {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
     fn hooks(&self) -> u32 {
         hook::END_OF_STEP | hook::SETUP
     }

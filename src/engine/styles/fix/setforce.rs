@@ -3,57 +3,35 @@
 //! total group force before it was overwritten.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, Evaluated, RegionSel, Val};
+use super::api::{Fix, FixBase};
+use super::common::{base, base_methods, xyz_force_methods, XyzForce};
 use crate::api::CmdResult;
 use crate::engine::Sim;
 
 pub struct FixSetForce {
     b: FixBase,
-    vals: [Val; 3],
-    region: RegionSel,
+    x: XyzForce,
     foriginal: [f64; 3],
 }
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "setforce";
-    let (vals, region) = super::common::parse_xyz_region(sim, st, args)?;
+    let x = super::common::parse_xyz_region(sim, st, args)?;
     Ok(Box::new(FixSetForce {
         b: base(sim, id, group, st)?,
-        vals,
-        region,
+        x,
         foriginal: [0.0; 3],
     }))
 }
 
 impl Fix for FixSetForce {
     base_methods!();
-    fn evaluates_variables(&self) -> bool {
-        self.vals.iter().any(|v| matches!(v, Val::Var(..)))
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
-    fn hooks(&self) -> u32 {
-        hook::POST_FORCE | hook::SETUP
-    }
+    xyz_force_methods!();
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        for v in &mut self.vals {
-            v.init(sim, "setforce", true)?;
-        }
-        self.region.init(sim, "setforce")
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.post_force(sim)
+        self.x.init(sim, "setforce", true)
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
-        let bit = self.b.groupbit;
-        let ev: Vec<Evaluated> = self
-            .vals
-            .iter()
-            .map(|v| v.eval(sim, bit))
-            .collect::<CmdResult<_>>()?;
-        let sel = self.region.mask(sim, self.b.groupbit);
+        let (ev, sel) = self.x.eval(sim, self.b.groupbit)?;
         let a = &mut sim.atoms;
         self.foriginal = [0.0; 3];
         for i in 0..a.nlocal {
@@ -68,14 +46,5 @@ impl Fix for FixSetForce {
             }
         }
         Ok(())
-    }
-    fn vector(&mut self, _sim: &mut Sim, i: usize) -> Option<f64> {
-        (1..=3).contains(&i).then(|| self.foriginal[i - 1])
-    }
-    fn vector_len(&self) -> usize {
-        3
-    }
-    fn extensive(&self) -> bool {
-        true
     }
 }

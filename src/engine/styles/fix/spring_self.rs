@@ -3,8 +3,8 @@
 //! ½K Σ dx²; `fix_modify ID energy yes` adds it to pe.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, illegal, unwrapped};
+use super::api::{Fix, FixBase};
+use super::common::{base, base_methods, force_hooks, illegal, unwrapped};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
 use crate::engine::{parse_f64, Sim};
@@ -69,12 +69,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 
 impl Fix for FixSpringSelf {
     base_methods!();
-    fn hooks(&self) -> u32 {
-        hook::POST_FORCE | hook::SETUP
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.post_force(sim)
-    }
+    force_hooks!();
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
         self.espring = 0.0;
         for i in 0..sim.atoms.nlocal {

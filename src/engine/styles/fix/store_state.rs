@@ -4,18 +4,11 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, illegal, unwrapped};
+use super::atom_input::AtomInput;
+use super::common::{base, base_methods, illegal, min_args, unwrapped};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{parse_i64, Sim};
 use std::collections::HashMap;
-
-#[derive(Debug, Clone)]
-enum Attr {
-    Keyword(String),
-    Compute(String, Option<usize>),
-    FixRef(String, Option<usize>),
-    Var(String),
-}
 
 const KEYWORDS: &[&str] = &[
     "id", "mol", "type", "mass", "x", "y", "z", "xs", "ys", "zs", "xu", "yu", "zu", "ix", "iy",
@@ -25,44 +18,16 @@ const KEYWORDS: &[&str] = &[
 pub struct FixStoreState {
     b: FixBase,
     nevery: u64,
-    attrs: Vec<Attr>,
+    attrs: Vec<AtomInput>,
     com: bool,
     /// values by atom tag
     values: HashMap<i64, Vec<f64>>,
     first: bool,
 }
 
-/// Parse `c_ID`, `c_ID[i]` style references: (id, index).
-pub fn parse_ref(word: &str) -> CmdResult<(String, Option<usize>)> {
-    if let Some(open) = word.find('[') {
-        let Some(inner) = word[open + 1..].strip_suffix(']') else {
-            return Err(CmdError::at(
-                format!("Illegal reference {word}: missing ]"),
-                word,
-            ));
-        };
-        let k = parse_i64(inner)?;
-        if k <= 0 {
-            return Err(CmdError::at(
-                format!("Illegal reference index in {word}"),
-                word,
-            ));
-        }
-        Ok((word[..open].to_string(), Some(k as usize)))
-    } else {
-        Ok((word.to_string(), None))
-    }
-}
-
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "store/state";
-    if args.len() < 2 {
-        return Err(illegal(
-            st,
-            "expected: fix ID group store/state N attr ...",
-            args.last(),
-        ));
-    }
+    min_args(args, 2, st, "N attr ...")?;
     let n = parse_i64(&args[0])?;
     if n < 0 {
         return Err(CmdError::at(
@@ -81,41 +46,8 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             i += 2;
             continue;
         }
-        let a = if let Some(r) = w.strip_prefix("c_") {
-            let (cid, k) = parse_ref(r)?;
-            if sim.find_compute(&cid).is_none() {
-                return Err(CmdError::at(
-                    format!("Compute ID {cid} for fix store/state does not exist"),
-                    w,
-                ));
-            }
-            Attr::Compute(cid, k)
-        } else if let Some(r) = w.strip_prefix("f_") {
-            let (fid, k) = parse_ref(r)?;
-            if sim.find_fix(&fid).is_none() {
-                return Err(CmdError::at(
-                    format!("Fix ID {fid} for fix store/state does not exist"),
-                    w,
-                ));
-            }
-            Attr::FixRef(fid, k)
-        } else if let Some(r) = w.strip_prefix("v_") {
-            match sim.var_style(r) {
-                None => {
-                    return Err(CmdError::at(
-                        format!("Variable name {r} for fix store/state does not exist"),
-                        w,
-                    ))
-                }
-                Some(crate::input::variables::VarStyle::Atom) => {}
-                Some(_) => {
-                    return Err(CmdError::at(
-                        format!("Fix store/state variable {r} is not atom-style variable"),
-                        w,
-                    ))
-                }
-            }
-            Attr::Var(r.to_string())
+        let a = if let Some(a) = AtomInput::parse_ref(sim, w, st)? {
+            a
         } else if KEYWORDS.contains(&w) {
             if w == "mol" && !sim.atoms.style.molecular {
                 return Err(CmdError::at(
@@ -123,7 +55,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                     w,
                 ));
             }
-            Attr::Keyword(w.to_string())
+            AtomInput::Keyword(w.to_string())
         } else {
             let e = CmdError::at(format!("Unknown fix store/state keyword: {w}"), w);
             return Err(match crate::api::suggest(w, KEYWORDS.iter().copied()) {
@@ -149,24 +81,6 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
     Ok(Box::new(f))
 }
 
-pub(crate) fn keyword_value(sim: &Sim, w: &str, i: usize) -> f64 {
-    let a = &sim.atoms;
-    let lo = sim.domain.boxlo;
-    let p = sim.domain.prd();
-    match w {
-        "xu" => unwrapped(sim, i)[0],
-        "yu" => unwrapped(sim, i)[1],
-        "zu" => unwrapped(sim, i)[2],
-        "xs" => (a.x[i][0] - lo[0]) / p[0],
-        "ys" => (a.x[i][1] - lo[1]) / p[1],
-        "zs" => (a.x[i][2] - lo[2]) / p[2],
-        "ix" => a.image[i][0] as f64,
-        "iy" => a.image[i][1] as f64,
-        "iz" => a.image[i][2] as f64,
-        w => crate::engine::system::atoms::atom_value(&sim.atoms, w, i),
-    }
-}
-
 impl FixStoreState {
     /// Store keyword values (`kflag`) and/or compute/fix/variable values (`cfv`).
     fn store(&mut self, sim: &mut Sim, kflag: bool, cfv: bool) -> CmdResult {
@@ -174,37 +88,15 @@ impl FixStoreState {
         let nv = self.attrs.len();
         let mut cols: Vec<Option<Vec<f64>>> = Vec::with_capacity(nv);
         for a in &self.attrs {
-            let col = match a {
-                Attr::Keyword(w) if kflag => {
-                    Some((0..n).map(|i| keyword_value(sim, w, i)).collect())
-                }
-                Attr::Compute(cid, k) if cfv => {
-                    let c = sim.find_compute(cid).ok_or_else(|| {
-                        CmdError::new(format!(
-                            "Compute ID {cid} for fix store/state does not exist"
-                        ))
-                    })?;
-                    Some(
-                        sim.with_compute(c, |c, s| c.peratom(s, *k))
-                            .unwrap_or_else(|| Err(CmdError::new("compute refers to itself")))?,
-                    )
-                }
-                Attr::FixRef(fid, k) if cfv => {
-                    let fx = sim.find_fix(fid).ok_or_else(|| {
-                        CmdError::new(format!("Fix ID {fid} for fix store/state does not exist"))
-                    })?;
-                    Some(
-                        sim.with_fix(fx, |f, s| f.peratom(s, *k))
-                            .flatten()
-                            .ok_or_else(|| {
-                                CmdError::new(format!(
-                                    "Fix store/state fix {fid} does not calculate per-atom values"
-                                ))
-                            })?,
-                    )
-                }
-                Attr::Var(name) if cfv => Some(sim.eval_atom_group(name, self.b.groupbit)?),
-                _ => None,
+            let due = if matches!(a, AtomInput::Keyword(_)) {
+                kflag
+            } else {
+                cfv
+            };
+            let col = if due {
+                Some(a.values(sim, self.b.groupbit, "store/state")?)
+            } else {
+                None
             };
             cols.push(col);
         }
@@ -224,7 +116,7 @@ impl FixStoreState {
                     } else {
                         0.0
                     };
-                    if let (Some(cm), Attr::Keyword(w)) = (&com, &self.attrs[k]) {
+                    if let (Some(cm), AtomInput::Keyword(w)) = (&com, &self.attrs[k]) {
                         if ingroup {
                             if let Some(c) = cm.get(&sim.atoms.molecule[i]) {
                                 match w.as_str() {
@@ -263,9 +155,6 @@ fn mol_com(sim: &Sim) -> HashMap<i64, [f64; 3]> {
 
 impl Fix for FixStoreState {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
     fn hooks(&self) -> u32 {
         let mut h = hook::SETUP;
         if self.nevery > 0 {

@@ -1,8 +1,8 @@
 //! `fix ID group viscous gamma [scale type ratio]...`: f −= γ_type·v (a force, spec §8).
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
-use super::common::{arg, base, base_methods, illegal};
+use super::api::{Fix, FixBase};
+use super::common::{arg, base, base_methods, force_hooks, illegal, unknown_keyword};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{parse_f64, parse_i64, Sim};
 
@@ -39,13 +39,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 gamma[t as usize] = g * parse_f64(rw)?;
                 i += 3;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     Ok(Box::new(FixViscous {
@@ -56,15 +50,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 
 impl Fix for FixViscous {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
-    fn hooks(&self) -> u32 {
-        hook::POST_FORCE | hook::SETUP
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.post_force(sim)
-    }
+    force_hooks!();
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
         let a = &mut sim.atoms;
         for i in 0..a.nlocal {

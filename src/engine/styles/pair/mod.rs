@@ -3,9 +3,11 @@
 pub mod accum;
 pub mod api;
 pub mod gather;
+pub mod half_loop;
 pub mod hybrid;
 pub mod kernel;
 pub mod lj_cut;
+pub mod mix_table;
 pub mod mixing;
 pub mod morse;
 pub mod real;

@@ -6,21 +6,16 @@
 use super::accum::pair_loop;
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather::{self, RowOut};
-use crate::api::{CmdError, CmdResult};
-use crate::engine::parse_f64;
+use super::mix_table::{table_methods, Flag, MixTable, Rule, Spec};
+use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{sbmask, Lists, NeighList, NEIGHMASK};
-use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 use std::f64::consts::PI;
 
+/// The table `t`: the prefactor A (`t.get("a")`, `t.p[A]`).
 #[derive(Default)]
 pub struct Soft {
-    pub cut_global: f64,
-    pub n: usize,
-    pub prefactor: Vec<Vec<f64>>,
-    pub cut: Vec<Vec<f64>>,
-    pub cutsq: Vec<Vec<f64>>,
-    pub set: Vec<Vec<bool>>,
+    pub t: MixTable<Soft>,
     /// `-sf opt`: the gather loop
     pub opt: bool,
 }
@@ -39,102 +34,26 @@ pub fn soft_pair(rsq: f64, cut: f64, prefactor: f64, factor_lj: f64) -> (f64, f6
     (fpair, factor_lj * prefactor * (1.0 + arg.cos()))
 }
 
-impl Soft {
-    fn allocate(&mut self, n: usize) {
-        self.n = n;
-        self.prefactor = vec![vec![0.0; n + 1]; n + 1];
-        self.cut = vec![vec![0.0; n + 1]; n + 1];
-        self.cutsq = vec![vec![0.0; n + 1]; n + 1];
-        self.set = vec![vec![false; n + 1]; n + 1];
-    }
+pub const A: usize = 0;
+
+impl Spec for Soft {
+    const STYLE: &'static str = "soft";
+    const PARAMS: &'static [&'static str] = &["a"];
+    const DERIVED: &'static [&'static str] = &[];
+    const USAGE: &'static str = "A [rc]";
+    /// PairSoft::init_one: A = sqrt(A_I A_J), rc by mix_distance (dmp: geometric only)
+    const MIX: Option<&'static [Rule]> = Some(&[Rule::Geometric]);
+    const RESTART: &'static [Flag] = &[Flag::MixGeometric];
 }
 
 impl PairStyle for Soft {
     fn name(&self) -> &str {
         "soft"
     }
-    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        if args.len() != 1 {
-            return Err(CmdError::new(
-                "Illegal pair_style soft command: expected one global cutoff",
-            ));
-        }
-        self.cut_global = parse_f64(&args[0])?;
-        if self.n != ntypes || self.set.is_empty() {
-            self.allocate(ntypes);
-        } else {
-            // re-issued: explicitly set cutoffs take the new global value
-            for i in 1..=self.n {
-                for j in i..=self.n {
-                    if self.set[i][j] {
-                        self.cut[i][j] = self.cut_global;
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
-        if args.is_empty() || args.len() > 2 {
-            return Err(CmdError::new(format!(
-                "Incorrect args for pair coefficients: pair soft takes A [rc], got {} values",
-                args.len()
-            )));
-        }
-        if self.n < ihi.max(jhi) {
-            let cg = self.cut_global;
-            self.allocate(ihi.max(jhi));
-            self.cut_global = cg;
-        }
-        let a = parse_f64(&args[0])?;
-        let c = if args.len() == 2 {
-            parse_f64(&args[1])?
-        } else {
-            self.cut_global
-        };
-        let mut count = 0;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                self.prefactor[i][j] = a;
-                self.cut[i][j] = c;
-                self.set[i][j] = true;
-                count += 1;
-            }
-        }
-        if count == 0 {
-            return Err(CmdError::new("Incorrect args for pair coefficients"));
-        }
-        Ok(())
-    }
+    table_methods!();
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
-        let (a, b) = (i.min(j), i.max(j));
-        if a < 1 || b > self.n {
-            return Err(CmdError::new("All pair coeffs are not set"));
-        }
-        if !self.set[a][b] {
-            if !(self.set[a][a] && self.set[b][b]) {
-                return Err(CmdError::new("All pair coeffs are not set"));
-            }
-            self.prefactor[a][b] = (self.prefactor[a][a] * self.prefactor[b][b]).sqrt();
-            self.cut[a][b] = (self.cut[a][a] * self.cut[b][b]).sqrt();
-        }
-        self.prefactor[b][a] = self.prefactor[a][b];
-        self.cut[b][a] = self.cut[a][b];
-        let c = self.cut[a][b];
-        self.cutsq[a][b] = c * c;
-        self.cutsq[b][a] = c * c;
-        Ok(c)
-    }
-    fn is_set(&self, i: usize, j: usize) -> bool {
-        let (a, b) = (i.min(j), i.max(j));
-        a >= 1 && b <= self.n && self.set[a][b]
+        let (i, j) = self.t.init_ij(i, j)?;
+        Ok(self.t.mirror(i, j))
     }
     gather::opt_methods!(full: "opt (gather, scalar: libm sin/cos per pair)");
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
@@ -145,7 +64,7 @@ impl PairStyle for Soft {
                 self.gather::<false>(atoms, full, env)
             };
         }
-        let (pre, cut, cutsq) = (&self.prefactor, &self.cut, &self.cutsq);
+        let (pre, cut, cutsq) = (&self.t.p[A], &self.t.cut, &self.t.cutsq);
         let special_lj = env.special_lj;
         let evdwl = pair_loop(atoms, &lists.half, env.nthreads, |i, jw, r, acc| {
             let factor_lj = special_lj[sbmask(jw)];
@@ -183,64 +102,16 @@ impl PairStyle for Soft {
                 let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
                 let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
                 let jt = typ[j];
-                if rsq >= self.cutsq[it][jt] {
+                if rsq >= self.t.cutsq[it][jt] {
                     continue;
                 }
-                let arg = PI * rsq.sqrt() / self.cut[it][jt];
-                let evdwl = factor_lj * self.prefactor[it][jt] * (1.0 + arg.cos());
+                let arg = PI * rsq.sqrt() / self.t.cut[it][jt];
+                let evdwl = factor_lj * self.t.p[A][it][jt] * (1.0 + arg.cos());
                 let half = 0.5 * evdwl;
                 eatom[i] += half;
                 eatom[j] += half;
             }
         }
-    }
-    fn restart_info(&self) -> bool {
-        true
-    }
-    /// PairSoft::write_restart: settings (cut_global, mix flag) then, for each I <= J, the
-    /// set flag and, when set, prefactor and cutoff.
-    fn write_restart(&self, w: &mut RestartWriter) {
-        w.double(self.cut_global);
-        w.int(0); // mix geometric
-        for i in 1..=self.n {
-            for j in i..=self.n {
-                w.int(i32::from(self.set[i][j]));
-                if self.set[i][j] {
-                    w.double(self.prefactor[i][j]);
-                    w.double(self.cut[i][j]);
-                }
-            }
-        }
-    }
-    fn read_restart(&mut self, r: &mut RestartReader, ntypes: usize) -> Result<(), String> {
-        self.allocate(ntypes);
-        self.cut_global = r.double()?;
-        let mix = r.int()?;
-        if mix != 0 {
-            return Err(format!(
-                "pair_modify mix {mix} is not supported by dmp (geometric only)"
-            ));
-        }
-        for i in 1..=ntypes {
-            for j in i..=ntypes {
-                let set = r.int()?;
-                self.set[i][j] = set != 0;
-                if set != 0 {
-                    self.prefactor[i][j] = r.double()?;
-                    self.cut[i][j] = r.double()?;
-                }
-            }
-        }
-        Ok(())
-    }
-    fn data_coeffs(&self) -> Option<Vec<String>> {
-        let g = |v: f64| crate::format::fmt_g(v, 6);
-        Some(
-            (1..=self.n)
-                // PairSoft::write_data: "i A" per type (%g), no cutoff.
-                .map(|i| format!("{} {}", i, g(self.prefactor[i][i])))
-                .collect(),
-        )
     }
 }
 
@@ -254,7 +125,7 @@ impl Soft {
         list: &NeighList,
         env: &PairEnv,
     ) -> PairTally {
-        let (pre, cut, cutsq) = (&self.prefactor, &self.cut, &self.cutsq);
+        let (pre, cut, cutsq) = (&self.t.p[A], &self.t.cut, &self.t.cutsq);
         let special_lj = env.special_lj;
         let Atoms {
             x,
@@ -305,7 +176,7 @@ mod tests {
         assert_eq!(s.init_one(1, 1).unwrap(), 0.15);
         let c12 = s.init_one(1, 2).unwrap();
         assert!((c12 - (0.15f64 * 0.6).sqrt()).abs() < 1e-15);
-        assert!((s.prefactor[1][2] - 10.0).abs() < 1e-14);
+        assert!((s.t.p[A][1][2] - 10.0).abs() < 1e-14);
     }
 
     /// The style's own pair function: the force is −dE/dr of its energy (tests/pair_soft.rs

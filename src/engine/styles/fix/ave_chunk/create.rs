@@ -1,10 +1,11 @@
 //! The `fix ave/chunk` command line: values, keywords and LAMMPS's checks, and the file header.
 
-use super::{Ave, FixAveChunk, Value};
+use super::{FixAveChunk, Value};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute::{self, with_chunk};
 use crate::engine::styles::fix::api::Fix;
 use crate::engine::styles::fix::ave_time::nextvalid;
+use crate::engine::styles::fix::ave_time::Ave;
 use crate::engine::styles::fix::common::base;
 use crate::engine::{parse_f64, parse_i64, Sim};
 use std::io::Write;
@@ -195,17 +196,9 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             }
             "ave" => {
                 let w = val(1)?;
-                f.ave = match w.as_str() {
-                    "one" => Ave::One,
-                    "running" => Ave::Running,
-                    "window" => Ave::Window,
-                    _ => {
-                        return Err(CmdError::at(
-                            format!("Unknown fix ave/chunk ave mode: {w}"),
-                            w,
-                        ))
-                    }
-                };
+                f.ave = Ave::parse(w).ok_or_else(|| {
+                    CmdError::at(format!("Unknown fix ave/chunk ave mode: {w}"), w)
+                })?;
                 if f.ave == Ave::Window {
                     let w = args.get(i + 2).ok_or_else(|| missing("ave window", args))?;
                     let n = parse_i64(w)?;

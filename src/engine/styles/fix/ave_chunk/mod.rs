@@ -12,9 +12,9 @@ mod output;
 pub use create::create;
 pub use output::fmt_shortest;
 
-use super::api::{hook, Fix, FixBase};
-use super::ave_time::nextvalid;
-use super::common::base_methods;
+use super::api::{Fix, FixBase};
+use super::ave_time::{epoch_done, nextvalid, Ave};
+use super::common::{base_methods, sample_hooks};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute::{self, chunk_atom::ChunkAtom, with_chunk};
 use crate::engine::Sim;
@@ -29,13 +29,6 @@ enum Value {
     Temp,
     /// `c_`, `f_`, `v_` with the index
     Ref(char, String, Option<usize>),
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Ave {
-    One,
-    Running,
-    Window,
 }
 
 pub struct FixAveChunk {
@@ -264,13 +257,17 @@ impl FixAveChunk {
                 self.count_sum[m] += cm;
             }
         }
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+        let (every, repeat, freq) = (self.nevery, self.nrepeat, self.nfreq);
+        if !epoch_done(
+            step,
+            every,
+            repeat,
+            freq,
+            &mut self.irepeat,
+            &mut self.nvalid,
+        ) {
             return Ok(());
         }
-        self.irepeat = 0;
-        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
         if self.nrepeat > 1 && self.ave == Ave::One {
             with_chunk(sim, &self.idchunk.clone(), |c, _| c.unlock(&id));
         }
@@ -408,12 +405,7 @@ fn mv2d(units: &str) -> f64 {
 
 impl Fix for FixAveChunk {
     base_methods!();
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
-    }
-    fn hooks(&self) -> u32 {
-        hook::END_OF_STEP | hook::SETUP
-    }
+    sample_hooks!(end_of_step_now);
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         if with_chunk(sim, &self.idchunk.clone(), |_, _| ()).is_none() {
             return Err(CmdError::new(format!(
@@ -442,12 +434,6 @@ impl Fix for FixAveChunk {
             self.nvalid = nextvalid(sim.ntimestep, self.nevery, self.nrepeat, self.nfreq, 0);
         }
         Ok(())
-    }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.end_of_step_now(sim)
-    }
-    fn end_of_step(&mut self, sim: &mut Sim) -> CmdResult {
-        self.end_of_step_now(sim)
     }
     fn array(&mut self, sim: &mut Sim, i: usize, j: usize) -> Option<f64> {
         (j >= 1 && j <= self.array_cols() && i >= 1).then(|| self.array_value(sim, i - 1, j - 1))
