@@ -147,6 +147,18 @@ pub fn read_log(path: impl AsRef<Path>) -> Result<Log, ReadError> {
 }
 
 /// Parses a number as LAMMPS prints it (also `nan`, `-nan`, `inf`, `-inf`).
+/// Whether a (trimmed) log line ends a thermo block: Some(true) at "Loop time of" (the run
+/// finished), Some(false) at an ERROR line, None for another line.
+fn block_end(t: &str) -> Option<bool> {
+    if t.starts_with("Loop time of") {
+        Some(true)
+    } else if t.starts_with("ERROR") {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 pub fn parse_num(tok: &str) -> Option<f64> {
     if let Ok(v) = tok.parse::<f64>() {
         return Some(v);
@@ -344,11 +356,8 @@ impl<'a> Parser<'a> {
         let mut finished = false;
         while i < self.lines.len() {
             let t = self.lines[i].trim();
-            if t.starts_with("Loop time of") {
-                finished = true;
-                break;
-            }
-            if t.starts_with("ERROR") {
+            if let Some(f) = block_end(t) {
+                finished = f;
                 break;
             }
             let words: Vec<&str> = t.split_whitespace().collect();
@@ -435,8 +444,8 @@ impl<'a> Parser<'a> {
                 i += 1;
                 break;
             }
-            if t.starts_with("Loop time of") || t.starts_with("ERROR") {
-                finished = t.starts_with("Loop time of");
+            if let Some(f) = block_end(t) {
+                finished = f;
                 break;
             }
             if let Some(rest) = t.strip_prefix("- [") {
@@ -481,11 +490,8 @@ impl<'a> Parser<'a> {
         let mut keys_fixed = false;
         while i < self.lines.len() {
             let t = self.lines[i].trim();
-            if t.starts_with("Loop time of") {
-                finished = true;
-                break;
-            }
-            if t.starts_with("ERROR") {
+            if let Some(f) = block_end(t) {
+                finished = f;
                 break;
             }
             if is_multi_header(t) {

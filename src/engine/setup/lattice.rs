@@ -6,6 +6,7 @@
 
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
+use crate::engine::system::vec3::{cross, dot};
 use crate::engine::{illegal, parse_f64, CmdEntry, Sim};
 use crate::format::fmt_g;
 use crate::input::boundary::CommandCtx;
@@ -24,17 +25,6 @@ pub struct Lattice {
     /// Rows of the rotation (normalised orient vectors).
     pub orient: [V3; 3],
     pub spacing: V3,
-}
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 impl Lattice {

@@ -96,33 +96,11 @@ fn zero_rotation(sim: &mut Sim, bit: u32) {
     for v in &mut xcm {
         *v /= mt;
     }
-    let mut l = [0.0; 3];
-    let mut inertia = [[0.0; 3]; 3];
-    for (k, &i) in idx.iter().enumerate() {
-        let m = sim.atoms.mass_of(i);
-        let r = [xs[k][0] - xcm[0], xs[k][1] - xcm[1], xs[k][2] - xcm[2]];
-        let v = sim.atoms.v[i];
-        l[0] += m * (r[1] * v[2] - r[2] * v[1]);
-        l[1] += m * (r[2] * v[0] - r[0] * v[2]);
-        l[2] += m * (r[0] * v[1] - r[1] * v[0]);
-        inertia[0][0] += m * (r[1] * r[1] + r[2] * r[2]);
-        inertia[1][1] += m * (r[0] * r[0] + r[2] * r[2]);
-        inertia[2][2] += m * (r[0] * r[0] + r[1] * r[1]);
-        inertia[0][1] -= m * r[0] * r[1];
-        inertia[1][2] -= m * r[1] * r[2];
-        inertia[0][2] -= m * r[0] * r[2];
-    }
-    inertia[1][0] = inertia[0][1];
-    inertia[2][1] = inertia[1][2];
-    inertia[2][0] = inertia[0][2];
+    use crate::engine::system::inertia;
+    let (l, tensor) = inertia::angmom_inertia(&sim.atoms, &idx, &xs, xcm);
     // LAMMPS Group::omega: cofactor inverse, or principal axes for a singular tensor
-    let w = crate::engine::system::inertia::omega(inertia, l);
-    for (k, &i) in idx.iter().enumerate() {
-        let r = [xs[k][0] - xcm[0], xs[k][1] - xcm[1], xs[k][2] - xcm[2]];
-        sim.atoms.v[i][0] -= w[1] * r[2] - w[2] * r[1];
-        sim.atoms.v[i][1] -= w[2] * r[0] - w[0] * r[2];
-        sim.atoms.v[i][2] -= w[0] * r[1] - w[1] * r[0];
-    }
+    let w = inertia::omega(tensor, l);
+    inertia::remove_rotation(&mut sim.atoms.v, &idx, &xs, xcm, w);
 }
 
 struct Opts {

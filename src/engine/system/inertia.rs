@@ -4,7 +4,46 @@
 //! diagonalised and its zero principal moments dropped, so the rotation about the other axes
 //! is still removed.
 
-use crate::engine::system::atoms::V3;
+#![allow(clippy::needless_range_loop)]
+
+use crate::engine::system::atoms::{Atoms, V3};
+use crate::engine::system::vec3::cross;
+
+/// Angular momentum L = Σ m r×v and inertia tensor I = Σ m (r² δ − r r) about `xcm` of the
+/// atoms `idx` at positions `xs` (unwrapped, in the order of `idx`), summed in that order.
+pub fn angmom_inertia(atoms: &Atoms, idx: &[usize], xs: &[V3], xcm: V3) -> (V3, [[f64; 3]; 3]) {
+    let mut l = [0.0; 3];
+    let mut inertia = [[0.0; 3]; 3];
+    for (k, &i) in idx.iter().enumerate() {
+        let m = atoms.mass_of(i);
+        let r = [xs[k][0] - xcm[0], xs[k][1] - xcm[1], xs[k][2] - xcm[2]];
+        let c = cross(r, atoms.v[i]);
+        for d in 0..3 {
+            l[d] += m * c[d];
+        }
+        inertia[0][0] += m * (r[1] * r[1] + r[2] * r[2]);
+        inertia[1][1] += m * (r[0] * r[0] + r[2] * r[2]);
+        inertia[2][2] += m * (r[0] * r[0] + r[1] * r[1]);
+        inertia[0][1] -= m * r[0] * r[1];
+        inertia[1][2] -= m * r[1] * r[2];
+        inertia[0][2] -= m * r[0] * r[2];
+    }
+    inertia[1][0] = inertia[0][1];
+    inertia[2][1] = inertia[1][2];
+    inertia[2][0] = inertia[0][2];
+    (l, inertia)
+}
+
+/// v −= ω × r for the atoms `idx` at `xs` (r about `xcm`): the rigid rotation removed.
+pub fn remove_rotation(v: &mut [V3], idx: &[usize], xs: &[V3], xcm: V3, w: V3) {
+    for (k, &i) in idx.iter().enumerate() {
+        let r = [xs[k][0] - xcm[0], xs[k][1] - xcm[1], xs[k][2] - xcm[2]];
+        let c = cross(w, r);
+        for d in 0..3 {
+            v[i][d] -= c[d];
+        }
+    }
+}
 
 /// Below this determinant the tensor counts as singular, and principal moments below this
 /// fraction of the largest count as zero (LAMMPS group.cpp `EPSILON`).

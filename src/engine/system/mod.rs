@@ -15,5 +15,6 @@ pub mod region;
 pub mod restart_io;
 pub mod timer;
 pub mod units;
+pub mod vec3;
 
 pub use memory::alloc_guard;

@@ -5,21 +5,21 @@
 use super::mass;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
+use crate::engine::system::vec3::cross;
 use crate::engine::Sim;
+
+/// Whether owned atom i is in group `bit` (and inside region `reg`, if given).
+pub fn selected(sim: &Sim, bit: u32, reg: Option<usize>, i: usize) -> bool {
+    sim.atoms.mask[i] & bit != 0
+        && reg.is_none_or(|k| {
+            crate::engine::system::region::inside(&sim.regions, &sim.regions[k], sim.atoms.x[i])
+        })
+}
 
 /// Atoms of group `bit` (and inside region `reg`, if given).
 fn members(sim: &Sim, bit: u32, reg: Option<usize>) -> Vec<usize> {
     (0..sim.atoms.nlocal)
-        .filter(|&i| {
-            sim.atoms.mask[i] & bit != 0
-                && reg.is_none_or(|k| {
-                    crate::engine::system::region::inside(
-                        &sim.regions,
-                        &sim.regions[k],
-                        sim.atoms.x[i],
-                    )
-                })
-        })
+        .filter(|&i| selected(sim, bit, reg, i))
         .collect()
 }
 
@@ -107,14 +107,6 @@ pub fn ke(sim: &Sim, bit: u32, reg: Option<usize>) -> f64 {
         s += mass(sim, i) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     }
     0.5 * sim.units.mvv2e * s
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 pub fn angmom(sim: &Sim, bit: u32, cm: V3, reg: Option<usize>) -> V3 {

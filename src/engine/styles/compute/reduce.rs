@@ -245,16 +245,7 @@ impl Reduce {
             None => None,
         };
         Ok((0..sim.atoms.nlocal)
-            .map(|i| {
-                sim.atoms.mask[i] & bit != 0
-                    && reg.is_none_or(|k| {
-                        crate::engine::system::region::inside(
-                            &sim.regions,
-                            &sim.regions[k],
-                            sim.atoms.x[i],
-                        )
-                    })
-            })
+            .map(|i| super::group_fn::selected(sim, bit, reg, i))
             .collect())
     }
 

@@ -2,10 +2,10 @@
 //! `c_ID` / `c_ID[k]`, `f_ID` / `f_ID[k]` (per-atom values of a compute or fix), `v_name`
 //! (an atom-style variable), checked at the fix's creation and evaluated for the owned atoms.
 
-use super::common::unwrapped;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{parse_i64, Sim};
 use crate::input::variables::VarStyle;
+use std::collections::HashMap;
 
 #[derive(Debug, Clone)]
 pub enum AtomInput {
@@ -38,23 +38,9 @@ pub fn parse_ref(word: &str) -> CmdResult<(String, Option<usize>)> {
 }
 
 /// An atom attribute of owned atom i (x y z xu yu zu xs ys zs ix iy iz vx vy vz fx fy fz id
-/// mol type mass).
+/// mol type mass: `compute::atom_prop`'s values).
 pub(crate) fn keyword_value(sim: &Sim, w: &str, i: usize) -> f64 {
-    let a = &sim.atoms;
-    let lo = sim.domain.boxlo;
-    let p = sim.domain.prd();
-    match w {
-        "xu" => unwrapped(sim, i)[0],
-        "yu" => unwrapped(sim, i)[1],
-        "zu" => unwrapped(sim, i)[2],
-        "xs" => (a.x[i][0] - lo[0]) / p[0],
-        "ys" => (a.x[i][1] - lo[1]) / p[1],
-        "zs" => (a.x[i][2] - lo[2]) / p[2],
-        "ix" => a.image[i][0] as f64,
-        "iy" => a.image[i][1] as f64,
-        "iz" => a.image[i][2] as f64,
-        w => crate::engine::system::atoms::atom_value(&sim.atoms, w, i),
-    }
+    crate::engine::styles::compute::atom_prop(sim, w, i).unwrap_or(0.0)
 }
 
 impl AtomInput {
@@ -129,4 +115,24 @@ impl AtomInput {
             AtomInput::Var(name) => sim.eval_atom_group(name, groupbit)?,
         })
     }
+}
+
+/// f_ID (`col` None, one value) or f_ID[k] of a fix that keeps `nv` values per atom tag,
+/// for the owned atoms (0 for an atom it has none for).
+pub fn by_tag(
+    sim: &Sim,
+    rows: &HashMap<i64, Vec<f64>>,
+    nv: usize,
+    col: Option<usize>,
+) -> Option<Vec<f64>> {
+    let k = match (col, nv) {
+        (None, 1) => 0,
+        (Some(c), _) if c >= 1 && c <= nv => c - 1,
+        _ => return None,
+    };
+    Some(
+        (0..sim.atoms.nlocal)
+            .map(|i| rows.get(&sim.atoms.tag[i]).map_or(0.0, |r| r[k]))
+            .collect(),
+    )
 }

@@ -4,7 +4,7 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{Fix, FixBase};
-use super::atom_input::AtomInput;
+use super::atom_input::{by_tag, AtomInput};
 use super::ave_time::{epoch_done, nextvalid, parse_freq};
 use super::common::{base, base_methods, min_args, sample_hooks};
 use crate::api::{CmdError, CmdResult};
@@ -90,15 +90,8 @@ impl FixAveAtom {
                 }
             }
         }
-        let (every, repeat, freq) = (self.nevery, self.nrepeat, self.nfreq);
-        if !epoch_done(
-            step,
-            every,
-            repeat,
-            freq,
-            &mut self.irepeat,
-            &mut self.nvalid,
-        ) {
+        let freq = (self.nevery, self.nrepeat, self.nfreq);
+        if !epoch_done(step, freq, &mut self.irepeat, &mut self.nvalid) {
             return Ok(());
         }
         let r = self.nrepeat as f64;
@@ -113,16 +106,6 @@ impl Fix for FixAveAtom {
     base_methods!();
     sample_hooks!(sample);
     fn peratom(&mut self, sim: &mut Sim, col: Option<usize>) -> Option<Vec<f64>> {
-        let nv = self.values.len();
-        let k = match (col, nv) {
-            (None, 1) => 0,
-            (Some(c), _) if c >= 1 && c <= nv => c - 1,
-            _ => return None,
-        };
-        Some(
-            (0..sim.atoms.nlocal)
-                .map(|i| self.array.get(&sim.atoms.tag[i]).map_or(0.0, |r| r[k]))
-                .collect(),
-        )
+        by_tag(sim, &self.array, self.values.len(), col)
     }
 }

@@ -98,14 +98,14 @@ pub struct FixAveTime {
 /// Count the sample taken at `step` (LAMMPS's irepeat / nvalid bookkeeping of fix ave/time,
 /// ave/atom, ave/chunk): true when it completes the Nrepeat samples of an epoch (the next
 /// epoch's first sample is then scheduled), false when the next sample is Nevery later.
+/// `freq` is (Nevery, Nrepeat, Nfreq).
 pub(crate) fn epoch_done(
     step: u64,
-    nevery: u64,
-    nrepeat: u64,
-    nfreq: u64,
+    freq: (u64, u64, u64),
     irepeat: &mut u64,
     nvalid: &mut u64,
 ) -> bool {
+    let (nevery, nrepeat, nfreq) = freq;
     *irepeat += 1;
     if *irepeat < nrepeat {
         *nvalid += nevery;
@@ -333,15 +333,8 @@ impl FixAveTime {
                 self.vector[k] += v;
             }
         }
-        let (every, repeat, freq) = (self.nevery, self.nrepeat, self.nfreq);
-        if !epoch_done(
-            step,
-            every,
-            repeat,
-            freq,
-            &mut self.irepeat,
-            &mut self.nvalid,
-        ) {
+        let freq = (self.nevery, self.nrepeat, self.nfreq);
+        if !epoch_done(step, freq, &mut self.irepeat, &mut self.nvalid) {
             return Ok(());
         }
         for k in 0..self.vector.len() {

@@ -150,6 +150,19 @@ impl Val {
     }
 }
 
+/// Check that the equal-style variable `name` of fix `style` exists (LAMMPS's messages).
+pub fn check_equal_var(sim: &Sim, name: &str, style: &str) -> CmdResult {
+    match sim.var_style(name) {
+        None => Err(CmdError::new(format!(
+            "Variable name {name} for fix {style} does not exist"
+        ))),
+        Some(VarStyle::Equal) => Ok(()),
+        Some(_) => Err(CmdError::new(format!(
+            "Variable {name} for fix {style} is invalid style"
+        ))),
+    }
+}
+
 /// A value evaluated for this step.
 #[derive(Debug, Clone)]
 pub enum Evaluated {

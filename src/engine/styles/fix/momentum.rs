@@ -7,6 +7,7 @@ use super::api::{hook, Fix, FixBase};
 use super::common::{arg, base, base_methods, illegal, positive_int, unknown_keyword, unwrapped};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
+use crate::engine::system::inertia::{angmom_inertia, remove_rotation};
 use crate::engine::Sim;
 
 pub struct FixMomentum {
@@ -79,14 +80,6 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         }
     }
     Ok(Box::new(f))
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 impl FixMomentum {
@@ -178,33 +171,9 @@ impl Fix for FixMomentum {
             for x in &mut xcm {
                 *x /= mtot;
             }
-            let mut l = [0.0; 3];
-            let mut inertia = [[0.0; 3]; 3];
-            for (k, &i) in members.iter().enumerate() {
-                let m = sim.atoms.mass_of(i);
-                let r = [us[k][0] - xcm[0], us[k][1] - xcm[1], us[k][2] - xcm[2]];
-                let c = cross(r, sim.atoms.v[i]);
-                for d in 0..3 {
-                    l[d] += m * c[d];
-                }
-                inertia[0][0] += m * (r[1] * r[1] + r[2] * r[2]);
-                inertia[1][1] += m * (r[0] * r[0] + r[2] * r[2]);
-                inertia[2][2] += m * (r[0] * r[0] + r[1] * r[1]);
-                inertia[0][1] -= m * r[0] * r[1];
-                inertia[1][2] -= m * r[1] * r[2];
-                inertia[0][2] -= m * r[0] * r[2];
-            }
-            inertia[1][0] = inertia[0][1];
-            inertia[2][1] = inertia[1][2];
-            inertia[2][0] = inertia[0][2];
+            let (l, inertia) = angmom_inertia(&sim.atoms, &members, &us, xcm);
             let w = omega(inertia, l);
-            for (k, &i) in members.iter().enumerate() {
-                let r = [us[k][0] - xcm[0], us[k][1] - xcm[1], us[k][2] - xcm[2]];
-                let c = cross(w, r);
-                for d in 0..3 {
-                    sim.atoms.v[i][d] -= c[d];
-                }
-            }
+            remove_rotation(&mut sim.atoms.v, &members, &us, xcm, w);
         }
         if self.rescale {
             let ke_new = self.ke(sim);

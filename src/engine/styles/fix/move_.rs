@@ -12,6 +12,7 @@ use super::common::{
 };
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
+use crate::engine::system::vec3::cross;
 use crate::engine::{parse_f64, Sim};
 use std::collections::HashMap;
 
@@ -187,14 +188,6 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         dtv: sim.dt,
         dtf: 0.5 * sim.dt * sim.units.ftm2v,
     }))
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 impl FixMove {

@@ -9,6 +9,7 @@ use super::api::{hook, Fix, FixBase};
 use super::common::{arg, base, base_methods, illegal, unwrapped};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
+use crate::engine::system::vec3::{cross, dot};
 use crate::engine::Sim;
 use std::collections::HashMap;
 
@@ -223,17 +224,6 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         dtv: sim.dt,
         dtf: 0.5 * sim.dt * sim.units.ftm2v,
     }))
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Eigen-decomposition of a symmetric 3×3 matrix (cyclic Jacobi); eigenvalues in decreasing

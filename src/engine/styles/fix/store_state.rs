@@ -4,7 +4,7 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
-use super::atom_input::AtomInput;
+use super::atom_input::{by_tag, AtomInput};
 use super::common::{base, base_methods, illegal, min_args, unwrapped};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{parse_i64, Sim};
@@ -176,16 +176,6 @@ impl Fix for FixStoreState {
         self.store(sim, true, true)
     }
     fn peratom(&mut self, sim: &mut Sim, col: Option<usize>) -> Option<Vec<f64>> {
-        let nv = self.attrs.len();
-        let k = match (col, nv) {
-            (None, 1) => 0,
-            (Some(c), _) if c >= 1 && c <= nv => c - 1,
-            _ => return None,
-        };
-        Some(
-            (0..sim.atoms.nlocal)
-                .map(|i| self.values.get(&sim.atoms.tag[i]).map_or(0.0, |r| r[k]))
-                .collect(),
-        )
+        by_tag(sim, &self.values, self.attrs.len(), col)
     }
 }

@@ -15,7 +15,6 @@ use super::common::{base, base_methods};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute;
 use crate::engine::{parse_f64, parse_i64, Sim};
-use crate::input::variables::VarStyle;
 
 /// Tstart: a constant or an equal-style variable.
 #[derive(Clone, Debug)]
@@ -33,19 +32,7 @@ impl Tstart {
     }
     pub fn check(&self, sim: &Sim, style: &str) -> CmdResult {
         if let Tstart::Var(name) = self {
-            match sim.var_style(name) {
-                None => {
-                    return Err(CmdError::new(format!(
-                        "Variable name {name} for fix {style} does not exist"
-                    )))
-                }
-                Some(VarStyle::Equal) => {}
-                Some(_) => {
-                    return Err(CmdError::new(format!(
-                        "Variable {name} for fix {style} is invalid style"
-                    )))
-                }
-            }
+            super::common::check_equal_var(sim, name, style)?;
         }
         Ok(())
     }

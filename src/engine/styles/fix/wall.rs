@@ -9,7 +9,6 @@ use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, modify_energy, units_scale};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{parse_bool, parse_f64, Sim};
-use crate::input::variables::VarStyle;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum WallKind {
@@ -62,19 +61,7 @@ fn num_or_var(w: &str) -> CmdResult<Coord> {
 /// Checks that an equal-style variable behind `c` exists (FixWall::init's messages).
 pub fn check_var(sim: &Sim, c: &Coord, style: &str) -> CmdResult {
     if let Coord::Var(name) = c {
-        match sim.var_style(name) {
-            None => {
-                return Err(CmdError::new(format!(
-                    "Variable name {name} for fix {style} does not exist"
-                )))
-            }
-            Some(VarStyle::Equal) => {}
-            Some(_) => {
-                return Err(CmdError::new(format!(
-                    "Variable {name} for fix {style} is invalid style"
-                )))
-            }
-        }
+        super::common::check_equal_var(sim, name, style)?;
     }
     Ok(())
 }

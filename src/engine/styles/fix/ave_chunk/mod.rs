@@ -257,15 +257,8 @@ impl FixAveChunk {
                 self.count_sum[m] += cm;
             }
         }
-        let (every, repeat, freq) = (self.nevery, self.nrepeat, self.nfreq);
-        if !epoch_done(
-            step,
-            every,
-            repeat,
-            freq,
-            &mut self.irepeat,
-            &mut self.nvalid,
-        ) {
+        let freq = (self.nevery, self.nrepeat, self.nfreq);
+        if !epoch_done(step, freq, &mut self.irepeat, &mut self.nvalid) {
             return Ok(());
         }
         if self.nrepeat > 1 && self.ave == Ave::One {
