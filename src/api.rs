@@ -199,6 +199,11 @@ pub struct StyleDoc {
     pub doc: &'static str,
 }
 
+/// The whitespace-separated words of `s`, owned (a command's arguments).
+pub fn words(s: &str) -> Vec<String> {
+    s.split_whitespace().map(String::from).collect()
+}
+
 /// Closest name within edit distance 2 (or a prefix match), for "did you mean".
 pub fn suggest<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let mut best: Option<(usize, &str)> = None;

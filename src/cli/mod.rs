@@ -561,9 +561,7 @@ pub fn styles_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    fn v(s: &str) -> Vec<String> {
-        s.split_whitespace().map(String::from).collect()
-    }
+    use crate::api::words as v;
     #[test]
     fn lmp_argv() {
         let a = parse_lmp_args(

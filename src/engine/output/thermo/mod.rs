@@ -15,6 +15,7 @@ mod style;
 
 pub use keywords::keyword_value;
 
+use crate::api::words;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute;
 use crate::engine::{CmdEntry, Sim};
@@ -72,10 +73,6 @@ impl Default for Thermo {
     fn default() -> Self {
         Thermo::with_style("one", words(ONE))
     }
-}
-
-fn words(s: &str) -> Vec<String> {
-    s.split_whitespace().map(String::from).collect()
 }
 
 impl Thermo {

@@ -117,9 +117,7 @@ impl PairStyle for LjCut {
 mod tests {
     use super::*;
 
-    fn w(s: &str) -> Vec<String> {
-        s.split_whitespace().map(String::from).collect()
-    }
+    use crate::api::words as w;
 
     #[test]
     fn mixing_shift_and_force() {

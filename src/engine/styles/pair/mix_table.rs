@@ -337,3 +337,53 @@ macro_rules! table_methods {
     };
 }
 pub(crate) use table_methods;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::words;
+
+    /// A table like lj/cut's: two parameters (the first mixes as an energy with the second
+    /// as its sigma), one derived table.
+    struct T;
+    impl Spec for T {
+        const STYLE: &'static str = "t";
+        const PARAMS: &'static [&'static str] = &["e", "s"];
+        const DERIVED: &'static [&'static str] = &["d"];
+        const USAGE: &'static str = "e s [rc]";
+        const MIX: Option<&'static [Rule]> = Some(&[Rule::Energy(1), Rule::Distance]);
+        const RESTART: &'static [Flag] = &[Flag::Offset, Flag::Mix];
+    }
+
+    #[test]
+    fn coefficients_mixing_names_and_restart() {
+        let mut t = MixTable::<T>::default();
+        t.settings(&words("2.5"), 3).unwrap();
+        t.coeff(1, 1, 1, 1, &words("1.0 4.0")).unwrap();
+        t.coeff(2, 2, 2, 2, &words("9.0 1.0 3.0")).unwrap();
+        assert!(t.coeff(1, 1, 1, 1, &words("1.0")).is_err());
+        assert!(t.coeff(1, 1, 1, 1, &words("1.0 2.0 3.0 4.0")).is_err());
+        // geometric: e = sqrt(1·9), s = sqrt(4·1), rc = sqrt(2.5·3)
+        assert_eq!(t.init_ij(2, 1).unwrap(), (1, 2));
+        assert_eq!(t.mirror(1, 2), (2.5f64 * 3.0).sqrt());
+        assert_eq!(t.get("e").unwrap()[2][1], 3.0);
+        assert_eq!(t.get("s").unwrap()[1][2], 2.0);
+        assert_eq!(t.cutsq[2][1], t.cut[1][2] * t.cut[1][2]);
+        assert!(t.get("d").is_some() && t.get("x").is_none());
+        assert!(t.is_set(2, 2) && !t.is_set(1, 2) && !t.is_set(0, 1));
+        // type 3 has no coefficients: LAMMPS's status table
+        let e = t.init_ij(1, 3).unwrap_err();
+        assert!(format!("{e:?}").contains("All pair coeffs are not set"));
+        assert_eq!(t.data_coeffs(), vec!["1 1 4", "2 9 1", "3 0 0"]);
+        // re-issued pair_style: the explicit cutoffs take the new global value
+        t.settings(&words("2.0"), 3).unwrap();
+        assert_eq!(t.cut[2][2], 2.0);
+        t.m.shift = true;
+        let mut w = RestartWriter::default();
+        t.write_restart(&mut w);
+        let mut u = MixTable::<T>::default();
+        u.read_restart(&mut RestartReader::new(&w.buf), 3).unwrap();
+        assert!(u.m.shift && u.cut_global == 2.0 && u.is_set(1, 1) && !u.is_set(1, 2));
+        assert_eq!((u.p[0][2][2], u.p[1][2][2], u.cut[2][2]), (9.0, 1.0, 2.0));
+    }
+}

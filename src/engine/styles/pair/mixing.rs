@@ -182,9 +182,7 @@ pub fn table(n: usize) -> Vec<Vec<f64>> {
 mod tests {
     use super::*;
 
-    fn words(s: &str) -> Vec<String> {
-        s.split_whitespace().map(String::from).collect()
-    }
+    use crate::api::words;
 
     #[test]
     fn keywords_and_rules() {

@@ -104,9 +104,7 @@ impl PairStyle for Morse {
 mod tests {
     use super::*;
 
-    fn w(s: &str) -> Vec<String> {
-        s.split_whitespace().map(String::from).collect()
-    }
+    use crate::api::words as w;
 
     #[test]
     fn shift_force_and_unset_pairs() {
