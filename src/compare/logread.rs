@@ -147,6 +147,18 @@ pub fn read_log(path: impl AsRef<Path>) -> Result<Log, ReadError> {
 }
 
 /// Parses a number as LAMMPS prints it (also `nan`, `-nan`, `inf`, `-inf`).
+/// Whether a (trimmed) log line ends a thermo block: Some(true) at "Loop time of" (the run
+/// finished), Some(false) at an ERROR line, None for another line.
+fn block_end(t: &str) -> Option<bool> {
+    if t.starts_with("Loop time of") {
+        Some(true)
+    } else if t.starts_with("ERROR") {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 pub fn parse_num(tok: &str) -> Option<f64> {
     if let Ok(v) = tok.parse::<f64>() {
         return Some(v);
@@ -229,6 +241,25 @@ pub fn parse_log(text: &str, file: &str) -> Result<Log, ReadError> {
 impl<'a> Parser<'a> {
     fn err(&self, line0: usize, msg: impl Into<String>) -> ReadError {
         ReadError::new(self.file, line0 + 1, msg)
+    }
+
+    /// The numbers of one thermo row (line i), each named by its column in an error.
+    fn row(&self, i: usize, words: &[&str], columns: &[String]) -> Result<Vec<f64>, ReadError> {
+        let mut row = Vec::with_capacity(words.len());
+        for (k, w) in words.iter().enumerate() {
+            row.push(parse_num(w).ok_or_else(|| {
+                self.err(
+                    i,
+                    format!(
+                        "column {} ({}): expected a number, found '{}'",
+                        k + 1,
+                        columns[k],
+                        w
+                    ),
+                )
+            })?);
+        }
+        Ok(row)
     }
 
     fn note_line(&mut self, i: usize) {
@@ -325,11 +356,8 @@ impl<'a> Parser<'a> {
         let mut finished = false;
         while i < self.lines.len() {
             let t = self.lines[i].trim();
-            if t.starts_with("Loop time of") {
-                finished = true;
-                break;
-            }
-            if t.starts_with("ERROR") {
+            if let Some(f) = block_end(t) {
+                finished = f;
                 break;
             }
             let words: Vec<&str> = t.split_whitespace().collect();
@@ -347,21 +375,7 @@ impl<'a> Parser<'a> {
                             ),
                         ));
                     }
-                    let mut row = Vec::with_capacity(n);
-                    for (k, w) in words.iter().enumerate() {
-                        row.push(parse_num(w).ok_or_else(|| {
-                            self.err(
-                                i,
-                                format!(
-                                    "column {} ({}): expected a number, found '{}'",
-                                    k + 1,
-                                    columns[k],
-                                    w
-                                ),
-                            )
-                        })?);
-                    }
-                    rows.push(row);
+                    rows.push(self.row(i, &words, &columns)?);
                 }
                 _ => self.note_line(i),
             }
@@ -430,8 +444,8 @@ impl<'a> Parser<'a> {
                 i += 1;
                 break;
             }
-            if t.starts_with("Loop time of") || t.starts_with("ERROR") {
-                finished = t.starts_with("Loop time of");
+            if let Some(f) = block_end(t) {
+                finished = f;
                 break;
             }
             if let Some(rest) = t.strip_prefix("- [") {
@@ -457,21 +471,7 @@ impl<'a> Parser<'a> {
                         ),
                     ));
                 }
-                let mut row = Vec::with_capacity(vals.len());
-                for (k, w) in vals.iter().enumerate() {
-                    row.push(parse_num(w).ok_or_else(|| {
-                        self.err(
-                            i,
-                            format!(
-                                "column {} ({}): expected a number, found '{}'",
-                                k + 1,
-                                columns[k],
-                                w
-                            ),
-                        )
-                    })?);
-                }
-                rows.push(row);
+                rows.push(self.row(i, &vals, &columns)?);
             } else {
                 self.note_line(i);
             }
@@ -490,11 +490,8 @@ impl<'a> Parser<'a> {
         let mut keys_fixed = false;
         while i < self.lines.len() {
             let t = self.lines[i].trim();
-            if t.starts_with("Loop time of") {
-                finished = true;
-                break;
-            }
-            if t.starts_with("ERROR") {
+            if let Some(f) = block_end(t) {
+                finished = f;
                 break;
             }
             if is_multi_header(t) {

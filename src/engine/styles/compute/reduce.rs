@@ -245,16 +245,7 @@ impl Reduce {
             None => None,
         };
         Ok((0..sim.atoms.nlocal)
-            .map(|i| {
-                sim.atoms.mask[i] & bit != 0
-                    && reg.is_none_or(|k| {
-                        crate::engine::system::region::inside(
-                            &sim.regions,
-                            &sim.regions[k],
-                            sim.atoms.x[i],
-                        )
-                    })
-            })
+            .map(|i| super::group_fn::selected(sim, bit, reg, i))
             .collect())
     }
 
@@ -314,15 +305,7 @@ impl Reduce {
 }
 
 impl Compute for Reduce {
-    fn id(&self) -> &str {
-        &self.base.id
-    }
-    fn style(&self) -> &str {
-        &self.base.style
-    }
-    fn groupbit(&self) -> u32 {
-        self.base.groupbit
-    }
+    super::base_methods!(base);
     fn has_scalar(&self) -> bool {
         self.inputs.len() == 1
     }

@@ -7,10 +7,12 @@
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{
-    base, base_methods, illegal, parse_units, remap_near, unwrapped, Evaluated, Val,
+    base, base_methods, illegal, parse_units, remap_near, unknown_keyword, unwrapped, Evaluated,
+    Val,
 };
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
+use crate::engine::system::vec3::cross;
 use crate::engine::{parse_f64, Sim};
 use std::collections::HashMap;
 
@@ -79,13 +81,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 lattice = parse_units(args, i, st)?;
                 i += 2;
             }
-            _ => {
-                return Err(illegal(
-                    st,
-                    &format!("unknown keyword {}", args[i]),
-                    Some(&args[i]),
-                ))
-            }
+            _ => return Err(unknown_keyword(st, &args[i])),
         }
     }
     let s = super::common::units_scale(sim, lattice);
@@ -194,14 +190,6 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
     }))
 }
 
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 impl FixMove {
     /// Which components are prescribed (no NVE in final_integrate).
     fn prescribed(&self) -> [bool; 3] {
@@ -218,9 +206,6 @@ impl Fix for FixMove {
     base_methods!();
     fn evaluates_variables(&self) -> bool {
         matches!(self.motion, Motion::Variable(..))
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, false, false)
     }
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
