@@ -130,6 +130,10 @@ deck_tests! {
     langevin_2d_group_dump => "langevin2d.in",
     atoms_lost_from_a_periodic_box => "lost_atoms.in",
     msd_com_average_periodic => "msd.in",
+    rigid_and_addforce_virial_in_pressure => "rigid_press.in",
+    rigid_virial_in_2d_pressure => "rigid_press2d.in",
+    cavity_coincident_none_pairs => "cavity_corners.in",
+    wall_virial_with_fix_modify => "wall_virial.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.
@@ -152,4 +156,62 @@ fn references_are_fresh() {
         "stale references (run scripts/make-reference on the deck):\n{}",
         stale.join("\n")
     );
+}
+
+/// The full LAMMPS cavity example (decks/examples/cavity_flow.in, 20 steps): its `pair_coeff 2 3
+/// none` pairs stay in sph/taitwater/morris's skip list in LAMMPS with a cutsq that is never set,
+/// so lmp's c_esph depends on uninitialised memory (the wall and driver atoms sharing the top
+/// corners interact when that memory holds a tiny positive number, as it does in a plain run).
+/// Shown with glibc's MALLOC_PERTURB_: with fresh memory zeroed (255) lmp prints dmp's thermo
+/// exactly; filled with 0x3f bytes (192: cutsq 4.8e-4) it prints something else again.
+#[test]
+fn cavity_none_pairs_read_uninitialised_memory_in_lmp() {
+    let Some(lmp) = std::env::var("DMP_LMP").ok().filter(|p| Path::new(p).exists()) else {
+        eprintln!("DMP_LMP not set: skipped");
+        return;
+    };
+    let deck = std::fs::read_to_string(root().join("decks/examples/cavity_flow.in")).unwrap();
+    let deck: String = deck
+        .lines()
+        .filter(|l| !l.starts_with("dump"))
+        .map(|l| {
+            if l.starts_with("run") {
+                "run 20".to_string()
+            } else if l.starts_with("thermo ") {
+                "thermo 10".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let dir = std::env::temp_dir().join(format!("dmp-cavity-none-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("c.in"), deck + "\n").unwrap();
+    let rows = |program: &str, perturb: Option<&str>| -> Vec<String> {
+        let mut c = Command::new(program);
+        c.current_dir(&dir)
+            .args(["-in", "c.in", "-log", "none", "-screen", "out.txt"])
+            .env("OMP_NUM_THREADS", "1");
+        if let Some(p) = perturb {
+            c.env("MALLOC_PERTURB_", p);
+        }
+        let out = c.output().expect("run");
+        assert!(out.status.success(), "{program}: {out:?}");
+        let text = std::fs::read_to_string(dir.join("out.txt")).unwrap();
+        // step and c_esph of the thermo rows
+        text.lines()
+            .filter(|l| {
+                let w: Vec<&str> = l.split_whitespace().collect();
+                w.len() == 5 && w[0].parse::<u64>().is_ok()
+            })
+            .map(|l| l.split_whitespace().take(2).collect::<Vec<_>>().join(" "))
+            .collect()
+    };
+    let dmp = rows(env!("CARGO_BIN_EXE_dmp"), None);
+    assert_eq!(dmp.len(), 3, "{dmp:?}");
+    assert_eq!(rows(&lmp, Some("255")), dmp, "lmp with zeroed fresh memory");
+    assert_ne!(rows(&lmp, Some("192")), dmp, "lmp with 0x3f-filled fresh memory");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -19,6 +19,7 @@ use std::process::Command;
 
 const DECKS: &[&str] = &[
     "cavity.in",
+    "cavity_corners.in",
     "chunk_bins3d.in",
     "chunk_poiseuille.in",
     "chunk_reduce.in",
@@ -39,6 +40,8 @@ const DECKS: &[&str] = &[
     "pe_atom.in",
     "random_atom.in",
     "random_fix.in",
+    "rigid_press.in",
+    "rigid_press2d.in",
     "shock2d.in",
     "shock2d_twotype.in",
     "sphlj.in",
@@ -49,8 +52,16 @@ const DECKS: &[&str] = &[
     "wall_harmonic.in",
     "wall_lj.in",
     "wall_reflect.in",
+    "wall_virial.in",
 ];
-const SETUP_VEST: &[&str] = &["cavity.in", "lsm_block.in", "lsm_dissolve.in"];
+const SETUP_VEST: &[&str] = &[
+    "cavity.in",
+    "cavity_corners.in",
+    "lsm_block.in",
+    "lsm_dissolve.in",
+    "rigid_press.in",
+    "rigid_press2d.in",
+];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

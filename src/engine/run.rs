@@ -198,6 +198,8 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     }
     sim.neighbor.lists.full = None;
     sim.neighbor.want_full = want_full;
+    let n = &sim.neighbor;
+    crate::engine::system::memory::ghost_guard(&sim.domain, sim.atoms.nlocal, n.cutneighmax, n.cutghost, sim.neigh.binsize_user)?;
     // fixes and computes in definition order
     for k in 0..sim.fixes.len() {
         if let Some(Err(e)) = sim.with_fix(k, |f, s| f.init(s)) {
@@ -454,9 +456,11 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
             v[0] += x[0] * f[0];
             v[1] += x[1] * f[1];
             v[2] += x[2] * f[2];
-            v[3] += x[1] * f[0];
-            v[4] += x[2] * f[0];
-            v[5] += x[2] * f[1];
+            // LAMMPS virial_fdotr_compute: xy = fy·x, xz = fz·x, yz = fz·y (not symmetric
+            // for non-central forces such as SPH viscosity)
+            v[3] += x[0] * f[1];
+            v[4] += x[0] * f[2];
+            v[5] += x[1] * f[2];
             v
         };
         let v = if sim.nthreads > 1 && a.nall() > 20_000 {

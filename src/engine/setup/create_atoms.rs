@@ -265,6 +265,17 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
                 None
             };
             let scan = LatticeScan::new(sim, &lat, reg);
+            // LAMMPS loops over int lattice indices: a wider range overflows there (lmp then
+            // creates no atoms, silently); counting its points would take minutes
+            for d in 0..3 {
+                let cells = scan.hi[d] as i128 - scan.lo[d] as i128;
+                if cells > i32::MAX as i128 {
+                    return Err(CmdError::new(format!(
+                        "create_atoms: the lattice spans {cells} cells in {}, more than the int lattice indices LAMMPS uses can hold",
+                        ["x", "y", "z"][d]
+                    )));
+                }
+            }
             // the scan's size bounds the atoms it can create: only when that bound does not
             // fit is it worth counting exactly (stopping as soon as the count cannot fit)
             let bytes = BYTES_PER_ATOM + std::mem::size_of::<NewAtom>();

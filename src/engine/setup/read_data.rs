@@ -314,7 +314,7 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
             "read_data: per-type arrays",
         )?;
         sim.atoms.set_ntypes(nt);
-        sim.atoms.nbondtypes = nbtypes + extra_btypes;
+        sim.atoms.nbondtypes = nbtypes.saturating_add(extra_btypes);
         sim.atoms.extra_bond_per_atom = extra_bond.unwrap_or(hdr_extra_bond);
         sim.atoms.extra_special_per_atom = extra_special.unwrap_or(hdr_extra_special);
         sim.domain
@@ -327,12 +327,12 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
             fmt3(hi_s)
         ));
     } else {
-        if ntypes + toff > sim.atoms.ntypes {
+        if ntypes.saturating_add(toff) > sim.atoms.ntypes {
             return Err(CmdError::new(
                 "Read_data add: atom types exceed those of the current system",
             ));
         }
-        if nbtypes + boff > sim.atoms.nbondtypes {
+        if nbtypes.saturating_add(boff) > sim.atoms.nbondtypes {
             return Err(CmdError::new(
                 "Read_data add: bond types exceed those of the current system",
             ));
@@ -439,7 +439,7 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
                         match c {
                             Col::Id => a.tag = parse_i64(s).map_err(e)? + id_offset,
                             Col::Type => {
-                                let t = parse_i64(s).map_err(e)? + toff as i64;
+                                let t = parse_i64(s).map_err(e)?.saturating_add(toff as i64);
                                 if t <= 0 || t as usize > ntypes_all {
                                     return Err(ferr(
                                         &file,
@@ -533,7 +533,7 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
                 for l in &body {
                     let w = row(&file, l, 2, "Invalid line in Masses section of data file")?;
                     let e = |e: CmdError| ferr(&file, l.no, e.to_string());
-                    let t = parse_i64(w[0]).map_err(e)? + toff as i64;
+                    let t = parse_i64(w[0]).map_err(e)?.saturating_add(toff as i64);
                     if t <= 0 || t as usize > ntypes_all {
                         return Err(ferr(&file, l.no, "Invalid type for mass set"));
                     }
@@ -563,7 +563,7 @@ fn cmd_read_data(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdRes
                         "Incorrect format in Bonds section of data file",
                     )?;
                     let e = |e: CmdError| ferr(&file, l.no, e.to_string());
-                    let bt = parse_i64(w[1]).map_err(e)? + boff as i64;
+                    let bt = parse_i64(w[1]).map_err(e)?.saturating_add(boff as i64);
                     let a1 = parse_i64(w[2]).map_err(e)? + id_offset;
                     let a2 = parse_i64(w[3]).map_err(e)? + id_offset;
                     if bt <= 0 || bt as usize > nbtypes_all {

@@ -4,7 +4,8 @@
 //! abort, a machine pushed into swap, or a loop that runs for hours.
 //!
 //! The limit is the memory the operating system reports available now (`MemAvailable` in
-//! /proc/meminfo); where that cannot be read it is `FALLBACK_LIMIT`. The check is on what the
+//! /proc/meminfo; where that cannot be read, `FALLBACK_LIMIT`), or the process's address-space
+//! limit (`ulimit -v`, RLIMIT_AS) where that is lower. The check is on what the
 //! request alone needs, so it catches requests that cannot fit, not ones that merely fit
 //! tightly alongside the rest of the run.
 
@@ -13,8 +14,27 @@ use crate::api::{CmdError, CmdResult};
 /// Limit where /proc/meminfo is not readable (not Linux): 64 GiB.
 pub const FALLBACK_LIMIT: u64 = 64 << 30;
 
-/// Bytes the operating system can give this process now.
+/// Bytes the operating system can give this process now: the available memory, capped by
+/// the address-space limit (a process under `ulimit -v` gets an error, not an abort).
 pub fn available_bytes() -> u64 {
+    meminfo_available().min(address_space_limit())
+}
+
+/// RLIMIT_AS (soft), or u64::MAX when unlimited or unreadable.
+fn address_space_limit() -> u64 {
+    let mut r = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit only writes the struct it is given
+    if unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut r) } != 0 || r.rlim_cur == libc::RLIM_INFINITY
+    {
+        return u64::MAX;
+    }
+    r.rlim_cur as u64
+}
+
+fn meminfo_available() -> u64 {
     std::fs::read_to_string("/proc/meminfo")
         .ok()
         .and_then(|s| {
@@ -67,6 +87,61 @@ fn gib(b: u128) -> String {
 /// `Budget::now().check(...)`: the one check every deck-sized allocation goes through.
 pub fn alloc_guard(count: u64, bytes_each: usize, what: &str) -> CmdResult {
     Budget::now().check(count, bytes_each, what)
+}
+
+/// LAMMPS NBinStandard's CUT2BIN_RATIO: a bin may be at most this much smaller than the
+/// optimal bin size (half the neighbor cutoff).
+const CUT2BIN_RATIO: f64 = 100.0;
+
+/// Checked at run setup, before ghosts are made: LAMMPS's "Cannot use neighbor bins - box size
+/// << cutoff" (NBinStandard::setup_bins: in some dimension the box is far thinner than half the
+/// neighbor cutoff, so one bin is ≫ 100 times smaller than the optimal size), and the memory the
+/// periodic images of the atoms within the ghost cutoff would take (a periodic box much thinner
+/// than the cutoff makes cutoff/length images per atom: `region box block 0 1e-10 ...`,
+/// `pair_style soft 1e6` in a unit box). `binsize_user` 0 means the default (half the cutoff);
+/// `cutneighmax` 0 (no pair style) means no bins.
+pub fn ghost_guard(
+    domain: &crate::engine::system::domain::Domain,
+    nlocal: usize,
+    cutneighmax: f64,
+    cutghost: f64,
+    binsize_user: f64,
+) -> CmdResult {
+    let prd = domain.prd();
+    let opt = if binsize_user > 0.0 {
+        binsize_user
+    } else {
+        0.5 * cutneighmax
+    };
+    let inv = 1.0 / opt;
+    // bins exist only with a pair style's neighbor lists (cutneighmax > 0)
+    for (d, &len) in prd.iter().enumerate().filter(|_| cutneighmax > 0.0) {
+        let nbin = if d == 2 && domain.dimension == 2 {
+            1.0
+        } else {
+            ((len * inv) as i64).max(1) as f64
+        };
+        if opt * (1.0 / (len / nbin)) > CUT2BIN_RATIO {
+            return Err(CmdError::new(format!(
+                "Cannot use neighbor bins - box size << cutoff (the box is {len} long in {} and the neighbor cutoff {cutneighmax})",
+                ["x", "y", "z"][d]
+            )));
+        }
+    }
+    let mut images: u128 = 1;
+    for (d, &len) in prd.iter().enumerate().take(domain.dimension) {
+        if domain.periodic(d) && len > 0.0 && cutghost > 0.0 {
+            let need = (cutghost / len).ceil().min(1e15) as u128;
+            images = images.saturating_mul(2 * need + 1);
+        }
+    }
+    let ghosts = (nlocal as u128).saturating_mul(images - 1);
+    // a ghost carries position, velocity, force, type, tag, ... (about 200 bytes)
+    alloc_guard(
+        ghosts.min(u64::MAX as u128) as u64,
+        200,
+        "run setup: ghost atoms (periodic images within the ghost cutoff)",
+    )
 }
 
 #[cfg(test)]

@@ -95,6 +95,12 @@ fn cmd_bond_style(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
         return Ok(());
     }
     let mut b = create(&args[0])?;
+    // per-bond-type coefficients and set flags (hybrid: a map and flags per type)
+    crate::engine::system::alloc_guard(
+        sim.atoms.nbondtypes as u64 + 1,
+        24,
+        "bond_style: per-bond-type coefficients",
+    )?;
     b.settings(&args[1..], sim.atoms.nbondtypes)?;
     sim.bond = Some(b);
     Ok(())

@@ -88,7 +88,7 @@ impl Bins {
                 binhi[d] = self.maxvalue[d];
             }
         }
-        let mut nbins = 1usize;
+        let mut nbins: u128 = 1;
         for m in 0..self.ndim {
             let idim = self.dim[m];
             match self.originflag[m] {
@@ -99,10 +99,10 @@ impl Bins {
             }
             let (o, dl, inv) = (self.origin[m], self.delta[m], self.invdelta[m]);
             let lo = if o < binlo[idim] {
-                let n = ((binlo[idim] - o) * inv) as i32;
+                let n = c_int((binlo[idim] - o) * inv);
                 o + n as f64 * dl
             } else {
-                let n = ((o - binlo[idim]) * inv) as i32;
+                let n = c_int((o - binlo[idim]) * inv);
                 let mut lo = o - n as f64 * dl;
                 if lo > binlo[idim] {
                     lo -= dl;
@@ -110,23 +110,35 @@ impl Bins {
                 lo
             };
             let hi = if o < binhi[idim] {
-                let n = ((binhi[idim] - o) * inv) as i32;
+                let n = c_int((binhi[idim] - o) * inv);
                 let mut hi = o + n as f64 * dl;
                 if hi < binhi[idim] {
                     hi += dl;
                 }
                 hi
             } else {
-                let n = ((o - binhi[idim]) * inv) as i32;
+                let n = c_int((o - binhi[idim]) * inv);
                 o - n as f64 * dl
             };
             if lo > hi {
                 return Err(CmdError::new("Invalid bin bounds in compute chunk/atom"));
             }
             self.offset[m] = lo;
-            self.nlayers[m] = ((hi - lo) * inv + 0.5) as i32 as usize;
-            nbins *= self.nlayers[m];
+            let layers = c_int((hi - lo) * inv + 0.5);
+            if layers <= 0 {
+                // LAMMPS multiplies the negative count on and fails to allocate
+                return Err(CmdError::new(format!(
+                    "Invalid bin bounds in compute chunk/atom: {} bins of size {dl} do not fit in an int",
+                    (hi - lo) * inv
+                )));
+            }
+            self.nlayers[m] = layers as usize;
+            nbins = nbins.saturating_mul(self.nlayers[m] as u128);
         }
+        let nbins = u64::try_from(nbins).unwrap_or(u64::MAX);
+        // the bin centres here, then per-bin sums in every fix or compute that reads the chunks
+        crate::engine::system::alloc_guard(nbins, 24, "compute chunk/atom: bins")?;
+        let nbins = nbins as usize;
         let centre = |m: usize, i: usize| self.offset[m] + (i as f64 + 0.5) * self.delta[m];
         let mut coord = Vec::with_capacity(nbins);
         let n = self.nlayers;
@@ -272,5 +284,15 @@ impl Bins {
 impl Default for Bins {
     fn default() -> Self {
         Self::new()
+    }
+}
+
+/// C++ `static_cast<int>(x)` as LAMMPS's x86-64 build computes it (cvttsd2si): truncation, and
+/// INT_MIN for NaN or a value out of int range (Rust's `as` saturates instead).
+fn c_int(x: f64) -> i32 {
+    if x.is_nan() || x >= 2147483648.0 || x <= -2147483649.0 {
+        i32::MIN
+    } else {
+        x as i32
     }
 }

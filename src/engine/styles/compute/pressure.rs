@@ -1,6 +1,7 @@
 //! `compute ID group pressure temp-ID [ke] [pair] [bond] [virial] [fix]`: scalar
 //! P = (dof·kB·T + Σ_{k<d} W_kk)/(d·V)·nktv2p (V = area in 2D) and the 6-vector of the
-//! pressure tensor (KE tensor + virial)/V·nktv2p.
+//! pressure tensor (KE tensor + virial)/V·nktv2p. W sums, as LAMMPS's virial_compute, the
+//! pair and bond virial and then each fix's (`Fix::virial`, in fix order).
 use super::api::Compute;
 use super::temp::{ke_tensor, temp_and_dof};
 use super::Base;
@@ -11,7 +12,10 @@ pub struct Pressure {
     pub base: Base,
     pub temp_id: Option<String>,
     pub ke: bool,
+    /// pair, bond, ... virial (keywords pair, bond, angle, ..., virial)
     pub virial: bool,
+    /// fix virials (keywords fix, virial)
+    pub fixes: bool,
 }
 
 pub fn create(
@@ -30,13 +34,14 @@ pub fn create(
         ));
     };
     let temp_id = if t == "NULL" { None } else { Some(t.clone()) };
-    let (mut ke, mut virial) = (args.len() == 1, args.len() == 1);
+    let all = args.len() == 1;
+    let (mut ke, mut virial, mut fixes) = (all, all, all);
     for a in &args[1..] {
         match a.as_str() {
             "ke" => ke = true,
-            "pair" | "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix" | "virial" => {
-                virial = true
-            }
+            "pair" | "bond" | "angle" | "dihedral" | "improper" | "kspace" => virial = true,
+            "fix" => fixes = true,
+            "virial" => (virial, fixes) = (true, true),
             "pair/hybrid" => virial = true,
             _ => {
                 return Err(CmdError::at(
@@ -56,6 +61,7 @@ pub fn create(
         temp_id,
         ke,
         virial,
+        fixes,
     }))
 }
 
@@ -74,7 +80,7 @@ impl Pressure {
     /// The virial of the current step. During a run it exists only on the steps it was tallied
     /// for (LAMMPS's vflag schedule); reading it on another step is LAMMPS's error too.
     fn tallied_virial(&self, sim: &Sim) -> CmdResult<[f64; 6]> {
-        if !self.virial {
+        if !self.virial && !self.fixes {
             return Ok([0.0; 6]);
         }
         if sim.in_run && sim.virial_step.is_some_and(|s| s != sim.ntimestep) {
@@ -83,7 +89,15 @@ impl Pressure {
                 self.base.id, sim.ntimestep
             )));
         }
-        Ok(sim.virial)
+        let mut w = if self.virial { sim.virial } else { [0.0; 6] };
+        if self.fixes {
+            for v in sim.fixes.iter().flatten().filter_map(|f| f.virial()) {
+                for k in 0..6 {
+                    w[k] += v[k];
+                }
+            }
+        }
+        Ok(w)
     }
     fn inv_volume(sim: &Sim) -> f64 {
         let p = sim.domain.prd();

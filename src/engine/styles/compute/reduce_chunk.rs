@@ -150,6 +150,11 @@ impl ReduceChunk {
             Mode::Max => -1.0e20,
         };
         let nv = self.inputs.len();
+        crate::engine::system::alloc_guard(
+            (nchunk as u64).saturating_mul(nv as u64 + 1),
+            8,
+            "compute reduce/chunk: per-chunk values",
+        )?;
         self.values = vec![vec![init; nv]; nchunk];
         let bit = self.b.groupbit;
         for m in 0..nv {

@@ -18,6 +18,9 @@ pub struct FixAddForce {
     energy: Option<Val>,
     /// [energy, fx, fy, fz]
     foriginal: [f64; 4],
+    /// Σ F ⊗ x_unwrapped over the atoms pushed (LAMMPS v_tally), with `fix_modify virial yes`;
+    /// tallied on steps whose forces tally a virial, kept from the last such step otherwise.
+    virial: [f64; 6],
 }
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
@@ -41,6 +44,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         region: RegionSel::default(),
         energy: None,
         foriginal: [0.0; 4],
+        virial: [0.0; 6],
     };
     let mut i = 3;
     while i < args.len() {
@@ -121,6 +125,13 @@ impl Fix for FixAddForce {
         };
         let sel = self.region.mask(sim, self.b.groupbit);
         self.foriginal = [0.0; 4];
+        // LAMMPS v_init(vflag): the virial is reset and tallied on steps that tally one
+        let tally = self.b.virial_flag && sim.virial_step == Some(sim.ntimestep);
+        if tally {
+            self.virial = [0.0; 6];
+        }
+        // LAMMPS's constant branch subtracts F·x at once, the variable branch term by term
+        let variable = self.vals.iter().any(|v| matches!(v, Val::Var(..)));
         for i in 0..sim.atoms.nlocal {
             if !sel[i] {
                 continue;
@@ -132,9 +143,29 @@ impl Fix for FixAddForce {
             ];
             match &eatom {
                 Some(e) => self.foriginal[0] += e.get(i).unwrap_or(0.0),
+                None if variable => {
+                    let u = unwrapped(sim, i);
+                    for d in 0..3 {
+                        self.foriginal[0] -= add[d] * u[d];
+                    }
+                }
                 None => {
                     let u = unwrapped(sim, i);
                     self.foriginal[0] -= add[0] * u[0] + add[1] * u[1] + add[2] * u[2];
+                }
+            }
+            if tally {
+                let u = unwrapped(sim, i);
+                let v = [
+                    add[0] * u[0],
+                    add[1] * u[1],
+                    add[2] * u[2],
+                    add[0] * u[1],
+                    add[0] * u[2],
+                    add[1] * u[2],
+                ];
+                for k in 0..6 {
+                    self.virial[k] += v[k];
                 }
             }
             let f = &mut sim.atoms.f[i];
@@ -166,5 +197,8 @@ impl Fix for FixAddForce {
     }
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
         super::common::modify_energy(args, &mut self.b, true, true)
+    }
+    fn virial(&self) -> Option<[f64; 6]> {
+        self.b.virial_flag.then_some(self.virial)
     }
 }

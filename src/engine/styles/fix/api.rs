@@ -114,6 +114,13 @@ pub trait Fix: Send {
     fn peratom(&mut self, _sim: &mut Sim, _col: Option<usize>) -> Option<Vec<f64>> {
         None
     }
+    /// The fix's global virial (6 components, LAMMPS order xx yy zz xy xz yz) when it adds to
+    /// the pressure: LAMMPS's `virial_global_flag && thermo_virial`, i.e. a fix that tallies a
+    /// virial with `fix_modify virial` on (rigid: on by default; addforce, spring/self: off).
+    /// compute pressure adds these after the pair and bond virial, in fix order.
+    fn virial(&self) -> Option<[f64; 6]> {
+        None
+    }
     /// Energy contributed to pe with `fix_modify energy yes`.
     fn energy(&mut self, _sim: &mut Sim) -> f64 {
         0.0
@@ -142,4 +149,6 @@ pub struct FixBase {
     pub group: String,
     pub groupbit: u32,
     pub energy_flag: bool,
+    /// `fix_modify virial` (LAMMPS thermo_virial).
+    pub virial_flag: bool,
 }

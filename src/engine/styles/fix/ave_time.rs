@@ -277,6 +277,11 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         f.path = p;
     }
     if f.ave == Ave::Window {
+        crate::engine::system::alloc_guard(
+            (f.nwindow as u64).saturating_mul(nv as u64 + 1),
+            8,
+            "fix ave/time: window values",
+        )?;
         f.window = vec![vec![0.0; nv]; f.nwindow];
     }
     f.nvalid = nextvalid(sim.ntimestep, nevery, nrepeat, nfreq, f.startstep);

@@ -98,6 +98,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             group: group.to_string(),
             groupbit: sim.find_group(group)?,
             energy_flag: false,
+            virial_flag: false,
         },
         nevery: nevery as u64,
         btype: btype as i32,

@@ -33,6 +33,7 @@ pub fn base(sim: &Sim, id: &str, group: &str, style: &str) -> CmdResult<FixBase>
         group: group.to_string(),
         groupbit: sim.find_group(group)?,
         energy_flag: false,
+        virial_flag: false,
     })
 }
 
@@ -186,7 +187,9 @@ pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {
 }
 
 /// `fix_modify ID energy|virial yes|no`: `yes` is an error for a fix that does not
-/// contribute (LAMMPS: "Fix ID style does not support fix_modify energy command").
+/// contribute (LAMMPS: "Fix ID style does not support fix_modify energy command"). The flags
+/// land in `FixBase::energy_flag` / `virial_flag`; a fix with a virial reads the latter in
+/// `Fix::virial`.
 pub fn modify_energy(
     args: &[String],
     b: &mut FixBase,
@@ -215,6 +218,8 @@ pub fn modify_energy(
     }
     if kw == "energy" {
         b.energy_flag = v;
+    } else {
+        b.virial_flag = v;
     }
     Ok(true)
 }

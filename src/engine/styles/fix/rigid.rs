@@ -42,6 +42,11 @@ pub struct FixRigid {
     built: bool,
     dtv: f64,
     dtf: f64,
+    /// The constraint-force virial (LAMMPS Fix::virial): zeroed at initial_integrate, one
+    /// half tallied there and one half in final_integrate; at setup twice set_v's half.
+    /// Tallied on every step (on steps that tally a virial LAMMPS gives the same numbers,
+    /// and nothing reads it on the others).
+    virial: [f64; 6],
 }
 
 /// `M` of force/torque: `*`, `n`, `lo*hi`, `*hi`, `lo*` (1-based) → 0-based range.
@@ -81,7 +86,8 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             None,
         ));
     }
-    let b = base(sim, id, group, st)?;
+    let mut b = base(sim, id, group, st)?;
+    b.virial_flag = true; // LAMMPS FixRigid: thermo_virial = 1
     let a = &sim.atoms;
     let mine: Vec<usize> = (0..a.nlocal)
         .filter(|&i| a.mask[i] & b.groupbit != 0)
@@ -222,6 +228,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         built: false,
         dtv: sim.dt,
         dtf: 0.5 * sim.dt * sim.units.ftm2v,
+        virial: [0.0; 6],
     }))
 }
 
@@ -469,15 +476,29 @@ impl FixRigid {
         }
     }
 
-    /// Atom positions (unless `v_only`) and velocities from the body state.
-    fn set_xv(&self, sim: &mut Sim, v_only: bool) {
+    /// Atom positions (unless `v_only`) and velocities from the body state (LAMMPS set_xv,
+    /// set_v), tallying half of the constraint-force virial of each atom into `self.virial`:
+    /// ½ x_unwrapped · (m Δv / dtf − f), with the position before the move in set_xv and
+    /// after it in set_v, as LAMMPS does.
+    fn set_xv(&mut self, sim: &mut Sim, v_only: bool) {
         let p = sim.domain.prd();
         let dim2 = sim.domain.dimension == 2;
+        let tally = self.b.virial_flag;
+        let dtf = self.dtf;
+        let unwrap = |x: V3, img: [i32; 3]| -> V3 {
+            [
+                x[0] + img[0] as f64 * p[0],
+                x[1] + img[1] as f64 * p[1],
+                x[2] + img[2] as f64 * p[2],
+            ]
+        };
         for i in 0..sim.atoms.nlocal {
             let Some(&(ib, d)) = self.displace.get(&sim.atoms.tag[i]) else {
                 continue;
             };
             let b = &self.bodies[ib];
+            let img = sim.atoms.image[i];
+            let (x_old, v_old) = (unwrap(sim.atoms.x[i], img), sim.atoms.v[i]);
             let r = [0, 1, 2].map(|k| b.ex[k] * d[0] + b.ey[k] * d[1] + b.ez[k] * d[2]);
             let w = cross(b.omega, r);
             // 2D: bodies move in the plane; the z parts of the principal axes are round-off
@@ -490,9 +511,29 @@ impl FixRigid {
                 sim.atoms.v[i][2] = 0.0;
             }
             if !v_only {
-                let img = sim.atoms.image[i];
                 for k in 0..nd {
                     sim.atoms.x[i][k] = r[k] + b.xcm[k] - img[k] as f64 * p[k];
+                }
+            }
+            if tally {
+                let m = sim.atoms.mass_of(i);
+                let (v, f) = (sim.atoms.v[i], sim.atoms.f[i]);
+                let fc = [0, 1, 2].map(|k| m * (v[k] - v_old[k]) / dtf - f[k]);
+                let x0 = if v_only {
+                    unwrap(sim.atoms.x[i], img)
+                } else {
+                    x_old
+                };
+                let vr = [
+                    0.5 * x0[0] * fc[0],
+                    0.5 * x0[1] * fc[1],
+                    0.5 * x0[2] * fc[2],
+                    0.5 * x0[0] * fc[1],
+                    0.5 * x0[0] * fc[2],
+                    0.5 * x0[1] * fc[2],
+                ];
+                for k in 0..6 {
+                    self.virial[k] += vr[k];
                 }
             }
         }
@@ -531,7 +572,10 @@ impl Fix for FixRigid {
         for b in &mut self.bodies {
             b.omega = angmom_to_omega(b.angmom, b.ex, b.ey, b.ez, b.inertia);
         }
+        self.virial = [0.0; 6];
         self.set_xv(sim, true);
+        // LAMMPS: "guesstimate virial as 2x the set_v contribution"
+        self.virial = self.virial.map(|v| v * 2.0);
         Ok(())
     }
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
@@ -547,6 +591,7 @@ impl Fix for FixRigid {
             b.quat = richardson(b.quat, b.angmom, b.omega, b.inertia, 0.5 * dtv);
             (b.ex, b.ey, b.ez) = q_to_exyz(b.quat);
         }
+        self.virial = [0.0; 6];
         self.set_xv(sim, false);
         Ok(())
     }
@@ -592,6 +637,9 @@ impl Fix for FixRigid {
     }
     fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
         None
+    }
+    fn virial(&self) -> Option<[f64; 6]> {
+        self.b.virial_flag.then_some(self.virial)
     }
 }
 

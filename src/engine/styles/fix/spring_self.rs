@@ -112,6 +112,6 @@ impl Fix for FixSpringSelf {
         }
     }
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, true, true)
+        super::common::modify_energy(args, &mut self.b, true, false)
     }
 }

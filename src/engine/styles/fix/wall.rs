@@ -48,6 +48,9 @@ pub struct FixWall {
     fld: bool,
     /// ewall[0] energy, ewall[m+1] force on wall m
     ewall: Vec<f64>,
+    /// The wall virial with `fix_modify virial yes` (LAMMPS FixWall: virial_global_flag, off
+    /// by default): Σ ±fwall·delta into the wall's dimension.
+    virial: [f64; 6],
 }
 
 pub const FACES: [&str; 6] = ["xlo", "xhi", "ylo", "yhi", "zlo", "zhi"];
@@ -202,6 +205,7 @@ fn create(
             scale,
             fld,
             ewall: vec![0.0; n + 1],
+            virial: [0.0; 6],
         }) as Box<dyn Fix>)
     }
 }
@@ -292,7 +296,7 @@ impl FixWall {
         w.c = c;
         w.offset = off;
     }
-    fn wall_particle(&mut self, sim: &mut Sim, m: usize, coord: f64) -> CmdResult {
+    fn wall_particle(&mut self, sim: &mut Sim, m: usize, coord: f64, tally: bool) -> CmdResult {
         let w = &self.walls[m];
         let dim = w.which / 2;
         let side = if w.which % 2 == 0 { -1.0 } else { 1.0 };
@@ -319,6 +323,14 @@ impl FixWall {
             a.f[i][dim] -= fwall;
             self.ewall[0] += e;
             self.ewall[m + 1] += fwall;
+            if tally {
+                // LAMMPS v_tally(dim, i, vn): the wall force times the distance, signed
+                self.virial[dim] += if side < 0.0 {
+                    -fwall * delta
+                } else {
+                    fwall * delta
+                };
+            }
         }
         if onflag {
             return Err(CmdError::new("Particle on or inside fix wall surface"));
@@ -358,6 +370,11 @@ impl Fix for FixWall {
         Ok(())
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
+        // LAMMPS v_init(vflag): reset and tallied on steps that tally a virial
+        let tally = self.b.virial_flag && sim.virial_step == Some(sim.ntimestep);
+        if tally {
+            self.virial = [0.0; 6];
+        }
         self.ewall.iter_mut().for_each(|e| *e = 0.0);
         for m in 0..self.walls.len() {
             let w = &self.walls[m];
@@ -388,7 +405,7 @@ impl Fix for FixWall {
                 }
                 self.precompute(m);
             }
-            self.wall_particle(sim, m, coord)?;
+            self.wall_particle(sim, m, coord, tally)?;
         }
         Ok(())
     }
@@ -412,7 +429,9 @@ impl Fix for FixWall {
         }
     }
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        // the wall virial (fix_modify virial yes) is not tallied by dmp
-        modify_energy(args, &mut self.b, true, false)
+        modify_energy(args, &mut self.b, true, true)
+    }
+    fn virial(&self) -> Option<[f64; 6]> {
+        self.b.virial_flag.then_some(self.virial)
     }
 }

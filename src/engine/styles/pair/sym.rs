@@ -305,9 +305,10 @@ where
                 acc.w[0] += d[0] * f[0];
                 acc.w[1] += d[1] * f[1];
                 acc.w[2] += d[2] * f[2];
-                acc.w[3] += d[1] * f[0];
-                acc.w[4] += d[2] * f[0];
-                acc.w[5] += d[2] * f[1];
+                // LAMMPS fdotr: xy = x·fy, xz = x·fz, yz = y·fz
+                acc.w[3] += d[0] * f[1];
+                acc.w[4] += d[0] * f[2];
+                acc.w[5] += d[1] * f[2];
             }
             // j's side: (−f, drho_j) per neighbour, one vector each
             let cols = f64x4::transpose([o.f[0], o.f[1], o.f[2], -o.drho_j]);

@@ -355,7 +355,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         f.filepos = h.len() as u64;
         f.file = Some(fp);
     }
-    f.allocate();
+    f.allocate()?;
     f.nvalid = nextvalid(sim.ntimestep, f.nevery, f.nrepeat, f.nfreq, 0);
     Ok(Box::new(f))
 }

@@ -86,9 +86,18 @@ impl FixAveChunk {
     }
 
     /// LAMMPS `allocate`: grow the per-chunk arrays to nchunk (totals restart at 0 on growth).
-    fn allocate(&mut self) {
+    fn allocate(&mut self) -> CmdResult {
         let (n, nv) = (self.nchunk, self.nvalues());
         if n > self.maxchunk {
+            // 4 count and 4 value arrays per chunk, and the window's copies
+            let windows = if self.ave == Ave::Window { self.nwindow } else { 0 };
+            crate::engine::system::alloc_guard(
+                (n as u64)
+                    .saturating_mul(nv as u64 + 1)
+                    .saturating_mul(4 + windows as u64),
+                8,
+                "fix ave/chunk: per-chunk values",
+            )?;
             self.maxchunk = n;
             for v in [
                 &mut self.count_one,
@@ -115,6 +124,7 @@ impl FixAveChunk {
                 self.count_total[m] = 0.0;
             }
         }
+        Ok(())
     }
 
     /// One sample: per-atom values of `v` for the owned atoms (None: summed from atom data).
@@ -156,7 +166,7 @@ impl FixAveChunk {
                 self.lockforever = true;
             }
             self.nchunk = n;
-            self.allocate();
+            self.allocate()?;
             for m in 0..self.nchunk {
                 self.count_many[m] = 0.0;
                 self.count_sum[m] = 0.0;
