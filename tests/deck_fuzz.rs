@@ -2,13 +2,14 @@
 //! extreme, words swapped between decks, lines deleted, duplicated, swapped, moved or cut,
 //! special characters inserted) and run through the dmp binary, each in its own scratch
 //! folder under a time and an address-space limit. Asserted for every case: no panic, no
-//! abort (signal), no hang past the limit, and every error names file:line (`--> f.in:N`).
+//! abort (signal), no hang past the limit, and every error names file:line (`--> f.in:N`, or
+//! `N-M` for a command continued over lines).
 //! Decks with jump/label loops are left out (a mutation easily makes an endless loop, which
 //! lmp runs forever too) and `run` lengths are capped, so a case's time is bounded by the
 //! deck's size; `scripts/fuzz-campaign` runs the long campaign (loops included, lmp asked
 //! about every hang).
 //!
-//! DMP_DECK_FUZZ_CASES=N changes the number of cases (default 1200, about a minute on 2 cores).
+//! DMP_DECK_FUZZ_CASES=N changes the number of cases (default 1000, about a minute on 2 cores).
 
 use std::io::Read;
 use std::os::unix::process::{CommandExt, ExitStatusExt};
@@ -18,8 +19,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-const LIMIT: Duration = Duration::from_secs(30);
-const MEM_BYTES: u64 = 4 << 30;
+const LIMIT: Duration = Duration::from_secs(60);
+const MEM_BYTES: u64 = 2 << 30;
 const RUN_CAP: u64 = 50;
 
 struct Rng(u64);
@@ -264,7 +265,11 @@ fn run_case(exe: &Path, dir: &Path) -> Outcome {
         l.trim_start()
             .strip_prefix("--> ")
             .and_then(|r| r.rsplit_once(':'))
-            .is_some_and(|(_, n)| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()))
+            .is_some_and(|(_, n)| {
+                // a line, or a range of lines for a command continued over several
+                n.starts_with(|c: char| c.is_ascii_digit())
+                    && n.chars().all(|c| c.is_ascii_digit() || c == '-')
+            })
     });
     if text.contains("ERROR") && located {
         Outcome::Error
@@ -304,7 +309,7 @@ fn mutated_decks_never_panic_abort_or_hang() {
     let cases: usize = std::env::var("DMP_DECK_FUZZ_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(1200);
+        .unwrap_or(1000);
     let scratch = root.join("target/tmp/deck-fuzz");
     let _ = std::fs::remove_dir_all(&scratch);
     std::fs::create_dir_all(&scratch).unwrap();

@@ -166,7 +166,10 @@ fn references_are_fresh() {
 /// exactly; filled with 0x3f bytes (192: cutsq 4.8e-4) it prints something else again.
 #[test]
 fn cavity_none_pairs_read_uninitialised_memory_in_lmp() {
-    let Some(lmp) = std::env::var("DMP_LMP").ok().filter(|p| Path::new(p).exists()) else {
+    let Some(lmp) = std::env::var("DMP_LMP")
+        .ok()
+        .filter(|p| Path::new(p).exists())
+    else {
         eprintln!("DMP_LMP not set: skipped");
         return;
     };
@@ -202,16 +205,19 @@ fn cavity_none_pairs_read_uninitialised_memory_in_lmp() {
         let text = std::fs::read_to_string(dir.join("out.txt")).unwrap();
         // step and c_esph of the thermo rows
         text.lines()
-            .filter(|l| {
-                let w: Vec<&str> = l.split_whitespace().collect();
-                w.len() == 5 && w[0].parse::<u64>().is_ok()
-            })
+            .skip_while(|l| !l.trim_start().starts_with("Step"))
+            .skip(1)
+            .take_while(|l| !l.starts_with("Loop time"))
             .map(|l| l.split_whitespace().take(2).collect::<Vec<_>>().join(" "))
             .collect()
     };
     let dmp = rows(env!("CARGO_BIN_EXE_dmp"), None);
     assert_eq!(dmp.len(), 3, "{dmp:?}");
     assert_eq!(rows(&lmp, Some("255")), dmp, "lmp with zeroed fresh memory");
-    assert_ne!(rows(&lmp, Some("192")), dmp, "lmp with 0x3f-filled fresh memory");
+    assert_ne!(
+        rows(&lmp, Some("192")),
+        dmp,
+        "lmp with 0x3f-filled fresh memory"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

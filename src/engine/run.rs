@@ -199,7 +199,13 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     sim.neighbor.lists.full = None;
     sim.neighbor.want_full = want_full;
     let n = &sim.neighbor;
-    crate::engine::system::memory::ghost_guard(&sim.domain, sim.atoms.nlocal, n.cutneighmax, n.cutghost, sim.neigh.binsize_user)?;
+    crate::engine::system::memory::ghost_guard(
+        &sim.domain,
+        sim.atoms.nlocal,
+        n.cutneighmax,
+        n.cutghost,
+        sim.neigh.binsize_user,
+    )?;
     // fixes and computes in definition order
     for k in 0..sim.fixes.len() {
         if let Some(Err(e)) = sim.with_fix(k, |f, s| f.init(s)) {

@@ -21,6 +21,7 @@ pub fn available_bytes() -> u64 {
 }
 
 /// RLIMIT_AS (soft), or u64::MAX when unlimited or unreadable.
+#[allow(clippy::unnecessary_cast)] // rlim_t is not u64 on every platform
 fn address_space_limit() -> u64 {
     let mut r = libc::rlimit {
         rlim_cur: 0,

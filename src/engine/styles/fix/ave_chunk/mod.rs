@@ -90,7 +90,11 @@ impl FixAveChunk {
         let (n, nv) = (self.nchunk, self.nvalues());
         if n > self.maxchunk {
             // 4 count and 4 value arrays per chunk, and the window's copies
-            let windows = if self.ave == Ave::Window { self.nwindow } else { 0 };
+            let windows = if self.ave == Ave::Window {
+                self.nwindow
+            } else {
+                0
+            };
             crate::engine::system::alloc_guard(
                 (n as u64)
                     .saturating_mul(nv as u64 + 1)
