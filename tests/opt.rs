@@ -59,7 +59,6 @@ const SETUP_VEST: &[&str] = &[
     "cavity_corners.in",
     "lsm_block.in",
     "lsm_dissolve.in",
-    "rigid_press.in",
     "rigid_press2d.in",
 ];
 

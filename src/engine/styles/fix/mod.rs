@@ -228,6 +228,13 @@ fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
             "expected: fix ID group style args",
         ));
     }
+    // lmp (Modify::add_fix): no fix before the box, checked before the ID and the style
+    if !sim.domain.box_exist {
+        return Err(CmdError::at(
+            format!("Fix {} command before simulation box is defined", args[2]),
+            &args[2],
+        ));
+    }
     let (id, group, style) = (&args[0], &args[1], canonical(&args[2]));
     if style != args[2] {
         sim.print(&super::legacy_warning(&format!("fix {}", args[2]), style));
