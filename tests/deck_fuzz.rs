@@ -5,7 +5,7 @@
 //! abort (signal), no hang past the limit, and every error names file:line (`--> f.in:N`, or
 //! `N-M` for a command continued over lines).
 //! Decks with jump/label loops are left out (a mutation easily makes an endless loop, which
-//! lmp runs forever too) and `run` lengths are capped, so a case's time is bounded by the
+//! lmp runs forever too), as are the memory-guard decks and `run` lengths are capped, so a case's time is bounded by the
 //! deck's size; `scripts/fuzz-campaign` runs the long campaign (loops included, lmp asked
 //! about every hang).
 //!
@@ -164,9 +164,14 @@ fn seed_decks(root: &Path) -> Vec<PathBuf> {
     }
     let mut v = Vec::new();
     walk(&root.join("tests/decks"), &mut v);
+    // left out too: the bad decks that probe the memory guards at their edge (a mutation of
+    // `create_atoms` in a 2^31-long box easily asks lmp and dmp alike to fill it for hours)
     v.retain(|p| {
         let t = std::fs::read_to_string(p).unwrap_or_default();
+        let name = p.file_name().unwrap_or_default().to_string_lossy();
         !(t.contains("jump") || t.contains("label") || t.contains("shell"))
+            && !name.contains("memory")
+            && !name.contains("overflow")
     });
     v
 }
