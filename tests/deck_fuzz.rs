@@ -169,9 +169,8 @@ fn seed_decks(root: &Path) -> Vec<PathBuf> {
     v.retain(|p| {
         let t = std::fs::read_to_string(p).unwrap_or_default();
         let name = p.file_name().unwrap_or_default().to_string_lossy();
-        !(t.contains("jump") || t.contains("label") || t.contains("shell"))
-            && !name.contains("memory")
-            && !name.contains("overflow")
+        let looping = t.contains("jump") || t.contains("label") || t.contains("shell");
+        !(looping || name.contains("memory") || name.contains("overflow"))
     });
     v
 }
