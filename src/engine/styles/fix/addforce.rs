@@ -22,6 +22,9 @@ pub struct FixAddForce {
     eng: f64,
     /// f_ID[1..3]
     foriginal: [f64; 3],
+    /// Σ F ⊗ x_unwrapped over the atoms pushed (LAMMPS v_tally), with `fix_modify virial yes`;
+    /// tallied on steps whose forces tally a virial, kept from the last such step otherwise.
+    virial: [f64; 6],
 }
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
@@ -35,6 +38,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         energy: None,
         eng: 0.0,
         foriginal: [0.0; 3],
+        virial: [0.0; 6],
     };
     let mut i = 3;
     while i < args.len() {
@@ -91,6 +95,13 @@ impl Fix for FixAddForce {
         };
         self.eng = 0.0;
         self.foriginal = [0.0; 3];
+        // LAMMPS v_init(vflag): the virial is reset and tallied on steps that tally one
+        let tally = self.b.virial_flag && sim.virial_step == Some(sim.ntimestep);
+        if tally {
+            self.virial = [0.0; 6];
+        }
+        // LAMMPS's constant branch subtracts F·x at once, the variable branch term by term
+        let variable = self.x.vals.iter().any(|v| matches!(v, Val::Var(..)));
         for i in 0..sim.atoms.nlocal {
             if !sel[i] {
                 continue;
@@ -102,9 +113,29 @@ impl Fix for FixAddForce {
             ];
             match &eatom {
                 Some(e) => self.eng += e.get(i).unwrap_or(0.0),
+                None if variable => {
+                    let u = unwrapped(sim, i);
+                    for d in 0..3 {
+                        self.eng -= add[d] * u[d];
+                    }
+                }
                 None => {
                     let u = unwrapped(sim, i);
                     self.eng -= add[0] * u[0] + add[1] * u[1] + add[2] * u[2];
+                }
+            }
+            if tally {
+                let u = unwrapped(sim, i);
+                let v = [
+                    add[0] * u[0],
+                    add[1] * u[1],
+                    add[2] * u[2],
+                    add[0] * u[1],
+                    add[0] * u[2],
+                    add[1] * u[2],
+                ];
+                for k in 0..6 {
+                    self.virial[k] += v[k];
                 }
             }
             let f = &mut sim.atoms.f[i];
@@ -127,5 +158,8 @@ impl Fix for FixAddForce {
     }
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
         super::common::modify_energy(args, &mut self.b, true, true)
+    }
+    fn virial(&self) -> Option<[f64; 6]> {
+        self.b.virial_flag.then_some(self.virial)
     }
 }

@@ -51,6 +51,7 @@ pub fn base(sim: &Sim, id: &str, group: &str, style: &str) -> CmdResult<FixBase>
         group: group.to_string(),
         groupbit: sim.find_group(group)?,
         energy_flag: false,
+        virial_flag: false,
     })
 }
 
@@ -243,7 +244,9 @@ pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {
 }
 
 /// `fix_modify ID energy|virial yes|no` of a fix that supports `energy` / `virial` as given
-/// (`super::api::energy_virial`); `energy` sets the fix's energy flag.
+/// (`super::api::energy_virial`: `yes` is an error for a fix that does not contribute). The
+/// flags land in `FixBase::energy_flag` / `virial_flag`; a fix with a virial reads the latter
+/// in `Fix::virial`.
 pub fn modify_energy(
     args: &[String],
     b: &mut FixBase,
@@ -255,6 +258,8 @@ pub fn modify_energy(
         Some((is_energy, v)) => {
             if is_energy {
                 b.energy_flag = v;
+            } else {
+                b.virial_flag = v;
             }
             Ok(true)
         }
