@@ -130,6 +130,8 @@ deck_tests! {
     langevin_2d_group_dump => "langevin2d.in",
     atoms_lost_from_a_periodic_box => "lost_atoms.in",
     msd_com_average_periodic => "msd.in",
+    adapt_pair_soft_lj_reset_scale => "adapt_pair.in",
+    adapt_morse_and_bond_hybrid => "adapt_bond.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

@@ -18,6 +18,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const DECKS: &[&str] = &[
+    "adapt_bond.in",
+    "adapt_pair.in",
     "cavity.in",
     "chunk_bins3d.in",
     "chunk_poiseuille.in",

@@ -18,6 +18,20 @@ pub trait BondStyle: Send {
     fn init_style(&self) -> CmdResult {
         Ok(())
     }
+    /// LAMMPS `Bond::extract(name, dim)` as fix adapt uses it: the per-bond-type vector of the
+    /// parameter `name` (1-based), or None: not adaptable (the default).
+    fn extract(&mut self, _name: &str) -> Option<&mut Vec<f64>> {
+        None
+    }
+    /// A hybrid's sub-styles (LAMMPS `Force::bond_match`); None for a plain style.
+    fn sub_styles(&mut self) -> Option<&mut Vec<Box<dyn BondStyle>>> {
+        None
+    }
+    /// LAMMPS `BondHybrid::check_itype`: whether bond type `t` is assigned to the sub-style
+    /// `name`; a plain style covers every type.
+    fn check_itype(&self, _t: usize, _name: &str) -> bool {
+        true
+    }
     /// Coefficient lines for write_data ("Bond Coeffs" section).
     fn data_coeffs(&self) -> Option<Vec<String>> {
         None

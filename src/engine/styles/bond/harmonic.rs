@@ -49,6 +49,14 @@ impl BondStyle for Harmonic {
         }
         Ok(())
     }
+    /// BondHarmonic::extract: `k`, `r0`.
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<f64>> {
+        match name {
+            "k" => Some(&mut self.k),
+            "r0" => Some(&mut self.r0),
+            _ => None,
+        }
+    }
     fn is_set(&self, t: usize) -> bool {
         self.set.get(t).copied().unwrap_or(false)
     }

@@ -102,6 +102,12 @@ impl BondStyle for Hybrid {
             None => (0.0, 0.0),
         }
     }
+    fn sub_styles(&mut self) -> Option<&mut Vec<Box<dyn BondStyle>>> {
+        Some(&mut self.styles)
+    }
+    fn check_itype(&self, t: usize, name: &str) -> bool {
+        matches!(self.map.get(t), Some(Some(k)) if self.styles[*k].name() == name)
+    }
     fn init_style(&self) -> CmdResult {
         // BondHybrid::init_style
         for (k, st) in self.styles.iter().enumerate() {

@@ -53,6 +53,10 @@ impl BondStyle for Zero {
         }
         Ok(())
     }
+    /// BondZero::extract: `r0`.
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<f64>> {
+        (name == "r0").then_some(&mut self.r0)
+    }
     fn is_set(&self, t: usize) -> bool {
         self.set.get(t).copied().unwrap_or(false)
     }

@@ -1,5 +1,6 @@
 //! Fix styles: registry (name → constructor) and the `fix`, `unfix`, `fix_modify` commands.
 
+pub mod adapt;
 pub mod addforce;
 pub mod api;
 pub mod ave_atom;
@@ -172,6 +173,11 @@ static REGISTRY: &[FixEntry] = &[
         name: "temp/berendsen",
         doc: "Berendsen thermostat: temp/berendsen Tstart Tstop Tdamp",
         create: thermostat::create_berendsen,
+    },
+    FixEntry {
+        name: "adapt",
+        doc: "change pair/bond coefficients by a variable: adapt N pair STYLE PARAM I J v_name | bond STYLE PARAM T v_name ... [reset yes|no] [scale yes|no]",
+        create: adapt::create,
     },
     FixEntry {
         name: "langevin",

@@ -116,6 +116,23 @@ pub trait PairStyle: Send {
     fn data_coeffs(&self) -> Option<Vec<String>> {
         None
     }
+    /// LAMMPS `Pair::extract(name, dim)` as fix adapt uses it: the per-type-pair table of the
+    /// parameter `name` (entries `[i][j]`, 1-based; fix adapt writes i <= j and `init_one`
+    /// derives the rest), or None: the style has no such adaptable parameter (the default,
+    /// LAMMPS's "Fix adapt pair style S param P not supported").
+    fn extract(&mut self, _name: &str) -> Option<&mut Vec<Vec<f64>>> {
+        None
+    }
+    /// A hybrid's sub-styles in their `pair_style` order (LAMMPS `PairHybrid::styles`, for
+    /// `Force::pair_match`); None for a plain style.
+    fn sub_styles(&mut self) -> Option<&mut Vec<Box<dyn PairStyle>>> {
+        None
+    }
+    /// LAMMPS `PairHybrid::check_ijtype`: whether a sub-style named `name` is assigned to the
+    /// type pair (i, j); a plain style covers every pair.
+    fn check_ijtype(&self, _i: usize, _j: usize, _name: &str) -> bool {
+        true
+    }
     /// A hybrid's own neighbor-list cutoff per sub-style (its largest cutoff over the type
     /// pairs assigned to it, without skin); empty for a plain style. lmp counts them in
     /// `create_bonds many`'s minimum cutoff.

@@ -316,6 +316,13 @@ impl PairStyle for Hybrid {
             st.energy_atom(atoms, &self.sublists[k], env, eatom);
         }
     }
+    fn sub_styles(&mut self) -> Option<&mut Vec<Box<dyn PairStyle>>> {
+        Some(&mut self.styles)
+    }
+    fn check_ijtype(&self, i: usize, j: usize, name: &str) -> bool {
+        let (a, b) = (i.min(j), i.max(j));
+        self.map[a][b].iter().any(|&k| self.names[k] == name)
+    }
     fn sublist_cutoffs(&mut self) -> Vec<f64> {
         let nt = self.ntypes;
         let mut cut_style = vec![0.0f64; self.styles.len()];

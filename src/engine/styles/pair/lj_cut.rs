@@ -177,6 +177,14 @@ impl PairStyle for LjCut {
         self.cutsq[j][i] = c * c;
         Ok(c)
     }
+    /// PairLJCut::extract: `epsilon`, `sigma`.
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<Vec<f64>>> {
+        match name {
+            "epsilon" => Some(&mut self.epsilon),
+            "sigma" => Some(&mut self.sigma),
+            _ => None,
+        }
+    }
     fn is_set(&self, i: usize, j: usize) -> bool {
         let (a, b) = (i.min(j), i.max(j));
         a >= 1 && b <= self.n && self.set[a][b]

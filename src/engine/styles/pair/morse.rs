@@ -172,6 +172,15 @@ impl PairStyle for Morse {
         self.cutsq[j][i] = c * c;
         Ok(c)
     }
+    /// PairMorse::extract: `d0`, `r0`, `alpha`.
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<Vec<f64>>> {
+        match name {
+            "d0" => Some(&mut self.d0),
+            "r0" => Some(&mut self.r0),
+            "alpha" => Some(&mut self.alpha),
+            _ => None,
+        }
+    }
     fn is_set(&self, i: usize, j: usize) -> bool {
         let (a, b) = (i.min(j), i.max(j));
         a >= 1 && b <= self.n && self.set[a][b]

@@ -132,6 +132,10 @@ impl PairStyle for Soft {
         self.cutsq[b][a] = c * c;
         Ok(c)
     }
+    /// PairSoft::extract: `a` (the prefactor table).
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<Vec<f64>>> {
+        (name == "a").then_some(&mut self.prefactor)
+    }
     fn is_set(&self, i: usize, j: usize) -> bool {
         let (a, b) = (i.min(j), i.max(j));
         a >= 1 && b <= self.n && self.set[a][b]

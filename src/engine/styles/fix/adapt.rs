@@ -1,0 +1,490 @@
+//! `fix ID group adapt N attribute args ... [reset yes|no] [scale yes|no] [mass yes|no]`
+//! (LAMMPS FixAdapt): every N steps (and at each run's setup) set pair or bond coefficients
+//! to the value of an equal-style variable, or to that value times the coefficient at the
+//! run's start (`scale yes`); `reset yes` puts the start values back when the run ends.
+//!
+//! - `pair STYLE[:k] PARAM I J v_name`: a parameter the pair style exposes (LAMMPS's
+//!   `Pair::extract`: soft `a`; lj/cut `epsilon`, `sigma`; morse `d0`, `r0`, `alpha`; the
+//!   SPH styles expose none), for the type pairs I <= J of the ranges; then every type
+//!   pair's `init_one` runs again (LAMMPS `Pair::reinit`), so mixed pairs, offsets and
+//!   derived tables follow.
+//! - `bond STYLE PARAM T v_name`: harmonic `k`, `r0`; zero `r0`.
+//! - `atom diameter|diameter/disc|charge v_name`, `kspace v_name`, `angle ...` are parsed as
+//!   LAMMPS does; dmp's atom styles have no diameter or charge, no kspace and no angles, so
+//!   they stop at the run's init with LAMMPS's error.
+//!
+//! Order as in LAMMPS: `init` (each run) checks the variables and styles and copies the
+//! current values as the originals; `setup_pre_force` and `pre_force` (steps that are a
+//! multiple of N; N = 0: setup only) change them before the forces; `post_run` restores.
+
+use super::api::{hook, Fix, FixBase};
+use super::common::{base, base_methods};
+use crate::api::{CmdError, CmdResult};
+use crate::engine::styles::bond::api::BondStyle;
+use crate::engine::styles::pair::api::{bounds, PairStyle};
+use crate::engine::{parse_i64, Sim};
+use crate::input::variables::VarStyle;
+
+enum What {
+    Pair {
+        style: String,
+        param: String,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        orig: Vec<Vec<f64>>,
+    },
+    Bond {
+        style: String,
+        param: String,
+        ilo: usize,
+        ihi: usize,
+        orig: Vec<f64>,
+    },
+    Kspace,
+    /// `diameter`, `diameter/disc` or `charge`
+    Atom(String),
+}
+
+struct Adapt {
+    what: What,
+    var: String,
+}
+
+pub struct FixAdapt {
+    b: FixBase,
+    nevery: u64,
+    adapts: Vec<Adapt>,
+    reset: bool,
+    scale: bool,
+}
+
+fn missing(kind: &str) -> CmdError {
+    CmdError::new(format!(
+        "Illegal fix adapt {kind} command: missing argument(s)"
+    ))
+}
+
+fn variable(word: &str) -> CmdResult<String> {
+    match word.strip_prefix("v_") {
+        Some(v) => Ok(v.to_string()),
+        None => Err(CmdError::at(
+            format!("Argument must be variable not {word}"),
+            word,
+        )),
+    }
+}
+
+/// LAMMPS `utils::logical`.
+fn logical(word: &str) -> CmdResult<bool> {
+    match word {
+        "yes" | "on" | "true" | "1" => Ok(true),
+        "no" | "off" | "false" | "0" => Ok(false),
+        _ => Err(CmdError::at(
+            format!("Expected boolean parameter instead of '{word}' in input script or data file"),
+            word,
+        )),
+    }
+}
+
+pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
+    let b = base(sim, id, group, "adapt")?;
+    if args.len() < 2 {
+        return Err(CmdError::new(
+            "Illegal fix adapt command: missing argument(s)",
+        ));
+    }
+    let n = parse_i64(&args[0])?;
+    if n < 0 {
+        return Err(CmdError::at(
+            format!("Illegal fix adapt every value {n}"),
+            &args[0],
+        ));
+    }
+    let ntypes = sim.atoms.ntypes;
+    let nbondtypes = sim.atoms.nbondtypes;
+    let mut adapts = Vec::new();
+    let mut i = 1;
+    while i < args.len() {
+        let a = |k: usize| &args[i + k];
+        match args[i].as_str() {
+            "pair" => {
+                if i + 6 > args.len() {
+                    return Err(missing("pair"));
+                }
+                let (ilo, ihi) = bounds(a(3), ntypes)?;
+                let (jlo, jhi) = bounds(a(4), ntypes)?;
+                adapts.push(Adapt {
+                    what: What::Pair {
+                        style: a(1).clone(),
+                        param: a(2).clone(),
+                        ilo,
+                        ihi,
+                        jlo,
+                        jhi,
+                        orig: vec![vec![0.0; ntypes + 1]; ntypes + 1],
+                    },
+                    var: variable(a(5))?,
+                });
+                i += 6;
+            }
+            "bond" | "angle" => {
+                let kind = args[i].as_str();
+                if i + 5 > args.len() {
+                    return Err(missing(kind));
+                }
+                // dmp has no angles: LAMMPS's bounds over 0 angle types
+                let nmax = if kind == "bond" { nbondtypes } else { 0 };
+                let (ilo, ihi) = bounds(a(3), nmax)?;
+                adapts.push(Adapt {
+                    what: What::Bond {
+                        style: a(1).clone(),
+                        param: a(2).clone(),
+                        ilo,
+                        ihi,
+                        orig: vec![0.0; nbondtypes + 1],
+                    },
+                    var: variable(a(4))?,
+                });
+                i += 5;
+            }
+            "kspace" => {
+                if i + 2 > args.len() {
+                    return Err(missing("kspace"));
+                }
+                adapts.push(Adapt {
+                    what: What::Kspace,
+                    var: variable(a(1))?,
+                });
+                i += 2;
+            }
+            "atom" => {
+                if i + 3 > args.len() {
+                    return Err(missing("atom"));
+                }
+                let p = a(1);
+                if !matches!(p.as_str(), "diameter" | "diameter/disc" | "charge") {
+                    return Err(CmdError::at(
+                        format!("Unsupported per-atom property {p} for fix adapt"),
+                        p,
+                    ));
+                }
+                adapts.push(Adapt {
+                    what: What::Atom(p.clone()),
+                    var: variable(a(2))?,
+                });
+                i += 3;
+            }
+            _ => break,
+        }
+    }
+    if adapts.is_empty() {
+        return Err(CmdError::new("Nothing to adapt in fix adapt command"));
+    }
+    let (mut reset, mut scale) = (false, false);
+    while i < args.len() {
+        let kw = args[i].as_str();
+        if !matches!(kw, "reset" | "scale" | "mass") {
+            return Err(CmdError::at(
+                format!("Unknown fix adapt keyword {kw}"),
+                &args[i],
+            ));
+        }
+        let Some(v) = args.get(i + 1) else {
+            return Err(missing(kw));
+        };
+        let flag = logical(v)?;
+        match kw {
+            "reset" => reset = flag,
+            "scale" => scale = flag,
+            _ => {} // mass: only for diameter, which dmp's atom styles lack
+        }
+        i += 2;
+    }
+    Ok(Box::new(FixAdapt {
+        b,
+        nevery: n as u64,
+        adapts,
+        reset,
+        scale,
+    }))
+}
+
+/// LAMMPS `Force::pair_match(name, 1, nsub)`.
+fn pair_match<'a>(
+    top: &'a mut dyn PairStyle,
+    name: &str,
+    nsub: usize,
+) -> Option<&'a mut dyn PairStyle> {
+    if top.name() == name {
+        return Some(top);
+    }
+    let subs = top.sub_styles()?;
+    let hits: Vec<usize> = (0..subs.len())
+        .filter(|&k| subs[k].name() == name)
+        .collect();
+    let k = if nsub > 0 {
+        *hits.get(nsub - 1)?
+    } else if hits.len() == 1 {
+        hits[0]
+    } else {
+        return None;
+    };
+    Some(subs[k].as_mut())
+}
+
+/// `STYLE:k` → (STYLE, k); k = 0 without the annotation.
+fn split_nsub(style: &str) -> CmdResult<(&str, usize)> {
+    match style.split_once(':') {
+        Some((s, k)) => {
+            let n = parse_i64(k)?;
+            Ok((s, n.max(0) as usize))
+        }
+        None => Ok((style, 0)),
+    }
+}
+
+/// The pair table an adaptation writes; Err with LAMMPS's messages.
+fn pair_table<'a>(sim: &'a mut Sim, style: &str, param: &str) -> CmdResult<&'a mut Vec<Vec<f64>>> {
+    let (name, nsub) = split_nsub(style)?;
+    let st = sim
+        .pair
+        .as_deref_mut()
+        .and_then(|p| pair_match(p, name, nsub))
+        .ok_or_else(|| CmdError::new(format!("Fix adapt pair style {name} not found")))?;
+    st.extract(param).ok_or_else(|| {
+        CmdError::new(format!(
+            "Fix adapt pair style {name} param {param} not supported"
+        ))
+    })
+}
+
+/// LAMMPS `Force::bond_match`.
+fn bond_match<'a>(top: &'a mut dyn BondStyle, name: &str) -> Option<&'a mut dyn BondStyle> {
+    if top.name() == name {
+        return Some(top);
+    }
+    let subs = top.sub_styles()?;
+    let k = subs.iter().position(|s| s.name() == name)?;
+    Some(subs[k].as_mut())
+}
+
+fn bond_table<'a>(sim: &'a mut Sim, style: &str, param: &str) -> CmdResult<&'a mut Vec<f64>> {
+    let st = sim
+        .bond
+        .as_deref_mut()
+        .and_then(|b| bond_match(b, style))
+        .ok_or_else(|| CmdError::new(format!("Fix adapt bond style {style} does not exist")))?;
+    st.extract(param).ok_or_else(|| {
+        CmdError::new(format!(
+            "Fix adapt bond style parameter {param} not supported"
+        ))
+    })
+}
+
+/// `Pair::reinit`: every type pair's init_one again (mixing, offsets, derived tables).
+fn pair_reinit(sim: &mut Sim) -> CmdResult {
+    let nt = sim.atoms.ntypes;
+    if let Some(p) = sim.pair.as_mut() {
+        for i in 1..=nt {
+            for j in i..=nt {
+                p.init_one(i, j)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+impl FixAdapt {
+    fn any_pair(&self) -> bool {
+        self.adapts
+            .iter()
+            .any(|a| matches!(a.what, What::Pair { .. }))
+    }
+    /// FixAdapt::change_settings.
+    fn change(&mut self, sim: &mut Sim) -> CmdResult {
+        let scale = self.scale;
+        for ad in &self.adapts {
+            let value = sim.eval_equal(&ad.var)?;
+            match &ad.what {
+                What::Pair {
+                    style,
+                    param,
+                    ilo,
+                    ihi,
+                    jlo,
+                    jhi,
+                    orig,
+                } => {
+                    let t = pair_table(sim, style, param)?;
+                    for i in *ilo..=*ihi {
+                        for j in (*jlo).max(i)..=*jhi {
+                            t[i][j] = if scale { value * orig[i][j] } else { value };
+                        }
+                    }
+                }
+                What::Bond {
+                    style,
+                    param,
+                    ilo,
+                    ihi,
+                    orig,
+                } => {
+                    let t = bond_table(sim, style, param)?;
+                    for i in *ilo..=(*ihi).min(t.len().saturating_sub(1)) {
+                        t[i] = if scale { value * orig[i] } else { value };
+                    }
+                }
+                What::Kspace | What::Atom(_) => {} // refused at init
+            }
+        }
+        if self.any_pair() {
+            pair_reinit(sim)?;
+        }
+        Ok(())
+    }
+    /// FixAdapt::restore_settings.
+    fn restore(&mut self, sim: &mut Sim) -> CmdResult {
+        for ad in &self.adapts {
+            match &ad.what {
+                What::Pair {
+                    style,
+                    param,
+                    ilo,
+                    ihi,
+                    jlo,
+                    jhi,
+                    orig,
+                } => {
+                    let t = pair_table(sim, style, param)?;
+                    for i in *ilo..=*ihi {
+                        for j in (*jlo).max(i)..=*jhi {
+                            t[i][j] = orig[i][j];
+                        }
+                    }
+                }
+                What::Bond {
+                    style,
+                    param,
+                    ilo,
+                    ihi,
+                    orig,
+                } => {
+                    let t = bond_table(sim, style, param)?;
+                    let hi = (*ihi + 1).min(t.len()).max(*ilo);
+                    t[*ilo..hi].copy_from_slice(&orig[*ilo..hi]);
+                }
+                What::Kspace | What::Atom(_) => {}
+            }
+        }
+        if self.any_pair() {
+            pair_reinit(sim)?;
+        }
+        Ok(())
+    }
+}
+
+impl Fix for FixAdapt {
+    base_methods!();
+    fn hooks(&self) -> u32 {
+        hook::SETUP_PRE_FORCE | hook::PRE_FORCE
+    }
+    fn evaluates_variables(&self) -> bool {
+        true
+    }
+    /// FixAdapt::init: variables, styles and parameters checked in the order given; then the
+    /// current values become the originals.
+    fn init(&mut self, sim: &mut Sim) -> CmdResult {
+        for ad in &mut self.adapts {
+            let v = &ad.var;
+            match sim.var_style(v) {
+                None => {
+                    return Err(CmdError::new(format!(
+                        "Variable name {v} for fix adapt does not exist"
+                    )))
+                }
+                Some(VarStyle::Equal | VarStyle::Internal) => {}
+                Some(_) => {
+                    return Err(CmdError::new(format!(
+                        "Variable {v} for fix adapt is invalid style"
+                    )))
+                }
+            }
+            match &mut ad.what {
+                What::Pair {
+                    style,
+                    param,
+                    ilo,
+                    ihi,
+                    jlo,
+                    jhi,
+                    orig,
+                } => {
+                    let t = pair_table(sim, style, param)?;
+                    for i in *ilo..=*ihi {
+                        for j in (*jlo).max(i)..=*jhi {
+                            orig[i][j] = t[i][j];
+                        }
+                    }
+                    let (name, _) = split_nsub(style)?;
+                    let p = sim.pair.as_deref().expect("pair style found above");
+                    for i in *ilo..=*ihi {
+                        for j in (*jlo).max(i)..=*jhi {
+                            if !p.check_ijtype(i, j, name) {
+                                return Err(CmdError::new(format!(
+                                    "Fix adapt type pair range is not valid for pair hybrid sub-style {name}"
+                                )));
+                            }
+                        }
+                    }
+                }
+                What::Bond {
+                    style,
+                    param,
+                    ilo,
+                    ihi,
+                    orig,
+                } => {
+                    let t = bond_table(sim, style, param)?;
+                    let hi = (*ihi + 1).min(t.len()).max(*ilo);
+                    orig[*ilo..hi].copy_from_slice(&t[*ilo..hi]);
+                    let b = sim.bond.as_deref().expect("bond style found above");
+                    if (*ilo..=*ihi).any(|t| !b.check_itype(t, style)) {
+                        return Err(CmdError::new(format!(
+                            "Fix adapt type bond range is not valid for bond hybrid sub-style {style}"
+                        )));
+                    }
+                }
+                What::Kspace => {
+                    return Err(CmdError::new(
+                        "Fix adapt expected a kspace style but none was defined",
+                    ))
+                }
+                What::Atom(p) => {
+                    let attr = if p == "charge" { "charge" } else { "diameter" };
+                    return Err(CmdError::new(format!(
+                        "Fix adapt requires atom attribute {attr}"
+                    ))
+                    .hint("dmp's atom styles (sph, bond, atomic) have neither diameter nor charge"));
+                }
+            }
+        }
+        Ok(())
+    }
+    fn setup_pre_force(&mut self, sim: &mut Sim) -> CmdResult {
+        self.change(sim)
+    }
+    fn pre_force(&mut self, sim: &mut Sim) -> CmdResult {
+        if self.nevery == 0 || !sim.ntimestep.is_multiple_of(self.nevery) {
+            return Ok(());
+        }
+        self.change(sim)
+    }
+    fn post_run(&mut self, sim: &mut Sim) -> CmdResult {
+        if self.reset {
+            self.restore(sim)?;
+        }
+        Ok(())
+    }
+}
