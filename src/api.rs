@@ -180,6 +180,11 @@ pub trait EvalEnv {
         let _ = (kind, id, index);
         None
     }
+    /// The current timestep (LAMMPS `update->ntimestep`; vector-style variables keep their
+    /// values for one step).
+    fn ntimestep(&self) -> u64 {
+        0
+    }
     /// Whether a simulation box exists (thermo keywords need one).
     fn box_exists(&self) -> bool {
         false

@@ -398,6 +398,25 @@ pub fn valid_format_style(f: &str) -> bool {
     "efgEFG".contains(conv) && !digits.is_empty() && digits.chars().all(|c| c.is_ascii_digit())
 }
 
+/// `fmt::format("{}", v)` of the {fmt} library LAMMPS uses: the shortest digits that read
+/// back as `v`, fixed notation for decimal exponents -4..16, else `1.5e+16` / `1e-05`.
+pub fn fmt_shortest(v: f64) -> String {
+    if v.is_nan() {
+        return "nan".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let e = format!("{v:e}");
+    let (mant, exp) = e.split_once('e').unwrap_or((e.as_str(), "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    if v == 0.0 || (-4..16).contains(&exp) {
+        return format!("{v}");
+    }
+    let sign = if exp < 0 { '-' } else { '+' };
+    format!("{mant}e{sign}{:02}", exp.abs())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -430,5 +449,26 @@ mod tests {
         assert_eq!(sprintf("%-1.16e", 1.0).unwrap(), "1.0000000000000000e+00");
         assert!(sprintf("%q", 1.0).is_err());
         assert!(sprintf("abc", 1.0).is_err());
+    }
+
+    /// lmp 22 Jul 2025 prints `variable l vector [1e20,1e-5,0.0001,1234567890123456789,-0.0,12.5]`
+    /// as `[1e+20,1e-05,0.0001,1.2345678901234568e+18,-0,12.5]`.
+    #[test]
+    fn shortest_as_fmt() {
+        let got: Vec<String> = [1e20, 1e-5, 0.0001, 1234567890123456789.0, -0.0, 12.5]
+            .iter()
+            .map(|&v| fmt_shortest(v))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                "1e+20",
+                "1e-05",
+                "0.0001",
+                "1.2345678901234568e+18",
+                "-0",
+                "12.5"
+            ]
+        );
     }
 }

@@ -47,6 +47,7 @@ const DECKS: &[&str] = &[
     "taitbox_dtreset.in",
     "temp_berendsen.in",
     "temp_rescale.in",
+    "vector_var.in",
     "virial_schedule.in",
     "wall_harmonic.in",
     "wall_lj.in",

@@ -602,6 +602,17 @@ pub fn new_engine() -> Box<dyn Engine> {
 
 /// Formula access to the engine state.
 impl EvalEnv for Sim {
+    fn ntimestep(&self) -> u64 {
+        self.ntimestep
+    }
+    fn global_vector(
+        &mut self,
+        k: char,
+        id: &str,
+        i: Option<usize>,
+    ) -> Option<CmdResult<Vec<f64>>> {
+        styles::compute::global_vec::global_vector(self, k, id, i)
+    }
     fn thermo_keyword(&mut self, name: &str) -> Option<CmdResult<f64>> {
         output::thermo::keyword_value(self, name)
     }

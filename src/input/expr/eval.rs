@@ -95,6 +95,13 @@ pub(super) fn zip2(a: Val, c: Val, f: impl Fn(f64, f64) -> CmdResult<f64>) -> Cm
     })
 }
 
+fn merge_len(a: usize, b: usize) -> CmdResult<usize> {
+    if a > 0 && b > 0 && a != b {
+        return Err(err("Inconsistent lengths in vector-style variable"));
+    }
+    Ok(a.max(b))
+}
+
 pub(super) fn map1(a: Val, f: impl Fn(f64) -> CmdResult<f64>) -> CmdResult<Val> {
     Ok(match a {
         Val::S(x) => Val::S(f(x)?),
@@ -406,6 +413,42 @@ impl Cx<'_> {
             };
         }
         Ok(v)
+    }
+
+    /// LAMMPS `size_tree_vector` of a vector-style formula: the common length of its vector
+    /// operands (0: none); two that differ are "Inconsistent lengths". Only vector-style
+    /// variables (kept for the step) and global computes and fixes are evaluated for it;
+    /// nothing draws.
+    pub fn vector_len(&mut self, e: &Expr) -> CmdResult<usize> {
+        let spine = left_spine(e, |_| true);
+        let leaf = spine.last().map_or(e, |n| first_child(n));
+        let mut n = self.leaf_len(leaf)?;
+        for node in spine.iter().rev() {
+            if let Expr::Bin(_, _, c) = node {
+                n = merge_len(n, self.vector_len(c)?)?;
+            }
+        }
+        Ok(n)
+    }
+
+    fn leaf_len(&mut self, e: &Expr) -> CmdResult<usize> {
+        match e {
+            Expr::Math(_, args) => {
+                let mut n = 0;
+                for a in args {
+                    n = merge_len(n, self.vector_len(a)?)?;
+                }
+                Ok(n)
+            }
+            Expr::Ref('v', name, None) if self.vars.style(name) == Some(VarStyle::Vector) => {
+                Ok(self.vars.compute_vector(name, self.env)?.len())
+            }
+            Expr::Ref('c' | 'f', _, None) => Ok(match self.eval(e)? {
+                Val::A(v) => v.len(),
+                Val::S(_) => 0,
+            }),
+            _ => Ok(0),
+        }
     }
 
     pub fn eval(&mut self, e: &Expr) -> CmdResult<Val> {

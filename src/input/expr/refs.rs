@@ -39,11 +39,18 @@ impl Cx<'_> {
                     return Ok(Val::A(v));
                 }
                 let v = if k == 'c' {
-                    self.env.compute_global(id, idx)?
+                    self.env.compute_global(id, idx)
                 } else {
-                    self.env.fix_global(id, idx)?
+                    self.env.fix_global(id, idx)
                 };
-                Ok(Val::S(v))
+                // a vector-style formula takes a global vector whole (a scalar first, as LAMMPS)
+                if let (Err(e), Mode::Vector, None) = (&v, self.mode, idx) {
+                    return match self.env.global_vector(k, id, None) {
+                        Some(Ok(vec)) => Ok(Val::A(vec)),
+                        _ => Err(e.clone()),
+                    };
+                }
+                Ok(Val::S(v?))
             }
         }
     }
@@ -72,8 +79,13 @@ impl Cx<'_> {
             (VarStyle::Internal, None) => Ok(Val::S(self.vars.compute_equal(name, self.env)?)),
             (VarStyle::Atom, None) => {
                 if self.mode != Mode::Atom {
+                    let m = if self.mode == Mode::Vector {
+                        "vector"
+                    } else {
+                        "equal"
+                    };
                     return Err(CmdError::at(
-                        "Atom-style variable in equal-style variable formula",
+                        format!("Atom-style variable in {m}-style variable formula"),
                         format!("v_{name}"),
                     ));
                 }
@@ -106,9 +118,7 @@ impl Cx<'_> {
                 let v = self.vars.compute_vector(name, self.env)?;
                 match v.get(i - 1) {
                     Some(x) => Ok(Val::S(*x)),
-                    None => Err(err(&format!(
-                        "Variable vector v_{name} index {i} is out of range"
-                    ))),
+                    None => Err(err("Invalid index into vector-style variable")),
                 }
             }
             (_, Some(_)) => Err(CmdError::at(

@@ -27,6 +27,7 @@ impl Variables {
             .hint("usage: variable name style args"));
         }
         let sname = args[1].as_str();
+        self.vcache.borrow_mut().remove(name);
         if sname == "delete" {
             if args.len() != 2 {
                 return Err(CmdError::new(format!(

@@ -133,10 +133,47 @@ impl Variables {
         if let Some(c) = &v.constant {
             return Ok(c.clone());
         }
-        match self.eval_named(name, Mode::Vector, env)? {
-            Val::S(x) => Ok(vec![x]),
-            Val::A(v) => Ok(v),
+        // Variable::compute_vector: once per timestep
+        let step = env.ntimestep();
+        if let Some((s, v)) = self.vcache.borrow().get(name) {
+            if *s == step {
+                return Ok(v.clone());
+            }
         }
+        let (_, ast) = self.ast(name)?;
+        if !self.in_progress.insert(name.to_string()) {
+            return Err(CmdError::new(format!(
+                "Variable {name}: has a circular dependency"
+            )));
+        }
+        let random = expr::draws_random(&ast, self);
+        let mut cx = Cx {
+            vars: self,
+            env,
+            mode: Mode::Vector,
+        };
+        // the tree's length (size_tree_vector), then its value element by element: each
+        // random()/normal() draws once per element, in element order
+        let r = cx.vector_len(&ast).and_then(|n| {
+            if n == 0 {
+                // LAMMPS builds the tree (and reports what is wrong in it) before sizing it
+                cx.eval(&ast)?;
+                return Err(CmdError::new("Vector-style variable has zero length"));
+            }
+            if random {
+                return cx.eval_per_atom(&ast, n, None);
+            }
+            match cx.eval(&ast)? {
+                Val::S(x) => Ok(vec![x; n]),
+                Val::A(v) => Ok(v),
+            }
+        });
+        self.in_progress.remove(name);
+        let v = r.map_err(|e| prefixed(name, e))?;
+        self.vcache
+            .borrow_mut()
+            .insert(name.to_string(), (step, v.clone()));
+        Ok(v)
     }
 
     /// Evaluate an equal-style formula text.
@@ -193,7 +230,7 @@ impl Variables {
             }
             VarStyle::Vector => {
                 let v = self.compute_vector(name, env)?;
-                let items: Vec<String> = v.iter().map(|x| format::fmt_g(*x, 15)).collect();
+                let items: Vec<String> = v.iter().map(|x| format::fmt_shortest(*x)).collect();
                 Ok(format!("[{}]", items.join(",")))
             }
             VarStyle::Atom => Err(CmdError::at(

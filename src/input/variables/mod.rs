@@ -62,6 +62,9 @@ pub struct Variables {
     /// Shared by every copy (the engine's snapshots and the interpreter's table), as LAMMPS has
     /// one `Variable` instance whose generators persist across evaluations.
     random: Rc<RefCell<RandomGens>>,
+    /// Vector-style values by name with the step they were evaluated on, shared by every
+    /// copy: LAMMPS evaluates a vector-style variable once per timestep (`vecs[i].currentstep`).
+    vcache: Rc<RefCell<HashMap<String, (u64, Vec<f64>)>>>,
 }
 
 fn is_id(s: &str) -> bool {

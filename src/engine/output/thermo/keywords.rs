@@ -371,13 +371,19 @@ pub(super) fn field_value(sim: &mut Sim, kw: &str, first: bool) -> CmdResult<f64
             Ok(if norm && ext { v / n } else { v })
         }
         'v' => {
-            if idx.is_some() {
+            let Some(i) = idx else {
+                return sim.eval_equal(&id);
+            };
+            // Thermo::compute_variable: element i of a vector-style variable, 0 past its end
+            if sim.var_style(&id) != Some(crate::input::variables::VarStyle::Vector) {
                 return Err(CmdError::at(
-                    format!("Thermo custom vector variable {kw} is not supported by dmp"),
+                    format!("Thermo custom variable {id} is not a vector-style variable"),
                     kw,
                 ));
             }
-            sim.eval_equal(&id)
+            let mut vars = sim.vars.clone();
+            let v = vars.compute_vector(&id, sim)?;
+            Ok(v.get(i.wrapping_sub(1)).copied().unwrap_or(0.0))
         }
         _ => Err(CmdError::at(
             format!("Unknown keyword '{kw}' in thermo_style custom command"),

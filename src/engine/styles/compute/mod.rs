@@ -7,6 +7,7 @@ pub mod chunk_atom;
 pub mod chunk_bins;
 pub mod com;
 pub mod count_type;
+pub mod global_vec;
 pub mod group_fn;
 pub mod ke;
 pub mod ke_atom;
