@@ -687,6 +687,10 @@ const DEBIAN_2021_DIFFERENT: &[(&str, &str)] = &[
         "var_vector",
         "no vector-style variables with [..] literals in 2021",
     ),
+    (
+        "var_vector_format",
+        "no vector-style variables with [..] literals in 2021",
+    ),
 ];
 
 fn input_normalize(s: &str) -> Vec<String> {
