@@ -134,6 +134,9 @@ deck_tests! {
     rigid_virial_in_2d_pressure => "rigid_press2d.in",
     cavity_coincident_none_pairs => "cavity_corners.in",
     wall_virial_with_fix_modify => "wall_virial.in",
+    adapt_pair_soft_lj_reset_scale => "adapt_pair.in",
+    adapt_morse_and_bond_hybrid => "adapt_bond.in",
+    vector_variables_elementwise_random => "vector_var.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

@@ -18,6 +18,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const DECKS: &[&str] = &[
+    "adapt_bond.in",
+    "adapt_pair.in",
     "cavity.in",
     "cavity_corners.in",
     "chunk_bins3d.in",
@@ -48,6 +50,7 @@ const DECKS: &[&str] = &[
     "taitbox_dtreset.in",
     "temp_berendsen.in",
     "temp_rescale.in",
+    "vector_var.in",
     "virial_schedule.in",
     "wall_harmonic.in",
     "wall_lj.in",

@@ -99,6 +99,13 @@ impl PairStyle for LjCut {
         p[OFFSET][i][j] = off;
         Ok(self.t.mirror(i, j))
     }
+    /// PairLJCut::extract: `epsilon`, `sigma`.
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<Vec<f64>>> {
+        match name {
+            "epsilon" | "sigma" => self.t.get_mut(name),
+            _ => None,
+        }
+    }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let this = &*self;
         half_loop::compute(atoms, lists, env, &this.t.cutsq, |rsq, it, jt, f| {

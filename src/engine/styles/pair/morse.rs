@@ -86,6 +86,13 @@ impl PairStyle for Morse {
         };
         Ok(self.t.mirror(i, j))
     }
+    /// PairMorse::extract: `d0`, `r0`, `alpha`.
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<Vec<f64>>> {
+        match name {
+            "d0" | "r0" | "alpha" => self.t.get_mut(name),
+            _ => None,
+        }
+    }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let this = &*self;
         half_loop::compute(atoms, lists, env, &this.t.cutsq, |rsq, it, jt, f| {

@@ -55,6 +55,13 @@ impl PairStyle for Soft {
         let (i, j) = self.t.init_ij(i, j)?;
         Ok(self.t.mirror(i, j))
     }
+    /// PairSoft::extract: `a` (the prefactor table).
+    fn extract(&mut self, name: &str) -> Option<&mut Vec<Vec<f64>>> {
+        match name {
+            "a" => self.t.get_mut(name),
+            _ => None,
+        }
+    }
     gather::opt_methods!(full: "opt (gather, scalar: libm sin/cos per pair)");
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         if let (true, Some(full)) = (self.opt, lists.full.as_ref()) {
