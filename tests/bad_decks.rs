@@ -150,7 +150,7 @@ fn lmp_goldens() -> BTreeMap<String, LmpGolden> {
         match key {
             "exit" => g.exit = val.parse().expect("exit status"),
             "lmp" => g.lmp = val.to_string(),
-            "warning" => {}
+            "warning" | "abort" => {}
             "dmp" => {
                 let (kind, why) = val.split_once(": ").unwrap_or((val, ""));
                 g.dmp.push((kind.to_string(), why.to_string()));
@@ -237,7 +237,10 @@ fn bad_decks_say_what_lammps_says() {
             }
             _ => failures.push(format!("{n}: unknown relation 'dmp: {kind}'")),
         }
-        if g.lmp == "(none)" && !matches!(kind.as_str(), "by-design" | "known-different") {
+        // (none) with exit 0: lmp runs the deck; with another exit it failed without an
+        // ERROR line (an uncaught exception), which "differs" may explain
+        let lmp_ran = g.lmp == "(none)" && g.exit == 0;
+        if lmp_ran && !matches!(kind.as_str(), "by-design" | "known-different") {
             failures.push(format!(
                 "{n}: lmp runs it (exit {}), dmp fails: say why",
                 g.exit

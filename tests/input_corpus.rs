@@ -59,7 +59,14 @@ fn normalize(s: &str) -> Vec<String> {
                 || l.contains("OpenMP thread")
                 || l.starts_with("Total wall time"))
         })
-        .map(|l| l.trim_end().to_string())
+        .map(|l| {
+            // lmp's warnings end with the source location: "WARNING: … (src/src/input.cpp:478)"
+            let l = l.trim_end();
+            match l.rfind(" (src/") {
+                Some(k) if l.starts_with("WARNING: ") && l.ends_with(')') => l[..k].to_string(),
+                _ => l.to_string(),
+            }
+        })
         .collect()
 }
 

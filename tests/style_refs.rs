@@ -158,6 +158,42 @@ fn differences(name: &str, a: &[Snapshot], b: &[Snapshot]) -> Vec<String> {
     bad
 }
 
+/// The worst |native − lmp| / scale over all values after setup and after steps (the ratios the
+/// tolerances 1e-12 / 1e-10 bound), with where it is, for the log of what was measured.
+fn worst(a: &[Snapshot], b: &[Snapshot]) -> [(f64, String); 2] {
+    let mut w = [(0.0, String::new()), (0.0, String::new())];
+    for (x, y) in a.iter().zip(b) {
+        let (Some(ia), Some(ib)) = (x.id_index(), y.id_index()) else {
+            continue;
+        };
+        for (c, col) in x.columns.iter().enumerate() {
+            if col == "id" || col == "type" || x.columns != y.columns {
+                continue;
+            }
+            let scale = x
+                .rows
+                .iter()
+                .chain(&y.rows)
+                .map(|r| r[c].abs())
+                .fold(0.0, f64::max);
+            let period = periodic_length(y, col);
+            for (id, &kb) in &ib {
+                let Some(&ka) = ia.get(id) else { continue };
+                let mut d = x.rows[ka][c] - y.rows[kb][c];
+                if let Some(l) = period {
+                    d -= l * (d / l).round();
+                }
+                let r = if d == 0.0 { 0.0 } else { d.abs() / scale };
+                let k = usize::from(x.step != 0);
+                if r > w[k].0 {
+                    w[k] = (r, format!("step {} {col} atom {id}", x.step));
+                }
+            }
+        }
+    }
+    w
+}
+
 fn check(name: &str) {
     let (b, _) = reference(name);
     // with $DMP_LMP, the live lmp must still write the committed reference
@@ -171,6 +207,11 @@ fn check(name: &str) {
         );
     }
     let a = native(name);
+    let [w0, w1] = worst(&a, &b);
+    eprintln!(
+        "{name}: worst step 0 {:.2e} ({}), steps 1-10 {:.2e} ({})",
+        w0.0, w0.1, w1.0, w1.1
+    );
     let bad = differences(name, &a, &b);
     assert!(
         bad.is_empty(),
@@ -364,4 +405,45 @@ fn golden_two_particle_morris() {
             );
         }
     }
+}
+
+/// The yardstick of these references: a 1e-9 relative change of any one column (every value
+/// of it in every snapshot) of any reference is caught, and only that column is reported.
+#[test]
+fn every_style_reference_column_is_caught_at_1e_9() {
+    let mut checked = 0;
+    for name in all_decks() {
+        let (b, _) = reference(&name);
+        assert!(
+            differences(&name, &b, &b).is_empty(),
+            "{name} against itself"
+        );
+        for (c, col) in b[0].columns.iter().enumerate() {
+            if col == "id" || col == "type" {
+                continue;
+            }
+            let mut p = b.clone();
+            let mut changed = 0;
+            for snap in &mut p {
+                for r in &mut snap.rows {
+                    if r[c] != 0.0 {
+                        r[c] *= 1.0 + 1e-9;
+                        changed += 1;
+                    }
+                }
+            }
+            if changed == 0 {
+                continue; // zero everywhere (vz, fz of a 2-D deck): nothing to scale
+            }
+            let bad = differences(&name, &p, &b);
+            let tag = format!(" column {col} ");
+            assert!(
+                !bad.is_empty() && bad.iter().all(|l| l.contains(&tag)),
+                "{name}: a 1e-9 change of {col} gave {:?}",
+                bad.iter().take(3).collect::<Vec<_>>()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 300, "{checked} columns");
 }

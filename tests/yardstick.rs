@@ -389,3 +389,80 @@ fn a_changed_include_makes_a_reference_stale() {
     let why = staleness(&repo, &refc);
     assert!(why.iter().any(|w| w.contains("machine path")), "{why:?}");
 }
+
+/// reference/compare/agree holds lmp's outputs of tests/decks/compare/agree.in, for `dmp
+/// compare --logs/--dumps` on files without running any lmp. The native run agrees with it
+/// at the suites' tolerance (the worst differences measured are asserted, so a README claim
+/// about them is checked too), the file mode passes on it, and a 1e-9 change of one thermo
+/// column and one dump column of the reference is caught as that column. The folder is fresh.
+#[test]
+fn agree_reference_checks_the_file_mode_without_lmp() {
+    use dmp::compare::refdir::staleness;
+    let reference = root().join("reference/compare/agree");
+    assert!(
+        staleness(&root(), &reference).is_empty(),
+        "{:?}",
+        staleness(&root(), &reference)
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        root().join("tests/decks/compare/agree.in"),
+        dir.path().join("agree.in"),
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .current_dir(dir.path())
+        .args(["run", "agree.in", "-log", "log.lammps", "-screen", "none"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let rep = compare_to_reference(dir.path(), &reference, &Tolerance::rel(1e-12), "native");
+    assert!(rep.pass, "{}", rep.render());
+    let worst = |src: &str, col: &str| {
+        rep.columns
+            .iter()
+            .find(|c| c.source == src && c.column == col)
+            .unwrap_or_else(|| panic!("{src}:{col} not compared"))
+            .max_rel
+    };
+    // measured 2026-12-17 (dmp at main 7bb0863, lmp 22 Jul 2025): Temp and KinEng bit-identical,
+    // Press 6.1e-15, dump x 2.4e-20, y 0, vx 4.8e-16, vy 2.6e-16 (of each column's magnitude)
+    assert_eq!(worst("thermo", "Temp"), 0.0);
+    assert_eq!(worst("thermo", "KinEng"), 0.0);
+    assert!(worst("thermo", "Press") < 1e-14);
+    for c in ["x", "y", "vx", "vy"] {
+        assert!(worst("dump dump.agree.txt", c) < 1e-15, "{c}");
+    }
+    let cli = |args: &[&str]| {
+        let (mut o, mut e) = (Vec::new(), Vec::new());
+        let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        let code = dmp::compare::compare_with(&args, &mut o, &mut e);
+        (code, String::from_utf8_lossy(&o).into_owned())
+    };
+    let (rlog, rdump) = (
+        reference.join("log.lammps"),
+        reference.join("dump.agree.txt"),
+    );
+    let (nlog, ndump) = (
+        dir.path().join("log.lammps"),
+        dir.path().join("dump.agree.txt"),
+    );
+    for (mode, r, n) in [("--logs", &rlog, &nlog), ("--dumps", &rdump, &ndump)] {
+        let (code, o) = cli(&[mode, r.to_str().unwrap(), n.to_str().unwrap()]);
+        assert_eq!(code, 0, "{mode}: {o}");
+    }
+    let (text, changed) = perturb_log(&rlog, "Press");
+    assert!(changed >= 6, "{changed}");
+    let bad = dir.path().join("log.perturbed");
+    std::fs::write(&bad, text).unwrap();
+    let (code, o) = cli(&["--logs", bad.to_str().unwrap(), nlog.to_str().unwrap()]);
+    assert_eq!(code, 1, "{o}");
+    assert!(o.contains("FAIL") && o.contains("Press"), "{o}");
+    let (text, changed) = perturb_dump(&rdump, "vy");
+    assert!(changed >= 200, "{changed}");
+    let bad = dir.path().join("dump.perturbed");
+    std::fs::write(&bad, text).unwrap();
+    let (code, o) = cli(&["--dumps", bad.to_str().unwrap(), ndump.to_str().unwrap()]);
+    assert_eq!(code, 1, "{o}");
+    assert!(o.contains("vy"), "{o}");
+}

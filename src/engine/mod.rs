@@ -139,6 +139,8 @@ pub struct Sim {
     pub sort_binsize: f64,
     pub fixes: Vec<Option<Box<dyn Fix>>>,
     pub computes: Vec<Option<Box<dyn Compute>>>,
+    /// IDs of the computes an init (run, write_data, …) has initialized: formulas read no other.
+    pub computes_init: std::collections::HashSet<String>,
     pub regions: Vec<system::region::Region>,
     pub lattice: Option<setup::lattice::Lattice>,
     pub thermo: output::thermo::Thermo,
@@ -235,6 +237,7 @@ impl Sim {
             sort_binsize: 0.0,
             fixes: Vec::new(),
             computes: Vec::new(),
+            computes_init: Default::default(),
             regions: Vec::new(),
             lattice: None,
             thermo: output::thermo::Thermo::default(),
@@ -615,6 +618,7 @@ impl EvalEnv for Sim {
                 id,
             )
         })?;
+        styles::compute::require_initialized(self, id)?;
         self.with_compute(k, |c, sim| match index {
             None => c.scalar(sim),
             Some(i) => c.vector(sim, i),
@@ -638,6 +642,7 @@ impl EvalEnv for Sim {
         }
     }
     fn compute_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
+        styles::compute::require_initialized(self, id)?;
         styles::compute::compute_array(self, id, i, j, "Variable formula")
     }
     fn fix_array(&mut self, id: &str, i: usize, j: usize) -> CmdResult<f64> {
@@ -677,6 +682,7 @@ impl EvalEnv for Sim {
                 id,
             )
         })?;
+        styles::compute::require_initialized(self, id)?;
         self.with_compute(k, |c, sim| c.peratom(sim, index))
             .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
     }

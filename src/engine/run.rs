@@ -209,6 +209,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
             return Err(e);
         }
     }
+    crate::engine::styles::compute::mark_initialized(sim);
     if !sim.fixes.iter().flatten().any(|f| f.time_integrate()) {
         sim.print("WARNING: No fixes with time integration, atoms won't move\n");
     }

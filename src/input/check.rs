@@ -9,13 +9,13 @@
 //! - a variable (`${name}`, `$x`, `v_name`) defined nowhere in the deck, its includes or the
 //!   command line, or (in a deck without `jump`, whose order is then the order of the file)
 //!   used before its definition;
-//! - quoting and UTF-8 errors.
+//! - quoting errors (non-ASCII bytes are replaced as LAMMPS replaces them, not errors).
 //!
 //! Old USER-SPH names (`fix meso`, `compute meso_rho/atom`, ...) are styles as `dmp run`
 //! takes them. A line whose words hold a `$` is not counted (a substitution may give several
 //! words).
 
-use super::lexer::{split_words, strip_comment, Word};
+use super::lexer::{decode_line, split_words, strip_comment, Word};
 use super::{names, DeckError, Interpreter, Source};
 use crate::api::{CmdError, StyleDoc};
 use std::collections::HashSet;
@@ -304,22 +304,13 @@ fn read_lines(
     while let Some(raw) = reader.next_line() {
         let lineno = raw.lineno;
         let mk = |e: CmdError, text: &str| DeckError::from_cmd(e, path, lineno, text);
-        let text = match String::from_utf8(raw.bytes) {
-            Ok(t) => t,
-            Err(e) => {
-                let pos = e.utf8_error().valid_up_to();
-                errs.push(mk(
-                    CmdError::new(format!(
-                        "invalid UTF-8 byte 0x{:02x} at column {}",
-                        e.as_bytes().get(pos).copied().unwrap_or(0),
-                        pos + 1
-                    )),
-                    &String::from_utf8_lossy(e.as_bytes()),
-                ));
-                continue;
-            }
+        // non-ASCII bytes: LAMMPS substitutes them and goes on (lexer::decode_line)
+        let (text, cut) = decode_line(raw.bytes);
+        let cmd = match cut.as_deref() {
+            Some(c) => Ok(c),
+            None => strip_comment(&text),
         };
-        let words = match strip_comment(&text).and_then(split_words) {
+        let words = match cmd.and_then(split_words) {
             Ok(w) => w,
             Err(m) => {
                 errs.push(mk(CmdError::new(m), &text));

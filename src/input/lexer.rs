@@ -153,23 +153,28 @@ pub fn count_triple(s: &[u8]) -> usize {
 
 /// Strip a `#` comment outside quotes. Errors on unmatched quotes, with LAMMPS's messages.
 pub fn strip_comment(s: &str) -> Result<&str, String> {
-    let b = s.as_bytes();
+    comment_start(s.as_bytes()).map(|i| &s[..i])
+}
+
+/// Where the comment of a line begins (its length if none), as [`strip_comment`] cuts it.
+pub fn comment_start(b: &[u8]) -> Result<usize, String> {
+    let find = |from: usize, pat: &[u8]| b[from..].windows(pat.len()).position(|w| w == pat);
     let mut i = 0;
     while i < b.len() {
         match b[i] {
-            b'#' => return Ok(&s[..i]),
-            b'\'' => match s[i + 1..].find('\'') {
+            b'#' => return Ok(i),
+            b'\'' => match find(i + 1, b"'") {
                 Some(p) => i = i + 1 + p + 1,
                 None => return Err("Unmatched single quote in command".into()),
             },
             b'"' => {
-                if s[i..].starts_with("\"\"\"") {
-                    match s[i + 3..].find("\"\"\"") {
+                if b[i..].starts_with(b"\"\"\"") {
+                    match find(i + 3, b"\"\"\"") {
                         Some(p) => i = i + 3 + p + 3,
                         None => return Err("Unmatched triple quote in command".into()),
                     }
                 } else {
-                    match s[i + 1..].find('"') {
+                    match find(i + 1, b"\"") {
                         Some(p) => i = i + 1 + p + 1,
                         None => return Err("Unmatched double quote in command".into()),
                     }
@@ -178,7 +183,78 @@ pub fn strip_comment(s: &str) -> Result<&str, String> {
             _ => i += 1,
         }
     }
-    Ok(s)
+    Ok(b.len())
+}
+
+/// The UTF-8 look-alikes LAMMPS replaces by ASCII (utils::utf8_subst): spaces, quotes, signs.
+const LOOKALIKES: &[(&[u8], u8)] = &[
+    (b"\xc2\xa0", b' '),     // no-break space
+    (b"\xcb\x96", b'+'),     // modifier letter plus sign
+    (b"\xcb\x97", b'-'),     // modifier letter minus sign
+    (b"\xe2\x80\x80", b' '), // en quad … hair space, zero width space (U+2000–U+200B)
+    (b"\xe2\x80\x81", b' '),
+    (b"\xe2\x80\x82", b' '),
+    (b"\xe2\x80\x83", b' '),
+    (b"\xe2\x80\x84", b' '),
+    (b"\xe2\x80\x85", b' '),
+    (b"\xe2\x80\x86", b' '),
+    (b"\xe2\x80\x87", b' '),
+    (b"\xe2\x80\x88", b' '),
+    (b"\xe2\x80\x89", b' '),
+    (b"\xe2\x80\x8a", b' '),
+    (b"\xe2\x80\x8b", b' '),
+    (b"\xe2\x80\x98", b'\''), // single quotation marks
+    (b"\xe2\x80\x99", b'\''),
+    (b"\xe2\x80\x9c", b'"'), // double quotation marks
+    (b"\xe2\x80\x9d", b'"'),
+    (b"\xe2\x80\xaf", b' '), // narrow no-break space
+    (b"\xe2\x81\xa0", b' '), // word joiner
+    (b"\xe2\x81\xa3", b' '), // invisible separator
+    (b"\xe2\x81\xa4", b'+'), // invisible plus
+    (b"\xe2\x88\x92", b'-'), // minus sign
+    (b"\xef\xbb\xbf", b' '), // zero width no-break space (byte order mark)
+];
+
+/// LAMMPS's utils::utf8_subst on a line's bytes: a known look-alike becomes its ASCII
+/// character; any other byte that starts a 2-, 3- or 4-byte sequence is dropped (its
+/// continuation bytes stay, as do bytes 0xf8–0xff).
+pub fn utf8_subst(b: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        let lead = c & 0xe0 == 0xc0 || c & 0xf0 == 0xe0 || c & 0xf8 == 0xf0;
+        if !lead {
+            out.push(c);
+        } else if let Some((seq, a)) = LOOKALIKES.iter().find(|(seq, _)| b[i..].starts_with(seq)) {
+            out.push(*a);
+            i += seq.len() - 1;
+        }
+        i += 1;
+    }
+    out
+}
+
+/// A logical line's text as LAMMPS's Input::parse reads it. When the part before the comment
+/// holds a non-ASCII byte (LAMMPS: utils::has_utf8), that part is returned substituted
+/// ([`utf8_subst`]; bytes that are still not UTF-8 as U+FFFD), to be run without the comment
+/// and after the warning. The first value is the line as read, for echo and messages.
+pub fn decode_line(bytes: Vec<u8>) -> (String, Option<String>) {
+    if bytes.is_ascii() {
+        return (String::from_utf8(bytes).unwrap_or_default(), None);
+    }
+    let cut = match comment_start(&bytes) {
+        Ok(c) if !bytes[..c].is_ascii() => {
+            Some(String::from_utf8_lossy(&utf8_subst(&bytes[..c])).into_owned())
+        }
+        // an unmatched quote: the error comes first, as in LAMMPS
+        _ => None,
+    };
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned(),
+    };
+    (text, cut)
 }
 
 /// One word of a command line.

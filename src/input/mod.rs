@@ -138,6 +138,8 @@ pub struct Interpreter {
     cur_file: String,
     cur_line: usize,
     cur_text: String,
+    /// LAMMPS warns once per run about non-ASCII input (Input::utf8_warn).
+    utf8_warned: bool,
     /// Where the active `jump … label` was (its error points there).
     jump_from: Option<(String, usize, String)>,
 }
@@ -162,6 +164,7 @@ impl Interpreter {
             cur_file: String::new(),
             cur_line: 0,
             cur_text: String::new(),
+            utf8_warned: false,
             jump_from: None,
         }
     }
@@ -317,38 +320,15 @@ impl Interpreter {
             let name = self.files[top].name.clone();
             let shown = self.files[top].trusted || self.files[top].ran;
             let id = self.files[top].id;
-            let text = match String::from_utf8(raw.bytes) {
-                Ok(t) => t,
-                Err(_) if !shown => {
-                    return Err(withheld(&name, raw.lineno));
-                }
-                Err(e) => {
-                    let bytes = e.as_bytes();
-                    let pos = e.utf8_error().valid_up_to();
-                    let col = String::from_utf8_lossy(&bytes[..pos]).chars().count() + 1;
-                    let shown = String::from_utf8_lossy(bytes).into_owned();
-                    return Err(DeckError {
-                        file: name,
-                        line: (raw.lineno + bytes[..pos].iter().filter(|&&c| c == b'\n').count())
-                            as u32,
-                        span: 1,
-                        text: shown.split('\n').next().unwrap_or("").to_string(),
-                        word: None,
-                        msg: format!(
-                            "invalid UTF-8 byte 0x{:02x} at column {col}",
-                            bytes.get(pos).copied().unwrap_or(0)
-                        ),
-                        hint: Some("input decks must be plain text (ASCII or UTF-8)".into()),
-                    });
-                }
-            };
+            // LAMMPS reads any bytes: non-ASCII ones it replaces after a warning (Input::parse)
+            let (text, cut) = lexer::decode_line(raw.bytes);
             if self.cur_file != name {
                 self.cur_file = name.clone();
             }
             self.cur_line = raw.lineno;
             self.cur_text = text.clone();
             // a screen or log that could not be written stops the deck at the command
-            let r = self.one(&text).and_then(|()| {
+            let r = self.one_cut(&text, cut.as_deref()).and_then(|()| {
                 self.out
                     .check()
                     .map_err(|m| Stop::Err(crate::api::CmdError::new(m)))
@@ -427,8 +407,25 @@ impl Interpreter {
     /// Execute one input line: echo, strip comment, substitute, split, dispatch
     /// (LAMMPS's `Input::one`, also used for the commands of `if` and `run every`).
     pub(crate) fn one(&mut self, line: &str) -> R {
+        self.one_cut(line, None)
+    }
+
+    /// One line; `cut`: its command part when the line had non-ASCII bytes there (already
+    /// without its comment and substituted, lexer::decode_line), after LAMMPS's warning.
+    fn one_cut(&mut self, line: &str, cut: Option<&str>) -> R {
         self.echo(line);
-        let stripped = strip_comment(line)?;
+        let stripped = match cut {
+            Some(c) => {
+                if !self.utf8_warned {
+                    self.utf8_warned = true;
+                    self.out.both(
+                        "WARNING: Detected non-ASCII characters in input. Will try to continue by replacing with ASCII equivalents where known.\n",
+                    );
+                }
+                c
+            }
+            None => strip_comment(line)?,
+        };
         let text = if self.label.is_none() {
             self.substitute_echo(stripped)?
         } else {

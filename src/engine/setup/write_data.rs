@@ -151,6 +151,7 @@ fn cmd_write_data(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
     crate::output::write_file(file, text.as_bytes())
         .map_err(|e| CmdError::at(format!("Cannot open data file {file}: {e}"), file))?;
     sim.print("System init for write_data ...\n");
+    crate::engine::styles::compute::mark_initialized(sim);
     Ok(())
 }
 

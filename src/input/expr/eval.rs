@@ -432,17 +432,19 @@ impl Cx<'_> {
         }
     }
 
+    /// A bare word: a constant, else (box needed from here on, as LAMMPS checks it first) an
+    /// atom vector or a thermo keyword.
     fn word(&mut self, w: &str) -> CmdResult<Val> {
         if ATOM_VECTORS.contains(&w) {
+            if !self.env.box_exists() {
+                return Err(CmdError::at(BOX_ERR, w));
+            }
             if self.mode != Mode::Atom {
                 return Err(
                     CmdError::at("Atom vector in equal-style variable formula", w).hint(format!(
                         "use {w}[ID] for one atom, or an atom-style variable"
                     )),
                 );
-            }
-            if !self.env.box_exists() {
-                return Err(err(BOX_ERR));
             }
             return match self.env.atom_vector(w) {
                 Some(r) => Ok(Val::A(r?)),

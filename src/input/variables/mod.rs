@@ -68,8 +68,15 @@ fn is_id(s: &str) -> bool {
     !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
+/// LAMMPS's print_var_error: an error met while evaluating variable `name` says so, once (the
+/// innermost variable names itself: "Variable b: …" stays as it is inside `a`), also before
+/// messages that begin with the word "Variable" ("Variable a: Variable evaluation before …").
 fn prefixed(name: &str, mut e: CmdError) -> CmdError {
-    if !e.msg.starts_with("Variable ") {
+    let named = e.msg.strip_prefix("Variable ").is_some_and(|r| {
+        r.split_once(": ")
+            .is_some_and(|(v, _)| !v.is_empty() && is_id(v))
+    });
+    if !named {
         e.msg = format!("Variable {name}: {}", e.msg);
     }
     e

@@ -147,7 +147,8 @@ fn builtin(sim: &mut Sim, kw: &str, first: bool) -> Option<CmdResult<f64>> {
     let b = &sim.domain;
     let ke_of = |sim: &mut Sim| -> CmdResult<f64> {
         let (t, dof) = thermo_temp(sim)?;
-        Ok(t * 0.5 * dof * sim.units.boltz)
+        // LAMMPS Thermo::compute_ke: ke = T; ke *= 0.5 * dof * kB
+        Ok(t * (0.5 * dof * sim.units.boltz))
     };
     let pe_raw = |sim: &mut Sim| sim.eng_vdwl + sim.eng_bond + fix_energy(sim);
     let v = match kw {

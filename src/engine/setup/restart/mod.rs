@@ -134,6 +134,7 @@ fn cmd_write_restart(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdR
     sim.domain.reset_box(&sim.atoms);
     sim.atoms.map_valid = false;
     sim.print("System init for write_restart ...\n");
+    crate::engine::styles::compute::mark_initialized(sim);
     write_file(sim, &file)
 }
 

@@ -283,6 +283,7 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
         ));
     }
     sim.print("System init for delete_bonds ...\n");
+    crate::engine::styles::compute::mark_initialized(sim);
     let groupbit = sim
         .groups
         .bit(&args[0])

@@ -387,6 +387,33 @@ pub fn compute_array(sim: &mut Sim, id: &str, i: usize, j: usize, who: &str) -> 
         .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
 }
 
+/// lmp->init() (run, write_data, write_restart, delete_bonds) initializes every compute that
+/// exists: from then on formulas may invoke them.
+pub fn mark_initialized(sim: &mut Sim) {
+    let ids: Vec<String> = sim
+        .computes
+        .iter()
+        .flatten()
+        .map(|c| c.id().to_string())
+        .collect();
+    sim.computes_init.extend(ids);
+}
+
+/// A formula invokes compute `id` (LAMMPS Variable::evaluate checks Compute::is_initialized):
+/// a compute defined since the last init has not been initialized by a run.
+pub fn require_initialized(sim: &Sim, id: &str) -> CmdResult {
+    if sim.find_compute(id).is_some() && !sim.computes_init.contains(id) {
+        return Err(CmdError::at(
+            "Variable formula compute cannot be invoked before initialization by a run",
+            id,
+        )
+        .hint(format!(
+            "no run has initialized compute {id} since it was defined: `run 0` would"
+        )));
+    }
+    Ok(())
+}
+
 /// Every compute's run setup, in definition order (Verlet::setup → Modify::setup).
 pub fn setup_all(sim: &mut Sim) -> CmdResult {
     for k in 0..sim.computes.len() {
@@ -487,6 +514,7 @@ fn cmd_compute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResu
     };
     sim.find_group(group)?;
     let c = (entry.create)(sim, id, group, &args[3..])?;
+    sim.computes_init.remove(id.as_str());
     sim.computes.push(Some(c));
     Ok(())
 }
@@ -504,6 +532,7 @@ fn cmd_uncompute(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdRe
         )
     })?;
     sim.computes.remove(k);
+    sim.computes_init.remove(args[0].as_str());
     Ok(())
 }
 

@@ -48,6 +48,11 @@ impl Temp {
 
 /// Σ m v² (mvv2e applied) over the group.
 pub fn mv2(sim: &Sim, bit: u32) -> f64 {
+    mv2_raw(sim, bit) * sim.units.mvv2e
+}
+
+/// Σ m v² over the group, in index order (LAMMPS ComputeTemp::compute_scalar's sum).
+pub fn mv2_raw(sim: &Sim, bit: u32) -> f64 {
     let a = &sim.atoms;
     let mut s = 0.0;
     for i in 0..a.nlocal {
@@ -56,7 +61,7 @@ pub fn mv2(sim: &Sim, bit: u32) -> f64 {
             s += mass(sim, i) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         }
     }
-    s * sim.units.mvv2e
+    s
 }
 
 /// KE tensor Σ m v_a v_b (xx yy zz xy xz yz), mvv2e applied.
@@ -110,9 +115,11 @@ impl Compute for Temp {
         } else {
             self.dof
         };
-        let s = mv2(sim, self.base.groupbit);
+        // LAMMPS ComputeTemp: the sum times tfactor = mvv2e / (dof kB) (not divided by dof kB:
+        // the last bit differs)
+        let raw = mv2_raw(sim, self.base.groupbit);
         Ok(if dof > 0.0 {
-            s / (dof * sim.units.boltz)
+            raw * (sim.units.mvv2e / (dof * sim.units.boltz))
         } else {
             0.0
         })

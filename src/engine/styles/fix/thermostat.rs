@@ -77,6 +77,7 @@ impl Tstart {
 pub fn add_temp_compute(sim: &mut Sim, id: &str, group: &str) -> CmdResult<String> {
     let cid = format!("{id}_temp");
     let c = compute::temp::create(sim, &cid, group, &[])?;
+    sim.computes_init.remove(&cid);
     match sim.find_compute(&cid) {
         Some(k) => sim.computes[k] = Some(c),
         None => sim.computes.push(Some(c)),
