@@ -163,7 +163,7 @@ fn differences(name: &str, a: &[Snapshot], b: &[Snapshot]) -> Vec<String> {
 fn worst(a: &[Snapshot], b: &[Snapshot]) -> [(f64, String); 2] {
     let mut w = [(0.0, String::new()), (0.0, String::new())];
     for (x, y) in a.iter().zip(b) {
-        let (Some(ia), Some(ib)) = (x.id_index(), y.id_index()) else {
+        let (Ok(ia), Ok(ib)) = (x.id_index(), y.id_index()) else {
             continue;
         };
         for (c, col) in x.columns.iter().enumerate() {

@@ -123,7 +123,8 @@ fn errors() {
     assert!(ev_err("v_nope").contains("Invalid variable reference v_nope"));
     assert!(ev_err("sqrt(1,2)").contains("Invalid math function"));
     assert!(ev_err("0^-1").contains("Invalid power"));
-    assert!(ev_err("x").contains("Atom vector in equal-style"));
+    // as lmp: an atom vector needs the box before anything else (no box here)
+    assert!(ev_err("x").contains("before simulation box"));
 }
 
 // `$` substitution with the table
