@@ -89,9 +89,11 @@ impl Compute for Temp {
         } else {
             self.dof
         };
-        let s = mv2(sim, self.base.groupbit);
+        // LAMMPS ComputeTemp: the sum times tfactor = mvv2e / (dof kB) (not divided by dof kB:
+        // the last bit differs)
+        let raw = super::ke::sum_mv2(sim, self.base.groupbit);
         Ok(if dof > 0.0 {
-            s / (dof * sim.units.boltz)
+            raw * (sim.units.mvv2e / (dof * sim.units.boltz))
         } else {
             0.0
         })
