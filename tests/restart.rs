@@ -98,6 +98,13 @@ fn combo(deck: &str, writer: Option<&Path>, reader: &Path, label: &str) {
     }
     let o = run(reader, &dir, &format!("{deck}_b.in"), "lb.log", &vars);
     ok(&o, &format!("{deck} part B ({label})"), &dir, "lb.log");
+    // the fix state taken back and left unused, said as lmp says it
+    let got = fix_info_lines(&dir.join("lb.log"));
+    assert_eq!(
+        got,
+        fix_info_lines(&refdir.join("lb.log")),
+        "{deck} B ({label}): restart fix info messages"
+    );
     check(
         &dir,
         "lb.log",
@@ -107,6 +114,21 @@ fn combo(deck: &str, writer: Option<&Path>, reader: &Path, label: &str) {
         &format!("{deck} B ({label})"),
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The lines about fix state from a restart file (Modify::add_fix and Modify::init).
+fn fix_info_lines(log: &Path) -> Vec<String> {
+    std::fs::read_to_string(log)
+        .unwrap_or_default()
+        .lines()
+        .filter(|l| {
+            l.starts_with("Resetting ")
+                || l.starts_with("  fix style: ")
+                || l.starts_with("Unused restart file ")
+                || l.starts_with("All restart file ")
+        })
+        .map(String::from)
+        .collect()
 }
 
 fn all_combos(deck: &str) {
@@ -132,6 +154,15 @@ fn bonded_block_continues_as_lammps() {
 #[test]
 fn periodic_2d_continues_as_lammps() {
     all_combos("periodic2d");
+}
+
+/// fix move, spring/self, store/state and temp/berendsen continue from the state the file
+/// stores; temp/rescale's is reported unused.
+#[test]
+fn fix_state_continues_as_lammps() {
+    all_combos("fixstate");
+    let lines = fix_info_lines(&root().join("reference/restart/fixstate/lb.log"));
+    assert_eq!(lines.len(), 13, "{lines:?}");
 }
 
 #[test]
@@ -160,30 +191,156 @@ fn restart_schedule_writes_the_files_lammps_writes() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// dmp writes the layout lmp writes: same size and identical bytes up to the per-atom values.
-#[test]
-fn dmp_file_layout_matches_lmp() {
-    let dir = temp("layout");
-    let o = run(&dmp(), &dir, "block_a.in", "la.log", &[]);
-    ok(&o, "block A", &dir, "la.log");
-    let ours = std::fs::read(dir.join("block.restart")).unwrap();
-    let theirs = std::fs::read(root().join("reference/restart/block/lmp.restart")).unwrap();
-    assert_eq!(ours.len(), theirs.len());
-    // MULTIPROC 0, end of layout (-1), PERPROC: where the per-atom values start
+/// Where the per-atom values start: MULTIPROC 0, end of layout (-1), PERPROC.
+fn perproc_at(file: &[u8]) -> usize {
     let mut mark = Vec::new();
     for v in [44i32, 0, -1, 47] {
         mark.extend_from_slice(&v.to_le_bytes());
     }
-    let atoms_at = theirs
-        .windows(mark.len())
+    file.windows(mark.len())
         .position(|w| w == mark)
-        .expect("PERPROC");
-    assert_eq!(
-        ours[..atoms_at],
-        theirs[..atoms_at],
-        "header, groups, styles, fixes"
-    );
-    let _ = std::fs::remove_dir_all(&dir);
+        .expect("PERPROC")
+}
+
+fn decode(bytes: &[u8]) -> dmp::engine::setup::restart::format::Restart {
+    dmp::engine::setup::restart::format::decode(bytes).expect("decode")
+}
+
+/// Zero the state doubles of global fix `id` (after its id, style and byte count).
+fn zero_fix_state(bytes: &mut [u8], id: &str, style: &str, n: usize) {
+    let mut pat = Vec::new();
+    for s in [id, style] {
+        pat.extend_from_slice(&(s.len() as i32 + 1).to_le_bytes());
+        pat.extend_from_slice(s.as_bytes());
+        pat.push(0);
+    }
+    pat.extend_from_slice(&(8 * n as i32).to_le_bytes());
+    let at = bytes
+        .windows(pat.len())
+        .position(|w| w == pat)
+        .expect("global fix state")
+        + pat.len();
+    bytes[at..at + 8 * n].fill(0);
+}
+
+/// dmp writes the layout lmp writes: same size and identical bytes up to the per-atom values
+/// (header, groups, styles, fix state).
+#[test]
+fn dmp_file_layout_matches_lmp() {
+    for deck in ["block", "fixstate"] {
+        let dir = temp(&format!("layout-{deck}"));
+        let o = run(&dmp(), &dir, &format!("{deck}_a.in"), "la.log", &[]);
+        ok(&o, &format!("{deck} A"), &dir, "la.log");
+        let ours = std::fs::read(dir.join(format!("{deck}.restart"))).unwrap();
+        let theirs =
+            std::fs::read(root().join(format!("reference/restart/{deck}/lmp.restart"))).unwrap();
+        assert_eq!(ours.len(), theirs.len(), "{deck}");
+        let atoms_at = perproc_at(&theirs);
+        // the fixes' global state (thermostat energies) agrees to round-off, not to the bit
+        let (a, b) = (decode(&ours), decode(&theirs));
+        assert_eq!(a.fix_peratom, b.fix_peratom, "{deck}");
+        assert_eq!(a.fix_global.len(), b.fix_global.len(), "{deck}");
+        let (mut ours, mut theirs) = (ours.clone(), theirs.clone());
+        for ((id, style, u), (id2, style2, v)) in a.fix_global.iter().zip(&b.fix_global) {
+            assert_eq!((id, style), (id2, style2), "{deck}");
+            for (p, q) in u.iter().zip(v) {
+                assert!(
+                    (p - q).abs() <= 1e-12 * p.abs().max(q.abs()),
+                    "{deck} {id}: {p} vs {q}"
+                );
+            }
+            zero_fix_state(&mut ours, id, style, u.len());
+            zero_fix_state(&mut theirs, id, style, u.len());
+        }
+        assert_eq!(
+            ours[..atoms_at],
+            theirs[..atoms_at],
+            "{deck}: header, groups, styles, fixes"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// `-sf opt` runs write the files the exact engine writes: the same bytes after 0 steps
+/// (nothing the opt loops compute differently is stored yet), and after a run the same
+/// layout with per-atom values that agree to round-off.
+#[test]
+fn opt_runs_write_the_same_files() {
+    for (deck, file) in [("walls", "walls.60.restart"), ("block", "block.restart")] {
+        let text = std::fs::read_to_string(root().join(format!("tests/decks/restart/{deck}_a.in")))
+            .unwrap();
+        for steps in [0, 1] {
+            // 0: the deck with `run 0`; 1: the deck as it is
+            let dir = temp(&format!("opt-{deck}-{steps}"));
+            let body = if steps == 0 {
+                text.replace("run                60", "run                0")
+                    .replace("run                40", "run                0")
+            } else {
+                text.clone()
+            };
+            std::fs::write(dir.join("a.in"), &body).unwrap();
+            let mut files = Vec::new();
+            for sf in [None, Some("opt")] {
+                let mut c = Command::new(dmp());
+                c.current_dir(&dir)
+                    .args(["-in", "a.in", "-log", "a.log", "-screen", "none"])
+                    .env("OMP_NUM_THREADS", "1");
+                if let Some(s) = sf {
+                    c.args(["-sf", s]);
+                }
+                let o = c.output().unwrap();
+                ok(&o, &format!("{deck} {sf:?}"), &dir, "a.log");
+                let f = if steps == 0 {
+                    std::fs::read_dir(&dir)
+                        .unwrap()
+                        .flatten()
+                        .map(|e| e.file_name().to_string_lossy().to_string())
+                        .find(|n| n.ends_with(".restart"))
+                        .expect("a restart file")
+                } else {
+                    file.to_string()
+                };
+                files.push(std::fs::read(dir.join(&f)).unwrap());
+                for e in std::fs::read_dir(&dir).unwrap().flatten() {
+                    if e.file_name().to_string_lossy().ends_with(".restart") {
+                        std::fs::remove_file(e.path()).unwrap();
+                    }
+                }
+            }
+            let (exact, opt) = (&files[0], &files[1]);
+            if steps == 0 {
+                assert!(exact == opt, "{deck}: opt restart after 0 steps differs");
+            } else {
+                assert_eq!(exact.len(), opt.len(), "{deck}: size");
+                let at = perproc_at(exact);
+                assert_eq!(exact[..at], opt[..at], "{deck}: header");
+                // the engines sum in different orders: the same atoms, bonds and images;
+                // positions that agree to far below the spacing after the run (not on the
+                // block, whose velocities are set before its first run on a periodic box:
+                // there the exact engine keeps lmp's stale ghost vest at setup, opt does
+                // not, see tests/opt.rs SETUP_VEST)
+                let a = dmp::engine::setup::restart::format::decode(exact).unwrap();
+                let b = dmp::engine::setup::restart::format::decode(opt).unwrap();
+                assert_eq!(a.ntimestep, b.ntimestep);
+                for (x, y) in a.atoms.iter().zip(&b.atoms) {
+                    assert_eq!(
+                        (x.tag, x.typ, x.mask, x.image, &x.bonds),
+                        (y.tag, y.typ, y.mask, y.image, &y.bonds)
+                    );
+                    for d in (0..3).filter(|_| deck == "walls") {
+                        assert!(
+                            (x.x[d] - y.x[d]).abs() <= 1e-6 * (a.boxhi[d] - a.boxlo[d]),
+                            "{deck}: atom {} x {:?} vs {:?}",
+                            x.tag,
+                            x.x,
+                            y.x
+                        );
+                    }
+                }
+            }
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
 }
 
 #[test]

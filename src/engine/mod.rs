@@ -189,6 +189,8 @@ pub struct Sim {
     pub loops_reported: Vec<String>,
     /// The `restart N file` schedule.
     pub restart: setup::restart::Schedule,
+    /// Fix state read by `read_restart`, kept for fixes defined before the first run.
+    pub fix_restart: Option<styles::fix::restart_state::Stored>,
 }
 
 impl Default for Sim {
@@ -267,6 +269,7 @@ impl Sim {
             suffix_on: false,
             loops_reported: Vec::new(),
             restart: Default::default(),
+            fix_restart: None,
         }
     }
 

@@ -198,7 +198,8 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     }
     sim.neighbor.lists.full = None;
     sim.neighbor.want_full = want_full;
-    // fixes and computes in definition order
+    // stored fix state no fix took (LAMMPS Modify::init), then fixes and computes in order
+    crate::engine::styles::fix::restart_state::report_unused(sim);
     for k in 0..sim.fixes.len() {
         if let Some(Err(e)) = sim.with_fix(k, |f, s| f.init(s)) {
             return Err(e);

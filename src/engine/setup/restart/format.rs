@@ -8,6 +8,7 @@
 
 use super::records::{pack_image, ubuf, unpack_atoms, AtomRec};
 use crate::engine::styles::bond::api::BondStyle;
+use crate::engine::styles::fix::api::Fix;
 use crate::engine::styles::pair::api::PairStyle;
 use crate::engine::system::domain::Bound;
 use crate::engine::system::restart_io::{RestartReader, RestartWriter};
@@ -141,8 +142,10 @@ pub struct Restart {
     /// The pair style's name and, when the file stores its coefficients, the restored style.
     pub pair: Option<(String, Option<Box<dyn PairStyle>>)>,
     pub bond: Option<Box<dyn BondStyle>>,
-    /// Fixes that stored global or per-atom state (id, style); dmp restores none of them.
-    pub fixes: Vec<(String, String)>,
+    /// Fixes' global state (id, style, the doubles of its bytes), in the file's order.
+    pub fix_global: Vec<(String, String, Vec<f64>)>,
+    /// Fixes with per-atom state (id, style), in the order of each atom's value sets.
+    pub fix_peratom: Vec<(String, String)>,
     pub atoms: Vec<AtomRec>,
 }
 
@@ -373,9 +376,34 @@ pub fn encode(sim: &Sim) -> Result<Vec<u8>, String> {
     }
     w.int(-1);
 
-    // fixes: none store state in dmp's files (no global, no per-atom)
-    w.int(0);
-    w.int(0);
+    // fixes: global state (id, style, bytes), then the per-atom ones (id, style, maxsize),
+    // in the fix list's order (LAMMPS Modify::write_restart)
+    let global: Vec<(&dyn Fix, Vec<f64>)> = sim
+        .fixes
+        .iter()
+        .flatten()
+        .filter_map(|f| Some((f.as_ref(), f.restart_global()?)))
+        .collect();
+    w.int(global.len() as i32);
+    for (f, v) in &global {
+        w.string(f.id());
+        w.string(f.style());
+        w.int(8 * v.len() as i32);
+        w.doubles(v);
+    }
+    let peratom: Vec<&dyn Fix> = sim
+        .fixes
+        .iter()
+        .flatten()
+        .map(|f| f.as_ref())
+        .filter(|f| f.restart_peratom_size() > 0)
+        .collect();
+    w.int(peratom.len() as i32);
+    for f in &peratom {
+        w.string(f.id());
+        w.string(f.style());
+        w.int(f.restart_peratom_size() as i32 + 1);
+    }
     int(&mut w, F_MULTIPROC, 0);
     w.int(-1);
 
@@ -410,6 +438,12 @@ pub fn encode(sim: &Sim) -> Result<Vec<u8>, String> {
                     }
                 }
             }
+        }
+        // each per-atom fix's values, led by their count (AtomVec::pack_restart's extra)
+        for f in &peratom {
+            let v = f.restart_peratom(sim, i);
+            buf.push((v.len() + 1) as f64);
+            buf.extend_from_slice(&v);
         }
         buf[start] = (buf.len() - start) as f64;
     }
@@ -480,7 +514,8 @@ pub fn decode(data: &[u8]) -> Result<Restart, String> {
         mass: None,
         pair: None,
         bond: None,
-        fixes: Vec::new(),
+        fix_global: Vec::new(),
+        fix_peratom: Vec::new(),
         atoms: Vec::new(),
     };
     let vec_len = |r: &mut RestartReader, n: usize, v: &Vec<f64>, what: &str| {
@@ -723,15 +758,19 @@ pub fn decode(data: &[u8]) -> Result<Restart, String> {
         let id = r.string()?;
         let style = r.string()?;
         let n = r.count(1, "fix data")?;
-        r.bytes(n)?;
-        h.fixes.push((id, style));
+        let state = r
+            .bytes(n)?
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+            .collect();
+        h.fix_global.push((id, style, state));
     }
     let nperatom = r.count(8, "per-atom fix")?;
     for _ in 0..nperatom {
         let id = r.string()?;
         let style = r.string()?;
         r.int()?;
-        h.fixes.push((id, style));
+        h.fix_peratom.push((id, style));
     }
 
     // file layout

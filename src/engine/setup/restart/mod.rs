@@ -370,6 +370,19 @@ pub fn apply(sim: &mut Sim, r: Restart) -> CmdResult {
         return Err(CmdError::new("group slot 0 is not 'all'"));
     }
     let bonds = sim.atoms.style.bonds;
+    let mut stored = crate::engine::styles::fix::restart_state::Stored {
+        global: r
+            .fix_global
+            .into_iter()
+            .map(|(id, style, v)| (id, style, v, false))
+            .collect(),
+        peratom: r
+            .fix_peratom
+            .into_iter()
+            .map(|(id, style)| (id, style, false))
+            .collect(),
+        extra: Default::default(),
+    };
     for a in r.atoms {
         if a.typ < 1 || a.typ as usize > ntypes {
             return Err(CmdError::new(format!(
@@ -401,12 +414,18 @@ pub fn apply(sim: &mut Sim, r: Restart) -> CmdResult {
         });
         let i = sim.atoms.nlocal - 1;
         sim.atoms.mask[i] = a.mask | 1;
+        if !stored.peratom.is_empty() {
+            stored.extra.insert(a.tag, a.extra);
+        }
         sim.atoms.vest[i] = a.vest;
         if bonds {
             sim.atoms.bonds[i] = a.bonds;
         }
     }
     sim.natoms = sim.atoms.nlocal;
+    if !stored.global.is_empty() || !stored.peratom.is_empty() {
+        sim.fix_restart = Some(stored);
+    }
     out += &format!("  {} atoms\n", sim.atoms.nlocal);
     if bonds {
         out += &format!("  {} bonds\n", sim.atoms.nbonds());

@@ -43,6 +43,8 @@ pub struct AtomRec {
     pub vest: [f64; 3],
     pub molecule: i64,
     pub bonds: Vec<Bond>,
+    /// The per-atom fix values after the style's fields (each set led by its count).
+    pub extra: Vec<f64>,
 }
 
 pub fn unpack_atoms(buf: &[f64], fields: &[&str], out: &mut Vec<AtomRec>) -> Result<(), String> {
@@ -75,6 +77,7 @@ pub fn unpack_atoms(buf: &[f64], fields: &[&str], out: &mut Vec<AtomRec>) -> Res
             vest: [0.0; 3],
             molecule: 0,
             bonds: Vec::new(),
+            extra: Vec::new(),
         };
         for f in fields {
             if *f == "sph" {
@@ -103,6 +106,7 @@ pub fn unpack_atoms(buf: &[f64], fields: &[&str], out: &mut Vec<AtomRec>) -> Res
                     .collect();
             }
         }
+        a.extra = rec[k..].to_vec();
         out.push(a);
         m += size as usize;
     }

@@ -132,6 +132,24 @@ pub trait Fix: Send {
     fn post_run(&mut self, _sim: &mut Sim) -> CmdResult {
         Ok(())
     }
+    /// Global state stored in restart files (LAMMPS restart_global, Fix::write_restart), as
+    /// the doubles LAMMPS writes; None for fixes LAMMPS stores nothing of.
+    fn restart_global(&self) -> Option<Vec<f64>> {
+        None
+    }
+    /// Take back the global state of a restart file (Fix::restart).
+    fn restore_global(&mut self, _state: &[f64]) {}
+    /// Per-atom values stored with each atom (LAMMPS restart_peratom; maxsize_restart less
+    /// the leading count); 0 for fixes that store none.
+    fn restart_peratom_size(&self) -> usize {
+        0
+    }
+    /// Atom `i`'s restart values (`restart_peratom_size` of them; Fix::pack_restart).
+    fn restart_peratom(&self, _sim: &Sim, _i: usize) -> Vec<f64> {
+        Vec::new()
+    }
+    /// Take back one atom's restart values (Fix::unpack_restart).
+    fn restore_peratom(&mut self, _tag: i64, _vals: &[f64]) {}
 }
 
 /// Common fields every fix has, and `fix_modify energy` / `virial` flags.

@@ -16,6 +16,7 @@ pub mod langevin;
 pub mod momentum;
 pub mod move_;
 pub mod print;
+pub mod restart_state;
 pub mod rigid;
 pub mod setforce;
 pub mod spring_self;
@@ -251,7 +252,8 @@ fn cmd_fix(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult {
             },
         );
     };
-    let fix = (entry.create)(sim, id, group, &args[3..])?;
+    let mut fix = (entry.create)(sim, id, group, &args[3..])?;
+    restart_state::restore(sim, fix.as_mut());
     match sim.find_fix(id) {
         Some(k) => {
             let old = sim.fixes[k]

@@ -28,7 +28,8 @@ pub struct FixMove {
     b: FixBase,
     motion: Motion,
     x0: HashMap<i64, V3>,
-    time_origin: u64,
+    /// the step the motion started (LAMMPS bigint; stored in restart files)
+    time_origin: i64,
     dtv: f64,
     dtf: f64,
 }
@@ -188,7 +189,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         b,
         motion,
         x0,
-        time_origin: sim.ntimestep,
+        time_origin: sim.ntimestep as i64,
         dtv: sim.dt,
         dtf: 0.5 * sim.dt * sim.units.ftm2v,
     }))
@@ -225,6 +226,28 @@ impl Fix for FixMove {
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
     }
+    // LAMMPS stores the time origin and the original unwrapped positions
+    fn restart_global(&self) -> Option<Vec<f64>> {
+        Some(vec![self.time_origin as f64])
+    }
+    fn restore_global(&mut self, state: &[f64]) {
+        if let Some(&t) = state.first() {
+            self.time_origin = t as i64;
+        }
+    }
+    fn restart_peratom_size(&self) -> usize {
+        3
+    }
+    fn restart_peratom(&self, sim: &Sim, i: usize) -> Vec<f64> {
+        self.x0
+            .get(&sim.atoms.tag[i])
+            .map_or(vec![0.0; 3], |x| x.to_vec())
+    }
+    fn restore_peratom(&mut self, tag: i64, vals: &[f64]) {
+        if let [x, y, z, ..] = *vals {
+            self.x0.insert(tag, [x, y, z]);
+        }
+    }
     fn time_integrate(&self) -> bool {
         true
     }
@@ -248,7 +271,7 @@ impl Fix for FixMove {
         ))
     }
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
-        let delta = (sim.ntimestep - self.time_origin) as f64 * sim.dt;
+        let delta = (sim.ntimestep as i64 - self.time_origin) as f64 * sim.dt;
         let (dtv, dtf) = (self.dtv, self.dtf);
         let bit = self.b.groupbit;
         let evals = match &self.motion {

@@ -114,4 +114,18 @@ impl Fix for FixSpringSelf {
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
         super::common::modify_energy(args, &mut self.b, true, true)
     }
+    // LAMMPS stores the original unwrapped positions
+    fn restart_peratom_size(&self) -> usize {
+        3
+    }
+    fn restart_peratom(&self, sim: &Sim, i: usize) -> Vec<f64> {
+        self.x0
+            .get(&sim.atoms.tag[i])
+            .map_or(vec![0.0; 3], |x| x.to_vec())
+    }
+    fn restore_peratom(&mut self, tag: i64, vals: &[f64]) {
+        if let [x, y, z, ..] = *vals {
+            self.x0.insert(tag, [x, y, z]);
+        }
+    }
 }

@@ -286,6 +286,22 @@ impl Fix for FixStoreState {
     fn end_of_step(&mut self, sim: &mut Sim) -> CmdResult {
         self.store(sim, true, true)
     }
+    // LAMMPS stores the values; the first run's setup still takes the c_/f_/v_ values anew
+    fn restart_peratom_size(&self) -> usize {
+        self.attrs.len()
+    }
+    fn restart_peratom(&self, sim: &Sim, i: usize) -> Vec<f64> {
+        self.values
+            .get(&sim.atoms.tag[i])
+            .cloned()
+            .unwrap_or_else(|| vec![0.0; self.attrs.len()])
+    }
+    fn restore_peratom(&mut self, tag: i64, vals: &[f64]) {
+        let nv = self.attrs.len();
+        if vals.len() >= nv {
+            self.values.insert(tag, vals[..nv].to_vec());
+        }
+    }
     fn peratom(&mut self, sim: &mut Sim, col: Option<usize>) -> Option<Vec<f64>> {
         let nv = self.attrs.len();
         let k = match (col, nv) {

@@ -264,4 +264,13 @@ impl Fix for FixThermostat {
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
         modify_temp(args, &mut self.id_temp)
     }
+    // LAMMPS stores the cumulative energy
+    fn restart_global(&self) -> Option<Vec<f64>> {
+        Some(vec![self.energy])
+    }
+    fn restore_global(&mut self, state: &[f64]) {
+        if let Some(&e) = state.first() {
+            self.energy = e;
+        }
+    }
 }
