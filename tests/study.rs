@@ -321,3 +321,81 @@ fn study_references_are_fresh() {
         stale.join("\n")
     );
 }
+
+/// `dmp study miniusp2 --resume DIR`: a job stopped in its dissolution phase (the
+/// `--stop-after` hook sends the run SIGTERM as a batch scheduler would) and continued,
+/// twice, ends with the release table, shear series, dumps, CSV files and summary of the
+/// same job run without a stop, byte for byte (the summary's wall time aside); a job
+/// continued from the spin-up's end likewise.
+#[test]
+fn study_resume_gives_the_uninterrupted_outputs() {
+    let dir = temp("resume");
+    let job = |out: &std::path::Path, extra: &[&str]| {
+        let o = dmp()
+            .args(["study", "miniusp2", "--quick", "--time", "0.06", "--no-progress"])
+            .arg("--out")
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let resume = |out: &std::path::Path, extra: &[&str]| {
+        let o = dmp()
+            .args(["study", "miniusp2", "--no-progress", "--resume"])
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        let so = String::from_utf8_lossy(&o.stdout).to_string();
+        (o.status.code(), so + &String::from_utf8_lossy(&o.stderr))
+    };
+    let whole = dir.join("whole");
+    let (code, err) = job(&whole, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    // stopped at tablet-phase step >= 40, continued and stopped again at >= 150, continued
+    let cut = dir.join("cut");
+    let (code, err) = job(&cut, &["--stop-after", "40"]);
+    assert_eq!(code, Some(3), "the job must stop: {err}");
+    assert!(err.contains("--resume"), "{err}");
+    assert!(!cut.join("summary.txt").exists());
+    let (code, out) = resume(&cut, &["--stop-after", "150"]);
+    assert_eq!(code, Some(3), "{out}");
+    assert!(out.contains("continuing ") && out.contains(", chunk "), "{out}");
+    let (code, out) = resume(&cut, &[]);
+    assert_eq!(code, Some(0), "{out}");
+    // from the spin-up's end: the chunk checkpoints removed
+    let early = dir.join("early");
+    let (code, err) = job(&early, &["--stop-after", "30"]);
+    assert_eq!(code, Some(3), "{err}");
+    for f in ["ck0.restart", "ck1.restart"] {
+        let _ = std::fs::remove_file(early.join("restart").join(f));
+    }
+    let (code, out) = resume(&early, &[]);
+    assert_eq!(code, Some(0), "{out}");
+    assert!(out.contains("the spin-up's end"), "{out}");
+    let summary = |d: &std::path::Path| {
+        let s = std::fs::read_to_string(d.join("summary.txt")).unwrap();
+        s[s.find(';').expect("summary")..].to_string()
+    };
+    for d in [&cut, &early] {
+        for f in [
+            "release.txt",
+            "release.csv",
+            "shear.dump",
+            "shear.csv",
+            "ovito.dump",
+        ] {
+            let a = std::fs::read(whole.join(f)).unwrap();
+            let b = std::fs::read(d.join(f)).unwrap_or_default();
+            assert!(a == b, "{}: {f} differs from the uninterrupted job's", d.display());
+        }
+        assert_eq!(summary(&whole), summary(d), "{}", d.display());
+        assert!(!d.join("resume").exists(), "the continued run's folder is spliced in");
+    }
+    // a finished job has nothing to continue
+    let (code, out) = resume(&whole, &[]);
+    assert_eq!(code, Some(2), "{out}");
+    assert!(out.contains("nothing to continue"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

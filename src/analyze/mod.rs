@@ -12,6 +12,7 @@ pub mod fit;
 pub mod midplane;
 pub mod plot;
 pub mod release;
+pub mod resume;
 pub mod shear;
 pub mod study;
 

@@ -85,6 +85,14 @@ impl Setup {
         };
         (nspin, nspin + nloops * nchunk)
     }
+    /// Chunks of the tablet phase (the deck's nloops).
+    pub fn total_chunks(&self) -> u64 {
+        if self.tablet_time > self.chunk_time {
+            (self.tablet_time / self.chunk_time).round() as u64
+        } else {
+            1
+        }
+    }
     pub fn vars(&self) -> Vec<(String, String)> {
         let mut v: Vec<(String, String)> = [
             ("scale", self.scale),
@@ -103,6 +111,9 @@ impl Setup {
         v.push(("shear_every".into(), (5 * self.out_every).to_string()));
         v.push(("lib".into(), "fragments".into()));
         v.push(("lost".into(), "warn".into()));
+        // restart files at run boundaries, for --resume (they change nothing in the run)
+        v.push(("ckpt".into(), "1".into()));
+        v.push(("ckdir".into(), super::resume::CKDIR.into()));
         v.extend(self.extra.iter().cloned());
         v
     }
@@ -197,23 +208,41 @@ fn stamp() -> String {
 
 /// Run the job in `out` (created); returns a summary line.
 pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> {
-    std::fs::create_dir_all(out.join("fragments"))
-        .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    run_job(setup, out, progress, None, None)
+}
+
+/// Run the job in `out`, or continue it from `resume` (the folder's own deck, outputs
+/// spliced in afterwards); `stop_after`: the test hook that stops the run as SIGTERM does
+/// once its log shows that tablet-phase step.
+pub fn run_job(
+    setup: &Setup,
+    out: &Path,
+    progress: bool,
+    resume: Option<&super::resume::Plan>,
+    stop_after: Option<u64>,
+) -> Result<String, String> {
     let w = |p: PathBuf, s: &str| {
         std::fs::write(&p, s).map_err(|e| format!("cannot write {}: {e}", p.display()))
     };
-    w(out.join("miniusp2.in"), DECK)?;
-    w(out.join("fragments/disintegrate.in"), FRAGMENT)?;
+    if resume.is_none() {
+        std::fs::create_dir_all(out.join("fragments"))
+            .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+        w(out.join("miniusp2.in"), DECK)?;
+        w(out.join("fragments/disintegrate.in"), FRAGMENT)?;
+    }
+    std::fs::create_dir_all(out.join(super::resume::CKDIR))
+        .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let log_name = match resume {
+        Some(p) => {
+            super::resume::begin(out, p)?;
+            format!("{}/log.lammps", super::resume::PARTDIR)
+        }
+        None => "log.lammps".to_string(),
+    };
     let exe = std::env::current_exe().map_err(|e| format!("cannot find dmp itself: {e}"))?;
     let mut cmd = Command::new(exe);
-    cmd.current_dir(out).args([
-        "-in",
-        "miniusp2.in",
-        "-log",
-        "log.lammps",
-        "-screen",
-        "none",
-    ]);
+    cmd.current_dir(out)
+        .args(["-in", "miniusp2.in", "-log", &log_name, "-screen", "none"]);
     if !setup.exact {
         // the fast engine: every style of the study deck has an opt loop
         cmd.args(["-sf", "opt"]);
@@ -221,13 +250,28 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
     for (k, v) in setup.vars() {
         cmd.args(["-var", &k, &v]);
     }
+    if let Some(p) = resume {
+        cmd.args(["-var", "outdir", super::resume::PARTDIR]);
+        cmd.args(["-var", "resume_loop", &p.resume_loop.to_string()]);
+        cmd.args(["-var", "resume", &p.file]);
+    }
     let (nspin, total) = setup.total_steps();
     let args: Vec<String> = cmd
         .get_args()
         .map(|a| a.to_string_lossy().into_owned())
         .collect();
-    std::fs::write(out.join("command.txt"), format!("dmp {}\n", args.join(" ")))
-        .map_err(|e| e.to_string())?;
+    // the job's command on the first line (--resume reads its settings there), continuations after
+    let line = format!("dmp {}\n", args.join(" "));
+    if resume.is_none() {
+        std::fs::write(out.join("command.txt"), line).map_err(|e| e.to_string())?;
+    } else {
+        use std::io::Write;
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(out.join("command.txt"))
+            .and_then(|mut f| f.write_all(line.as_bytes()))
+            .map_err(|e| format!("cannot append to command.txt: {e}"))?;
+    }
     let t_start = Instant::now();
     // the child reports no progress of its own: this process does, over the whole job
     cmd.env("DMP_PROGRESS", "off");
@@ -238,7 +282,10 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
         .map_err(|e| format!("cannot start the run: {e}"))?;
     // a bar on a terminal, a line every few seconds otherwise (DMP_PROGRESS sets the interval)
     let mut meter = progress.then(|| Meter::new(total, true));
-    let log_path = out.join("log.lammps");
+    let log_path = out.join(&log_name);
+    // SIGTERM/SIGINT (a batch scheduler's time limit): stop the run, say how to continue
+    let _guard = crate::engine::setup::restart::signal::Guard::install();
+    let mut stopped: Option<&str> = None;
     let poll = progress::interval()
         .unwrap_or(Duration::from_millis(500))
         .min(Duration::from_millis(500));
@@ -246,8 +293,26 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
         if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
             break s;
         }
-        if let (Some(m), Ok(log)) = (meter.as_mut(), std::fs::read_to_string(&log_path)) {
-            let (phase2, step, atoms) = progress_atoms(&log);
+        let sig = crate::engine::setup::restart::signal::caught();
+        let log = if meter.is_some() || stop_after.is_some() {
+            std::fs::read_to_string(&log_path).ok()
+        } else {
+            None
+        };
+        let (phase2, step, atoms) = log.as_deref().map_or((false, 0, 0), progress_atoms);
+        // a run continued in the tablet phase has no reset_timestep in its log
+        let phase2 = phase2 || resume.is_some_and(|p| p.resume_loop > 0);
+        let hook = stop_after.is_some_and(|n| phase2 && step >= n);
+        if let Some(why) = sig.or(hook.then_some("--stop-after")) {
+            if stopped.is_none() {
+                // SAFETY: kill(2) on our own child's pid
+                unsafe {
+                    libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
+                }
+                stopped = Some(why);
+            }
+        }
+        if let (Some(m), Some(_)) = (meter.as_mut(), log.as_ref()) {
             let pos = if phase2 { nspin + step } else { step };
             m.phase = if phase2 { "dissolution" } else { "spin-up" }.to_string();
             if pos > 0 {
@@ -261,6 +326,12 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
         m.finish();
     }
     let wall = t_start.elapsed().as_secs_f64();
+    if let Some(why) = stopped {
+        return Err(format!(
+            "stopped ({why}): continue with `dmp study miniusp2 --resume {}`",
+            out.display()
+        ));
+    }
     if !status.success() {
         let mut err = String::new();
         if let Some(mut e) = child.stderr.take() {
@@ -272,6 +343,9 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
             out.display(),
             err.trim()
         ));
+    }
+    if resume.is_some() {
+        super::resume::splice(out)?;
     }
     // analysis
     let table = read_table(&out.join("release.txt"), &[TIME, RELEASED])?;
@@ -327,10 +401,14 @@ pub fn run(setup: &Setup, out: &Path, progress: bool) -> Result<String, String> 
 pub const USAGE: &str = "\
 Usage: dmp study miniusp2 [--out DIR] [--quick] [--scale S] [--time T] [--spinup T] [--D D]
                           [--X X] [--rpm N] [--var NAME VALUE]... [--opt|--exact]
+       dmp study miniusp2 --resume DIR
 Runs the coarse mini-USP II dissolution (embedded deck) on the exact engine (--opt: the
 opt engine, -sf opt) with a progress bar and writes
 release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump and the log into DIR
-(default study-miniusp2-YYYYMMDD-HHMMSS).";
+(default study-miniusp2-YYYYMMDD-HHMMSS). The job writes restart files into DIR/restart at
+the spin-up's end and at every chunk's start; stopped (SIGTERM, SIGINT, a crash), it continues
+with --resume DIR from the latest of them, with the settings it was started with, and gives
+the outputs of an uninterrupted job.";
 
 /// The options of `dmp study` with their value counts (`-var` is taken as `--var`).
 pub const OPTIONS: &[(&str, usize)] = &[
@@ -346,12 +424,19 @@ pub const OPTIONS: &[(&str, usize)] = &[
     ("no-progress", 0),
     ("exact", 0),
     ("opt", 0),
+    ("resume", 1),
+    ("stop-after", 1),
 ];
 
 /// `dmp study …` (args after `study`).
 pub fn main(args: &[String]) -> i32 {
     match main_inner(args) {
         Ok(()) => 0,
+        // stopped by a signal: the folder is to be continued, no usage text
+        Err(e) if e.starts_with("stopped (") => {
+            eprintln!("{e}");
+            3
+        }
         Err(e) => {
             eprintln!("ERROR: {e}\n{USAGE}");
             2
@@ -373,6 +458,28 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         })
         .collect();
     let o = Opts::parse(&args, OPTIONS)?;
+    let stop_after = match o.get("stop-after") {
+        Some(v) => Some(
+            v.parse::<u64>()
+                .map_err(|_| format!("--stop-after {v}: expected a step count"))?,
+        ),
+        None => None,
+    };
+    if let Some(dir) = o.get("resume") {
+        if let Some((k, _)) =
+            o.kv.iter()
+                .find(|(k, _)| !matches!(k.as_str(), "resume" | "no-progress" | "stop-after"))
+        {
+            return Err(format!(
+                "--{k} with --resume: a job continues with the settings it was started with"
+            ));
+        }
+        return resume_main(
+            Path::new(dir),
+            o.kv.iter().all(|k| k.0 != "no-progress"),
+            stop_after,
+        );
+    }
     match o.positional.first().map(String::as_str) {
         Some("miniusp2") | None => {}
         Some(other) => {
@@ -419,12 +526,46 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         s.scale, s.spinup_time, s.tablet_time, s.x, s.d, s.rpm, out.display()
     );
     let progress = o.kv.iter().all(|k| k.0 != "no-progress");
-    let summary = run(&s, &out, progress)?;
+    let summary = run_job(&s, &out, progress, None, stop_after)?;
     println!("{summary}");
     println!(
         "output folder: {}  ({})",
         out.display(),
         files_in(&out).join(" ")
+    );
+    Ok(())
+}
+
+/// `dmp study miniusp2 --resume DIR`.
+fn resume_main(dir: &Path, progress: bool, stop_after: Option<u64>) -> Result<(), String> {
+    let s = super::resume::setup_of(dir)?;
+    if dir.join("summary.txt").exists() {
+        return Err(format!(
+            "{} holds a finished job (summary.txt): nothing to continue",
+            dir.display()
+        ));
+    }
+    // a continued run that was itself stopped: its outputs first
+    super::resume::splice(dir)?;
+    let (nspin, total) = s.total_steps();
+    let plan = super::resume::latest(dir, (total - nspin) / s.total_chunks().max(1))?;
+    println!(
+        "continuing {} from {} (tablet-phase step {}{})",
+        dir.display(),
+        plan.file,
+        plan.step,
+        if plan.resume_loop == 0 {
+            ", the spin-up's end".to_string()
+        } else {
+            format!(", chunk {}", plan.resume_loop)
+        }
+    );
+    let summary = run_job(&s, dir, progress, Some(&plan), stop_after)?;
+    println!("{summary}");
+    println!(
+        "output folder: {}  ({})",
+        dir.display(),
+        files_in(dir).join(" ")
     );
     Ok(())
 }

@@ -189,9 +189,19 @@ fn cmd_reset_timestep(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> Cmd
             ));
         }
     }
-    sim.ntimestep = n as u64;
-    sim.atimestep = n as u64;
-    sim.atime = time.unwrap_or(sim.atime);
+    // as lmp 22 Jul 2025 (measured): forwards the elapsed time goes on as if the steps were
+    // run (Update::update_time at the new step), backwards it starts again from 0
+    let n = n as u64;
+    if n >= sim.ntimestep {
+        sim.atime += (n - sim.atimestep) as f64 * sim.dt;
+    } else {
+        sim.atime = 0.0;
+    }
+    sim.ntimestep = n;
+    sim.atimestep = n;
+    if let Some(t) = time {
+        sim.atime = t;
+    }
     for d in &mut sim.dumps {
         d.reset_timestep();
     }
