@@ -332,13 +332,23 @@ fn study_resume_gives_the_uninterrupted_outputs() {
     let dir = temp("resume");
     let job = |out: &std::path::Path, extra: &[&str]| {
         let o = dmp()
-            .args(["study", "miniusp2", "--quick", "--time", "0.06", "--no-progress"])
+            .args([
+                "study",
+                "miniusp2",
+                "--quick",
+                "--time",
+                "0.06",
+                "--no-progress",
+            ])
             .arg("--out")
             .arg(out)
             .args(extra)
             .output()
             .unwrap();
-        (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+        )
     };
     let resume = |out: &std::path::Path, extra: &[&str]| {
         let o = dmp()
@@ -361,7 +371,10 @@ fn study_resume_gives_the_uninterrupted_outputs() {
     assert!(!cut.join("summary.txt").exists());
     let (code, out) = resume(&cut, &["--stop-after", "150"]);
     assert_eq!(code, Some(3), "{out}");
-    assert!(out.contains("continuing ") && out.contains(", chunk "), "{out}");
+    assert!(
+        out.contains("continuing ") && out.contains(", chunk "),
+        "{out}"
+    );
     let (code, out) = resume(&cut, &[]);
     assert_eq!(code, Some(0), "{out}");
     // from the spin-up's end: the chunk checkpoints removed
@@ -388,10 +401,17 @@ fn study_resume_gives_the_uninterrupted_outputs() {
         ] {
             let a = std::fs::read(whole.join(f)).unwrap();
             let b = std::fs::read(d.join(f)).unwrap_or_default();
-            assert!(a == b, "{}: {f} differs from the uninterrupted job's", d.display());
+            assert!(
+                a == b,
+                "{}: {f} differs from the uninterrupted job's",
+                d.display()
+            );
         }
         assert_eq!(summary(&whole), summary(d), "{}", d.display());
-        assert!(!d.join("resume").exists(), "the continued run's folder is spliced in");
+        assert!(
+            !d.join("resume").exists(),
+            "the continued run's folder is spliced in"
+        );
     }
     // a finished job has nothing to continue
     let (code, out) = resume(&whole, &[]);

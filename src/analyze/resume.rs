@@ -9,7 +9,6 @@
 //! comes after the disintegration step the job had already done there). A resume that was
 //! itself interrupted is spliced in first, so a job can be continued any number of times.
 
-use super::study::Setup;
 use std::path::{Path, PathBuf};
 
 /// Restart files of the job (relative to its folder, as the deck's `ckdir`).
@@ -32,8 +31,9 @@ pub struct Plan {
     pub step: u64,
 }
 
-/// The job's setup from DIR/command.txt (the `-var` pairs and `-sf opt` it ran with).
-pub fn setup_of(dir: &Path) -> Result<Setup, String> {
+/// The job's command from DIR/command.txt (its first line): whether it ran the exact engine
+/// (no `-sf opt`) and its `-var` pairs.
+pub fn command_of(dir: &Path) -> Result<(bool, Vec<(String, String)>), String> {
     let f = dir.join("command.txt");
     let text = std::fs::read_to_string(&f).map_err(|e| {
         format!(
@@ -43,40 +43,22 @@ pub fn setup_of(dir: &Path) -> Result<Setup, String> {
         )
     })?;
     // the job's own command (continuations are the lines after it)
-    let w: Vec<&str> = text.lines().next().unwrap_or("").split_whitespace().collect();
-    let mut s = Setup::default();
-    s.exact = !w.windows(2).any(|p| p == ["-sf", "opt"]);
-    let num = |k: &str, v: &str| -> Result<f64, String> {
-        v.parse()
-            .map_err(|_| format!("{}: -var {k} {v} is not a number", f.display()))
-    };
-    let mut i = 0;
-    while i < w.len() {
-        if w[i] == "-var" && i + 2 < w.len() {
-            let (k, v) = (w[i + 1], w[i + 2]);
-            match k {
-                "scale" => s.scale = num(k, v)?,
-                "spinup_time" => s.spinup_time = num(k, v)?,
-                "tablet_time" => s.tablet_time = num(k, v)?,
-                "chunk_time" => s.chunk_time = num(k, v)?,
-                "D" => s.d = num(k, v)?,
-                "X" => s.x = num(k, v)?,
-                "rpm" => s.rpm = num(k, v)?,
-                "out_every" => s.out_every = num(k, v)? as u64,
-                "dump_every" => s.dump_every = num(k, v)? as u64,
-                // set by Setup::vars itself
-                "shear_every" | "lib" | "lost" | "ckpt" | "ckdir" => {}
-                _ => s.extra.push((k.to_string(), v.to_string())),
-            }
-            i += 3;
-        } else {
-            i += 1;
-        }
-    }
-    if !w.contains(&"-var") {
+    let w: Vec<&str> = text
+        .lines()
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let exact = !w.windows(2).any(|p| p == ["-sf", "opt"]);
+    let vars: Vec<(String, String)> = w
+        .windows(3)
+        .filter(|t| t[0] == "-var")
+        .map(|t| (t[1].to_string(), t[2].to_string()))
+        .collect();
+    if vars.is_empty() {
         return Err(format!("{}: no -var settings in it", f.display()));
     }
-    Ok(s)
+    Ok((exact, vars))
 }
 
 /// The latest checkpoint in DIR/restart: the chunk file with the largest step, else the

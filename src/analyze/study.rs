@@ -85,6 +85,39 @@ impl Setup {
         };
         (nspin, nspin + nloops * nchunk)
     }
+    /// The setup a job in `dir` was started with (its command.txt), for --resume.
+    pub fn from_command(dir: &Path) -> Result<Setup, String> {
+        let (exact, vars) = super::resume::command_of(dir)?;
+        let mut s = Setup {
+            exact,
+            ..Setup::default()
+        };
+        let num = |k: &str, v: &str| -> Result<f64, String> {
+            v.parse().map_err(|_| {
+                format!(
+                    "{}/command.txt: -var {k} {v} is not a number",
+                    dir.display()
+                )
+            })
+        };
+        for (k, v) in vars {
+            match k.as_str() {
+                "scale" => s.scale = num(&k, &v)?,
+                "spinup_time" => s.spinup_time = num(&k, &v)?,
+                "tablet_time" => s.tablet_time = num(&k, &v)?,
+                "chunk_time" => s.chunk_time = num(&k, &v)?,
+                "D" => s.d = num(&k, &v)?,
+                "X" => s.x = num(&k, &v)?,
+                "rpm" => s.rpm = num(&k, &v)?,
+                "out_every" => s.out_every = num(&k, &v)? as u64,
+                "dump_every" => s.dump_every = num(&k, &v)? as u64,
+                // set by vars() itself
+                "shear_every" | "lib" | "lost" | "ckpt" | "ckdir" => {}
+                _ => s.extra.push((k, v)),
+            }
+        }
+        Ok(s)
+    }
     /// Chunks of the tablet phase (the deck's nloops).
     pub fn total_chunks(&self) -> u64 {
         if self.tablet_time > self.chunk_time {
@@ -538,7 +571,7 @@ fn main_inner(args: &[String]) -> Result<(), String> {
 
 /// `dmp study miniusp2 --resume DIR`.
 fn resume_main(dir: &Path, progress: bool, stop_after: Option<u64>) -> Result<(), String> {
-    let s = super::resume::setup_of(dir)?;
+    let s = Setup::from_command(dir)?;
     if dir.join("summary.txt").exists() {
         return Err(format!(
             "{} holds a finished job (summary.txt): nothing to continue",

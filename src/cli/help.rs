@@ -370,12 +370,15 @@ Runs the embedded deck (decks/miniusp2/miniusp2.in) in a child dmp with a progre
 terminal, or a progress line every 10 s otherwise, and writes into DIR only: release.csv/.png/
 .svg, shear.csv/.png/.svg, ovito.dump, shear.dump, release.txt, summary.txt, command.txt,
 the deck and log.lammps. The default run takes about 4-5 minutes on 2 cores (after the
-build); --quick a few seconds.
+build); --quick a few seconds. Restart files go into DIR/restart at the spin-up's end and at
+every chunk's start; a job stopped by SIGTERM/SIGINT (exit status 3), a crash or a kill goes
+on with --resume DIR and ends with the outputs of an uninterrupted job.
 
 Examples:
   dmp study miniusp2
   dmp study miniusp2 --quick --out /tmp/q
-  dmp study miniusp2 --scale 2 --time 8 --rpm 100 --var lost error")]
+  dmp study miniusp2 --scale 2 --time 8 --rpm 100 --var lost error
+  dmp study miniusp2 --resume study-miniusp2-20260101-120000")]
 pub struct StudyHelp {
     /// The study to run (the only one embedded) [default: miniusp2]
     #[arg(value_name = "STUDY")]
@@ -417,6 +420,12 @@ pub struct StudyHelp {
     /// The opt engine (-sf opt) instead of the exact one
     #[arg(long)]
     opt: bool,
+    /// Continue the stopped job in DIR from its latest restart file, with its own settings
+    #[arg(long, value_name = "DIR")]
+    resume: Option<String>,
+    /// Test hook: stop the run as SIGTERM does once the dissolution reaches this step
+    #[arg(long, value_name = "STEPS")]
+    stop_after: Option<u64>,
 }
 
 #[derive(Args, Debug)]

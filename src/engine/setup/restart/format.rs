@@ -8,7 +8,6 @@
 
 use super::records::{pack_image, ubuf, unpack_atoms, AtomRec};
 use crate::engine::styles::bond::api::BondStyle;
-use crate::engine::styles::fix::api::Fix;
 use crate::engine::styles::pair::api::PairStyle;
 use crate::engine::system::domain::Bound;
 use crate::engine::system::restart_io::{RestartReader, RestartWriter};
@@ -376,34 +375,7 @@ pub fn encode(sim: &Sim) -> Result<Vec<u8>, String> {
     }
     w.int(-1);
 
-    // fixes: global state (id, style, bytes), then the per-atom ones (id, style, maxsize),
-    // in the fix list's order (LAMMPS Modify::write_restart)
-    let global: Vec<(&dyn Fix, Vec<f64>)> = sim
-        .fixes
-        .iter()
-        .flatten()
-        .filter_map(|f| Some((f.as_ref(), f.restart_global()?)))
-        .collect();
-    w.int(global.len() as i32);
-    for (f, v) in &global {
-        w.string(f.id());
-        w.string(f.style());
-        w.int(8 * v.len() as i32);
-        w.doubles(v);
-    }
-    let peratom: Vec<&dyn Fix> = sim
-        .fixes
-        .iter()
-        .flatten()
-        .map(|f| f.as_ref())
-        .filter(|f| f.restart_peratom_size() > 0)
-        .collect();
-    w.int(peratom.len() as i32);
-    for f in &peratom {
-        w.string(f.id());
-        w.string(f.style());
-        w.int(f.restart_peratom_size() as i32 + 1);
-    }
+    let peratom = super::fixes::write(&mut w, sim);
     int(&mut w, F_MULTIPROC, 0);
     w.int(-1);
 
@@ -752,26 +724,7 @@ pub fn decode(data: &[u8]) -> Result<Restart, String> {
         }
     }
 
-    // fixes: global state (id, style, size, bytes), then per-atom (id, style, size)
-    let nglobal = r.count(8, "fix")?;
-    for _ in 0..nglobal {
-        let id = r.string()?;
-        let style = r.string()?;
-        let n = r.count(1, "fix data")?;
-        let state = r
-            .bytes(n)?
-            .chunks_exact(8)
-            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-            .collect();
-        h.fix_global.push((id, style, state));
-    }
-    let nperatom = r.count(8, "per-atom fix")?;
-    for _ in 0..nperatom {
-        let id = r.string()?;
-        let style = r.string()?;
-        r.int()?;
-        h.fix_peratom.push((id, style));
-    }
+    (h.fix_global, h.fix_peratom) = super::fixes::read(&mut r)?;
 
     // file layout
     loop {

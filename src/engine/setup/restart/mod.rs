@@ -7,6 +7,7 @@
 //! styles that store coefficients, atoms with their bonds. Fixes, computes, neighbor settings
 //! and SPH pair styles are not stored, so a deck re-specifies them (as with LAMMPS).
 
+pub mod fixes;
 pub mod format;
 pub mod records;
 pub mod signal;
