@@ -141,8 +141,10 @@ pub struct Restart {
     /// The pair style's name and, when the file stores its coefficients, the restored style.
     pub pair: Option<(String, Option<Box<dyn PairStyle>>)>,
     pub bond: Option<Box<dyn BondStyle>>,
-    /// Fixes that stored global or per-atom state (id, style); dmp restores none of them.
-    pub fixes: Vec<(String, String)>,
+    /// Fixes' global state (id, style, the doubles of its bytes), in the file's order.
+    pub fix_global: Vec<(String, String, Vec<f64>)>,
+    /// Fixes with per-atom state (id, style), in the order of each atom's value sets.
+    pub fix_peratom: Vec<(String, String)>,
     pub atoms: Vec<AtomRec>,
 }
 
@@ -373,9 +375,7 @@ pub fn encode(sim: &Sim) -> Result<Vec<u8>, String> {
     }
     w.int(-1);
 
-    // fixes: none store state in dmp's files (no global, no per-atom)
-    w.int(0);
-    w.int(0);
+    let peratom = super::fixes::write(&mut w, sim);
     int(&mut w, F_MULTIPROC, 0);
     w.int(-1);
 
@@ -410,6 +410,12 @@ pub fn encode(sim: &Sim) -> Result<Vec<u8>, String> {
                     }
                 }
             }
+        }
+        // each per-atom fix's values, led by their count (AtomVec::pack_restart's extra)
+        for f in &peratom {
+            let v = f.restart_peratom(sim, i);
+            buf.push((v.len() + 1) as f64);
+            buf.extend_from_slice(&v);
         }
         buf[start] = (buf.len() - start) as f64;
     }
@@ -480,7 +486,8 @@ pub fn decode(data: &[u8]) -> Result<Restart, String> {
         mass: None,
         pair: None,
         bond: None,
-        fixes: Vec::new(),
+        fix_global: Vec::new(),
+        fix_peratom: Vec::new(),
         atoms: Vec::new(),
     };
     let vec_len = |r: &mut RestartReader, n: usize, v: &Vec<f64>, what: &str| {
@@ -717,22 +724,7 @@ pub fn decode(data: &[u8]) -> Result<Restart, String> {
         }
     }
 
-    // fixes: global state (id, style, size, bytes), then per-atom (id, style, size)
-    let nglobal = r.count(8, "fix")?;
-    for _ in 0..nglobal {
-        let id = r.string()?;
-        let style = r.string()?;
-        let n = r.count(1, "fix data")?;
-        r.bytes(n)?;
-        h.fixes.push((id, style));
-    }
-    let nperatom = r.count(8, "per-atom fix")?;
-    for _ in 0..nperatom {
-        let id = r.string()?;
-        let style = r.string()?;
-        r.int()?;
-        h.fixes.push((id, style));
-    }
+    (h.fix_global, h.fix_peratom) = super::fixes::read(&mut r)?;
 
     // file layout
     loop {
