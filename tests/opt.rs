@@ -4,15 +4,9 @@
 //!   written files;
 //! - the log says which loop each pair style ran.
 //!
-//! Decks whose first run starts with velocities set since the last run on a periodic box
-//! (`SETUP_VEST`) meet LAMMPS's setup quirk: a 1-rank LAMMPS run (and the exact engine) uses
-//! the ghosts' old `vest` in the first force evaluation, the opt engine refreshes them.
-//! For those the comparison runs the deck with a `run 0` in front (which removes the quirk
-//! from the trajectory, as the README says for multi-rank LAMMPS), skips that `run 0`'s own
-//! thermo block, and skips the setup row of every later run: each run's setup sets vest = v
-//! again, and the pressure printed at that row comes from those setup forces (measured:
-//! 6e-7 relative on lsm_dissolve, whose runs follow each other with vest != v), while every
-//! other row agrees to 1e-14.
+//! Both engines keep LAMMPS's setup quirk (a run's first force evaluation uses the ghosts'
+//! old `vest`): the opt loops see each pair once from the half list, as the exact loop does,
+//! so every row of every run is compared, setup rows included.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -56,13 +50,6 @@ const DECKS: &[&str] = &[
     "wall_lj.in",
     "wall_reflect.in",
     "wall_virial.in",
-];
-const SETUP_VEST: &[&str] = &[
-    "cavity.in",
-    "cavity_corners.in",
-    "lsm_block.in",
-    "lsm_dissolve.in",
-    "rigid_press2d.in",
 ];
 
 fn root() -> PathBuf {
@@ -119,35 +106,6 @@ fn log_body(dir: &Path) -> String {
         .join("\n")
 }
 
-/// Drop the first thermo block (header line through its "Loop time" line) and the setup row
-/// (the first row) of every other block.
-fn without_setup_rows(log: &str) -> String {
-    let lines: Vec<&str> = log.lines().collect();
-    let start = lines
-        .iter()
-        .position(|l| l.trim_start().starts_with("Step"));
-    let end = lines.iter().position(|l| l.starts_with("Loop time"));
-    let rest = match (start, end) {
-        (Some(a), Some(b)) if b > a => {
-            let mut v = lines[..a].to_vec();
-            v.extend_from_slice(&lines[b + 1..]);
-            v
-        }
-        _ => lines,
-    };
-    let mut out = Vec::with_capacity(rest.len());
-    let mut skip_next = false;
-    for l in rest {
-        if skip_next {
-            skip_next = false;
-            continue;
-        }
-        skip_next = l.trim_start().starts_with("Step");
-        out.push(l);
-    }
-    out.join("\n") + "\n"
-}
-
 fn compare_logs(a: &Path, b: &Path, what: &str) {
     let out = Command::new(env!("CARGO_BIN_EXE_dmp"))
         .args(["compare", "--logs"])
@@ -177,25 +135,6 @@ fn files(dir: &Path) -> Vec<String> {
 
 fn check(deck: &str) {
     let text = std::fs::read_to_string(root().join("tests/decks/equiv").join(deck)).expect("deck");
-    let quirk = SETUP_VEST.contains(&deck);
-    let text = if quirk {
-        // a `run 0` before the first run: both engines then start the compared runs alike
-        let mut done = false;
-        text.lines()
-            .map(|l| {
-                if !done && l.trim_start().starts_with("run ") {
-                    done = true;
-                    format!("run 0\n{l}")
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect::<Vec<_>>()
-            .join("\n")
-            + "\n"
-    } else {
-        text
-    };
     let exact = run("exact", deck, &text, 1, &[]);
     let opt1 = run("opt1", deck, &text, 1, &["-sf", "opt"]);
     let opt2 = run("opt2", deck, &text, 2, &["-sf", "opt"]);
@@ -227,13 +166,8 @@ fn check(deck: &str) {
         std::fs::read_to_string(exact.join("log.lammps")).expect("log"),
         std::fs::read_to_string(opt1.join("log.lammps")).expect("log"),
     );
-    if quirk {
-        std::fs::write(&la, without_setup_rows(&ta)).expect("write");
-        std::fs::write(&lb, without_setup_rows(&tb)).expect("write");
-    } else {
-        std::fs::write(&la, ta).expect("write");
-        std::fs::write(&lb, tb).expect("write");
-    }
+    std::fs::write(&la, ta).expect("write");
+    std::fs::write(&lb, tb).expect("write");
     compare_logs(&la, &lb, deck);
     for d in [exact, opt1, opt2] {
         let _ = std::fs::remove_dir_all(d);

@@ -315,10 +315,8 @@ fn opt_runs_write_the_same_files() {
                 let at = perproc_at(exact);
                 assert_eq!(exact[..at], opt[..at], "{deck}: header");
                 // the engines sum in different orders: the same atoms, bonds and images;
-                // positions that agree to far below the spacing after the run (not on the
-                // block, whose velocities are set before its first run on a periodic box:
-                // there the exact engine keeps lmp's stale ghost vest at setup, opt does
-                // not, see tests/opt.rs SETUP_VEST)
+                // positions that agree to far below the spacing after the run (both keep
+                // lmp's stale ghost vest at setup)
                 let a = dmp::engine::setup::restart::format::decode(exact).unwrap();
                 let b = dmp::engine::setup::restart::format::decode(opt).unwrap();
                 assert_eq!(a.ntimestep, b.ntimestep);
@@ -327,7 +325,7 @@ fn opt_runs_write_the_same_files() {
                         (x.tag, x.typ, x.mask, x.image, &x.bonds),
                         (y.tag, y.typ, y.mask, y.image, &y.bonds)
                     );
-                    for d in (0..3).filter(|_| deck == "walls") {
+                    for d in 0..3 {
                         assert!(
                             (x.x[d] - y.x[d]).abs() <= 1e-6 * (a.boxhi[d] - a.boxlo[d]),
                             "{deck}: atom {} x {:?} vs {:?}",

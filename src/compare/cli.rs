@@ -141,9 +141,11 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
                 match v.as_str() {
                     "opt" => o.opt = true,
                     "off" | "none" => o.opt = false,
-                    _ => return Err(format!(
+                    _ => {
+                        return Err(format!(
                         "{a}: '{v}' is not a suffix dmp has (opt; the GPU engine is not built yet)"
-                    )),
+                    ))
+                    }
                 }
             }
             "--atol" => o.tol.atol = num(&val(&mut k, 1)?[0], a)?,

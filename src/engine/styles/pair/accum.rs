@@ -185,7 +185,8 @@ where
 
 /// Run `kernel(i, neighbors_of_i, read, acc)` once per owned atom of `list`: for kernels that
 /// work on several neighbors at a time (see `Lanes`). The kernel adds i's contributions to
-/// `acc.ai` (zeroed before, added to i after) and j's through `acc.pair_j` or `acc.f`.
+/// `acc.ai` (seeded with what i holds, stored back after its row: never write `acc.f[i]`
+/// directly) and j's through `acc.pair_j` or `acc.f`.
 pub fn pair_loop_rows<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel: K) -> f64
 where
     K: Fn(usize, &[u32], &Read, &mut Acc) + Sync,
@@ -238,15 +239,19 @@ where
         let ranges = partition(list, nthreads);
         let run_range = |(a, b): (usize, usize), acc: &mut Acc| {
             for i in a..b {
-                acc.ai = AccI::default();
+                // i's sums start from what i holds (LAMMPS's SPH loops add each pair into
+                // f[i] as they go: seeding the registers keeps that rounding) and are stored
+                // back after its row
+                acc.ai = AccI {
+                    f: *at_mut(&mut acc.f, i),
+                    drho: *at_mut(&mut acc.drho, i),
+                    desph: *at_mut(&mut acc.desph, i),
+                };
                 kernel(i, list.of(i), &read, acc);
                 let ai = acc.ai;
-                let fi = at_mut(&mut acc.f, i);
-                for d in 0..3 {
-                    fi[d] += ai.f[d];
-                }
-                *at_mut(&mut acc.drho, i) += ai.drho;
-                *at_mut(&mut acc.desph, i) += ai.desph;
+                *at_mut(&mut acc.f, i) = ai.f;
+                *at_mut(&mut acc.drho, i) = ai.drho;
+                *at_mut(&mut acc.desph, i) = ai.desph;
             }
         };
         if nthreads == 1 {

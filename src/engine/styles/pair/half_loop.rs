@@ -34,7 +34,7 @@ where
         }
         let (fpair, e) = pair(rsq, it, jt, factor_lj);
         for d in 0..3 {
-            acc.f[i][d] += del[d] * fpair;
+            acc.ai.f[d] += del[d] * fpair;
             acc.f[j][d] -= del[d] * fpair;
         }
         acc.evdwl += e;
