@@ -3,6 +3,7 @@
 //! (pair/, bond/, fix/, compute/) and each style's file reads like its LAMMPS doc page.
 
 pub mod output;
+pub mod parse;
 pub mod run;
 pub mod setup;
 pub mod styles;
@@ -418,52 +419,7 @@ impl Sim {
     }
 }
 
-/// Parse a float the way LAMMPS's numeric() accepts it.
-pub fn parse_f64(word: &str) -> CmdResult<f64> {
-    let w = word.trim();
-    let ok = !w.is_empty()
-        && w.chars().all(|c| c.is_ascii_digit() || "+-.eE".contains(c))
-        && w.chars().any(|c| c.is_ascii_digit());
-    match (ok, w.parse::<f64>()) {
-        (true, Ok(v)) => Ok(v),
-        _ => Err(CmdError::at(
-            format!("Expected floating point parameter instead of '{word}' in input script or data file"),
-            word,
-        )),
-    }
-}
-
-/// Parse an integer the way LAMMPS's inumeric() accepts it.
-pub fn parse_i64(word: &str) -> CmdResult<i64> {
-    word.trim().parse::<i64>().map_err(|_| {
-        CmdError::at(
-            format!("Expected integer parameter instead of '{word}' in input script or data file"),
-            word,
-        )
-    })
-}
-
-pub fn parse_usize(word: &str) -> CmdResult<usize> {
-    let v = parse_i64(word)?;
-    usize::try_from(v).map_err(|_| {
-        CmdError::at(
-            format!("Expected a non-negative integer instead of '{word}'"),
-            word,
-        )
-    })
-}
-
-/// Parse a yes/no keyword value.
-pub fn parse_bool(word: &str) -> CmdResult<bool> {
-    match word {
-        "yes" | "on" | "true" => Ok(true),
-        "no" | "off" | "false" => Ok(false),
-        _ => Err(CmdError::at(
-            format!("Expected boolean parameter instead of '{word}' in input script"),
-            word,
-        )),
-    }
-}
+pub use parse::{parse_bool, parse_f64, parse_i64, parse_usize};
 
 /// Error for a wrong argument count.
 pub fn illegal(cmd: &str, why: &str) -> CmdError {

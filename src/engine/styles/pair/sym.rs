@@ -309,8 +309,8 @@ impl OptLoop {
                     // padding lanes repeat the row's last entry: zero them
                     let on = |m: usize| if m < r { 1.0 } else { 0.0 };
                     let live = lanes(on(0), on(1), on(2), on(3));
-                    si = si * live;
-                    sj = sj * live;
+                    si *= live;
+                    sj *= live;
                 }
                 acc += si;
                 let sj = sj.to_array();
