@@ -264,35 +264,20 @@ fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
         f64x4::splat(xi[2]),
     ];
     // every index of the list is below its `nall` (NeighList's invariant), which the pack
-    // covers; the clamp keeps the loads in bounds whatever a list holds (and lets the
+    // covers; the clamp (`quad_js`) keeps the loads in bounds whatever a list holds (and lets the
     // compiler drop the bounds checks)
     let last = n_all - 1;
-    let idx = |jw: u32| ((jw & NEIGHMASK) as usize).min(last);
     let all = f64x4::splat(1.0).simd_lt(f64x4::splat(2.0));
     // one quad of list entries from k on (past the row's end: padded with its last entry,
     // masked out)
     let quad_at = |k: usize| -> Quad {
-        let n_in = js.len();
-        let (j, inrow) = if k + 4 <= n_in {
-            (
-                [idx(js[k]), idx(js[k + 1]), idx(js[k + 2]), idx(js[k + 3])],
-                all,
-            )
+        let (j, r) = quad_js(js, k, last);
+        let inrow = if r == 4 {
+            all
         } else {
-            let r = n_in - k;
-            let jj = |m: usize| idx(js[k + m.min(r - 1)]);
-            let on = |m: usize| if m < r { 1.0 } else { 0.0 };
-            (
-                [jj(0), jj(1), jj(2), jj(3)],
-                lanes(on(0), on(1), on(2), on(3)).simd_gt(f64x4::splat(0.5)),
-            )
+            live_lanes(r).simd_gt(f64x4::splat(0.5))
         };
-        let [a0, a1, a2, rho] = f64x4::transpose([
-            f64x4::from(pk[j[0]].a),
-            f64x4::from(pk[j[1]].a),
-            f64x4::from(pk[j[2]].a),
-            f64x4::from(pk[j[3]].a),
-        ]);
+        let [a0, a1, a2, rho] = quad_a(pk, &j);
         let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let jt = [
@@ -345,6 +330,41 @@ fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
         visit(&quad_at(k));
         k += 4;
     }
+}
+
+/// The atoms of the four list entries of a row from `k` on (indices clamped to `last`; past
+/// the row's end, its last entry again) and how many of them are real (1 to 4).
+#[inline(always)]
+pub fn quad_js(js: &[u32], k: usize, last: usize) -> ([usize; 4], usize) {
+    let idx = |jw: u32| ((jw & NEIGHMASK) as usize).min(last);
+    let r = (js.len() - k).min(4);
+    if r == 4 {
+        (
+            [idx(js[k]), idx(js[k + 1]), idx(js[k + 2]), idx(js[k + 3])],
+            4,
+        )
+    } else {
+        let jj = |m: usize| idx(js[k + m.min(r - 1)]);
+        ([jj(0), jj(1), jj(2), jj(3)], r)
+    }
+}
+
+/// 1.0 in the first `r` lanes, 0.0 in the padding lanes.
+#[inline(always)]
+pub fn live_lanes(r: usize) -> f64x4 {
+    let on = |m: usize| if m < r { 1.0 } else { 0.0 };
+    lanes(on(0), on(1), on(2), on(3))
+}
+
+/// The packed position and density (`Packed::a`) of four atoms, as lanes x, y, z, rho.
+#[inline(always)]
+pub fn quad_a(pk: &[Packed], j: &[usize; 4]) -> [f64x4; 4] {
+    f64x4::transpose([
+        f64x4::from(pk[j[0]].a),
+        f64x4::from(pk[j[1]].a),
+        f64x4::from(pk[j[2]].a),
+        f64x4::from(pk[j[3]].a),
+    ])
 }
 
 /// `v[j]` of the quad's four neighbours, as lanes.

@@ -3,9 +3,9 @@
 //! I,I and J,J: A = sqrt(A_I A_J), rc geometric.
 #![allow(clippy::needless_range_loop)]
 
-use super::accum::pair_loop;
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather::{self, RowOut};
+use super::half_loop;
 use super::mix_table::{table_methods, Flag, MixTable, Rule, Spec};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
@@ -71,29 +71,10 @@ impl PairStyle for Soft {
                 self.gather::<false>(atoms, full, env)
             };
         }
-        let (pre, cut, cutsq) = (&self.t.p[A], &self.t.cut, &self.t.cutsq);
-        let special_lj = env.special_lj;
-        let evdwl = pair_loop(atoms, &lists.half, env.nthreads, |i, jw, r, acc| {
-            let factor_lj = special_lj[sbmask(jw)];
-            let j = (jw & NEIGHMASK) as usize;
-            let (xi, xj) = (r.x[i], r.x[j]);
-            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-            let (it, jt) = (r.typ[i], r.typ[j]);
-            if rsq >= cutsq[it][jt] {
-                return;
-            }
-            let (fpair, e) = soft_pair(rsq, cut[it][jt], pre[it][jt], factor_lj);
-            for d in 0..3 {
-                acc.ai.f[d] += del[d] * fpair;
-                acc.f[j][d] -= del[d] * fpair;
-            }
-            acc.evdwl += e;
-        });
-        PairTally {
-            evdwl,
-            virial: None,
-        }
+        let (pre, cut) = (&self.t.p[A], &self.t.cut);
+        half_loop::compute(atoms, lists, env, &self.t.cutsq, |rsq, it, jt, f| {
+            soft_pair(rsq, cut[it][jt], pre[it][jt], f)
+        })
     }
     fn energy_atom(&mut self, atoms: &Atoms, lists: &Lists, env: &PairEnv, eatom: &mut [f64]) {
         // the pairs, cutoff test and energy of `compute` (PairSoft::compute + ev_tally)

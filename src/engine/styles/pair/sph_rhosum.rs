@@ -21,6 +21,8 @@ pub struct SphRhoSum {
     optl: OptLoop,
     /// per type pair (flat, it·(n+1)+jt): (h⁻², C·h⁻³ (3-D) or C·h⁻² (2-D), cut²) for the opt loop
     qp: Vec<[f64; 3]>,
+    /// per type: every jt has the same `qp` entry (one splat instead of four lookups)
+    uniform: Vec<bool>,
 }
 
 impl PairStyle for SphRhoSum {
@@ -156,14 +158,14 @@ impl SphRhoSum {
             }
         }
         let qp = &self.qp;
+        self.uniform.clear();
+        self.uniform.extend((0..n1).map(|it| {
+            let r = &qp[it * n1..(it + 1) * n1];
+            r.get(1..).is_some_and(|r| r.iter().all(|q| q == &r[0]))
+        }));
+        let uniform = &self.uniform;
         let mass = &atoms.mass;
         let m_of = |t: usize| mass.get(t).copied().unwrap_or(0.0);
-        let uniform: Vec<bool> = (0..n1)
-            .map(|it| {
-                let r = &qp[it * n1..(it + 1) * n1];
-                r.get(1..).is_some_and(|r| r.iter().all(|q| q == &r[0]))
-            })
-            .collect();
         let um = {
             let m1 = m_of(1);
             mass.get(1..)

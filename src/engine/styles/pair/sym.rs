@@ -13,8 +13,8 @@
 //! The per-pair formulas are the styles' own (`sph_*::*_pair`), evaluated lane-wise.
 
 use super::api::PairTally;
-use super::gather::{lucy_quads, uniform_rows_into, Pack, Quad, RowI};
-use super::real::{f64x4, hsum, lanes};
+use super::gather::{live_lanes, lucy_quads, quad_a, quad_js, uniform_rows_into, Pack, Quad, RowI};
+use super::real::{f64x4, hsum};
 use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
@@ -133,14 +133,10 @@ impl Sym {
         parts.clear();
         // one thread: every pass on the calling thread (no hand-off to the pool per colour)
         let threads = rayon::current_num_threads() > 1;
-        let mut tmp = Vec::new();
         for &(c0, c1, parallel) in &self.passes {
             if parallel && threads {
-                self.chunks[c0..c1]
-                    .par_iter()
-                    .map(&chunk)
-                    .collect_into_vec(&mut tmp);
-                parts.extend_from_slice(&tmp);
+                // an indexed parallel extend keeps the chunks' order
+                parts.par_extend(self.chunks[c0..c1].par_iter().map(&chunk));
             } else {
                 parts.extend(self.chunks[c0..c1].iter().map(&chunk));
             }
@@ -265,7 +261,6 @@ impl OptLoop {
         let shared = Shared(std::ptr::null_mut(), sym.de.as_mut_ptr());
         let (pk, typ) = (&pack.pk[..nall], &pack.typ[..nall]);
         let last = nall - 1;
-        let idx = |jw: u32| ((jw & NEIGHMASK) as usize).min(last);
         let zero = f64x4::splat(0.0);
         let row_of = |i: usize| {
             let sh = shared;
@@ -283,19 +278,8 @@ impl OptLoop {
             let mut acc = zero;
             let mut k = 0;
             while k < js.len() {
-                let r = js.len() - k;
-                let j = if r >= 4 {
-                    [idx(js[k]), idx(js[k + 1]), idx(js[k + 2]), idx(js[k + 3])]
-                } else {
-                    let jj = |m: usize| idx(js[k + m.min(r - 1)]);
-                    [jj(0), jj(1), jj(2), jj(3)]
-                };
-                let [a0, a1, a2, _] = f64x4::transpose([
-                    f64x4::from(pk[j[0]].a),
-                    f64x4::from(pk[j[1]].a),
-                    f64x4::from(pk[j[2]].a),
-                    f64x4::from(pk[j[3]].a),
-                ]);
+                let (j, r) = quad_js(js, k, last);
+                let [a0, a1, a2, _] = quad_a(pk, &j);
                 let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
                 let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                 let jt = [
@@ -307,8 +291,7 @@ impl OptLoop {
                 let (mut si, mut sj) = kernel(it, jt, rsq);
                 if r < 4 {
                     // padding lanes repeat the row's last entry: zero them
-                    let on = |m: usize| if m < r { 1.0 } else { 0.0 };
-                    let live = lanes(on(0), on(1), on(2), on(3));
+                    let live = live_lanes(r);
                     si *= live;
                     sj *= live;
                 }
