@@ -734,7 +734,14 @@ fn input_normalize(s: &str) -> Vec<String> {
                 || l.contains("OpenMP thread")
                 || l.starts_with("Total wall time"))
         })
-        .map(|l| l.trim_end().to_string())
+        .map(|l| {
+            // warnings name lmp's source line, which moves between versions
+            let l = l.trim_end();
+            match l.rfind(" (src/") {
+                Some(k) if l.ends_with(')') => l[..k].to_string(),
+                _ => l.to_string(),
+            }
+        })
         .collect()
 }
 
@@ -770,7 +777,9 @@ fn debian_lmp_runs_the_input_language_decks() {
                 std::fs::copy(e.path(), d.join(e.file_name())).unwrap();
             }
         }
-        let text = std::fs::read_to_string(src.join(format!("{name}.in"))).unwrap();
+        // some decks test non-UTF-8 input: read the first line as bytes
+        let bytes = std::fs::read(src.join(format!("{name}.in"))).unwrap();
+        let text = String::from_utf8_lossy(&bytes);
         let args: Vec<String> = text
             .lines()
             .next()

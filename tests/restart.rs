@@ -309,7 +309,29 @@ fn opt_runs_write_the_same_files() {
             }
             let (exact, opt) = (&files[0], &files[1]);
             if steps == 0 {
-                assert!(exact == opt, "{deck}: opt restart after 0 steps differs");
+                // nothing has moved: the same file but for the summed densities, which
+                // opt's sph/rhosum adds up in its own order (round-off only)
+                assert_eq!(exact.len(), opt.len(), "{deck}: size");
+                let at = perproc_at(exact);
+                assert_eq!(exact[..at], opt[..at], "{deck}: header");
+                let a = dmp::engine::setup::restart::format::decode(exact).unwrap();
+                let b = dmp::engine::setup::restart::format::decode(opt).unwrap();
+                for (x, y) in a.atoms.iter().zip(&b.atoms) {
+                    assert_eq!(
+                        (x.tag, x.typ, x.mask, x.image, &x.bonds, x.x, x.v, x.vest),
+                        (y.tag, y.typ, y.mask, y.image, &y.bonds, y.x, y.v, y.vest),
+                        "{deck}: atom {} after 0 steps",
+                        x.tag
+                    );
+                    assert_eq!((x.esph, x.cv, &x.extra), (y.esph, y.cv, &y.extra));
+                    assert!(
+                        (x.rho - y.rho).abs() <= 1e-13 * x.rho.abs(),
+                        "{deck}: atom {} rho {} vs {}",
+                        x.tag,
+                        x.rho,
+                        y.rho
+                    );
+                }
             } else {
                 assert_eq!(exact.len(), opt.len(), "{deck}: size");
                 let at = perproc_at(exact);
