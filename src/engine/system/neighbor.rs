@@ -7,6 +7,7 @@ use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::domain::Domain;
 use crate::engine::system::memory::alloc_guard;
 use rayon::prelude::*;
+use wide::f64x4;
 
 /// Special level stored in the two top bits of a neighbor index (LAMMPS SBBITS).
 pub const SBBITS: u32 = 30;
@@ -155,6 +156,8 @@ struct Bins {
     start: Vec<u32>,
     order: Vec<u32>,
     xs: Vec<V3>,
+    /// the same positions by component (the candidate test reads four at a time)
+    sx: [Vec<f64>; 3],
     ts: Vec<u32>,
     cell: Vec<[usize; 3]>,
 }
@@ -239,7 +242,8 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
         order[*k as usize] = i as u32;
         *k += 1;
     }
-    let xs = order.iter().map(|&i| atoms.x[i as usize]).collect();
+    let xs: Vec<V3> = order.iter().map(|&i| atoms.x[i as usize]).collect();
+    let sx = [0, 1, 2].map(|d| xs.iter().map(|x| x[d]).collect());
     let ts = order
         .iter()
         .map(|&i| atoms.typ[i as usize] as u32)
@@ -250,6 +254,7 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
         start,
         order,
         xs,
+        sx,
         ts,
         cell,
     })
@@ -367,33 +372,64 @@ pub fn build(
     // order: `own`, the run holds i's own bin (skip i; in a half list, the same-bin rule)
     let run =
         |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
-            let (xs, ts, ord) = (&bins.xs[s0..s1], &bins.ts[s0..s1], &bins.order[s0..s1]);
-            for k in 0..xs.len() {
-                let xj = xs[k];
-                let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-                let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                // an excluded type pair has cut −1: never accepted
-                if rsq > row[ts[k] as usize] {
-                    continue;
-                }
-                let ju = ord[k] as usize;
-                match own {
-                    Own::No => {}
-                    Own::Full => {
-                        if ju == i {
-                            continue;
+            let (ts, ord) = (&bins.ts[s0..s1], &bins.order[s0..s1]);
+            let [sx, sy, sz] = [
+                &bins.sx[0][s0..s1],
+                &bins.sx[1][s0..s1],
+                &bins.sx[2][s0..s1],
+            ];
+            let n = ts.len();
+            // the candidates four at a time: the same rsq, lane by lane, as one at a time
+            // (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`: rejected), so the list
+            // holds the same pairs in the same order
+            let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
+            let cut_of = |k: usize| row[ts[k] as usize];
+            let mut k0 = 0;
+            while k0 < n {
+                let take = if k0 + 4 <= n {
+                    let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
+                    let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
+                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    let cut =
+                        f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
+                    // an excluded type pair has cut −1: never accepted
+                    !rsq.simd_gt(cut).to_bitmask() & 0xf
+                } else {
+                    let mut m = 0u32;
+                    for k in k0..n {
+                        let d = [xi[0] - sx[k], xi[1] - sy[k], xi[2] - sz[k]];
+                        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                        if !(rsq > cut_of(k)) {
+                            m |= 1 << (k - k0);
                         }
                     }
-                    Own::Half => {
-                        if ju == i || !same_bin_keep(i, ju) {
-                            continue;
+                    m
+                };
+                let base = k0;
+                k0 += 4;
+                let mut bits = take;
+                while bits != 0 {
+                    let k = base + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    let ju = ord[k] as usize;
+                    match own {
+                        Own::No => {}
+                        Own::Full => {
+                            if ju == i {
+                                continue;
+                            }
+                        }
+                        Own::Half => {
+                            if ju == i || !same_bin_keep(i, ju) {
+                                continue;
+                            }
                         }
                     }
-                }
-                if !slow {
-                    out.push(ju as u32);
-                } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
-                    out.push(e);
+                    if !slow {
+                        out.push(ju as u32);
+                    } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
+                        out.push(e);
+                    }
                 }
             }
         };

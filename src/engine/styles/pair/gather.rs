@@ -1,5 +1,5 @@
 //! Shared pieces of the opt loops (`-sf opt`): the packed per-atom data, the row walk four
-//! neighbours at a time (`lucy_quads`, used by `sym.rs`), and a gather over a full neighbor list
+//! neighbours at a time (`lucy_quads_in`, used by `sym.rs`), and a gather over a full neighbor list
 //! (`rows`, used by `soft`). In the gather each owned atom sums its own neighbours'
 //! contributions, in its list's order; nothing is scattered to j. So
 //! - the result of an atom depends only on its own row: the same bits on any thread count
@@ -217,32 +217,11 @@ pub fn uniform_rows_into(t: &PairTable, out: &mut Vec<Option<PairParam>>) {
 /// Visit i's neighbours in list order, four list entries at a time: `visit(quad)`. Lanes
 /// outside their pair's cutoff (the list's skin shell) or past the row's end have `wfd` = 0
 /// and `live` = 0, which zeroes every SPH term of the lane; their other values are those of
-/// a real neighbour, so every lane stays finite.
+/// a real neighbour, so every lane stays finite. The row's uniformity is a constant: `U`,
+/// every j type has the pair parameters `up`; `M`, every atom has the mass `um` (the caller
+/// picks the instantiation per row, so that each has its own copy of `visit` inlined).
 #[inline(always)]
-pub fn lucy_quads<const D3: bool>(
-    i: usize,
-    js: &[u32],
-    pack: &Pack,
-    t: &PairTable,
-    uniform: Option<PairParam>,
-    visit: impl FnMut(&Quad),
-) {
-    match (uniform, pack.uniform_mass) {
-        (Some(p), Some(m)) => lucy_quads_in::<D3, true, true>(i, js, pack, t, p, m, visit),
-        (Some(p), None) => lucy_quads_in::<D3, true, false>(i, js, pack, t, p, 0.0, visit),
-        (None, Some(m)) => {
-            lucy_quads_in::<D3, false, true>(i, js, pack, t, PairParam::default(), m, visit)
-        }
-        (None, None) => {
-            lucy_quads_in::<D3, false, false>(i, js, pack, t, PairParam::default(), 0.0, visit)
-        }
-    }
-}
-
-/// `lucy_quads` with the row's uniformity as constants: `U`, every j type has the pair
-/// parameters `up`; `M`, every atom has the mass `um`.
-#[inline(always)]
-fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
+pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
     i: usize,
     js: &[u32],
     pack: &Pack,

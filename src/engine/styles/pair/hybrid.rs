@@ -18,7 +18,9 @@ pub struct Hybrid {
     pub none: Vec<Vec<bool>>,
     ntypes: usize,
     cache_id: u64,
-    sublists: Vec<Lists>,
+    /// per sub-style: its skip lists, or `None` when it takes every type pair (the build's
+    /// own lists)
+    sublists: Vec<Option<Lists>>,
 }
 
 impl Hybrid {
@@ -48,6 +50,11 @@ impl Hybrid {
                         }
                     }
                 }
+                // a sub-style of every type pair reads the build's own lists (no copy)
+                if (1..=n).all(|i| (i..=n).all(|j| self.assigned(k, i, j))) {
+                    self.sublists.push(None);
+                    continue;
+                }
                 let keep = |ti: usize, tj: usize| self.assigned(k, ti, tj);
                 let keep_i = |ti: usize| involved[ti];
                 let filter = |l: &NeighList| {
@@ -72,7 +79,7 @@ impl Hybrid {
                     },
                     build_id: lists.build_id,
                 };
-                self.sublists.push(sub);
+                self.sublists.push(Some(sub));
             }
             self.cache_id = lists.build_id;
         }
@@ -298,6 +305,7 @@ impl PairStyle for Hybrid {
         let subs: usize = self
             .sublists
             .iter()
+            .flatten()
             .map(|l| list(&l.half) + l.full.as_ref().map_or(0, list))
             .sum();
         subs + self.styles.iter().map(|s| s.scratch_bytes()).sum::<usize>()
@@ -306,7 +314,7 @@ impl PairStyle for Hybrid {
         self.ensure_sublists(atoms, lists);
         let mut tally = PairTally::default();
         for (k, st) in self.styles.iter_mut().enumerate() {
-            let t = st.compute(atoms, &self.sublists[k], env);
+            let t = st.compute(atoms, self.sublists[k].as_ref().unwrap_or(lists), env);
             tally.add(t);
         }
         tally
@@ -316,7 +324,12 @@ impl PairStyle for Hybrid {
         // sub-styles' eatom arrays are summed
         self.ensure_sublists(atoms, lists);
         for (k, st) in self.styles.iter_mut().enumerate() {
-            st.energy_atom(atoms, &self.sublists[k], env, eatom);
+            st.energy_atom(
+                atoms,
+                self.sublists[k].as_ref().unwrap_or(lists),
+                env,
+                eatom,
+            );
         }
     }
     fn sub_styles(&mut self) -> Option<&mut Vec<Box<dyn PairStyle>>> {

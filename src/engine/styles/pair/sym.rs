@@ -13,7 +13,9 @@
 //! The per-pair formulas are the styles' own (`sph_*::*_pair`), evaluated lane-wise.
 
 use super::api::PairTally;
-use super::gather::{live_lanes, lucy_quads, quad_a, quad_js, uniform_rows_into, Pack, Quad, RowI};
+use super::gather::{
+    live_lanes, lucy_quads_in, quad_a, quad_js, uniform_rows_into, Pack, Quad, RowI,
+};
 use super::real::{f64x4, hsum};
 use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::Atoms;
@@ -329,6 +331,119 @@ struct SymAcc {
     w: [f64x4; 6],
 }
 
+/// What every row of one `sym_rows` call reads.
+struct RowCtx<'a, K> {
+    sh: Shared,
+    pack: &'a Pack,
+    t: &'a PairTable,
+    list: &'a NeighList,
+    /// walk the moving sub-rows of still rows (`PairEnv::still`)
+    skip: bool,
+    mrow: &'a [u32],
+    moff: &'a [u32],
+    moving: &'a [u32],
+    kernel: &'a K,
+}
+
+/// One row of `sym_rows`: `U`, every j type has i's pair parameters `up`; `M`, every atom
+/// has the mass `um`. Adds i's sums and j's shares into the scatter buffers, the virial into
+/// `w` when `V`.
+#[inline(always)]
+fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M: bool, K>(
+    c: &RowCtx<K>,
+    i: usize,
+    up: PairParam,
+    um: f64,
+    w: &mut [f64; 6],
+) where
+    K: Fn(&RowI, &Quad) -> SymOut + Sync,
+{
+    let (sh, pack) = (c.sh, c.pack);
+    let pa = pack.pk[i];
+    let s = f64x4::splat;
+    let it = pack.typ[i] as usize;
+    let row = RowI {
+        i,
+        it,
+        rho: s(pa.a[3]),
+        term: s(pa.b[3]),
+        mass: s(pack.mass[i]),
+        v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
+    };
+    let z = s(0.0);
+    let mut acc = SymAcc {
+        f: [z; 3],
+        drho: z,
+        desph: z,
+        w: [z; 6],
+    };
+    let js = match c.skip.then(|| c.mrow[i]) {
+        Some(k) if k != NO_ROW => {
+            &c.moving[c.moff[k as usize] as usize..c.moff[k as usize + 1] as usize]
+        }
+        _ => c.list.of(i),
+    };
+    if js.is_empty() {
+        return;
+    }
+    let kernel = c.kernel;
+    lucy_quads_in::<D3, U, M>(i, js, pack, c.t, up, um, |q| {
+        let o = kernel(&row, q);
+        if F {
+            for k in 0..3 {
+                acc.f[k] += o.f[k];
+            }
+            acc.drho += o.drho_i;
+        }
+        acc.desph += o.desph_i;
+        if V && F {
+            let (d, f) = (&q.d, &o.f);
+            acc.w[0] += d[0] * f[0];
+            acc.w[1] += d[1] * f[1];
+            acc.w[2] += d[2] * f[2];
+            // LAMMPS fdotr: xy = x·fy, xz = x·fz, yz = y·fz
+            acc.w[3] += d[0] * f[1];
+            acc.w[4] += d[0] * f[2];
+            acc.w[5] += d[1] * f[2];
+        }
+        let dej = o.desph_j.to_array();
+        if !F {
+            for k in 0..4 {
+                // SAFETY: as below
+                unsafe { *sh.1.add(q.j[k]) += dej[k] };
+            }
+            return;
+        }
+        // j's side: (−f, drho_j) per neighbour, one vector each
+        let cols = f64x4::transpose([o.f[0], o.f[1], o.f[2], -o.drho_j]);
+        for k in 0..4 {
+            // SAFETY: j < nall (lucy_quads_in clamps to the pack, which is nall long and
+            // the buffers too); no other chunk of this colour writes j (module docs).
+            // Padding lanes repeat a real j with zero terms, written one after another.
+            unsafe {
+                let p = sh.0.add(q.j[k]);
+                (*p).0 = (f64x4::from((*p).0) - cols[k]).to_array();
+                *sh.1.add(q.j[k]) += dej[k];
+            }
+        }
+    });
+    // SAFETY: no other chunk of this colour writes i: no concurrent writer.
+    unsafe {
+        let p = sh.0.add(i);
+        let v = &mut (*p).0;
+        v[0] += hsum(acc.f[0]);
+        v[1] += hsum(acc.f[1]);
+        v[2] += hsum(acc.f[2]);
+        v[3] += hsum(acc.drho);
+        *sh.1.add(i) += hsum(acc.desph);
+    }
+    if V {
+        for m in 0..6 {
+            w[m] += hsum(acc.w[m]);
+        }
+    }
+}
+
 /// The rows of a Lucy-kernel SPH style, each pair once: `kernel(row, quad)` gives what four
 /// pairs add to i and to j. `pack` was filled by the caller with the style's per-atom term.
 /// Adds into f, drho, desph (ghosts too: reverse comm takes them to their owners) and returns
@@ -371,90 +486,28 @@ where
     uniform_rows_into(t, &mut uniform);
     let mut parts = std::mem::take(&mut sym.parts);
     let shared = Shared(sym.a4.as_mut_ptr(), sym.de.as_mut_ptr());
-    let (mrow, moff, moving) = (&sym.mrow, &sym.moff, &sym.moving);
+    let ctx = RowCtx {
+        sh: shared,
+        pack,
+        t,
+        list,
+        skip,
+        mrow: &sym.mrow,
+        moff: &sym.moff,
+        moving: &sym.moving,
+        kernel: &kernel,
+    };
+    let um = pack.uniform_mass;
     let row_of = |i: usize, w: &mut [f64; 6]| {
-        let sh = shared;
-        let pa = pack.pk[i];
-        let s = f64x4::splat;
-        let it = pack.typ[i] as usize;
-        let row = RowI {
-            i,
-            it,
-            rho: s(pa.a[3]),
-            term: s(pa.b[3]),
-            mass: s(pack.mass[i]),
-            v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
-        };
-        let z = s(0.0);
-        let mut acc = SymAcc {
-            f: [z; 3],
-            drho: z,
-            desph: z,
-            w: [z; 6],
-        };
-        let js = match skip.then(|| mrow[i]) {
-            Some(k) if k != NO_ROW => {
-                &moving[moff[k as usize] as usize..moff[k as usize + 1] as usize]
-            }
-            _ => list.of(i),
-        };
-        if js.is_empty() {
-            return;
-        }
-        lucy_quads::<D3>(i, js, pack, t, uniform[it], |q| {
-            let o = kernel(&row, q);
-            if F {
-                for k in 0..3 {
-                    acc.f[k] += o.f[k];
-                }
-                acc.drho += o.drho_i;
-            }
-            acc.desph += o.desph_i;
-            if V && F {
-                let (d, f) = (&q.d, &o.f);
-                acc.w[0] += d[0] * f[0];
-                acc.w[1] += d[1] * f[1];
-                acc.w[2] += d[2] * f[2];
-                // LAMMPS fdotr: xy = x·fy, xz = x·fz, yz = y·fz
-                acc.w[3] += d[0] * f[1];
-                acc.w[4] += d[0] * f[2];
-                acc.w[5] += d[1] * f[2];
-            }
-            // j's side: (−f, drho_j) per neighbour, one vector each
-            let cols = f64x4::transpose([o.f[0], o.f[1], o.f[2], -o.drho_j]);
-            let dej = o.desph_j.to_array();
-            if !F {
-                for k in 0..4 {
-                    // SAFETY: as below
-                    unsafe { *sh.1.add(q.j[k]) += dej[k] };
-                }
-                return;
-            }
-            for k in 0..4 {
-                // SAFETY: j < nall (lucy_quads clamps to the pack, which is nall long and
-                // the buffers too); no other chunk of this colour writes j (module docs).
-                // Padding lanes repeat a real j with zero terms, written one after another.
-                unsafe {
-                    let p = sh.0.add(q.j[k]);
-                    (*p).0 = (f64x4::from((*p).0) - cols[k]).to_array();
-                    *sh.1.add(q.j[k]) += dej[k];
-                }
-            }
-        });
-        // SAFETY: no other chunk of this colour writes i: no concurrent writer.
-        unsafe {
-            let p = sh.0.add(i);
-            let v = &mut (*p).0;
-            v[0] += hsum(acc.f[0]);
-            v[1] += hsum(acc.f[1]);
-            v[2] += hsum(acc.f[2]);
-            v[3] += hsum(acc.drho);
-            *sh.1.add(i) += hsum(acc.desph);
-        }
-        if V {
-            for m in 0..6 {
-                w[m] += hsum(acc.w[m]);
-            }
+        // the row's walk specialised on its uniformity (one instantiation each, with the
+        // kernel inlined into its own copy of the walk)
+        let up = uniform[pack.typ[i] as usize];
+        let d = PairParam::default();
+        match (up, um) {
+            (Some(p), Some(m)) => sym_row::<D3, V, F, true, true, K>(&ctx, i, p, m, w),
+            (Some(p), None) => sym_row::<D3, V, F, true, false, K>(&ctx, i, p, 0.0, w),
+            (None, Some(m)) => sym_row::<D3, V, F, false, true, K>(&ctx, i, d, m, w),
+            (None, None) => sym_row::<D3, V, F, false, false, K>(&ctx, i, d, 0.0, w),
         }
     };
     let chunk = |&(r0, r1): &(u32, u32)| {
