@@ -348,7 +348,7 @@ struct RowCtx<'a, K> {
 /// One row of `sym_rows`: `U`, every j type has i's pair parameters `up`; `M`, every atom
 /// has the mass `um`. Adds i's sums and j's shares into the scatter buffers, the virial into
 /// `w` when `V`.
-#[inline(always)]
+#[inline(never)]
 fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M: bool, K>(
     c: &RowCtx<K>,
     i: usize,
