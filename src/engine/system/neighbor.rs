@@ -399,7 +399,8 @@ pub fn build(
                     for k in k0..n {
                         let d = [xi[0] - sx[k], xi[1] - sy[k], xi[2] - sz[k]];
                         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                        if !(rsq > cut_of(k)) {
+                        // rejected only when rsq > cut (a NaN distance is kept, as before)
+                        if rsq.partial_cmp(&cut_of(k)) != Some(std::cmp::Ordering::Greater) {
                             m |= 1 << (k - k0);
                         }
                     }
