@@ -133,6 +133,10 @@ impl SphHeatConduction {
         still: Option<u32>,
     ) -> PairTally {
         let (mfac, stride) = (&self.mfac, self.t.n + 1);
+        // one mass factor for every type pair (one type, or equal masses): a splat, not a
+        // lookup by j's type per lane
+        let m1 = mfac.get(stride + 1).copied().unwrap_or(0.0);
+        let same = (1..stride).all(|a| (1..stride).all(|b| mfac[a * stride + b] == m1));
         let z = f64x4::splat(0.0);
         // still-still pairs conduct heat: never left out
         let _ = still;
@@ -144,7 +148,11 @@ impl SphHeatConduction {
             None,
             |a, k| a.esph[k],
             |r, q| {
-                let m = gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt);
+                let m = if same {
+                    f64x4::splat(m1)
+                } else {
+                    gather::of4(&mfac[r.it * stride..(r.it + 1) * stride], &q.jt)
+                };
                 let de = heat_pair(m, (r.rho, q.rho), q.coef, (r.term, q.term), q.wfd);
                 SymOut {
                     f: [z; 3],
