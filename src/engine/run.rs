@@ -4,7 +4,7 @@
 //! final_integrate → end_of_step → output.
 
 use super::system::comm;
-use super::{illegal, parse_i64, CmdEntry, Sim};
+use super::{illegal, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::fix::api::hook;
 use crate::engine::styles::pair::api::PairEnv;
@@ -15,75 +15,20 @@ use std::time::Instant;
 
 fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
     if args.is_empty() {
-        return Err(illegal("run", "expected a number of steps"));
+        return Err(illegal("run", "missing argument(s)"));
     }
     sim.require_box("Run")?;
-    let n = parse_i64(&args[0])?;
-    let (mut upto, mut pre, mut post) = (false, true, true);
-    let (mut start, mut stop) = (None, None);
-    let mut i = 1;
-    while i < args.len() {
-        let need = |k: usize| -> CmdResult<&String> {
-            args.get(k)
-                .ok_or_else(|| illegal("run", &format!("missing value after {}", args[k - 1])))
-        };
-        match args[i].as_str() {
-            "upto" => {
-                upto = true;
-                i += 1;
-            }
-            "start" => {
-                start = Some(parse_i64(need(i + 1)?)?);
-                i += 2;
-            }
-            "stop" => {
-                stop = Some(parse_i64(need(i + 1)?)?);
-                i += 2;
-            }
-            "pre" => {
-                pre = super::parse_bool(need(i + 1)?)?;
-                i += 2;
-            }
-            "post" => {
-                post = super::parse_bool(need(i + 1)?)?;
-                i += 2;
-            }
-            "every" => {
-                return Err(CmdError::at(
-                    "run ... every must be handled by the input layer",
-                    &args[i],
-                ))
-            }
-            w => return Err(CmdError::at(format!("Illegal run command keyword {w}"), w)),
-        }
+    let ra = crate::input::run_args::parse(args, sim.ntimestep)?;
+    if ra.every.is_some() {
+        return Err(CmdError::at(
+            "run ... every must be handled by the input layer",
+            "every",
+        ));
     }
-    let nsteps = if upto {
-        let d = n - sim.ntimestep as i64;
-        if d < 0 {
-            return Err(CmdError::at("Invalid run command upto value", &args[0]));
-        }
-        d as u64
-    } else {
-        if n < 0 {
-            return Err(CmdError::at("Invalid run command N value", &args[0]));
-        }
-        n as u64
-    };
+    let (nsteps, pre, post, start, stop) = (ra.nsteps, ra.pre, ra.post, ra.start, ra.stop);
     // LAMMPS keeps the step in a 64-bit signed integer (Update::ntimestep, bigint)
     if (sim.ntimestep as u128) + (nsteps as u128) > i64::MAX as u128 {
         return Err(CmdError::new("Too many timesteps"));
-    }
-    if let Some(s) = start {
-        if s < 0 || s as u64 > sim.ntimestep {
-            return Err(CmdError::new(
-                "Run command start value is after start of run",
-            ));
-        }
-    }
-    if let Some(s) = stop {
-        if s < 0 || (s as u64) < sim.ntimestep + nsteps {
-            return Err(CmdError::new("Run command stop value is before end of run"));
-        }
     }
     if ctx.skiprun {
         sim.print("Skipping run as requested by -skiprun\n");
@@ -91,8 +36,8 @@ fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
     }
     sim.firststep = sim.ntimestep;
     sim.laststep = sim.ntimestep + nsteps;
-    sim.beginstep = start.map(|s| s as u64).unwrap_or(sim.firststep);
-    sim.endstep = stop.map(|s| s as u64).unwrap_or(sim.laststep);
+    sim.beginstep = start.unwrap_or(sim.firststep);
+    sim.endstep = stop.unwrap_or(sim.laststep);
     flush(sim, ctx);
     sim.in_run = true;
     let r = run_body(sim, nsteps, pre, post, ctx);

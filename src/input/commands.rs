@@ -454,92 +454,26 @@ impl Interpreter {
     }
 
     /// `run N … every M "cmd" …`: split into runs of M steps, each followed by the commands,
-    /// as LAMMPS's Run::command does. Other forms of `run` go to the engine unchanged.
-    fn run_every(&mut self, args: &[String], words: &[Word]) -> R<bool> {
-        let mut i = 1;
-        let mut upto = false;
-        let mut pre = true;
-        let mut post = true;
+    /// as LAMMPS's Run::command does. Other forms of `run` go to the engine unchanged (it
+    /// checks the box first and parses them with the same `run_args::parse`).
+    fn run_every(&mut self, args: &[String], _words: &[Word]) -> R<bool> {
+        if !args.iter().skip(1).any(|a| a == "every") || !self.engine.env().box_exists() {
+            return Ok(false);
+        }
+        let step = self.engine.env().ntimestep();
+        let parsed = super::run_args::parse(args, step).map_err(Stop::Err)?;
+        let Some((nevery, cmds)) = parsed.every else {
+            return Ok(false); // `every` was the value of start/stop/pre/post: the engine errs
+        };
+        let (pre, post) = (parsed.pre, parsed.post);
         let mut passthru: Vec<String> = Vec::new();
-        let mut every = None;
-        while i < args.len() {
-            match args[i].as_str() {
-                "upto" if !words[i + 1].quoted => {
-                    upto = true;
-                    i += 1;
-                }
-                "start" | "stop" if i + 1 < args.len() => {
-                    passthru.push(args[i].clone());
-                    passthru.push(args[i + 1].clone());
-                    i += 2;
-                }
-                "pre" | "post" if i + 1 < args.len() => {
-                    let v = logical(&args[i + 1])?;
-                    if args[i] == "pre" {
-                        pre = v;
-                    } else {
-                        post = v;
-                    }
-                    i += 2;
-                }
-                "every" => {
-                    let Some(m) = args.get(i + 1) else {
-                        return Err(illegal("run", "'every' needs a number of steps"));
-                    };
-                    let m: i64 = m.parse().map_err(|_| {
-                        CmdError::at(format!("Expected integer parameter instead of '{m}' in input script or data file"), m.as_str())
-                    })?;
-                    if m <= 0 {
-                        return Err(Stop::Err(CmdError::at(
-                            format!("Invalid run command N value: {m}"),
-                            args[i + 1].as_str(),
-                        )));
-                    }
-                    every = Some((m, i + 2));
-                    break;
-                }
-                _ => return Ok(false), // the engine reports other run syntax
+        for (kw, v) in [("start", parsed.start), ("stop", parsed.stop)] {
+            if let Some(v) = v {
+                passthru.push(kw.to_string());
+                passthru.push(v.to_string());
             }
         }
-        let Some((nevery, first_cmd)) = every else {
-            return Ok(false);
-        };
-        let Some(n0) = args.first() else {
-            return Ok(false);
-        };
-        let n: i64 = n0.parse().map_err(|_| {
-            CmdError::at(
-                format!(
-                    "Expected integer parameter instead of '{n0}' in input script or data file"
-                ),
-                n0.as_str(),
-            )
-        })?;
-        let mut cmds: Vec<String> = args[first_cmd..].to_vec();
-        if cmds.len() == 1 && cmds[0] == "NULL" {
-            cmds.clear();
-        }
-        let nsteps = if upto {
-            let step = match self.engine.env().thermo_keyword("step") {
-                Some(Ok(s)) => s as i64,
-                _ => 0,
-            };
-            if n < step {
-                return Err(Stop::Err(
-                    CmdError::at("Invalid run command upto value", n0.as_str())
-                        .hint(format!("the current timestep is {step}")),
-                ));
-            }
-            n - step
-        } else {
-            if n < 0 {
-                return Err(Stop::Err(CmdError::at(
-                    format!("Invalid run command N value: {n}"),
-                    n0.as_str(),
-                )));
-            }
-            n
-        };
+        let nsteps = parsed.nsteps;
         let mut nleft = nsteps;
         let mut iter = 0;
         while nleft > 0 || iter == 0 {

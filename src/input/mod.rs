@@ -9,6 +9,7 @@ pub mod error;
 pub mod expr;
 pub mod lexer;
 pub mod names;
+pub mod run_args;
 pub mod subst;
 pub mod unsupported;
 pub mod variables;

@@ -12,8 +12,9 @@ use crate::engine::{illegal, parse_f64, parse_i64, parse_usize, CmdEntry, Sim};
 use crate::input::boundary::CommandCtx;
 
 /// Add new atoms (tags 0 are given max tag + 1, ... in order) and report.
-pub fn add_atoms(sim: &mut Sim, new: Vec<NewAtom>) -> usize {
+pub fn add_atoms(sim: &mut Sim, new: Vec<NewAtom>) -> CmdResult<usize> {
     sim.atoms.clear_ghosts();
+    reserve(&mut sim.atoms, new.len())?;
     let mut next = sim.atoms.max_tag();
     let n = new.len();
     for mut a in new {
@@ -25,7 +26,42 @@ pub fn add_atoms(sim: &mut Sim, new: Vec<NewAtom>) -> usize {
     }
     sim.natoms = sim.atoms.nlocal;
     sim.atoms.map_valid = false;
-    n
+    Ok(n)
+}
+
+/// Room for `n` more owned atoms in every per-atom array, asked for at once: pushing them one
+/// by one would double each array as it fills (twice the memory at the moment of growth) and
+/// abort when that fails (fuzz campaign seed 2 case 9747: 9 million lattice atoms under a 4 GB
+/// address-space limit, which lmp's smaller arrays fit). A request the system refuses is an
+/// error naming the count.
+fn reserve(a: &mut crate::engine::system::atoms::Atoms, n: usize) -> CmdResult {
+    fn room<T>(v: &mut Vec<T>, n: usize) -> bool {
+        v.try_reserve(n).is_ok()
+    }
+    let mut ok = room(&mut a.tag, n)
+        && room(&mut a.typ, n)
+        && room(&mut a.mask, n)
+        && room(&mut a.image, n)
+        && room(&mut a.x, n)
+        && room(&mut a.v, n)
+        && room(&mut a.f, n)
+        && room(&mut a.vest, n)
+        && room(&mut a.rho, n)
+        && room(&mut a.drho, n)
+        && room(&mut a.esph, n)
+        && room(&mut a.desph, n)
+        && room(&mut a.cv, n)
+        && room(&mut a.molecule, n);
+    if ok && a.style.bonds {
+        ok = room(&mut a.bonds, n) && room(&mut a.special, n) && room(&mut a.nspecial, n);
+    }
+    if !ok {
+        return Err(CmdError::new(format!(
+            "create_atoms: the memory for {n} new atoms ({BYTES_PER_ATOM} bytes each) could not be allocated ({:.1} GiB available)",
+            memory::available_bytes() as f64 / (1u64 << 30) as f64
+        )));
+    }
+    Ok(())
 }
 
 fn type_arg(sim: &Sim, w: &str) -> CmdResult<usize> {
@@ -289,6 +325,20 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
                 });
                 budget.check(count, bytes, "create_atoms: lattice atoms")?;
             }
+            // a big scan: count its atoms first and take room for exactly them (growing `new`
+            // by doubling would need up to twice that at the moment of growth)
+            if scan.points() > 1 << 20 {
+                let mut count = 0usize;
+                scan.run(sim, &lat, |_, _| {
+                    count += 1;
+                    true
+                });
+                if new.try_reserve_exact(count).is_err() {
+                    return Err(CmdError::new(format!(
+                        "create_atoms: the memory for {count} lattice atoms could not be allocated"
+                    )));
+                }
+            }
             scan.run(sim, &lat, |m, x| {
                 new.push(NewAtom::at(basistype[m], x));
                 true
@@ -383,7 +433,7 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             }
         }
     }
-    let n = add_atoms(sim, new);
+    let n = add_atoms(sim, new)?;
     let units = if scale_lattice { "lattice" } else { "box" };
     sim.print(&format!(
         "Created {n} atoms\n  using {units} units in orthogonal box = ({}) to ({})\n  create_atoms CPU = 0.000 seconds\n",

@@ -151,7 +151,7 @@ pub(super) fn cmd_undump(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) 
         .dumps
         .iter()
         .position(|d| d.id == args[0])
-        .ok_or_else(|| CmdError::at(format!("Could not find undump ID {}", args[0]), &args[0]))?;
+        .ok_or_else(|| CmdError::at(format!("Could not find undump ID: {}", args[0]), &args[0]))?;
     let mut d = sim.dumps.remove(k);
     d.close();
     Ok(())

@@ -207,7 +207,7 @@ pub(super) fn cmd_dump_modify(sim: &mut Sim, args: &[String], _ctx: &mut Command
         .position(|d| d.id == args[0])
         .ok_or_else(|| {
             CmdError::at(
-                format!("Could not find dump_modify ID {}", args[0]),
+                format!("Could not find dump_modify ID: {}", args[0]),
                 &args[0],
             )
         })?;

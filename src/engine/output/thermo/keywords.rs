@@ -271,6 +271,95 @@ pub fn keyword_value(sim: &mut Sim, name: &str) -> Option<CmdResult<f64>> {
             "Variable evaluation before simulation box is defined",
         )));
     }
+    let refused = if sim.in_run {
+        keyword_needs(name)
+            .iter()
+            .find_map(|need| unused(sim, name, *need))
+    } else {
+        between_runs(sim, name)
+    };
+    if let Some(e) = refused {
+        return Some(Err(e));
+    }
+    builtin(sim, name, false)
+}
+
+/// LAMMPS Thermo::evaluate_keyword's checks for a keyword evaluated between runs, in its
+/// order: time keywords need a run; energy keywords need the energy tallied on this step
+/// (`update->eflag_global`: dmp's last thermo line, so never before the first run nor after
+/// a reset_timestep); temp, press and pe need thermo's computes, which exist only once an
+/// init (a run, write_data, ...) has set up the current thermo style and only when that style
+/// uses them (check_temp, check_pe, check_press_*). During a run dmp tallies the energy and
+/// initializes thermo at setup, so only the thermo style's use is checked then.
+fn between_runs(sim: &Sim, name: &str) -> Option<CmdError> {
+    const TIME: &[&str] = &["elapsed", "elaplong", "cpu", "tpcpu", "spcpu", "cpuremain"];
+    if TIME.contains(&name) {
+        return Some(CmdError::at(
+            format!("The variable thermo keyword {name} cannot be used between runs"),
+            name,
+        ));
+    }
+    let tallied = sim.thermo.energy_step == Some(sim.ntimestep);
+    if name == "etail" && !tallied {
+        return Some(CmdError::at(
+            "Energy was not tallied on needed timestep for thermo keyword etail",
+            name,
+        ));
+    }
+    for need in keyword_needs(name) {
+        match *need {
+            Need::Pe if !tallied => {
+                return Some(CmdError::at(
+                    "Energy was not tallied on needed timestep",
+                    name,
+                ))
+            }
+            _ if !sim.thermo.inited => return Some(requires(name, *need)),
+            _ => {}
+        }
+        if let Some(e) = unused(sim, name, *need) {
+            return Some(e);
+        }
+    }
+    None
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Need {
+    Pe,
+    Temp,
+    Press,
+}
+
+/// The thermo computes a keyword invokes, in Thermo::evaluate_keyword's order.
+fn keyword_needs(name: &str) -> &'static [Need] {
+    use Need::*;
+    match name {
+        "temp" | "ke" => &[Temp],
+        "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => &[Press],
+        "etotal" | "econserve" => &[Pe, Temp],
+        "enthalpy" => &[Pe, Temp, Press],
+        "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
+        | "elong" => &[Pe],
+        _ => &[],
+    }
+}
+
+fn requires(name: &str, need: Need) -> CmdError {
+    let what = match need {
+        Need::Pe => "potential energy",
+        Need::Temp => "temperature",
+        Need::Press => "press",
+    };
+    CmdError::at(
+        format!("Thermo keyword {name} in variable requires thermo to use/init {what}"),
+        name,
+    )
+}
+
+/// The error when the thermo style does not use the compute `need` (Thermo::init sets the
+/// temperature, pressure and pe pointers only for the computes its keywords invoke).
+fn unused(sim: &Sim, name: &str, need: Need) -> Option<CmdError> {
     let uses = |set: &[&str]| {
         sim.thermo
             .keywords
@@ -298,22 +387,12 @@ pub fn keyword_value(sim: &mut Sim, name: &str) -> Option<CmdResult<f64>> {
         "ecouple",
         "econserve",
     ];
-    let need = |what: &str| {
-        Some(Err(CmdError::at(
-            format!("Thermo keyword {name} in variable requires thermo to use/init {what}"),
-            name,
-        )))
+    let set = match need {
+        Need::Pe => E,
+        Need::Temp => T,
+        Need::Press => P,
     };
-    if T.contains(&name) && !uses(T) {
-        return need("temperature");
-    }
-    if P.contains(&name) && !uses(P) {
-        return need("press");
-    }
-    if E.contains(&name) && !uses(E) {
-        return need("pe");
-    }
-    builtin(sim, name, false)
+    (!uses(set)).then(|| requires(name, need))
 }
 
 /// A thermo field value: keyword, c_ID, c_ID[i], f_ID, f_ID[i], v_name.

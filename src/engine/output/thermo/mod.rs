@@ -67,6 +67,12 @@ pub struct Thermo {
     pub last_tp: Option<(f64, f64, u64)>,
     /// Next step with a variable period.
     pub next_var_step: Option<u64>,
+    /// An init (lmp->init(): run, write_data, ...) has set up this thermo style's computes
+    /// (LAMMPS Thermo::init; a new thermo_style starts without them).
+    pub inited: bool,
+    /// The last step whose energy was tallied (LAMMPS `update->eflag_global`): the step of the
+    /// last thermo line. Kept across thermo_style.
+    pub energy_step: Option<u64>,
 }
 
 impl Default for Thermo {
@@ -104,6 +110,8 @@ impl Thermo {
             t_setup: None,
             last_tp: None,
             next_var_step: None,
+            inited: false,
+            energy_step: None,
         }
     }
 }
@@ -156,6 +164,7 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     let h = header_text(sim);
     sim.print(&h);
     lost_check(sim)?;
+    sim.thermo.energy_step = Some(sim.ntimestep);
     let l = line_text(sim, true)?;
     sim.print(&l);
     if sim.ntimestep >= sim.laststep && sim.thermo.line == LineStyle::Yaml {
@@ -216,6 +225,7 @@ pub fn step(sim: &mut Sim) -> CmdResult {
         return Ok(());
     }
     lost_check(sim)?;
+    sim.thermo.energy_step = Some(sim.ntimestep);
     let l = line_text(sim, false)?;
     sim.print(&l);
     if last && sim.thermo.line == LineStyle::Yaml {

@@ -42,6 +42,9 @@ pub(super) fn cmd_thermo_style(sim: &mut Sim, args: &[String], _ctx: &mut Comman
             "Illegal thermo_style command: missing argument(s)",
         ));
     };
+    // LAMMPS Output::create_thermo (fuzz campaign seed 2 case 6156: a jump loop whose
+    // thermo_style came before the box ran forever in dmp; lmp stops at the thermo_style)
+    sim.require_box("Thermo_style")?;
     let kws = match style.as_str() {
         "one" => words(ONE),
         "multi" => words(MULTI),
@@ -77,6 +80,7 @@ pub(super) fn cmd_thermo_style(sim: &mut Sim, args: &[String], _ctx: &mut Comman
     t.every = sim.thermo.every;
     t.every_var = sim.thermo.every_var.clone();
     t.norm = sim.thermo.norm;
+    t.energy_step = sim.thermo.energy_step;
     sim.thermo = t;
     sim.lost_check = LostPolicy::Error;
     Ok(())

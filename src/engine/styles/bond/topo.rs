@@ -200,6 +200,16 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
     sim.atoms.clear_ghosts();
     sim.domain.pbc(&mut sim.atoms)?;
     sim.domain.reset_box(&sim.atoms);
+    // create_bonds many runs lmp->init() and a neighbor build first: the same guard as a run's
+    // init (fuzz campaign seed 2 case 17291: `pair_style soft 9e18` in a 6^3 box made
+    // periodic images until memory ran out; lmp: "Cannot use neighbor bins - box size << cutoff")
+    crate::engine::system::memory::ghost_guard(
+        &sim.domain,
+        sim.atoms.nlocal,
+        cmax,
+        cmax.max(sim.comm_cutoff),
+        sim.neigh.binsize_user,
+    )?;
     comm::borders(&mut sim.atoms, &sim.domain, cmax.max(sim.comm_cutoff));
     let params = BuildParams {
         cutneighsq: &cutneighsq,

@@ -451,6 +451,7 @@ pub fn mark_initialized(sim: &mut Sim) {
         .map(|c| c.id().to_string())
         .collect();
     sim.computes_init.extend(ids);
+    sim.thermo.inited = true;
 }
 
 /// A formula invokes compute `id` (LAMMPS Variable::evaluate checks Compute::is_initialized):
