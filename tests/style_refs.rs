@@ -3,8 +3,9 @@
 //! (tests/decks/styles/<style>/<config>.in, reading a committed data file from
 //! tests/decks/styles/data/) runs on the native engine, and its per-atom dump (x, v, f, rho, drho,
 //! esph, desph, every step) must match what the real lmp wrote (reference/styles/<style>/<config>.dump,
-//! made by scripts/make-style-reference): after setup (step 0) within 1e-12 and after steps within
-//! 1e-10, relative to the column's largest magnitude in that snapshot; x/y/z of periodic dimensions
+//! made by scripts/make-style-reference): within 1e-12 of the column's largest magnitude in that
+//! snapshot, at setup (step 0) and after steps alike (measured 2026-12-17: worst 2.3e-16 at step 0,
+//! 8.0e-15 after steps, fix_rigid/3d_single fz); x/y/z of periodic dimensions
 //! by minimum image. No LAMMPS is needed at test time; with `$DMP_LMP` (scripts/test sets it) the
 //! live lmp is run too and must still write the committed references.
 
@@ -13,6 +14,10 @@ use dmp::compare::dumpread::{parse_dump, Snapshot};
 use dmp::compare::sha256::sha256_hex;
 use std::path::PathBuf;
 use std::process::Command;
+
+/// The tolerance of every value, relative to its column's magnitude in the snapshot (after
+/// setup and after steps: these 10-step decks agree with lmp to 1e-14 and better).
+const RTOL: f64 = 1e-12;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -122,7 +127,7 @@ fn differences(name: &str, a: &[Snapshot], b: &[Snapshot]) -> Vec<String> {
             ));
             continue;
         }
-        let rtol = if x.step == 0 { 1e-12 } else { 1e-10 };
+        let rtol = RTOL;
         for (c, col) in x.columns.iter().enumerate() {
             if col == "id" {
                 continue;
@@ -158,8 +163,8 @@ fn differences(name: &str, a: &[Snapshot], b: &[Snapshot]) -> Vec<String> {
     bad
 }
 
-/// The worst |native − lmp| / scale over all values after setup and after steps (the ratios the
-/// tolerances 1e-12 / 1e-10 bound), with where it is, for the log of what was measured.
+/// The worst |native − lmp| / scale over all values after setup and after steps (the ratios
+/// `RTOL` bounds), with where it is, for the log of what was measured.
 fn worst(a: &[Snapshot], b: &[Snapshot]) -> [(f64, String); 2] {
     let mut w = [(0.0, String::new()), (0.0, String::new())];
     for (x, y) in a.iter().zip(b) {
