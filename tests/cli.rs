@@ -135,6 +135,35 @@ fn top_help_is_one_text() {
         assert!(o.status.success(), "{a:?}");
         assert_eq!(stdout(&o), h, "{a:?}");
     }
+    // a wrapped subcommand description continues under its first line, not under the name
+    let lines: Vec<&str> = h.lines().collect();
+    let cmds = lines.iter().position(|l| *l == "Commands:").unwrap();
+    for w in lines[cmds + 1..].windows(2) {
+        if w[0].is_empty() || !w[0].starts_with("  ") {
+            break;
+        }
+        let col = 2 + w[0][2..].find("  ").unwrap();
+        let col = col + w[0][col..].find(|c| c != ' ').unwrap();
+        let lead = w[1].len() - w[1].trim_start().len();
+        assert!(
+            w[1].is_empty() || lead == 2 || lead == col,
+            "continuation at column {lead}, description at {col}:\n{}\n{}",
+            w[0],
+            w[1]
+        );
+    }
+    // `dmp help --help`: help on help
+    let o = dmp(&["help", "--help"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("Usage: dmp help [TOPIC]"),
+        "{}",
+        stdout(&o)
+    );
+    assert_eq!(
+        stdout(&dmp(&["help", "run", "--help"])),
+        stdout(&dmp(&["run", "--help"]))
+    );
     let v = dmp(&["--version"]);
     assert_eq!(stdout(&v), format!("dmp {}\n", env!("CARGO_PKG_VERSION")));
 }
@@ -165,6 +194,8 @@ fn misspelled_subcommands_and_options_get_suggestions() {
         ("comapre", "compare"),
         ("chek", "check"),
         ("upgrad", "upgrade"),
+        ("rnu", "run"),
+        ("stduy", "study"),
     ] {
         let o = dmp(&[typo]);
         assert_eq!(o.status.code(), Some(2), "{typo}");

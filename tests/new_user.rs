@@ -116,7 +116,7 @@ fn a_plain_run_leaves_only_ignored_names() {
          pair_style zero 1.0\npair_coeff * *\nfix 1 all sph\n\
          thermo 5\nvariable t equal time\ndump 1 all custom 5 dump.out id x y z\n\
          dump 2 all vtk 5 dump.*.vtu id type vx\n\
-         fix r all ave/time 5 1 5 v_t file release.txt\nrun 10\n",
+         fix r all ave/time 5 1 5 v_t file release.txt\nrun 10\nwrite_restart run.restart\n",
     )
     .unwrap();
     let o = dmp_in(&dir, &["-in", "deck.in", "-screen", "none"]);
@@ -128,7 +128,7 @@ fn a_plain_run_leaves_only_ignored_names() {
         .filter(|n| n != "deck.in")
         .collect();
     names.sort();
-    for want in ["log.lammps", "dump.out", "release.txt"] {
+    for want in ["log.lammps", "dump.out", "release.txt", "run.restart"] {
         assert!(
             names.iter().any(|n| n == want),
             "{want} not written: {names:?}"

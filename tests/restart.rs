@@ -156,6 +156,36 @@ fn periodic_2d_continues_as_lammps() {
     all_combos("periodic2d");
 }
 
+/// atom_style bond: lj/cut (shifted, a mixed pair with its own cutoff) and harmonic bonds
+/// come back from the file in both programs (part B gives neither again); `restart 10`
+/// then `restart 0` writes no file.
+#[test]
+fn bond_style_block_continues_as_lammps() {
+    all_combos("chain");
+    let dir = temp("restart0");
+    let o = run(&dmp(), &dir, "chain_a.in", "la.log", &[]);
+    ok(&o, "chain A", &dir, "la.log");
+    let written: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".restart"))
+        .collect();
+    assert_eq!(
+        written,
+        ["chain.restart"],
+        "restart 0 leaves only write_restart's file"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// atom_style atomic, 2-D, fixed in x: the morse coefficients, two masses and a group come
+/// back from the file.
+#[test]
+fn atomic_2d_continues_as_lammps() {
+    all_combos("atomic");
+}
+
 /// fix move, spring/self, store/state and temp/berendsen continue from the state the file
 /// stores; temp/rescale's is reported unused.
 #[test]

@@ -232,6 +232,7 @@ fn study_main_job_quick() {
         "shear.csv",
         "shear.png",
         "ovito.dump",
+        "paraview/ovito.pvd",
         "log.lammps",
         "summary.txt",
     ] {

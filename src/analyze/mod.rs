@@ -10,6 +10,7 @@
 
 pub mod fit;
 pub mod midplane;
+pub mod paraview;
 pub mod plot;
 pub mod release;
 pub mod resume;

@@ -54,7 +54,10 @@ impl Series {
 /// Where a panel's legend goes.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum Legend {
+    /// The corner where the legend hides the fewest drawn points (of the curves and the
+    /// stage labels), in the order upper left, upper right, lower right, lower left.
     #[default]
+    Auto,
     UpperLeft,
     UpperRight,
     LowerLeft,
@@ -135,7 +138,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
     let xs = (p.series.iter().chain(&p.series2)).flat_map(|s| s.points.iter().map(|q| q.0));
     let ys = p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1));
     let (x0, x1) = p.xrange.unwrap_or_else(|| range(xs, p.logx));
-    let (y0, y1) = range(ys, p.logy);
+    let (y0, mut y1) = range(ys, p.logy);
     let dual = !p.logx && !p.logy && p.series2.iter().any(|s| !s.points.is_empty());
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let mut b = ChartBuilder::on(area);
@@ -145,7 +148,22 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
         .x_label_area_size(50)
         .y_label_area_size(78)
         .right_y_label_area_size(if dual { 78 } else { 0 });
+    let (v0, mut v1) = range(
+        p.series2.iter().flat_map(|s| s.points.iter().map(|q| q.1)),
+        false,
+    );
     let pos = match p.legend {
+        Legend::Auto => {
+            let (pos, hits, h) = auto_corner(p, (x0, x1), (y0, y1), (v0, v1));
+            if hits == 0 || p.logy {
+                pos
+            } else {
+                // every corner is crowded: headroom above the curves, the legend in it
+                y1 = y0 + (y1 - y0) / (1.0 - h);
+                v1 = v0 + (v1 - v0) / (1.0 - h);
+                SeriesLabelPosition::UpperLeft
+            }
+        }
         Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
         Legend::UpperRight => SeriesLabelPosition::UpperRight,
         Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
@@ -235,8 +253,6 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
     }
     match (p.logx, p.logy) {
         (false, false) if dual => {
-            let ys2 = p.series2.iter().flat_map(|s| s.points.iter().map(|q| q.1));
-            let (v0, v1) = range(ys2, false);
             let mut chart = b
                 .build_cartesian_2d(x0..x1, y0..y1)
                 .map_err(e)?
@@ -293,6 +309,78 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
         }
     }
     Ok(())
+}
+
+/// [`Legend::Auto`]'s corner: the legend's box is estimated from its entries (font 14 on a
+/// plot area of about 700 × 300 pixels), every curve is sampled along its segments in the
+/// axes' fractions, and the corner whose box holds the fewest samples wins.
+/// Returns the corner, the samples its box holds and the box's height (axes fraction).
+fn auto_corner(
+    p: &Panel,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    y2r: (f64, f64),
+) -> (SeriesLabelPosition, usize, f64) {
+    let frac = |v: f64, (a, b): (f64, f64), log: bool| {
+        if log {
+            (v.ln() - a.ln()) / (b.ln() - a.ln())
+        } else {
+            (v - a) / (b - a)
+        }
+    };
+    let names: Vec<&str> = (p.series.iter().chain(&p.series2))
+        .map(|s| s.name.as_str())
+        .filter(|n| !n.is_empty())
+        .collect();
+    let w = 0.06 + 0.011 * names.iter().map(|n| n.chars().count()).max().unwrap_or(0) as f64;
+    let h = 0.04 + 0.075 * names.len() as f64;
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    let curves =
+        (p.series.iter().map(|s| (s, yr, p.logy))).chain(p.series2.iter().map(|s| (s, y2r, false)));
+    for (s, r, logy) in curves {
+        let v = visible(s, p.logx, logy);
+        let f: Vec<(f64, f64)> = v
+            .iter()
+            .map(|q| (frac(q.0, xr, p.logx), frac(q.1, r, logy)))
+            .collect();
+        pts.extend(f.iter().copied());
+        for seg in f.windows(2) {
+            for k in 1..10 {
+                let a = f64::from(k) / 10.0;
+                pts.push((
+                    seg[0].0 + a * (seg[1].0 - seg[0].0),
+                    seg[0].1 + a * (seg[1].1 - seg[0].1),
+                ));
+            }
+        }
+    }
+    // the stage labels at the foot of their marks
+    for (x, _) in &p.marks {
+        let u = frac(*x, xr, p.logx);
+        pts.extend((0..20).map(|k| (u + 0.005 * f64::from(k), 0.03)));
+    }
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, (0.0, w), (1.0 - h, 1.0)),
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - w, 1.0),
+            (1.0 - h, 1.0),
+        ),
+        (SeriesLabelPosition::LowerRight, (1.0 - w, 1.0), (0.0, h)),
+        (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
+    ];
+    let hits = |(_, (u0, u1), (v0, v1)): &(SeriesLabelPosition, (f64, f64), (f64, f64))| {
+        pts.iter()
+            .filter(|q| q.0 >= *u0 && q.0 <= *u1 && q.1 >= *v0 && q.1 <= *v1)
+            .count()
+    };
+    let mut best = 0;
+    for k in 1..corners.len() {
+        if hits(&corners[k]) < hits(&corners[best]) {
+            best = k;
+        }
+    }
+    (corners[best].0.clone(), hits(&corners[best]), h)
 }
 
 /// Tick labels: plain for moderate magnitudes, scientific otherwise.
@@ -393,6 +481,33 @@ pub fn svg_texts(svg: &str) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    /// The automatic legend goes to an empty corner, or, when every corner holds data, into
+    /// headroom made above the curves.
+    #[test]
+    fn legend_avoids_the_curves() {
+        let rising = Series::line(
+            "rising",
+            (0..50).map(|k| (f64::from(k), f64::from(k))).collect(),
+        );
+        let p = Panel {
+            series: vec![rising],
+            ..Default::default()
+        };
+        // y = x fills the lower-left and upper-right corners
+        let (pos, hits, _) = auto_corner(&p, (0.0, 49.0), (0.0, 49.0), (0.0, 1.0));
+        assert!(matches!(pos, SeriesLabelPosition::UpperLeft));
+        assert_eq!(hits, 0);
+        let zigzag = Series::line(
+            "zigzag",
+            (0..200).map(|k| (f64::from(k), f64::from(k % 2))).collect(),
+        );
+        let p = Panel {
+            series: vec![zigzag],
+            ..Default::default()
+        };
+        let (_, hits, h) = auto_corner(&p, (0.0, 199.0), (0.0, 1.0), (0.0, 1.0));
+        assert!(hits > 0 && h > 0.0 && h < 0.5);
+    }
     #[test]
     fn writes_png_and_svg() {
         let dir = tempfile::tempdir().unwrap();

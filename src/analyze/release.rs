@@ -164,8 +164,11 @@ pub fn main(args: &[String]) -> Result<(), String> {
 /// (by at least θ·10 % of the initial rate, so a near-zero rate's noise does not count); the
 /// burst is over where the rate falls below (1 − θ) of its highest value since stage 3; stage
 /// 4 starts where it then rises by θ over its lowest value since. A stage's start is the
-/// first sample of its run of changed rates. Without 95 % release or enough samples the later
-/// stages are simply not found: the plot marks only the stages detected.
+/// first sample of its run of changed rates. Stages 3 and 4 are detachment stages: where the
+/// undissolved tablet count is known, a rise of the rate counts as one only if the tablet loses
+/// particles near it (from one window's width before its start to two after), so the wiggles
+/// of a release from an intact tablet are no "burst". Without 95 % release or enough samples
+/// the later stages are simply not found: the plot marks only the stages detected.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stages {
     /// Start times (s) of stages 2, 3 and 4.
@@ -211,16 +214,32 @@ impl Release {
         let g: Vec<f64> = rate.iter().map(|r| r.1).collect();
         let s1 = g[..p].iter().sum::<f64>() / p as f64;
         let floor = STAGE_THETA * 0.1 * s1.abs();
-        // the first k ≥ from where `cond` holds on p rates in a row
-        let run = |from: usize, cond: &dyn Fn(usize) -> bool| -> Option<usize> {
+        // the first k ≥ from where `cond` holds on p rates in a row (and `accept(k)`)
+        let run_if = |from: usize,
+                      cond: &dyn Fn(usize) -> bool,
+                      accept: &dyn Fn(usize) -> bool|
+         -> Option<usize> {
             let mut len = 0;
             for k in from..g.len() {
                 len = if cond(k) { len + 1 } else { 0 };
-                if len == p {
+                if len >= p && accept(k + 1 - p) {
                     return Some(k + 1 - p);
                 }
             }
             None
+        };
+        let run = |from: usize, cond: &dyn Fn(usize) -> bool| run_if(from, cond, &|_| true);
+        // tablet particles lost near the rate's rise at k (always, without a count)
+        let known = self.undissolved.len() == self.t.len();
+        let count_at = |t: f64| {
+            let i = self.t.partition_point(|x| *x <= t).max(1) - 1;
+            self.undissolved[i]
+        };
+        let detaches = |k: usize| {
+            !known || {
+                let (a, b) = (k.saturating_sub(p), (k + 2 * p).min(g.len() - 1));
+                count_at(rate[b].0) < count_at(rate[a].0)
+            }
         };
         let lowest = |a: usize, b: usize| g[a..=b].iter().copied().fold(f64::INFINITY, f64::min);
         let highest = |a: usize, b: usize| g[a..=b].iter().copied().fold(f64::MIN, f64::max);
@@ -229,14 +248,14 @@ impl Release {
             return Stages { starts, rate };
         };
         starts[0] = Some(rate[k2].0);
-        let Some(k3) = run(k2, &|k| g[k] > rise(lowest(k2, k))) else {
+        let Some(k3) = run_if(k2, &|k| g[k] > rise(lowest(k2, k)), &detaches) else {
             return Stages { starts, rate };
         };
         starts[1] = Some(rate[k3].0);
         let Some(kb) = run(k3, &|k| g[k] < (1.0 - STAGE_THETA) * highest(k3, k)) else {
             return Stages { starts, rate };
         };
-        if let Some(k4) = run(kb, &|k| g[k] > rise(lowest(kb, k))) {
+        if let Some(k4) = run_if(kb, &|k| g[k] > rise(lowest(kb, k)), &detaches) {
             starts[2] = Some(rate[k4].0);
         }
         Stages { starts, rate }
@@ -328,13 +347,16 @@ pub fn write_release(
     let panels = vec![
         release,
         Panel {
-            title: format!("Release rate and the stage changes (θ = {STAGE_THETA})"),
+            title: format!(
+                "Release rate (a new stage: a lasting change by {:.0} %)",
+                100.0 * STAGE_THETA
+            ),
             xlabel: "t (s)".into(),
             ylabel: "release rate (%/s)".into(),
             series: vec![Series::line("release rate", rate)],
             marks,
             xrange,
-            legend: Legend::UpperRight,
+            legend: Legend::Auto,
             ..Default::default()
         },
     ];
@@ -452,6 +474,39 @@ mod tests {
             let at = |t: f64| s.rate.iter().find(|p| p.0 >= t).unwrap().1;
             assert!((at(10.0) - 0.010).abs() < 0.001 && (at(35.0) - 0.005).abs() < 0.001);
         }
+    }
+
+    /// Stages 3 and 4 need the tablet to lose particles near the rise: none lost, neither
+    /// stage; particles lost only around t = 50, stage 3 but no stage 4.
+    #[test]
+    fn detachment_stages_need_detachment() {
+        let shape = [
+            (0.0, 0.010),
+            (20.0, 0.005),
+            (50.0, 0.015),
+            (60.0, 0.006),
+            (75.0, 0.012),
+        ];
+        let mut r = pieces(&shape, 100.0, 0.1, 0.0);
+        r.undissolved = vec![582.0; r.t.len()];
+        let s = r.stages();
+        near(s.starts[0], 20.0, 4.2);
+        assert_eq!(s.starts[1..], [None, None]);
+        r.undissolved =
+            r.t.iter()
+                .map(|&t| {
+                    if t < 49.0 {
+                        582.0
+                    } else if t < 53.0 {
+                        560.0
+                    } else {
+                        540.0
+                    }
+                })
+                .collect();
+        let s = r.stages();
+        near(s.starts[1], 50.0, 4.2);
+        assert_eq!(s.starts[2], None);
     }
 
     /// No change of rate, no stage; the release after 95 % is no stage either.

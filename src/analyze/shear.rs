@@ -320,7 +320,7 @@ pub fn write_shear(
                 "wetted tablet particles (right)",
                 of(|r| r.n_wetted as f64),
             )],
-            legend: Legend::UpperLeft,
+            legend: Legend::Auto,
             ..Default::default()
         }],
     )?;

@@ -397,6 +397,10 @@ pub fn run_job(
     };
     let (_, rows) = shear::analyse(&snaps, &st, Some(setup.dt()))?;
     shear::write_shear(&rows, Some(t0.value()), out, &subtitle)?;
+    // ParaView: the OVITO dump's snapshots as a VTK time series (paraview/ovito.pvd)
+    let ovito =
+        crate::compare::dumpread::read_dump(out.join("ovito.dump")).map_err(|e| e.to_string())?;
+    super::paraview::write_series(&ovito, setup.dt(), out)?;
     let means: Vec<f64> = rows
         .iter()
         .map(|r| r.mean)
@@ -439,7 +443,7 @@ Usage: dmp study miniusp2 [--out DIR] [--quick] [--scale S] [--time T] [--spinup
        dmp study miniusp2 --resume DIR
 Runs the coarse mini-USP II dissolution (embedded deck) on the exact engine (--opt: the
 opt engine, -sf opt) with a progress bar and writes
-release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump and the log into DIR
+release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump, paraview/ovito.pvd and the log into DIR
 (default study-miniusp2-YYYYMMDD-HHMMSS). The job writes restart files into DIR/restart at
 the spin-up's end and at every chunk's start; stopped (SIGTERM, SIGINT, a crash), it continues
 with --resume DIR from the latest of them, with the settings it was started with, and gives
@@ -472,8 +476,13 @@ pub fn main(args: &[String]) -> i32 {
             eprintln!("{e}");
             3
         }
+        // the run itself failed: its error, no usage text
+        Err(e) if e.starts_with("the run failed") => {
+            eprintln!("ERROR: {e}");
+            1
+        }
         Err(e) => {
-            eprintln!("ERROR: {e}\n{USAGE}");
+            eprintln!("ERROR: {e}\n(dmp study --help lists the options)");
             2
         }
     }

@@ -378,8 +378,9 @@ pub struct MidplaneHelp {
 #[command(after_help = "\
 Runs the embedded deck (decks/miniusp2/miniusp2.in) in a child dmp with a progress bar on a
 terminal, or a progress line every 10 s otherwise, and writes into DIR only: release.csv/.png/
-.svg, shear.csv/.png/.svg, ovito.dump, shear.dump, release.txt, summary.txt, command.txt,
-the deck and log.lammps. The default run takes about 4-5 minutes on 2 cores (after the
+.svg, shear.csv/.png/.svg, ovito.dump (OVITO), paraview/ovito.pvd (the same snapshots as VTK
+files for ParaView), shear.dump, release.txt, summary.txt, command.txt, the deck and
+log.lammps. The default run takes about 4-5 minutes on 2 cores (after the
 build); --quick a few seconds. Restart files go into DIR/restart at the spin-up's end and at
 every chunk's start; a job stopped by SIGTERM/SIGINT (exit status 3), a crash or a kill goes
 on with --resume DIR and ends with the outputs of an uninterrupted job.
@@ -489,17 +490,33 @@ pub fn render(path: &[&str]) -> Option<String> {
     Some(wrap(&c.render_long_help().to_string(), 96).replace("@n@", "{n}"))
 }
 
-/// Wrap lines longer than `width` at spaces, continuing with the line's own indent (clap
-/// wraps only with its terminal-size feature).
+/// Wrap lines longer than `width` at spaces, continuing with the line's own indent, or under
+/// the description of a `  name   description` list entry (clap wraps only with its
+/// terminal-size feature).
 fn wrap(text: &str, width: usize) -> String {
     let mut out = String::new();
     for line in text.lines() {
-        let indent = line.len() - line.trim_start().len();
+        let lead = line.len() - line.trim_start().len();
+        // a list entry: an indented word, then two or more spaces, then its description
+        let body = &line[lead..];
+        let hang = body
+            .find("  ")
+            .filter(|&k| lead > 0 && !body[..k].contains(' '))
+            .and_then(|k| body[k..].find(|c| c != ' ').map(|d| lead + k + d))
+            .filter(|&h| h < width / 2);
+        let mut indent = lead;
         let mut cur = String::new();
+        let mut first = true;
         for w in line.trim_start().split(' ') {
             if !cur.is_empty() && indent + cur.len() + 1 + w.len() > width {
                 out.push_str(&format!("{:indent$}{cur}\n", ""));
                 cur.clear();
+                if first {
+                    first = false;
+                    if let Some(h) = hang {
+                        indent = h;
+                    }
+                }
             }
             if !cur.is_empty() {
                 cur.push(' ');

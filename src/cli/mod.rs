@@ -370,7 +370,14 @@ pub fn main_with(args: Vec<String>) -> i32 {
             say(&format!("dmp {}\n", env!("CARGO_PKG_VERSION")));
             return 0;
         }
-        "help" => return help_main(rest),
+        "help" => {
+            // `dmp help --help` is help on help; `dmp help run -h` the help of run
+            let topic: Vec<String> = rest.iter().filter(|a| !is_help(a)).cloned().collect();
+            if topic.is_empty() && !rest.is_empty() {
+                return help_main(&["help".to_string()]);
+            }
+            return help_main(&topic);
+        }
         _ if is_help(first) => return help_main(&[]),
         _ => {}
     }

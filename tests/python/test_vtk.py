@@ -88,3 +88,36 @@ def test_vtp_series_with_star(tmp_path):
     for k, i in enumerate(ids):
         assert pts[3 * k:3 * k + 3] == (ref[20][i]["x"], ref[20][i]["y"], ref[20][i]["z"])
     assert decode(piece.find("Verts/DataArray[@Name='offsets']"), "q") == tuple(range(1, 31))
+
+
+def test_study_writes_a_paraview_series(tmp_path):
+    """`dmp study` writes paraview/ovito.pvd: the snapshots of ovito.dump as .vtu files
+    (points, id, type, the velocity vector, the concentration), each at its time."""
+    dmp_bin = os.environ.get("DMP_BIN", str(REPO / "target" / "release" / "dmp"))
+    job = tmp_path / "job"
+    subprocess.run([dmp_bin, "study", "miniusp2", "--quick", "--no-progress", "--out", str(job)],
+                   check=True, env=dmp_env(), cwd=tmp_path, timeout=600,
+                   stdout=subprocess.DEVNULL)
+    ref = text_dump(job / "ovito.dump")
+    assert len(ref) >= 2
+    sets = ET.parse(job / "paraview" / "ovito.pvd").getroot().find("Collection").findall("DataSet")
+    assert [d.get("file") for d in sets] == [f"ovito_{s}.vtu" for s in sorted(ref)]
+    dt = 6.0e-5 * 4  # --quick: scale 4
+    for d in sets:
+        step = int(d.get("file")[6:-4])
+        t = float(d.get("timestep"))
+        assert np.isclose(t, step * dt, rtol=1e-12, atol=0)
+        m = meshio.read(job / "paraview" / d.get("file"))
+        r = ref[step]
+        assert m.points.shape == (len(r), 3)
+        assert sorted(m.point_data) == ["concentration", "id", "type", "velocity"]
+        assert m.point_data["velocity"].shape == (len(r), 3)
+        assert m.field_data["TIME"][0] == t and m.field_data["CYCLE"][0] == step
+        ids = m.point_data["id"].ravel().astype(int)
+        assert sorted(ids) == sorted(r)
+        for k, i in enumerate(ids):
+            a = r[i]
+            assert list(m.points[k]) == [a["x"], a["y"], a["z"]]
+            assert m.point_data["type"].ravel()[k] == a["type"]
+            assert list(m.point_data["velocity"][k]) == [a["vx"], a["vy"], a["vz"]]
+            assert m.point_data["concentration"].ravel()[k] == a["c_pa"]

@@ -10,7 +10,7 @@
 mod create;
 mod modify;
 mod snapshot;
-mod vtk;
+pub mod vtk;
 
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{CmdEntry, Sim};

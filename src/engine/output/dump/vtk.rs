@@ -107,13 +107,24 @@ fn xml_escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Write the snapshot of the current step and rewrite the collection.
-pub(super) fn write(sim: &mut Sim, d: &mut Dump) -> CmdResult {
-    let (cols, vals, sel) = select(sim, d)?;
-    let (snap, pvd) = names(&d.file, sim.ntimestep);
-    let poly = snap.ends_with(".vtp");
-    let n = sel.len();
-    let time = sim.time();
+/// One point-data array of a snapshot.
+pub enum Field<'a> {
+    Int(&'a str, Vec<i64>),
+    Float(&'a str, Vec<f64>),
+    /// A 3-component vector per point (ParaView colours by its magnitude, draws glyphs).
+    Vec3(&'a str, Vec<[f64; 3]>),
+}
+
+/// The VTK XML of one snapshot: `poly` PolyData (.vtp), else UnstructuredGrid (.vtu); one
+/// vertex per point, `TIME` and `CYCLE` as field data.
+pub fn snapshot_xml(
+    poly: bool,
+    time: f64,
+    step: u64,
+    points: &[[f64; 3]],
+    fields: &[Field],
+) -> String {
+    let n = points.len();
     let mut xml = String::with_capacity(64 * n + 1024);
     let (kind, cells) = if poly {
         ("PolyData", format!("NumberOfVerts=\"{n}\""))
@@ -122,31 +133,35 @@ pub(super) fn write(sim: &mut Sim, d: &mut Dump) -> CmdResult {
     };
     let _ = writeln!(
         xml,
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"{kind}\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <{kind}>\n    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">{time:e}</DataArray>\n      <DataArray type=\"Int64\" Name=\"CYCLE\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n    </FieldData>\n    <Piece NumberOfPoints=\"{n}\" {cells}>\n      <PointData>",
-        sim.ntimestep
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"{kind}\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <{kind}>\n    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">{time:e}</DataArray>\n      <DataArray type=\"Int64\" Name=\"CYCLE\" NumberOfTuples=\"1\" format=\"ascii\">{step}</DataArray>\n    </FieldData>\n    <Piece NumberOfPoints=\"{n}\" {cells}>\n      <PointData>",
     );
-    let x = &sim.atoms.x;
-    for (k, kw) in cols.iter().enumerate() {
-        if matches!(kw.as_str(), "x" | "y" | "z") || cols[..k].contains(kw) {
-            continue;
-        }
-        let name = d
-            .colname
-            .get(k)
-            .cloned()
-            .flatten()
-            .unwrap_or_else(|| kw.clone());
-        let name = xml_escape(&name);
-        if atom_prop_is_int(kw) || kw == "element" {
-            let data = i64s(sel.iter().map(|&i| vals[k][i] as i64));
-            array(&mut xml, "Int64", &name, 1, &data);
-        } else {
-            let data = f64s(sel.iter().map(|&i| vals[k][i]));
-            array(&mut xml, "Float64", &name, 1, &data);
+    for f in fields {
+        match f {
+            Field::Int(name, v) => array(
+                &mut xml,
+                "Int64",
+                &xml_escape(name),
+                1,
+                &i64s(v.iter().copied()),
+            ),
+            Field::Float(name, v) => array(
+                &mut xml,
+                "Float64",
+                &xml_escape(name),
+                1,
+                &f64s(v.iter().copied()),
+            ),
+            Field::Vec3(name, v) => array(
+                &mut xml,
+                "Float64",
+                &xml_escape(name),
+                3,
+                &f64s(v.iter().flatten().copied()),
+            ),
         }
     }
     xml.push_str("      </PointData>\n      <Points>\n");
-    let pts = f64s(sel.iter().flat_map(|&i| x[i]));
+    let pts = f64s(points.iter().flatten().copied());
     array(&mut xml, "Float64", "Points", 3, &pts);
     xml.push_str(if poly {
         "      </Points>\n      <Verts>\n"
@@ -163,11 +178,14 @@ pub(super) fn write(sim: &mut Sim, d: &mut Dump) -> CmdResult {
         xml.push_str("      </Cells>\n");
     }
     let _ = writeln!(xml, "    </Piece>\n  </{kind}>\n</VTKFile>");
-    let io = |f: &str, e: std::io::Error| CmdError::new(format!("Cannot write dump file {f}: {e}"));
-    std::fs::write(&snap, &xml).map_err(|e| io(&snap, e))?;
-    // the collection: every snapshot so far, its file relative to the .pvd's folder
+    xml
+}
+
+/// The `.pvd` collection at `pvd` of the snapshots (time, file), each file named relative to
+/// the collection's folder.
+pub fn collection_xml(pvd: &str, series: &[(f64, String)]) -> String {
     let rel = |f: &str| -> String {
-        let dir = std::path::Path::new(&pvd).parent();
+        let dir = std::path::Path::new(pvd).parent();
         match dir.filter(|p| !p.as_os_str().is_empty()) {
             Some(p) => std::path::Path::new(f)
                 .strip_prefix(p)
@@ -176,13 +194,10 @@ pub(super) fn write(sim: &mut Sim, d: &mut Dump) -> CmdResult {
             None => f.to_string(),
         }
     };
-    if d.vtk_series.last().map(|s| &s.1) != Some(&snap) {
-        d.vtk_series.push((time, snap.clone()));
-    }
     let mut c = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
     );
-    for (t, f) in &d.vtk_series {
+    for (t, f) in series {
         let _ = writeln!(
             c,
             "    <DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{}\"/>",
@@ -190,7 +205,47 @@ pub(super) fn write(sim: &mut Sim, d: &mut Dump) -> CmdResult {
         );
     }
     c.push_str("  </Collection>\n</VTKFile>\n");
-    std::fs::write(&pvd, c).map_err(|e| io(&pvd, e))?;
+    c
+}
+
+/// Write the snapshot of the current step and rewrite the collection.
+pub(super) fn write(sim: &mut Sim, d: &mut Dump) -> CmdResult {
+    let (cols, vals, sel) = select(sim, d)?;
+    let (snap, pvd) = names(&d.file, sim.ntimestep);
+    let time = sim.time();
+    let mut fields = Vec::new();
+    for (k, kw) in cols.iter().enumerate() {
+        if matches!(kw.as_str(), "x" | "y" | "z") || cols[..k].contains(kw) {
+            continue;
+        }
+        let name = d.colname.get(k).and_then(|c| c.as_deref()).unwrap_or(kw);
+        if atom_prop_is_int(kw) || kw == "element" {
+            fields.push(Field::Int(
+                name,
+                sel.iter().map(|&i| vals[k][i] as i64).collect(),
+            ));
+        } else {
+            fields.push(Field::Float(
+                name,
+                sel.iter().map(|&i| vals[k][i]).collect(),
+            ));
+        }
+    }
+    let points: Vec<[f64; 3]> = sel.iter().map(|&i| sim.atoms.x[i]).collect();
+    let xml = snapshot_xml(
+        snap.ends_with(".vtp"),
+        time,
+        sim.ntimestep,
+        &points,
+        &fields,
+    );
+    let io = |f: &str, e: std::io::Error| CmdError::new(format!("Cannot write dump file {f}: {e}"));
+    std::fs::write(&snap, &xml).map_err(|e| io(&snap, e))?;
+    // the collection: every snapshot so far
+    if d.vtk_series.last().map(|s| &s.1) != Some(&snap) {
+        d.vtk_series.push((time, snap.clone()));
+    }
+    std::fs::write(&pvd, collection_xml(&pvd, &d.vtk_series)).map_err(|e| io(&pvd, e))?;
     Ok(())
 }
 
