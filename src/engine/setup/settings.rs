@@ -58,6 +58,7 @@ fn cmd_dimension(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResul
         "3" => 3,
         w => return Err(CmdError::at(format!("Illegal dimension command: {w}"), w)),
     };
+    sim.domain.dimension_cmd = sim.domain.dimension;
     Ok(())
 }
 

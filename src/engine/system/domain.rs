@@ -28,6 +28,11 @@ impl Bound {
 #[derive(Debug, Clone)]
 pub struct Domain {
     pub dimension: usize,
+    /// The dimension as the `dimension` command last set it (3 at startup). LAMMPS creates
+    /// thermo_temp at startup with extra/dof = the dimension then and resets it only in the
+    /// `dimension` command, so after `read_restart` of a 2-D file (which sets the dimension
+    /// itself) thermo_temp keeps extra/dof 3: dof = 2N − 3.
+    pub dimension_cmd: usize,
     pub boundary: [[Bound; 2]; 3],
     pub box_exist: bool,
     pub boxlo: V3,
@@ -47,6 +52,7 @@ impl Default for Domain {
     fn default() -> Self {
         Domain {
             dimension: 3,
+            dimension_cmd: 3,
             boundary: [[Bound::Periodic; 2]; 3],
             box_exist: false,
             boxlo: [-0.5; 3],

@@ -22,9 +22,12 @@ pub fn create(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Compute>> {
+    // thermo_temp exists in LAMMPS from the start: its extra/dof is the dimension of the
+    // last `dimension` command, not one read_restart set (Domain::dimension_cmd)
+    let extra_dof = (id == "thermo_temp").then_some(sim.domain.dimension_cmd as f64);
     Ok(Box::new(Temp {
         base: Base::no_args(sim, id, "temp", group, args)?,
-        extra_dof: None,
+        extra_dof,
         dynamic: false,
         dof: 0.0,
         dof_current: false,
