@@ -395,7 +395,17 @@ fn opt_runs_write_the_same_files() {
 
 #[test]
 fn sigterm_writes_a_checkpoint_to_continue_from() {
-    let dir = temp("sigterm");
+    checkpoint_on("TERM");
+}
+
+/// Ctrl-C (SIGINT) does the same as a batch scheduler's SIGTERM.
+#[test]
+fn sigint_writes_a_checkpoint_to_continue_from() {
+    checkpoint_on("INT");
+}
+
+fn checkpoint_on(sig: &str) {
+    let dir = temp(&format!("sig{sig}"));
     let deck = dir.join("long.in");
     let text = std::fs::read_to_string(root().join("tests/decks/restart/periodic2d_a.in"))
         .unwrap()
@@ -422,20 +432,20 @@ fn sigterm_writes_a_checkpoint_to_continue_from() {
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     let st = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args([&format!("-{sig}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(st.success());
     let out = child.wait_with_output().unwrap();
     assert!(
         !out.status.success(),
-        "dmp must exit non-zero after SIGTERM"
+        "dmp must exit non-zero after SIG{sig}"
     );
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap();
     let line = log
         .lines()
-        .find(|l| l.contains("caught SIGTERM at step"))
+        .find(|l| l.contains(&format!("caught SIG{sig} at step")))
         .unwrap_or_else(|| panic!("no checkpoint line:\n{err}\n{log}"));
     let step: u64 = line
         .split("at step ")
@@ -458,7 +468,7 @@ fn sigterm_writes_a_checkpoint_to_continue_from() {
         "b.log",
         &[("rfile", &file)],
     );
-    ok(&o, "continue after SIGTERM", &dir, "b.log");
+    ok(&o, &format!("continue after SIG{sig}"), &dir, "b.log");
     let b = logread::read_log(dir.join("b.log")).unwrap();
     assert_eq!(b.runs[0].steps().unwrap()[0] as u64, step);
     let _ = std::fs::remove_dir_all(&dir);
