@@ -156,6 +156,36 @@ fn periodic_2d_continues_as_lammps() {
     all_combos("periodic2d");
 }
 
+/// atom_style bond: lj/cut (shifted, a mixed pair with its own cutoff) and harmonic bonds
+/// come back from the file in both programs (part B gives neither again); `restart 10`
+/// then `restart 0` writes no file.
+#[test]
+fn bond_style_block_continues_as_lammps() {
+    all_combos("chain");
+    let dir = temp("restart0");
+    let o = run(&dmp(), &dir, "chain_a.in", "la.log", &[]);
+    ok(&o, "chain A", &dir, "la.log");
+    let written: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".restart"))
+        .collect();
+    assert_eq!(
+        written,
+        ["chain.restart"],
+        "restart 0 leaves only write_restart's file"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// atom_style atomic, 2-D, fixed in x: the morse coefficients, two masses and a group come
+/// back from the file.
+#[test]
+fn atomic_2d_continues_as_lammps() {
+    all_combos("atomic");
+}
+
 /// fix move, spring/self, store/state and temp/berendsen continue from the state the file
 /// stores; temp/rescale's is reported unused.
 #[test]
@@ -365,7 +395,17 @@ fn opt_runs_write_the_same_files() {
 
 #[test]
 fn sigterm_writes_a_checkpoint_to_continue_from() {
-    let dir = temp("sigterm");
+    checkpoint_on("TERM");
+}
+
+/// Ctrl-C (SIGINT) does the same as a batch scheduler's SIGTERM.
+#[test]
+fn sigint_writes_a_checkpoint_to_continue_from() {
+    checkpoint_on("INT");
+}
+
+fn checkpoint_on(sig: &str) {
+    let dir = temp(&format!("sig{sig}"));
     let deck = dir.join("long.in");
     let text = std::fs::read_to_string(root().join("tests/decks/restart/periodic2d_a.in"))
         .unwrap()
@@ -392,20 +432,20 @@ fn sigterm_writes_a_checkpoint_to_continue_from() {
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     let st = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args([&format!("-{sig}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(st.success());
     let out = child.wait_with_output().unwrap();
     assert!(
         !out.status.success(),
-        "dmp must exit non-zero after SIGTERM"
+        "dmp must exit non-zero after SIG{sig}"
     );
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap();
     let line = log
         .lines()
-        .find(|l| l.contains("caught SIGTERM at step"))
+        .find(|l| l.contains(&format!("caught SIG{sig} at step")))
         .unwrap_or_else(|| panic!("no checkpoint line:\n{err}\n{log}"));
     let step: u64 = line
         .split("at step ")
@@ -428,7 +468,7 @@ fn sigterm_writes_a_checkpoint_to_continue_from() {
         "b.log",
         &[("rfile", &file)],
     );
-    ok(&o, "continue after SIGTERM", &dir, "b.log");
+    ok(&o, &format!("continue after SIG{sig}"), &dir, "b.log");
     let b = logread::read_log(dir.join("b.log")).unwrap();
     assert_eq!(b.runs[0].steps().unwrap()[0] as u64, step);
     let _ = std::fs::remove_dir_all(&dir);
