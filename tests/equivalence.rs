@@ -137,6 +137,7 @@ deck_tests! {
     adapt_pair_soft_lj_reset_scale => "adapt_pair.in",
     adapt_morse_and_bond_hybrid => "adapt_bond.in",
     vector_variables_elementwise_random => "vector_var.in",
+    ave_time_mode_vector_files => "ave_time_vector.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

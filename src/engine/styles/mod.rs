@@ -3,6 +3,7 @@
 
 pub mod bond;
 pub mod compute;
+pub mod expand;
 pub mod fix;
 pub mod pair;
 

@@ -39,6 +39,25 @@ pub trait Compute: Send {
     fn array(&mut self, _sim: &mut Sim, _i: usize, _j: usize) -> CmdResult<f64> {
         Err(format!("Compute {} does not calculate an array", self.id()).into())
     }
+    /// Rows of the global vector (`array` false) or array as of now, evaluating the compute if
+    /// the count depends on it (LAMMPS size_vector / size_array_rows, or lock_length for the
+    /// variable-length outputs of chunk computes).
+    fn rows_now(&mut self, _sim: &mut Sim, array: bool) -> CmdResult<usize> {
+        Ok(if array { 0 } else { self.vector_len() })
+    }
+    /// The global array's row count changes (LAMMPS size_array_rows_variable).
+    fn array_rows_variable(&self) -> bool {
+        false
+    }
+    /// Local values: None = none; Some(0) = a local vector; Some(n) = an array of n columns.
+    fn local_cols(&self) -> Option<usize> {
+        None
+    }
+    /// The local vector (col None) or column `col` (1-based) of the local array, one value
+    /// per local row (bond, pair ...) in LAMMPS's order.
+    fn local(&mut self, _sim: &mut Sim, _col: Option<usize>) -> CmdResult<Vec<f64>> {
+        Err(format!("Compute {} does not calculate local values", self.id()).into())
+    }
     /// Per-atom: None = no per-atom output; Some(0) = a vector; Some(n) = an array of n columns.
     fn peratom_cols(&self) -> Option<usize> {
         None

@@ -219,6 +219,13 @@ impl Compute for ReduceChunk {
     fn vector_variable(&self) -> bool {
         self.inputs.len() == 1
     }
+    fn array_rows_variable(&self) -> bool {
+        self.inputs.len() > 1
+    }
+    fn rows_now(&mut self, sim: &mut Sim, _array: bool) -> CmdResult<usize> {
+        self.evaluate(sim)?;
+        Ok(self.values.len())
+    }
     fn vector(&mut self, sim: &mut Sim, i: usize) -> CmdResult<f64> {
         if self.inputs.len() != 1 {
             return Err(format!("Compute {} does not calculate a vector", self.b.id).into());

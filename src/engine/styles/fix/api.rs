@@ -102,6 +102,14 @@ pub trait Fix: Send {
     fn array_cols(&self) -> usize {
         0
     }
+    /// Rows of the global array (0 if none or variable).
+    fn array_rows(&self) -> usize {
+        0
+    }
+    /// The global array's row count changes (LAMMPS size_array_rows_variable: fix ave/chunk).
+    fn array_rows_variable(&self) -> bool {
+        false
+    }
     /// Length of the global vector (0 if none).
     fn vector_len(&self) -> usize {
         0

@@ -163,37 +163,203 @@ pub(crate) fn parse_freq(args: &[String], st: &str) -> CmdResult<(u64, u64, u64)
     Ok((ne, nr, nf))
 }
 
+/// The keywords of fix ave/time (LAMMPS FixAveTime::options), read before the values are
+/// expanded (the mode decides how `c_ID[*]` expands).
+pub(crate) struct Opts {
+    pub ave: Ave,
+    pub nwindow: usize,
+    pub startstep: u64,
+    pub vector: bool,
+    pub off: Vec<(i64, String)>,
+    pub format: String,
+    pub titles: [Option<String>; 3],
+    pub path: Option<(String, bool)>,
+}
+
+fn options(args: &[String], mut i: usize) -> CmdResult<Opts> {
+    let st = "ave/time";
+    let mut o = Opts {
+        ave: Ave::One,
+        nwindow: 0,
+        startstep: 0,
+        vector: false,
+        off: Vec::new(),
+        format: " %g".into(),
+        titles: [None, None, None],
+        path: None,
+    };
+    while i < args.len() {
+        let kw = args[i].as_str();
+        match kw {
+            "file" | "append" => {
+                o.path = Some((arg(args, i + 1, st, "file name")?.clone(), kw == "append"));
+                i += 2;
+            }
+            "ave" => {
+                let w = arg(args, i + 1, st, "ave value")?;
+                o.ave = Ave::parse(w).ok_or_else(|| {
+                    CmdError::at(format!("Unknown fix ave/time ave keyword {w}"), w)
+                })?;
+                i += 2;
+                if o.ave == Ave::Window {
+                    let m = parse_i64(arg(args, i, st, "window size")?)?;
+                    if m <= 0 {
+                        return Err(CmdError::at(
+                            "Illegal fix ave/time ave window value",
+                            &args[i],
+                        ));
+                    }
+                    o.nwindow = m as usize;
+                    i += 1;
+                }
+            }
+            "start" => {
+                let s = parse_i64(arg(args, i + 1, st, "start value")?)?;
+                o.startstep = s.max(0) as u64;
+                i += 2;
+            }
+            "off" => {
+                let w = arg(args, i + 1, st, "off column")?;
+                o.off.push((parse_i64(w)?, w.clone()));
+                i += 2;
+            }
+            "mode" => {
+                let w = arg(args, i + 1, st, "mode value")?;
+                o.vector = match w.as_str() {
+                    "scalar" => false,
+                    "vector" => true,
+                    _ => return Err(CmdError::at(format!("Unknown fix ave/time mode {w}"), w)),
+                };
+                i += 2;
+            }
+            "format" => {
+                o.format = arg(args, i + 1, st, "format string")?.clone();
+                crate::format::parse(o.format.trim()).map_err(|e| CmdError::at(e, &args[i + 1]))?;
+                i += 2;
+            }
+            "title1" | "title2" | "title3" => {
+                let k = (kw.as_bytes()[5] - b'1') as usize;
+                o.titles[k] = Some(arg(args, i + 1, st, "title text")?.clone());
+                i += 2;
+            }
+            _ => return Err(unknown_keyword(st, &args[i])),
+        }
+    }
+    Ok(o)
+}
+
+/// Open the file of `file`/`append` and write the header lines (title1, title2, and in mode
+/// vector title3) as LAMMPS does.
+pub(crate) fn open_file(
+    o: &Opts,
+    id: &str,
+    names: &[String],
+) -> CmdResult<Option<(std::fs::File, String)>> {
+    let Some((p, append)) = &o.path else {
+        return Ok(None);
+    };
+    let mut fp = crate::output::create_file(p, *append)
+        .map_err(|e| CmdError::new(format!("Cannot open fix ave/time file {p}: {e}")))?;
+    let mut head = match &o.titles[0] {
+        Some(t) => format!("{t}\n"),
+        None => format!("# Time-averaged data for fix {id}\n"),
+    };
+    match (&o.titles[1], o.vector) {
+        (Some(t), _) => head.push_str(&format!("{t}\n")),
+        (None, false) => head.push_str(&format!("# TimeStep {}\n", names.join(" "))),
+        (None, true) => head.push_str("# TimeStep Number-of-rows\n"),
+    }
+    if o.vector {
+        match &o.titles[2] {
+            Some(t) => head.push_str(&format!("{t}\n")),
+            None => head.push_str(&format!("# Row {}\n", names.join(" "))),
+        }
+    }
+    fp.write_all(head.as_bytes())
+        .and_then(|_| fp.flush())
+        .map_err(|e| CmdError::new(format!("Error writing fix ave/time file {p}: {e}")))?;
+    Ok(Some((fp, p.clone())))
+}
+
+/// One sample of `format` (LAMMPS's fprintf of " %g" or the user's format).
+pub(crate) fn fmt_value(format: &str, v: f64) -> String {
+    if format == " %g" {
+        format!(" {}", crate::format::fmt_g(v, 6))
+    } else {
+        crate::format::sprintf(format, v).unwrap_or_else(|_| format!(" {v}"))
+    }
+}
+
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
     let st = "ave/time";
     min_args(args, 4, st, "Nevery Nrepeat Nfreq value ...")?;
     let (nevery, nrepeat, nfreq) = parse_freq(args, st)?;
-    let mut values = Vec::new();
-    let mut names = Vec::new();
     let mut i = 3;
-    while i < args.len() {
-        let w = &args[i];
-        if !(w.starts_with("c_") || w.starts_with("f_") || w.starts_with("v_")) {
-            break;
-        }
-        values.push(parse_value(sim, w, st)?);
-        names.push(w.clone());
+    while i < args.len() && ["c_", "f_", "v_"].iter().any(|p| args[i].starts_with(p)) {
         i += 1;
     }
-    if values.is_empty() {
+    if i == 3 {
         return Err(illegal(st, "no values to average", args.get(3)));
     }
+    let o = options(args, i)?;
+    let names = crate::engine::styles::expand::expand_args(sim, &args[3..i], o.vector)?;
+    let mut values = Vec::new();
+    for w in &names {
+        // LAMMPS's ArgInfo: one [index], a positive integer (an unexpanded [*] is not)
+        let idx = w.find('[').map(|p| &w[p..]);
+        if idx.is_some_and(|t| {
+            let inner = t.strip_prefix('[').and_then(|t| t.strip_suffix(']'));
+            !inner.is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+        }) {
+            return Err(CmdError::at(
+                format!("Invalid fix ave/time argument: {w}"),
+                w,
+            ));
+        }
+        values.push(parse_value(sim, w, st)?);
+    }
     let nv = values.len();
+    let mut off = vec![false; nv];
+    for (c, w) in &o.off {
+        if *c < 1 || *c as usize > nv {
+            return Err(CmdError::at(
+                format!("Invalid fix ave/time off column: {c}"),
+                w,
+            ));
+        }
+        off[*c as usize - 1] = true;
+    }
+    if o.ave == Ave::Window {
+        crate::engine::system::alloc_guard(
+            (o.nwindow as u64).saturating_mul(nv as u64 + 1),
+            8,
+            "fix ave/time: window values",
+        )?;
+    }
+    let b = base(sim, id, group, st)?;
+    if o.vector {
+        return super::ave_time_vec::create(
+            sim,
+            b,
+            (nevery, nrepeat, nfreq),
+            values,
+            off,
+            names,
+            o,
+        );
+    }
+    let file = open_file(&o, id, &names)?;
     let mut f = FixAveTime {
-        b: base(sim, id, group, st)?,
+        b,
         nevery,
         nrepeat,
         nfreq,
         values,
-        off: vec![false; nv],
-        ave: Ave::One,
-        nwindow: 0,
-        startstep: 0,
-        format: " %g".into(),
+        off,
+        ave: o.ave,
+        nwindow: o.nwindow,
+        startstep: o.startstep,
+        format: o.format,
         file: None,
         path: String::new(),
         nvalid: 0,
@@ -206,95 +372,11 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         iwindow: 0,
         window_full: false,
     };
-    let mut path = None;
-    let mut titles: [Option<String>; 3] = [None, None, None];
-    while i < args.len() {
-        let kw = args[i].as_str();
-        match kw {
-            "file" | "append" => {
-                path = Some((arg(args, i + 1, st, "file name")?.clone(), kw == "append"));
-                i += 2;
-            }
-            "ave" => {
-                let w = arg(args, i + 1, st, "ave value")?;
-                f.ave = Ave::parse(w).ok_or_else(|| {
-                    CmdError::at(format!("Unknown fix ave/time ave keyword {w}"), w)
-                })?;
-                i += 2;
-                if f.ave == Ave::Window {
-                    let m = parse_i64(arg(args, i, st, "window size")?)?;
-                    if m <= 0 {
-                        return Err(CmdError::at(
-                            "Illegal fix ave/time ave window value",
-                            &args[i],
-                        ));
-                    }
-                    f.nwindow = m as usize;
-                    i += 1;
-                }
-            }
-            "start" => {
-                let s = parse_i64(arg(args, i + 1, st, "start value")?)?;
-                f.startstep = s.max(0) as u64;
-                i += 2;
-            }
-            "off" => {
-                let w = arg(args, i + 1, st, "off column")?;
-                let c = parse_i64(w)?;
-                if c < 1 || c as usize > nv {
-                    return Err(CmdError::at("Invalid fix ave/time off column", w));
-                }
-                f.off[c as usize - 1] = true;
-                i += 2;
-            }
-            "mode" => {
-                let w = arg(args, i + 1, st, "mode value")?;
-                match w.as_str() {
-                    "scalar" => {}
-                    "vector" => {
-                        return Err(CmdError::at(
-                            "fix ave/time mode vector is not supported by dmp yet",
-                            w,
-                        )
-                        .hint("average the vector elements as c_ID[i] values in mode scalar"))
-                    }
-                    _ => return Err(CmdError::at(format!("Unknown fix ave/time mode {w}"), w)),
-                }
-                i += 2;
-            }
-            "format" => {
-                f.format = arg(args, i + 1, st, "format string")?.clone();
-                crate::format::parse(f.format.trim()).map_err(|e| CmdError::at(e, &args[i + 1]))?;
-                i += 2;
-            }
-            "title1" | "title2" | "title3" => {
-                let k = (kw.as_bytes()[5] - b'1') as usize;
-                titles[k] = Some(arg(args, i + 1, st, "title text")?.clone());
-                i += 2;
-            }
-            _ => return Err(unknown_keyword(st, &args[i])),
-        }
-    }
-    if let Some((p, append)) = path {
-        let mut fp = crate::output::create_file(&p, append)
-            .map_err(|e| CmdError::new(format!("Cannot open fix ave/time file {p}: {e}")))?;
-        let t1 = titles[0]
-            .clone()
-            .unwrap_or_else(|| format!("# Time-averaged data for fix {id}"));
-        let t2 = titles[1]
-            .clone()
-            .unwrap_or_else(|| format!("# TimeStep {}", names.join(" ")));
-        writeln!(fp, "{t1}\n{t2}")
-            .map_err(|e| CmdError::new(format!("Error writing fix ave/time file {p}: {e}")))?;
+    if let Some((fp, p)) = file {
         f.file = Some(fp);
         f.path = p;
     }
     if f.ave == Ave::Window {
-        crate::engine::system::alloc_guard(
-            (f.nwindow as u64).saturating_mul(nv as u64 + 1),
-            8,
-            "fix ave/time: window values",
-        )?;
         f.window = vec![vec![0.0; nv]; f.nwindow];
     }
     f.nvalid = nextvalid(sim.ntimestep, nevery, nrepeat, nfreq, f.startstep);
@@ -311,11 +393,7 @@ pub(crate) fn eval_ref(sim: &mut Sim, r: &Ref) -> CmdResult<f64> {
 
 impl FixAveTime {
     fn fmt(&self, v: f64) -> String {
-        if self.format == " %g" {
-            format!(" {}", crate::format::fmt_g(v, 6))
-        } else {
-            crate::format::sprintf(&self.format, v).unwrap_or_else(|_| format!(" {v}"))
-        }
+        fmt_value(&self.format, v)
     }
     fn sample(&mut self, sim: &mut Sim) -> CmdResult {
         let step = sim.ntimestep;
@@ -418,6 +496,9 @@ impl FixAveTime {
 impl Fix for FixAveTime {
     base_methods!();
     sample_hooks!(sample);
+    fn global_freq(&self) -> u64 {
+        self.nfreq
+    }
     fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
         (self.values.len() == 1).then(|| self.value(0))
     }

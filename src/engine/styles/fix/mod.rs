@@ -7,6 +7,7 @@ pub mod atom_input;
 pub mod ave_atom;
 pub mod ave_chunk;
 pub mod ave_time;
+pub mod ave_time_vec;
 pub mod aveforce;
 pub mod bond_break;
 pub mod common;
@@ -118,7 +119,7 @@ static REGISTRY: &[FixEntry] = &[
     },
     FixEntry {
         name: "ave/time",
-        doc: "time-average global values: ave/time Nevery Nrepeat Nfreq values... [file f] [ave one|running|window M]",
+        doc: "time-average global values: ave/time Nevery Nrepeat Nfreq values... (c_ID c_ID[i] c_ID[*] f_ID... v_name) [mode scalar|vector] [file f] [ave one|running|window M] [off N] [start S] [format F] [title1-3]",
         create: ave_time::create,
     },
     FixEntry {

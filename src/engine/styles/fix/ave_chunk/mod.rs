@@ -448,6 +448,9 @@ impl Fix for FixAveChunk {
     fn global_freq(&self) -> u64 {
         self.nfreq
     }
+    fn array_rows_variable(&self) -> bool {
+        true
+    }
     fn array_cols(&self) -> usize {
         usize::from(self.compress) + self.ncoord + 1 + self.nvalues()
     }

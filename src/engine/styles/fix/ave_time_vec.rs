@@ -1,0 +1,472 @@
+//! `fix ave/time ... mode vector`: every value is a column of rows (a compute's or fix's
+//! global vector `c_ID` / `f_ID`, one column of its global array `c_ID[j]` / `f_ID[j]`,
+//! or a vector-style variable `v_name`; `c_ID[*]` expands to the array's columns), averaged
+//! element by element as LAMMPS's FixAveTime::invoke_vector does. The result is a global
+//! vector f_ID[i] (one value) or array f_ID[i][j] (several); the file gets LAMMPS's three
+//! comment lines and a "TimeStep Number-of-rows" line before each block of rows.
+#![allow(clippy::needless_range_loop)] // rows x columns read best indexed
+
+use super::api::{Fix, FixBase};
+use super::ave_time::{epoch_done, fmt_value, nextvalid, open_file, Ave, Opts, Ref};
+use super::common::{base_methods, sample_hooks};
+use crate::api::{CmdError, CmdResult};
+use crate::engine::Sim;
+use crate::input::variables::VarStyle;
+use std::io::Write;
+
+pub struct FixAveTimeVec {
+    b: FixBase,
+    freq: (u64, u64, u64),
+    values: Vec<Ref>,
+    varlen: Vec<bool>,
+    off: Vec<bool>,
+    ave: Ave,
+    nwindow: usize,
+    format: String,
+    file: Option<(std::fs::File, String)>,
+    nvalid: u64,
+    nvalid_last: Option<u64>,
+    irepeat: u64,
+    nrows: usize,
+    /// Rows as of the fix's creation (1 when every column is variable-length): LAMMPS's
+    /// size_vector / size_array_rows, which reads of f_ID[i] and f_ID[i][j] are held to (rows
+    /// past it read 0, even after the count grew).
+    size_rows: usize,
+    all_varlen: bool,
+    array: Vec<Vec<f64>>,
+    total: Vec<Vec<f64>>,
+    window: Vec<Vec<Vec<f64>>>,
+    iwindow: usize,
+    window_full: bool,
+    norm: usize,
+}
+
+/// The checks of LAMMPS's constructor for mode vector; the value's variable-length flag.
+fn check(sim: &Sim, r: &Ref, nevery: u64) -> CmdResult<bool> {
+    let st = "Fix ave/time";
+    match r {
+        Ref::Compute(id, k) => {
+            let c = sim.find_compute(id).and_then(|i| sim.computes[i].as_ref());
+            let c = c.ok_or_else(|| {
+                CmdError::at(
+                    format!("Compute ID {id} for fix ave/time does not exist"),
+                    id,
+                )
+            })?;
+            match k {
+                None if c.vector_len() == 0 && !c.vector_variable() => Err(CmdError::at(
+                    format!("{st} compute {id} does not calculate a vector"),
+                    id,
+                )),
+                None => Ok(c.vector_variable()),
+                Some(_) if c.array_cols() == 0 => Err(CmdError::at(
+                    format!("{st} compute {id} does not calculate an array"),
+                    id,
+                )),
+                Some(j) if *j > c.array_cols() => Err(CmdError::at(
+                    format!("{st} compute {id} array is accessed out-of-range"),
+                    id,
+                )),
+                Some(_) => Ok(c.array_rows_variable()),
+            }
+        }
+        Ref::Fix(id, k) => {
+            let f = sim.find_fix(id).and_then(|i| sim.fixes[i].as_ref());
+            let f = f.ok_or_else(|| {
+                CmdError::at(format!("Fix ID {id} for fix ave/time does not exist"), id)
+            })?;
+            match k {
+                None if f.vector_len() == 0 => {
+                    return Err(CmdError::at(
+                        format!("{st} fix {id} does not calculate a vector"),
+                        id,
+                    ))
+                }
+                Some(_) if f.array_cols() == 0 => {
+                    return Err(CmdError::at(
+                        format!("{st} fix {id} does not calculate an array"),
+                        id,
+                    ))
+                }
+                Some(_) if f.array_rows_variable() => {
+                    return Err(CmdError::at(
+                        format!("{st} fix {id} array cannot have variable row length"),
+                        id,
+                    ))
+                }
+                Some(j) if *j > f.array_cols() => {
+                    return Err(CmdError::at(
+                        format!("{st} fix {id} array is accessed out-of-range"),
+                        id,
+                    ))
+                }
+                _ => {}
+            }
+            if nevery % f.global_freq() != 0 {
+                return Err(CmdError::at(
+                    format!("Fix {id} for fix ave/time not computed at compatible time"),
+                    id,
+                ));
+            }
+            Ok(false)
+        }
+        Ref::Var(name) => {
+            if let Some((base, _)) = name.split_once('[') {
+                return Err(CmdError::at(
+                    format!("{st} mode vector variable {base} cannot be indexed"),
+                    name,
+                ));
+            }
+            if sim.var_style(name) != Some(VarStyle::Vector) {
+                return Err(CmdError::at(
+                    format!("{st} variable {name} is not vector-style variable"),
+                    name,
+                ));
+            }
+            Ok(true)
+        }
+    }
+}
+
+/// Rows of a value of fixed length (LAMMPS column_length(0)).
+fn static_rows(sim: &Sim, r: &Ref) -> usize {
+    match r {
+        Ref::Compute(id, k) => sim
+            .find_compute(id)
+            .and_then(|i| sim.computes[i].as_ref())
+            .map_or(0, |c| if k.is_none() { c.vector_len() } else { 0 }),
+        Ref::Fix(id, k) => sim
+            .find_fix(id)
+            .and_then(|i| sim.fixes[i].as_ref())
+            .map_or(0, |f| {
+                if k.is_none() {
+                    f.vector_len()
+                } else {
+                    f.array_rows()
+                }
+            }),
+        Ref::Var(_) => 0,
+    }
+}
+
+fn inconsistent() -> CmdError {
+    CmdError::new("Fix ave/time columns have inconsistent lengths")
+}
+
+pub(crate) fn create(
+    sim: &mut Sim,
+    b: FixBase,
+    freq: (u64, u64, u64),
+    values: Vec<Ref>,
+    off: Vec<bool>,
+    names: Vec<String>,
+    o: Opts,
+) -> CmdResult<Box<dyn Fix>> {
+    let mut varlen = Vec::with_capacity(values.len());
+    for r in &values {
+        varlen.push(check(sim, r, freq.0)?);
+    }
+    let all_varlen = varlen.iter().all(|&v| v);
+    let mut nrows = 1;
+    if !all_varlen {
+        let mut len = 0;
+        for (r, _) in values.iter().zip(&varlen).filter(|(_, &v)| !v) {
+            let one = static_rows(sim, r);
+            if len == 0 {
+                len = one;
+            } else if one != len {
+                return Err(inconsistent());
+            }
+        }
+        nrows = len;
+    }
+    let file = open_file(&o, &b.id, &names)?;
+    let nv = values.len();
+    let mut f = FixAveTimeVec {
+        b,
+        freq,
+        values,
+        varlen,
+        off,
+        ave: o.ave,
+        nwindow: o.nwindow,
+        format: o.format,
+        file,
+        nvalid: 0,
+        nvalid_last: None,
+        irepeat: 0,
+        nrows,
+        size_rows: nrows,
+        all_varlen,
+        array: Vec::new(),
+        total: Vec::new(),
+        window: Vec::new(),
+        iwindow: 0,
+        window_full: false,
+        norm: 0,
+    };
+    f.allocate(nv)?;
+    f.nvalid = nextvalid(sim.ntimestep, freq.0, freq.1, freq.2, o.startstep);
+    Ok(Box::new(f))
+}
+
+/// A vector-style variable's elements now.
+fn var_vector(sim: &mut Sim, name: &str) -> CmdResult<Vec<f64>> {
+    let mut vars = sim.vars.clone();
+    vars.compute_vector(name, sim)
+}
+
+impl FixAveTimeVec {
+    /// (Re)allocate the Nrows x Nvalues arrays, the running total zeroed (allocate_arrays).
+    fn allocate(&mut self, nv: usize) -> CmdResult {
+        let cells = (self.nrows as u64).saturating_mul(nv as u64);
+        let copies = 2 + if self.ave == Ave::Window {
+            self.nwindow as u64
+        } else {
+            0
+        };
+        crate::engine::system::alloc_guard(
+            cells.saturating_mul(copies),
+            8,
+            "fix ave/time: vector mode rows",
+        )?;
+        self.array = vec![vec![0.0; nv]; self.nrows];
+        self.total = vec![vec![0.0; nv]; self.nrows];
+        if self.ave == Ave::Window {
+            self.window = vec![vec![vec![0.0; nv]; self.nrows]; self.nwindow];
+        }
+        Ok(())
+    }
+
+    /// Rows of the variable-length values now (column_length(1)).
+    fn dynamic_rows(&mut self, sim: &mut Sim) -> CmdResult<usize> {
+        let mut len = 0;
+        for m in 0..self.values.len() {
+            if !self.varlen[m] {
+                continue;
+            }
+            let one = match &self.values[m] {
+                Ref::Compute(id, k) => {
+                    let ci = sim.find_compute(id).ok_or_else(|| missing("Compute", id))?;
+                    let array = k.is_some();
+                    sim.with_compute(ci, |c, s| c.rows_now(s, array))
+                        .unwrap_or(Ok(0))?
+                }
+                Ref::Var(name) => var_vector(sim, name)?.len(),
+                Ref::Fix(..) => continue,
+            };
+            if self.all_varlen {
+                if len == 0 {
+                    len = one;
+                } else if one != len {
+                    return Err(inconsistent());
+                }
+            } else if one != self.nrows {
+                return Err(inconsistent());
+            }
+        }
+        Ok(len)
+    }
+
+    /// The `nrows` values of column m this step.
+    fn column(&mut self, sim: &mut Sim, m: usize) -> CmdResult<Vec<f64>> {
+        let n = self.nrows;
+        match self.values[m].clone() {
+            Ref::Compute(id, k) => {
+                let ci = sim
+                    .find_compute(&id)
+                    .ok_or_else(|| missing("Compute", &id))?;
+                sim.with_compute(ci, |c, s| {
+                    (1..=n)
+                        .map(|i| match k {
+                            None => c.vector(s, i),
+                            Some(j) => c.array(s, i, j),
+                        })
+                        .collect::<CmdResult<Vec<f64>>>()
+                })
+                .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
+            }
+            Ref::Fix(id, k) => {
+                let fi = sim.find_fix(&id).ok_or_else(|| missing("Fix", &id))?;
+                Ok(sim
+                    .with_fix(fi, |f, s| {
+                        (1..=n)
+                            .map(|i| {
+                                match k {
+                                    None => f.vector(s, i),
+                                    Some(j) => f.array(s, i, j),
+                                }
+                                .unwrap_or(0.0)
+                            })
+                            .collect()
+                    })
+                    .unwrap_or_default())
+            }
+            Ref::Var(name) => {
+                let v = var_vector(sim, &name)?;
+                if v.len() != n {
+                    return Err(CmdError::new(format!(
+                        "Fix ave/time vector-style variable {name} changed length"
+                    )));
+                }
+                Ok(v)
+            }
+        }
+    }
+
+    fn sample(&mut self, sim: &mut Sim) -> CmdResult {
+        let step = sim.ntimestep;
+        if self.nvalid_last.is_some_and(|l| step < l) || step > self.nvalid {
+            return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
+        }
+        if step != self.nvalid {
+            return Ok(());
+        }
+        self.nvalid_last = Some(self.nvalid);
+        let nv = self.values.len();
+        if self.irepeat == 0 {
+            if self.varlen.iter().any(|&v| v) {
+                let n = self.dynamic_rows(sim)?;
+                if self.all_varlen && n != self.nrows {
+                    self.nrows = n;
+                    self.allocate(nv)?;
+                }
+            }
+            self.array.iter_mut().for_each(|r| r.fill(0.0));
+        }
+        for m in 0..nv {
+            let col = self.column(sim, m)?;
+            for i in 0..self.nrows {
+                if self.off[m] {
+                    self.array[i][m] = col[i];
+                } else {
+                    self.array[i][m] += col[i];
+                }
+            }
+        }
+        if !epoch_done(step, self.freq, &mut self.irepeat, &mut self.nvalid) {
+            return Ok(());
+        }
+        let repeat = self.freq.1 as f64;
+        for i in 0..self.nrows {
+            for m in 0..nv {
+                if !self.off[m] {
+                    self.array[i][m] /= repeat;
+                }
+            }
+        }
+        match self.ave {
+            Ave::One => {
+                self.total.clone_from(&self.array);
+                self.norm = 1;
+            }
+            Ave::Running => {
+                for i in 0..self.nrows {
+                    for m in 0..nv {
+                        self.total[i][m] += self.array[i][m];
+                    }
+                }
+                self.norm += 1;
+            }
+            Ave::Window => {
+                for i in 0..self.nrows {
+                    for m in 0..nv {
+                        self.total[i][m] += self.array[i][m];
+                        if self.window_full {
+                            self.total[i][m] -= self.window[self.iwindow][i][m];
+                        }
+                        self.window[self.iwindow][i][m] = self.array[i][m];
+                    }
+                }
+                self.iwindow += 1;
+                if self.iwindow == self.nwindow {
+                    self.iwindow = 0;
+                    self.window_full = true;
+                }
+                self.norm = if self.window_full {
+                    self.nwindow
+                } else {
+                    self.iwindow
+                };
+            }
+        }
+        for i in 0..self.nrows {
+            for m in 0..nv {
+                if self.off[m] {
+                    self.total[i][m] = self.norm as f64 * self.array[i][m];
+                }
+            }
+        }
+        self.write(step)
+    }
+
+    fn write(&mut self, step: u64) -> CmdResult {
+        let Some((fp, path)) = &mut self.file else {
+            return Ok(());
+        };
+        let mut out = format!("{step} {}\n", self.nrows);
+        for (i, row) in self.total.iter().enumerate() {
+            out.push_str(&(i + 1).to_string());
+            for v in row {
+                out.push_str(&fmt_value(&self.format, v / self.norm as f64));
+            }
+            out.push('\n');
+        }
+        fp.write_all(out.as_bytes())
+            .and_then(|_| fp.flush())
+            .map_err(|e| CmdError::new(format!("Error writing fix ave/time file {path}: {e}")))
+    }
+
+    fn value(&self, i: usize, j: usize) -> f64 {
+        if i >= self.size_rows {
+            return 0.0;
+        }
+        match self.total.get(i) {
+            Some(row) if self.norm > 0 => row[j] / self.norm as f64,
+            _ => 0.0,
+        }
+    }
+}
+
+fn missing(kind: &str, id: &str) -> CmdError {
+    CmdError::new(format!("{kind} ID {id} for fix ave/time does not exist"))
+}
+
+impl Fix for FixAveTimeVec {
+    base_methods!();
+    sample_hooks!(sample);
+    fn global_freq(&self) -> u64 {
+        self.freq.2
+    }
+    fn vector(&mut self, _sim: &mut Sim, i: usize) -> Option<f64> {
+        (self.values.len() == 1 && i >= 1).then(|| self.value(i - 1, 0))
+    }
+    fn vector_len(&self) -> usize {
+        if self.values.len() == 1 {
+            self.size_rows
+        } else {
+            0
+        }
+    }
+    fn array(&mut self, _sim: &mut Sim, i: usize, j: usize) -> Option<f64> {
+        let nv = self.values.len();
+        (nv > 1 && i >= 1 && j >= 1 && j <= nv).then(|| self.value(i - 1, j - 1))
+    }
+    fn array_cols(&self) -> usize {
+        if self.values.len() > 1 {
+            self.values.len()
+        } else {
+            0
+        }
+    }
+    fn array_rows(&self) -> usize {
+        if self.values.len() > 1 {
+            self.size_rows
+        } else {
+            0
+        }
+    }
+    fn array_rows_variable(&self) -> bool {
+        self.all_varlen && self.values.len() > 1
+    }
+}
