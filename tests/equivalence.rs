@@ -138,6 +138,7 @@ deck_tests! {
     adapt_morse_and_bond_hybrid => "adapt_bond.in",
     vector_variables_elementwise_random => "vector_var.in",
     ave_time_mode_vector_files => "ave_time_vector.in",
+    bond_local_reduce_nbond_atom => "bond_local.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

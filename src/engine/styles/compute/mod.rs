@@ -3,6 +3,7 @@
 //! variables ask for them.
 
 pub mod api;
+pub mod bond_local;
 pub mod chunk_atom;
 pub mod chunk_bins;
 pub mod com;
@@ -163,6 +164,16 @@ static REGISTRY: &[ComputeEntry] = &[
         name: "chunk/atom",
         doc: "chunk index per atom: chunk/atom bin/1d|bin/2d|bin/3d dim origin delta ...|type|molecule [keywords]",
         create: chunk_atom::create,
+    },
+    ComputeEntry {
+        name: "bond/local",
+        doc: "per-bond values as a local vector/array: bond/local dist|dx|dy|dz|engpot|force|fx|fy|fz|engvib|engrot|engtrans|omega|velvib ... (compute reduce ... inputs local)",
+        create: bond_local::create,
+    },
+    ComputeEntry {
+        name: "nbond/atom",
+        doc: "number of bonds of each atom (per-atom): nbond/atom [bond/type T]",
+        create: bond_local::create_nbond,
     },
     ComputeEntry {
         name: "msd",

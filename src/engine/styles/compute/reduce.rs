@@ -32,6 +32,9 @@ pub struct Reduce {
     inputs: Vec<Input>,
     /// `replace i j`: report the value of input i at the atom where input j is min/max.
     replace: Vec<Option<usize>>,
+    /// `inputs local`: the inputs are local vectors/columns (compute bond/local), reduced over
+    /// every row (the group plays no part), `ave` dividing by the row count.
+    local: bool,
 }
 
 pub fn create(
@@ -97,6 +100,8 @@ fn build(
             ))
         }
     };
+    // lmp reads the keywords before it checks the inputs: `inputs local` may follow them
+    let local = args.windows(2).any(|w| w[0] == "inputs" && w[1] == "local");
     let mut inputs = Vec::new();
     let mut k = 1;
     let mut replace_pairs = Vec::new();
@@ -117,7 +122,7 @@ fn build(
             }
             "inputs" => {
                 match args.get(k + 1).map(|s| s.as_str()) {
-                    Some("peratom") => {}
+                    Some("peratom" | "local") => {}
                     Some(o) => {
                         return Err(CmdError::at(
                             format!("compute {style} inputs {o} is not supported by dmp"),
@@ -135,10 +140,12 @@ fn build(
             }
             _ => {}
         }
-        if matches!(
-            w.as_str(),
-            "x" | "y" | "z" | "vx" | "vy" | "vz" | "fx" | "fy" | "fz"
-        ) {
+        if !local
+            && matches!(
+                w.as_str(),
+                "x" | "y" | "z" | "vx" | "vy" | "vz" | "fx" | "fy" | "fz"
+            )
+        {
             inputs.push(Input::Prop(w.clone()));
         } else if let Some((kind @ ('c' | 'f' | 'v'), rid, idx)) = parse_ref(w) {
             match kind {
@@ -149,7 +156,9 @@ fn build(
                             w,
                         ));
                     };
-                    if sim.computes[ci]
+                    if local {
+                        check_local(sim, ci, &rid, idx, style, w)?;
+                    } else if sim.computes[ci]
                         .as_ref()
                         .and_then(|c| c.peratom_cols())
                         .is_none()
@@ -161,6 +170,18 @@ fn build(
                             w,
                         ));
                     }
+                }
+                'f' if local => {
+                    return Err(CmdError::at(
+                        format!("compute {style} inputs local of a fix is not supported by dmp"),
+                        w,
+                    ))
+                }
+                'v' if local => {
+                    return Err(CmdError::at(
+                        format!("Compute {style} inputs must be all local"),
+                        w,
+                    ))
                 }
                 'f' => {
                     if sim.find_fix(&rid).is_none() {
@@ -213,11 +234,47 @@ fn build(
         mode,
         inputs,
         replace,
+        local,
     }))
+}
+
+/// An `inputs local` compute reference: the compute has local values of the right shape.
+fn check_local(
+    sim: &Sim,
+    ci: usize,
+    rid: &str,
+    idx: Option<usize>,
+    style: &str,
+    w: &str,
+) -> CmdResult {
+    let cols = sim.computes[ci].as_ref().and_then(|c| c.local_cols());
+    let msg = match (cols, idx) {
+        (None, _) => format!("Compute {style} compute {rid} does not calculate local values"),
+        (Some(0), Some(_)) => {
+            format!("Compute {style} compute {rid} does not calculate a local array")
+        }
+        (Some(n), None) if n > 0 => {
+            format!("Compute {style} compute {rid} does not calculate a local vector")
+        }
+        (Some(n), Some(k)) if k > n => {
+            format!("Compute {style} compute {rid} array is accessed out-of-range")
+        }
+        _ => return Ok(()),
+    };
+    Err(CmdError::at(msg, w))
 }
 
 impl Reduce {
     fn values(&self, sim: &mut Sim, m: usize) -> CmdResult<Vec<f64>> {
+        if let (true, Input::Ref('c', id, idx)) = (self.local, &self.inputs[m]) {
+            let ci = sim.find_compute(id).ok_or_else(|| {
+                CmdError::new(format!("Compute ID {id} for compute reduce does not exist"))
+            })?;
+            let idx = *idx;
+            return sim
+                .with_compute(ci, |c, s| c.local(s, idx))
+                .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))));
+        }
         match &self.inputs[m] {
             Input::Prop(p) => Ok((0..sim.atoms.nlocal)
                 .map(|i| atom_prop(sim, p, i).unwrap_or(0.0))
@@ -292,6 +349,16 @@ impl Reduce {
     }
 
     fn value(&self, sim: &mut Sim, m: usize) -> CmdResult<f64> {
+        if self.local {
+            let v = self.values(sim, m)?;
+            let all = vec![true; v.len()];
+            if let Some(j) = self.replace[m] {
+                let vj = self.values(sim, j)?;
+                let (_, at) = self.reduce_one(&vj, &vec![true; vj.len()]);
+                return Ok(at.map_or(0.0, |i| v.get(i).copied().unwrap_or(0.0)));
+            }
+            return Ok(self.reduce_one(&v, &all).0);
+        }
         let sel = self.selected(sim)?;
         if let Some(j) = self.replace[m] {
             let vj = self.values(sim, j)?;
