@@ -290,7 +290,19 @@ pub(crate) fn fmt_value(format: &str, v: f64) -> String {
     }
 }
 
-pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
+/// What `fix ave/time` parses in either mode: the fix base, (Nevery, Nrepeat, Nfreq), the
+/// values with their `off` flags and (expanded) words, and the keywords.
+pub(crate) struct Parsed {
+    pub b: FixBase,
+    pub freq: (u64, u64, u64),
+    pub values: Vec<Ref>,
+    pub off: Vec<bool>,
+    pub names: Vec<String>,
+    pub o: Opts,
+}
+
+/// Parse `fix ID group ave/time ...` (ave_time_vec::create then builds the fix of its mode).
+pub(crate) fn parse(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Parsed> {
     let st = "ave/time";
     min_args(args, 4, st, "Nevery Nrepeat Nfreq value ...")?;
     let (nevery, nrepeat, nfreq) = parse_freq(args, st)?;
@@ -337,18 +349,29 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         )?;
     }
     let b = base(sim, id, group, st)?;
-    if o.vector {
-        return super::ave_time_vec::create(
-            sim,
-            b,
-            (nevery, nrepeat, nfreq),
-            values,
-            off,
-            names,
-            o,
-        );
-    }
-    let file = open_file(&o, id, &names)?;
+    let freq = (nevery, nrepeat, nfreq);
+    Ok(Parsed {
+        b,
+        freq,
+        values,
+        off,
+        names,
+        o,
+    })
+}
+
+/// The mode-scalar fix of what `parse` read.
+pub(crate) fn create_scalar(sim: &mut Sim, p: Parsed) -> CmdResult<Box<dyn Fix>> {
+    let Parsed {
+        b,
+        freq: (nevery, nrepeat, nfreq),
+        values,
+        off,
+        names,
+        o,
+    } = p;
+    let nv = values.len();
+    let file = open_file(&o, &b.id, &names)?;
     let mut f = FixAveTime {
         b,
         nevery,

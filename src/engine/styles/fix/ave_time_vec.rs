@@ -7,7 +7,7 @@
 #![allow(clippy::needless_range_loop)] // rows x columns read best indexed
 
 use super::api::{Fix, FixBase};
-use super::ave_time::{epoch_done, fmt_value, nextvalid, open_file, Ave, Opts, Ref};
+use super::ave_time::{epoch_done, fmt_value, nextvalid, open_file, Ave, Ref};
 use super::common::{base_methods, sample_hooks};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
@@ -153,15 +153,21 @@ fn inconsistent() -> CmdError {
     CmdError::new("Fix ave/time columns have inconsistent lengths")
 }
 
-pub(crate) fn create(
-    sim: &mut Sim,
-    b: FixBase,
-    freq: (u64, u64, u64),
-    values: Vec<Ref>,
-    off: Vec<bool>,
-    names: Vec<String>,
-    o: Opts,
-) -> CmdResult<Box<dyn Fix>> {
+/// `fix ID group ave/time ...` in either mode (the registry's create): mode scalar is
+/// ave_time.rs's fix, mode vector this file's.
+pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
+    let p = super::ave_time::parse(sim, id, group, args)?;
+    if !p.o.vector {
+        return super::ave_time::create_scalar(sim, p);
+    }
+    let super::ave_time::Parsed {
+        b,
+        freq,
+        values,
+        off,
+        names,
+        o,
+    } = p;
     let mut varlen = Vec::with_capacity(values.len());
     for r in &values {
         varlen.push(check(sim, r, freq.0)?);

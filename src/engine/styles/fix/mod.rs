@@ -120,7 +120,7 @@ static REGISTRY: &[FixEntry] = &[
     FixEntry {
         name: "ave/time",
         doc: "time-average global values: ave/time Nevery Nrepeat Nfreq values... (c_ID c_ID[i] c_ID[*] f_ID... v_name) [mode scalar|vector] [file f] [ave one|running|window M] [off N] [start S] [format F] [title1-3]",
-        create: ave_time::create,
+        create: ave_time_vec::create,
     },
     FixEntry {
         name: "ave/chunk",
