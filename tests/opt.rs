@@ -14,6 +14,8 @@ use std::process::Command;
 const DECKS: &[&str] = &[
     "adapt_bond.in",
     "adapt_pair.in",
+    "ave_time_vector.in",
+    "bond_local.in",
     "cavity.in",
     "cavity_corners.in",
     "chunk_bins3d.in",
