@@ -155,8 +155,7 @@ struct Bins {
     n: [usize; 3],
     start: Vec<u32>,
     order: Vec<u32>,
-    xs: Vec<V3>,
-    /// the same positions by component (the candidate test reads four at a time)
+    /// the atoms' positions in bin order, by component (the candidate test reads four at a time)
     sx: [Vec<f64>; 3],
     ts: Vec<u32>,
     cell: Vec<[usize; 3]>,
@@ -242,8 +241,7 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
         order[*k as usize] = i as u32;
         *k += 1;
     }
-    let xs: Vec<V3> = order.iter().map(|&i| atoms.x[i as usize]).collect();
-    let sx = [0, 1, 2].map(|d| xs.iter().map(|x| x[d]).collect());
+    let sx = [0, 1, 2].map(|d| order.iter().map(|&i| atoms.x[i as usize][d]).collect());
     let ts = order
         .iter()
         .map(|&i| atoms.typ[i as usize] as u32)
@@ -253,7 +251,6 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
         n,
         start,
         order,
-        xs,
         sx,
         ts,
         cell,
@@ -319,8 +316,8 @@ pub fn build(
         if cut < 0.0 {
             return None;
         }
-        let xj = bins.xs[k];
-        let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+        let sx = &bins.sx;
+        let d = [xi[0] - sx[0][k], xi[1] - sx[1][k], xi[2] - sx[2][k]];
         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         if rsq > cut {
             return None;

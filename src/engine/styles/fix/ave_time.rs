@@ -420,13 +420,9 @@ impl FixAveTime {
     }
     fn sample(&mut self, sim: &mut Sim) -> CmdResult {
         let step = sim.ntimestep;
-        if self.nvalid_last.is_some_and(|l| step < l) || step > self.nvalid {
-            return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
-        }
-        if step != self.nvalid {
+        if !sample_due(step, &mut self.nvalid_last, self.nvalid)? {
             return Ok(());
         }
-        self.nvalid_last = Some(self.nvalid);
         if self.irepeat == 0 {
             self.vector.iter_mut().for_each(|v| *v = 0.0);
         }
@@ -551,4 +547,17 @@ mod tests {
         // start keyword
         assert_eq!(nextvalid(0, 1, 1, 10, 25), 30);
     }
+}
+
+/// Whether `step` is the next sampling step `nvalid` of a fix ave/time (either mode), marking
+/// it taken; a step before the last one taken or past `nvalid` is LAMMPS's error.
+pub(crate) fn sample_due(step: u64, nvalid_last: &mut Option<u64>, nvalid: u64) -> CmdResult<bool> {
+    if nvalid_last.is_some_and(|l| step < l) || step > nvalid {
+        return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
+    }
+    if step != nvalid {
+        return Ok(false);
+    }
+    *nvalid_last = Some(nvalid);
+    Ok(true)
 }

@@ -322,13 +322,9 @@ impl FixAveTimeVec {
 
     fn sample(&mut self, sim: &mut Sim) -> CmdResult {
         let step = sim.ntimestep;
-        if self.nvalid_last.is_some_and(|l| step < l) || step > self.nvalid {
-            return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
-        }
-        if step != self.nvalid {
+        if !super::ave_time::sample_due(step, &mut self.nvalid_last, self.nvalid)? {
             return Ok(());
         }
-        self.nvalid_last = Some(self.nvalid);
         let nv = self.values.len();
         if self.irepeat == 0 {
             if self.varlen.iter().any(|&v| v) {
