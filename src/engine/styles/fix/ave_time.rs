@@ -533,6 +533,19 @@ impl Fix for FixAveTime {
     }
 }
 
+/// Whether `step` is the next sampling step `nvalid` of a fix ave/time (either mode), marking
+/// it taken; a step before the last one taken or past `nvalid` is LAMMPS's error.
+pub(crate) fn sample_due(step: u64, nvalid_last: &mut Option<u64>, nvalid: u64) -> CmdResult<bool> {
+    if nvalid_last.is_some_and(|l| step < l) || step > nvalid {
+        return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
+    }
+    if step != nvalid {
+        return Ok(false);
+    }
+    *nvalid_last = Some(nvalid);
+    Ok(true)
+}
+
 #[cfg(test)]
 mod tests {
     use super::nextvalid;
@@ -547,17 +560,4 @@ mod tests {
         // start keyword
         assert_eq!(nextvalid(0, 1, 1, 10, 25), 30);
     }
-}
-
-/// Whether `step` is the next sampling step `nvalid` of a fix ave/time (either mode), marking
-/// it taken; a step before the last one taken or past `nvalid` is LAMMPS's error.
-pub(crate) fn sample_due(step: u64, nvalid_last: &mut Option<u64>, nvalid: u64) -> CmdResult<bool> {
-    if nvalid_last.is_some_and(|l| step < l) || step > nvalid {
-        return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
-    }
-    if step != nvalid {
-        return Ok(false);
-    }
-    *nvalid_last = Some(nvalid);
-    Ok(true)
 }
