@@ -9,7 +9,9 @@ use super::common::{
     arg, base, base_methods, min_args, parse_units, positive_int, unknown_keyword,
 };
 use crate::api::{CmdError, CmdResult};
+use crate::engine::styles::pair::real::f64x4;
 use crate::engine::{parse_f64, Sim};
+use rayon::prelude::*;
 
 pub struct FixDtReset {
     b: FixBase,
@@ -99,10 +101,11 @@ impl FixDtReset {
         const BIG: f64 = 1.0e20;
         let a = &sim.atoms;
         let (ftm2v, mvv2e) = (sim.units.ftm2v, sim.units.mvv2e);
-        let mut dtmin = BIG;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
-                continue;
+        let (xmax, emax, groupbit) = (self.xmax, self.emax, self.b.groupbit);
+        // LAMMPS FixDtReset::end_of_step, atom by atom
+        let one = |i: usize| -> f64 {
+            if a.mask[i] & groupbit == 0 {
+                return BIG;
             }
             let (v, f) = (a.v[i], a.f[i]);
             let massinv = 1.0 / a.mass[a.typ[i]];
@@ -111,14 +114,14 @@ impl FixDtReset {
             let mut dtv = BIG;
             let mut dtf = BIG;
             if vsq > 0.0 {
-                dtv = self.xmax / vsq.sqrt();
+                dtv = xmax / vsq.sqrt();
             }
             if fsq > 0.0 {
-                dtf = (2.0 * self.xmax / (ftm2v * fsq.sqrt() * massinv)).sqrt();
+                dtf = (2.0 * xmax / (ftm2v * fsq.sqrt() * massinv)).sqrt();
             }
             let mut dt = dtv.min(dtf);
-            if self.emax > 0.0 && fsq * vsq > 0.0 {
-                let dte = self.emax / (fsq * vsq).sqrt() / (ftm2v * mvv2e).sqrt();
+            if emax > 0.0 && fsq * vsq > 0.0 {
+                let dte = emax / (fsq * vsq).sqrt() / (ftm2v * mvv2e).sqrt();
                 dt = dt.min(dte);
             }
             let dtsq = dt * dt;
@@ -128,11 +131,83 @@ impl FixDtReset {
                 delr += del * del;
             }
             let delr = f64::sqrt(delr);
-            if delr > self.xmax {
-                dt *= self.xmax / delr;
+            if delr > xmax {
+                dt *= xmax / delr;
             }
-            dtmin = dtmin.min(dt);
-        }
+            dt
+        };
+        // the same operations on four atoms at once (each lane has the bits of `one`; a
+        // quad with a NaN anywhere is redone atom by atom, whose `min` treats NaN as LAMMPS's
+        // MIN does not either way); the minimum does not depend on the order, so the chunks
+        // may run on any threads
+        let quad = |i: usize| -> f64 {
+            let s = f64x4::splat;
+            let (av, af) = (&a.v[i..i + 4], &a.f[i..i + 4]);
+            let col = |x: &[[f64; 3]], d: usize| f64x4::from([x[0][d], x[1][d], x[2][d], x[3][d]]);
+            let v = [col(av, 0), col(av, 1), col(av, 2)];
+            let f = [col(af, 0), col(af, 1), col(af, 2)];
+            let m = |k: usize| a.mass[a.typ[i + k]];
+            let massinv = s(1.0) / f64x4::from([m(0), m(1), m(2), m(3)]);
+            let vsq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+            let fsq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+            let big = s(BIG);
+            let dtv = vsq.simd_gt(s(0.0)).select(s(xmax) / vsq.sqrt(), big);
+            let dtf = fsq.simd_gt(s(0.0)).select(
+                (s(2.0 * xmax) / (s(ftm2v) * fsq.sqrt() * massinv)).sqrt(),
+                big,
+            );
+            let mut dt = dtv.simd_lt(dtf).select(dtv, dtf);
+            if emax > 0.0 {
+                let fv = fsq * vsq;
+                let dte = s(emax) / fv.sqrt() / s((ftm2v * mvv2e).sqrt());
+                dt = (fv.simd_gt(s(0.0)) & dte.simd_lt(dt)).select(dte, dt);
+            }
+            let dtsq = dt * dt;
+            let mut delr = s(0.0);
+            for d in 0..3 {
+                let del = dt * v[d] + s(0.5) * dtsq * massinv * f[d] * s(ftm2v);
+                delr += del * del;
+            }
+            let delr = delr.sqrt();
+            dt = delr.simd_gt(s(xmax)).select(dt * (s(xmax) / delr), dt);
+            let mut out = BIG;
+            for (m, d) in dt.to_array().into_iter().enumerate() {
+                let k = i + m;
+                let d = if a.mask[k] & groupbit == 0 {
+                    BIG
+                } else if d.is_nan() {
+                    one(k)
+                } else {
+                    d
+                };
+                out = out.min(d);
+            }
+            out
+        };
+        const C: usize = 4096;
+        let n = a.nlocal;
+        let chunk = |c0: usize| -> f64 {
+            let c1 = (c0 + C).min(n);
+            let mut m = BIG;
+            let mut i = c0;
+            while i + 4 <= c1 {
+                m = m.min(quad(i));
+                i += 4;
+            }
+            for k in i..c1 {
+                m = m.min(one(k));
+            }
+            m
+        };
+        let chunks = n.div_ceil(C);
+        let dtmin = if chunks > 1 && rayon::current_num_threads() > 1 {
+            (0..chunks)
+                .into_par_iter()
+                .map(|c| chunk(c * C))
+                .reduce(|| BIG, f64::min)
+        } else {
+            (0..chunks).map(|c| chunk(c * C)).fold(BIG, f64::min)
+        };
         let mut dt = dtmin;
         if let Some(t) = self.tmin {
             dt = dt.max(t);

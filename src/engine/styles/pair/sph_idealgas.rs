@@ -99,7 +99,7 @@ impl SphIdealGas {
                 return;
             };
             let (dv, _) = q.vel(i, j, r);
-            let (fpair, dvdr) = monaghan_pair(
+            let (fpair, dvdr) = monaghan_pair::<false, _>(
                 q.del,
                 dv,
                 (q.rsq, q.wfd, q.h, q.coef),

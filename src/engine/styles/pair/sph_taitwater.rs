@@ -26,8 +26,11 @@ pub struct SphTaitwater {
 /// dv = vest_i − vest_j, p = the per-atom pressure term, c = sound speeds, h = the pair's
 /// cutoff, alpha its viscosity. Returns fpair (the force on i is d·fpair) and dv·d; i's density
 /// change is m_j (dv·d) wfd and both atoms' energy change is −½ fpair (dv·d).
+///
+/// `OPT`: the opt loops' form, the viscous term with one division instead of two (the same
+/// quantity, −α(cᵢ+cⱼ)·h(dv·d) / ((r² + 0.01h²)(ρᵢ+ρⱼ)), rounded differently).
 #[inline(always)]
-pub fn monaghan_pair<T: Real>(
+pub fn monaghan_pair<const OPT: bool, T: Real>(
     d: [T; 3],
     dv: [T; 3],
     (rsq, wfd, h, alpha): (T, T, T, T),
@@ -39,8 +42,12 @@ pub fn monaghan_pair<T: Real>(
     let dvdr = d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2];
     let fvisc = dvdr.if_neg(
         || {
-            let mu = h * dvdr / (rsq + T::splat(0.01) * h * h);
-            -alpha * (ci + cj) * mu / (rhoi + rhoj)
+            if OPT {
+                -alpha * (ci + cj) * (h * dvdr) / ((rsq + T::splat(0.01) * h * h) * (rhoi + rhoj))
+            } else {
+                let mu = h * dvdr / (rsq + T::splat(0.01) * h * h);
+                -alpha * (ci + cj) * mu / (rhoi + rhoj)
+            }
         },
         T::splat(0.0),
     );
@@ -122,7 +129,7 @@ impl SphTaitwater {
                 let vj = at(r.vest, j);
                 let dv = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                 let jmass = at(r.mass, q.jt);
-                let (fpair, dvdr) = monaghan_pair(
+                let (fpair, dvdr) = monaghan_pair::<false, _>(
                     d,
                     dv,
                     (q.rsq, wfd, h, q.pp.coef),
@@ -150,7 +157,7 @@ impl SphTaitwater {
 #[inline(always)]
 pub fn monaghan_quad(r: &gather::RowI, q: &gather::Quad, (ci, cj): (f64x4, f64x4)) -> SymOut {
     let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
-    let (fpair, dvdr) = monaghan_pair(
+    let (fpair, dvdr) = monaghan_pair::<true, _>(
         q.d,
         dv,
         (q.rsq, q.wfd, q.cut, q.coef),
