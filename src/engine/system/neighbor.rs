@@ -241,11 +241,19 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
         order[*k as usize] = i as u32;
         *k += 1;
     }
-    let sx = [0, 1, 2].map(|d| order.iter().map(|&i| atoms.x[i as usize][d]).collect());
-    let ts = order
+    // positions and types in bin order, with four padding entries past the end: a run's
+    // last candidates are tested four at a time like the others, reading past the run
+    // (the padding lanes masked out)
+    let sx = [0, 1, 2].map(|d| {
+        let mut v: Vec<f64> = order.iter().map(|&i| atoms.x[i as usize][d]).collect();
+        v.extend([0.0; 4]);
+        v
+    });
+    let mut ts: Vec<u32> = order
         .iter()
         .map(|&i| atoms.typ[i as usize] as u32)
         .collect();
+    ts.extend([0; 4]);
     Ok(Bins {
         inv,
         n,
@@ -369,39 +377,37 @@ pub fn build(
     // order: `own`, the run holds i's own bin (skip i; in a half list, the same-bin rule)
     let run =
         |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
-            let (ts, ord) = (&bins.ts[s0..s1], &bins.order[s0..s1]);
-            let [sx, sy, sz] = [
-                &bins.sx[0][s0..s1],
-                &bins.sx[1][s0..s1],
-                &bins.sx[2][s0..s1],
-            ];
-            let n = ts.len();
+            let ord = &bins.order[s0..s1];
+            let n = ord.len();
             // the candidates four at a time: the same rsq, lane by lane, as one at a time
-            // (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`: rejected), so the list
-            // holds the same pairs in the same order
+            // (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`: rejected, so a NaN
+            // distance is kept), so the list holds the same pairs in the same order; the
+            // last quad reads into the padding or the next bins, its extra lanes masked out
+            let (ts, [sx, sy, sz]) = (
+                &bins.ts[s0..s1 + 4],
+                [
+                    &bins.sx[0][s0..s1 + 4],
+                    &bins.sx[1][s0..s1 + 4],
+                    &bins.sx[2][s0..s1 + 4],
+                ],
+            );
             let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
             let cut_of = |k: usize| row[ts[k] as usize];
             let mut k0 = 0;
             while k0 < n {
-                let take = if k0 + 4 <= n {
+                let take = {
                     let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
                     let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
                     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                     let cut =
                         f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
                     // an excluded type pair has cut −1: never accepted
-                    !rsq.simd_gt(cut).to_bitmask() & 0xf
-                } else {
-                    let mut m = 0u32;
-                    for k in k0..n {
-                        let d = [xi[0] - sx[k], xi[1] - sy[k], xi[2] - sz[k]];
-                        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                        // rejected only when rsq > cut (a NaN distance is kept, as before)
-                        if rsq.partial_cmp(&cut_of(k)) != Some(std::cmp::Ordering::Greater) {
-                            m |= 1 << (k - k0);
-                        }
+                    let m = !rsq.simd_gt(cut).to_bitmask() & 0xf;
+                    if n - k0 < 4 {
+                        m & ((1 << (n - k0)) - 1)
+                    } else {
+                        m
                     }
-                    m
                 };
                 let base = k0;
                 k0 += 4;

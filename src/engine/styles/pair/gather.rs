@@ -214,7 +214,8 @@ pub fn uniform_rows_into(t: &PairTable, out: &mut Vec<Option<PairParam>>) {
     }));
 }
 
-/// Visit i's neighbours in list order, four list entries at a time: `visit(quad)`. Lanes
+/// Visit i's neighbours in list order, four list entries at a time: `visit(quad)`, skipping
+/// a quad whose four entries all lie outside their cutoffs (the skin shell). Lanes
 /// outside their pair's cutoff (the list's skin shell) or past the row's end have `wfd` = 0
 /// and `live` = 0, which zeroes every SPH term of the lane; their other values are those of
 /// a real neighbour, so every lane stays finite. The row's uniformity is a constant: `U`,
@@ -249,7 +250,7 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
     let all = f64x4::splat(1.0).simd_lt(f64x4::splat(2.0));
     // one quad of list entries from k on (past the row's end: padded with its last entry,
     // masked out)
-    let quad_at = |k: usize| -> Quad {
+    let quad_at = |k: usize| -> Option<Quad> {
         let (j, r) = quad_js(js, k, last);
         let inrow = if r == 4 {
             all
@@ -275,6 +276,11 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
             )
         };
         let inside = rsq.simd_lt(cutsq) & inrow;
+        // four entries of the skin shell: nothing to add (every term of a lane outside its
+        // cutoff is zero), so the kernel is not run
+        if inside.to_bitmask() == 0 {
+            return None;
+        }
         let [v0, v1, v2, term] = f64x4::transpose([
             f64x4::from(pk[j[0]].b),
             f64x4::from(pk[j[1]].b),
@@ -289,7 +295,7 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
         } else {
             lanes(pmass[j[0]], pmass[j[1]], pmass[j[2]], pmass[j[3]])
         };
-        Quad {
+        Some(Quad {
             j,
             jt,
             d,
@@ -302,11 +308,13 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
             term,
             mass,
             live,
-        }
+        })
     };
     let mut k = 0;
     while k < js.len() {
-        visit(&quad_at(k));
+        if let Some(q) = quad_at(k) {
+            visit(&q);
+        }
         k += 4;
     }
 }
