@@ -151,6 +151,19 @@ impl Pack {
             .enumerate()
             .for_each(|(c, ((pk, m), t))| fill(c * C, pk, m, t));
     }
+    /// Fill only what a density sum reads: positions (`a`) and types; `b`, the masses and
+    /// `uniform_mass` are left as they were.
+    pub fn fill_positions(&mut self, atoms: &Atoms) {
+        let n = atoms.nall();
+        self.pk.resize(n, Packed::default());
+        self.typ.resize(n, 0);
+        let (x, rho, typ) = (&atoms.x, &atoms.rho, &atoms.typ);
+        for (k, (p, t)) in self.pk.iter_mut().zip(self.typ.iter_mut()).enumerate() {
+            let xk = x[k];
+            p.a = [xk[0], xk[1], xk[2], rho[k]];
+            *t = typ[k] as u32;
+        }
+    }
     pub fn bytes(&self) -> usize {
         self.pk.capacity() * 64 + self.mass.capacity() * 8 + self.typ.capacity() * 4
     }

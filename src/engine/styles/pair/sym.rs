@@ -250,7 +250,7 @@ impl OptLoop {
         K: Fn(usize, [usize; 4], f64x4) -> (f64x4, f64x4) + Sync,
     {
         let (pack, sym) = (&mut self.pack, &mut self.sym);
-        pack.fill(atoms, |_| 0.0);
+        pack.fill_positions(atoms);
         let nall = atoms.nall();
         assert!(list.nall <= nall && pack.pk.len() == nall);
         let key = (build_id, list.total(), list.inum());
