@@ -6,7 +6,7 @@
 //! pair's special_lj weight, vanishes beyond the cutoff, and `energy_atom` splits the energy
 //! half and half. (Replaces a unit test that recomputed the formula without calling the style.)
 
-use dmp::engine::styles::pair::api::{PairEnv, PairStyle};
+use dmp::engine::styles::pair::api::{PairEnv, PairStyle, TypePairs};
 use dmp::engine::styles::pair::soft::Soft;
 use dmp::engine::system::atoms::Atoms;
 use dmp::engine::system::neighbor::{Lists, NeighList, SBBITS};
@@ -68,8 +68,9 @@ fn system(d: [f64; 3], level: u32) -> (Atoms, Lists) {
 fn style() -> Soft {
     let mut s = Soft::default();
     s.settings(&["0.15".into()], 2).unwrap();
-    s.coeff(1, 1, 1, 1, &["5.0".into()]).unwrap();
-    s.coeff(2, 2, 2, 2, &["20.0".into(), "0.6".into()]).unwrap();
+    s.coeff(TypePairs::one(1, 1), &["5.0".into()]).unwrap();
+    s.coeff(TypePairs::one(2, 2), &["20.0".into(), "0.6".into()])
+        .unwrap();
     for (i, j) in [(1, 1), (1, 2), (2, 2)] {
         s.init_one(i, j).unwrap();
     }

@@ -593,9 +593,7 @@ fn cmd_pair_coeff(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResu
             std::mem::swap(&mut a, &mut b);
         }
     }
-    let (ilo, ihi) = pair::api::bounds(&a, n)?;
-    let (jlo, jhi) = pair::api::bounds(&b, n)?;
-    p.coeff(ilo, ihi, jlo, jhi, &args[2..])
+    p.coeff(pair::api::TypePairs::parse(&a, &b, n)?, &args[2..])
 }
 
 fn cmd_pair_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdResult {

@@ -21,27 +21,23 @@ use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::bond::api::BondStyle;
-use crate::engine::styles::pair::api::{bounds, PairStyle};
+use crate::engine::styles::pair::api::{bounds, PairStyle, TypePairs};
 use crate::engine::{parse_i64, Sim};
 use crate::input::variables::VarStyle;
 
+/// A pair or bond style's parameter table (`STYLE PARAM`) and the types of it adapted.
+struct Table<T, O> {
+    style: String,
+    param: String,
+    types: T,
+    /// the entries at the run's start (`init`)
+    orig: O,
+}
+
 enum What {
-    Pair {
-        style: String,
-        param: String,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        orig: Vec<Vec<f64>>,
-    },
-    Bond {
-        style: String,
-        param: String,
-        ilo: usize,
-        ihi: usize,
-        orig: Vec<f64>,
-    },
+    Pair(Table<TypePairs, Vec<Vec<f64>>>),
+    /// bond types lo..=hi
+    Bond(Table<(usize, usize), Vec<f64>>),
     Kspace,
     /// `diameter`, `diameter/disc` or `charge`
     Atom(String),
@@ -113,18 +109,13 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 if i + 6 > args.len() {
                     return Err(missing("pair"));
                 }
-                let (ilo, ihi) = bounds(a(3), ntypes)?;
-                let (jlo, jhi) = bounds(a(4), ntypes)?;
                 adapts.push(Adapt {
-                    what: What::Pair {
+                    what: What::Pair(Table {
                         style: a(1).clone(),
                         param: a(2).clone(),
-                        ilo,
-                        ihi,
-                        jlo,
-                        jhi,
+                        types: TypePairs::parse(a(3), a(4), ntypes)?,
                         orig: vec![vec![0.0; ntypes + 1]; ntypes + 1],
-                    },
+                    }),
                     var: variable(a(5))?,
                 });
                 i += 6;
@@ -136,15 +127,13 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
                 }
                 // dmp has no angles: LAMMPS's bounds over 0 angle types
                 let nmax = if kind == "bond" { nbondtypes } else { 0 };
-                let (ilo, ihi) = bounds(a(3), nmax)?;
                 adapts.push(Adapt {
-                    what: What::Bond {
+                    what: What::Bond(Table {
                         style: a(1).clone(),
                         param: a(2).clone(),
-                        ilo,
-                        ihi,
+                        types: bounds(a(3), nmax)?,
                         orig: vec![0.0; nbondtypes + 1],
-                    },
+                    }),
                     var: variable(a(4))?,
                 });
                 i += 5;
@@ -298,88 +287,53 @@ fn pair_reinit(sim: &mut Sim) -> CmdResult {
 
 impl FixAdapt {
     fn any_pair(&self) -> bool {
-        self.adapts
-            .iter()
-            .any(|a| matches!(a.what, What::Pair { .. }))
+        self.adapts.iter().any(|a| matches!(a.what, What::Pair(_)))
     }
     /// FixAdapt::change_settings.
     fn change(&mut self, sim: &mut Sim) -> CmdResult {
         let scale = self.scale;
-        for ad in &self.adapts {
+        for ad in &mut self.adapts {
             let value = sim.eval_equal(&ad.var)?;
-            match &ad.what {
-                What::Pair {
-                    style,
-                    param,
-                    ilo,
-                    ihi,
-                    jlo,
-                    jhi,
-                    orig,
-                } => {
-                    let t = pair_table(sim, style, param)?;
-                    for i in *ilo..=*ihi {
-                        for j in (*jlo).max(i)..=*jhi {
-                            t[i][j] = if scale { value * orig[i][j] } else { value };
-                        }
-                    }
-                }
-                What::Bond {
-                    style,
-                    param,
-                    ilo,
-                    ihi,
-                    orig,
-                } => {
-                    let t = bond_table(sim, style, param)?;
-                    for i in *ilo..=(*ihi).min(t.len().saturating_sub(1)) {
-                        t[i] = if scale { value * orig[i] } else { value };
-                    }
-                }
-                What::Kspace | What::Atom(_) => {} // refused at init
-            }
+            ad.entries(sim, |t, orig| {
+                *t = if scale { value * *orig } else { value }
+            })?;
         }
+        self.reinit(sim)
+    }
+    /// FixAdapt::restore_settings.
+    fn restore(&mut self, sim: &mut Sim) -> CmdResult {
+        for ad in &mut self.adapts {
+            ad.entries(sim, |t, orig| *t = *orig)?;
+        }
+        self.reinit(sim)
+    }
+    fn reinit(&self, sim: &mut Sim) -> CmdResult {
         if self.any_pair() {
             pair_reinit(sim)?;
         }
         Ok(())
     }
-    /// FixAdapt::restore_settings.
-    fn restore(&mut self, sim: &mut Sim) -> CmdResult {
-        for ad in &self.adapts {
-            match &ad.what {
-                What::Pair {
-                    style,
-                    param,
-                    ilo,
-                    ihi,
-                    jlo,
-                    jhi,
-                    orig,
-                } => {
-                    let t = pair_table(sim, style, param)?;
-                    for i in *ilo..=*ihi {
-                        for j in (*jlo).max(i)..=*jhi {
-                            t[i][j] = orig[i][j];
-                        }
-                    }
+}
+
+impl Adapt {
+    /// `f(entry, original)` for every table entry the adaptation writes, in LAMMPS's order
+    /// (pair: i <= j over the ranges; bond: the types of the range the table has).
+    fn entries(&mut self, sim: &mut Sim, mut f: impl FnMut(&mut f64, &mut f64)) -> CmdResult {
+        match &mut self.what {
+            What::Pair(p) => {
+                let t = pair_table(sim, &p.style, &p.param)?;
+                for (i, j) in p.types.iter() {
+                    f(&mut t[i][j], &mut p.orig[i][j]);
                 }
-                What::Bond {
-                    style,
-                    param,
-                    ilo,
-                    ihi,
-                    orig,
-                } => {
-                    let t = bond_table(sim, style, param)?;
-                    let hi = (*ihi + 1).min(t.len()).max(*ilo);
-                    t[*ilo..hi].copy_from_slice(&orig[*ilo..hi]);
-                }
-                What::Kspace | What::Atom(_) => {}
             }
-        }
-        if self.any_pair() {
-            pair_reinit(sim)?;
+            What::Bond(b) => {
+                let t = bond_table(sim, &b.style, &b.param)?;
+                let (lo, hi) = b.types;
+                for i in lo..=hi.min(t.len().saturating_sub(1)) {
+                    f(&mut t[i], &mut b.orig[i]);
+                }
+            }
+            What::Kspace | What::Atom(_) => {} // refused at init
         }
         Ok(())
     }
@@ -411,48 +365,24 @@ impl Fix for FixAdapt {
                     )))
                 }
             }
-            match &mut ad.what {
-                What::Pair {
-                    style,
-                    param,
-                    ilo,
-                    ihi,
-                    jlo,
-                    jhi,
-                    orig,
-                } => {
-                    let t = pair_table(sim, style, param)?;
-                    for i in *ilo..=*ihi {
-                        for j in (*jlo).max(i)..=*jhi {
-                            orig[i][j] = t[i][j];
-                        }
-                    }
-                    let (name, _) = split_nsub(style)?;
-                    let p = sim.pair.as_deref().expect("pair style found above");
-                    for i in *ilo..=*ihi {
-                        for j in (*jlo).max(i)..=*jhi {
-                            if !p.check_ijtype(i, j, name) {
-                                return Err(CmdError::new(format!(
-                                    "Fix adapt type pair range is not valid for pair hybrid sub-style {name}"
-                                )));
-                            }
-                        }
+            ad.entries(sim, |t, orig| *orig = *t)?;
+            match &ad.what {
+                What::Pair(p) => {
+                    let (name, _) = split_nsub(&p.style)?;
+                    let st = sim.pair.as_deref().expect("pair style found above");
+                    if p.types.iter().any(|(i, j)| !st.check_ijtype(i, j, name)) {
+                        return Err(CmdError::new(format!(
+                            "Fix adapt type pair range is not valid for pair hybrid sub-style {name}"
+                        )));
                     }
                 }
-                What::Bond {
-                    style,
-                    param,
-                    ilo,
-                    ihi,
-                    orig,
-                } => {
-                    let t = bond_table(sim, style, param)?;
-                    let hi = (*ihi + 1).min(t.len()).max(*ilo);
-                    orig[*ilo..hi].copy_from_slice(&t[*ilo..hi]);
-                    let b = sim.bond.as_deref().expect("bond style found above");
-                    if (*ilo..=*ihi).any(|t| !b.check_itype(t, style)) {
+                What::Bond(b) => {
+                    let st = sim.bond.as_deref().expect("bond style found above");
+                    let (lo, hi) = b.types;
+                    if (lo..=hi).any(|t| !st.check_itype(t, &b.style)) {
                         return Err(CmdError::new(format!(
-                            "Fix adapt type bond range is not valid for bond hybrid sub-style {style}"
+                            "Fix adapt type bond range is not valid for bond hybrid sub-style {}",
+                            b.style
                         )));
                     }
                 }

@@ -42,20 +42,50 @@ impl PairTally {
     }
 }
 
+/// The type pairs a `pair_coeff I J` (or `fix adapt pair ... I J`) names: the I range
+/// ilo..=ihi and the J range jlo..=jhi (1-based, inclusive; `pair_coeff` swaps numeric I > J
+/// so that the I range is the lower one, as LAMMPS does).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TypePairs {
+    pub ilo: usize,
+    pub ihi: usize,
+    pub jlo: usize,
+    pub jhi: usize,
+}
+
+impl TypePairs {
+    /// The single type pair (i, j).
+    pub fn one(i: usize, j: usize) -> Self {
+        TypePairs {
+            ilo: i,
+            ihi: i,
+            jlo: j,
+            jhi: j,
+        }
+    }
+    /// The ranges of two type words (`*`, `n*`, `*n`, `m*n`, `n`; see `bounds`), as given.
+    pub fn parse(iword: &str, jword: &str, ntypes: usize) -> CmdResult<Self> {
+        let (ilo, ihi) = bounds(iword, ntypes)?;
+        let (jlo, jhi) = bounds(jword, ntypes)?;
+        Ok(TypePairs { ilo, ihi, jlo, jhi })
+    }
+    /// The pairs (i, j) with i <= j in LAMMPS's loop order: i = ilo..=ihi, then
+    /// j = max(jlo, i)..=jhi.
+    pub fn iter(self) -> impl Iterator<Item = (usize, usize)> {
+        (self.ilo..=self.ihi).flat_map(move |i| (self.jlo.max(i)..=self.jhi).map(move |j| (i, j)))
+    }
+    /// The I range ilo..=ihi (the types LAMMPS's per-type SPH quirks write).
+    pub fn is(self) -> std::ops::RangeInclusive<usize> {
+        self.ilo..=self.ihi
+    }
+}
+
 pub trait PairStyle: Send {
     fn name(&self) -> &str;
     /// `pair_style NAME args...`
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult;
-    /// `pair_coeff I J args...` with I, J already expanded to ranges (1-based, inclusive) and
-    /// swapped so that the I range is the lower one, as LAMMPS does for numeric I > J.
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult;
+    /// `pair_coeff I J args...` with I, J already expanded to ranges (`TypePairs`).
+    fn coeff(&mut self, ij: TypePairs, args: &[String]) -> CmdResult;
     /// Cutoff of type pair (i, j) at run init; Err if coefficients are missing.
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64>;
     /// Whether coefficients for (i, j) were set explicitly (i <= j).

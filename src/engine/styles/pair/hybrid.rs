@@ -2,7 +2,7 @@
 //! listed, each on a skip list holding only its assigned type pairs. `pair_coeff I J none`
 //! gives a pair no interaction.
 
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::{PairEnv, PairStyle, PairTally, TypePairs};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList};
@@ -84,6 +84,28 @@ impl Hybrid {
             self.cache_id = lists.build_id;
         }
     }
+    /// The sub-style that `NAME [k] ...` names (`pair_coeff I J NAME [k] args`, `pair_modify
+    /// pair NAME [k] args`): the index k (1-based) follows the name when several sub-styles
+    /// have it, as LAMMPS reads them. Its position in `styles` and the words after it; Err(true)
+    /// when no sub-style has the name, Err(false) when the index is missing or out of range.
+    fn pick<'a>(&self, args: &'a [String]) -> Result<(usize, &'a [String]), bool> {
+        let sub = &args[0];
+        let matches: Vec<usize> = (0..self.names.len())
+            .filter(|&k| self.names[k] == *sub)
+            .collect();
+        match matches.len() {
+            0 => Err(true),
+            1 => Ok((matches[0], &args[1..])),
+            _ => {
+                let idx = args
+                    .get(1)
+                    .and_then(|w| w.parse::<usize>().ok())
+                    .filter(|&n| n >= 1 && n <= matches.len())
+                    .ok_or(false)?;
+                Ok((matches[idx - 1], &args[2..]))
+            }
+        }
+    }
     fn assigned(&self, k: usize, i: usize, j: usize) -> bool {
         let (a, b) = (i.min(j), i.max(j));
         self.map[a][b].contains(&k)
@@ -135,70 +157,45 @@ impl PairStyle for Hybrid {
         self.cache_id = u64::MAX;
         Ok(())
     }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
+    fn coeff(&mut self, ij: TypePairs, args: &[String]) -> CmdResult {
         let Some(sub) = args.first() else {
             return Err("Incorrect args for pair coefficients: missing sub-style name".into());
         };
         if sub == "none" {
-            for i in ilo..=ihi {
-                for j in jlo.max(i)..=jhi {
-                    self.map[i][j].clear();
-                    self.none[i][j] = true;
-                }
+            for (i, j) in ij.iter() {
+                self.map[i][j].clear();
+                self.none[i][j] = true;
             }
             return Ok(());
         }
-        let matches: Vec<usize> = (0..self.names.len())
-            .filter(|&k| self.names[k] == *sub)
-            .collect();
-        if matches.is_empty() {
+        let (k, rest) = self.pick(args).map_err(|unknown| {
+            if !unknown {
+                return CmdError::at(
+                    format!("Pair coeff for hybrid has invalid style index for {sub}"),
+                    sub.as_str(),
+                );
+            }
             let e = CmdError::at(
                 format!("Pair coeff for hybrid has invalid style: {sub}"),
                 sub.as_str(),
             );
-            return Err(
-                match crate::api::suggest(sub, self.names.iter().map(|s| s.as_str())) {
-                    Some(s) => e.hint(format!("did you mean '{s}'?")),
-                    None => e.hint(format!(
-                        "the hybrid sub-styles are: {}",
-                        self.names.join(", ")
-                    )),
-                },
-            );
-        }
-        let (k, rest) = if matches.len() > 1 {
-            let idx = args
-                .get(1)
-                .and_then(|w| w.parse::<usize>().ok())
-                .filter(|&n| n >= 1 && n <= matches.len())
-                .ok_or_else(|| {
-                    CmdError::at(
-                        format!("Pair coeff for hybrid has invalid style index for {sub}"),
-                        sub.as_str(),
-                    )
-                })?;
-            (matches[idx - 1], &args[2..])
-        } else {
-            (matches[0], &args[1..])
-        };
-        self.styles[k].coeff(ilo, ihi, jlo, jhi, rest)?;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                self.none[i][j] = false;
-                if self.overlay {
-                    if !self.map[i][j].contains(&k) {
-                        self.map[i][j].push(k);
-                    }
-                } else {
-                    self.map[i][j] = vec![k];
+            match crate::api::suggest(sub, self.names.iter().map(|s| s.as_str())) {
+                Some(s) => e.hint(format!("did you mean '{s}'?")),
+                None => e.hint(format!(
+                    "the hybrid sub-styles are: {}",
+                    self.names.join(", ")
+                )),
+            }
+        })?;
+        self.styles[k].coeff(ij, rest)?;
+        for (i, j) in ij.iter() {
+            self.none[i][j] = false;
+            if self.overlay {
+                if !self.map[i][j].contains(&k) {
+                    self.map[i][j].push(k);
                 }
+            } else {
+                self.map[i][j] = vec![k];
             }
         }
         self.cache_id = u64::MAX;
@@ -237,30 +234,19 @@ impl PairStyle for Hybrid {
         let Some(sub) = args.get(1) else {
             return Err(CmdError::at("Illegal pair_modify command", "pair"));
         };
-        let matches: Vec<usize> = (0..self.names.len())
-            .filter(|&k| self.names[k] == *sub)
-            .collect();
-        if matches.is_empty() {
-            return Err(CmdError::at(
-                format!("Unknown pair_modify hybrid sub-style {sub}"),
-                sub.as_str(),
-            ));
-        }
-        let (k, rest) = if matches.len() > 1 {
-            let idx = args
-                .get(2)
-                .and_then(|w| w.parse::<usize>().ok())
-                .filter(|&n| n >= 1 && n <= matches.len())
-                .ok_or_else(|| {
-                    CmdError::at(
-                        "Illegal pair_modify command: invalid sub-style index",
-                        sub.as_str(),
-                    )
-                })?;
-            (matches[idx - 1], &args[3..])
-        } else {
-            (matches[0], &args[2..])
-        };
+        let (k, rest) = self.pick(&args[1..]).map_err(|unknown| {
+            if unknown {
+                CmdError::at(
+                    format!("Unknown pair_modify hybrid sub-style {sub}"),
+                    sub.as_str(),
+                )
+            } else {
+                CmdError::at(
+                    "Illegal pair_modify command: invalid sub-style index",
+                    sub.as_str(),
+                )
+            }
+        })?;
         if let Some(w) = rest
             .first()
             .filter(|w| *w == "special" || *w == "compute/tally")

@@ -123,6 +123,7 @@ impl PairStyle for LjCut {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::styles::pair::api::TypePairs;
 
     use crate::api::words as w;
 
@@ -130,8 +131,8 @@ mod tests {
     fn mixing_shift_and_force() {
         let mut p = LjCut::default();
         p.settings(&w("2.5"), 2).unwrap();
-        p.coeff(1, 1, 1, 1, &w("1.0 1.0")).unwrap();
-        p.coeff(2, 2, 2, 2, &w("4.0 2.0 3.0")).unwrap();
+        p.coeff(TypePairs::one(1, 1), &w("1.0 1.0")).unwrap();
+        p.coeff(TypePairs::one(2, 2), &w("4.0 2.0 3.0")).unwrap();
         p.modify_params(&w("shift yes mix arithmetic")).unwrap();
         assert_eq!(p.init_one(1, 1).unwrap(), 2.5);
         assert_eq!(p.init_one(2, 2).unwrap(), 3.0);
@@ -153,8 +154,8 @@ mod tests {
         assert!(p.modify_params(&w("tail yes")).is_err());
         let mut q = LjCut::default();
         q.settings(&w("2.5"), 2).unwrap();
-        q.coeff(1, 1, 1, 1, &w("1.0 1.0")).unwrap();
+        q.coeff(TypePairs::one(1, 1), &w("1.0 1.0")).unwrap();
         assert!(q.init_one(1, 2).is_err());
-        assert!(q.coeff(1, 1, 1, 1, &w("1.0")).is_err());
+        assert!(q.coeff(TypePairs::one(1, 1), &w("1.0")).is_err());
     }
 }

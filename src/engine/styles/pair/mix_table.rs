@@ -7,6 +7,7 @@
 //! `Pair::extract` gives out), followed by the tables `init_one` derives from them.
 #![allow(clippy::needless_range_loop)]
 
+use super::api::TypePairs;
 use super::mixing::{not_set_error, table, Mix, PairModify};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::restart_io::{RestartReader, RestartWriter};
@@ -127,15 +128,8 @@ impl<S: Spec> MixTable<S> {
         Ok(())
     }
 
-    /// `pair_coeff I J p1 .. pK [rc]` for i = ilo..ihi, j = max(jlo, i)..jhi.
-    pub fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
+    /// `pair_coeff I J p1 .. pK [rc]` for the type pairs of `ij`.
+    pub fn coeff(&mut self, ij: TypePairs, args: &[String]) -> CmdResult {
         let k = S::PARAMS.len();
         if args.len() < k || args.len() > k + 1 {
             return Err(CmdError::new(format!(
@@ -145,8 +139,8 @@ impl<S: Spec> MixTable<S> {
                 args.len()
             )));
         }
-        if self.n < ihi.max(jhi) {
-            self.allocate(ihi.max(jhi));
+        if self.n < ij.ihi.max(ij.jhi) {
+            self.allocate(ij.ihi.max(ij.jhi));
         }
         let vals = args[..k]
             .iter()
@@ -157,15 +151,13 @@ impl<S: Spec> MixTable<S> {
             None => self.cut_global,
         };
         let mut count = 0;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                for (t, &v) in self.p.iter_mut().zip(&vals) {
-                    t[i][j] = v;
-                }
-                self.cut[i][j] = c;
-                self.set[i][j] = true;
-                count += 1;
+        for (i, j) in ij.iter() {
+            for (t, &v) in self.p.iter_mut().zip(&vals) {
+                t[i][j] = v;
             }
+            self.cut[i][j] = c;
+            self.set[i][j] = true;
+            count += 1;
         }
         if count == 0 {
             return Err(CmdError::new("Incorrect args for pair coefficients"));
@@ -307,13 +299,10 @@ macro_rules! table_methods {
         }
         fn coeff(
             &mut self,
-            ilo: usize,
-            ihi: usize,
-            jlo: usize,
-            jhi: usize,
+            ij: $crate::engine::styles::pair::api::TypePairs,
             args: &[String],
         ) -> $crate::api::CmdResult {
-            self.t.coeff(ilo, ihi, jlo, jhi, args)
+            self.t.coeff(ij, args)
         }
         fn is_set(&self, i: usize, j: usize) -> bool {
             self.t.is_set(i, j)
@@ -359,10 +348,13 @@ mod tests {
     fn coefficients_mixing_names_and_restart() {
         let mut t = MixTable::<T>::default();
         t.settings(&words("2.5"), 3).unwrap();
-        t.coeff(1, 1, 1, 1, &words("1.0 4.0")).unwrap();
-        t.coeff(2, 2, 2, 2, &words("9.0 1.0 3.0")).unwrap();
-        assert!(t.coeff(1, 1, 1, 1, &words("1.0")).is_err());
-        assert!(t.coeff(1, 1, 1, 1, &words("1.0 2.0 3.0 4.0")).is_err());
+        t.coeff(TypePairs::one(1, 1), &words("1.0 4.0")).unwrap();
+        t.coeff(TypePairs::one(2, 2), &words("9.0 1.0 3.0"))
+            .unwrap();
+        assert!(t.coeff(TypePairs::one(1, 1), &words("1.0")).is_err());
+        assert!(t
+            .coeff(TypePairs::one(1, 1), &words("1.0 2.0 3.0 4.0"))
+            .is_err());
         // geometric: e = sqrt(1·9), s = sqrt(4·1), rc = sqrt(2.5·3)
         assert_eq!(t.init_ij(2, 1).unwrap(), (1, 2));
         assert_eq!(t.mirror(1, 2), (2.5f64 * 3.0).sqrt());

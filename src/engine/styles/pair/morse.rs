@@ -110,6 +110,7 @@ impl PairStyle for Morse {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::styles::pair::api::TypePairs;
 
     use crate::api::words as w;
 
@@ -117,8 +118,8 @@ mod tests {
     fn shift_force_and_unset_pairs() {
         let mut p = Morse::default();
         p.settings(&w("3.0"), 2).unwrap();
-        p.coeff(1, 1, 1, 1, &w("1.0 2.0 1.2")).unwrap();
-        p.coeff(2, 2, 2, 2, &w("1.0 2.0 1.2")).unwrap();
+        p.coeff(TypePairs::one(1, 1), &w("1.0 2.0 1.2")).unwrap();
+        p.coeff(TypePairs::one(2, 2), &w("1.0 2.0 1.2")).unwrap();
         p.modify_params(&w("shift yes")).unwrap();
         assert!(p.init_one(1, 2).is_err(), "morse does not mix");
         assert_eq!(p.init_one(1, 1).unwrap(), 3.0);
@@ -133,6 +134,6 @@ mod tests {
             let dedr = (e(r + h) - e(r - h)) / (2.0 * h);
             assert!((fpair * r + dedr).abs() < 1e-6 * dedr.abs().max(1.0), "{r}");
         }
-        assert!(p.coeff(1, 1, 1, 1, &w("1.0 2.0")).is_err());
+        assert!(p.coeff(TypePairs::one(1, 1), &w("1.0 2.0")).is_err());
     }
 }

@@ -154,13 +154,15 @@ impl Soft {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::styles::pair::api::TypePairs;
 
     #[test]
     fn mixing_rules() {
         let mut s = Soft::default();
         s.settings(&["0.15".into()], 2).unwrap();
-        s.coeff(1, 1, 1, 1, &["5.0".into()]).unwrap();
-        s.coeff(2, 2, 2, 2, &["20.0".into(), "0.6".into()]).unwrap();
+        s.coeff(TypePairs::one(1, 1), &["5.0".into()]).unwrap();
+        s.coeff(TypePairs::one(2, 2), &["20.0".into(), "0.6".into()])
+            .unwrap();
         assert_eq!(s.init_one(1, 1).unwrap(), 0.15);
         let c12 = s.init_one(1, 2).unwrap();
         assert!((c12 - (0.15f64 * 0.6).sqrt()).abs() < 1e-15);
@@ -192,9 +194,10 @@ mod tests {
     fn data_coeffs_are_type_and_prefactor() {
         let mut s = Soft::default();
         s.settings(&["1.0".into()], 3).unwrap();
-        s.coeff(1, 1, 1, 1, &["2.0".into()]).unwrap();
-        s.coeff(2, 2, 2, 2, &["3.0".into(), "0.8".into()]).unwrap();
-        s.coeff(3, 3, 3, 3, &["4.0".into()]).unwrap();
+        s.coeff(TypePairs::one(1, 1), &["2.0".into()]).unwrap();
+        s.coeff(TypePairs::one(2, 2), &["3.0".into(), "0.8".into()])
+            .unwrap();
+        s.coeff(TypePairs::one(3, 3), &["4.0".into()]).unwrap();
         for i in 1..=3 {
             s.init_one(i, i).unwrap();
         }

@@ -2,6 +2,7 @@
 //! diffusion), set flags; and the Tait per-type rho0 / c0 / B with LAMMPS's quirk that a
 //! `pair_coeff I J` sets them for every type in the I range (spec §5.3).
 
+use super::api::TypePairs;
 use crate::api::{CmdError, CmdResult};
 
 #[derive(Debug, Clone, Default)]
@@ -70,29 +71,34 @@ impl PairTable {
             };
         }
     }
-    /// Loop i = ilo..ihi, j = max(jlo, i)..jhi as LAMMPS styles do; error if nothing was set.
-    pub fn assign(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        coef: f64,
-        cut: f64,
-    ) -> CmdResult {
+    /// Every type pair of `ij` in LAMMPS's loop order gets (coef, cut); error if none did.
+    pub fn assign(&mut self, ij: TypePairs, coef: f64, cut: f64) -> CmdResult {
         let mut count = 0;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                self.coef[i][j] = coef;
-                self.cut[i][j] = cut;
-                self.set[i][j] = true;
-                count += 1;
-            }
+        for (i, j) in ij.iter() {
+            self.coef[i][j] = coef;
+            self.cut[i][j] = cut;
+            self.set[i][j] = true;
+            count += 1;
         }
         if count == 0 {
             return Err(CmdError::new("Incorrect args for pair coefficients"));
         }
         Ok(())
+    }
+    /// `pair_coeff I J ... coef h` of an SPH style: exactly `n` numbers, the last the cutoff h
+    /// and the one before it the coefficient (with `n` = 1, sph/rhosum's h alone: coefficient
+    /// 0), assigned to `ij`. Returns the numbers.
+    pub fn coeff(
+        &mut self,
+        style: &str,
+        ij: TypePairs,
+        args: &[String],
+        n: usize,
+    ) -> CmdResult<Vec<f64>> {
+        let v = args_exact(style, args, n)?;
+        let coef = if n >= 2 { v[n - 2] } else { 0.0 };
+        self.assign(ij, coef, v[n - 1])?;
+        Ok(v)
     }
     /// init_one: mirror cut (and coef when `mirror_coef`) to [j][i]; cutsq both ways.
     pub fn init_one(
@@ -143,8 +149,8 @@ impl TaitTypes {
         }
     }
     /// The quirk: every i in the I range gets rho0, c0, B (not the J range).
-    pub fn assign(&mut self, ilo: usize, ihi: usize, rho0: f64, c0: f64) {
-        for i in ilo..=ihi {
+    pub fn assign(&mut self, ij: TypePairs, rho0: f64, c0: f64) {
+        for i in ij.is() {
             self.rho0[i] = rho0;
             self.soundspeed[i] = c0;
             self.b[i] = c0 * c0 * rho0 / 7.0;
@@ -208,6 +214,69 @@ pub fn args_exact(style: &str, args: &[String], n: usize) -> CmdResult<Vec<f64>>
     }
     args.iter().map(|a| crate::engine::parse_f64(a)).collect()
 }
+
+/// The `PairStyle` methods the SPH styles (a `PairTable` `t`) write alike: `name`, `is_set`,
+/// and by how the style reads its lines:
+/// - `tait NAME`: `pair_style NAME` (no settings), `pair_coeff I J rho0 c0 coef h` (a
+///   `TaitTypes` `tait` beside `t`, LAMMPS's per-type quirk), `init_one` mirroring coef;
+/// - `plain NAME`: `pair_style NAME`, `pair_coeff I J coef h`, `init_one` mirroring coef;
+/// - `coeff NAME, N`: `pair_coeff I J` with N numbers (`PairTable::coeff`); the style writes
+///   its own `settings` and `init_one`.
+macro_rules! sph_table_methods {
+    (@name $style:literal) => {
+        fn name(&self) -> &str {
+            $style
+        }
+        fn is_set(&self, i: usize, j: usize) -> bool {
+            self.t.is_set(i, j)
+        }
+    };
+    (@init $style:literal) => {
+        fn init_one(&mut self, i: usize, j: usize) -> $crate::api::CmdResult<f64> {
+            self.t.init_one(i, j, $style, true)
+        }
+    };
+    (tait $style:literal) => {
+        $crate::engine::styles::pair::sph_coeffs::sph_table_methods!(@name $style);
+        $crate::engine::styles::pair::sph_coeffs::sph_table_methods!(@init $style);
+        fn settings(&mut self, args: &[String], ntypes: usize) -> $crate::api::CmdResult {
+            use $crate::engine::styles::pair::sph_coeffs as c;
+            c::no_args($style, args)?;
+            self.t = c::PairTable::new(ntypes);
+            self.tait = c::TaitTypes::new(ntypes);
+            Ok(())
+        }
+        fn coeff(
+            &mut self,
+            ij: $crate::engine::styles::pair::api::TypePairs,
+            args: &[String],
+        ) -> $crate::api::CmdResult {
+            let v = $crate::engine::styles::pair::sph_coeffs::args_exact($style, args, 4)?;
+            self.tait.assign(ij, v[0], v[1]);
+            self.t.assign(ij, v[2], v[3])
+        }
+    };
+    (plain $style:literal) => {
+        $crate::engine::styles::pair::sph_coeffs::sph_table_methods!(coeff $style, 2);
+        $crate::engine::styles::pair::sph_coeffs::sph_table_methods!(@init $style);
+        fn settings(&mut self, args: &[String], ntypes: usize) -> $crate::api::CmdResult {
+            $crate::engine::styles::pair::sph_coeffs::no_args($style, args)?;
+            self.t = $crate::engine::styles::pair::sph_coeffs::PairTable::new(ntypes);
+            Ok(())
+        }
+    };
+    (coeff $style:literal, $n:literal) => {
+        $crate::engine::styles::pair::sph_coeffs::sph_table_methods!(@name $style);
+        fn coeff(
+            &mut self,
+            ij: $crate::engine::styles::pair::api::TypePairs,
+            args: &[String],
+        ) -> $crate::api::CmdResult {
+            self.t.coeff($style, ij, args, $n).map(|_| ())
+        }
+    };
+}
+pub(crate) use sph_table_methods;
 
 /// What a row kernel (one i, all its neighbors) knows about i once: its position, type and
 /// the type-pair parameters of its row. `pair` does for each j what `SphPair::new` does,

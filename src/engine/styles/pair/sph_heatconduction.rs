@@ -6,9 +6,8 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather;
 use super::real::f64x4;
 use super::real::Real;
-use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow};
+use super::sph_coeffs::{sph_table_methods, PairTable, SphRow};
 use super::sym::{OptLoop, SymOut};
-use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
 
@@ -63,33 +62,9 @@ impl SphHeatConduction {
 }
 
 impl PairStyle for SphHeatConduction {
-    fn name(&self) -> &str {
-        "sph/heatconduction"
-    }
-    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        no_args("sph/heatconduction", args)?;
-        self.t = PairTable::new(ntypes);
-        Ok(())
-    }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
-        let v = args_exact("sph/heatconduction", args, 2)?;
-        self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
-    }
-    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
-        self.t.init_one(i, j, "sph/heatconduction", true)
-    }
+    sph_table_methods!(plain "sph/heatconduction");
     fn scratch_bytes(&self) -> usize {
         self.mfac.capacity() * 8 + self.optl.bytes()
-    }
-    fn is_set(&self, i: usize, j: usize) -> bool {
-        self.t.is_set(i, j)
     }
     gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {

@@ -9,7 +9,7 @@ use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather;
 use super::real::f64x4;
-use super::sph_coeffs::{args_exact, PairTable, SphPair};
+use super::sph_coeffs::{sph_table_methods, PairTable, SphPair};
 use super::sph_taitwater::{monaghan_pair, monaghan_quad};
 use super::sym::OptLoop;
 use crate::api::{CmdError, CmdResult};
@@ -28,9 +28,7 @@ pub struct SphIdealGas {
 }
 
 impl PairStyle for SphIdealGas {
-    fn name(&self) -> &str {
-        "sph/idealgas"
-    }
+    sph_table_methods!(coeff "sph/idealgas", 2);
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
         self.symmetric = false;
         for a in args {
@@ -47,25 +45,11 @@ impl PairStyle for SphIdealGas {
         self.t = PairTable::new(ntypes);
         Ok(())
     }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
-        let v = args_exact("sph/idealgas", args, 2)?;
-        self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
-    }
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
         self.t.init_one(i, j, "sph/idealgas", self.symmetric)
     }
     fn scratch_bytes(&self) -> usize {
         (self.p.capacity() + self.c.capacity()) * 8 + self.optl.bytes()
-    }
-    fn is_set(&self, i: usize, j: usize) -> bool {
-        self.t.is_set(i, j)
     }
     gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {

@@ -7,8 +7,7 @@
 
 use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
-use super::sph_coeffs::{args_exact, no_args, PairTable, SphPair};
-use crate::api::CmdResult;
+use super::sph_coeffs::{sph_table_methods, PairTable, SphPair};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NEIGHMASK};
 
@@ -45,31 +44,7 @@ pub fn lj_eos(rho: f64, e: f64, cv: f64) -> (f64, f64) {
 }
 
 impl PairStyle for SphLj {
-    fn name(&self) -> &str {
-        "sph/lj"
-    }
-    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        no_args("sph/lj", args)?;
-        self.t = PairTable::new(ntypes);
-        Ok(())
-    }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
-        let v = args_exact("sph/lj", args, 2)?;
-        self.t.assign(ilo, ihi, jlo, jhi, v[0], v[1])
-    }
-    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
-        self.t.init_one(i, j, "sph/lj", true)
-    }
-    fn is_set(&self, i: usize, j: usize) -> bool {
-        self.t.is_set(i, j)
-    }
+    sph_table_methods!(plain "sph/lj");
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = &lists.half;
         let dim3 = env.dimension == 3;

@@ -5,7 +5,7 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather;
 use super::kernel::{quadric_self, quadric_w};
 use super::real::{f64x4, lanes};
-use super::sph_coeffs::{args_exact, PairTable};
+use super::sph_coeffs::{sph_table_methods, PairTable};
 use super::sym::OptLoop;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
@@ -26,9 +26,7 @@ pub struct SphRhoSum {
 }
 
 impl PairStyle for SphRhoSum {
-    fn name(&self) -> &str {
-        "sph/rhosum"
-    }
+    sph_table_methods!(coeff "sph/rhosum", 1);
     fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
         if args.len() != 1 {
             return Err("Illegal number of arguments for pair_style sph/rhosum".into());
@@ -41,22 +39,8 @@ impl PairStyle for SphRhoSum {
         self.t = PairTable::new(ntypes);
         Ok(())
     }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
-        let v = args_exact("sph/rhosum", args, 1)?;
-        self.t.assign(ilo, ihi, jlo, jhi, 0.0, v[0])
-    }
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
         self.t.init_one(i, j, "sph/rhosum", false)
-    }
-    fn is_set(&self, i: usize, j: usize) -> bool {
-        self.t.is_set(i, j)
     }
     fn full_list(&self) -> bool {
         !self.opt

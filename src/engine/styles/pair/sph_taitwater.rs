@@ -5,9 +5,8 @@ use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather;
 use super::real::{f64x4, Real};
-use super::sph_coeffs::{args_exact, no_args, PairTable, SphRow, TaitTypes};
+use super::sph_coeffs::{sph_table_methods, PairTable, SphRow, TaitTypes};
 use super::sym::{OptLoop, SymOut};
-use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
 
@@ -49,35 +48,9 @@ pub fn monaghan_pair<T: Real>(
 }
 
 impl PairStyle for SphTaitwater {
-    fn name(&self) -> &str {
-        "sph/taitwater"
-    }
-    fn settings(&mut self, args: &[String], ntypes: usize) -> CmdResult {
-        no_args("sph/taitwater", args)?;
-        self.t = PairTable::new(ntypes);
-        self.tait = TaitTypes::new(ntypes);
-        Ok(())
-    }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
-        let v = args_exact("sph/taitwater", args, 4)?;
-        self.tait.assign(ilo, ihi, v[0], v[1]);
-        self.t.assign(ilo, ihi, jlo, jhi, v[2], v[3])
-    }
-    fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
-        self.t.init_one(i, j, "sph/taitwater", true)
-    }
+    sph_table_methods!(tait "sph/taitwater");
     fn scratch_bytes(&self) -> usize {
         self.p.capacity() * 8 + self.optl.bytes()
-    }
-    fn is_set(&self, i: usize, j: usize) -> bool {
-        self.t.is_set(i, j)
     }
     gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {

@@ -1,7 +1,7 @@
 //! `pair_style zero rc [nocoeff]` — computes nothing; gives type pairs a cutoff so they enter
 //! the neighbor list (and ghosts reach far enough).
 
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::{PairEnv, PairStyle, PairTally, TypePairs};
 use super::sph_coeffs::PairTable;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
@@ -33,14 +33,7 @@ impl PairStyle for Zero {
         self.t = PairTable::new(ntypes);
         Ok(())
     }
-    fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        args: &[String],
-    ) -> CmdResult {
+    fn coeff(&mut self, ij: TypePairs, args: &[String]) -> CmdResult {
         if args.len() > 1 && !self.nocoeff {
             return Err("Incorrect args for pair coefficients: pair zero takes [rc]".into());
         }
@@ -49,7 +42,7 @@ impl PairStyle for Zero {
         } else {
             self.cut_global
         };
-        self.t.assign(ilo, ihi, jlo, jhi, 0.0, cut)
+        self.t.assign(ij, 0.0, cut)
     }
     fn init_one(&mut self, i: usize, j: usize) -> CmdResult<f64> {
         let (a, b) = (i.min(j), i.max(j));
