@@ -204,6 +204,18 @@ pub struct StyleDoc {
     pub doc: &'static str,
 }
 
+/// LAMMPS's `utils::logical`: yes/on/true/1 or no/off/false/0, else its error at the word.
+pub fn logical(w: &str) -> CmdResult<bool> {
+    match w {
+        "yes" | "on" | "true" | "1" => Ok(true),
+        "no" | "off" | "false" | "0" => Ok(false),
+        _ => Err(CmdError::at(
+            format!("Expected boolean parameter instead of '{w}' in input script or data file"),
+            w,
+        )),
+    }
+}
+
 /// The whitespace-separated words of `s`, owned (a command's arguments).
 pub fn words(s: &str) -> Vec<String> {
     s.split_whitespace().map(String::from).collect()

@@ -450,19 +450,21 @@ mod tests {
         );
     }
 
+    /// (start time, release rate) of the pieces of a synthetic four-stage curve.
+    const FOUR_STAGES: [(f64, f64); 5] = [
+        (0.0, 0.010),
+        (20.0, 0.005),
+        (50.0, 0.015),
+        (60.0, 0.006),
+        (75.0, 0.012),
+    ];
+
     /// The four stages of the paper's Fig. 8 on a synthetic curve: linear, slower linear,
     /// a burst, a slower stretch and a rise again; found within a window's width.
     #[test]
     fn stages_of_a_four_stage_curve() {
-        let shape = [
-            (0.0, 0.010),
-            (20.0, 0.005),
-            (50.0, 0.015),
-            (60.0, 0.006),
-            (75.0, 0.012),
-        ];
         for noise in [0.0, 0.3] {
-            let r = pieces(&shape, 100.0, 0.1, noise);
+            let r = pieces(&FOUR_STAGES, 100.0, 0.1, noise);
             assert!(*r.released.last().unwrap() < 0.95);
             let s = r.stages();
             // window: half = 1000/24 = 41 samples = 4.1 s
@@ -480,14 +482,7 @@ mod tests {
     /// stage; particles lost only around t = 50, stage 3 but no stage 4.
     #[test]
     fn detachment_stages_need_detachment() {
-        let shape = [
-            (0.0, 0.010),
-            (20.0, 0.005),
-            (50.0, 0.015),
-            (60.0, 0.006),
-            (75.0, 0.012),
-        ];
-        let mut r = pieces(&shape, 100.0, 0.1, 0.0);
+        let mut r = pieces(&FOUR_STAGES, 100.0, 0.1, 0.0);
         r.undissolved = vec![582.0; r.t.len()];
         let s = r.stages();
         near(s.starts[0], 20.0, 4.2);

@@ -354,20 +354,44 @@ impl Sim {
         k: usize,
         f: impl FnOnce(&mut dyn Fix, &mut Sim) -> R,
     ) -> Option<R> {
-        let mut fx = self.fixes.get_mut(k)?.take()?;
-        let r = f(fx.as_mut(), self);
-        self.fixes[k] = Some(fx);
-        Some(r)
+        self.with_taken(k, |s| &mut s.fixes, |x, s| f(x, s))
     }
+    /// Run `f` with compute `k` taken out of the list, as `with_fix`.
     pub fn with_compute<R>(
         &mut self,
         k: usize,
         f: impl FnOnce(&mut dyn Compute, &mut Sim) -> R,
     ) -> Option<R> {
-        let mut c = self.computes.get_mut(k)?.take()?;
-        let r = f(c.as_mut(), self);
-        self.computes[k] = Some(c);
+        self.with_taken(k, |s| &mut s.computes, |x, s| f(x, s))
+    }
+    fn with_taken<T: ?Sized, R>(
+        &mut self,
+        k: usize,
+        list: fn(&mut Sim) -> &mut Vec<Option<Box<T>>>,
+        f: impl FnOnce(&mut T, &mut Sim) -> R,
+    ) -> Option<R> {
+        let mut x = list(self).get_mut(k)?.take()?;
+        let r = f(x.as_mut(), self);
+        list(self)[k] = Some(x);
         Some(r)
+    }
+    /// The parameters of a run's neighbor builds: its cutoffs and list kinds with the deck's
+    /// special weights, exclusions and bin size (create_bonds many overrides the first ones).
+    pub fn neighbor_params(&self) -> system::neighbor::BuildParams<'_> {
+        let n = &self.neighbor;
+        system::neighbor::BuildParams {
+            cutneighsq: &n.cutneighsq,
+            cutneighmax: n.cutneighmax,
+            want_full: n.want_full,
+            halffull: n.halffull,
+            special_lj: self.special_lj,
+            special_coul: self.special_coul,
+            exclude_types: &self.neigh.exclude_types,
+            exclude_groups: &self.neigh.exclude_groups,
+            exclude_mol_intra: &self.neigh.exclude_mol_intra,
+            exclude_mol_inter: &self.neigh.exclude_mol_inter,
+            binsize_user: self.neigh.binsize_user,
+        }
     }
 
     /// Evaluate an equal-style variable by name with the current state.

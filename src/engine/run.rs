@@ -191,19 +191,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
 }
 
 fn build_params(sim: &Sim) -> BuildParams<'_> {
-    BuildParams {
-        cutneighsq: &sim.neighbor.cutneighsq,
-        cutneighmax: sim.neighbor.cutneighmax,
-        want_full: sim.neighbor.want_full,
-        halffull: sim.neighbor.halffull,
-        special_lj: sim.special_lj,
-        special_coul: sim.special_coul,
-        exclude_types: &sim.neigh.exclude_types,
-        exclude_groups: &sim.neigh.exclude_groups,
-        exclude_mol_intra: &sim.neigh.exclude_mol_intra,
-        exclude_mol_inter: &sim.neigh.exclude_mol_inter,
-        binsize_user: sim.neigh.binsize_user,
-    }
+    sim.neighbor_params()
 }
 
 /// pbc → box reset → exchange (lost atoms) → sort → borders → lists → bond list.

@@ -3,21 +3,10 @@
 
 use super::lexer::Word;
 use super::{Interpreter, Origin, Source, Stop, R};
-use crate::api::CmdError;
+use crate::api::{logical, CmdError};
 use std::io::Write;
 
 pub use super::names::INPUT_COMMANDS;
-
-fn logical(s: &str) -> Result<bool, CmdError> {
-    match s {
-        "yes" | "on" | "true" | "1" => Ok(true),
-        "no" | "off" | "false" | "0" => Ok(false),
-        _ => Err(CmdError::at(
-            format!("Expected boolean parameter instead of '{s}' in input script or data file"),
-            s,
-        )),
-    }
-}
 
 fn illegal(cmd: &str, why: impl Into<String>) -> Stop {
     Stop::Err(CmdError::at(

@@ -4,7 +4,7 @@
 //! in an int), then start and stop against the current step. Shared by the input layer (which
 //! runs the `every` form) and the engine's `run`.
 
-use crate::api::{CmdError, CmdResult};
+use crate::api::{logical, CmdError, CmdResult};
 
 /// LAMMPS's MAXSMALLINT: the most steps one run may take.
 pub const MAX_RUN_STEPS: i64 = i32::MAX as i64;
@@ -59,17 +59,6 @@ pub fn inumeric(w: &str) -> CmdResult<i64> {
         ));
     }
     Ok(v)
-}
-
-fn logical(w: &str) -> CmdResult<bool> {
-    match w {
-        "yes" | "on" | "true" | "1" => Ok(true),
-        "no" | "off" | "false" | "0" => Ok(false),
-        _ => Err(CmdError::at(
-            format!("Expected boolean parameter instead of '{w}' in input script or data file"),
-            w,
-        )),
-    }
 }
 
 fn missing(kw: &str) -> CmdError {

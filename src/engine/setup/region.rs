@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::api::{CmdError, CmdResult};
-use crate::engine::system::region::{extent_of, other_dims, Region, Shape};
+use crate::engine::system::region::{extent_of, other_dims, Axial, Region, Shape};
 use crate::engine::{illegal, parse_f64, parse_usize, CmdEntry, Sim};
 use crate::input::boundary::CommandCtx;
 
@@ -207,6 +207,13 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
                     "Illegal region {style} command: lo > hi"
                 )));
             }
+            let ax = Axial {
+                axis,
+                c1,
+                c2,
+                lo,
+                hi,
+            };
             if style == "cone" {
                 if lo == hi || lo <= -BIG || hi >= BIG {
                     return Err(CmdError::new(
@@ -214,23 +221,12 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
                     ));
                 }
                 Shape::Cone {
-                    axis,
-                    c1,
-                    c2,
+                    ax,
                     rlo: rs[0],
                     rhi: rs[1],
-                    lo,
-                    hi,
                 }
             } else {
-                Shape::Cylinder {
-                    axis,
-                    c1,
-                    c2,
-                    r: rs[0],
-                    lo,
-                    hi,
-                }
+                Shape::Cylinder { ax, r: rs[0] }
             }
         }
         "plane" => {

@@ -17,23 +17,15 @@ pub enum Shape {
         c: V3,
         r: f64,
     },
-    /// axis 0/1/2; c1,c2 the centre in the other two dims (in order); lo/hi along the axis
     Cylinder {
-        axis: usize,
-        c1: f64,
-        c2: f64,
+        ax: Axial,
         r: f64,
-        lo: f64,
-        hi: f64,
     },
+    /// radius rlo at `ax.lo`, rhi at `ax.hi`
     Cone {
-        axis: usize,
-        c1: f64,
-        c2: f64,
+        ax: Axial,
         rlo: f64,
         rhi: f64,
-        lo: f64,
-        hi: f64,
     },
     Plane {
         p: V3,
@@ -41,6 +33,42 @@ pub enum Shape {
     },
     Union(Vec<String>),
     Intersect(Vec<String>),
+}
+
+/// What a cylinder and a cone share: the axis (0/1/2), the centre (c1, c2) in the other two
+/// dimensions (in order), and the bounds lo..hi along the axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axial {
+    pub axis: usize,
+    pub c1: f64,
+    pub c2: f64,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Axial {
+    /// The distance of x from the axis.
+    fn radius_of(&self, x: V3) -> f64 {
+        let (a, b) = other_dims(self.axis);
+        ((x[a] - self.c1).powi(2) + (x[b] - self.c2).powi(2)).sqrt()
+    }
+    /// Whether x lies within lo..hi along the axis (inclusive).
+    fn spans(&self, x: V3) -> bool {
+        x[self.axis] >= self.lo && x[self.axis] <= self.hi
+    }
+    /// The bounding box of radius r about the axis.
+    fn extent(&self, r: f64) -> (V3, V3) {
+        let (a, b) = other_dims(self.axis);
+        let mut l = [0.0; 3];
+        let mut h = [0.0; 3];
+        l[a] = self.c1 - r;
+        h[a] = self.c1 + r;
+        l[b] = self.c2 - r;
+        h[b] = self.c2 + r;
+        l[self.axis] = self.lo;
+        h[self.axis] = self.hi;
+        (l, h)
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -74,34 +102,14 @@ fn shape_inside(all: &[Region], s: &Shape, x: V3) -> bool {
             let d2 = (x[0] - c[0]).powi(2) + (x[1] - c[1]).powi(2) + (x[2] - c[2]).powi(2);
             d2 <= r * r
         }
-        Shape::Cylinder {
-            axis,
-            c1,
-            c2,
-            r,
-            lo,
-            hi,
-        } => {
-            let (a, b) = other_dims(*axis);
-            let d2 = (x[a] - c1).powi(2) + (x[b] - c2).powi(2);
-            d2.sqrt() <= *r && x[*axis] >= *lo && x[*axis] <= *hi
-        }
-        Shape::Cone {
-            axis,
-            c1,
-            c2,
-            rlo,
-            rhi,
-            lo,
-            hi,
-        } => {
-            let (a, b) = other_dims(*axis);
-            let t = x[*axis];
-            if t < *lo || t > *hi {
+        Shape::Cylinder { ax, r } => ax.radius_of(x) <= *r && ax.spans(x),
+        Shape::Cone { ax, rlo, rhi } => {
+            if !ax.spans(x) {
                 return false;
             }
-            let rc = rlo + (t - lo) * (rhi - rlo) / (hi - lo);
-            ((x[a] - c1).powi(2) + (x[b] - c2).powi(2)).sqrt() <= rc
+            let t = x[ax.axis];
+            let rc = rlo + (t - ax.lo) * (rhi - rlo) / (ax.hi - ax.lo);
+            ax.radius_of(x) <= rc
         }
         Shape::Plane { p, n } => {
             (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2] >= 0.0
@@ -128,47 +136,8 @@ pub fn extent_of(all: &[Region], s: &Shape) -> Option<(V3, V3)> {
             [c[0] - r, c[1] - r, c[2] - r],
             [c[0] + r, c[1] + r, c[2] + r],
         )),
-        Shape::Cylinder {
-            axis,
-            c1,
-            c2,
-            r,
-            lo,
-            hi,
-        } => {
-            let (a, b) = other_dims(*axis);
-            let mut l = [0.0; 3];
-            let mut h = [0.0; 3];
-            l[a] = c1 - r;
-            h[a] = c1 + r;
-            l[b] = c2 - r;
-            h[b] = c2 + r;
-            l[*axis] = *lo;
-            h[*axis] = *hi;
-            Some((l, h))
-        }
-        Shape::Cone {
-            axis,
-            c1,
-            c2,
-            rlo,
-            rhi,
-            lo,
-            hi,
-        } => {
-            let r = rlo.max(*rhi);
-            extent_of(
-                all,
-                &Shape::Cylinder {
-                    axis: *axis,
-                    c1: *c1,
-                    c2: *c2,
-                    r,
-                    lo: *lo,
-                    hi: *hi,
-                },
-            )
-        }
+        Shape::Cylinder { ax, r } => Some(ax.extent(*r)),
+        Shape::Cone { ax, rlo, rhi } => Some(ax.extent(rlo.max(*rhi))),
         Shape::Plane { .. } => None,
         Shape::Union(ids) => {
             let mut l = [f64::INFINITY; 3];
@@ -239,12 +208,14 @@ mod tests {
     fn cylinder_axis() {
         let r = reg(
             Shape::Cylinder {
-                axis: 2,
-                c1: 0.0,
-                c2: 0.0,
+                ax: Axial {
+                    axis: 2,
+                    c1: 0.0,
+                    c2: 0.0,
+                    lo: 0.0,
+                    hi: 2.0,
+                },
                 r: 1.0,
-                lo: 0.0,
-                hi: 2.0,
             },
             true,
         );

@@ -216,13 +216,7 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
         cutneighmax: cmax,
         want_full: true,
         halffull: true,
-        special_lj: sim.special_lj,
-        special_coul: sim.special_coul,
-        exclude_types: &sim.neigh.exclude_types,
-        exclude_groups: &sim.neigh.exclude_groups,
-        exclude_mol_intra: &sim.neigh.exclude_mol_intra,
-        exclude_mol_inter: &sim.neigh.exclude_mol_inter,
-        binsize_user: sim.neigh.binsize_user,
+        ..sim.neighbor_params()
     };
     let (_, full) = neighbor::build(&sim.atoms, &sim.domain, &params)?;
     let full = full.unwrap_or_default();

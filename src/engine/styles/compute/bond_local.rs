@@ -64,17 +64,22 @@ pub struct BondLocal {
     invoked: Option<u64>,
 }
 
+/// `msg` (LAMMPS's error) unless the atom style has bonds.
+fn require_bonds(sim: &Sim, msg: &str) -> CmdResult {
+    if sim.atoms.style.bonds {
+        Ok(())
+    } else {
+        Err(CmdError::new(msg))
+    }
+}
+
 pub fn create(
     sim: &mut Sim,
     id: &str,
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Compute>> {
-    if !sim.atoms.style.bonds {
-        return Err(CmdError::new(
-            "Compute bond/local used when bonds are not allowed",
-        ));
-    }
+    require_bonds(sim, "Compute bond/local used when bonds are not allowed")?;
     if args.is_empty() {
         return Err(CmdError::new("Illegal compute bond/local command"));
     }
@@ -111,7 +116,7 @@ pub fn create(
 
 impl BondLocal {
     fn evaluate(&mut self, sim: &mut Sim) -> CmdResult {
-        if self.invoked == Some(sim.ntimestep) {
+        if !super::stale(self.invoked, sim) {
             return Ok(());
         }
         let Some(style) = sim.bond.as_ref() else {
@@ -277,11 +282,7 @@ pub fn create_nbond(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Compute>> {
-    if !sim.atoms.style.bonds {
-        return Err(CmdError::new(
-            "Compute nbond/atom used in system without bonds",
-        ));
-    }
+    require_bonds(sim, "Compute nbond/atom used in system without bonds")?;
     let base = Base::new(sim, id, "nbond/atom", group)?;
     let mut btype = None;
     let mut i = 0;

@@ -11,7 +11,7 @@ use super::chunk_bins::{Bins, Discard, Origin, Scale};
 use super::Base;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::region;
-use crate::engine::{parse_bool, parse_f64, parse_i64, Sim};
+use crate::engine::{parse_f64, parse_i64, Sim};
 use std::collections::{BTreeMap, HashMap};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -254,7 +254,7 @@ pub fn create(
                 i += 2;
             }
             "compress" => {
-                c.compress = parse_bool_lmp(val(i, kw)?)?;
+                c.compress = crate::api::logical(val(i, kw)?)?;
                 i += 2;
             }
             "discard" => {
@@ -315,7 +315,7 @@ pub fn create(
             }
             "pbc" => {
                 // only bin/sphere and bin/cylinder use it
-                parse_bool_lmp(val(i, kw)?)?;
+                crate::api::logical(val(i, kw)?)?;
                 i += 2;
             }
             _ => return Err(err(format!("Unknown compute chunk/atom keyword {kw}"), kw)),
@@ -397,16 +397,6 @@ pub fn create(
         }
     }
     Ok(Box::new(c))
-}
-
-/// LAMMPS's utils::logical: yes/no/on/off/true/false.
-fn parse_bool_lmp(w: &str) -> CmdResult<bool> {
-    parse_bool(w).map_err(|_| {
-        err(
-            format!("Expected boolean parameter instead of '{w}' in input script or data file"),
-            w,
-        )
-    })
 }
 
 impl ChunkAtom {

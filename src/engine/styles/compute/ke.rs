@@ -35,13 +35,7 @@ pub fn kinetic(sim: &Sim, bit: u32) -> f64 {
 }
 
 impl Compute for Ke {
-    super::base_methods!(base);
-    fn has_scalar(&self) -> bool {
-        true
-    }
-    fn extensive(&self) -> bool {
-        true
-    }
+    super::base_methods!(base, extensive scalar);
     fn scalar(&mut self, sim: &mut Sim) -> CmdResult<f64> {
         Ok(kinetic(sim, self.base.groupbit))
     }

@@ -95,6 +95,16 @@ pub fn create_plain<T: Plain>(
 
 /// The `id`, `style`, `groupbit` methods of a compute reading the `Base` in field `$f`.
 macro_rules! base_methods {
+    // and a global extensive scalar (ke, pe)
+    ($f:ident, extensive scalar) => {
+        $crate::engine::styles::compute::base_methods!($f);
+        fn has_scalar(&self) -> bool {
+            true
+        }
+        fn extensive(&self) -> bool {
+            true
+        }
+    };
     ($f:ident) => {
         fn id(&self) -> &str {
             &self.$f.id
@@ -241,6 +251,12 @@ pub fn registry() -> &'static [ComputeEntry] {
     REGISTRY
 }
 
+/// Whether a compute that keeps the step of its last evaluation (LAMMPS's `invoked_vector`,
+/// `invoked_array`, `invoked_local`) must evaluate again on this step.
+pub fn stale(invoked: Option<u64>, sim: &Sim) -> bool {
+    invoked != Some(sim.ntimestep)
+}
+
 /// Mass of owned atom i (per-type mass; atom styles here have no per-atom mass).
 #[inline]
 pub fn mass(sim: &Sim, i: usize) -> f64 {
@@ -254,15 +270,14 @@ pub fn atom_prop(sim: &Sim, name: &str, i: usize) -> Option<f64> {
     let lo = sim.domain.boxlo;
     let prd = sim.domain.prd();
     Some(match name {
-        "id" => a.tag[i] as f64,
-        "type" => a.typ[i] as f64,
+        // the ones `atom_value` (the input layer's per-atom keywords) knows alike
+        "id" | "type" | "x" | "y" | "z" | "vx" | "vy" | "vz" | "fx" | "fy" | "fz" => {
+            crate::engine::system::atoms::atom_value(a, name, i)
+        }
         "mass" => mass(sim, i),
         "mol" => a.molecule.get(i).copied().unwrap_or(0) as f64,
         // bonds stored on the atom (LAMMPS num_bond: with newton_bond each bond sits on one atom)
         "nbonds" => a.bonds.get(i).map_or(0, |b| b.len()) as f64,
-        "x" => a.x[i][0],
-        "y" => a.x[i][1],
-        "z" => a.x[i][2],
         "xs" => (a.x[i][0] - lo[0]) / prd[0],
         "ys" => (a.x[i][1] - lo[1]) / prd[1],
         "zs" => (a.x[i][2] - lo[2]) / prd[2],
@@ -275,12 +290,6 @@ pub fn atom_prop(sim: &Sim, name: &str, i: usize) -> Option<f64> {
         "ix" => a.image[i][0] as f64,
         "iy" => a.image[i][1] as f64,
         "iz" => a.image[i][2] as f64,
-        "vx" => a.v[i][0],
-        "vy" => a.v[i][1],
-        "vz" => a.v[i][2],
-        "fx" => a.f[i][0],
-        "fy" => a.f[i][1],
-        "fz" => a.f[i][2],
         "rho" => a.rho[i],
         "drho" => a.drho[i],
         "esph" => a.esph[i],

@@ -57,13 +57,7 @@ pub fn fix_energy(sim: &mut Sim) -> f64 {
 }
 
 impl Compute for Pe {
-    super::base_methods!(base);
-    fn has_scalar(&self) -> bool {
-        true
-    }
-    fn extensive(&self) -> bool {
-        true
-    }
+    super::base_methods!(base, extensive scalar);
     fn scalar(&mut self, sim: &mut Sim) -> CmdResult<f64> {
         let mut e = 0.0;
         if self.pair {

@@ -129,7 +129,7 @@ pub fn create(
 
 impl ReduceChunk {
     fn evaluate(&mut self, sim: &mut Sim) -> CmdResult {
-        if self.invoked == Some(sim.ntimestep) {
+        if !super::stale(self.invoked, sim) {
             return Ok(());
         }
         self.invoked = Some(sim.ntimestep);

@@ -19,7 +19,7 @@
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods};
-use crate::api::{CmdError, CmdResult};
+use crate::api::{logical, CmdError, CmdResult};
 use crate::engine::styles::bond::api::BondStyle;
 use crate::engine::styles::pair::api::{bounds, PairStyle, TypePairs};
 use crate::engine::{parse_i64, Sim};
@@ -67,18 +67,6 @@ fn variable(word: &str) -> CmdResult<String> {
         Some(v) => Ok(v.to_string()),
         None => Err(CmdError::at(
             format!("Argument must be variable not {word}"),
-            word,
-        )),
-    }
-}
-
-/// LAMMPS `utils::logical`.
-fn logical(word: &str) -> CmdResult<bool> {
-    match word {
-        "yes" | "on" | "true" | "1" => Ok(true),
-        "no" | "off" | "false" | "0" => Ok(false),
-        _ => Err(CmdError::at(
-            format!("Expected boolean parameter instead of '{word}' in input script or data file"),
             word,
         )),
     }

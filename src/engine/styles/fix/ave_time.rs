@@ -95,6 +95,22 @@ pub struct FixAveTime {
     window_full: bool,
 }
 
+/// `ave window`'s bookkeeping once a sample has gone into slot `iwindow`: the next slot
+/// (cycling through `nwindow`), whether the window has filled, and how many samples it holds
+/// now (LAMMPS's norm).
+pub(crate) fn window_advance(iwindow: &mut usize, nwindow: usize, full: &mut bool) -> usize {
+    *iwindow += 1;
+    if *iwindow == nwindow {
+        *iwindow = 0;
+        *full = true;
+    }
+    if *full {
+        nwindow
+    } else {
+        *iwindow
+    }
+}
+
 /// Count the sample taken at `step` (LAMMPS's irepeat / nvalid bookkeeping of fix ave/time,
 /// ave/atom, ave/chunk): true when it completes the Nrepeat samples of an epoch (the next
 /// epoch's first sample is then scheduled), false when the next sample is Nevery later.
@@ -468,16 +484,7 @@ impl FixAveTime {
                     }
                 }
                 self.window[self.iwindow].clone_from(&self.vector);
-                self.iwindow += 1;
-                if self.iwindow == self.nwindow {
-                    self.iwindow = 0;
-                    self.window_full = true;
-                }
-                self.norm = if self.window_full {
-                    self.nwindow
-                } else {
-                    self.iwindow
-                };
+                self.norm = window_advance(&mut self.iwindow, self.nwindow, &mut self.window_full);
                 for k in 0..self.total.len() {
                     if self.off[k] {
                         self.total[k] = self.vector[k] * self.norm as f64;

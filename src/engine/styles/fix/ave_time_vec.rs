@@ -7,7 +7,7 @@
 #![allow(clippy::needless_range_loop)] // rows x columns read best indexed
 
 use super::api::{Fix, FixBase};
-use super::ave_time::{epoch_done, fmt_value, nextvalid, open_file, Ave, Ref};
+use super::ave_time::{epoch_done, fmt_value, nextvalid, open_file, window_advance, Ave, Ref};
 use super::common::{base_methods, sample_hooks};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
@@ -380,16 +380,7 @@ impl FixAveTimeVec {
                         self.window[self.iwindow][i][m] = self.array[i][m];
                     }
                 }
-                self.iwindow += 1;
-                if self.iwindow == self.nwindow {
-                    self.iwindow = 0;
-                    self.window_full = true;
-                }
-                self.norm = if self.window_full {
-                    self.nwindow
-                } else {
-                    self.iwindow
-                };
+                self.norm = window_advance(&mut self.iwindow, self.nwindow, &mut self.window_full);
             }
         }
         for i in 0..self.nrows {

@@ -9,6 +9,7 @@ use crate::engine::system::atoms::V3;
 use crate::engine::system::region;
 use crate::engine::{parse_f64, Sim};
 use crate::input::variables::VarStyle;
+use std::collections::HashMap;
 
 /// The boilerplate `id`, `style`, `groupbit` methods reading `self.b`.
 macro_rules! base_methods {
@@ -26,8 +27,9 @@ macro_rules! base_methods {
 }
 pub(crate) use base_methods;
 
-/// The `hooks`, `setup` and `end_of_step` of a fix that samples at run setup and at every end
-/// of step, both through `self.$sample(sim)` (ave/atom, ave/time, ave/chunk).
+/// The `hooks`, `setup` and `end_of_step` of a fix that samples (or acts) at run setup and at
+/// every end of step alike, both through `self.$sample(sim)` (ave/atom, ave/time, ave/chunk,
+/// dt/reset).
 macro_rules! sample_hooks {
     ($sample:ident) => {
         fn hooks(&self) -> u32 {
@@ -62,6 +64,20 @@ pub fn illegal(style: &str, why: &str, word: Option<&String>) -> CmdError {
         Some(w) => CmdError::at(msg, w),
         None => CmdError::new(msg),
     }
+}
+
+/// A fix that takes no arguments: LAMMPS's error at the first one given.
+pub fn no_args(style: &str, args: &[String]) -> CmdResult {
+    match args.first() {
+        Some(w) => Err(illegal(style, "it takes no arguments", Some(w))),
+        None => Ok(()),
+    }
+}
+
+/// The half-step lengths of a velocity-Verlet fix (LAMMPS FixNVE::init): (dtv, dtf) =
+/// (dt, ½ dt ftm2v).
+pub fn verlet_steps(sim: &Sim) -> (f64, f64) {
+    (sim.dt, 0.5 * sim.dt * sim.units.ftm2v)
 }
 
 /// "Illegal fix STYLE command: unknown keyword W" pointing at it.
@@ -231,6 +247,39 @@ impl RegionSel {
 pub fn unwrapped(sim: &Sim, i: usize) -> V3 {
     sim.domain.unmap(sim.atoms.x[i], sim.atoms.image[i])
 }
+
+/// The unwrapped positions of a group's owned atoms by atom tag: what fix move and
+/// spring/self keep from their definition (LAMMPS's xoriginal), `x0_restart_methods!`.
+pub fn unwrapped_by_tag(sim: &Sim, groupbit: u32) -> HashMap<i64, V3> {
+    let mut x0 = HashMap::new();
+    for i in 0..sim.atoms.nlocal {
+        if sim.atoms.mask[i] & groupbit != 0 {
+            x0.insert(sim.atoms.tag[i], unwrapped(sim, i));
+        }
+    }
+    x0
+}
+
+/// The restart methods of a fix with an `x0: HashMap<i64, V3>` (`unwrapped_by_tag`): LAMMPS
+/// stores the original unwrapped position with each atom (0 for one the fix never saw).
+macro_rules! x0_restart_methods {
+    () => {
+        fn restart_peratom_size(&self) -> usize {
+            3
+        }
+        fn restart_peratom(&self, sim: &Sim, i: usize) -> Vec<f64> {
+            self.x0
+                .get(&sim.atoms.tag[i])
+                .map_or(vec![0.0; 3], |x| x.to_vec())
+        }
+        fn restore_peratom(&mut self, tag: i64, vals: &[f64]) {
+            if let [x, y, z, ..] = *vals {
+                self.x0.insert(tag, [x, y, z]);
+            }
+        }
+    };
+}
+pub(crate) use x0_restart_methods;
 
 /// Shift `x` by periodic box lengths so it lies closest to `xold` (LAMMPS remap_near).
 pub fn remap_near(sim: &Sim, x: &mut V3, xold: V3) {

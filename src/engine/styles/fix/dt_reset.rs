@@ -4,9 +4,9 @@
 //! and every fix's `reset_dt` called. Scalar f_ID = last step on which dt changed.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{hook, Fix, FixBase};
+use super::api::{Fix, FixBase};
 use super::common::{
-    arg, base, base_methods, min_args, parse_units, positive_int, unknown_keyword,
+    arg, base, base_methods, min_args, parse_units, positive_int, sample_hooks, unknown_keyword,
 };
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{parse_f64, Sim};
@@ -146,16 +146,19 @@ impl FixDtReset {
 
 impl Fix for FixDtReset {
     base_methods!();
-    fn hooks(&self) -> u32 {
-        hook::END_OF_STEP | hook::SETUP
-    }
+    sample_hooks!(reset);
     fn nevery(&self) -> u64 {
         self.nevery
     }
-    fn setup(&mut self, sim: &mut Sim) -> CmdResult {
-        self.end_of_step(sim)
+    fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
+        Some(self.laststep as f64)
     }
-    fn end_of_step(&mut self, sim: &mut Sim) -> CmdResult {
+}
+
+impl FixDtReset {
+    /// FixDtReset::end_of_step (at setup too): a new timestep when it differs, and every
+    /// fix's reset_dt.
+    fn reset(&mut self, sim: &mut Sim) -> CmdResult {
         let dt = self.choose(sim);
         if dt == sim.dt {
             return Ok(());
@@ -170,8 +173,5 @@ impl Fix for FixDtReset {
             }
         }
         Ok(())
-    }
-    fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
-        Some(self.laststep as f64)
     }
 }

@@ -3,7 +3,7 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{Fix, FixBase};
-use super::common::{base, base_methods, force_hooks, illegal};
+use super::common::{base, base_methods, force_hooks, no_args};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
 
@@ -12,9 +12,7 @@ pub struct FixEnforce2d {
 }
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
-    if !args.is_empty() {
-        return Err(illegal("enforce2d", "it takes no arguments", args.first()));
-    }
+    no_args("enforce2d", args)?;
     Ok(Box::new(FixEnforce2d {
         b: base(sim, id, group, "enforce2d")?,
     }))

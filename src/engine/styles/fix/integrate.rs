@@ -4,7 +4,7 @@
 //! vest = v + dt·f/m (the predicted velocity at t+dt) before v is kicked.
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods};
+use super::common::{base, base_methods, no_args, verlet_steps};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
 use crate::engine::Sim;
@@ -24,6 +24,32 @@ fn chunk_len(n: usize, nthreads: usize) -> usize {
     }
 }
 
+/// `msg` unless the atom style has SPH's per-atom energy, density and velocity estimate.
+fn require_sph(sim: &Sim, msg: &str) -> CmdResult {
+    if sim.atoms.style.sph {
+        Ok(())
+    } else {
+        Err(CmdError::new(msg))
+    }
+}
+
+/// The `Fix` methods of an integrator with `dtv`, `dtf` fields: it integrates, and its step
+/// lengths follow the timestep at each run's init and at `reset_dt`.
+macro_rules! verlet_methods {
+    () => {
+        fn time_integrate(&self) -> bool {
+            true
+        }
+        fn init(&mut self, sim: &mut Sim) -> CmdResult {
+            self.reset_dt(sim)
+        }
+        fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
+            (self.dtv, self.dtf) = verlet_steps(sim);
+            Ok(())
+        }
+    };
+}
+
 pub struct FixSph {
     b: FixBase,
     dtv: f64,
@@ -36,21 +62,16 @@ pub fn create_sph(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    if !args.is_empty() {
-        return Err(CmdError::at(
-            "Illegal fix sph command: it takes no arguments",
-            &args[0],
-        ));
-    }
-    if !sim.atoms.style.sph {
-        return Err(CmdError::new(
-            "Fix sph requires atom attributes energy, density, and velocity estimates (atom_style sph)",
-        ));
-    }
+    no_args("sph", args)?;
+    require_sph(
+        sim,
+        "Fix sph requires atom attributes energy, density, and velocity estimates (atom_style sph)",
+    )?;
+    let (dtv, dtf) = verlet_steps(sim);
     Ok(Box::new(FixSph {
         b: base(sim, id, group, "sph")?,
-        dtv: sim.dt,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+        dtv,
+        dtf,
     }))
 }
 
@@ -59,17 +80,7 @@ impl Fix for FixSph {
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE | hook::SETUP_PRE_FORCE
     }
-    fn time_integrate(&self) -> bool {
-        true
-    }
-    fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        self.reset_dt(sim)
-    }
-    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtv = sim.dt;
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
-        Ok(())
-    }
+    verlet_methods!();
     fn setup_pre_force(&mut self, sim: &mut Sim) -> CmdResult {
         let a = &mut sim.atoms;
         for i in 0..a.nlocal {
@@ -189,20 +200,14 @@ pub fn create_sph_stationary(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    if !args.is_empty() {
-        return Err(CmdError::at(
-            "Illegal fix sph/stationary command: it takes no arguments",
-            &args[0],
-        ));
-    }
-    if !sim.atoms.style.sph {
-        return Err(CmdError::new(
-            "Fix sph/stationary requires atom attributes energy and density (atom_style sph)",
-        ));
-    }
+    no_args("sph/stationary", args)?;
+    require_sph(
+        sim,
+        "Fix sph/stationary requires atom attributes energy and density (atom_style sph)",
+    )?;
     Ok(Box::new(FixSphStationary {
         b: base(sim, id, group, "sph/stationary")?,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+        dtf: verlet_steps(sim).1,
     }))
 }
 
@@ -243,7 +248,7 @@ impl Fix for FixSphStationary {
         self.reset_dt(sim)
     }
     fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        self.dtf = verlet_steps(sim).1;
         Ok(())
     }
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
@@ -268,16 +273,12 @@ pub fn create_nve(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    if !args.is_empty() {
-        return Err(CmdError::at(
-            "Illegal fix nve command: it takes no arguments",
-            &args[0],
-        ));
-    }
+    no_args("nve", args)?;
+    let (dtv, dtf) = verlet_steps(sim);
     Ok(Box::new(FixNve {
         b: base(sim, id, group, "nve")?,
-        dtv: sim.dt,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+        dtv,
+        dtf,
     }))
 }
 
@@ -286,17 +287,7 @@ impl Fix for FixNve {
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
     }
-    fn time_integrate(&self) -> bool {
-        true
-    }
-    fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        self.reset_dt(sim)
-    }
-    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtv = sim.dt;
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
-        Ok(())
-    }
+    verlet_methods!();
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
         let a = &mut sim.atoms;
         for i in 0..a.nlocal {

@@ -7,8 +7,8 @@
 
 use super::api::{hook, Fix, FixBase};
 use super::common::{
-    base, base_methods, illegal, parse_units, remap_near, unknown_keyword, unwrapped, Evaluated,
-    Val,
+    base, base_methods, illegal, parse_units, remap_near, unknown_keyword, unwrapped_by_tag,
+    verlet_steps, x0_restart_methods, Evaluated, Val,
 };
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
@@ -175,19 +175,15 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         }
     };
     let b = base(sim, id, group, st)?;
-    let mut x0 = HashMap::new();
-    for i in 0..sim.atoms.nlocal {
-        if sim.atoms.mask[i] & b.groupbit != 0 {
-            x0.insert(sim.atoms.tag[i], unwrapped(sim, i));
-        }
-    }
+    let x0 = unwrapped_by_tag(sim, b.groupbit);
+    let (dtv, dtf) = verlet_steps(sim);
     Ok(Box::new(FixMove {
         b,
         motion,
         x0,
         time_origin: sim.ntimestep as i64,
-        dtv: sim.dt,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+        dtv,
+        dtf,
     }))
 }
 
@@ -220,25 +216,12 @@ impl Fix for FixMove {
             self.time_origin = t as i64;
         }
     }
-    fn restart_peratom_size(&self) -> usize {
-        3
-    }
-    fn restart_peratom(&self, sim: &Sim, i: usize) -> Vec<f64> {
-        self.x0
-            .get(&sim.atoms.tag[i])
-            .map_or(vec![0.0; 3], |x| x.to_vec())
-    }
-    fn restore_peratom(&mut self, tag: i64, vals: &[f64]) {
-        if let [x, y, z, ..] = *vals {
-            self.x0.insert(tag, [x, y, z]);
-        }
-    }
+    x0_restart_methods!();
     fn time_integrate(&self) -> bool {
         true
     }
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtv = sim.dt;
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        (self.dtv, self.dtf) = verlet_steps(sim);
         if let Motion::Variable(d, v) = &mut self.motion {
             for x in d.iter_mut().chain(v.iter_mut()) {
                 x.init(sim, "move", true)?;

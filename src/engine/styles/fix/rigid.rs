@@ -6,7 +6,7 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{arg, base, base_methods, illegal, unwrapped};
+use super::common::{arg, base, base_methods, illegal, unwrapped, verlet_steps};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
 use crate::engine::system::vec3::{cross, dot};
@@ -221,14 +221,15 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         nb,
         mine.len()
     ));
+    let (dtv, dtf) = verlet_steps(sim);
     Ok(Box::new(FixRigid {
         b,
         bodies: bs,
         displace: HashMap::new(),
         reinit,
         built: false,
-        dtv: sim.dt,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+        dtv,
+        dtf,
         virial: [0.0; 6],
     }))
 }
@@ -542,16 +543,14 @@ impl Fix for FixRigid {
         true
     }
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtv = sim.dt;
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        (self.dtv, self.dtf) = verlet_steps(sim);
         if self.reinit || !self.built {
             self.build(sim)?;
         }
         Ok(())
     }
     fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtv = sim.dt;
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        (self.dtv, self.dtf) = verlet_steps(sim);
         Ok(())
     }
     fn setup(&mut self, sim: &mut Sim) -> CmdResult {

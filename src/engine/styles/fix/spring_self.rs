@@ -4,7 +4,9 @@
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
 use super::api::{Fix, FixBase};
-use super::common::{base, base_methods, force_hooks, illegal, unwrapped};
+use super::common::{
+    base, base_methods, force_hooks, illegal, unwrapped, unwrapped_by_tag, x0_restart_methods,
+};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
 use crate::engine::{parse_f64, Sim};
@@ -52,12 +54,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         }
     };
     let b = base(sim, id, group, st)?;
-    let mut x0 = HashMap::new();
-    for i in 0..sim.atoms.nlocal {
-        if sim.atoms.mask[i] & b.groupbit != 0 {
-            x0.insert(sim.atoms.tag[i], unwrapped(sim, i));
-        }
-    }
+    let x0 = unwrapped_by_tag(sim, b.groupbit);
     Ok(Box::new(FixSpringSelf {
         b,
         k,
@@ -110,17 +107,5 @@ impl Fix for FixSpringSelf {
         super::common::modify_energy(args, &mut self.b, true, false)
     }
     // LAMMPS stores the original unwrapped positions
-    fn restart_peratom_size(&self) -> usize {
-        3
-    }
-    fn restart_peratom(&self, sim: &Sim, i: usize) -> Vec<f64> {
-        self.x0
-            .get(&sim.atoms.tag[i])
-            .map_or(vec![0.0; 3], |x| x.to_vec())
-    }
-    fn restore_peratom(&mut self, tag: i64, vals: &[f64]) {
-        if let [x, y, z, ..] = *vals {
-            self.x0.insert(tag, [x, y, z]);
-        }
-    }
+    x0_restart_methods!();
 }

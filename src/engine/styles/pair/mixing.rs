@@ -1,7 +1,7 @@
 //! `pair_modify` settings a pair style keeps (LAMMPS `Pair::mix_flag`, `offset_flag`,
 //! `tail_flag`) and the mixing rules of `Pair::mix_energy` / `Pair::mix_distance`.
 
-use crate::api::{CmdError, CmdResult};
+use crate::api::{logical, CmdError, CmdResult};
 
 /// LAMMPS's mixing rules (its enum order: GEOMETRIC = 0, ARITHMETIC = 1, SIXTHPOWER = 2, as
 /// restart files store them).
@@ -53,18 +53,6 @@ fn missing(kw: &str) -> CmdError {
         format!("Illegal pair_modify {kw} command: missing argument(s)"),
         kw,
     )
-}
-
-/// utils::logical: yes/on/true/1, no/off/false/0.
-fn logical(w: &str) -> CmdResult<bool> {
-    match w {
-        "yes" | "on" | "true" | "1" => Ok(true),
-        "no" | "off" | "false" | "0" => Ok(false),
-        _ => Err(CmdError::at(
-            format!("Expected boolean parameter instead of '{w}' in input script or data file"),
-            w,
-        )),
-    }
 }
 
 impl PairModify {

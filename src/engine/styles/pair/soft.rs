@@ -78,28 +78,10 @@ impl PairStyle for Soft {
     }
     fn energy_atom(&mut self, atoms: &Atoms, lists: &Lists, env: &PairEnv, eatom: &mut [f64]) {
         // the pairs, cutoff test and energy of `compute` (PairSoft::compute + ev_tally)
-        let list = &lists.half;
-        let (x, typ) = (&atoms.x, &atoms.typ);
-        for i in 0..list.inum() {
-            let xi = x[i];
-            let it = typ[i];
-            for &jw in list.of(i) {
-                let factor_lj = env.special_lj[sbmask(jw)];
-                let j = (jw & NEIGHMASK) as usize;
-                let xj = x[j];
-                let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-                let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-                let jt = typ[j];
-                if rsq >= self.t.cutsq[it][jt] {
-                    continue;
-                }
-                let arg = PI * rsq.sqrt() / self.t.cut[it][jt];
-                let evdwl = factor_lj * self.t.p[A][it][jt] * (1.0 + arg.cos());
-                let half = 0.5 * evdwl;
-                eatom[i] += half;
-                eatom[j] += half;
-            }
-        }
+        let (pre, cut) = (&self.t.p[A], &self.t.cut);
+        half_loop::energy_atom(atoms, lists, env, &self.t.cutsq, eatom, |rsq, it, jt, f| {
+            soft_pair(rsq, cut[it][jt], pre[it][jt], f)
+        })
     }
 }
 

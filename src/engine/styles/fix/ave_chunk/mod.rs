@@ -13,7 +13,7 @@ pub use create::create;
 pub use output::fmt_shortest;
 
 use super::api::{Fix, FixBase};
-use super::ave_time::{epoch_done, nextvalid, Ave};
+use super::ave_time::{epoch_done, nextvalid, window_advance, Ave};
 use super::common::{base_methods, sample_hooks};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute::{self, chunk_atom::ChunkAtom, with_chunk};
@@ -351,16 +351,8 @@ impl FixAveChunk {
                     }
                     self.count_list[w][m] = self.count_sum[m];
                 }
-                self.iwindow += 1;
-                if self.iwindow == self.nwindow {
-                    self.iwindow = 0;
-                    self.window_limit = true;
-                }
-                self.normcount = if self.window_limit {
-                    self.nwindow
-                } else {
-                    self.iwindow
-                };
+                self.normcount =
+                    window_advance(&mut self.iwindow, self.nwindow, &mut self.window_limit);
             }
         }
         if self.file.is_some() {
