@@ -57,6 +57,16 @@ impl Output {
         self.screen(s);
         self.log(s);
     }
+    /// The line `s` with its newline to the screen when `screen`, to the log when `log` (what
+    /// the input echo settings ask of a substitution step).
+    pub fn echo_line(&mut self, s: &str, screen: bool, log: bool) {
+        if screen {
+            self.screen(&format!("{s}\n"));
+        }
+        if log {
+            self.log(&format!("{s}\n"));
+        }
+    }
     pub fn screen(&mut self, s: &str) {
         if let Some(w) = self.screen.as_mut() {
             if let Err(e) = w.write_all(s.as_bytes()) {

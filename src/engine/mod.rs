@@ -375,6 +375,23 @@ impl Sim {
         list(self)[k] = Some(x);
         Some(r)
     }
+    /// A formula's `c_ID` reference: `f` on the compute, with LAMMPS's errors when there is
+    /// none, when no run has initialised it, or when it refers to itself.
+    fn formula_compute<T>(
+        &mut self,
+        id: &str,
+        f: impl FnOnce(&mut dyn Compute, &mut Sim) -> CmdResult<T>,
+    ) -> CmdResult<T> {
+        let k = self.find_compute(id).ok_or_else(|| {
+            CmdError::at(
+                format!("Variable formula compute ID {id} does not exist"),
+                id,
+            )
+        })?;
+        styles::compute::require_initialized(self, id)?;
+        self.with_compute(k, f)
+            .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
+    }
     /// The parameters of a run's neighbor builds: its cutoffs and list kinds with the deck's
     /// special weights, exclusions and bin size (create_bonds many overrides the first ones).
     pub fn neighbor_params(&self) -> system::neighbor::BuildParams<'_> {
@@ -521,54 +538,33 @@ impl Engine for NativeEngine {
         Sim::command_table().map(|c| c.name).collect()
     }
     fn styles(&self) -> Vec<StyleDoc> {
-        let mut v: Vec<StyleDoc> = Sim::command_table()
-            .map(|c| StyleDoc {
-                kind: "command",
-                name: c.name,
-                doc: c.doc,
+        // (name, doc) of each entry of a style registry
+        macro_rules! entries {
+            ($registry:expr) => {
+                $registry.iter().map(|p| (p.name, p.doc)).collect()
+            };
+        }
+        let kinds: [(&'static str, Vec<(&'static str, &'static str)>); 9] = [
+            (
+                "command",
+                Sim::command_table().map(|c| (c.name, c.doc)).collect(),
+            ),
+            ("atom_style", setup::settings::ATOM_STYLES.to_vec()),
+            ("pair_style", entries!(styles::pair::registry())),
+            ("bond_style", entries!(styles::bond::registry())),
+            ("fix", entries!(styles::fix::registry())),
+            ("fix", styles::fix::ALIASES.to_vec()),
+            ("compute", entries!(styles::compute::registry())),
+            ("region", setup::region::STYLES.to_vec()),
+            ("dump", output::dump::STYLES.to_vec()),
+        ];
+        kinds
+            .into_iter()
+            .flat_map(|(kind, v)| {
+                v.into_iter()
+                    .map(move |(name, doc)| StyleDoc { kind, name, doc })
             })
-            .collect();
-        v.extend(setup::settings::ATOM_STYLES.iter().map(|(n, d)| StyleDoc {
-            kind: "atom_style",
-            name: n,
-            doc: d,
-        }));
-        v.extend(styles::pair::registry().iter().map(|p| StyleDoc {
-            kind: "pair_style",
-            name: p.name,
-            doc: p.doc,
-        }));
-        v.extend(styles::bond::registry().iter().map(|p| StyleDoc {
-            kind: "bond_style",
-            name: p.name,
-            doc: p.doc,
-        }));
-        v.extend(styles::fix::registry().iter().map(|p| StyleDoc {
-            kind: "fix",
-            name: p.name,
-            doc: p.doc,
-        }));
-        v.extend(styles::fix::ALIASES.iter().map(|(n, d)| StyleDoc {
-            kind: "fix",
-            name: n,
-            doc: d,
-        }));
-        v.extend(styles::compute::registry().iter().map(|p| StyleDoc {
-            kind: "compute",
-            name: p.name,
-            doc: p.doc,
-        }));
-        v.extend(setup::region::STYLES.iter().map(|(n, d)| StyleDoc {
-            kind: "region",
-            name: n,
-            doc: d,
-        }));
-        v.extend(output::dump::STYLES.iter().map(|(n, d)| StyleDoc {
-            kind: "dump",
-            name: n,
-            doc: d,
-        }));
-        v
+            .collect()
     }
     fn finish(&mut self, out: &mut Output) {
         for d in &mut self.sim.dumps {
@@ -606,18 +602,10 @@ impl EvalEnv for Sim {
         styles::compute::group_fn::group_function(self, func, args)
     }
     fn compute_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
-        let k = self.find_compute(id).ok_or_else(|| {
-            CmdError::at(
-                format!("Variable formula compute ID {id} does not exist"),
-                id,
-            )
-        })?;
-        styles::compute::require_initialized(self, id)?;
-        self.with_compute(k, |c, sim| match index {
+        self.formula_compute(id, |c, sim| match index {
             None => c.scalar(sim),
             Some(i) => c.vector(sim, i),
         })
-        .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
     }
     fn fix_global(&mut self, id: &str, index: Option<usize>) -> CmdResult<f64> {
         let k = self.find_fix(id).ok_or_else(|| {
@@ -670,15 +658,7 @@ impl EvalEnv for Sim {
             .collect()))
     }
     fn compute_peratom(&mut self, id: &str, index: Option<usize>) -> CmdResult<Vec<f64>> {
-        let k = self.find_compute(id).ok_or_else(|| {
-            CmdError::at(
-                format!("Variable formula compute ID {id} does not exist"),
-                id,
-            )
-        })?;
-        styles::compute::require_initialized(self, id)?;
-        self.with_compute(k, |c, sim| c.peratom(sim, index))
-            .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
+        self.formula_compute(id, |c, sim| c.peratom(sim, index))
     }
     fn compute_is_peratom(&mut self, id: &str) -> Option<bool> {
         let k = self.find_compute(id)?;

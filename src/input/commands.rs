@@ -142,28 +142,12 @@ impl Interpreter {
     }
 
     fn variable(&mut self, args: &[String]) -> R {
-        let Interpreter {
-            vars,
-            out,
-            engine,
-            echo_screen,
-            echo_log,
-            label,
-            ..
-        } = self;
-        let (es, el) = (
-            *echo_screen && label.is_none(),
-            *echo_log && label.is_none(),
-        );
-        vars.define(args, engine.env(), &mut |s, vars, env| {
-            super::subst::substitute(s, vars, env, &mut |p| {
-                if es {
-                    out.screen(&format!("{p}\n"));
-                }
-                if el {
-                    out.log(&format!("{p}\n"));
-                }
-            })
+        // no echo while a jump skips to its label
+        let skipping = self.label.is_some();
+        let (vars, out, env, es, el) = self.echo_parts();
+        let (es, el) = (es && !skipping, el && !skipping);
+        vars.define(args, env, &mut |s, vars, env| {
+            super::subst::substitute(s, vars, env, &mut |p| out.echo_line(p, es, el))
         })?;
         Ok(())
     }

@@ -16,7 +16,7 @@ pub mod variables;
 
 pub use error::DeckError;
 
-use crate::api::CmdError;
+use crate::api::{CmdError, EvalEnv};
 use crate::input::boundary::Engine;
 use crate::output::Output;
 use lexer::{split_words, strip_comment, LineReader, Word};
@@ -374,25 +374,17 @@ impl Interpreter {
         }
     }
 
+    /// What a substitution that echoes its steps borrows at once: the variables, the output,
+    /// the engine's formula access, and the echo settings (screen, log).
+    fn echo_parts(&mut self) -> (&mut Variables, &mut Output, &mut dyn EvalEnv, bool, bool) {
+        let (es, el) = (self.echo_screen, self.echo_log);
+        (&mut self.vars, &mut self.out, self.engine.env(), es, el)
+    }
+
     /// Substitute a command line, echoing each step as LAMMPS does.
     fn substitute_echo(&mut self, text: &str) -> R<String> {
-        let Interpreter {
-            vars,
-            out,
-            engine,
-            echo_screen,
-            echo_log,
-            ..
-        } = self;
-        let (es, el) = (*echo_screen, *echo_log);
-        let r = subst::substitute(text, vars, engine.env(), &mut |s| {
-            if es {
-                out.screen(&format!("{s}\n"));
-            }
-            if el {
-                out.log(&format!("{s}\n"));
-            }
-        })?;
+        let (vars, out, env, es, el) = self.echo_parts();
+        let r = subst::substitute(text, vars, env, &mut |s| out.echo_line(s, es, el))?;
         Ok(r)
     }
 

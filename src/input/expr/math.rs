@@ -234,6 +234,20 @@ fn decade(t: i64, x: i64, z: i64) -> i64 {
     lower
 }
 
+/// The first step after t on the stride z that starts at x (stride, stride2).
+fn next_on(t: i64, x: i64, z: i64) -> i64 {
+    x + (t - x) / z * z + z
+}
+
+/// `val` as the next step, or never (MAXBIGINT) past the last step y.
+fn until(val: i64, y: i64) -> f64 {
+    if val > y {
+        MAXBIGINT
+    } else {
+        val as f64
+    }
+}
+
 fn stepped(name: &str, v: &[i64], t: i64) -> CmdResult<f64> {
     let bad = || Err(invalid_math(name));
     match name {
@@ -305,12 +319,7 @@ fn stepped(name: &str, v: &[i64], t: i64) -> CmdResult<f64> {
             Ok(if t < x {
                 x as f64
             } else if t < y {
-                let val = x + (t - x) / z * z + z;
-                if val > y {
-                    MAXBIGINT
-                } else {
-                    val as f64
-                }
+                until(next_on(t, x, z), y)
             } else {
                 MAXBIGINT
             })
@@ -324,24 +333,15 @@ fn stepped(name: &str, v: &[i64], t: i64) -> CmdResult<f64> {
                 x as f64
             } else if t < y {
                 if t < a || t > bb {
-                    let mut val = x + (t - x) / z * z + z;
+                    let mut val = next_on(t, x, z);
                     if t < a && val > a {
                         val = a;
                     }
-                    if val > y {
-                        MAXBIGINT
-                    } else {
-                        val as f64
-                    }
+                    until(val, y)
                 } else {
-                    let val = a + (t - a) / c * c + c;
+                    let val = next_on(t, a, c);
                     if val > bb {
-                        let val = x + (bb - x) / z * z + z;
-                        if val > y {
-                            MAXBIGINT
-                        } else {
-                            val as f64
-                        }
+                        until(next_on(bb, x, z), y)
                     } else {
                         val as f64
                     }

@@ -6,9 +6,10 @@
 use super::api::{hook, Fix, FixBase};
 use super::common::{base, base_methods, no_args, verlet_steps};
 use crate::api::{CmdError, CmdResult};
-use crate::engine::system::atoms::V3;
+use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::Sim;
 use rayon::prelude::*;
+use std::marker::PhantomData;
 
 /// Below this many atoms per task the loops stay on one thread (rayon start-up dominates).
 const PAR_MIN: usize = 16_384;
@@ -24,12 +25,16 @@ fn chunk_len(n: usize, nthreads: usize) -> usize {
     }
 }
 
-/// `msg` unless the atom style has SPH's per-atom energy, density and velocity estimate.
-fn require_sph(sim: &Sim, msg: &str) -> CmdResult {
+/// fix sph and sph/stationary take no arguments and need atom_style sph (LAMMPS's error
+/// names the per-atom attributes `attrs` the fix uses).
+fn sph_args(sim: &Sim, style: &str, args: &[String], attrs: &str) -> CmdResult {
+    no_args(style, args)?;
     if sim.atoms.style.sph {
         Ok(())
     } else {
-        Err(CmdError::new(msg))
+        Err(CmdError::new(format!(
+            "Fix {style} requires atom attributes {attrs} (atom_style sph)"
+        )))
     }
 }
 
@@ -50,10 +55,38 @@ macro_rules! verlet_methods {
     };
 }
 
-pub struct FixSph {
+/// A velocity-Verlet integrator: its group and half-step lengths; `K` (`Sph` or `Nve`) picks
+/// its `Fix` implementation.
+pub struct Verlet<K> {
     b: FixBase,
     dtv: f64,
     dtf: f64,
+    kind: PhantomData<K>,
+}
+
+/// `fix sph`: x, v, ρ, e and the velocity estimate vest.
+pub struct Sph;
+/// `fix nve`: x and v.
+pub struct Nve;
+pub type FixSph = Verlet<Sph>;
+pub type FixNve = Verlet<Nve>;
+
+fn verlet<K: Send + 'static>(
+    sim: &Sim,
+    id: &str,
+    group: &str,
+    style: &str,
+) -> CmdResult<Box<dyn Fix>>
+where
+    Verlet<K>: Fix,
+{
+    let (dtv, dtf) = verlet_steps(sim);
+    Ok(Box::new(Verlet::<K> {
+        b: base(sim, id, group, style)?,
+        dtv,
+        dtf,
+        kind: PhantomData,
+    }))
 }
 
 pub fn create_sph(
@@ -62,17 +95,8 @@ pub fn create_sph(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    no_args("sph", args)?;
-    require_sph(
-        sim,
-        "Fix sph requires atom attributes energy, density, and velocity estimates (atom_style sph)",
-    )?;
-    let (dtv, dtf) = verlet_steps(sim);
-    Ok(Box::new(FixSph {
-        b: base(sim, id, group, "sph")?,
-        dtv,
-        dtf,
-    }))
+    sph_args(sim, "sph", args, "energy, density, and velocity estimates")?;
+    verlet::<Sph>(sim, id, group, "sph")
 }
 
 impl Fix for FixSph {
@@ -200,11 +224,7 @@ pub fn create_sph_stationary(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    no_args("sph/stationary", args)?;
-    require_sph(
-        sim,
-        "Fix sph/stationary requires atom attributes energy and density (atom_style sph)",
-    )?;
+    sph_args(sim, "sph/stationary", args, "energy and density")?;
     Ok(Box::new(FixSphStationary {
         b: base(sim, id, group, "sph/stationary")?,
         dtf: verlet_steps(sim).1,
@@ -261,12 +281,6 @@ impl Fix for FixSphStationary {
     }
 }
 
-pub struct FixNve {
-    b: FixBase,
-    dtv: f64,
-    dtf: f64,
-}
-
 pub fn create_nve(
     sim: &mut Sim,
     id: &str,
@@ -274,12 +288,21 @@ pub fn create_nve(
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
     no_args("nve", args)?;
-    let (dtv, dtf) = verlet_steps(sim);
-    Ok(Box::new(FixNve {
-        b: base(sim, id, group, "nve")?,
-        dtv,
-        dtf,
-    }))
+    verlet::<Nve>(sim, id, group, "nve")
+}
+
+impl FixNve {
+    /// `step(atoms, i, dtf/m_i)` for each owned atom of the group, in order.
+    fn each_atom(&self, sim: &mut Sim, mut step: impl FnMut(&mut Atoms, usize, f64)) {
+        let a = &mut sim.atoms;
+        for i in 0..a.nlocal {
+            if a.mask[i] & self.b.groupbit == 0 {
+                continue;
+            }
+            let dtfm = self.dtf / a.mass[a.typ[i]];
+            step(a, i, dtfm);
+        }
+    }
 }
 
 impl Fix for FixNve {
@@ -289,32 +312,23 @@ impl Fix for FixNve {
     }
     verlet_methods!();
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
-        let a = &mut sim.atoms;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
-                continue;
-            }
-            let dtfm = self.dtf / a.mass[a.typ[i]];
+        let dtv = self.dtv;
+        self.each_atom(sim, |a, i, dtfm| {
             let f = a.f[i];
             for d in 0..3 {
                 a.v[i][d] += dtfm * f[d];
-                a.x[i][d] += self.dtv * a.v[i][d];
+                a.x[i][d] += dtv * a.v[i][d];
             }
-        }
+        });
         Ok(())
     }
     fn final_integrate(&mut self, sim: &mut Sim) -> CmdResult {
-        let a = &mut sim.atoms;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
-                continue;
-            }
-            let dtfm = self.dtf / a.mass[a.typ[i]];
+        self.each_atom(sim, |a, i, dtfm| {
             let f = a.f[i];
             for d in 0..3 {
                 a.v[i][d] += dtfm * f[d];
             }
-        }
+        });
         Ok(())
     }
 }
