@@ -11,3 +11,28 @@ pub mod pair;
 pub fn legacy_warning(what: &str, new: &str) -> String {
     format!("WARNING: '{what}' is the pre-2020 USER-SPH name of '{new}' (LAMMPS 22 Jul 2025 rejects it; dmp upgrade rewrites the deck)\n")
 }
+
+/// The checks of a formula's or thermo keyword's `c_ID[i][j]` / `f_ID[i][j]` (`kind`:
+/// "compute" or "fix", `cols` its global array's columns, 0 for none), with LAMMPS's errors.
+pub fn check_array_ref(
+    kind: &str,
+    id: &str,
+    who: &str,
+    cols: usize,
+    (i, j): (usize, usize),
+) -> crate::api::CmdResult {
+    use crate::api::CmdError;
+    if cols == 0 {
+        return Err(CmdError::at(
+            format!("Mismatched {kind} in {who}: {kind} {id} does not calculate a global array"),
+            id,
+        ));
+    }
+    if j == 0 || j > cols || i == 0 {
+        return Err(CmdError::at(
+            format!("{who} {kind} array is accessed out-of-range"),
+            id,
+        ));
+    }
+    Ok(())
+}

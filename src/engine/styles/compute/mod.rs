@@ -445,18 +445,7 @@ pub fn compute_array(sim: &mut Sim, id: &str, i: usize, j: usize, who: &str) -> 
         .find_compute(id)
         .ok_or_else(|| CmdError::at(format!("Invalid compute ID '{id}' in {who}"), id))?;
     let cols = sim.computes[k].as_ref().map_or(0, |c| c.array_cols());
-    if cols == 0 {
-        return Err(CmdError::at(
-            format!("Mismatched compute in {who}: compute {id} does not calculate a global array"),
-            id,
-        ));
-    }
-    if j == 0 || j > cols || i == 0 {
-        return Err(CmdError::at(
-            format!("{who} compute array is accessed out-of-range"),
-            id,
-        ));
-    }
+    super::check_array_ref("compute", id, who, cols, (i, j))?;
     sim.with_compute(k, |c, s| c.array(s, i, j))
         .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
 }

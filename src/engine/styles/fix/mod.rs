@@ -213,18 +213,7 @@ pub fn fix_array(sim: &mut Sim, id: &str, i: usize, j: usize, who: &str) -> CmdR
         .find_fix(id)
         .ok_or_else(|| CmdError::at(format!("Invalid fix ID '{id}' in {who}"), id))?;
     let cols = sim.fixes[k].as_ref().map_or(0, |f| f.array_cols());
-    if cols == 0 {
-        return Err(CmdError::at(
-            format!("Mismatched fix in {who}: fix {id} does not calculate a global array"),
-            id,
-        ));
-    }
-    if j == 0 || j > cols || i == 0 {
-        return Err(CmdError::at(
-            format!("{who} fix array is accessed out-of-range"),
-            id,
-        ));
-    }
+    super::check_array_ref("fix", id, who, cols, (i, j))?;
     sim.with_fix(k, |f, s| f.array(s, i, j))
         .flatten()
         .ok_or_else(|| CmdError::at(format!("{who} fix array is accessed out-of-range"), id))
