@@ -555,7 +555,18 @@ pub(crate) fn sample_due(step: u64, nvalid_last: &mut Option<u64>, nvalid: u64) 
 
 #[cfg(test)]
 mod tests {
-    use super::nextvalid;
+    use super::{nextvalid, window_advance};
+
+    /// ave window 3: the slot cycles 1, 2, 0, 1 and the norm grows to 3 and stays.
+    #[test]
+    fn window_advance_fills_then_cycles() {
+        let (mut i, mut full) = (0, false);
+        let norms: Vec<usize> = (0..5)
+            .map(|_| window_advance(&mut i, 3, &mut full))
+            .collect();
+        assert_eq!(norms, [1, 2, 3, 3, 3]);
+        assert_eq!((i, full), (2, true));
+    }
 
     #[test]
     fn nextvalid_like_lammps() {

@@ -220,3 +220,21 @@ pub fn bounds(word: &str, nmax: usize) -> CmdResult<(usize, usize)> {
 pub fn num(word: &str) -> CmdResult<f64> {
     crate::engine::parse_f64(word)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::TypePairs;
+
+    /// LAMMPS's pair_coeff loop: i over the I range, j from max(jlo, i) (pairs i <= j only).
+    #[test]
+    fn type_pairs_in_lammps_order() {
+        let ij = TypePairs::parse("1*2", "*", 3).unwrap();
+        let pairs: Vec<_> = ij.iter().collect();
+        assert_eq!(pairs, [(1, 1), (1, 2), (1, 3), (2, 2), (2, 3)]);
+        assert_eq!(ij.is(), 1..=2);
+        // an I range above the J range names no pair (the styles' "Incorrect args")
+        assert_eq!(TypePairs::parse("3", "1*2", 3).unwrap().iter().count(), 0);
+        assert_eq!(TypePairs::one(2, 3).iter().collect::<Vec<_>>(), [(2, 3)]);
+        assert!(TypePairs::parse("4", "1", 3).is_err());
+    }
+}
