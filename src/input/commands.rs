@@ -3,21 +3,10 @@
 
 use super::lexer::Word;
 use super::{Interpreter, Origin, Source, Stop, R};
-use crate::api::CmdError;
+use crate::api::{logical, CmdError};
 use std::io::Write;
 
 pub use super::names::INPUT_COMMANDS;
-
-fn logical(s: &str) -> Result<bool, CmdError> {
-    match s {
-        "yes" | "on" | "true" | "1" => Ok(true),
-        "no" | "off" | "false" | "0" => Ok(false),
-        _ => Err(CmdError::at(
-            format!("Expected boolean parameter instead of '{s}' in input script or data file"),
-            s,
-        )),
-    }
-}
 
 fn illegal(cmd: &str, why: impl Into<String>) -> Stop {
     Stop::Err(CmdError::at(
@@ -153,28 +142,12 @@ impl Interpreter {
     }
 
     fn variable(&mut self, args: &[String]) -> R {
-        let Interpreter {
-            vars,
-            out,
-            engine,
-            echo_screen,
-            echo_log,
-            label,
-            ..
-        } = self;
-        let (es, el) = (
-            *echo_screen && label.is_none(),
-            *echo_log && label.is_none(),
-        );
-        vars.define(args, engine.env(), &mut |s, vars, env| {
-            super::subst::substitute(s, vars, env, &mut |p| {
-                if es {
-                    out.screen(&format!("{p}\n"));
-                }
-                if el {
-                    out.log(&format!("{p}\n"));
-                }
-            })
+        // no echo while a jump skips to its label
+        let skipping = self.label.is_some();
+        let (vars, out, env, es, el) = self.echo_parts();
+        let (es, el) = (es && !skipping, el && !skipping);
+        vars.define(args, env, &mut |s, vars, env| {
+            super::subst::substitute(s, vars, env, &mut |p| out.echo_line(p, es, el))
         })?;
         Ok(())
     }

@@ -4,11 +4,12 @@
 //! vest = v + dt·f/m (the predicted velocity at t+dt) before v is kicked.
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods};
+use super::common::{base, base_methods, no_args, verlet_steps};
 use crate::api::{CmdError, CmdResult};
-use crate::engine::system::atoms::V3;
+use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::Sim;
 use rayon::prelude::*;
+use std::marker::PhantomData;
 
 /// Below this many atoms per task the loops stay on one thread (rayon start-up dominates).
 const PAR_MIN: usize = 16_384;
@@ -24,10 +25,68 @@ fn chunk_len(n: usize, nthreads: usize) -> usize {
     }
 }
 
-pub struct FixSph {
+/// fix sph and sph/stationary take no arguments and need atom_style sph (LAMMPS's error
+/// names the per-atom attributes `attrs` the fix uses).
+fn sph_args(sim: &Sim, style: &str, args: &[String], attrs: &str) -> CmdResult {
+    no_args(style, args)?;
+    if sim.atoms.style.sph {
+        Ok(())
+    } else {
+        Err(CmdError::new(format!(
+            "Fix {style} requires atom attributes {attrs} (atom_style sph)"
+        )))
+    }
+}
+
+/// The `Fix` methods of an integrator with `dtv`, `dtf` fields: it integrates, and its step
+/// lengths follow the timestep at each run's init and at `reset_dt`.
+macro_rules! verlet_methods {
+    () => {
+        fn time_integrate(&self) -> bool {
+            true
+        }
+        fn init(&mut self, sim: &mut Sim) -> CmdResult {
+            self.reset_dt(sim)
+        }
+        fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
+            (self.dtv, self.dtf) = verlet_steps(sim);
+            Ok(())
+        }
+    };
+}
+
+/// A velocity-Verlet integrator: its group and half-step lengths; `K` (`Sph` or `Nve`) picks
+/// its `Fix` implementation.
+pub struct Verlet<K> {
     b: FixBase,
     dtv: f64,
     dtf: f64,
+    kind: PhantomData<K>,
+}
+
+/// `fix sph`: x, v, ρ, e and the velocity estimate vest.
+pub struct Sph;
+/// `fix nve`: x and v.
+pub struct Nve;
+pub type FixSph = Verlet<Sph>;
+pub type FixNve = Verlet<Nve>;
+
+fn verlet<K: Send + 'static>(
+    sim: &Sim,
+    id: &str,
+    group: &str,
+    style: &str,
+) -> CmdResult<Box<dyn Fix>>
+where
+    Verlet<K>: Fix,
+{
+    let (dtv, dtf) = verlet_steps(sim);
+    Ok(Box::new(Verlet::<K> {
+        b: base(sim, id, group, style)?,
+        dtv,
+        dtf,
+        kind: PhantomData,
+    }))
 }
 
 pub fn create_sph(
@@ -36,22 +95,8 @@ pub fn create_sph(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    if !args.is_empty() {
-        return Err(CmdError::at(
-            "Illegal fix sph command: it takes no arguments",
-            &args[0],
-        ));
-    }
-    if !sim.atoms.style.sph {
-        return Err(CmdError::new(
-            "Fix sph requires atom attributes energy, density, and velocity estimates (atom_style sph)",
-        ));
-    }
-    Ok(Box::new(FixSph {
-        b: base(sim, id, group, "sph")?,
-        dtv: sim.dt,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
-    }))
+    sph_args(sim, "sph", args, "energy, density, and velocity estimates")?;
+    verlet::<Sph>(sim, id, group, "sph")
 }
 
 impl Fix for FixSph {
@@ -59,17 +104,7 @@ impl Fix for FixSph {
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE | hook::SETUP_PRE_FORCE
     }
-    fn time_integrate(&self) -> bool {
-        true
-    }
-    fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        self.reset_dt(sim)
-    }
-    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtv = sim.dt;
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
-        Ok(())
-    }
+    verlet_methods!();
     fn setup_pre_force(&mut self, sim: &mut Sim) -> CmdResult {
         let a = &mut sim.atoms;
         for i in 0..a.nlocal {
@@ -189,20 +224,10 @@ pub fn create_sph_stationary(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    if !args.is_empty() {
-        return Err(CmdError::at(
-            "Illegal fix sph/stationary command: it takes no arguments",
-            &args[0],
-        ));
-    }
-    if !sim.atoms.style.sph {
-        return Err(CmdError::new(
-            "Fix sph/stationary requires atom attributes energy and density (atom_style sph)",
-        ));
-    }
+    sph_args(sim, "sph/stationary", args, "energy and density")?;
     Ok(Box::new(FixSphStationary {
         b: base(sim, id, group, "sph/stationary")?,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
+        dtf: verlet_steps(sim).1,
     }))
 }
 
@@ -243,7 +268,7 @@ impl Fix for FixSphStationary {
         self.reset_dt(sim)
     }
     fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
+        self.dtf = verlet_steps(sim).1;
         Ok(())
     }
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
@@ -254,12 +279,6 @@ impl Fix for FixSphStationary {
         self.half(sim);
         Ok(())
     }
-}
-
-pub struct FixNve {
-    b: FixBase,
-    dtv: f64,
-    dtf: f64,
 }
 
 pub fn create_nve(
@@ -268,17 +287,22 @@ pub fn create_nve(
     group: &str,
     args: &[String],
 ) -> CmdResult<Box<dyn Fix>> {
-    if !args.is_empty() {
-        return Err(CmdError::at(
-            "Illegal fix nve command: it takes no arguments",
-            &args[0],
-        ));
+    no_args("nve", args)?;
+    verlet::<Nve>(sim, id, group, "nve")
+}
+
+impl FixNve {
+    /// `step(atoms, i, dtf/m_i)` for each owned atom of the group, in order.
+    fn each_atom(&self, sim: &mut Sim, mut step: impl FnMut(&mut Atoms, usize, f64)) {
+        let a = &mut sim.atoms;
+        for i in 0..a.nlocal {
+            if a.mask[i] & self.b.groupbit == 0 {
+                continue;
+            }
+            let dtfm = self.dtf / a.mass[a.typ[i]];
+            step(a, i, dtfm);
+        }
     }
-    Ok(Box::new(FixNve {
-        b: base(sim, id, group, "nve")?,
-        dtv: sim.dt,
-        dtf: 0.5 * sim.dt * sim.units.ftm2v,
-    }))
 }
 
 impl Fix for FixNve {
@@ -286,44 +310,25 @@ impl Fix for FixNve {
     fn hooks(&self) -> u32 {
         hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE
     }
-    fn time_integrate(&self) -> bool {
-        true
-    }
-    fn init(&mut self, sim: &mut Sim) -> CmdResult {
-        self.reset_dt(sim)
-    }
-    fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
-        self.dtv = sim.dt;
-        self.dtf = 0.5 * sim.dt * sim.units.ftm2v;
-        Ok(())
-    }
+    verlet_methods!();
     fn initial_integrate(&mut self, sim: &mut Sim) -> CmdResult {
-        let a = &mut sim.atoms;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
-                continue;
-            }
-            let dtfm = self.dtf / a.mass[a.typ[i]];
+        let dtv = self.dtv;
+        self.each_atom(sim, |a, i, dtfm| {
             let f = a.f[i];
             for d in 0..3 {
                 a.v[i][d] += dtfm * f[d];
-                a.x[i][d] += self.dtv * a.v[i][d];
+                a.x[i][d] += dtv * a.v[i][d];
             }
-        }
+        });
         Ok(())
     }
     fn final_integrate(&mut self, sim: &mut Sim) -> CmdResult {
-        let a = &mut sim.atoms;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
-                continue;
-            }
-            let dtfm = self.dtf / a.mass[a.typ[i]];
+        self.each_atom(sim, |a, i, dtfm| {
             let f = a.f[i];
             for d in 0..3 {
                 a.v[i][d] += dtfm * f[d];
             }
-        }
+        });
         Ok(())
     }
 }
