@@ -488,16 +488,8 @@ pub fn build(
         }
     };
 
-    // the half-from-full ownership, asked of a candidate of i's full stencil
-    let halffull_keep = |i: usize, j: usize| -> bool {
-        if j < nlocal {
-            j > i
-        } else {
-            let (xi, xj) = (atoms.x[i], atoms.x[j]);
-            xj[2] > xi[2]
-                || (xj[2] == xi[2] && (xj[1] > xi[1] || (xj[1] == xi[1] && xj[0] > xi[0])))
-        }
-    };
+    // the half-from-full ownership, asked of a candidate of i's full stencil: the same rule
+    let halffull_keep = same_bin_keep;
     // `Half`: binned half list; `Full`; `HalfFull`: the half-from-full pairs, straight from
     // the full stencil (no full list kept)
     #[derive(Clone, Copy, PartialEq)]

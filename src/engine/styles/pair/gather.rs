@@ -50,18 +50,53 @@ macro_rules! opt_methods {
 }
 pub(crate) use opt_methods;
 
+/// What a style's opt loop (`gather::<D3, V>`) is called with.
+pub struct OptCall<'a> {
+    pub atoms: &'a mut Atoms,
+    pub list: &'a NeighList,
+    /// the neighbor build the list comes from (`Lists::build_id`)
+    pub build: u64,
+    /// `PairEnv::still`
+    pub still: Option<u32>,
+}
+
 /// Dispatch a style's opt loop on (dimension, virial) as const generics.
 macro_rules! gather_dispatch {
-    ($self:ident, $atoms:ident, $list:ident, $env:ident, $build:expr) => {
+    ($self:ident, $atoms:ident, $list:ident, $env:ident, $build:expr) => {{
+        let c = $crate::engine::styles::pair::gather::OptCall {
+            atoms: $atoms,
+            list: $list,
+            build: $build,
+            still: $env.still,
+        };
         match ($env.dimension == 3, $env.virial) {
-            (true, true) => $self.gather::<true, true>($atoms, $list, $build, $env.still),
-            (true, false) => $self.gather::<true, false>($atoms, $list, $build, $env.still),
-            (false, true) => $self.gather::<false, true>($atoms, $list, $build, $env.still),
-            (false, false) => $self.gather::<false, false>($atoms, $list, $build, $env.still),
+            (true, true) => $self.gather::<true, true>(c),
+            (true, false) => $self.gather::<true, false>(c),
+            (false, true) => $self.gather::<false, true>(c),
+            (false, false) => $self.gather::<false, false>(c),
         }
-    };
+    }};
+}
+/// A style's loop: under `-sf opt` its opt loop (`gather_dispatch!`), otherwise its exact
+/// loop `$exact::<D3>(atoms, list, nthreads)`, the dimension as a constant (the kernel is
+/// compiled once for 2-D and once for 3-D).
+macro_rules! run_loops {
+    ($self:ident, $atoms:ident, $list:ident, $env:ident, $build:expr, $exact:ident) => {{
+        if $self.opt {
+            return $crate::engine::styles::pair::gather::gather_dispatch!(
+                $self, $atoms, $list, $env, $build
+            );
+        }
+        if $env.dimension == 3 {
+            $self.$exact::<true>($atoms, $list, $env.nthreads);
+        } else {
+            $self.$exact::<false>($atoms, $list, $env.nthreads);
+        }
+        PairTally::default()
+    }};
 }
 pub(crate) use gather_dispatch;
+pub(crate) use run_loops;
 
 /// Rows per work item: fixed, so partial sums never depend on the thread count.
 const CHUNK: usize = 64;
@@ -270,15 +305,7 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
         } else {
             live_lanes(r).simd_gt(f64x4::splat(0.5))
         };
-        let [a0, a1, a2, rho] = quad_a(pk, &j);
-        let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
-        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let jt = [
-            typ[j[0]] as usize,
-            typ[j[1]] as usize,
-            typ[j[2]] as usize,
-            typ[j[3]] as usize,
-        ];
+        let (d, rsq, rho, jt) = quad_pos(pk, typ, &xi4, &j);
         let (cutsq, [cut, ih, coef]) = if U {
             (f64x4::splat(up.cutsq), params(row, Some(up), jt))
         } else {
@@ -354,6 +381,26 @@ pub fn quad_js(js: &[u32], k: usize, last: usize) -> ([usize; 4], usize) {
 pub fn live_lanes(r: usize) -> f64x4 {
     let on = |m: usize| if m < r { 1.0 } else { 0.0 };
     lanes(on(0), on(1), on(2), on(3))
+}
+
+/// i − j, its square and j's density and type, for four neighbours j of i (at `xi4`).
+#[inline(always)]
+pub fn quad_pos(
+    pk: &[Packed],
+    typ: &[u32],
+    xi4: &[f64x4; 3],
+    j: &[usize; 4],
+) -> ([f64x4; 3], f64x4, f64x4, [usize; 4]) {
+    let [a0, a1, a2, rho] = quad_a(pk, j);
+    let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
+    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    let jt = [
+        typ[j[0]] as usize,
+        typ[j[1]] as usize,
+        typ[j[2]] as usize,
+        typ[j[3]] as usize,
+    ];
+    (d, rsq, rho, jt)
 }
 
 /// The packed position and density (`Packed::a`) of four atoms, as lanes x, y, z, rho.

@@ -85,28 +85,14 @@ impl PairStyle for SphHeatConduction {
                 self.mfac[it * stride + jt] = 2.0 * mi * mj / (mi + mj);
             }
         }
-        if self.opt {
-            return gather::gather_dispatch!(self, atoms, list, env, lists.build_id);
-        }
-        if env.dimension == 3 {
-            self.rows::<true>(atoms, list, env.nthreads);
-        } else {
-            self.rows::<false>(atoms, list, env.nthreads);
-        }
-        PairTally::default()
+        gather::run_loops!(self, atoms, list, env, lists.build_id, rows)
     }
 }
 
 impl SphHeatConduction {
     /// The opt loop: every pair once, four neighbours of a row at a time (no forces, so no
     /// virial: `V` is unused).
-    fn gather<const D3: bool, const V: bool>(
-        &mut self,
-        atoms: &mut Atoms,
-        list: &NeighList,
-        build: u64,
-        still: Option<u32>,
-    ) -> PairTally {
+    fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
         let (mfac, stride) = (&self.mfac, self.t.n + 1);
         // one mass factor for every type pair (one type, or equal masses): a splat, not a
         // lookup by j's type per lane
@@ -114,13 +100,12 @@ impl SphHeatConduction {
         let same = (1..stride).all(|a| (1..stride).all(|b| mfac[a * stride + b] == m1));
         let z = f64x4::splat(0.0);
         // still-still pairs conduct heat: never left out
-        let _ = still;
         self.optl.run::<D3, V, false, _>(
-            build,
-            atoms,
-            list,
+            gather::OptCall {
+                still: None,
+                ..call
+            },
             &self.t,
-            None,
             |a, k| a.esph[k],
             |r, q| {
                 let m = if same {

@@ -97,21 +97,12 @@ impl SphIdealGas {
         });
     }
     /// The opt loop: every pair once, four neighbours of a row at a time.
-    fn gather<const D3: bool, const V: bool>(
-        &mut self,
-        atoms: &mut Atoms,
-        list: &NeighList,
-        build: u64,
-        still: Option<u32>,
-    ) -> PairTally {
+    fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
         let c = &self.c;
         let p = &self.p;
         self.optl.run::<D3, V, true, _>(
-            build,
-            atoms,
-            list,
+            call,
             &self.t,
-            still,
             |_, k| p[k],
             |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.i]), gather::of4(c, &q.j))),
         )

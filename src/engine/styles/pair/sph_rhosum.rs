@@ -48,23 +48,9 @@ impl PairStyle for SphRhoSum {
     fn full_in_exact(&self) -> bool {
         true
     }
-    fn set_opt(&mut self, on: bool) -> bool {
-        self.opt = on;
-        on
-    }
-    fn runs_opt(&self) -> bool {
-        self.opt
-    }
-    fn loops(&self) -> Vec<String> {
-        vec![format!(
-            "sph/rhosum: {}",
-            if self.opt {
-                "opt (newton half list, f64x4, coloured chunks; both densities of a pair at once)"
-            } else {
-                "exact"
-            }
-        )]
-    }
+    gather::opt_methods!(
+        "opt (newton half list, f64x4, coloured chunks; both densities of a pair at once)"
+    );
     fn scratch_bytes(&self) -> usize {
         self.optl.bytes() + self.qp.capacity() * 24
     }

@@ -56,16 +56,7 @@ impl PairStyle for SphTaitwaterMorris {
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
-        if self.opt {
-            return gather::gather_dispatch!(self, atoms, list, env, lists.build_id);
-        }
-        // the dimension as a constant: the kernel is compiled once for 2-D and once for 3-D
-        if env.dimension == 3 {
-            self.forces::<true>(atoms, list, env.nthreads);
-        } else {
-            self.forces::<false>(atoms, list, env.nthreads);
-        }
-        PairTally::default()
+        gather::run_loops!(self, atoms, list, env, lists.build_id, forces)
     }
 }
 
@@ -113,20 +104,11 @@ impl SphTaitwaterMorris {
 
 impl SphTaitwaterMorris {
     /// The opt loop: every pair once, four neighbours of a row at a time.
-    fn gather<const D3: bool, const V: bool>(
-        &mut self,
-        atoms: &mut Atoms,
-        list: &NeighList,
-        build: u64,
-        still: Option<u32>,
-    ) -> PairTally {
+    fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
         let p = &self.p;
         self.optl.run::<D3, V, true, _>(
-            build,
-            atoms,
-            list,
+            call,
             &self.t,
-            still,
             |_, k| p[k],
             |r, q| {
                 let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];

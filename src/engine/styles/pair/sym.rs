@@ -14,7 +14,7 @@
 
 use super::api::PairTally;
 use super::gather::{
-    live_lanes, lucy_quads_in, quad_a, quad_js, uniform_rows_into, Pack, Quad, RowI,
+    live_lanes, lucy_quads_in, quad_js, quad_pos, uniform_rows_into, OptCall, Pack, Quad, RowI,
 };
 use super::real::{f64x4, hsum};
 use super::sph_coeffs::{PairParam, PairTable};
@@ -146,6 +146,15 @@ impl Sym {
         parts
     }
 
+    /// Colour the chunks of `list` unless the colouring is of this list already.
+    fn colour(&mut self, build_id: u64, list: &NeighList, nall: usize) {
+        let key = (build_id, list.total(), list.inum());
+        if self.key != Some(key) {
+            self.build(list, nall);
+            self.key = Some(key);
+        }
+    }
+
     /// Colour the chunks of `list` (over `nall` atoms).
     fn build(&mut self, list: &NeighList, nall: usize) {
         let inum = list.inum();
@@ -207,27 +216,24 @@ impl OptLoop {
     /// `sym_rows` over `list`.
     pub fn run<const D3: bool, const V: bool, const F: bool, K>(
         &mut self,
-        build_id: u64,
-        atoms: &mut Atoms,
-        list: &NeighList,
+        c: OptCall,
         t: &PairTable,
-        still: Option<u32>,
         term: impl Fn(&Atoms, usize) -> f64 + Sync,
         kernel: K,
     ) -> PairTally
     where
         K: Fn(&RowI, &Quad) -> SymOut + Sync,
     {
-        let a: &Atoms = atoms;
+        let a: &Atoms = c.atoms;
         self.pack.fill(a, |k| term(a, k));
         sym_rows::<D3, V, F, K>(
             &mut self.sym,
-            build_id,
-            atoms,
-            list,
+            c.build,
+            c.atoms,
+            c.list,
             &self.pack,
             t,
-            still,
+            c.still,
             kernel,
         )
     }
@@ -253,11 +259,7 @@ impl OptLoop {
         pack.fill_positions(atoms);
         let nall = atoms.nall();
         assert!(list.nall <= nall && pack.pk.len() == nall);
-        let key = (build_id, list.total(), list.inum());
-        if sym.key != Some(key) {
-            sym.build(list, nall);
-            sym.key = Some(key);
-        }
+        sym.colour(build_id, list, nall);
         sym.de.clear();
         sym.de.resize(nall, 0.0);
         let shared = Shared(std::ptr::null_mut(), sym.de.as_mut_ptr());
@@ -281,15 +283,7 @@ impl OptLoop {
             let mut k = 0;
             while k < js.len() {
                 let (j, r) = quad_js(js, k, last);
-                let [a0, a1, a2, _] = quad_a(pk, &j);
-                let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
-                let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                let jt = [
-                    typ[j[0]] as usize,
-                    typ[j[1]] as usize,
-                    typ[j[2]] as usize,
-                    typ[j[3]] as usize,
-                ];
+                let (_, rsq, _, jt) = quad_pos(pk, typ, &xi4, &j);
                 let (mut si, mut sj) = kernel(it, jt, rsq);
                 if r < 4 {
                     // padding lanes repeat the row's last entry: zero them
@@ -466,11 +460,7 @@ where
     t.check_types(atoms);
     let nall = atoms.nall();
     assert!(list.nall <= nall && pack.pk.len() == nall);
-    let key = (build_id, list.total(), list.inum());
-    if sym.key != Some(key) {
-        sym.build(list, nall);
-        sym.key = Some(key);
-    }
+    sym.colour(build_id, list, nall);
     // a step whose still-still pair forces nobody reads (`PairEnv::still`): those pairs add
     // nothing else (their vest are zero, so every drho and desph term vanishes) and are left
     // out; the kernel must keep that promise (`skips_still` styles only)
