@@ -5,6 +5,7 @@
 pub mod output;
 pub mod parse;
 pub mod run;
+mod regions;
 pub mod setup;
 pub mod styles;
 pub mod system;
@@ -347,7 +348,6 @@ impl Sim {
     pub fn find_region(&self, id: &str) -> Option<usize> {
         self.regions.iter().position(|r| r.id == id)
     }
-
     /// Run `f` with fix `k` taken out of the list (so it can borrow the Sim mutably).
     pub fn with_fix<R>(
         &mut self,
@@ -696,6 +696,7 @@ impl EvalEnv for Sim {
                 region,
             )
         })?;
+        self.region_prematch(k)?;
         let reg = &self.regions[k];
         Ok((0..self.atoms.nlocal)
             .map(|i| {

@@ -124,6 +124,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
             "Generated 0 of {nmix} mixed pair_coeff terms from geometric mixing rule\n"
         ));
     }
+    sim.regions_init()?; // LAMMPS domain->init(): each region's init
     let skin = sim.neigh.skin;
     let nb = &mut sim.neighbor;
     nb.cutneighsq = vec![vec![0.0; nt + 1]; nt + 1];

@@ -288,6 +288,11 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             }
         }
     }
+    // LAMMPS: region->init() and prematch() before the atoms are made (a moving region at
+    // its current displacement)
+    if let St::Region(k) | St::Random(_, _, Some(k)) = style {
+        sim.region_prematch(k)?;
+    }
     let dom = sim.domain.clone();
     let mut new: Vec<NewAtom> = Vec::new();
     match style {

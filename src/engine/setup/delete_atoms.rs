@@ -37,6 +37,7 @@ fn cmd_delete_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             let k = sim.find_region(r).ok_or_else(|| {
                 CmdError::at(format!("Could not find delete_atoms region ID {r}"), r)
             })?;
+            sim.region_prematch(k)?;
             for (a, d) in dlist.iter_mut().enumerate() {
                 *d = crate::engine::system::region::inside(
                     &sim.regions,
@@ -153,6 +154,9 @@ fn cmd_delete_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             };
             let frac = parse_f64(&args[2])?;
             let seed = parse_i64(&args[3])? as i32;
+            if let Some(k) = reg {
+                sim.region_prematch(k)?;
+            }
             let mut rng = RanPark::new(seed);
             for (a, d) in dlist.iter_mut().enumerate() {
                 if let Some(k) = reg {

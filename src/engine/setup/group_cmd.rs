@@ -118,6 +118,7 @@ fn cmd_group(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdResult
                 let k = sim
                     .find_region(r)
                     .ok_or_else(|| CmdError::at(format!("Group region {r} does not exist"), r))?;
+                sim.region_prematch(k)?;
                 for (i, a) in add.iter_mut().enumerate() {
                     if crate::engine::system::region::inside(
                         &sim.regions,

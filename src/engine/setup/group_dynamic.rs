@@ -49,6 +49,10 @@ impl FixGroupDynamic {
             }
             None => None,
         };
+        // LAMMPS FixGroup::set_group: the variable first, then the region's prematch
+        if let Some(k) = reg {
+            sim.region_prematch(k)?;
+        }
         for i in 0..n {
             let mut inside = sim.atoms.mask[i] & self.parentbit != 0;
             if inside {

@@ -1,11 +1,11 @@
-//! The `region ID style args [side in|out] [units lattice|box] [open f]` command: parses the
-//! deck's words (lattice scaling, INF/EDGE bounds, keywords) into a `system::region::Region`,
+//! The `region ID style args [side in|out] [units lattice|box] [move ..] [rotate ..] [open f]`
+//! command: parses the deck's words (lattice scaling, INF/EDGE bounds, keywords) into a `system::region::Region`,
 //! whose geometry (inside test, extent) lives in `system/region.rs`.
 
 #![allow(clippy::needless_range_loop)]
 
 use crate::api::{CmdError, CmdResult};
-use crate::engine::system::region::{extent_of, other_dims, Region, Shape};
+use crate::engine::system::region::{extent_of, other_dims, Motion, Region, Shape};
 use crate::engine::{illegal, parse_f64, parse_usize, CmdEntry, Sim};
 use crate::input::boundary::CommandCtx;
 
@@ -123,42 +123,122 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
     // keywords
     let mut side_in = true;
     let mut lattice_units = true;
+    let mut open = false;
+    let mut motion = Motion::default();
+    let mut dynamic = false;
+    let mut point = [0.0; 3];
     let mut i = 2 + nparams;
     while i < args.len() {
         let kw = args[i].as_str();
         let val = args.get(i + 1).map(|s| s.as_str());
+        let missing = || {
+            CmdError::at(
+                format!("Illegal region {kw} command: missing argument(s)"),
+                kw,
+            )
+        };
         match (kw, val) {
-            ("side", Some("in")) => side_in = true,
-            ("side", Some("out")) => side_in = false,
-            ("units", Some("box")) => lattice_units = false,
-            ("units", Some("lattice")) => lattice_units = true,
-            ("open", Some(_)) => {}
-            ("move" | "rotate", _) => {
-                return Err(CmdError::at(
-                    "dynamic regions (move/rotate) are not supported by dmp",
-                    kw,
-                ))
+            ("move", _) => {
+                if i + 4 > args.len() {
+                    return Err(missing());
+                }
+                for d in 0..3 {
+                    let w = &args[i + 1 + d];
+                    if w != "NULL" {
+                        let v = w.strip_prefix("v_").ok_or_else(|| {
+                            CmdError::at(
+                                format!(
+                                    "Illegal region move {} displacement variable: {w}",
+                                    ["x", "y", "z"][d]
+                                ),
+                                w,
+                            )
+                        })?;
+                        motion.mvar[d] = Some(v.to_string());
+                    }
+                }
+                motion.moveflag = true;
+                dynamic = true;
+                i += 4;
+                continue;
+            }
+            ("rotate", _) => {
+                if i + 8 > args.len() {
+                    return Err(missing());
+                }
+                let w = &args[i + 1];
+                let v = w
+                    .strip_prefix("v_")
+                    .ok_or_else(|| CmdError::at("Illegal region command", w))?;
+                let mut axis = [0.0; 3];
+                for d in 0..3 {
+                    point[d] = parse_f64(&args[i + 2 + d])?;
+                    axis[d] = parse_f64(&args[i + 5 + d])?;
+                }
+                motion.rot = Some((v.to_string(), [0.0; 3], axis));
+                dynamic = true;
+                i += 8;
+                continue;
             }
             (_, None) => {
                 return Err(CmdError::at(
-                    format!("Illegal region command: missing value after {kw}"),
+                    format!("Illegal region {kw} command: missing argument(s)"),
                     kw,
                 ))
             }
-            (_, Some(v)) => {
+            ("side", Some("in")) => side_in = true,
+            ("side", Some("out")) => side_in = false,
+            ("side", Some(v)) => {
+                return Err(CmdError::at(format!("Illegal region side: {v}"), v))
+            }
+            ("units", Some("box")) => lattice_units = false,
+            ("units", Some("lattice")) => lattice_units = true,
+            ("units", Some(v)) => {
+                return Err(CmdError::at(format!("Illegal region units: {v}"), v))
+            }
+            ("open", Some(v)) => {
+                let f = parse_usize(v)?;
+                if !(1..=6).contains(&f) {
+                    return Err(CmdError::at(
+                        format!("Illegal region open face index: {f}"),
+                        v,
+                    ));
+                }
+                open = true;
+            }
+            (_, Some(_)) => {
                 return Err(CmdError::at(
-                    format!("Illegal region {kw} value or keyword: {v}"),
+                    format!("Illegal region command argument: {kw}"),
                     kw,
                 ))
             }
         }
         i += 2;
     }
+    if dynamic && matches!(style, "union" | "intersect") {
+        return Err(CmdError::new(
+            "Region union or intersect cannot be dynamic",
+        ));
+    }
     let sc = if lattice_units {
         sim.domain.lattice_scale()
     } else {
         [1.0; 3]
     };
+    if let Some((_, p, axis)) = motion.rot.as_mut() {
+        for d in 0..3 {
+            p[d] = point[d] * sc[d];
+        }
+        let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+        if len == 0.0 {
+            return Err(CmdError::new(
+                "Region cannot have 0 length rotation vector",
+            ));
+        }
+        for a in axis.iter_mut() {
+            *a /= len;
+        }
+    }
     let shape = match style {
         "block" => {
             let mut lo = [0.0; 3];
@@ -270,7 +350,8 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
             }
         }
     };
-    let extent = if side_in {
+    // a dynamic region has no fixed bounding box (create_atoms scans the whole box for it)
+    let extent = if side_in && !dynamic {
         extent_of(&sim.regions, &shape)
     } else {
         None
@@ -281,6 +362,8 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
         shape,
         inside: side_in,
         extent,
+        open,
+        motion: dynamic.then(|| Box::new(motion)),
     });
     Ok(())
 }
@@ -288,5 +371,5 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
 pub static COMMANDS: &[CmdEntry] = &[CmdEntry {
     name: "region",
     run: cmd_region,
-    doc: "region ID block|sphere|cylinder|cone|plane|union|intersect args [side in|out] [units lattice|box]",
+    doc: "region ID block|sphere|cylinder|cone|plane|union|intersect args [side in|out] [units lattice|box] [move v_x v_y v_z] [rotate v_theta Px Py Pz Rx Ry Rz] [open f]",
 }];

@@ -81,6 +81,7 @@ fn select(sim: &mut Sim, style: &str, id: &str) -> CmdResult<Vec<bool>> {
             let k = sim
                 .find_region(id)
                 .ok_or_else(|| CmdError::at(format!("Set region ID {id} does not exist"), id))?;
+            sim.region_prematch(k)?;
             (0..n)
                 .map(|i| {
                     crate::engine::system::region::inside(

@@ -50,8 +50,103 @@ pub struct Region {
     pub shape: Shape,
     /// `side in` (default) or `out`.
     pub inside: bool,
-    /// Bounding box when the region is finite and `side in` (LAMMPS bboxflag/extent).
+    /// Bounding box when the region is finite, `side in` and static (LAMMPS bboxflag/extent).
     pub extent: Option<(V3, V3)>,
+    /// `open f` given: LAMMPS's `Region::match` then matches every point.
+    pub open: bool,
+    /// `move` / `rotate` with equal-style variables (LAMMPS dynamic regions).
+    pub motion: Option<Box<Motion>>,
+}
+
+/// A moving or rotating region: the variables and the displacement and angle that the last
+/// `prematch` evaluated (LAMMPS `Region::pretransform`; dx, dy, dz start at 0).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Motion {
+    /// `move v_x v_y v_z` (None = NULL or no move)
+    pub mvar: [Option<String>; 3],
+    pub moveflag: bool,
+    /// `rotate v_theta Px Py Pz Rx Ry Rz`: the variable, the point (scaled) and the unit axis
+    pub rot: Option<(String, V3, V3)>,
+    pub d: V3,
+    pub theta: f64,
+}
+
+impl Motion {
+    /// LAMMPS `Region::inverse_transform`: undisplace, then unrotate about the point.
+    fn inverse(&self, mut x: V3) -> V3 {
+        if self.moveflag {
+            for k in 0..3 {
+                x[k] -= self.d[k];
+            }
+        }
+        if let Some((_, p, r)) = &self.rot {
+            x = rotate(x, *p, *r, -self.theta);
+        }
+        x
+    }
+}
+
+/// LAMMPS `Region::rotate`: x turned by `angle` about the line through p along unit r.
+fn rotate(x: V3, p: V3, r: V3, angle: f64) -> V3 {
+    let sine = angle.sin();
+    let cosine = angle.cos();
+    let d = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
+    let x0dotr = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
+    let c = [x0dotr * r[0], x0dotr * r[1], x0dotr * r[2]];
+    let a = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
+    let b = [
+        r[1] * a[2] - r[2] * a[1],
+        r[2] * a[0] - r[0] * a[2],
+        r[0] * a[1] - r[1] * a[0],
+    ];
+    let disp = [0, 1, 2].map(|k| a[k] * cosine + b[k] * sine);
+    [0, 1, 2].map(|k| p[k] + c[k] + disp[k])
+}
+
+/// The equal-style variables `prematch` evaluates for region `k`, in LAMMPS's order (x, y, z
+/// displacement, then the angle), with the sub-regions of a union or intersect (their
+/// `pretransform`): (region index, slot 0..2 displacement or 3 angle, variable name).
+pub fn dynamic_vars(all: &[Region], k: usize) -> Vec<(usize, usize, String)> {
+    let mut out = Vec::new();
+    collect_vars(all, k, &mut out, 0);
+    out
+}
+
+fn collect_vars(all: &[Region], k: usize, out: &mut Vec<(usize, usize, String)>, depth: usize) {
+    let r = &all[k];
+    match &r.shape {
+        Shape::Union(ids) | Shape::Intersect(ids) if depth < 64 => {
+            for id in ids {
+                if let Some(j) = all.iter().position(|s| &s.id == id) {
+                    collect_vars(all, j, out, depth + 1);
+                }
+            }
+        }
+        _ => {}
+    }
+    if let Some(m) = &r.motion {
+        if m.moveflag {
+            for (d, v) in m.mvar.iter().enumerate() {
+                if let Some(v) = v {
+                    out.push((k, d, v.clone()));
+                }
+            }
+        }
+        if let Some((v, _, _)) = &m.rot {
+            out.push((k, 3, v.clone()));
+        }
+    }
+}
+
+/// Stores a value `prematch` evaluated (slot as in `dynamic_vars`).
+pub fn set_motion(r: &mut Region, slot: usize, v: f64) {
+    if let Some(m) = r.motion.as_mut() {
+        if slot < 3 {
+            m.d[slot] = v;
+        } else {
+            m.theta = v;
+        }
+    }
 }
 
 pub fn other_dims(axis: usize) -> (usize, usize) {
@@ -116,7 +211,16 @@ fn shape_inside(all: &[Region], s: &Shape, x: V3) -> bool {
 }
 
 /// Whether point x is inside region `r` (sub-regions of union/intersect looked up in `all`).
+/// A dynamic region transforms x back by its motion at the last prematch first; a region with
+/// open faces matches every point (LAMMPS `Region::match`).
 pub fn inside(all: &[Region], r: &Region, x: V3) -> bool {
+    let x = match &r.motion {
+        Some(m) => m.inverse(x),
+        None => x,
+    };
+    if r.open {
+        return true;
+    }
     shape_inside(all, &r.shape, x) == r.inside
 }
 
@@ -211,6 +315,8 @@ mod tests {
             shape,
             inside,
             extent: None,
+            open: false,
+            motion: None,
         }
     }
 
@@ -250,5 +356,30 @@ mod tests {
         );
         assert!(inside(&[], &r, [1.0, 0.0, 2.0]));
         assert!(!inside(&[], &r, [0.8, 0.8, 1.0]));
+    }
+
+    #[test]
+    fn moved_and_rotated_block() {
+        let mut r = reg(
+            Shape::Block {
+                lo: [0.0; 3],
+                hi: [1.0; 3],
+            },
+            true,
+        );
+        r.motion = Some(Box::new(Motion {
+            moveflag: true,
+            d: [2.0, 0.0, 0.0],
+            ..Default::default()
+        }));
+        assert!(inside(&[], &r, [2.5, 0.5, 0.5]));
+        assert!(!inside(&[], &r, [0.5, 0.5, 0.5]));
+        r.motion = Some(Box::new(Motion {
+            rot: Some(("t".into(), [0.0; 3], [0.0, 0.0, 1.0])),
+            theta: std::f64::consts::FRAC_PI_2,
+            ..Default::default()
+        }));
+        assert!(inside(&[], &r, [-0.5, 0.5, 0.5]));
+        assert!(!inside(&[], &r, [0.5, 0.5, 0.5]));
     }
 }

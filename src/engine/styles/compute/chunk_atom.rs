@@ -440,7 +440,7 @@ impl ChunkAtom {
                 self.chunk_volume_scalar *= p[2];
             }
         }
-        self.assign_chunk_ids(sim);
+        self.assign_chunk_ids(sim)?;
         if self.which == Which::Type {
             self.nchunk = sim.atoms.ntypes;
         } else if self.which != Which::Bin {
@@ -477,11 +477,14 @@ impl ChunkAtom {
     }
 
     /// Chunk IDs of all owned atoms before the discard rule (binning styles apply theirs).
-    fn assign_chunk_ids(&mut self, sim: &mut Sim) {
+    fn assign_chunk_ids(&mut self, sim: &mut Sim) -> CmdResult {
         let n = sim.atoms.nlocal;
         self.ichunk.clear();
         self.ichunk.resize(n, 0);
         let reg = self.region.as_ref().and_then(|r| sim.find_region(r));
+        if let Some(k) = reg {
+            sim.region_prematch(k)?;
+        }
         let bit = self.b.groupbit;
         self.exclude = (0..n)
             .map(|i| {
@@ -513,6 +516,7 @@ impl ChunkAtom {
                 }
             }
         }
+        Ok(())
     }
 
     /// Drop chunk IDs no atom has; the rest numbered 1..Nchunk in ascending original ID.
@@ -549,7 +553,7 @@ impl ChunkAtom {
             return Ok(());
         }
         if now > self.invoked_setup || self.invoked_ichunk < 0 || self.ichunk.len() != n {
-            self.assign_chunk_ids(sim);
+            self.assign_chunk_ids(sim)?;
         }
         self.invoked_ichunk = now;
         let nchunk = self.nchunk as i64;

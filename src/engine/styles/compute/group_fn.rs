@@ -229,6 +229,9 @@ fn eval(sim: &mut Sim, func: &str, args: &[String]) -> CmdResult<f64> {
         })?),
         None => None,
     };
+    if let Some(k) = reg {
+        sim.region_prematch(k)?;
+    }
     let bad_dim = |w: &String| {
         CmdError::at(
             format!("Invalid group function {func}() argument {w} in variable formula"),

@@ -290,7 +290,7 @@ impl Reduce {
         }
     }
 
-    fn selected(&self, sim: &Sim) -> CmdResult<Vec<bool>> {
+    fn selected(&self, sim: &mut Sim) -> CmdResult<Vec<bool>> {
         let bit = self.base.groupbit;
         let reg = match &self.region {
             Some(r) => Some(sim.find_region(r).ok_or_else(|| {
@@ -301,6 +301,9 @@ impl Reduce {
             })?),
             None => None,
         };
+        if let Some(k) = reg {
+            sim.region_prematch(k)?;
+        }
         Ok((0..sim.atoms.nlocal)
             .map(|i| super::group_fn::selected(sim, bit, reg, i))
             .collect())

@@ -210,19 +210,23 @@ impl RegionSel {
         }
         Ok(())
     }
-    /// Per owned atom: in group and (if a region was given) inside it at the current x.
-    pub fn mask(&self, sim: &Sim, groupbit: u32) -> Vec<bool> {
-        let a = &sim.atoms;
-        let reg = self
+    /// Per owned atom: in group and (if a region was given) inside it at the current x; a
+    /// moving region's prematch first.
+    pub fn mask(&self, sim: &mut Sim, groupbit: u32) -> CmdResult<Vec<bool>> {
+        let k = self
             .idx
-            .or_else(|| self.name.as_ref().and_then(|n| sim.find_region(n)))
-            .map(|k| &sim.regions[k]);
-        (0..a.nlocal)
+            .or_else(|| self.name.as_ref().and_then(|n| sim.find_region(n)));
+        if let Some(k) = k {
+            sim.region_prematch(k)?;
+        }
+        let a = &sim.atoms;
+        let reg = k.map(|k| &sim.regions[k]);
+        Ok((0..a.nlocal)
             .map(|i| {
                 a.mask[i] & groupbit != 0
                     && reg.is_none_or(|r| region::inside(&sim.regions, r, a.x[i]))
             })
-            .collect()
+            .collect())
     }
 }
 
@@ -328,13 +332,15 @@ impl XyzForce {
     }
     /// The three values evaluated now for the group, and which owned atoms are selected
     /// (in the group and the region).
+    /// (LAMMPS: the region's prematch before the variables.)
     pub fn eval(&self, sim: &mut Sim, groupbit: u32) -> CmdResult<(Vec<Evaluated>, Vec<bool>)> {
+        let sel = self.region.mask(sim, groupbit)?;
         let ev = self
             .vals
             .iter()
             .map(|v| v.eval(sim, groupbit))
             .collect::<CmdResult<_>>()?;
-        Ok((ev, self.region.mask(sim, groupbit)))
+        Ok((ev, sel))
     }
 }
 
