@@ -139,6 +139,9 @@ deck_tests! {
     vector_variables_elementwise_random => "vector_var.in",
     ave_time_mode_vector_files => "ave_time_vector.in",
     bond_local_reduce_nbond_atom => "bond_local.in",
+    region_move_rotate_and_fix_move => "region_move.in",
+    wall_region_moving_rotating_obstacle => "wall_region.in",
+    wall_region_block_sphere_cylinder => "wall_region_shapes.in",
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

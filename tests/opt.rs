@@ -38,6 +38,7 @@ const DECKS: &[&str] = &[
     "pe_atom.in",
     "random_atom.in",
     "random_fix.in",
+    "region_move.in",
     "rigid_press.in",
     "rigid_press2d.in",
     "shock2d.in",
@@ -51,6 +52,8 @@ const DECKS: &[&str] = &[
     "wall_harmonic.in",
     "wall_lj.in",
     "wall_reflect.in",
+    "wall_region.in",
+    "wall_region_shapes.in",
     "wall_virial.in",
 ];
 

@@ -4,8 +4,8 @@
 
 pub mod output;
 pub mod parse;
-pub mod run;
 mod regions;
+pub mod run;
 pub mod setup;
 pub mod styles;
 pub mod system;

@@ -10,13 +10,14 @@ impl Sim {
     /// variables must exist and be equal-style.
     pub fn regions_init(&self) -> CmdResult {
         for k in 0..self.regions.len() {
-            for (r, _, name) in dynamic_vars(&self.regions, k) {
-                self.region_var_check(r, &name)?;
+            for (r, slot, name) in dynamic_vars(&self.regions, k) {
+                self.region_var_check(r, slot, &name)?;
             }
         }
         Ok(())
     }
-    fn region_var_check(&self, r: usize, name: &str) -> CmdResult {
+    /// (lmp words the wrong style "invalid" for the x displacement, "not equal" for the rest)
+    fn region_var_check(&self, r: usize, slot: usize, name: &str) -> CmdResult {
         use crate::input::variables::VarStyle;
         let (style, id) = (&self.regions[r].style, &self.regions[r].id);
         match self.vars.style(name) {
@@ -25,7 +26,8 @@ impl Sim {
             ))),
             Some(VarStyle::Equal | VarStyle::Internal) => Ok(()),
             Some(_) => Err(CmdError::new(format!(
-                "Variable {name} for region {style} {id} is invalid style"
+                "Variable {name} for region {style} {id} is {} style",
+                if slot == 0 { "invalid" } else { "not equal" }
             ))),
         }
     }
@@ -34,8 +36,8 @@ impl Sim {
     /// loop over atoms, and `region::inside` then uses that displacement and angle.
     pub fn region_prematch(&mut self, k: usize) -> CmdResult {
         let vars = dynamic_vars(&self.regions, k);
-        for (r, _, name) in &vars {
-            self.region_var_check(*r, name)?;
+        for (r, slot, name) in &vars {
+            self.region_var_check(*r, *slot, name)?;
         }
         for (r, slot, name) in vars {
             let v = self.eval_equal(&name)?;

@@ -374,6 +374,14 @@ fn cmd_create_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
             }
         }
         St::Random(n, seed, reg) => {
+            // LAMMPS: with units lattice the overlap distance is scaled by xlattice
+            let overlap = overlap.map(|d| {
+                if scale_lattice {
+                    d * dom.lattice_scale()[0]
+                } else {
+                    d
+                }
+            });
             let mut rng = RanPark::new(seed);
             for _ in 0..30 {
                 rng.uniform();

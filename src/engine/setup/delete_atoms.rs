@@ -244,8 +244,17 @@ fn cmd_delete_atoms(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> Cm
         if sim.atoms.style.molecular {
             sim.print("WARNING: Ignoring 'compress yes' for molecular system\n");
         } else {
+            let mut map = std::collections::HashMap::new();
             for (a, t) in sim.atoms.tag.iter_mut().enumerate() {
+                map.insert(*t, a as i64 + 1);
                 *t = a as i64 + 1;
+            }
+            // per-atom state that fixes and computes keep by atom ID follows the atoms
+            for f in sim.fixes.iter_mut().flatten() {
+                f.retag(&map);
+            }
+            for c in sim.computes.iter_mut().flatten() {
+                c.retag(&map);
             }
         }
     }

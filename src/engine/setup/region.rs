@@ -188,9 +188,7 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
             }
             ("side", Some("in")) => side_in = true,
             ("side", Some("out")) => side_in = false,
-            ("side", Some(v)) => {
-                return Err(CmdError::at(format!("Illegal region side: {v}"), v))
-            }
+            ("side", Some(v)) => return Err(CmdError::at(format!("Illegal region side: {v}"), v)),
             ("units", Some("box")) => lattice_units = false,
             ("units", Some("lattice")) => lattice_units = true,
             ("units", Some(v)) => {
@@ -216,9 +214,7 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
         i += 2;
     }
     if dynamic && matches!(style, "union" | "intersect") {
-        return Err(CmdError::new(
-            "Region union or intersect cannot be dynamic",
-        ));
+        return Err(CmdError::new("Region union or intersect cannot be dynamic"));
     }
     let sc = if lattice_units {
         sim.domain.lattice_scale()
@@ -231,9 +227,7 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
         }
         let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
         if len == 0.0 {
-            return Err(CmdError::new(
-                "Region cannot have 0 length rotation vector",
-            ));
+            return Err(CmdError::new("Region cannot have 0 length rotation vector"));
         }
         for a in axis.iter_mut() {
             *a /= len;

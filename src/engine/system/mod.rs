@@ -12,6 +12,7 @@ pub mod interrupt;
 pub mod memory;
 pub mod neighbor;
 pub mod region;
+pub mod region_surface;
 pub mod restart_io;
 pub mod timer;
 pub mod units;

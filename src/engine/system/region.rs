@@ -73,6 +73,16 @@ pub struct Motion {
 
 impl Motion {
     /// LAMMPS `Region::inverse_transform`: undisplace, then unrotate about the point.
+    pub fn inverse_point(&self, x: V3) -> V3 {
+        self.inverse(x)
+    }
+    /// x turned by sign × theta about the rotation axis (unchanged without `rotate`).
+    pub fn rotate_point(&self, x: V3, sign: f64) -> V3 {
+        match &self.rot {
+            Some((_, p, r)) => rotate(x, *p, *r, sign * self.theta),
+            None => x,
+        }
+    }
     fn inverse(&self, mut x: V3) -> V3 {
         if self.moveflag {
             for k in 0..3 {

@@ -10,6 +10,8 @@ pub trait Compute: Send {
     fn init(&mut self, _sim: &mut Sim) -> CmdResult {
         Ok(())
     }
+    /// Atom IDs were renumbered (old → new; `styles::retag`): re-key state held by ID.
+    fn retag(&mut self, _map: &std::collections::HashMap<i64, i64>) {}
     /// Run setup, before the fixes' setup (LAMMPS Modify::setup calls compute->setup()).
     fn setup(&mut self, _sim: &mut Sim) -> CmdResult {
         Ok(())

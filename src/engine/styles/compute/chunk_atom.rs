@@ -637,6 +637,9 @@ impl ChunkAtom {
 }
 
 impl Compute for ChunkAtom {
+    fn retag(&mut self, map: &std::collections::HashMap<i64, i64>) {
+        crate::engine::styles::retag(&mut self.store, map);
+    }
     super::base_methods!(b);
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         if let Some(r) = &self.region {

@@ -131,6 +131,9 @@ impl Msd {
 }
 
 impl Compute for Msd {
+    fn retag(&mut self, map: &std::collections::HashMap<i64, i64>) {
+        crate::engine::styles::retag(&mut self.xoriginal, map);
+    }
     super::base_methods!(base);
     fn init(&mut self, sim: &mut Sim) -> CmdResult {
         self.nmsd = group_count(sim, self.base.groupbit);

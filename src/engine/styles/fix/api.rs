@@ -167,6 +167,8 @@ pub trait Fix: Send {
     }
     /// Take back one atom's restart values (Fix::unpack_restart).
     fn restore_peratom(&mut self, _tag: i64, _vals: &[f64]) {}
+    /// Atom IDs were renumbered (old → new; `styles::retag`): re-key state held by ID.
+    fn retag(&mut self, _map: &std::collections::HashMap<i64, i64>) {}
 }
 
 /// Common fields every fix has, and `fix_modify energy` / `virial` flags.

@@ -103,6 +103,9 @@ impl FixAveAtom {
 }
 
 impl Fix for FixAveAtom {
+    fn retag(&mut self, map: &std::collections::HashMap<i64, i64>) {
+        crate::engine::styles::retag(&mut self.array, map);
+    }
     base_methods!();
     sample_hooks!(sample);
     fn peratom(&mut self, sim: &mut Sim, col: Option<usize>) -> Option<Vec<f64>> {

@@ -28,6 +28,7 @@ pub mod thermostat;
 pub mod viscous;
 pub mod wall;
 pub mod wall_reflect;
+pub mod wall_region;
 
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{CmdEntry, Sim};
@@ -166,6 +167,11 @@ static REGISTRY: &[FixEntry] = &[
         name: "wall/lj126",
         doc: "12-6 Lennard-Jones walls: wall/lj126 face coord eps sigma cutoff ... [units lattice|box] [pbc yes|no]",
         create: wall::create_lj126,
+    },
+    FixEntry {
+        name: "wall/region",
+        doc: "a region's surface as a wall: wall/region regionID harmonic|lj93|lj126|lj1043 eps sigma cutoff, or morse D0 alpha r0 cutoff",
+        create: wall_region::create,
     },
     FixEntry {
         name: "temp/rescale",

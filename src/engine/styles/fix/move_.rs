@@ -204,6 +204,9 @@ impl FixMove {
 }
 
 impl Fix for FixMove {
+    fn retag(&mut self, map: &std::collections::HashMap<i64, i64>) {
+        crate::engine::styles::retag(&mut self.x0, map);
+    }
     base_methods!();
     fn evaluates_variables(&self) -> bool {
         matches!(self.motion, Motion::Variable(..))

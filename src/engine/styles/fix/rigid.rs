@@ -531,6 +531,9 @@ impl FixRigid {
 }
 
 impl Fix for FixRigid {
+    fn retag(&mut self, map: &std::collections::HashMap<i64, i64>) {
+        crate::engine::styles::retag(&mut self.displace, map);
+    }
     base_methods!();
     fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
         super::common::modify_energy(args, &mut self.b, false, true)

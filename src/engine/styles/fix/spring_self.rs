@@ -68,6 +68,9 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
 }
 
 impl Fix for FixSpringSelf {
+    fn retag(&mut self, map: &std::collections::HashMap<i64, i64>) {
+        crate::engine::styles::retag(&mut self.x0, map);
+    }
     base_methods!();
     force_hooks!();
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {

@@ -154,6 +154,9 @@ fn mol_com(sim: &Sim) -> HashMap<i64, [f64; 3]> {
 }
 
 impl Fix for FixStoreState {
+    fn retag(&mut self, map: &std::collections::HashMap<i64, i64>) {
+        crate::engine::styles::retag(&mut self.values, map);
+    }
     base_methods!();
     fn hooks(&self) -> u32 {
         let mut h = hook::SETUP;
