@@ -142,6 +142,36 @@ deck_tests! {
     region_move_rotate_and_fix_move => "region_move.in",
     wall_region_moving_rotating_obstacle => "wall_region.in",
     wall_region_block_sphere_cylinder => "wall_region_shapes.in",
+    comm_cutoff_from_bond_lengths => "comm_bond_cutoff.in",
+}
+
+/// The ghost cutoff with bonds as lmp's Comm::get_comm_cutoff: without a pair style the
+/// bond-length estimate widens it (the same Nghost as lmp), with a short pair cutoff it is
+/// lmp's warning, printed as often as lmp prints it on this deck (init and setup of run 2).
+#[test]
+fn comm_cutoff_warning_and_ghosts_as_lmp() {
+    let deck = "comm_bond_cutoff.in";
+    let dir = run_in_temp(Path::new(env!("CARGO_BIN_EXE_dmp")), deck, "dmp-comm");
+    let ours = std::fs::read_to_string(dir.join("log.lammps")).expect("dmp log");
+    let _ = std::fs::remove_dir_all(&dir);
+    let lmp = std::fs::read_to_string(root().join("reference/equiv/comm_bond_cutoff/log.lammps"))
+        .expect("reference log");
+    let warning = "WARNING: Communication cutoff 1.3 is shorter than a bond length based estimate of 4.05. This may lead to errors.";
+    assert_eq!(lmp.matches(warning).count(), 2, "the reference's warnings");
+    assert_eq!(ours.matches(warning).count(), 2, "dmp's warnings:\n{ours}");
+    let nghost = |log: &str| -> Vec<String> {
+        log.lines()
+            .filter(|l| l.starts_with("Nghost:"))
+            .map(|l| l.split_whitespace().nth(1).unwrap_or("").to_string())
+            .collect()
+    };
+    assert_eq!(
+        nghost(&ours),
+        nghost(&lmp),
+        "Nghost per run (lmp: {:?})",
+        nghost(&lmp)
+    );
+    assert_eq!(nghost(&lmp), ["3", "1"]);
 }
 
 /// Every reference was made from the deck (and the files it includes or reads) as committed now.

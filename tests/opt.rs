@@ -22,6 +22,7 @@ const DECKS: &[&str] = &[
     "chunk_poiseuille.in",
     "chunk_reduce.in",
     "chunk_soft2d.in",
+    "comm_bond_cutoff.in",
     "dambreak3d.in",
     "heat2d.in",
     "heat3d.in",

@@ -2,6 +2,7 @@
 //! outputs, and a registry of the commands it executes. Modules are named after the physics
 //! (pair/, bond/, fix/, compute/) and each style's file reads like its LAMMPS doc page.
 
+mod comm_cutoff;
 pub mod output;
 pub mod parse;
 mod regions;
@@ -451,6 +452,9 @@ pub struct NativeEngine {
 impl Engine for NativeEngine {
     fn command(&mut self, name: &str, args: &[String], ctx: &mut CommandCtx) -> CmdResult<bool> {
         let Some(entry) = Sim::command_table().find(|c| c.name == name) else {
+            if let Some(w) = args.iter().find(|w| *w == "triclinic") {
+                return Err(CmdError::at(format!("{name} {w}: triclinic (tilted) boxes are not supported by dmp; it runs orthogonal boxes only"), w));
+            }
             if KNOWN_UNSUPPORTED.contains(&name) {
                 return Err(CmdError::at(
                     format!("command '{name}' exists in LAMMPS but is not supported by dmp yet"),

@@ -140,7 +140,9 @@ pub fn init(sim: &mut Sim) -> CmdResult {
             nb.cutneighmax = nb.cutneighmax.max(c);
         }
     }
-    nb.cutghost = nb.cutneighmax.max(sim.comm_cutoff);
+    let (cutghost, comm_warning) = sim.comm_cutoff(sim.neighbor.cutneighmax);
+    let nb = &mut sim.neighbor;
+    nb.cutghost = cutghost;
     if sim.pair.is_none() {
         nb.cutghost = nb.cutghost.max(skin);
     }
@@ -178,6 +180,9 @@ pub fn init(sim: &mut Sim) -> CmdResult {
             .as_ref()
             .map(|p| p.name().to_string())
             .unwrap_or_default();
+        if let Some(w) = &comm_warning {
+            sim.print(w);
+        }
         let n = &sim.neighbor;
         sim.print(&format!(
             "Neighbor list info ...\n  update: every = {} steps, delay = {} steps, check = {}\n  max neighbors/atom: 2000, page size: 100000\n  master list distance cutoff = {}\n  ghost atom cutoff = {}\n  (1) pair {pname}, perpetual\n      attributes: half, newton on\n",
@@ -481,6 +486,7 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     sim.natoms = sim.atoms.nlocal;
     sim.neighbor.nbuild_run = 0;
     sim.neighbor.ndanger_run = 0;
+    sim.comm_setup_warnings();
     hook_all(sim, hook::PRE_EXCHANGE, |f, s| f.pre_exchange(s))?;
     hook_all(sim, hook::PRE_NEIGHBOR, |f, s| f.pre_neighbor(s))?;
     rebuild(sim, true)?;
