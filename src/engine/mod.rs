@@ -2,8 +2,10 @@
 //! outputs, and a registry of the commands it executes. Modules are named after the physics
 //! (pair/, bond/, fix/, compute/) and each style's file reads like its LAMMPS doc page.
 
+mod comm_cutoff;
 pub mod output;
 pub mod parse;
+mod regions;
 pub mod run;
 pub mod setup;
 pub mod styles;
@@ -347,7 +349,6 @@ impl Sim {
     pub fn find_region(&self, id: &str) -> Option<usize> {
         self.regions.iter().position(|r| r.id == id)
     }
-
     /// Run `f` with fix `k` taken out of the list (so it can borrow the Sim mutably).
     pub fn with_fix<R>(
         &mut self,
@@ -492,6 +493,9 @@ pub struct NativeEngine {
 impl Engine for NativeEngine {
     fn command(&mut self, name: &str, args: &[String], ctx: &mut CommandCtx) -> CmdResult<bool> {
         let Some(entry) = Sim::command_table().find(|c| c.name == name) else {
+            if let Some(w) = args.iter().find(|w| *w == "triclinic") {
+                return Err(CmdError::at(format!("{name} {w}: triclinic (tilted) boxes are not supported by dmp; it runs orthogonal boxes only"), w));
+            }
             if KNOWN_UNSUPPORTED.contains(&name) {
                 return Err(CmdError::at(
                     format!("command '{name}' exists in LAMMPS but is not supported by dmp yet"),
@@ -700,6 +704,7 @@ impl EvalEnv for Sim {
                 region,
             )
         })?;
+        self.region_prematch(k)?;
         let reg = &self.regions[k];
         Ok((0..self.atoms.nlocal)
             .map(|i| {
