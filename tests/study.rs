@@ -88,6 +88,13 @@ fn miniusp2_small_vs_lammps() {
     equivalence("miniusp2");
 }
 
+/// Tablet particles convert to fluid (type 5, the tablet's mass) and the run stops at
+/// `until_released`.
+#[test]
+fn miniusp2_conversion_small_vs_lammps() {
+    equivalence("miniusp2_conv");
+}
+
 #[test]
 fn colon_small_vs_lammps() {
     equivalence("colon");
@@ -301,7 +308,7 @@ fn study_main_job_quick() {
 #[test]
 fn study_references_are_fresh() {
     let mut stale = Vec::new();
-    for name in ["miniusp2", "colon", "stirred", "still"] {
+    for name in ["miniusp2", "miniusp2_conv", "colon", "stirred", "still"] {
         let r = root().join("reference/study").join(name);
         for w in refdir::staleness(&root(), &r) {
             stale.push(format!("{name}: {w}"));
