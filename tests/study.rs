@@ -428,3 +428,144 @@ fn study_resume_gives_the_uninterrupted_outputs() {
     assert!(out.contains("nothing to continue"), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `dmp study batch`: two quick runs from one command, stopped in its first run (the
+/// `--stop-after` hook, as SIGTERM) and continued with `--resume`: the summary table lists
+/// both; the stopped and continued run's outputs are those of the same job run alone; the
+/// run with the larger D stops early at `--until-released`; the same command again runs
+/// nothing; another batch's arguments on the same folder are refused.
+#[test]
+fn study_batch_runs_resumes_and_summarizes() {
+    let dir = temp("batch");
+    let b = dir.join("b");
+    let args = [
+        "study",
+        "batch",
+        "--quick",
+        "--scales",
+        "4",
+        "--D",
+        "1e-4,4e-4",
+        "--X",
+        "0.35",
+        "--time",
+        "0.03",
+        "--until-released",
+        "0.0025",
+        "--no-progress",
+    ];
+    let run = |extra: &[&str]| {
+        let o = dmp().args(extra).output().unwrap();
+        let text =
+            String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
+        (o.status.code(), text)
+    };
+    let out = b.to_str().unwrap();
+    let mut first: Vec<&str> = args.to_vec();
+    first.extend(["--out", out, "--stop-after", "40"]);
+    let (code, text) = run(&first);
+    assert_eq!(code, Some(3), "the batch must stop: {text}");
+    assert!(text.contains("dmp study batch --resume"), "{text}");
+    let (code, text) = run(&["study", "batch", "--no-progress", "--resume", out]);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(
+        text.contains("[1/2] s4_rpm50_X0.35_D1e-4: continuing from"),
+        "{text}"
+    );
+    assert!(
+        text.contains("[2/2] s4_rpm50_X0.35_D4e-4: starting"),
+        "{text}"
+    );
+    // the summary: both runs done, the larger D released more, and stopped at 0.25 %
+    let csv = std::fs::read_to_string(b.join("summary.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2, "{csv}");
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let f = |r: &Vec<&str>, n: &str| r[col(n)].parse::<f64>().unwrap();
+    for r in &rows {
+        assert_eq!(r[col("status")], "\"done\"", "{csv}");
+        assert_eq!(r[col("engine")], "opt", "{csv}");
+        assert_eq!(f(r, "lost"), 0.0, "{csv}");
+    }
+    let (slow, fast) = (&rows[0], &rows[1]);
+    assert!(f(fast, "released") > f(slow, "released"), "{csv}");
+    assert!(
+        f(fast, "released") >= 0.0025 && f(fast, "t_end_s") < f(slow, "t_end_s"),
+        "{csv}"
+    );
+    assert!(f(slow, "released") < 0.0025, "{csv}");
+    let release = std::fs::read_to_string(b.join("s4_rpm50_X0.35_D4e-4/release.txt")).unwrap();
+    let released: Vec<f64> = release
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().nth(2).unwrap().parse().unwrap())
+        .collect();
+    let n = released.len();
+    assert!(
+        released[n - 1] >= 0.0025 && released[..n - 1].iter().all(|r| *r < 0.0025),
+        "stops at the first chunk past 0.25 %: {release}"
+    );
+    let md = std::fs::read_to_string(b.join("summary.md")).unwrap();
+    assert!(md.contains("| 4 | 50 | 0.35 | 1e-4 | opt | done |"), "{md}");
+    let fit = std::fs::read_to_string(b.join("fit.csv")).unwrap();
+    assert!(
+        fit.lines()
+            .nth(1)
+            .is_some_and(|l| l.starts_with("4,0.35,2,")),
+        "{fit}"
+    );
+    for p in ["release.png", "fit.png"] {
+        assert!(
+            std::fs::read(b.join(p)).unwrap().starts_with(b"\x89PNG"),
+            "{p}"
+        );
+    }
+    // the stopped and continued run gives the outputs of the job run alone
+    let single = dir.join("single");
+    let (code, text) = run(&[
+        "study",
+        "miniusp2",
+        "--quick",
+        "--scale",
+        "4",
+        "--D",
+        "1e-4",
+        "--X",
+        "0.35",
+        "--time",
+        "0.03",
+        "--until-released",
+        "0.0025",
+        "--no-progress",
+        "--out",
+        single.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{text}");
+    for file in ["release.txt", "shear.dump", "ovito.dump", "release.csv"] {
+        assert!(
+            std::fs::read(single.join(file)).unwrap()
+                == std::fs::read(b.join("s4_rpm50_X0.35_D1e-4").join(file)).unwrap(),
+            "{file} differs from the job's run alone"
+        );
+    }
+    // the same command again: every run done, nothing run
+    let mut again: Vec<&str> = args.to_vec();
+    again.extend(["--out", out]);
+    let (code, text) = run(&again);
+    assert_eq!(code, Some(0), "{text}");
+    assert!(
+        text.contains("[1/2] s4_rpm50_X0.35_D1e-4: done")
+            && text.contains("[2/2] s4_rpm50_X0.35_D4e-4: done"),
+        "{text}"
+    );
+    // another batch on the same folder
+    let (code, text) = run(&["study", "batch", "--quick", "--D", "2e-4", "--out", out]);
+    assert_eq!(code, Some(2), "{text}");
+    assert!(text.contains("holds another batch"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -8,10 +8,12 @@
 //!   X that best matches an experimental (Pe, φ) point.
 //! - [`study`]: the main job, the coarse mini-USP II dissolution end to end (`dmp study`).
 
+pub mod batch;
 pub mod fit;
 pub mod midplane;
 pub mod paraview;
 pub mod plot;
+pub mod ratio;
 pub mod release;
 pub mod resume;
 pub mod runinfo;
@@ -27,6 +29,7 @@ Usage: dmp analyze release FILE [--t0 S] [--mass KG] [--out DIR]
        dmp analyze fit --run X D FILE [--run X D FILE]... [--points CSV] [--mass KG]
                        [--rpm N] [--d M] [--exp PE PHI] [--out DIR]
        dmp analyze midplane DUMP... [--from S] [--bin M] [--dt S] [--out DIR]
+       dmp analyze ratio --ref NAME FILE --run NAME FILE... [--at F,..|--at-tau T] [--t0 S] [--out DIR]
 FILE: a fix ave/time file, a log (log.lammps of lmp or dmp) or a CSV with a header line.
 Every command writes CSV and PNG + SVG plots into --out (default: the current folder).";
 
@@ -37,17 +40,18 @@ pub fn main(args: &[String]) -> i32 {
         Some("shear") => shear::main(&args[1..]),
         Some("fit") => fit::main(&args[1..]),
         Some("midplane") => midplane::main(&args[1..]),
+        Some("ratio") => ratio::main(&args[1..]),
         Some("-h") | Some("--help") | Some("help") => {
             println!("{USAGE}");
             return 0;
         }
         Some(other) => Err(format!(
-            "unknown analysis '{other}'{}: expected release, shear, fit or midplane",
-            crate::api::suggest(other, ["release", "shear", "fit", "midplane"])
+            "unknown analysis '{other}'{}: expected release, shear, fit, midplane or ratio",
+            crate::api::suggest(other, ["release", "shear", "fit", "midplane", "ratio"])
                 .map(|s| format!(" (did you mean '{s}'?)"))
                 .unwrap_or_default()
         )),
-        None => Err("dmp analyze needs an analysis: release, shear, fit or midplane".into()),
+        None => Err("dmp analyze needs an analysis: release, shear, fit, midplane or ratio".into()),
     };
     match r {
         Ok(()) => 0,

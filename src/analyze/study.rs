@@ -27,11 +27,13 @@ pub struct Setup {
     pub d: f64,
     pub x: f64,
     pub rpm: f64,
+    /// Stop after the chunk at which the released fraction reaches this (the deck's
+    /// `until_released`); `tablet_time` is then the longest the run may go.
+    pub until_released: Option<f64>,
     /// Extra `-var name value` pairs passed through.
     pub extra: Vec<(String, String)>,
-    /// Run the exact (LAMMPS-order) engine, not the opt engine (`-sf opt`). The default
-    /// until the opt engine is measured faster on the study deck itself (scripts/bench, dam
-    /// break with wall-wall pairs: opt 5.4x lmp on one thread, exact 1.8x); `--opt` selects it.
+    /// Run the exact (LAMMPS-order) engine, not the opt engine (`-sf opt`, the default: the
+    /// fastest engine; within 1e-9 of exact on every equivalence deck, tests/opt.rs).
     pub exact: bool,
 }
 
@@ -47,8 +49,9 @@ impl Default for Setup {
             d: 1e-4,
             x: 0.35,
             rpm: 50.0,
+            until_released: None,
             extra: vec![],
-            exact: true,
+            exact: false,
         }
     }
 }
@@ -111,6 +114,7 @@ impl Setup {
                 "rpm" => s.rpm = num(&k, &v)?,
                 "out_every" => s.out_every = num(&k, &v)? as u64,
                 "dump_every" => s.dump_every = num(&k, &v)? as u64,
+                "until_released" => s.until_released = Some(num(&k, &v)?),
                 // set by vars() itself
                 "shear_every" | "lib" | "lost" | "ckpt" | "ckdir" => {}
                 _ => s.extra.push((k, v)),
@@ -139,6 +143,9 @@ impl Setup {
         .iter()
         .map(|(k, v)| (k.to_string(), format!("{v}")))
         .collect();
+        if let Some(u) = self.until_released {
+            v.push(("until_released".into(), format!("{u}")));
+        }
         v.push(("out_every".into(), self.out_every.to_string()));
         v.push(("dump_every".into(), self.dump_every.to_string()));
         v.push(("shear_every".into(), (5 * self.out_every).to_string()));
@@ -391,7 +398,8 @@ pub fn run_job(
         crate::compare::dumpread::read_dump(out.join("shear.dump")).map_err(|e| e.to_string())?;
     let st = shear::Settings {
         tablet: vec![4],
-        fluid: vec![1],
+        // type 5: converted tablet particles (fluid with the tablet particle's mass)
+        fluid: vec![1, 5],
         h: Some(2.45e-3 * setup.scale),
         min_neigh: 6,
     };
@@ -439,10 +447,11 @@ pub fn run_job(
 
 pub const USAGE: &str = "\
 Usage: dmp study miniusp2 [--out DIR] [--quick] [--scale S] [--time T] [--spinup T] [--D D]
-                          [--X X] [--rpm N] [--var NAME VALUE]... [--opt|--exact]
+                          [--X X] [--rpm N] [--until-released F] [--var NAME VALUE]... [--exact]
        dmp study miniusp2 --resume DIR
-Runs the coarse mini-USP II dissolution (embedded deck) on the exact engine (--opt: the
-opt engine, -sf opt) with a progress bar and writes
+       dmp study batch --scales S,.. --D D,.. --X X,.. --rpm N,.. --out DIR ...  (dmp study batch --help)
+Runs the coarse mini-USP II dissolution (embedded deck) on the fast engine (-sf opt; --exact:
+the exact, LAMMPS-order engine) with a progress bar and writes
 release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump, paraview/ovito.pvd and the log into DIR
 (default study-miniusp2-YYYYMMDD-HHMMSS). The job writes restart files into DIR/restart at
 the spin-up's end and at every chunk's start; stopped (SIGTERM, SIGINT, a crash), it continues
@@ -459,6 +468,7 @@ pub const OPTIONS: &[(&str, usize)] = &[
     ("D", 1),
     ("X", 1),
     ("rpm", 1),
+    ("until-released", 1),
     ("var", 2),
     ("no-progress", 0),
     ("exact", 0),
@@ -469,7 +479,12 @@ pub const OPTIONS: &[(&str, usize)] = &[
 
 /// `dmp study …` (args after `study`).
 pub fn main(args: &[String]) -> i32 {
-    match main_inner(args) {
+    exit_status(main_inner(args))
+}
+
+/// The exit status of `dmp study` (and `dmp study batch`) for its outcome, the error said.
+pub fn exit_status(r: Result<(), String>) -> i32 {
+    match r {
         Ok(()) => 0,
         // stopped by a signal: the folder is to be continued, no usage text
         Err(e) if e.starts_with("stopped (") => {
@@ -555,10 +570,12 @@ fn main_inner(args: &[String]) -> Result<(), String> {
     if let Some(v) = o.num("rpm")? {
         s.rpm = v;
     }
+    s.until_released = o.num("until-released")?;
     for v in o.all("var") {
         s.extra.push((v[0].clone(), v[1].clone()));
     }
-    s.exact = !o.kv.iter().any(|k| k.0 == "opt") || o.kv.iter().any(|k| k.0 == "exact");
+    // the fast engine unless --exact (--opt: the default, kept for older command lines)
+    s.exact = o.kv.iter().any(|k| k.0 == "exact");
     let out = PathBuf::from(
         o.get("out")
             .map(String::from)

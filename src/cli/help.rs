@@ -263,6 +263,40 @@ pub enum AnalyzeHelp {
     Fit(FitHelp),
     /// Time-averaged fluid velocity on the vertical mid-plane of the stirred vessel
     Midplane(MidplaneHelp),
+    /// Time to the same released fraction against a reference (colon / mini-USP II), on one
+    /// tau axis
+    Ratio(RatioHelp),
+}
+
+#[derive(Args, Debug)]
+#[command(after_help = "\
+FILEs as for dmp analyze release. t0 (of tau = t/t0) is the reference's: the time it
+reaches 95 %, or --t0. --at-tau T compares at the reference's released fraction at tau = T
+(the paper: tau = 1, about 13.5x for PEG and 20x for Maltose). Writes ratio.csv and
+ratio.png/.svg (every curve against tau, log axis, the ratios marked).
+
+Example:
+  dmp analyze ratio --ref mini-USP usp/release.txt --run PEG peg/release.txt \\
+                    --run Maltose mal/release.txt --at 0.5 --out ratio")]
+pub struct RatioHelp {
+    /// The reference release (the mini-USP II): a name and a file
+    #[arg(long = "ref", value_names = ["NAME", "FILE"], num_args = 2)]
+    reference: Vec<String>,
+    /// A release to compare (repeatable): a name and a file
+    #[arg(long, value_names = ["NAME", "FILE"], num_args = 2)]
+    run: Vec<String>,
+    /// Released fractions to compare at (comma list) [default: 0.5]
+    #[arg(long, value_name = "F")]
+    at: Option<String>,
+    /// Compare at the reference's released fraction at this tau instead
+    #[arg(long, value_name = "T")]
+    at_tau: Option<f64>,
+    /// t0 of tau = t/t0, in s [default: the reference's 95 % time, else its end]
+    #[arg(long, value_name = "S")]
+    t0: Option<f64>,
+    /// Output folder [default: .]
+    #[arg(long, value_name = "DIR")]
+    out: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -383,11 +417,14 @@ files for ParaView), shear.dump, release.txt, summary.txt, command.txt, the deck
 log.lammps. The default run takes about 4-5 minutes on 2 cores (after the
 build); --quick a few seconds. Restart files go into DIR/restart at the spin-up's end and at
 every chunk's start; a job stopped by SIGTERM/SIGINT (exit status 3), a crash or a kill goes
-on with --resume DIR and ends with the outputs of an uninterrupted job.
+on with --resume DIR and ends with the outputs of an uninterrupted job. It runs on the fast
+engine (-sf opt) unless --exact. `dmp study batch` runs a series of such jobs (every
+combination of --scales, --D, --X, --rpm lists) with a summary table: dmp study batch --help.
 
 Examples:
   dmp study miniusp2
   dmp study miniusp2 --quick --out /tmp/q
+  dmp study batch --scales 4,3 --D 1e-4,2e-4,4e-4 --X 0.35,0.85 --until-released 0.9 --out series
   dmp study miniusp2 --scale 2 --time 8 --rpm 100 --var lost error
   dmp study miniusp2 --resume study-miniusp2-20260101-120000")]
 pub struct StudyHelp {
@@ -419,16 +456,20 @@ pub struct StudyHelp {
     /// Paddle speed, in rev/min [default: 50]
     #[arg(long, value_name = "N")]
     rpm: Option<f64>,
+    /// Stop after the chunk at which this fraction of the drug is released (--time is then
+    /// the longest the run may go)
+    #[arg(long, value_name = "F")]
+    until_released: Option<f64>,
     /// Another deck variable (repeatable; also -var)
     #[arg(long, value_names = ["NAME", "VALUE"], num_args = 2)]
     var: Vec<String>,
     /// No progress bar or progress lines
     #[arg(long)]
     no_progress: bool,
-    /// The exact (LAMMPS-order) engine [the default]
+    /// The exact (LAMMPS-order) engine instead of the fast one
     #[arg(long)]
     exact: bool,
-    /// The opt engine (-sf opt) instead of the exact one
+    /// The fast engine (-sf opt) [the default]
     #[arg(long)]
     opt: bool,
     /// Continue the stopped job in DIR from its latest restart file, with its own settings
@@ -598,7 +639,11 @@ mod tests {
                 .map(|s| s.trim_start_matches('-').to_string()),
         );
         assert_eq!(sorted(long_options(&["run"])), sorted(run));
-        assert_eq!(analyses(), ["release", "shear", "fit", "midplane"]);
+        assert_eq!(
+            sorted(long_options(&["analyze", "ratio"])),
+            names(an::ratio::OPTIONS)
+        );
+        assert_eq!(analyses(), ["release", "shear", "fit", "midplane", "ratio"]);
     }
     #[test]
     fn every_option_has_a_doc() {

@@ -394,6 +394,10 @@ pub fn main_with(args: Vec<String>) -> i32 {
         return unknown_subcommand(first);
     }
     if rest.iter().any(|a| is_help(a)) {
+        if first == "study" && rest.first().map(String::as_str) == Some("batch") {
+            say(&format!("{}\n", crate::analyze::batch::USAGE));
+            return 0;
+        }
         // `dmp analyze release --help`: the analysis's own help
         let mut path = vec![first.to_string()];
         if first == "analyze" {
@@ -436,6 +440,9 @@ pub fn main_with(args: Vec<String>) -> i32 {
         "compare" => crate::compare::compare_main(rest),
         "upgrade" => crate::compare::upgrade_main(rest),
         "analyze" => crate::analyze::main(rest),
+        "study" if rest.first().map(String::as_str) == Some("batch") => {
+            crate::analyze::batch::cli_main(&rest[1..])
+        }
         "study" => crate::analyze::study::main(rest),
         "restart2data" => match rest {
             [i, o] => restart2data(i, o),
