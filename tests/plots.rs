@@ -118,7 +118,7 @@ fn study_figures_have_labels_parameters_and_legends() {
         assert!(w == 900 && h > 400, "{f}: {w}x{h}");
     }
     let subtitle = format!(
-        "mini-USP II (miniusp2.in), scale 4, D = 1e-4 m²/s, X = 0.35, 50 rpm, exact engine, dmp {}",
+        "mini-USP II (miniusp2.in), scale 4, D = 1e-4 m²/s, X = 0.35, 50 rpm, opt engine (-sf opt), dmp {}",
         env!("CARGO_PKG_VERSION")
     );
     let rel = svg_ok(&out.join("release.svg"));

@@ -9,6 +9,7 @@
 //! - [`study`]: the main job, the coarse mini-USP II dissolution end to end (`dmp study`).
 
 pub mod batch;
+pub mod batch_summary;
 pub mod fit;
 pub mod midplane;
 pub mod paraview;

@@ -135,7 +135,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let mut csv = String::from("name,fraction,t_s,tau,ratio\n");
     let mut all = Vec::new();
     for &f in &fractions {
-        if !(f > 0.0 && f <= 1.0) {
+        if f <= 0.0 || f > 1.0 || f.is_nan() {
             return Err(format!("--at {f}: a released fraction in (0, 1]"));
         }
         let rs = ratios(&reference, &runs, f)?;
