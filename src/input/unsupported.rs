@@ -151,6 +151,16 @@ pub fn unsupported_style<'a>(
     supported: impl IntoIterator<Item = &'a str>,
 ) -> CmdError {
     let n = noun(kind);
+    if kind == "region" && style == "prism" {
+        // a tilted region is a triclinic box's shape: say why, not only that it is missing
+        return CmdError::at(
+            "region prism: triclinic (tilted) boxes and regions are not supported by dmp; it runs orthogonal boxes only",
+            style,
+        )
+        .hint(
+            "`dmp run --engine lammps` runs the deck on LAMMPS (scripts/install-lammps installs it)",
+        );
+    }
     if is_lammps_only(kind, style) {
         return CmdError::at(
             format!("{n} style '{style}' exists in LAMMPS but is not supported by dmp"),

@@ -108,12 +108,6 @@ pub fn cmd_region(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdR
             }
             n + 1
         }
-        "prism" => {
-            return Err(CmdError::at(
-                "region prism: triclinic (tilted) boxes and regions are not supported by dmp; it runs orthogonal boxes only",
-                style,
-            ))
-        }
         _ => {
             return Err(crate::input::unsupported::unsupported_style(
                 "region",
