@@ -162,18 +162,9 @@ pub fn cli_main(args: &[String]) -> i32 {
 
 /// `dmp study batch …` (args after `batch`).
 pub fn main(args: &[String]) -> Result<(), String> {
-    if args.iter().any(|a| a == "-h" || a == "--help") {
-        println!("{USAGE}");
+    let Some(o) = study::parse_args(args, USAGE, OPTIONS)? else {
         return Ok(());
-    }
-    let args: Vec<String> = args
-        .iter()
-        .map(|a| match a.as_str() {
-            "-var" | "-v" => "--var".to_string(),
-            _ => a.clone(),
-        })
-        .collect();
-    let o = Opts::parse(&args, OPTIONS)?;
+    };
     if let Some(p) = o.positional.first() {
         return Err(format!(
             "dmp study batch takes no '{p}': its runs come from --scales, --D, --X and --rpm"
@@ -214,7 +205,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
                     .ok_or("dmp study batch needs --out DIR (or --resume DIR)")?,
             );
             // the batch's own arguments, without the per-invocation ones
-            let own: Vec<String> = strip_invocation(&args);
+            let own: Vec<String> = strip_invocation(&study::var_spelling(args));
             let text = own.join("\n") + "\n";
             let f = dir.join(BATCH_FILE);
             match std::fs::read_to_string(&f) {

@@ -503,20 +503,34 @@ pub fn exit_status(r: Result<(), String>) -> i32 {
     }
 }
 
-fn main_inner(args: &[String]) -> Result<(), String> {
+/// The options of a `dmp study` form, lmp's `-var`/`-v` taken for `--var` (as `dmp run`
+/// takes it); `None` when `-h`/`--help` printed the usage.
+pub(super) fn parse_args(
+    args: &[String],
+    usage: &str,
+    options: &[(&str, usize)],
+) -> Result<Option<Opts>, String> {
     if args.iter().any(|a| a == "-h" || a == "--help") {
-        println!("{USAGE}");
-        return Ok(());
+        println!("{usage}");
+        return Ok(None);
     }
-    // lmp's spelling of --var, as `dmp run` takes it
-    let args: Vec<String> = args
-        .iter()
+    Opts::parse(&var_spelling(args), options).map(Some)
+}
+
+/// lmp's `-var`/`-v` as `--var`.
+pub(super) fn var_spelling(args: &[String]) -> Vec<String> {
+    args.iter()
         .map(|a| match a.as_str() {
             "-var" | "-v" => "--var".to_string(),
             _ => a.clone(),
         })
-        .collect();
-    let o = Opts::parse(&args, OPTIONS)?;
+        .collect()
+}
+
+fn main_inner(args: &[String]) -> Result<(), String> {
+    let Some(o) = parse_args(args, USAGE, OPTIONS)? else {
+        return Ok(());
+    };
     let stop_after = match o.get("stop-after") {
         Some(v) => Some(
             v.parse::<u64>()

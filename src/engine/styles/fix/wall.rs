@@ -6,9 +6,33 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, modify_energy, units_scale};
+use super::common::{base, base_methods, units_scale};
 use crate::api::{CmdError, CmdResult};
+
+/// The `Fix` methods a wall fix with `b`, `ewall` (energy first) and `virial` fields shares:
+/// extensive values, the energy and virial under `fix_modify energy/virial yes`.
+macro_rules! wall_energy_methods {
+    () => {
+        fn extensive(&self) -> bool {
+            true
+        }
+        fn energy(&mut self, _sim: &mut Sim) -> f64 {
+            if self.b.energy_flag {
+                self.ewall[0]
+            } else {
+                0.0
+            }
+        }
+        fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
+            $crate::engine::styles::fix::common::modify_energy(args, &mut self.b, true, true)
+        }
+        fn virial(&self) -> Option<[f64; 6]> {
+            self.b.virial_flag.then_some(self.virial)
+        }
+    };
+}
 use crate::engine::{parse_bool, parse_f64, Sim};
+pub(crate) use wall_energy_methods;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum WallKind {
@@ -405,20 +429,5 @@ impl Fix for FixWall {
     fn vector_len(&self) -> usize {
         self.walls.len()
     }
-    fn extensive(&self) -> bool {
-        true
-    }
-    fn energy(&mut self, _sim: &mut Sim) -> f64 {
-        if self.b.energy_flag {
-            self.ewall[0]
-        } else {
-            0.0
-        }
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        modify_energy(args, &mut self.b, true, true)
-    }
-    fn virial(&self) -> Option<[f64; 6]> {
-        self.b.virial_flag.then_some(self.virial)
-    }
+    wall_energy_methods!();
 }

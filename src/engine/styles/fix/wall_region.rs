@@ -7,7 +7,7 @@
 //! surface, is lmp's error "Particle outside surface of region used in fix wall/region".
 
 use super::api::{hook, Fix, FixBase};
-use super::common::{base, base_methods, modify_energy};
+use super::common::{base, base_methods};
 use super::wall::{precompute, wall_term, WallKind};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::region::inside;
@@ -299,20 +299,5 @@ impl Fix for FixWallRegion {
     fn vector_len(&self) -> usize {
         3
     }
-    fn extensive(&self) -> bool {
-        true
-    }
-    fn energy(&mut self, _sim: &mut Sim) -> f64 {
-        if self.b.energy_flag {
-            self.ewall[0]
-        } else {
-            0.0
-        }
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        modify_energy(args, &mut self.b, true, true)
-    }
-    fn virial(&self) -> Option<[f64; 6]> {
-        self.b.virial_flag.then_some(self.virial)
-    }
+    super::wall::wall_energy_methods!();
 }
