@@ -138,6 +138,13 @@ pub trait PairStyle: Send {
     fn full_in_exact(&self) -> bool {
         false
     }
+    /// Whether the numbers depend, beyond rounding, on which atom of a pair owns it in the
+    /// half list (sph/idealgas's one-sided viscosity, spec §5.8). An opt run of such a style
+    /// keeps the exact run's ownership rule (`full_in_exact`); the others take the cheaper
+    /// binned half list whatever the exact run would build.
+    fn owner_sensitive(&self) -> bool {
+        false
+    }
     /// Compute forces (and drho/desph) for the pairs in the half list (or the full one when
     /// `full_list()`); f, drho, desph were cleared.
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally;

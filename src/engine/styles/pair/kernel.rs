@@ -43,14 +43,20 @@ pub fn lucy_wfd_opt<T: Real>(h: T, ih: T, rsq: T, dim3: bool) -> T {
 #[inline(always)]
 pub fn quadric_w(h: f64, rsq: f64, dim3: bool) -> f64 {
     let ih = 1.0 / h;
-    let ihsq = ih * ih;
-    let mut wf = 1.0 - rsq * ihsq;
+    quadric_w_ih(ih, ih * ih, rsq, dim3)
+}
+
+/// `quadric_w` with 1/h and 1/h² given (the same bits: LAMMPS forms them per pair from the
+/// same h). Generic over the lane type, the same bits per lane.
+#[inline(always)]
+pub fn quadric_w_ih<T: Real>(ih: T, ihsq: T, rsq: T, dim3: bool) -> T {
+    let mut wf = T::splat(1.0) - rsq * ihsq;
     wf = wf * wf;
     wf = wf * wf;
     if dim3 {
-        2.1541870227086614782e0 * wf * ihsq * ih
+        T::splat(2.1541870227086614782e0) * wf * ihsq * ih
     } else {
-        1.5915494309189533576e0 * wf * ihsq
+        T::splat(1.5915494309189533576e0) * wf * ihsq
     }
 }
 

@@ -51,6 +51,10 @@ impl PairStyle for SphIdealGas {
     fn scratch_bytes(&self) -> usize {
         (self.p.capacity() + self.c.capacity()) * 8 + self.optl.bytes()
     }
+    /// LAMMPS's viscosity[i][j] is set for i <= j only (spec §5.8): who owns a pair matters
+    fn owner_sensitive(&self) -> bool {
+        !self.symmetric
+    }
     gather::opt_methods!();
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = &lists.half;

@@ -3,7 +3,7 @@
 
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather;
-use super::kernel::{quadric_self, quadric_w};
+use super::kernel::{quadric_self, quadric_w_ih};
 use super::real::{f64x4, lanes};
 use super::sph_coeffs::{sph_table_methods, PairTable};
 use super::sym::OptLoop;
@@ -23,6 +23,8 @@ pub struct SphRhoSum {
     qp: Vec<[f64; 3]>,
     /// per type: every jt has the same `qp` entry (one splat instead of four lookups)
     uniform: Vec<bool>,
+    /// per type pair (flat): (cut², 1/h, 1/h²) for the exact loop
+    qx: Vec<[f64; 3]>,
 }
 
 impl PairStyle for SphRhoSum {
@@ -69,8 +71,21 @@ impl PairStyle for SphRhoSum {
             return PairTally::default();
         }
         let t = &self.t;
+        // per type pair (flat): cut², 1/h, 1/h² — the division LAMMPS makes per pair, made
+        // once (the same operands, so the same bits)
+        let n1 = t.n + 1;
+        self.qx.clear();
+        for it in 0..n1 {
+            for jt in 0..n1 {
+                let ih = 1.0 / t.cut[it][jt];
+                self.qx.push([t.cutsq[it][jt], ih, ih * ih]);
+            }
+        }
+        let qx = &self.qx;
         let (x, typ, mass) = (&atoms.x, &atoms.typ, &atoms.mass);
         let nlocal = atoms.nlocal;
+        let nall = atoms.nall();
+        assert!(list.nall <= nall && x.len() >= nall && typ.len() >= nall);
         let skip = &list.skip_type;
         let rho = &mut atoms.rho[..nlocal];
         rho.par_iter_mut()
@@ -82,15 +97,45 @@ impl PairStyle for SphRhoSum {
                     return;
                 }
                 let mut rho = mass[it] * quadric_self(t.cut[it][it], dim3);
+                let row = &qx[it * n1..(it + 1) * n1];
                 let xi = x[i];
-                for &jw in list.of(i) {
+                let js = list.of(i);
+                // four neighbours' terms at a time, each lane with LAMMPS's operations, then
+                // added to rho one after the other in list order (a lane outside its cutoff
+                // adds +0.0, which leaves the positive sum's bits unchanged)
+                let quads = js.len() / 4;
+                let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
+                for k in 0..quads {
+                    let j: [usize; 4] = std::array::from_fn(|m| {
+                        ((js[4 * k + m] & NEIGHMASK) as usize).min(nall - 1)
+                    });
+                    let jt = j.map(|j| typ[j]);
+                    let q = jt.map(|jt| row[jt]);
+                    let c = |d: usize| lanes(x[j[0]][d], x[j[1]][d], x[j[2]][d], x[j[3]][d]);
+                    let del = [xi4[0] - c(0), xi4[1] - c(1), xi4[2] - c(2)];
+                    let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                    let cutsq = lanes(q[0][0], q[1][0], q[2][0], q[3][0]);
+                    let ih = lanes(q[0][1], q[1][1], q[2][1], q[3][1]);
+                    let ihsq = lanes(q[0][2], q[1][2], q[2][2], q[3][2]);
+                    let w = quadric_w_ih(ih, ihsq, rsq, dim3);
+                    let mw = rsq
+                        .simd_lt(cutsq)
+                        .select(gather::of4_t(mass, &jt) * w, f64x4::splat(0.0))
+                        .to_array();
+                    rho += mw[0];
+                    rho += mw[1];
+                    rho += mw[2];
+                    rho += mw[3];
+                }
+                for &jw in &js[4 * quads..] {
                     let j = (jw & NEIGHMASK) as usize;
                     let jt = typ[j];
                     let xj = x[j];
                     let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
                     let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-                    if rsq < t.cutsq[it][jt] {
-                        rho += mass[jt] * quadric_w(t.cut[it][jt], rsq, dim3);
+                    let [cutsq, ih, ihsq] = row[jt];
+                    if rsq < cutsq {
+                        rho += mass[jt] * quadric_w_ih(ih, ihsq, rsq, dim3);
                     }
                 }
                 *rho_i = rho;
