@@ -120,7 +120,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
         want_full = p.full_list();
         // an opt run builds the binned half list (half the candidates of the full stencil)
         // unless a style's numbers depend on the exact run's pair ownership
-        halffull = p.full_in_exact() && !(p.runs_opt() && !p.owner_sensitive());
+        halffull = p.full_in_exact() && (!p.runs_opt() || p.owner_sensitive());
         let nmix = nt * (nt.saturating_sub(1)) / 2;
         sim.print(&format!(
             "Generated 0 of {nmix} mixed pair_coeff terms from geometric mixing rule\n"
