@@ -301,7 +301,7 @@ fn sort_atoms(sim: &mut Sim) {
 fn force_clear(sim: &mut Sim) {
     let a = &mut sim.atoms;
     let sph = a.style.sph;
-    if sim.nthreads > 1 && a.f.len() >= 65_536 {
+    if sim.nthreads > 1 && a.f.len() >= 8_192 {
         use rayon::prelude::*;
         let c = a.f.len().div_ceil(sim.nthreads);
         rayon::join(

@@ -193,11 +193,24 @@ impl Pack {
         self.pk.resize(n, Packed::default());
         self.typ.resize(n, 0);
         let (x, rho, typ) = (&atoms.x, &atoms.rho, &atoms.typ);
-        for (k, (p, t)) in self.pk.iter_mut().zip(self.typ.iter_mut()).enumerate() {
-            let xk = x[k];
-            p.a = [xk[0], xk[1], xk[2], rho[k]];
-            *t = typ[k] as u32;
+        let fill = |base: usize, pk: &mut [Packed], ty: &mut [u32]| {
+            for (l, (p, t)) in pk.iter_mut().zip(ty.iter_mut()).enumerate() {
+                let k = base + l;
+                let xk = x[k];
+                p.a = [xk[0], xk[1], xk[2], rho[k]];
+                *t = typ[k] as u32;
+            }
+        };
+        if rayon::current_num_threads() == 1 || n < 8_192 {
+            fill(0, &mut self.pk, &mut self.typ);
+            return;
         }
+        const C: usize = 4096;
+        self.pk
+            .par_chunks_mut(C)
+            .zip(self.typ.par_chunks_mut(C))
+            .enumerate()
+            .for_each(|(c, (pk, t))| fill(c * C, pk, t));
     }
     pub fn bytes(&self) -> usize {
         self.pk.capacity() * 64 + self.mass.capacity() * 8 + self.typ.capacity() * 4

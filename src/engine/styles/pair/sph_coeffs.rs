@@ -174,7 +174,7 @@ impl TaitTypes {
                 *o = self.p_over_rho2(typ[k * c + l], rho[k * c + l]);
             }
         };
-        if nthreads <= 1 || n < 32_768 {
+        if nthreads <= 1 || n < 8_192 {
             fill(0, p, n.max(1));
         } else {
             let c = n.div_ceil(nthreads);

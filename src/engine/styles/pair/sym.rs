@@ -70,6 +70,8 @@ pub struct Sym {
     /// per-step scratch kept between steps: the rows' uniform parameters, per-chunk virials
     uniform: Vec<Option<PairParam>>,
     parts: Vec<[f64; 6]>,
+    /// `de` holds a density sum's results (`OptLoop::scalar`), not zeros
+    de_dirty: bool,
 }
 
 /// No moving sub-row (the row is not still).
@@ -98,7 +100,13 @@ impl Sym {
         let is_still = |k: usize| mask[k] & moving == 0 && vest[k] == [0.0; 3];
         let same = self.still.len() == nall
             && self.still_key == self.key
-            && (0..nall).all(|k| self.still[k] == is_still(k));
+            && if nall >= 8_192 && rayon::current_num_threads() > 1 {
+                (0..nall)
+                    .into_par_iter()
+                    .all(|k| self.still[k] == is_still(k))
+            } else {
+                (0..nall).all(|k| self.still[k] == is_still(k))
+            };
         if same {
             return;
         }
@@ -262,6 +270,8 @@ impl OptLoop {
         sym.colour(build_id, list, nall);
         sym.de.clear();
         sym.de.resize(nall, 0.0);
+        // the sums stay in `de` for the caller: not zero for a later `sym_rows`
+        sym.de_dirty = true;
         let shared = Shared(std::ptr::null_mut(), sym.de.as_mut_ptr());
         let (pk, typ) = (&pack.pk[..nall], &pack.typ[..nall]);
         let last = nall - 1;
@@ -468,10 +478,17 @@ where
         sym.refresh_still(atoms, list, moving);
     }
     let skip = still.is_some();
-    sym.a4.clear();
-    sym.a4.resize(nall, A4::default());
-    sym.de.clear();
-    sym.de.resize(nall, 0.0);
+    // the scatter buffers are zero between calls (the merge below zeroes what it takes), so
+    // only a change of size (or a density sum's use of `de`) needs them cleared here
+    if sym.a4.len() != nall {
+        sym.a4.clear();
+        sym.a4.resize(nall, A4::default());
+    }
+    if sym.de.len() != nall || sym.de_dirty {
+        sym.de.clear();
+        sym.de.resize(nall, 0.0);
+        sym.de_dirty = false;
+    }
     let mut uniform = std::mem::take(&mut sym.uniform);
     uniform_rows_into(t, &mut uniform);
     let mut parts = std::mem::take(&mut sym.parts);
@@ -518,23 +535,26 @@ where
     sym.uniform = uniform;
     // the sums into the atoms, atom by atom
     let Atoms { f, drho, desph, .. } = atoms;
-    let merge = |f: &mut [[f64; 3]], dr: &mut [f64], de: &mut [f64], a: &[A4], e: &[f64]| {
-        for k in 0..f.len() {
-            let v = a[k].0;
-            f[k][0] += v[0];
-            f[k][1] += v[1];
-            f[k][2] += v[2];
-            dr[k] += v[3];
-            de[k] += e[k];
-        }
-    };
+    let merge =
+        |f: &mut [[f64; 3]], dr: &mut [f64], de: &mut [f64], a: &mut [A4], e: &mut [f64]| {
+            for k in 0..f.len() {
+                let v = a[k].0;
+                f[k][0] += v[0];
+                f[k][1] += v[1];
+                f[k][2] += v[2];
+                dr[k] += v[3];
+                de[k] += e[k];
+                a[k] = A4::default();
+                e[k] = 0.0;
+            }
+        };
     if !threads {
         merge(
             &mut f[..nall],
             &mut drho[..nall],
             &mut desph[..nall],
-            &sym.a4,
-            &sym.de,
+            &mut sym.a4,
+            &mut sym.de,
         );
         return PairTally {
             evdwl: 0.0,
@@ -546,8 +566,8 @@ where
         .par_chunks_mut(C)
         .zip(drho[..nall].par_chunks_mut(C))
         .zip(desph[..nall].par_chunks_mut(C))
-        .zip(sym.a4.par_chunks(C))
-        .zip(sym.de.par_chunks(C))
+        .zip(sym.a4.par_chunks_mut(C))
+        .zip(sym.de.par_chunks_mut(C))
         .for_each(|((((f, dr), de), a), e)| merge(f, dr, de, a, e));
     PairTally {
         evdwl: 0.0,
