@@ -351,3 +351,32 @@ fn progress_lines_when_not_on_a_terminal() {
         .unwrap();
     assert!(!stderr(&o).contains("dmp progress"), "{}", stderr(&o));
 }
+
+/// The run summary's build lines as LAMMPS's Finish writes them: the dangerous-build count
+/// only under `check yes`, "Dangerous builds not checked" under `check no` (the lines of the
+/// committed lmp log of the lost-atoms deck, in order).
+#[test]
+fn dangerous_builds_line_follows_the_check_setting() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let d = temp("danger");
+    let o = Command::new(env!("CARGO_BIN_EXE_dmp"))
+        .current_dir(&d)
+        .args(["-in"])
+        .arg(root.join("tests/decks/equiv/lost_atoms.in"))
+        .args(["-log", "log.lammps", "-screen", "none"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| l.starts_with("Dangerous builds"))
+            .map(str::to_string)
+            .collect()
+    };
+    let ours = lines(&std::fs::read_to_string(d.join("log.lammps")).unwrap());
+    let lmp = lines(
+        &std::fs::read_to_string(root.join("reference/equiv/lost_atoms/log.lammps")).unwrap(),
+    );
+    assert!(!lmp.is_empty());
+    assert_eq!(ours, lmp);
+}

@@ -142,10 +142,13 @@ pub fn finish(sim: &mut Sim, wall: f64, nsteps: u64, post: bool) {
             crate::format::fmt_g(ns as f64 / natoms as f64, 8)
         );
     }
-    s += &format!(
-        "Neighbor list builds = {}\nDangerous builds = {}\n",
-        sim.neighbor.nbuild_run, sim.neighbor.ndanger_run
-    );
+    // LAMMPS Finish: the dangerous-build count only when builds are checked (`check yes`)
+    s += &format!("Neighbor list builds = {}\n", sim.neighbor.nbuild_run);
+    if sim.neigh.check {
+        s += &format!("Dangerous builds = {}\n", sim.neighbor.ndanger_run);
+    } else {
+        s += "Dangerous builds not checked\n";
+    }
     sim.nbuilds_total += sim.neighbor.nbuild_run;
     sim.ndanger += sim.neighbor.ndanger_run;
     sim.print(&s);
