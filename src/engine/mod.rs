@@ -162,6 +162,8 @@ pub struct Sim {
     pub virial_step: Option<u64>,
     /// A fix evaluates variables outside end_of_step, so any step may read the virial.
     pub virial_every_step: bool,
+    /// compute stress/atom: the per-atom virial of the last tally (`stress_atom::tally`).
+    pub vatom: styles::compute::stress_atom::VatomState,
     /// Counters for the log summary.
     pub ndanger: u64,
     pub nbuilds_total: u64,
@@ -276,6 +278,7 @@ impl Sim {
             loops_reported: Vec::new(),
             restart: Default::default(),
             fix_restart: None,
+            vatom: Default::default(),
         }
     }
 

@@ -108,6 +108,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     sim.cutforce_max = 0.0;
     let mut want_full = false;
     let mut halffull = false;
+    crate::engine::styles::compute::stress_atom::init_run(sim)?; // stress/atom hook
     if let Some(p) = sim.pair.as_mut() {
         for i in 1..=nt {
             for j in i..=nt {
@@ -439,6 +440,9 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
     if sim.atoms.style.bonds {
         crate::engine::styles::bond::compute(sim)?;
         sim.timer.stamp(Stage::Bond);
+    }
+    if virial && sim.vatom.on {
+        crate::engine::styles::compute::stress_atom::tally(sim)?; // stress/atom hook
     }
     comm::reverse(&mut sim.atoms);
     sim.timer.stamp(Stage::Comm);

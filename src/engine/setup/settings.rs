@@ -564,6 +564,7 @@ fn make_pair(sim: &mut Sim, args: &[String]) -> CmdResult {
     if opt_on(sim) {
         p.set_opt(true);
     }
+    sim.vatom.opt_held = false;
     sim.pair = Some(p);
     Ok(())
 }

@@ -68,6 +68,9 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
                     "Illegal {cmd} custom command: no per-atom attributes"
                 )));
             }
+            // DumpCustom expands wildcards (utils::expand_args, mode 1): c_ID[*] of a
+            // per-atom array is one column per index, named so in the ITEM: ATOMS line
+            let kw = crate::engine::styles::expand::expand_args(sim, &kw, true)?;
             for k in &kw {
                 if compute::atom_prop_needs_sph(k) && !sim.atoms.style.sph {
                     return Err(CmdError::at(

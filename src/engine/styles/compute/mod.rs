@@ -20,6 +20,7 @@ pub mod property_atom;
 pub mod reduce;
 pub mod reduce_chunk;
 pub mod sph_atom;
+pub mod stress_atom;
 pub mod temp;
 
 use crate::api::{CmdError, CmdResult};
@@ -149,6 +150,11 @@ static REGISTRY: &[ComputeEntry] = &[
         name: "pressure",
         doc: "pressure: compute ID all pressure temp-ID [ke pair bond virial fix]",
         create: pressure::create,
+    },
+    ComputeEntry {
+        name: "stress/atom",
+        doc: "per-atom stress*volume (array 6: xx yy zz xy xz yz): stress/atom temp-ID|NULL [ke pair bond virial fix]",
+        create: stress_atom::create,
     },
     ComputeEntry {
         name: "reduce",

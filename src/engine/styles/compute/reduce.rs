@@ -79,6 +79,10 @@ fn build(
         "reduce"
     };
     let base = Base::new(sim, id, style, group)?;
+    // ComputeReduce expands wildcards first (utils::expand_args, mode 1): c_ID[*] of a
+    // per-atom or local array is one input per column
+    let expanded = crate::engine::styles::expand::expand_args(sim, args, true)?;
+    let args = &expanded[..];
     if args.len() < 2 {
         return Err(CmdError::new(format!(
             "Illegal compute {style} command: missing argument(s)"

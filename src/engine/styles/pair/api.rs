@@ -147,6 +147,27 @@ pub trait PairStyle: Send {
     /// owners). The default adds nothing: right for styles that tally no energy (the SPH
     /// styles, zero).
     fn energy_atom(&mut self, _atoms: &Atoms, _lists: &Lists, _env: &PairEnv, _eatom: &mut [f64]) {}
+    /// Per-atom virial of the pairs in the lists (compute stress/atom), added to `vatom`
+    /// (owned + ghost atoms) as LAMMPS's `ev_tally` does with `vflag_atom` and newton on:
+    /// ½ d⊗d·fpair of each pair to i and to j, with the fpair each style passes. Called right
+    /// after `compute` on the same step, so the styles' per-step state (rho, P/ρ²) is the one
+    /// the forces used; only the exact loops are supported (`set_opt(false)` first). The
+    /// default: the styles that call no `ev_tally` in LAMMPS (sph/heatconduction, sph/rhosum,
+    /// zero) add nothing; any other style without it is an error, never a silent zero.
+    fn virial_atom(
+        &mut self,
+        _atoms: &Atoms,
+        _lists: &Lists,
+        _env: &PairEnv,
+        _vatom: &mut [[f64; 6]],
+    ) -> Result<(), String> {
+        match self.name() {
+            "sph/heatconduction" | "sph/rhosum" | "zero" => Ok(()),
+            name => Err(format!(
+                "compute stress/atom: pair style {name} has no per-atom virial in dmp"
+            )),
+        }
+    }
     /// Coefficient lines for write_data ("Pair Coeffs" section); None if the style writes none.
     /// Bytes of per-atom scratch the style keeps between steps (for the log's memory line).
     fn scratch_bytes(&self) -> usize {

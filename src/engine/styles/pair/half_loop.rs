@@ -76,3 +76,42 @@ pub fn energy_atom<P>(
         }
     }
 }
+
+/// `PairStyle::virial_atom` (compute stress/atom): ½ d⊗d·fpair of each pair to i and to j,
+/// the pairs and fpair of `compute` (LAMMPS's `ev_tally` with `vflag_atom`, newton on).
+pub fn virial_atom<P>(
+    atoms: &Atoms,
+    lists: &Lists,
+    env: &PairEnv,
+    cutsq: &[Vec<f64>],
+    vatom: &mut [[f64; 6]],
+    pair: P,
+) -> Result<(), String>
+where
+    P: Fn(f64, usize, usize, f64) -> (f64, f64),
+{
+    let list = &lists.half;
+    if vatom.len() != atoms.nall() || (list.total() > 0 && list.nall > atoms.nall()) {
+        return Err(
+            "compute stress/atom: the pair state does not match the atoms (internal)".into(),
+        );
+    }
+    let (x, typ) = (&atoms.x, &atoms.typ);
+    for i in 0..list.inum() {
+        let (xi, it) = (x[i], typ[i]);
+        for &jw in list.of(i) {
+            let factor_lj = env.special_lj[sbmask(jw)];
+            let j = (jw & NEIGHMASK) as usize;
+            let xj = x[j];
+            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+            let jt = typ[j];
+            if rsq >= cutsq[it][jt] {
+                continue;
+            }
+            let (fpair, _) = pair(rsq, it, jt, factor_lj);
+            super::virial_atom::tally(vatom, i, j, &del, fpair);
+        }
+    }
+    Ok(())
+}

@@ -318,6 +318,33 @@ impl PairStyle for Hybrid {
             );
         }
     }
+    /// PairHybrid::compute with vflag_atom: each sub-style tallies into its own vatom on its
+    /// own skip list, and the hybrid's vatom sums them in sub-style order.
+    fn virial_atom(
+        &mut self,
+        atoms: &Atoms,
+        lists: &Lists,
+        env: &PairEnv,
+        vatom: &mut [[f64; 6]],
+    ) -> Result<(), String> {
+        self.ensure_sublists(atoms, lists);
+        let mut sub = vec![[0.0; 6]; vatom.len()];
+        for (k, st) in self.styles.iter_mut().enumerate() {
+            sub.fill([0.0; 6]);
+            st.virial_atom(
+                atoms,
+                self.sublists[k].as_ref().unwrap_or(lists),
+                env,
+                &mut sub,
+            )?;
+            for (v, s) in vatom.iter_mut().zip(&sub) {
+                for c in 0..6 {
+                    v[c] += s[c];
+                }
+            }
+        }
+        Ok(())
+    }
     fn sub_styles(&mut self) -> Option<&mut Vec<Box<dyn PairStyle>>> {
         Some(&mut self.styles)
     }

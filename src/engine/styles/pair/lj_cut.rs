@@ -118,6 +118,18 @@ impl PairStyle for LjCut {
             this.pair(rsq, it, jt, f)
         })
     }
+    fn virial_atom(
+        &mut self,
+        atoms: &Atoms,
+        lists: &Lists,
+        env: &PairEnv,
+        vatom: &mut [[f64; 6]],
+    ) -> Result<(), String> {
+        let this = &*self;
+        half_loop::virial_atom(atoms, lists, env, &this.t.cutsq, vatom, |rsq, it, jt, f| {
+            this.pair(rsq, it, jt, f)
+        })
+    }
 }
 
 #[cfg(test)]

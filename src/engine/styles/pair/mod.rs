@@ -20,6 +20,7 @@ pub mod sph_rhosum;
 pub mod sph_taitwater;
 pub mod sph_taitwater_morris;
 pub mod sym;
+pub mod virial_atom;
 pub mod zero;
 
 use crate::api::CmdResult;

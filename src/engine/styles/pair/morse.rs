@@ -105,6 +105,18 @@ impl PairStyle for Morse {
             morse_pair(rsq, this.ij(it, jt), f)
         })
     }
+    fn virial_atom(
+        &mut self,
+        atoms: &Atoms,
+        lists: &Lists,
+        env: &PairEnv,
+        vatom: &mut [[f64; 6]],
+    ) -> Result<(), String> {
+        let this = &*self;
+        half_loop::virial_atom(atoms, lists, env, &this.t.cutsq, vatom, |rsq, it, jt, f| {
+            morse_pair(rsq, this.ij(it, jt), f)
+        })
+    }
 }
 
 #[cfg(test)]

@@ -83,6 +83,18 @@ impl PairStyle for Soft {
             soft_pair(rsq, cut[it][jt], pre[it][jt], f)
         })
     }
+    fn virial_atom(
+        &mut self,
+        atoms: &Atoms,
+        lists: &Lists,
+        env: &PairEnv,
+        vatom: &mut [[f64; 6]],
+    ) -> Result<(), String> {
+        let (pre, cut) = (&self.t.p[A], &self.t.cut);
+        half_loop::virial_atom(atoms, lists, env, &self.t.cutsq, vatom, |rsq, it, jt, f| {
+            soft_pair(rsq, cut[it][jt], pre[it][jt], f)
+        })
+    }
 }
 
 impl Soft {
