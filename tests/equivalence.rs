@@ -143,6 +143,9 @@ deck_tests! {
     wall_region_moving_rotating_obstacle => "wall_region.in",
     wall_region_block_sphere_cylinder => "wall_region_shapes.in",
     comm_cutoff_from_bond_lengths => "comm_bond_cutoff.in",
+    stress_atom_morris_soft_bonds => "stress_sph.in",
+    stress_atom_hybrid_heatconduction_2d => "stress_heat2d.in",
+    stress_atom_periodic_soft_bonds_chunks => "stress_periodic.in",
 }
 
 /// The ghost cutoff with bonds as lmp's Comm::get_comm_cutoff: without a pair style the
