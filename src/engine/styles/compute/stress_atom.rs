@@ -341,10 +341,12 @@ impl Compute for StressAtom {
     fn peratom(&mut self, sim: &mut Sim, col: Option<usize>) -> CmdResult<Vec<f64>> {
         let c = match col {
             Some(c @ 1..=6) => c - 1,
-            _ => return Err(CmdError::new(format!(
+            _ => {
+                return Err(CmdError::new(format!(
                 "Compute stress/atom {} is a per-atom array of 6 columns: use c_{}[1] to c_{}[6]",
                 self.base.id, self.base.id, self.base.id
-            ))),
+            )))
+            }
         };
         self.evaluate(sim)?;
         Ok(self.values.iter().map(|v| v[c]).collect())
