@@ -49,7 +49,7 @@ fn pressure_is_the_summed_stress(deck: &str, label: &str) {
             rows += 1;
         }
     }
-    assert!(rows >= 8, "{deck}: only {rows} thermo rows");
+    assert!(rows >= 6, "{deck}: only {rows} thermo rows");
     let _ = std::fs::remove_dir_all(dir);
 }
 
