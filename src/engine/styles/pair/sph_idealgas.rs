@@ -52,16 +52,7 @@ impl PairStyle for SphIdealGas {
         (self.p.capacity() + self.c.capacity()) * 8 + self.optl.bytes()
     }
     gather::opt_methods!();
-    // stress/atom hook (see pair/virial_atom.rs)
-    fn virial_atom(
-        &mut self,
-        a: &Atoms,
-        l: &Lists,
-        e: &PairEnv,
-        v: &mut [[f64; 6]],
-    ) -> Result<(), String> {
-        super::virial_atom::idealgas(&self.t, (a, &l.half, e.dimension == 3), v)
-    }
+    super::virial_atom::hook!(idealgas monaghan_pair::<false, f64>); // stress/atom hook (pair/virial_atom.rs)
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = &lists.half;
         let dim3 = env.dimension == 3;

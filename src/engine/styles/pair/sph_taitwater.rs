@@ -60,23 +60,7 @@ impl PairStyle for SphTaitwater {
         self.p.capacity() * 8 + self.optl.bytes()
     }
     gather::opt_methods!();
-    // stress/atom hook (see pair/virial_atom.rs)
-    fn virial_atom(
-        &mut self,
-        a: &Atoms,
-        l: &Lists,
-        e: &PairEnv,
-        v: &mut [[f64; 6]],
-    ) -> Result<(), String> {
-        super::virial_atom::tait(
-            &self.t,
-            &self.tait,
-            &self.p,
-            false,
-            (a, &l.half, e.dimension == 3),
-            v,
-        )
-    }
+    super::virial_atom::hook!(tait Some(monaghan_pair::<false, f64>)); // stress/atom hook (pair/virial_atom.rs)
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);

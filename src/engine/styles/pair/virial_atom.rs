@@ -14,12 +14,23 @@
 
 use super::accum::{at, Read};
 use super::sph_coeffs::{PairTable, SphPair, SphRow, TaitTypes};
-use super::sph_taitwater::monaghan_pair;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 
 /// Six virial components xx yy zz xy xz yz.
 pub type V6 = [f64; 6];
+
+/// `sph_taitwater::monaghan_pair::<false, f64>` (the style files hand it in, so that this
+/// file imports none of them): fpair and dv·d of a Monaghan pair.
+pub type MonaghanFn = fn(
+    [f64; 3],
+    [f64; 3],
+    (f64, f64, f64, f64),
+    (f64, f64),
+    (f64, f64),
+    (f64, f64),
+    (f64, f64),
+) -> (f64, f64);
 
 /// `Pair::ev_tally`'s per-atom part, newton on: v = d_a d_b fpair, ½v to i and to j.
 #[inline(always)]
@@ -62,22 +73,21 @@ fn check(atoms: &Atoms, list: &NeighList, vatom: &[V6], p: &[f64]) -> Result<(),
     Ok(())
 }
 
-/// The Tait styles: sph/taitwater (`morris` false: fpair of `monaghan_pair`) and
-/// sph/taitwater/morris (`morris` true: the pressure fpair −m_i m_j (p_i + p_j) wfd). `p` is
-/// the P/ρ² the force loop filled.
+/// The Tait styles: sph/taitwater (`monaghan` Some: its fpair) and sph/taitwater/morris
+/// (None: the pressure fpair −m_i m_j (p_i + p_j) wfd). `p` is the P/ρ² the force loop filled.
 pub fn tait(
     t: &PairTable,
     tait: &TaitTypes,
     p: &[f64],
-    morris: bool,
+    monaghan: Option<MonaghanFn>,
     (atoms, list, dim3): (&Atoms, &NeighList, bool),
     vatom: &mut [V6],
 ) -> Result<(), String> {
     check(atoms, list, vatom, p)?;
     if dim3 {
-        tait_rows::<true>(t, tait, p, morris, atoms, list, vatom);
+        tait_rows::<true>(t, tait, p, monaghan, atoms, list, vatom);
     } else {
-        tait_rows::<false>(t, tait, p, morris, atoms, list, vatom);
+        tait_rows::<false>(t, tait, p, monaghan, atoms, list, vatom);
     }
     Ok(())
 }
@@ -86,7 +96,7 @@ fn tait_rows<const D3: bool>(
     t: &PairTable,
     tait: &TaitTypes,
     p: &[f64],
-    morris: bool,
+    monaghan: Option<MonaghanFn>,
     atoms: &Atoms,
     list: &NeighList,
     vatom: &mut [V6],
@@ -102,12 +112,10 @@ fn tait_rows<const D3: bool>(
                 continue;
             };
             let jmass = at(r.mass, q.jt);
-            let fpair = if morris {
-                -imass * jmass * (pi + at(p, j)) * q.wfd
-            } else {
+            let fpair = if let Some(monaghan_pair) = monaghan {
                 let vj = at(r.vest, j);
                 let dv = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
-                monaghan_pair::<false, _>(
+                monaghan_pair(
                     q.d,
                     dv,
                     (q.rsq, q.wfd, q.pp.cut, q.pp.coef),
@@ -117,6 +125,8 @@ fn tait_rows<const D3: bool>(
                     (imass, jmass),
                 )
                 .0
+            } else {
+                -imass * jmass * (pi + at(p, j)) * q.wfd
             };
             tally(vatom, i, j, &q.d, fpair);
         }
@@ -126,6 +136,7 @@ fn tait_rows<const D3: bool>(
 /// sph/idealgas: its fpair, with p = 0.4 e/m/ρ and c = √(0.4 e/m) formed as its compute does.
 pub fn idealgas(
     t: &PairTable,
+    monaghan_pair: MonaghanFn,
     (atoms, list, dim3): (&Atoms, &NeighList, bool),
     vatom: &mut [V6],
 ) -> Result<(), String> {
@@ -145,7 +156,7 @@ pub fn idealgas(
                 continue;
             };
             let (dv, _) = q.vel(i, j, &r);
-            let (fpair, _) = monaghan_pair::<false, _>(
+            let (fpair, _) = monaghan_pair(
                 q.del,
                 dv,
                 (q.rsq, q.wfd, q.h, q.coef),
@@ -159,6 +170,38 @@ pub fn idealgas(
     }
     Ok(())
 }
+
+/// A style's `PairStyle::virial_atom` (one line in its impl): `hook!(tait Some(monaghan))`
+/// (sph/taitwater), `hook!(tait None)` (sph/taitwater/morris), `hook!(idealgas monaghan)`.
+macro_rules! hook {
+    (tait $monaghan:expr) => {
+        fn virial_atom(
+            &mut self,
+            a: &$crate::engine::system::atoms::Atoms,
+            l: &$crate::engine::system::neighbor::Lists,
+            e: &$crate::engine::styles::pair::api::PairEnv,
+            v: &mut [[f64; 6]],
+        ) -> Result<(), String> {
+            let on = (a, &l.half, e.dimension == 3);
+            $crate::engine::styles::pair::virial_atom::tait(
+                &self.t, &self.tait, &self.p, $monaghan, on, v,
+            )
+        }
+    };
+    (idealgas $monaghan:expr) => {
+        fn virial_atom(
+            &mut self,
+            a: &$crate::engine::system::atoms::Atoms,
+            l: &$crate::engine::system::neighbor::Lists,
+            e: &$crate::engine::styles::pair::api::PairEnv,
+            v: &mut [[f64; 6]],
+        ) -> Result<(), String> {
+            let on = (a, &l.half, e.dimension == 3);
+            $crate::engine::styles::pair::virial_atom::idealgas(&self.t, $monaghan, on, v)
+        }
+    };
+}
+pub(crate) use hook;
 
 #[cfg(test)]
 mod tests {
