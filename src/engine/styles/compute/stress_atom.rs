@@ -17,9 +17,10 @@
 //!
 //! dmp has no angle, dihedral, improper or kspace styles (those keywords add nothing). Of
 //! dmp's fixes, LAMMPS tallies a per-atom virial for addforce, the walls, wall/region and
-//! rigid when their virial is on (`fix_modify virial yes`; rigid: by default): dmp does not
-//! compute those yet, so the `fix` term (also implied by no keyword and by `virial`) with
-//! such a fix is an error naming it, never a silent zero. Under `-sf opt` the pair styles run
+//! rigid when their virial is on (`fix_modify virial yes`; rigid: by default). dmp tallies
+//! addforce's (`Fix::virial_atom`, F_a·x_b unwrapped per atom, added for owned atoms before
+//! the ghosts are folded in, as LAMMPS); for the others the `fix` term (also implied by no
+//! keyword and by `virial`) is an error naming the fix, never a silent zero. Under `-sf opt` the pair styles run
 //! their exact loops while a stress/atom compute exists (`init_run` switches them; the log
 //! says so).
 use super::api::Compute;
@@ -252,9 +253,34 @@ impl StressAtom {
         if self.cache == Some((st.count, sim.ntimestep)) {
             return Ok(());
         }
-        if self.fix {
-            if let Some(f) = sim.fixes.iter().flatten().find(|f| f.virial().is_some()) {
-                return Err(CmdError::new(format!(
+        let nlocal = st.nlocal;
+        let mut s = vec![[0.0f64; 6]; st.pair.len()];
+        if self.pair && sim.pair.is_some() {
+            add(&mut s, &st.pair);
+        }
+        if self.bond && sim.bond.is_some() {
+            add(&mut s, &st.bond);
+        }
+        // the fixes whose virial is on, in fix order, owned atoms only (an empty vatom: not
+        // tallied yet, LAMMPS's `vatom == nullptr`)
+        for f in sim
+            .fixes
+            .iter()
+            .flatten()
+            .filter(|f| self.fix && f.virial().is_some())
+        {
+            match f.virial_atom() {
+                Some(va) if va.is_empty() => {}
+                Some(va) if va.len() == nlocal => add(&mut s[..nlocal], va),
+                Some(_) => {
+                    return Err(CmdError::new(format!(
+                        "Per-atom virial was not tallied on needed timestep (compute {}: fix {} at step {})",
+                        self.base.id,
+                        f.id(),
+                        sim.ntimestep
+                    )))
+                }
+                None => return Err(CmdError::new(format!(
                     "compute stress/atom {}: fix {} ({}) adds a per-atom virial in LAMMPS, which dmp does not compute",
                     self.base.id,
                     f.id(),
@@ -263,16 +289,8 @@ impl StressAtom {
                 .hint(format!(
                     "name the terms without fix (ke pair bond), or fix_modify {} virial no",
                     f.id()
-                )));
+                ))),
             }
-        }
-        let nlocal = st.nlocal;
-        let mut s = vec![[0.0f64; 6]; st.pair.len()];
-        if self.pair && sim.pair.is_some() {
-            add(&mut s, &st.pair);
-        }
-        if self.bond && sim.bond.is_some() {
-            add(&mut s, &st.bond);
         }
         // reverse communication: ghosts into their owners, last ghost first (comm::reverse)
         for (g, &p) in st.ghost_parent.iter().enumerate().rev() {

@@ -25,6 +25,8 @@ pub struct FixAddForce {
     /// Σ F ⊗ x_unwrapped over the atoms pushed (LAMMPS v_tally), with `fix_modify virial yes`;
     /// tallied on steps whose forces tally a virial, kept from the last such step otherwise.
     virial: [f64; 6],
+    /// The same per atom (Fix::v_tally's vatom) on steps compute stress/atom tallies.
+    vatom: Vec<[f64; 6]>,
 }
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
@@ -39,6 +41,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         eng: 0.0,
         foriginal: [0.0; 3],
         virial: [0.0; 6],
+        vatom: Vec::new(),
     };
     let mut i = 3;
     while i < args.len() {
@@ -100,6 +103,12 @@ impl Fix for FixAddForce {
         if tally {
             self.virial = [0.0; 6];
         }
+        // vflag_atom: compute stress/atom tallied the pair virial on this step (v_setup zeroes)
+        let tally_atom = tally && sim.vatom.on && sim.vatom.step == Some(sim.ntimestep);
+        if tally_atom {
+            self.vatom.clear();
+            self.vatom.resize(sim.atoms.nlocal, [0.0; 6]);
+        }
         // LAMMPS's constant branch subtracts F·x at once, the variable branch term by term
         let variable = self.x.vals.iter().any(|v| matches!(v, Val::Var(..)));
         for i in 0..sim.atoms.nlocal {
@@ -137,6 +146,11 @@ impl Fix for FixAddForce {
                 for k in 0..6 {
                     self.virial[k] += v[k];
                 }
+                if tally_atom {
+                    for k in 0..6 {
+                        self.vatom[i][k] += v[k];
+                    }
+                }
             }
             let f = &mut sim.atoms.f[i];
             for d in 0..3 {
@@ -161,5 +175,8 @@ impl Fix for FixAddForce {
     }
     fn virial(&self) -> Option<[f64; 6]> {
         self.b.virial_flag.then_some(self.virial)
+    }
+    fn virial_atom(&self) -> Option<&[[f64; 6]]> {
+        Some(&self.vatom)
     }
 }

@@ -129,6 +129,12 @@ pub trait Fix: Send {
     fn virial(&self) -> Option<[f64; 6]> {
         None
     }
+    /// The per-atom virial of owned atoms (LAMMPS `Fix::vatom`, tallied by `v_tally` on the
+    /// steps compute stress/atom tallies) of a fix whose `virial` is on; None: dmp does not
+    /// tally this fix's per-atom virial (stress/atom's `fix` term then refuses the deck).
+    fn virial_atom(&self) -> Option<&[[f64; 6]]> {
+        None
+    }
     /// Energy contributed to pe with `fix_modify energy yes`.
     fn energy(&mut self, _sim: &mut Sim) -> f64 {
         0.0
