@@ -270,7 +270,7 @@ impl StressAtom {
             .filter(|f| self.fix && f.virial().is_some())
         {
             match f.virial_atom() {
-                Some(va) if va.is_empty() => {}
+                Some([]) => {}
                 Some(va) if va.len() == nlocal => add(&mut s[..nlocal], va),
                 Some(_) => {
                     return Err(CmdError::new(format!(
