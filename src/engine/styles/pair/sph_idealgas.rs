@@ -56,6 +56,7 @@ impl PairStyle for SphIdealGas {
         !self.symmetric
     }
     gather::opt_methods!();
+    super::virial_atom::hook!(idealgas monaghan_pair::<false, f64>); // stress/atom hook (pair/virial_atom.rs)
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = &lists.half;
         let dim3 = env.dimension == 3;

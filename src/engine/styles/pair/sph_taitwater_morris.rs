@@ -53,6 +53,7 @@ impl PairStyle for SphTaitwaterMorris {
         self.p.capacity() * 8 + self.optl.bytes()
     }
     gather::opt_methods!();
+    super::virial_atom::hook!(tait None); // stress/atom hook (pair/virial_atom.rs)
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
