@@ -62,17 +62,31 @@ pub fn energy_atom<P>(
         let (xi, it) = (x[i], typ[i]);
         for &jw in list.of(i) {
             let factor_lj = env.special_lj[sbmask(jw)];
-            let j = (jw & NEIGHMASK) as usize;
-            let xj = x[j];
-            let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-            let jt = typ[j];
-            if rsq >= cutsq[it][jt] {
+            let Some((j, _, rsq, jt)) = inside(x, typ, cutsq, (xi, it), jw) else {
                 continue;
-            }
+            };
             let (_, e) = pair(rsq, it, jt, factor_lj);
             eatom[i] += 0.5 * e;
             eatom[j] += 0.5 * e;
         }
     }
+}
+
+/// The neighbour of list entry `jw` when i–j lies inside the pair's cutoff (unless r² ≥ cutsq, as
+/// LAMMPS's loops test): (j, del = xᵢ − xⱼ, r², j's type).
+#[inline(always)]
+pub fn inside(
+    x: &[[f64; 3]],
+    typ: &[usize],
+    cutsq: &[Vec<f64>],
+    (xi, it): ([f64; 3], usize),
+    jw: u32,
+) -> Option<(usize, [f64; 3], f64, usize)> {
+    let j = (jw & NEIGHMASK) as usize;
+    let xj = x[j];
+    let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+    let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+    let jt = typ[j];
+    // kept unless r² ≥ cutsq (a NaN distance is kept, as in those loops)
+    (!(rsq >= cutsq[it][jt])).then_some((j, del, rsq, jt))
 }

@@ -9,7 +9,7 @@ use super::half_loop;
 use super::mix_table::{table_methods, Flag, MixTable, Rule, Spec};
 use crate::api::CmdResult;
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{sbmask, Lists, NeighList, NEIGHMASK};
+use crate::engine::system::neighbor::{sbmask, Lists, NeighList};
 use std::f64::consts::PI;
 
 /// The table `t`: the prefactor A (`t.get("a")`, `t.p[A]`).
@@ -110,14 +110,10 @@ impl Soft {
             let (xi, it) = (x[i], typ[i]);
             let mut o = RowOut::default();
             for &jw in js {
-                let j = (jw & NEIGHMASK) as usize;
-                let xj = x[j];
-                let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-                let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-                let jt = typ[j];
-                if rsq >= cutsq[it][jt] {
+                let Some((_, del, rsq, jt)) = super::half_loop::inside(x, typ, cutsq, (xi, it), jw)
+                else {
                     continue;
-                }
+                };
                 let (fpair, e) = soft_pair(rsq, cut[it][jt], pre[it][jt], special_lj[sbmask(jw)]);
                 let fv = [del[0] * fpair, del[1] * fpair, del[2] * fpair];
                 for d in 0..3 {

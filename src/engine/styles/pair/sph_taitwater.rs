@@ -10,15 +10,20 @@ use super::sym::{OptLoop, SymOut};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
 
+/// The state of the two Tait-EOS styles: `MORRIS` false, `sph/taitwater` (Monaghan
+/// viscosity); true, `sph/taitwater/morris` (Morris viscosity, its own file).
 #[derive(Default)]
-pub struct SphTaitwater {
+pub struct Tait<const MORRIS: bool> {
     pub t: PairTable,
     pub tait: TaitTypes,
+    /// P/ρ² per atom (owned and ghosts), refreshed each compute
     pub p: Vec<f64>,
     /// `-sf opt`: the gather loop
     pub opt: bool,
-    optl: OptLoop,
+    pub(super) optl: OptLoop,
 }
+
+pub type SphTaitwater = Tait<false>;
 
 /// One pair of the Monaghan-viscosity SPH styles (LAMMPS PairSPHTaitwater::compute and
 /// PairSPHIdealGas::compute, their operations in their order): d = x_i − x_j,

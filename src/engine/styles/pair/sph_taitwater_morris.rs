@@ -5,20 +5,13 @@ use super::accum::{at, pair_loop_rows};
 use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather;
 use super::real::Real;
-use super::sph_coeffs::{sph_table_methods, PairTable, SphRow, TaitTypes};
-use super::sym::{OptLoop, SymOut};
+use super::sph_coeffs::{sph_table_methods, SphRow};
+use super::sym::SymOut;
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
 
-#[derive(Default)]
-pub struct SphTaitwaterMorris {
-    pub t: PairTable,
-    pub tait: TaitTypes,
-    pub p: Vec<f64>,
-    /// `-sf opt`: the gather loop
-    pub opt: bool,
-    optl: OptLoop,
-}
+/// `sph/taitwater/morris`: the Tait styles' state (`sph_taitwater::Tait`).
+pub type SphTaitwaterMorris = super::sph_taitwater::Tait<true>;
 
 /// One pair (LAMMPS PairSPHTaitwaterMorris::compute, its operations in its order), with
 /// d = x_i − x_j, dv = vest_i − vest_j, p = P/ρ²: the force on i, dv·d, and the energy
