@@ -82,27 +82,8 @@ fn list(o: &Opts, key: &str, default: f64) -> Result<Vec<f64>, String> {
 
 /// The batch from its arguments: the runs in order and the setup they share.
 pub fn plan(o: &Opts) -> Result<(Vec<Run>, Setup), String> {
-    let mut base = if o.kv.iter().any(|k| k.0 == "quick") {
-        Setup::quick()
-    } else {
-        Setup::default()
-    };
-    base.until_released = o.num("until-released")?;
-    if let Some(u) = base.until_released {
-        if u <= 0.0 || u > 1.0 || u.is_nan() {
-            return Err(format!(
-                "--until-released {u}: a released fraction in (0, 1]"
-            ));
-        }
-        // a run to a released fraction: --time is only its longest
-        base.tablet_time = 120.0;
-    }
-    if let Some(v) = o.num("time")? {
-        base.tablet_time = v;
-    }
-    if let Some(v) = o.num("spinup")? {
-        base.spinup_time = v;
-    }
+    // a run to a released fraction: --time is only its longest
+    let mut base = study::job_options(o, Some(120.0))?;
     if let Some(v) = o.num("chunk")? {
         base.chunk_time = v;
     }
@@ -118,10 +99,6 @@ pub fn plan(o: &Opts) -> Result<(Vec<Run>, Setup), String> {
                 .ok_or_else(|| format!("--{key} {v}: expected a positive step count"))?;
         }
     }
-    for v in o.all("var") {
-        base.extra.push((v[0].clone(), v[1].clone()));
-    }
-    base.exact = o.kv.iter().any(|k| k.0 == "exact");
     let scales = list(o, "scales", base.scale)?;
     let ds = list(o, "D", base.d)?;
     let xs = list(o, "X", base.x)?;

@@ -561,35 +561,17 @@ fn main_inner(args: &[String]) -> Result<(), String> {
             ))
         }
     }
-    let mut s = if o.get("quick").is_some() || o.kv.iter().any(|k| k.0 == "quick") {
-        Setup::quick()
-    } else {
-        Setup::default()
-    };
-    if let Some(v) = o.num("scale")? {
-        s.scale = v;
+    let mut s = job_options(&o, None)?;
+    for (key, field) in [
+        ("scale", &mut s.scale),
+        ("D", &mut s.d),
+        ("X", &mut s.x),
+        ("rpm", &mut s.rpm),
+    ] {
+        if let Some(v) = o.num(key)? {
+            *field = v;
+        }
     }
-    if let Some(v) = o.num("time")? {
-        s.tablet_time = v;
-    }
-    if let Some(v) = o.num("spinup")? {
-        s.spinup_time = v;
-    }
-    if let Some(v) = o.num("D")? {
-        s.d = v;
-    }
-    if let Some(v) = o.num("X")? {
-        s.x = v;
-    }
-    if let Some(v) = o.num("rpm")? {
-        s.rpm = v;
-    }
-    s.until_released = o.num("until-released")?;
-    for v in o.all("var") {
-        s.extra.push((v[0].clone(), v[1].clone()));
-    }
-    // the fast engine unless --exact (--opt: the default, kept for older command lines)
-    s.exact = o.kv.iter().any(|k| k.0 == "exact");
     let out = PathBuf::from(
         o.get("out")
             .map(String::from)
@@ -609,6 +591,40 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         files_in(&out).join(" ")
     );
     Ok(())
+}
+
+/// The job options that `dmp study miniusp2` and `dmp study batch` share, over the quick
+/// (`--quick`) or the default setup: `--until-released` (a fraction in (0, 1]), `--time`,
+/// `--spinup`, `--var` and `--exact`. `longest`: what `--time` defaults to with
+/// `--until-released` (it is then only the longest the run may go).
+pub(super) fn job_options(o: &Opts, longest: Option<f64>) -> Result<Setup, String> {
+    let mut s = if o.kv.iter().any(|k| k.0 == "quick") {
+        Setup::quick()
+    } else {
+        Setup::default()
+    };
+    s.until_released = o.num("until-released")?;
+    if let Some(u) = s.until_released {
+        if u <= 0.0 || u > 1.0 || u.is_nan() {
+            return Err(format!(
+                "--until-released {u}: a released fraction in (0, 1]"
+            ));
+        }
+        if let Some(t) = longest {
+            s.tablet_time = t;
+        }
+    }
+    for (key, field) in [("time", &mut s.tablet_time), ("spinup", &mut s.spinup_time)] {
+        if let Some(v) = o.num(key)? {
+            *field = v;
+        }
+    }
+    for v in o.all("var") {
+        s.extra.push((v[0].clone(), v[1].clone()));
+    }
+    // the fast engine unless --exact (--opt: the default, kept for older command lines)
+    s.exact = o.kv.iter().any(|k| k.0 == "exact");
+    Ok(s)
 }
 
 /// `dmp study miniusp2 --resume DIR`.

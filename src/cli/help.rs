@@ -268,6 +268,22 @@ pub enum AnalyzeHelp {
     Ratio(RatioHelp),
 }
 
+/// `--out` of the analyses.
+#[derive(Args, Debug)]
+pub struct OutDir {
+    /// Output folder [default: .]
+    #[arg(long, value_name = "DIR")]
+    out: Option<String>,
+}
+
+/// `--mass` of the analyses that turn released fractions into kg.
+#[derive(Args, Debug)]
+pub struct DrugMass {
+    /// Drug mass of the tablet, in kg [default: 566e-6]
+    #[arg(long, value_name = "KG")]
+    mass: Option<f64>,
+}
+
 #[derive(Args, Debug)]
 #[command(after_help = "\
 FILEs as for dmp analyze release. t0 (of tau = t/t0) is the reference's: the time it
@@ -294,9 +310,8 @@ pub struct RatioHelp {
     /// t0 of tau = t/t0, in s [default: the reference's 95 % time, else its end]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
+    #[command(flatten)]
+    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -317,12 +332,10 @@ pub struct ReleaseHelp {
     /// t0 of tau = t/t0, in s [default: the time 95 % is released, else the end of the run]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    /// Drug mass of the tablet, in kg [default: 566e-6]
-    #[arg(long, value_name = "KG")]
-    mass: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
+    #[command(flatten)]
+    mass: DrugMass,
+    #[command(flatten)]
+    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -353,9 +366,8 @@ pub struct ShearHelp {
     /// t0, in s, for the tau = t/t0 column [default: none]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
+    #[command(flatten)]
+    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -369,9 +381,8 @@ pub struct FitHelp {
     /// A CSV of points with X, D and phi (kg/s) columns
     #[arg(long, value_name = "CSV")]
     points: Option<String>,
-    /// Drug mass of the tablet, in kg [default: 566e-6]
-    #[arg(long, value_name = "KG")]
-    mass: Option<f64>,
+    #[command(flatten)]
+    mass: DrugMass,
     /// Paddle speed, in rev/min [default: 50]
     #[arg(long, value_name = "N")]
     rpm: Option<f64>,
@@ -381,9 +392,8 @@ pub struct FitHelp {
     /// The experimental point: Peclet number and mass flow in kg/s [default: 9.15e5 8.29e-9]
     #[arg(long, value_names = ["PE", "PHI"], num_args = 2)]
     exp: Vec<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
+    #[command(flatten)]
+    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -403,9 +413,8 @@ pub struct MidplaneHelp {
     /// Timestep, in s, for dumps without a time column [default: none]
     #[arg(long, value_name = "S")]
     dt: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
+    #[command(flatten)]
+    out: OutDir,
 }
 
 #[derive(Args, Debug)]

@@ -40,6 +40,35 @@ fn axis_contact(d: usize, delta: f64) -> Contact {
     }
 }
 
+/// A sphere's offset from its centre c to x, and its length.
+fn sphere_offset(x: V3, c: &V3) -> (V3, f64) {
+    let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
+    (
+        del,
+        (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt(),
+    )
+}
+
+/// A sphere's contact `delta` from its surface (inside or out), x at offset `del` (length
+/// r) from the centre: the vector from the surface point, if within the cutoff.
+fn sphere_contact(del: V3, r: f64, radius: f64, delta: f64, cutoff: f64, out: &mut Vec<Contact>) {
+    if delta < cutoff {
+        let f = 1.0 - radius / r;
+        out.push(Contact {
+            r: delta,
+            del: [del[0] * f, del[1] * f, del[2] * f],
+        });
+    }
+}
+
+/// A cylinder's radial frame at x: the two dimensions across the axis, x's offsets from the
+/// axis in them and its distance from the axis.
+fn radial(ax: &Axial, x: V3) -> (usize, usize, f64, f64, f64) {
+    let (a, b) = other_dims(ax.axis);
+    let (del1, del2) = (x[a] - ax.c1, x[b] - ax.c2);
+    (a, b, del1, del2, (del1 * del1 + del2 * del2).sqrt())
+}
+
 fn interior(s: &Shape, x: V3, cutoff: f64, out: &mut Vec<Contact>) {
     match s {
         Shape::Block { lo, hi } => {
@@ -64,34 +93,15 @@ fn interior(s: &Shape, x: V3, cutoff: f64, out: &mut Vec<Contact>) {
             }
         }
         Shape::Sphere { c, r: radius } => {
-            let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
-            let r = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
+            let (del, r) = sphere_offset(x, c);
             if r > *radius || r == 0.0 {
                 return;
             }
-            let delta = radius - r;
-            if delta < cutoff {
-                let f = 1.0 - radius / r;
-                out.push(Contact {
-                    r: delta,
-                    del: [del[0] * f, del[1] * f, del[2] * f],
-                });
-            }
+            sphere_contact(del, r, *radius, radius - r, cutoff, out);
         }
-        Shape::Cylinder {
-            ax:
-                Axial {
-                    axis,
-                    c1,
-                    c2,
-                    lo,
-                    hi,
-                },
-            r: radius,
-        } => {
-            let (a, b) = other_dims(*axis);
-            let (del1, del2) = (x[a] - c1, x[b] - c2);
-            let r = (del1 * del1 + del2 * del2).sqrt();
+        Shape::Cylinder { ax, r: radius } => {
+            let (axis, lo, hi) = (&ax.axis, &ax.lo, &ax.hi);
+            let (a, b, del1, del2, r) = radial(ax, x);
             if r > *radius || x[*axis] < *lo || x[*axis] > *hi {
                 return;
             }
@@ -155,35 +165,19 @@ fn exterior(s: &Shape, x: V3, cutoff: f64, out: &mut Vec<Contact>) {
             }
         }
         Shape::Sphere { c, r: radius } => {
-            let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
-            let r = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
+            let (del, r) = sphere_offset(x, c);
             if r < *radius {
                 return;
             }
-            let delta = r - radius;
-            if delta < cutoff {
-                let f = 1.0 - radius / r;
-                out.push(Contact {
-                    r: delta,
-                    del: [del[0] * f, del[1] * f, del[2] * f],
-                });
-            }
+            sphere_contact(del, r, *radius, r - radius, cutoff, out);
         }
         Shape::Cylinder {
-            ax:
-                Axial {
-                    axis,
-                    c1,
-                    c2,
-                    lo,
-                    hi,
-                },
+            ax: axial,
             r: radius,
         } => {
-            let ax = *axis;
-            let (a, b) = other_dims(ax);
-            let (del1, del2) = (x[a] - c1, x[b] - c2);
-            let r = (del1 * del1 + del2 * del2).sqrt();
+            let (c1, c2, lo, hi) = (&axial.c1, &axial.c2, &axial.lo, &axial.hi);
+            let ax = axial.axis;
+            let (a, b, del1, del2, r) = radial(axial, x);
             if r >= radius + cutoff || x[ax] <= lo - cutoff || x[ax] >= hi + cutoff {
                 return;
             }
