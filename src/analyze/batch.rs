@@ -154,24 +154,9 @@ pub fn main(args: &[String]) -> Result<(), String> {
         println!("{}", report_line(dir, &rows));
         return Ok(());
     }
-    let stop_after = match o.get("stop-after") {
-        Some(v) => Some(
-            v.parse::<u64>()
-                .map_err(|_| format!("--stop-after {v}: expected a step count"))?,
-        ),
-        None => None,
-    };
-    let progress = o.kv.iter().all(|k| k.0 != "no-progress");
+    let (stop_after, progress) = study::invocation(&o, "a batch")?;
     let (dir, o) = match o.get("resume") {
         Some(d) => {
-            if let Some((k, _)) =
-                o.kv.iter()
-                    .find(|(k, _)| !matches!(k.as_str(), "resume" | "no-progress" | "stop-after"))
-            {
-                return Err(format!(
-                    "--{k} with --resume: a batch continues with the settings it was started with"
-                ));
-            }
             let dir = PathBuf::from(d);
             let saved = saved_opts(&dir)?;
             (dir, saved)

@@ -531,27 +531,9 @@ fn main_inner(args: &[String]) -> Result<(), String> {
     let Some(o) = parse_args(args, USAGE, OPTIONS)? else {
         return Ok(());
     };
-    let stop_after = match o.get("stop-after") {
-        Some(v) => Some(
-            v.parse::<u64>()
-                .map_err(|_| format!("--stop-after {v}: expected a step count"))?,
-        ),
-        None => None,
-    };
+    let (stop_after, progress) = invocation(&o, "a job")?;
     if let Some(dir) = o.get("resume") {
-        if let Some((k, _)) =
-            o.kv.iter()
-                .find(|(k, _)| !matches!(k.as_str(), "resume" | "no-progress" | "stop-after"))
-        {
-            return Err(format!(
-                "--{k} with --resume: a job continues with the settings it was started with"
-            ));
-        }
-        return resume_main(
-            Path::new(dir),
-            o.kv.iter().all(|k| k.0 != "no-progress"),
-            stop_after,
-        );
+        return resume_main(Path::new(dir), progress, stop_after);
     }
     match o.positional.first().map(String::as_str) {
         Some("miniusp2") | None => {}
@@ -582,7 +564,6 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         "mini-USP II dissolution: scale {}, {} s spin-up + {} s with the tablet (X = {}, D = {} m^2/s, {} rpm), {total} steps\noutput folder: {}",
         s.scale, s.spinup_time, s.tablet_time, s.x, s.d, s.rpm, out.display()
     );
-    let progress = o.kv.iter().all(|k| k.0 != "no-progress");
     let summary = run_job(&s, &out, progress, None, stop_after)?;
     println!("{summary}");
     println!(
@@ -591,6 +572,31 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         files_in(&out).join(" ")
     );
     Ok(())
+}
+
+/// The per-invocation options of `dmp study miniusp2` and `dmp study batch`: `--stop-after N`
+/// (the tests' stand-in for a kill) and whether to show progress (no `--no-progress`). With
+/// `--resume` there may be no other option: `what` (a job, a batch) continues with the
+/// settings it was started with.
+pub(super) fn invocation(o: &Opts, what: &str) -> Result<(Option<u64>, bool), String> {
+    let stop_after = o
+        .get("stop-after")
+        .map(|v| {
+            v.parse::<u64>()
+                .map_err(|_| format!("--stop-after {v}: expected a step count"))
+        })
+        .transpose()?;
+    if o.get("resume").is_some() {
+        if let Some((k, _)) =
+            o.kv.iter()
+                .find(|(k, _)| !matches!(k.as_str(), "resume" | "no-progress" | "stop-after"))
+        {
+            return Err(format!(
+                "--{k} with --resume: {what} continues with the settings it was started with"
+            ));
+        }
+    }
+    Ok((stop_after, o.kv.iter().all(|k| k.0 != "no-progress")))
 }
 
 /// The job options that `dmp study miniusp2` and `dmp study batch` share, over the quick

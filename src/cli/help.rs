@@ -610,23 +610,17 @@ mod tests {
     fn declarations_match_the_parsers() {
         Cli::command().debug_assert();
         use crate::analyze as an;
-        assert_eq!(sorted(long_options(&["study"])), names(an::study::OPTIONS));
-        assert_eq!(
-            sorted(long_options(&["analyze", "release"])),
-            names(an::release::OPTIONS)
-        );
-        assert_eq!(
-            sorted(long_options(&["analyze", "shear"])),
-            names(an::shear::OPTIONS)
-        );
-        assert_eq!(
-            sorted(long_options(&["analyze", "fit"])),
-            names(an::fit::OPTIONS)
-        );
-        assert_eq!(
-            sorted(long_options(&["analyze", "midplane"])),
-            names(an::midplane::OPTIONS)
-        );
+        let parsers: [(&[&str], &[(&str, usize)]); 6] = [
+            (&["study"], an::study::OPTIONS),
+            (&["analyze", "release"], an::release::OPTIONS),
+            (&["analyze", "shear"], an::shear::OPTIONS),
+            (&["analyze", "fit"], an::fit::OPTIONS),
+            (&["analyze", "midplane"], an::midplane::OPTIONS),
+            (&["analyze", "ratio"], an::ratio::OPTIONS),
+        ];
+        for (path, options) in parsers {
+            assert_eq!(sorted(long_options(path)), names(options), "{path:?}");
+        }
         assert_eq!(
             sorted(long_options(&["compare"])),
             sorted(
@@ -648,10 +642,6 @@ mod tests {
                 .map(|s| s.trim_start_matches('-').to_string()),
         );
         assert_eq!(sorted(long_options(&["run"])), sorted(run));
-        assert_eq!(
-            sorted(long_options(&["analyze", "ratio"])),
-            names(an::ratio::OPTIONS)
-        );
         assert_eq!(analyses(), ["release", "shear", "fit", "midplane", "ratio"]);
     }
     #[test]

@@ -2,13 +2,13 @@
 //! `pair_coeff I J rho0 c0 alpha h` (spec §5.3–5.4). Velocities are `vest`.
 
 use super::accum::{at, pair_loop_rows};
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::PairTally;
 use super::gather;
 use super::real::{f64x4, Real};
-use super::sph_coeffs::{sph_table_methods, PairTable, SphRow, TaitTypes};
+use super::sph_coeffs::{PairTable, SphRow, TaitTypes};
 use super::sym::{OptLoop, SymOut};
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
+use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 
 /// The state of the two Tait-EOS styles: `MORRIS` false, `sph/taitwater` (Monaghan
 /// viscosity); true, `sph/taitwater/morris` (Morris viscosity, its own file).
@@ -59,18 +59,39 @@ pub fn monaghan_pair<const OPT: bool, T: Real>(
     (fpair, dvdr)
 }
 
-impl PairStyle for SphTaitwater {
-    sph_table_methods!(tait "sph/taitwater");
-    fn scratch_bytes(&self) -> usize {
-        self.p.capacity() * 8 + self.optl.bytes()
-    }
-    gather::opt_methods!();
-    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = lists.get(self.full_list());
-        self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
-        gather::run_loops!(self, atoms, list, env, lists.build_id, forces)
-    }
+/// The `PairStyle` of a Tait style (`$ty`: `Tait<MORRIS>`, named `$name`): the two differ in
+/// their loops (`forces`, `gather`) only. P/ρ² per atom first, then the opt or exact loop.
+macro_rules! tait_style {
+    ($ty:ty, $name:literal) => {
+        impl $crate::engine::styles::pair::api::PairStyle for $ty {
+            $crate::engine::styles::pair::sph_coeffs::sph_table_methods!(tait $name);
+            fn scratch_bytes(&self) -> usize {
+                self.p.capacity() * 8 + self.optl.bytes()
+            }
+            $crate::engine::styles::pair::gather::opt_methods!();
+            fn compute(
+                &mut self,
+                atoms: &mut $crate::engine::system::atoms::Atoms,
+                lists: &$crate::engine::system::neighbor::Lists,
+                env: &$crate::engine::styles::pair::api::PairEnv,
+            ) -> PairTally {
+                let list = lists.get(self.full_list());
+                self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
+                $crate::engine::styles::pair::gather::run_loops!(
+                    self,
+                    atoms,
+                    list,
+                    env,
+                    lists.build_id,
+                    forces
+                )
+            }
+        }
+    };
 }
+pub(super) use tait_style;
+
+tait_style!(SphTaitwater, "sph/taitwater");
 
 impl SphTaitwater {
     /// One row (i and its neighbors) at a time, as sph/taitwater/morris: i's values read

@@ -2,13 +2,13 @@
 //! `pair_coeff I J rho0 c0 mu h`, mu the dynamic viscosity (spec §5.5). Velocities are `vest`.
 
 use super::accum::{at, pair_loop_rows};
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::PairTally;
 use super::gather;
 use super::real::Real;
-use super::sph_coeffs::{sph_table_methods, SphRow};
+use super::sph_coeffs::SphRow;
 use super::sym::SymOut;
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
+use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 
 /// `sph/taitwater/morris`: the Tait styles' state (`sph_taitwater::Tait`).
 pub type SphTaitwaterMorris = super::sph_taitwater::Tait<true>;
@@ -40,18 +40,7 @@ pub fn morris_pair<T: Real>(
     (f, dvdr, de)
 }
 
-impl PairStyle for SphTaitwaterMorris {
-    sph_table_methods!(tait "sph/taitwater/morris");
-    fn scratch_bytes(&self) -> usize {
-        self.p.capacity() * 8 + self.optl.bytes()
-    }
-    gather::opt_methods!();
-    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = lists.get(self.full_list());
-        self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
-        gather::run_loops!(self, atoms, list, env, lists.build_id, forces)
-    }
-}
+super::sph_taitwater::tait_style!(SphTaitwaterMorris, "sph/taitwater/morris");
 
 impl SphTaitwaterMorris {
     /// The pair loop, one row (i and its neighbors) at a time so that everything about i is
