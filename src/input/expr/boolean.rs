@@ -1,6 +1,7 @@
 //! `if` conditions: LAMMPS's separate Boolean grammar (numbers or strings, no arithmetic).
 
 use super::parse::atof;
+use super::Cmp;
 use crate::api::{CmdError, CmdResult};
 
 fn err(msg: &str) -> CmdError {
@@ -159,15 +160,9 @@ fn bool_bin(op: &str, a: BVal, c: BVal) -> CmdResult<BVal> {
     match (a, c) {
         (BVal::N(x), BVal::N(y)) => {
             let r = match op {
-                "<" => x < y,
-                "<=" => x <= y,
-                ">" => x > y,
-                ">=" => x >= y,
-                "==" => x == y,
-                "!=" => x != y,
                 "&&" => x != 0.0 && y != 0.0,
                 "||" => x != 0.0 || y != 0.0,
-                _ => (x == 0.0) != (y == 0.0),
+                _ => Cmp::parse(op).unwrap_or(Cmp::Xor).holds(x, y),
             };
             Ok(BVal::N(b(r)))
         }

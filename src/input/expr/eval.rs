@@ -2,7 +2,7 @@
 //! `&mut dyn VarScope` (the variables), whole-vector or, for atom-style formulas that draw
 //! random numbers, atom by atom in LAMMPS's tree order.
 
-use super::{parse, BOp, Expr, Mode, UOp, Val, VarScope, VarStyle, ATOM_VECTORS};
+use super::{parse, BOp, Cmp, Expr, Mode, UOp, Val, VarScope, VarStyle, ATOM_VECTORS};
 use crate::api::{CmdError, CmdResult, EvalEnv};
 use std::collections::{HashMap, HashSet};
 
@@ -64,15 +64,9 @@ pub(super) fn apply_bin(op: BOp, a: f64, c: f64) -> CmdResult<f64> {
                 a.powf(c)
             }
         }
-        BOp::Lt => b(a < c),
-        BOp::Le => b(a <= c),
-        BOp::Gt => b(a > c),
-        BOp::Ge => b(a >= c),
-        BOp::Eq => b(a == c),
-        BOp::Ne => b(a != c),
+        BOp::Cmp(op) => b(op.holds(a, c)),
         BOp::And => b(a != 0.0 && c != 0.0),
         BOp::Or => b(a != 0.0 || c != 0.0),
-        BOp::Xor => b((a == 0.0) != (c == 0.0)),
     })
 }
 
@@ -285,7 +279,7 @@ impl Cx<'_> {
         let plain = |n: &Expr| match n {
             Expr::Bin(op, ..) => !matches!(
                 op,
-                BOp::Div | BOp::Mod | BOp::Pow | BOp::And | BOp::Or | BOp::Xor
+                BOp::Div | BOp::Mod | BOp::Pow | BOp::And | BOp::Or | BOp::Cmp(Cmp::Xor)
             ),
             _ => true,
         };
@@ -334,7 +328,7 @@ impl Cx<'_> {
                     let x = self.eval_at(a, i, pa)? != 0.0;
                     Ok(b(x || self.eval_at(c, i, pa)? != 0.0))
                 }
-                BOp::Xor => {
+                BOp::Cmp(Cmp::Xor) => {
                     // (first == 0 && second != 0) || (first != 0 && second == 0), each operand
                     // evaluated afresh
                     let one = self.eval_at(a, i, pa)? == 0.0 && self.eval_at(c, i, pa)? != 0.0;

@@ -30,15 +30,51 @@ pub enum BOp {
     Div,
     Mod,
     Pow,
+    /// A comparison, or `|^`.
+    Cmp(Cmp),
+    And,
+    Or,
+}
+
+/// LAMMPS's tests of two numbers: the comparisons and `|^` (exclusive or: exactly one of them
+/// is 0). Formulas, `if` conditions and `dump_modify thresh` share them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cmp {
     Lt,
     Le,
     Gt,
     Ge,
     Eq,
     Ne,
-    And,
-    Or,
     Xor,
+}
+
+impl Cmp {
+    /// The operator a word spells (`<`, `<=`, `>`, `>=`, `==`, `!=`, `|^`).
+    pub fn parse(word: &str) -> Option<Cmp> {
+        Some(match word {
+            "<" => Cmp::Lt,
+            "<=" => Cmp::Le,
+            ">" => Cmp::Gt,
+            ">=" => Cmp::Ge,
+            "==" => Cmp::Eq,
+            "!=" => Cmp::Ne,
+            "|^" => Cmp::Xor,
+            _ => return None,
+        })
+    }
+    /// Whether `a op c` holds.
+    pub fn holds(self, a: f64, c: f64) -> bool {
+        match self {
+            Cmp::Lt => a < c,
+            Cmp::Le => a <= c,
+            Cmp::Gt => a > c,
+            Cmp::Ge => a >= c,
+            Cmp::Eq => a == c,
+            Cmp::Ne => a != c,
+            Cmp::Xor => (a == 0.0) != (c == 0.0),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

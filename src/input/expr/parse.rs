@@ -1,7 +1,7 @@
 //! The formula grammar (nom 8): text to `Expr`, and C's `atof` / LAMMPS's `is_double` for
 //! numbers met in formulas and variable values.
 
-use super::{BOp, Expr, UOp, MATH_FUNCS};
+use super::{BOp, Cmp, Expr, UOp, MATH_FUNCS};
 use crate::api::{CmdError, CmdResult};
 use nom::branch::alt;
 use nom::bytes::complete::{tag, take_while, take_while1};
@@ -158,22 +158,26 @@ fn syntax_error(at: &str) -> CmdError {
 }
 
 fn expr(i: &str) -> PRes<'_, Expr> {
-    level(i, &[("||", BOp::Or), ("|^", BOp::Xor)], and_expr)
+    level(i, &[("||", BOp::Or), ("|^", BOp::Cmp(Cmp::Xor))], and_expr)
 }
 fn and_expr(i: &str) -> PRes<'_, Expr> {
     level(i, &[("&&", BOp::And)], eq_expr)
 }
 fn eq_expr(i: &str) -> PRes<'_, Expr> {
-    level(i, &[("==", BOp::Eq), ("!=", BOp::Ne)], cmp_expr)
+    level(
+        i,
+        &[("==", BOp::Cmp(Cmp::Eq)), ("!=", BOp::Cmp(Cmp::Ne))],
+        cmp_expr,
+    )
 }
 fn cmp_expr(i: &str) -> PRes<'_, Expr> {
     level(
         i,
         &[
-            ("<=", BOp::Le),
-            (">=", BOp::Ge),
-            ("<", BOp::Lt),
-            (">", BOp::Gt),
+            ("<=", BOp::Cmp(Cmp::Le)),
+            (">=", BOp::Cmp(Cmp::Ge)),
+            ("<", BOp::Cmp(Cmp::Lt)),
+            (">", BOp::Cmp(Cmp::Gt)),
         ],
         add_expr,
     )

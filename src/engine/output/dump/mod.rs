@@ -14,6 +14,7 @@ pub mod vtk;
 
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{CmdEntry, Sim};
+use crate::input::expr::Cmp;
 use snapshot::snapshot;
 use std::io::{BufWriter, Write};
 
@@ -33,21 +34,10 @@ pub enum Sort {
     Col(usize, bool),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Op {
-    Lt,
-    Le,
-    Gt,
-    Ge,
-    Eq,
-    Ne,
-    Xor,
-}
-
 #[derive(Debug, Clone)]
 struct Thresh {
     key: String,
-    op: Op,
+    op: Cmp,
     value: f64,
 }
 

@@ -2,10 +2,11 @@
 //! element, scale, image, units and time of an existing dump (also `write_dump ... modify`).
 
 use super::snapshot::check_keyword;
-use super::{Dump, Op, Sort, Thresh};
+use super::{Dump, Sort, Thresh};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::{parse_bool, parse_f64, parse_i64, Sim};
 use crate::input::boundary::CommandCtx;
+use crate::input::expr::Cmp;
 
 /// Column index for `dump_modify format N|keyword` / `colname` / `sort N`.
 fn column_of(d: &Dump, w: &str) -> Option<usize> {
@@ -135,21 +136,10 @@ pub(super) fn modify(sim: &mut Sim, d: &mut Dump, args: &[String]) -> CmdResult 
                 need(k, 4, key)?;
                 let tk = args[k + 1].clone();
                 check_keyword(sim, &tk)?;
-                let op = match args[k + 2].as_str() {
-                    "<" => Op::Lt,
-                    "<=" => Op::Le,
-                    ">" => Op::Gt,
-                    ">=" => Op::Ge,
-                    "==" => Op::Eq,
-                    "!=" => Op::Ne,
-                    "|^" => Op::Xor,
-                    o => {
-                        return Err(CmdError::at(
-                            format!("Invalid dump_modify thresh operator {o}"),
-                            o,
-                        ))
-                    }
-                };
+                let o = args[k + 2].as_str();
+                let op = Cmp::parse(o).ok_or_else(|| {
+                    CmdError::at(format!("Invalid dump_modify thresh operator {o}"), o)
+                })?;
                 let value = parse_f64(&args[k + 3])?;
                 d.thresh.push(Thresh { key: tk, op, value });
                 k += 4;

@@ -2,7 +2,7 @@
 //! format (LAMMPS DumpCustom::init_style precedence), and the text of one snapshot (the ITEM
 //! headers, then one line per selected atom after thresholds and sorting).
 
-use super::{Dump, DumpStyle, Op, Sort, Thresh};
+use super::{Dump, DumpStyle, Sort, Thresh};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute::{self, atom_prop, atom_prop_is_int, parse_ref};
 use crate::engine::Sim;
@@ -148,15 +148,7 @@ fn column_formats(d: &Dump, cols: &[String]) -> CmdResult<Vec<Spec>> {
 }
 
 fn thresh_pass(t: &Thresh, v: f64) -> bool {
-    match t.op {
-        Op::Lt => v < t.value,
-        Op::Le => v <= t.value,
-        Op::Gt => v > t.value,
-        Op::Ge => v >= t.value,
-        Op::Eq => v == t.value,
-        Op::Ne => v != t.value,
-        Op::Xor => (v == 0.0) != (t.value == 0.0),
-    }
+    t.op.holds(v, t.value)
 }
 
 /// The text of one snapshot of dump `d` at the current step.

@@ -84,30 +84,57 @@ pub struct FixAveTime {
     format: String,
     file: Option<std::fs::File>,
     path: String,
-    nvalid: u64,
-    nvalid_last: Option<u64>,
-    irepeat: u64,
+    samp: Sampling,
     vector: Vec<f64>,
     total: Vec<f64>,
-    norm: usize,
     window: Vec<Vec<f64>>,
-    iwindow: usize,
-    window_full: bool,
 }
 
-/// `ave window`'s bookkeeping once a sample has gone into slot `iwindow`: the next slot
-/// (cycling through `nwindow`), whether the window has filled, and how many samples it holds
-/// now (LAMMPS's norm).
-pub(crate) fn window_advance(iwindow: &mut usize, nwindow: usize, full: &mut bool) -> usize {
-    *iwindow += 1;
-    if *iwindow == nwindow {
-        *iwindow = 0;
-        *full = true;
+/// The sampling state that fix ave/time (both modes) and fix ave/chunk share: LAMMPS's nvalid
+/// (the next sample's step), nvalid_last, irepeat, and the average's norm (ave/chunk's
+/// normcount) with `ave window`'s slot and whether the window has filled (ave/chunk's
+/// window_limit).
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Sampling {
+    pub nvalid: u64,
+    pub nvalid_last: Option<u64>,
+    pub irepeat: u64,
+    pub norm: usize,
+    pub iwindow: usize,
+    pub window_full: bool,
+}
+
+impl Sampling {
+    /// `epoch_done` of this state's irepeat and nvalid.
+    pub fn epoch_done(&mut self, step: u64, freq: (u64, u64, u64)) -> bool {
+        epoch_done(step, freq, &mut self.irepeat, &mut self.nvalid)
     }
-    if *full {
-        nwindow
-    } else {
-        *iwindow
+    /// `ave window`'s bookkeeping once a sample has gone into slot `iwindow`: the next slot
+    /// (cycling through `nwindow`), whether the window has filled, and how many samples it
+    /// holds now (the norm).
+    pub fn window_advance(&mut self, nwindow: usize) {
+        self.iwindow += 1;
+        if self.iwindow == nwindow {
+            self.iwindow = 0;
+            self.window_full = true;
+        }
+        self.norm = if self.window_full {
+            nwindow
+        } else {
+            self.iwindow
+        };
+    }
+    /// Whether `step` is the next sampling step `nvalid` of a fix ave/time (either mode),
+    /// marking it taken; a step before the last one taken or past `nvalid` is LAMMPS's error.
+    pub fn sample_due(&mut self, step: u64) -> CmdResult<bool> {
+        if self.nvalid_last.is_some_and(|l| step < l) || step > self.nvalid {
+            return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
+        }
+        if step != self.nvalid {
+            return Ok(false);
+        }
+        self.nvalid_last = Some(self.nvalid);
+        Ok(true)
     }
 }
 
@@ -401,15 +428,10 @@ pub(crate) fn create_scalar(sim: &mut Sim, p: Parsed) -> CmdResult<Box<dyn Fix>>
         format: o.format,
         file: None,
         path: String::new(),
-        nvalid: 0,
-        nvalid_last: None,
-        irepeat: 0,
+        samp: Sampling::default(),
         vector: vec![0.0; nv],
         total: vec![0.0; nv],
-        norm: 0,
         window: Vec::new(),
-        iwindow: 0,
-        window_full: false,
     };
     if let Some((fp, p)) = file {
         f.file = Some(fp);
@@ -418,7 +440,7 @@ pub(crate) fn create_scalar(sim: &mut Sim, p: Parsed) -> CmdResult<Box<dyn Fix>>
     if f.ave == Ave::Window {
         f.window = vec![vec![0.0; nv]; f.nwindow];
     }
-    f.nvalid = nextvalid(sim.ntimestep, nevery, nrepeat, nfreq, f.startstep);
+    f.samp.nvalid = nextvalid(sim.ntimestep, nevery, nrepeat, nfreq, f.startstep);
     Ok(Box::new(f))
 }
 
@@ -436,10 +458,10 @@ impl FixAveTime {
     }
     fn sample(&mut self, sim: &mut Sim) -> CmdResult {
         let step = sim.ntimestep;
-        if !sample_due(step, &mut self.nvalid_last, self.nvalid)? {
+        if !self.samp.sample_due(step)? {
             return Ok(());
         }
-        if self.irepeat == 0 {
+        if self.samp.irepeat == 0 {
             self.vector.iter_mut().for_each(|v| *v = 0.0);
         }
         for k in 0..self.values.len() {
@@ -452,7 +474,7 @@ impl FixAveTime {
             }
         }
         let freq = (self.nevery, self.nrepeat, self.nfreq);
-        if !epoch_done(step, freq, &mut self.irepeat, &mut self.nvalid) {
+        if !self.samp.epoch_done(step, freq) {
             return Ok(());
         }
         for k in 0..self.vector.len() {
@@ -463,31 +485,31 @@ impl FixAveTime {
         match self.ave {
             Ave::One => {
                 self.total.clone_from(&self.vector);
-                self.norm = 1;
+                self.samp.norm = 1;
             }
             Ave::Running => {
                 for k in 0..self.total.len() {
                     self.total[k] += self.vector[k];
                 }
-                self.norm += 1;
+                self.samp.norm += 1;
                 for k in 0..self.total.len() {
                     if self.off[k] {
-                        self.total[k] = self.vector[k] * self.norm as f64;
+                        self.total[k] = self.vector[k] * self.samp.norm as f64;
                     }
                 }
             }
             Ave::Window => {
                 for k in 0..self.total.len() {
                     self.total[k] += self.vector[k];
-                    if self.window_full {
-                        self.total[k] -= self.window[self.iwindow][k];
+                    if self.samp.window_full {
+                        self.total[k] -= self.window[self.samp.iwindow][k];
                     }
                 }
-                self.window[self.iwindow].clone_from(&self.vector);
-                self.norm = window_advance(&mut self.iwindow, self.nwindow, &mut self.window_full);
+                self.window[self.samp.iwindow].clone_from(&self.vector);
+                self.samp.window_advance(self.nwindow);
                 for k in 0..self.total.len() {
                     if self.off[k] {
-                        self.total[k] = self.vector[k] * self.norm as f64;
+                        self.total[k] = self.vector[k] * self.samp.norm as f64;
                     }
                 }
             }
@@ -495,7 +517,7 @@ impl FixAveTime {
         if self.file.is_some() {
             let mut line = step.to_string();
             for k in 0..self.total.len() {
-                line.push_str(&self.fmt(self.total[k] / self.norm as f64));
+                line.push_str(&self.fmt(self.total[k] / self.samp.norm as f64));
             }
             if let Some(fp) = &mut self.file {
                 writeln!(fp, "{line}")
@@ -511,8 +533,8 @@ impl FixAveTime {
         Ok(())
     }
     fn value(&self, k: usize) -> f64 {
-        if self.norm > 0 {
-            self.total[k] / self.norm as f64
+        if self.samp.norm > 0 {
+            self.total[k] / self.samp.norm as f64
         } else {
             0.0
         }
@@ -540,32 +562,22 @@ impl Fix for FixAveTime {
     }
 }
 
-/// Whether `step` is the next sampling step `nvalid` of a fix ave/time (either mode), marking
-/// it taken; a step before the last one taken or past `nvalid` is LAMMPS's error.
-pub(crate) fn sample_due(step: u64, nvalid_last: &mut Option<u64>, nvalid: u64) -> CmdResult<bool> {
-    if nvalid_last.is_some_and(|l| step < l) || step > nvalid {
-        return Err(CmdError::new("Invalid timestep reset for fix ave/time"));
-    }
-    if step != nvalid {
-        return Ok(false);
-    }
-    *nvalid_last = Some(nvalid);
-    Ok(true)
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{nextvalid, window_advance};
+    use super::{nextvalid, Sampling};
 
     /// ave window 3: the slot cycles 1, 2, 0, 1 and the norm grows to 3 and stays.
     #[test]
     fn window_advance_fills_then_cycles() {
-        let (mut i, mut full) = (0, false);
+        let mut s = Sampling::default();
         let norms: Vec<usize> = (0..5)
-            .map(|_| window_advance(&mut i, 3, &mut full))
+            .map(|_| {
+                s.window_advance(3);
+                s.norm
+            })
             .collect();
         assert_eq!(norms, [1, 2, 3, 3, 3]);
-        assert_eq!((i, full), (2, true));
+        assert_eq!((s.iwindow, s.window_full), (2, true));
     }
 
     #[test]

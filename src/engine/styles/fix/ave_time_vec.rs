@@ -7,7 +7,7 @@
 #![allow(clippy::needless_range_loop)] // rows x columns read best indexed
 
 use super::api::{Fix, FixBase};
-use super::ave_time::{epoch_done, fmt_value, nextvalid, open_file, window_advance, Ave, Ref};
+use super::ave_time::{fmt_value, nextvalid, open_file, Ave, Ref, Sampling};
 use super::common::{base_methods, sample_hooks};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
@@ -24,9 +24,7 @@ pub struct FixAveTimeVec {
     nwindow: usize,
     format: String,
     file: Option<(std::fs::File, String)>,
-    nvalid: u64,
-    nvalid_last: Option<u64>,
-    irepeat: u64,
+    samp: Sampling,
     nrows: usize,
     /// Rows as of the fix's creation (1 when every column is variable-length): LAMMPS's
     /// size_vector / size_array_rows, which reads of f_ID[i] and f_ID[i][j] are held to (rows
@@ -36,9 +34,6 @@ pub struct FixAveTimeVec {
     array: Vec<Vec<f64>>,
     total: Vec<Vec<f64>>,
     window: Vec<Vec<Vec<f64>>>,
-    iwindow: usize,
-    window_full: bool,
-    norm: usize,
 }
 
 /// The checks of LAMMPS's constructor for mode vector; the value's variable-length flag.
@@ -198,21 +193,16 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         nwindow: o.nwindow,
         format: o.format,
         file,
-        nvalid: 0,
-        nvalid_last: None,
-        irepeat: 0,
+        samp: Sampling::default(),
         nrows,
         size_rows: nrows,
         all_varlen,
         array: Vec::new(),
         total: Vec::new(),
         window: Vec::new(),
-        iwindow: 0,
-        window_full: false,
-        norm: 0,
     };
     f.allocate(nv)?;
-    f.nvalid = nextvalid(sim.ntimestep, freq.0, freq.1, freq.2, o.startstep);
+    f.samp.nvalid = nextvalid(sim.ntimestep, freq.0, freq.1, freq.2, o.startstep);
     Ok(Box::new(f))
 }
 
@@ -322,11 +312,11 @@ impl FixAveTimeVec {
 
     fn sample(&mut self, sim: &mut Sim) -> CmdResult {
         let step = sim.ntimestep;
-        if !super::ave_time::sample_due(step, &mut self.nvalid_last, self.nvalid)? {
+        if !self.samp.sample_due(step)? {
             return Ok(());
         }
         let nv = self.values.len();
-        if self.irepeat == 0 {
+        if self.samp.irepeat == 0 {
             if self.varlen.iter().any(|&v| v) {
                 let n = self.dynamic_rows(sim)?;
                 if self.all_varlen && n != self.nrows {
@@ -346,7 +336,7 @@ impl FixAveTimeVec {
                 }
             }
         }
-        if !epoch_done(step, self.freq, &mut self.irepeat, &mut self.nvalid) {
+        if !self.samp.epoch_done(step, self.freq) {
             return Ok(());
         }
         let repeat = self.freq.1 as f64;
@@ -360,7 +350,7 @@ impl FixAveTimeVec {
         match self.ave {
             Ave::One => {
                 self.total.clone_from(&self.array);
-                self.norm = 1;
+                self.samp.norm = 1;
             }
             Ave::Running => {
                 for i in 0..self.nrows {
@@ -368,25 +358,25 @@ impl FixAveTimeVec {
                         self.total[i][m] += self.array[i][m];
                     }
                 }
-                self.norm += 1;
+                self.samp.norm += 1;
             }
             Ave::Window => {
                 for i in 0..self.nrows {
                     for m in 0..nv {
                         self.total[i][m] += self.array[i][m];
-                        if self.window_full {
-                            self.total[i][m] -= self.window[self.iwindow][i][m];
+                        if self.samp.window_full {
+                            self.total[i][m] -= self.window[self.samp.iwindow][i][m];
                         }
-                        self.window[self.iwindow][i][m] = self.array[i][m];
+                        self.window[self.samp.iwindow][i][m] = self.array[i][m];
                     }
                 }
-                self.norm = window_advance(&mut self.iwindow, self.nwindow, &mut self.window_full);
+                self.samp.window_advance(self.nwindow);
             }
         }
         for i in 0..self.nrows {
             for m in 0..nv {
                 if self.off[m] {
-                    self.total[i][m] = self.norm as f64 * self.array[i][m];
+                    self.total[i][m] = self.samp.norm as f64 * self.array[i][m];
                 }
             }
         }
@@ -401,7 +391,7 @@ impl FixAveTimeVec {
         for (i, row) in self.total.iter().enumerate() {
             out.push_str(&(i + 1).to_string());
             for v in row {
-                out.push_str(&fmt_value(&self.format, v / self.norm as f64));
+                out.push_str(&fmt_value(&self.format, v / self.samp.norm as f64));
             }
             out.push('\n');
         }
@@ -415,7 +405,7 @@ impl FixAveTimeVec {
             return 0.0;
         }
         match self.total.get(i) {
-            Some(row) if self.norm > 0 => row[j] / self.norm as f64,
+            Some(row) if self.samp.norm > 0 => row[j] / self.samp.norm as f64,
             _ => 0.0,
         }
     }

@@ -5,7 +5,7 @@ use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute::{self, with_chunk};
 use crate::engine::styles::fix::api::Fix;
 use crate::engine::styles::fix::ave_time::nextvalid;
-use crate::engine::styles::fix::ave_time::Ave;
+use crate::engine::styles::fix::ave_time::{Ave, Sampling};
 use crate::engine::styles::fix::common::base;
 use crate::engine::{parse_f64, parse_i64, Sim};
 use std::io::Write;
@@ -165,12 +165,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         values_total: Vec::new(),
         count_list: Vec::new(),
         values_list: Vec::new(),
-        irepeat: 0,
-        iwindow: 0,
-        window_limit: false,
-        normcount: 0,
-        nvalid: 0,
-        nvalid_last: None,
+        samp: Sampling::default(),
         lockforever: false,
     };
     let mut path: Option<&String> = None;
@@ -349,6 +344,6 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         f.file = Some(fp);
     }
     f.allocate()?;
-    f.nvalid = nextvalid(sim.ntimestep, f.nevery, f.nrepeat, f.nfreq, 0);
+    f.samp.nvalid = nextvalid(sim.ntimestep, f.nevery, f.nrepeat, f.nfreq, 0);
     Ok(Box::new(f))
 }

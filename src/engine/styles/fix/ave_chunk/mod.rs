@@ -13,7 +13,7 @@ pub use create::create;
 pub use output::fmt_shortest;
 
 use super::api::{Fix, FixBase};
-use super::ave_time::{epoch_done, nextvalid, window_advance, Ave};
+use super::ave_time::{nextvalid, Ave, Sampling};
 use super::common::{base_methods, sample_hooks};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute::{self, chunk_atom::ChunkAtom, with_chunk};
@@ -64,12 +64,7 @@ pub struct FixAveChunk {
     values_total: Vec<Vec<f64>>,
     count_list: Vec<Vec<f64>>,
     values_list: Vec<Vec<Vec<f64>>>,
-    irepeat: u64,
-    iwindow: usize,
-    window_limit: bool,
-    normcount: usize,
-    nvalid: u64,
-    nvalid_last: Option<u64>,
+    samp: Sampling,
     lockforever: bool,
 }
 
@@ -134,10 +129,10 @@ impl FixAveChunk {
 
     fn end_of_step_now(&mut self, sim: &mut Sim) -> CmdResult {
         let step = sim.ntimestep;
-        if step != self.nvalid {
+        if step != self.samp.nvalid {
             return Ok(());
         }
-        self.nvalid_last = Some(self.nvalid);
+        self.samp.nvalid_last = Some(self.samp.nvalid);
         let id = self.b.id.clone();
         let idchunk = self.idchunk.clone();
         let chunk_err = || {
@@ -146,7 +141,7 @@ impl FixAveChunk {
             ))
         };
         let nv = self.nvalues();
-        if self.irepeat == 0 {
+        if self.samp.irepeat == 0 {
             let (nrepeat, nevery, ave, lockforever) =
                 (self.nrepeat, self.nevery, self.ave, self.lockforever);
             let n = with_chunk(sim, &self.idchunk.clone(), |c: &mut ChunkAtom, s| {
@@ -272,7 +267,7 @@ impl FixAveChunk {
             }
         }
         let freq = (self.nevery, self.nrepeat, self.nfreq);
-        if !epoch_done(step, freq, &mut self.irepeat, &mut self.nvalid) {
+        if !self.samp.epoch_done(step, freq) {
             return Ok(());
         }
         if self.nrepeat > 1 && self.ave == Ave::One {
@@ -324,7 +319,7 @@ impl FixAveChunk {
                     self.values_total[m].clone_from(&self.values_sum[m]);
                     self.count_total[m] = self.count_sum[m];
                 }
-                self.normcount = 1;
+                self.samp.norm = 1;
             }
             Ave::Running => {
                 for m in 0..n {
@@ -333,26 +328,25 @@ impl FixAveChunk {
                     }
                     self.count_total[m] += self.count_sum[m];
                 }
-                self.normcount += 1;
+                self.samp.norm += 1;
             }
             Ave::Window => {
-                let w = self.iwindow;
+                let w = self.samp.iwindow;
                 for m in 0..n {
                     for j in 0..nv {
                         self.values_total[m][j] += self.values_sum[m][j];
-                        if self.window_limit {
+                        if self.samp.window_full {
                             self.values_total[m][j] -= self.values_list[w][m][j];
                         }
                         self.values_list[w][m][j] = self.values_sum[m][j];
                     }
                     self.count_total[m] += self.count_sum[m];
-                    if self.window_limit {
+                    if self.samp.window_full {
                         self.count_total[m] -= self.count_list[w][m];
                     }
                     self.count_list[w][m] = self.count_sum[m];
                 }
-                self.normcount =
-                    window_advance(&mut self.iwindow, self.nwindow, &mut self.window_limit);
+                self.samp.window_advance(self.nwindow);
             }
         }
         if self.file.is_some() {
@@ -383,10 +377,10 @@ impl FixAveChunk {
             })
             .unwrap_or(0.0);
         }
-        if self.normcount == 0 {
+        if self.samp.norm == 0 {
             return 0.0;
         }
-        let nc = self.normcount as f64;
+        let nc = self.samp.norm as f64;
         if j == colextra {
             return self.count_total[i] / nc;
         }
@@ -428,9 +422,9 @@ impl Fix for FixAveChunk {
                 }
             }
         }
-        if self.nvalid < sim.ntimestep {
-            self.irepeat = 0;
-            self.nvalid = nextvalid(sim.ntimestep, self.nevery, self.nrepeat, self.nfreq, 0);
+        if self.samp.nvalid < sim.ntimestep {
+            self.samp.irepeat = 0;
+            self.samp.nvalid = nextvalid(sim.ntimestep, self.nevery, self.nrepeat, self.nfreq, 0);
         }
         Ok(())
     }

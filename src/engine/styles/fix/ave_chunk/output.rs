@@ -43,7 +43,7 @@ pub fn fmt_shortest(v: f64) -> String {
 impl FixAveChunk {
     pub(super) fn write(&mut self, sim: &mut Sim, step: u64) -> CmdResult {
         let n = self.nchunk;
-        let nc = self.normcount as f64;
+        let nc = self.samp.norm as f64;
         let (chunk_id, coord): (Vec<i64>, Vec<Vec<f64>>) =
             with_chunk(sim, &self.idchunk.clone(), |c, _| {
                 let coords = (0..c.bins.coord.len())
