@@ -255,22 +255,24 @@ Every analysis writes CSV and PNG + SVG plots into --out (default: the current f
 pub enum AnalyzeHelp {
     /// Released fraction, released mass and undissolved particles against t and tau = t/t0,
     /// and the paper's four release stages
-    Release(ReleaseHelp),
+    Release(Analysis<ReleaseHelp>),
     /// Shear rate on the tablet particles from the SPH velocity gradient of the fluid around
-    Shear(ShearHelp),
+    Shear(Analysis<ShearHelp>),
     /// Mass flow phi* per run, phi* = eps D^alpha per X, Pe = N d^2/D, the X that matches an
     /// experiment
-    Fit(FitHelp),
+    Fit(Analysis<FitHelp>),
     /// Time-averaged fluid velocity on the vertical mid-plane of the stirred vessel
-    Midplane(MidplaneHelp),
+    Midplane(Analysis<MidplaneHelp>),
     /// Time to the same released fraction against a reference (colon / mini-USP II), on one
     /// tau axis
-    Ratio(RatioHelp),
+    Ratio(Analysis<RatioHelp>),
 }
 
-/// `--out` of the analyses.
+// An analysis: its own options (`T`, with its after-help), then `--out`, which every one has.
 #[derive(Args, Debug)]
-pub struct OutDir {
+pub struct Analysis<T: Args> {
+    #[command(flatten)]
+    own: T,
     /// Output folder [default: .]
     #[arg(long, value_name = "DIR")]
     out: Option<String>,
@@ -310,8 +312,6 @@ pub struct RatioHelp {
     /// t0 of tau = t/t0, in s [default: the reference's 95 % time, else its end]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    #[command(flatten)]
-    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -334,8 +334,6 @@ pub struct ReleaseHelp {
     t0: Option<f64>,
     #[command(flatten)]
     mass: DrugMass,
-    #[command(flatten)]
-    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -366,8 +364,6 @@ pub struct ShearHelp {
     /// t0, in s, for the tau = t/t0 column [default: none]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    #[command(flatten)]
-    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -392,8 +388,6 @@ pub struct FitHelp {
     /// The experimental point: Peclet number and mass flow in kg/s [default: 9.15e5 8.29e-9]
     #[arg(long, value_names = ["PE", "PHI"], num_args = 2)]
     exp: Vec<f64>,
-    #[command(flatten)]
-    out: OutDir,
 }
 
 #[derive(Args, Debug)]
@@ -413,8 +407,6 @@ pub struct MidplaneHelp {
     /// Timestep, in s, for dumps without a time column [default: none]
     #[arg(long, value_name = "S")]
     dt: Option<f64>,
-    #[command(flatten)]
-    out: OutDir,
 }
 
 #[derive(Args, Debug)]
