@@ -1,19 +1,10 @@
 //! `compute ID group com`: center of mass of the group from unwrapped coordinates (vector 3).
 use super::api::Compute;
-use super::Base;
+
 use crate::api::{CmdError, CmdResult};
 use crate::engine::Sim;
 
-pub struct Com {
-    pub base: Base,
-}
-
-impl super::Plain for Com {
-    const STYLE: &'static str = "com";
-    fn new(base: Base) -> Self {
-        Com { base }
-    }
-}
+super::plain_compute!(Com, "com");
 
 impl Compute for Com {
     super::base_methods!(base);

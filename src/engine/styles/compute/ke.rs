@@ -1,20 +1,11 @@
 //! `compute ID group ke`: total kinetic energy ½·Σ m v²·mvv2e of the group (global scalar,
 //! extensive, so thermo divides it by N with `thermo_modify norm yes`).
 use super::api::Compute;
-use super::{mass, Base};
+use super::mass;
 use crate::api::CmdResult;
 use crate::engine::Sim;
 
-pub struct Ke {
-    pub base: Base,
-}
-
-impl super::Plain for Ke {
-    const STYLE: &'static str = "ke";
-    fn new(base: Base) -> Self {
-        Ke { base }
-    }
-}
+super::plain_compute!(Ke, "ke");
 
 /// Σ m v² over owned atoms of `bit`, in atom order (no mvv2e).
 pub fn sum_mv2(sim: &Sim, bit: u32) -> f64 {

@@ -1,19 +1,10 @@
 //! `compute ID group ke/atom`: per-atom kinetic energy ½ m v²·mvv2e (0 outside the group).
 use super::api::Compute;
-use super::{mass, Base};
+use super::mass;
 use crate::api::CmdResult;
 use crate::engine::Sim;
 
-pub struct KeAtom {
-    pub base: Base,
-}
-
-impl super::Plain for KeAtom {
-    const STYLE: &'static str = "ke/atom";
-    fn new(base: Base) -> Self {
-        KeAtom { base }
-    }
-}
+super::plain_compute!(KeAtom, "ke/atom");
 
 impl Compute for KeAtom {
     super::base_methods!(base);

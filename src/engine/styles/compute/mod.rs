@@ -77,6 +77,22 @@ pub trait Plain: Compute + Sized + 'static {
     fn new(base: Base) -> Self;
 }
 
+/// Declares a `Plain` compute `$name` of style `$style`: a struct holding its `Base`.
+macro_rules! plain_compute {
+    ($name:ident, $style:literal) => {
+        pub struct $name {
+            pub base: $crate::engine::styles::compute::Base,
+        }
+        impl $crate::engine::styles::compute::Plain for $name {
+            const STYLE: &'static str = $style;
+            fn new(base: $crate::engine::styles::compute::Base) -> Self {
+                $name { base }
+            }
+        }
+    };
+}
+pub(crate) use plain_compute;
+
 /// The registry's `create` of a `Plain` compute.
 pub fn create_plain<T: Plain>(
     sim: &mut Sim,

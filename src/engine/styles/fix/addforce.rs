@@ -149,16 +149,7 @@ impl Fix for FixAddForce {
     fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
         Some(self.eng)
     }
-    fn energy(&mut self, _sim: &mut Sim) -> f64 {
-        if self.b.energy_flag {
-            self.eng
-        } else {
-            0.0
-        }
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, true, true)
-    }
+    super::common::energy_methods!(eng, virial: true);
     fn virial(&self) -> Option<[f64; 6]> {
         self.b.virial_flag.then_some(self.virial)
     }

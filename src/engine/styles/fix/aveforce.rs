@@ -3,25 +3,16 @@
 //! variables). Vector f_ID[1..3] = total group force before averaging.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{Fix, FixBase};
-use super::common::{base, base_methods, xyz_force_methods, XyzForce};
+use super::api::Fix;
+use super::common::{base_methods, xyz_force_methods, XyzFix};
 use crate::api::CmdResult;
 use crate::engine::Sim;
 
-pub struct FixAveForce {
-    b: FixBase,
-    x: XyzForce,
-    foriginal: [f64; 3],
-}
+/// `fix aveforce`: `common::XyzFix`.
+pub type FixAveForce = XyzFix<true>;
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
-    let st = "aveforce";
-    let x = super::common::parse_xyz_region(sim, st, args)?;
-    Ok(Box::new(FixAveForce {
-        b: base(sim, id, group, st)?,
-        x,
-        foriginal: [0.0; 3],
-    }))
+    super::common::create_xyz::<true>(sim, id, group, args)
 }
 
 impl Fix for FixAveForce {

@@ -3,7 +3,7 @@
 //! unwrapped coordinates and the `fix_modify energy` flag.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{energy_virial, FixBase};
+use super::api::{energy_virial, Fix, FixBase};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::V3;
 use crate::engine::system::region;
@@ -408,6 +408,25 @@ macro_rules! force_hooks {
 }
 pub(crate) use force_hooks;
 
+/// The `Fix` methods of a fix whose energy `self.$field` (or one element of it) joins the
+/// potential energy under `fix_modify energy yes`: `energy`, and `modify_param` (energy, and
+/// `fix_modify virial` where `virial` is true).
+macro_rules! energy_methods {
+    ($field:ident $([$k:literal])?, virial: $virial:literal) => {
+        fn energy(&mut self, _sim: &mut $crate::engine::Sim) -> f64 {
+            if self.b.energy_flag {
+                self.$field$([$k])?
+            } else {
+                0.0
+            }
+        }
+        fn modify_param(&mut self, args: &[String]) -> $crate::api::CmdResult<bool> {
+            $crate::engine::styles::fix::common::modify_energy(args, &mut self.b, true, $virial)
+        }
+    };
+}
+pub(crate) use energy_methods;
+
 /// The `Fix` methods the force fixes share, reading `self.x` (an `XyzForce`) and
 /// `self.foriginal` (the group's total force before the change: f_ID[1..3], extensive):
 /// evaluates_variables, `force_hooks`, vector.
@@ -429,6 +448,33 @@ macro_rules! xyz_force_methods {
     };
 }
 pub(crate) use xyz_force_methods;
+
+/// setforce (`AVE` false) and aveforce (true): the components with their region, and the
+/// group's total force before the change (f_ID[1..3]).
+pub struct XyzFix<const AVE: bool> {
+    pub b: FixBase,
+    pub x: XyzForce,
+    pub foriginal: [f64; 3],
+}
+
+/// `fix ID group setforce|aveforce fx fy fz [region R]`.
+pub fn create_xyz<const AVE: bool>(
+    sim: &mut Sim,
+    id: &str,
+    group: &str,
+    args: &[String],
+) -> CmdResult<Box<dyn Fix>>
+where
+    XyzFix<AVE>: Fix,
+{
+    let st = if AVE { "aveforce" } else { "setforce" };
+    let x = parse_xyz_region(sim, st, args)?;
+    Ok(Box::new(XyzFix::<AVE> {
+        b: base(sim, id, group, st)?,
+        x,
+        foriginal: [0.0; 3],
+    }))
+}
 
 /// The shared syntax of setforce and aveforce: `fx fy fz [region R]`, each component a
 /// constant, NULL or a variable.

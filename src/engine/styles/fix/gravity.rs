@@ -180,14 +180,5 @@ impl Fix for FixGravity {
     fn extensive(&self) -> bool {
         true
     }
-    fn energy(&mut self, _sim: &mut Sim) -> f64 {
-        if self.b.energy_flag {
-            self.egrav
-        } else {
-            0.0
-        }
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, true, false)
-    }
+    super::common::energy_methods!(egrav, virial: false);
 }

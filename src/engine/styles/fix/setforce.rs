@@ -3,25 +3,16 @@
 //! total group force before it was overwritten.
 #![allow(clippy::needless_range_loop)] // per-dimension physics reads best indexed
 
-use super::api::{Fix, FixBase};
-use super::common::{base, base_methods, xyz_force_methods, XyzForce};
+use super::api::Fix;
+use super::common::{base_methods, xyz_force_methods, XyzFix};
 use crate::api::CmdResult;
 use crate::engine::Sim;
 
-pub struct FixSetForce {
-    b: FixBase,
-    x: XyzForce,
-    foriginal: [f64; 3],
-}
+/// `fix setforce`: `common::XyzFix`.
+pub type FixSetForce = XyzFix<false>;
 
 pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResult<Box<dyn Fix>> {
-    let st = "setforce";
-    let x = super::common::parse_xyz_region(sim, st, args)?;
-    Ok(Box::new(FixSetForce {
-        b: base(sim, id, group, st)?,
-        x,
-        foriginal: [0.0; 3],
-    }))
+    super::common::create_xyz::<false>(sim, id, group, args)
 }
 
 impl Fix for FixSetForce {

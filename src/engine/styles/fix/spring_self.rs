@@ -99,16 +99,7 @@ impl Fix for FixSpringSelf {
     fn extensive(&self) -> bool {
         true
     }
-    fn energy(&mut self, _sim: &mut Sim) -> f64 {
-        if self.b.energy_flag {
-            self.espring
-        } else {
-            0.0
-        }
-    }
-    fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-        super::common::modify_energy(args, &mut self.b, true, false)
-    }
+    super::common::energy_methods!(espring, virial: false);
     // LAMMPS stores the original unwrapped positions
     x0_restart_methods!();
 }

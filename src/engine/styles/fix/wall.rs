@@ -16,16 +16,7 @@ macro_rules! wall_energy_methods {
         fn extensive(&self) -> bool {
             true
         }
-        fn energy(&mut self, _sim: &mut Sim) -> f64 {
-            if self.b.energy_flag {
-                self.ewall[0]
-            } else {
-                0.0
-            }
-        }
-        fn modify_param(&mut self, args: &[String]) -> CmdResult<bool> {
-            $crate::engine::styles::fix::common::modify_energy(args, &mut self.b, true, true)
-        }
+        $crate::engine::styles::fix::common::energy_methods!(ewall[0], virial: true);
         fn virial(&self) -> Option<[f64; 6]> {
             self.b.virial_flag.then_some(self.virial)
         }
