@@ -75,6 +75,7 @@ pub fn energy_atom<P>(
 /// The neighbour of list entry `jw` when i–j lies inside the pair's cutoff (unless r² ≥ cutsq, as
 /// LAMMPS's loops test): (j, del = xᵢ − xⱼ, r², j's type).
 #[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(r² ≥ cutsq)` keeps a NaN distance, as LAMMPS
 pub fn inside(
     x: &[[f64; 3]],
     typ: &[usize],
