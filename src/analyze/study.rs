@@ -531,27 +531,9 @@ fn main_inner(args: &[String]) -> Result<(), String> {
     let Some(o) = parse_args(args, USAGE, OPTIONS)? else {
         return Ok(());
     };
-    let stop_after = match o.get("stop-after") {
-        Some(v) => Some(
-            v.parse::<u64>()
-                .map_err(|_| format!("--stop-after {v}: expected a step count"))?,
-        ),
-        None => None,
-    };
+    let (stop_after, progress) = invocation(&o, "a job")?;
     if let Some(dir) = o.get("resume") {
-        if let Some((k, _)) =
-            o.kv.iter()
-                .find(|(k, _)| !matches!(k.as_str(), "resume" | "no-progress" | "stop-after"))
-        {
-            return Err(format!(
-                "--{k} with --resume: a job continues with the settings it was started with"
-            ));
-        }
-        return resume_main(
-            Path::new(dir),
-            o.kv.iter().all(|k| k.0 != "no-progress"),
-            stop_after,
-        );
+        return resume_main(Path::new(dir), progress, stop_after);
     }
     match o.positional.first().map(String::as_str) {
         Some("miniusp2") | None => {}
@@ -561,35 +543,17 @@ fn main_inner(args: &[String]) -> Result<(), String> {
             ))
         }
     }
-    let mut s = if o.get("quick").is_some() || o.kv.iter().any(|k| k.0 == "quick") {
-        Setup::quick()
-    } else {
-        Setup::default()
-    };
-    if let Some(v) = o.num("scale")? {
-        s.scale = v;
+    let mut s = job_options(&o, None)?;
+    for (key, field) in [
+        ("scale", &mut s.scale),
+        ("D", &mut s.d),
+        ("X", &mut s.x),
+        ("rpm", &mut s.rpm),
+    ] {
+        if let Some(v) = o.num(key)? {
+            *field = v;
+        }
     }
-    if let Some(v) = o.num("time")? {
-        s.tablet_time = v;
-    }
-    if let Some(v) = o.num("spinup")? {
-        s.spinup_time = v;
-    }
-    if let Some(v) = o.num("D")? {
-        s.d = v;
-    }
-    if let Some(v) = o.num("X")? {
-        s.x = v;
-    }
-    if let Some(v) = o.num("rpm")? {
-        s.rpm = v;
-    }
-    s.until_released = o.num("until-released")?;
-    for v in o.all("var") {
-        s.extra.push((v[0].clone(), v[1].clone()));
-    }
-    // the fast engine unless --exact (--opt: the default, kept for older command lines)
-    s.exact = o.kv.iter().any(|k| k.0 == "exact");
     let out = PathBuf::from(
         o.get("out")
             .map(String::from)
@@ -600,7 +564,6 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         "mini-USP II dissolution: scale {}, {} s spin-up + {} s with the tablet (X = {}, D = {} m^2/s, {} rpm), {total} steps\noutput folder: {}",
         s.scale, s.spinup_time, s.tablet_time, s.x, s.d, s.rpm, out.display()
     );
-    let progress = o.kv.iter().all(|k| k.0 != "no-progress");
     let summary = run_job(&s, &out, progress, None, stop_after)?;
     println!("{summary}");
     println!(
@@ -609,6 +572,65 @@ fn main_inner(args: &[String]) -> Result<(), String> {
         files_in(&out).join(" ")
     );
     Ok(())
+}
+
+/// The per-invocation options of `dmp study miniusp2` and `dmp study batch`: `--stop-after N`
+/// (the tests' stand-in for a kill) and whether to show progress (no `--no-progress`). With
+/// `--resume` there may be no other option: `what` (a job, a batch) continues with the
+/// settings it was started with.
+pub(super) fn invocation(o: &Opts, what: &str) -> Result<(Option<u64>, bool), String> {
+    let stop_after = o
+        .get("stop-after")
+        .map(|v| {
+            v.parse::<u64>()
+                .map_err(|_| format!("--stop-after {v}: expected a step count"))
+        })
+        .transpose()?;
+    if o.get("resume").is_some() {
+        if let Some((k, _)) =
+            o.kv.iter()
+                .find(|(k, _)| !matches!(k.as_str(), "resume" | "no-progress" | "stop-after"))
+        {
+            return Err(format!(
+                "--{k} with --resume: {what} continues with the settings it was started with"
+            ));
+        }
+    }
+    Ok((stop_after, o.kv.iter().all(|k| k.0 != "no-progress")))
+}
+
+/// The job options that `dmp study miniusp2` and `dmp study batch` share, over the quick
+/// (`--quick`) or the default setup: `--until-released` (a fraction in (0, 1]), `--time`,
+/// `--spinup`, `--var` and `--exact`. `longest`: what `--time` defaults to with
+/// `--until-released` (it is then only the longest the run may go).
+pub(super) fn job_options(o: &Opts, longest: Option<f64>) -> Result<Setup, String> {
+    let mut s = if o.kv.iter().any(|k| k.0 == "quick") {
+        Setup::quick()
+    } else {
+        Setup::default()
+    };
+    s.until_released = o.num("until-released")?;
+    if let Some(u) = s.until_released {
+        if u <= 0.0 || u > 1.0 || u.is_nan() {
+            return Err(format!(
+                "--until-released {u}: a released fraction in (0, 1]"
+            ));
+        }
+        if let Some(t) = longest {
+            s.tablet_time = t;
+        }
+    }
+    for (key, field) in [("time", &mut s.tablet_time), ("spinup", &mut s.spinup_time)] {
+        if let Some(v) = o.num(key)? {
+            *field = v;
+        }
+    }
+    for v in o.all("var") {
+        s.extra.push((v[0].clone(), v[1].clone()));
+    }
+    // the fast engine unless --exact (--opt: the default, kept for older command lines)
+    s.exact = o.kv.iter().any(|k| k.0 == "exact");
+    Ok(s)
 }
 
 /// `dmp study miniusp2 --resume DIR`.

@@ -255,17 +255,35 @@ Every analysis writes CSV and PNG + SVG plots into --out (default: the current f
 pub enum AnalyzeHelp {
     /// Released fraction, released mass and undissolved particles against t and tau = t/t0,
     /// and the paper's four release stages
-    Release(ReleaseHelp),
+    Release(Analysis<ReleaseHelp>),
     /// Shear rate on the tablet particles from the SPH velocity gradient of the fluid around
-    Shear(ShearHelp),
+    Shear(Analysis<ShearHelp>),
     /// Mass flow phi* per run, phi* = eps D^alpha per X, Pe = N d^2/D, the X that matches an
     /// experiment
-    Fit(FitHelp),
+    Fit(Analysis<FitHelp>),
     /// Time-averaged fluid velocity on the vertical mid-plane of the stirred vessel
-    Midplane(MidplaneHelp),
+    Midplane(Analysis<MidplaneHelp>),
     /// Time to the same released fraction against a reference (colon / mini-USP II), on one
     /// tau axis
-    Ratio(RatioHelp),
+    Ratio(Analysis<RatioHelp>),
+}
+
+// An analysis: its own options (`T`, with its after-help), then `--out`, which every one has.
+#[derive(Args, Debug)]
+pub struct Analysis<T: Args> {
+    #[command(flatten)]
+    own: T,
+    /// Output folder [default: .]
+    #[arg(long, value_name = "DIR")]
+    out: Option<String>,
+}
+
+/// `--mass` of the analyses that turn released fractions into kg.
+#[derive(Args, Debug)]
+pub struct DrugMass {
+    /// Drug mass of the tablet, in kg [default: 566e-6]
+    #[arg(long, value_name = "KG")]
+    mass: Option<f64>,
 }
 
 #[derive(Args, Debug)]
@@ -294,9 +312,6 @@ pub struct RatioHelp {
     /// t0 of tau = t/t0, in s [default: the reference's 95 % time, else its end]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -317,12 +332,8 @@ pub struct ReleaseHelp {
     /// t0 of tau = t/t0, in s [default: the time 95 % is released, else the end of the run]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    /// Drug mass of the tablet, in kg [default: 566e-6]
-    #[arg(long, value_name = "KG")]
-    mass: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
+    #[command(flatten)]
+    mass: DrugMass,
 }
 
 #[derive(Args, Debug)]
@@ -353,9 +364,6 @@ pub struct ShearHelp {
     /// t0, in s, for the tau = t/t0 column [default: none]
     #[arg(long, value_name = "S")]
     t0: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -369,9 +377,8 @@ pub struct FitHelp {
     /// A CSV of points with X, D and phi (kg/s) columns
     #[arg(long, value_name = "CSV")]
     points: Option<String>,
-    /// Drug mass of the tablet, in kg [default: 566e-6]
-    #[arg(long, value_name = "KG")]
-    mass: Option<f64>,
+    #[command(flatten)]
+    mass: DrugMass,
     /// Paddle speed, in rev/min [default: 50]
     #[arg(long, value_name = "N")]
     rpm: Option<f64>,
@@ -381,9 +388,6 @@ pub struct FitHelp {
     /// The experimental point: Peclet number and mass flow in kg/s [default: 9.15e5 8.29e-9]
     #[arg(long, value_names = ["PE", "PHI"], num_args = 2)]
     exp: Vec<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -403,9 +407,6 @@ pub struct MidplaneHelp {
     /// Timestep, in s, for dumps without a time column [default: none]
     #[arg(long, value_name = "S")]
     dt: Option<f64>,
-    /// Output folder [default: .]
-    #[arg(long, value_name = "DIR")]
-    out: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -601,23 +602,17 @@ mod tests {
     fn declarations_match_the_parsers() {
         Cli::command().debug_assert();
         use crate::analyze as an;
-        assert_eq!(sorted(long_options(&["study"])), names(an::study::OPTIONS));
-        assert_eq!(
-            sorted(long_options(&["analyze", "release"])),
-            names(an::release::OPTIONS)
-        );
-        assert_eq!(
-            sorted(long_options(&["analyze", "shear"])),
-            names(an::shear::OPTIONS)
-        );
-        assert_eq!(
-            sorted(long_options(&["analyze", "fit"])),
-            names(an::fit::OPTIONS)
-        );
-        assert_eq!(
-            sorted(long_options(&["analyze", "midplane"])),
-            names(an::midplane::OPTIONS)
-        );
+        let parsers: [(&[&str], &[(&str, usize)]); 6] = [
+            (&["study"], an::study::OPTIONS),
+            (&["analyze", "release"], an::release::OPTIONS),
+            (&["analyze", "shear"], an::shear::OPTIONS),
+            (&["analyze", "fit"], an::fit::OPTIONS),
+            (&["analyze", "midplane"], an::midplane::OPTIONS),
+            (&["analyze", "ratio"], an::ratio::OPTIONS),
+        ];
+        for (path, options) in parsers {
+            assert_eq!(sorted(long_options(path)), names(options), "{path:?}");
+        }
         assert_eq!(
             sorted(long_options(&["compare"])),
             sorted(
@@ -639,10 +634,6 @@ mod tests {
                 .map(|s| s.trim_start_matches('-').to_string()),
         );
         assert_eq!(sorted(long_options(&["run"])), sorted(run));
-        assert_eq!(
-            sorted(long_options(&["analyze", "ratio"])),
-            names(an::ratio::OPTIONS)
-        );
         assert_eq!(analyses(), ["release", "shear", "fit", "midplane", "ratio"]);
     }
     #[test]

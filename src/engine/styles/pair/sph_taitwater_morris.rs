@@ -2,23 +2,16 @@
 //! `pair_coeff I J rho0 c0 mu h`, mu the dynamic viscosity (spec §5.5). Velocities are `vest`.
 
 use super::accum::{at, pair_loop_rows};
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::PairTally;
 use super::gather;
 use super::real::Real;
-use super::sph_coeffs::{sph_table_methods, PairTable, SphRow, TaitTypes};
-use super::sym::{OptLoop, SymOut};
+use super::sph_coeffs::SphRow;
+use super::sym::SymOut;
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
+use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 
-#[derive(Default)]
-pub struct SphTaitwaterMorris {
-    pub t: PairTable,
-    pub tait: TaitTypes,
-    pub p: Vec<f64>,
-    /// `-sf opt`: the gather loop
-    pub opt: bool,
-    optl: OptLoop,
-}
+/// `sph/taitwater/morris`: the Tait styles' state (`sph_taitwater::Tait`).
+pub type SphTaitwaterMorris = super::sph_taitwater::Tait<true>;
 
 /// One pair (LAMMPS PairSPHTaitwaterMorris::compute, its operations in its order), with
 /// d = x_i − x_j, dv = vest_i − vest_j, p = P/ρ²: the force on i, dv·d, and the energy
@@ -47,19 +40,7 @@ pub fn morris_pair<T: Real>(
     (f, dvdr, de)
 }
 
-impl PairStyle for SphTaitwaterMorris {
-    sph_table_methods!(tait "sph/taitwater/morris");
-    fn scratch_bytes(&self) -> usize {
-        self.p.capacity() * 8 + self.optl.bytes()
-    }
-    gather::opt_methods!();
-    super::virial_atom::hook!(tait None); // stress/atom hook (pair/virial_atom.rs)
-    fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
-        let list = lists.get(self.full_list());
-        self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
-        gather::run_loops!(self, atoms, list, env, lists.build_id, forces)
-    }
-}
+super::sph_taitwater::tait_style!(SphTaitwaterMorris, "sph/taitwater/morris", None);
 
 impl SphTaitwaterMorris {
     /// The pair loop, one row (i and its neighbors) at a time so that everything about i is
