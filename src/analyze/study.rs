@@ -1,8 +1,8 @@
 //! `dmp study miniusp2`: the main job. The coarse mini-USP II dissolution end to end on the
-//! embedded deck (decks/miniusp2/miniusp2.in and decks/fragments/disintegrate.in, compiled in),
-//! run by this binary in a child process with a progress bar and ETA, then the release profile
-//! (CSV + PNG + SVG), the shear-rate series and an OVITO-readable dump in an output folder
-//! whose name is printed.
+//! embedded deck (decks/miniusp2/miniusp2.in, decks/fragments/disintegrate.in and sink.in,
+//! compiled in), run by this binary in a child process with a progress bar and ETA, then the
+//! release profile (CSV + PNG + SVG), the shear-rate series and an OVITO-readable dump in an
+//! output folder whose name is printed.
 
 use super::release::{write_release, Release, RELEASED, TIME};
 use super::shear;
@@ -14,6 +14,7 @@ use std::time::{Duration, Instant};
 
 pub const DECK: &str = include_str!("../../decks/miniusp2/miniusp2.in");
 pub const FRAGMENT: &str = include_str!("../../decks/fragments/disintegrate.in");
+pub const SINK: &str = include_str!("../../decks/fragments/sink.in");
 
 /// The embedded defaults of the main job (a coarse run that fits 10 minutes on 2 cores).
 #[derive(Debug, Clone)]
@@ -269,6 +270,7 @@ pub fn run_job(
             .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
         w(out.join("miniusp2.in"), DECK)?;
         w(out.join("fragments/disintegrate.in"), FRAGMENT)?;
+        w(out.join("fragments/sink.in"), SINK)?;
     }
     std::fs::create_dir_all(out.join(super::resume::CKDIR))
         .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
