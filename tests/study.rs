@@ -29,7 +29,12 @@ fn temp(label: &str) -> PathBuf {
 }
 
 fn run_deck(name: &str) -> PathBuf {
-    let dir = temp(name);
+    run_deck_with(name, name, &[])
+}
+
+/// `run_deck` in the folder `label` with extra `-var NAME VALUE` pairs.
+fn run_deck_with(name: &str, label: &str, vars: &[(&str, &str)]) -> PathBuf {
+    let dir = temp(label);
     let deck = format!("{name}.in");
     std::fs::copy(
         root().join("tests/decks/study").join(&deck),
@@ -52,6 +57,7 @@ fn run_deck(name: &str) -> PathBuf {
         .arg(&decks)
         .args(["-var", "lib"])
         .arg(decks.join("fragments"))
+        .args(vars.iter().flat_map(|(k, v)| ["-var", k, v]))
         .output()
         .unwrap();
     assert!(
@@ -108,6 +114,74 @@ fn stirred_vessel_small_vs_lammps() {
 #[test]
 fn tablet_in_still_fluid_small_vs_lammps() {
     equivalence("still");
+}
+
+/// decks/fragments/sink.in (`-var sink 1`, the default): the coarse fluid particle is mixed
+/// with the k - 1 fine ones it stands for after every chunk, their drug pooled in the walls'
+/// esph. On the small setting pushed to a fast release (D = 1e-2 m^2/s, 0.05 s, 10 chunks):
+/// the sum of esph over every particle stays N0 = 582 (the pair styles' heating term moves it by
+/// 2.4e-6; the step itself by round-off), the reservoir holds (k - 1) times the visible fluid's
+/// drug after every step, and the release outruns the saturating deck (`-var sink 0`: 12.7 %
+/// against 16.4 %, measured), whose fluid holds k = 79 times more drug per particle.
+#[test]
+fn sink_keeps_the_total_and_lifts_the_release() {
+    let vars = [("D", "1e-2"), ("tablet_time", "0.05")];
+    let released = |dir: &std::path::Path| -> f64 {
+        let t = std::fs::read_to_string(dir.join("release.txt")).unwrap();
+        let last = t.lines().rfind(|l| !l.starts_with('#')).unwrap();
+        last.split_whitespace().nth(2).unwrap().parse().unwrap()
+    };
+    let log = |dir: &std::path::Path| std::fs::read_to_string(dir.join("log.lammps")).unwrap();
+    let d0 = run_deck_with("miniusp2", "sink0", &[vars[0], vars[1], ("sink", "0")]);
+    let d1 = run_deck_with("miniusp2", "sink1", &vars);
+    assert!(!log(&d0).contains("sink: step"), "sink 0 ran the sink step");
+    let l1 = log(&d1);
+    let k: f64 = l1
+        .lines()
+        .find_map(|l| l.strip_prefix("sink: k = "))
+        .and_then(|r| r.split_whitespace().next())
+        .expect("no `sink: k` line")
+        .parse()
+        .unwrap();
+    assert!((k - 131442.0 / 1672.0).abs() < 1e-9, "k = {k}");
+    // sink: step N fluid S reservoir R -> R' all T
+    let steps: Vec<[f64; 4]> = l1
+        .lines()
+        .filter_map(|l| l.strip_prefix("sink: step "))
+        .map(|r| {
+            let w: Vec<&str> = r.split_whitespace().collect();
+            let f = |i: usize| w[i].parse::<f64>().unwrap();
+            [f(2), f(4), f(6), f(8)]
+        })
+        .collect();
+    assert_eq!(steps.len(), 10, "{l1}");
+    let n0 = 582.0;
+    for (i, &[s, r, r1, t]) in steps.iter().enumerate() {
+        assert!((t - n0).abs() < 1e-5, "step {i}: sum of esph {t}");
+        assert!(
+            (t - steps[0][3]).abs() < 1e-8 * n0,
+            "step {i}: sum of esph {t}"
+        );
+        // after the step the fluid holds S' = (S + R)/k and the reservoir (k - 1) S'
+        let s1 = (s + r) / k;
+        assert!(
+            (r1 - (k - 1.0) * s1).abs() < 1e-12 * n0,
+            "step {i}: {r1} vs {s1}"
+        );
+        if let Some(next) = steps.get(i + 1) {
+            // the walls' esph moves only by the pair styles' heating term between steps
+            assert!(
+                (next[1] - r1).abs() < 1e-6,
+                "step {i}: reservoir {r1} -> {}",
+                next[1]
+            );
+        }
+    }
+    let (f0, f1) = (released(&d0), released(&d1));
+    assert!(f1 > 1.2 * f0, "released with the sink {f1}, without {f0}");
+    for d in [d0, d1] {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }
 
 /// `dmp analyze release`, `shear` and `midplane` read LAMMPS's own outputs (fix ave/time file, log, dump).
