@@ -170,11 +170,12 @@ fn progress_of(log: &str) -> (bool, u64) {
 /// `progress_of` and the atom count of that thermo row (its `Atoms` column; 0 without one).
 fn progress_atoms(log: &str) -> (bool, u64, u64) {
     let phase2 = log.contains("\nreset_timestep");
-    let text = if phase2 {
-        &log[log.rfind("\nreset_timestep").unwrap_or(0)..]
+    let start = if phase2 {
+        log.rfind("\nreset_timestep").unwrap_or(0)
     } else {
-        log
+        0
     };
+    let text = &log[start..];
     let mut last = 0;
     let mut atoms = 0;
     let mut atoms_col: Option<usize> = None;
@@ -199,6 +200,10 @@ fn progress_atoms(log: &str) -> (bool, u64, u64) {
                 None => in_thermo = false,
             }
         }
+    }
+    if atoms == 0 && start > 0 {
+        // the tablet phase has no thermo row yet (its set-up between the runs): the spin-up's
+        atoms = progress_atoms(&log[..start]).2;
     }
     (phase2, last, atoms)
 }
