@@ -1,8 +1,8 @@
 //! `dmp study miniusp2`: the main job. The coarse mini-USP II dissolution end to end on the
-//! embedded deck (decks/miniusp2/miniusp2.in and decks/fragments/disintegrate.in, compiled in),
-//! run by this binary in a child process with a progress bar and ETA, then the release profile
-//! (CSV + PNG + SVG), the shear-rate series and an OVITO-readable dump in an output folder
-//! whose name is printed.
+//! embedded deck (decks/miniusp2/miniusp2.in, decks/fragments/disintegrate.in and sink.in,
+//! compiled in), run by this binary in a child process with a progress bar and ETA, then the
+//! release profile (CSV + PNG + SVG), the shear-rate series and an OVITO-readable dump in an
+//! output folder whose name is printed.
 
 use super::release::{write_release, Release, RELEASED, TIME};
 use super::shear;
@@ -14,6 +14,7 @@ use std::time::{Duration, Instant};
 
 pub const DECK: &str = include_str!("../../decks/miniusp2/miniusp2.in");
 pub const FRAGMENT: &str = include_str!("../../decks/fragments/disintegrate.in");
+pub const SINK: &str = include_str!("../../decks/fragments/sink.in");
 
 /// The embedded defaults of the main job (a coarse run that fits 10 minutes on 2 cores).
 #[derive(Debug, Clone)]
@@ -169,11 +170,12 @@ fn progress_of(log: &str) -> (bool, u64) {
 /// `progress_of` and the atom count of that thermo row (its `Atoms` column; 0 without one).
 fn progress_atoms(log: &str) -> (bool, u64, u64) {
     let phase2 = log.contains("\nreset_timestep");
-    let text = if phase2 {
-        &log[log.rfind("\nreset_timestep").unwrap_or(0)..]
+    let start = if phase2 {
+        log.rfind("\nreset_timestep").unwrap_or(0)
     } else {
-        log
+        0
     };
+    let text = &log[start..];
     let mut last = 0;
     let mut atoms = 0;
     let mut atoms_col: Option<usize> = None;
@@ -198,6 +200,10 @@ fn progress_atoms(log: &str) -> (bool, u64, u64) {
                 None => in_thermo = false,
             }
         }
+    }
+    if atoms == 0 && start > 0 {
+        // the tablet phase has no thermo row yet (its set-up between the runs): the spin-up's
+        atoms = progress_atoms(&log[..start]).2;
     }
     (phase2, last, atoms)
 }
@@ -269,6 +275,7 @@ pub fn run_job(
             .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
         w(out.join("miniusp2.in"), DECK)?;
         w(out.join("fragments/disintegrate.in"), FRAGMENT)?;
+        w(out.join("fragments/sink.in"), SINK)?;
     }
     std::fs::create_dir_all(out.join(super::resume::CKDIR))
         .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
