@@ -396,6 +396,18 @@ impl Sim {
         self.with_compute(k, f)
             .unwrap_or_else(|| Err(CmdError::new(format!("compute {id} refers to itself"))))
     }
+    /// What a pair style's compute is told of this step: `virial`, the step tallies it;
+    /// `still`, `PairEnv::still`.
+    pub fn pair_env(&self, virial: bool, still: Option<u32>) -> styles::pair::api::PairEnv {
+        styles::pair::api::PairEnv {
+            dimension: self.domain.dimension,
+            special_lj: self.special_lj,
+            ntimestep: self.ntimestep,
+            nthreads: self.nthreads,
+            virial,
+            still,
+        }
+    }
     /// The parameters of a run's neighbor builds: its cutoffs and list kinds with the deck's
     /// special weights, exclusions and bin size (create_bonds many overrides the first ones).
     pub fn neighbor_params(&self) -> system::neighbor::BuildParams<'_> {

@@ -7,7 +7,6 @@ use super::system::comm;
 use super::{illegal, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::fix::api::hook;
-use crate::engine::styles::pair::api::PairEnv;
 use crate::engine::system::neighbor::{self, BuildParams};
 use crate::engine::system::timer::Stage;
 use crate::input::boundary::CommandCtx;
@@ -379,18 +378,12 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
     sim.virial = [0.0; 6];
     let mut pair_virial = None;
     if let Some(mut p) = sim.pair.take() {
-        let env = PairEnv {
-            dimension: sim.domain.dimension,
-            special_lj: sim.special_lj,
-            ntimestep: sim.ntimestep,
-            nthreads: sim.nthreads,
-            virial,
-            still: if virial {
-                None
-            } else {
-                still_pairs_unread(sim)
-            },
+        let still = if virial {
+            None
+        } else {
+            still_pairs_unread(sim)
         };
+        let env = sim.pair_env(virial, still);
         let t = p.compute(&mut sim.atoms, &sim.neighbor.lists, &env);
         sim.pair = Some(p);
         sim.eng_vdwl = t.evdwl;

@@ -26,7 +26,6 @@
 use super::api::Compute;
 use super::Base;
 use crate::api::{CmdError, CmdResult};
-use crate::engine::styles::pair::api::PairEnv;
 use crate::engine::styles::pair::virial_atom::{tally as tally_pair, V6};
 use crate::engine::{Newton, Sim};
 
@@ -174,14 +173,7 @@ fn tally_into(sim: &mut Sim, st: &mut VatomState) -> CmdResult {
     st.pair.clear();
     st.pair.resize(nall, [0.0; 6]);
     if let Some(mut p) = sim.pair.take() {
-        let env = PairEnv {
-            dimension: sim.domain.dimension,
-            special_lj: sim.special_lj,
-            ntimestep: sim.ntimestep,
-            nthreads: sim.nthreads,
-            virial: true,
-            still: None,
-        };
+        let env = sim.pair_env(true, None);
         let r = if p.runs_opt() {
             Err("compute stress/atom: the pair styles run opt loops (internal)".to_string())
         } else {

@@ -134,6 +134,21 @@ pub struct Read<'a> {
     pub mass: &'a [f64],
 }
 
+impl<'a> Read<'a> {
+    /// The per-atom arrays the pair loops read, of `atoms`.
+    pub fn of(atoms: &'a Atoms) -> Self {
+        Read {
+            x: &atoms.x,
+            vest: &atoms.vest,
+            rho: &atoms.rho,
+            esph: &atoms.esph,
+            cv: &atoms.cv,
+            typ: &atoms.typ,
+            mass: &atoms.mass,
+        }
+    }
+}
+
 /// The atoms a thread working on rows a..b writes: its i's and every j in their lists.
 fn touched(list: &NeighList, (a, b): (usize, usize)) -> (usize, usize) {
     if a >= b {
@@ -227,15 +242,7 @@ where
     };
     let energy;
     {
-        let read = Read {
-            x: &atoms.x,
-            vest: &atoms.vest,
-            rho: &atoms.rho,
-            esph: &atoms.esph,
-            cv: &atoms.cv,
-            typ: &atoms.typ,
-            mass: &atoms.mass,
-        };
+        let read = Read::of(atoms);
         let ranges = partition(list, nthreads);
         let run_range = |(a, b): (usize, usize), acc: &mut Acc| {
             for i in a..b {

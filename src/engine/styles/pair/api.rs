@@ -5,6 +5,11 @@ use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::Lists;
 use crate::engine::system::restart_io::{RestartReader, RestartWriter};
 
+/// Per-atom virial, six components per atom (compute stress/atom).
+pub type Vatom = [[f64; 6]];
+/// The result of `PairStyle::virial_atom`.
+pub type VatomResult = Result<(), String>;
+
 /// What a pair compute can read besides the atoms.
 pub struct PairEnv {
     pub dimension: usize,
@@ -161,13 +166,7 @@ pub trait PairStyle: Send {
     /// the forces used; only the exact loops are supported (`set_opt(false)` first). The
     /// default: the styles that call no `ev_tally` in LAMMPS (sph/heatconduction, sph/rhosum,
     /// zero) add nothing; any other style without it is an error, never a silent zero.
-    fn virial_atom(
-        &mut self,
-        _atoms: &Atoms,
-        _lists: &Lists,
-        _env: &PairEnv,
-        _vatom: &mut [[f64; 6]],
-    ) -> Result<(), String> {
+    fn virial_atom(&mut self, _a: &Atoms, _l: &Lists, _e: &PairEnv, _v: &mut Vatom) -> VatomResult {
         match self.name() {
             "sph/heatconduction" | "sph/rhosum" | "zero" => Ok(()),
             name => Err(format!(

@@ -2,7 +2,7 @@
 //! listed, each on a skip list holding only its assigned type pairs. `pair_coeff I J none`
 //! gives a pair no interaction.
 
-use super::api::{PairEnv, PairStyle, PairTally, TypePairs};
+use super::api::{PairEnv, PairStyle, PairTally, TypePairs, Vatom, VatomResult};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList};
@@ -323,24 +323,13 @@ impl PairStyle for Hybrid {
     }
     /// PairHybrid::compute with vflag_atom: each sub-style tallies into its own vatom on its
     /// own skip list, and the hybrid's vatom sums them in sub-style order.
-    fn virial_atom(
-        &mut self,
-        atoms: &Atoms,
-        lists: &Lists,
-        env: &PairEnv,
-        vatom: &mut [[f64; 6]],
-    ) -> Result<(), String> {
-        self.ensure_sublists(atoms, lists);
-        let mut sub = vec![[0.0; 6]; vatom.len()];
+    fn virial_atom(&mut self, a: &Atoms, l: &Lists, e: &PairEnv, v: &mut Vatom) -> VatomResult {
+        self.ensure_sublists(a, l);
+        let mut sub = vec![[0.0; 6]; v.len()];
         for (k, st) in self.styles.iter_mut().enumerate() {
             sub.fill([0.0; 6]);
-            st.virial_atom(
-                atoms,
-                self.sublists[k].as_ref().unwrap_or(lists),
-                env,
-                &mut sub,
-            )?;
-            for (v, s) in vatom.iter_mut().zip(&sub) {
+            st.virial_atom(a, self.sublists[k].as_ref().unwrap_or(l), e, &mut sub)?;
+            for (v, s) in v.iter_mut().zip(&sub) {
                 for c in 0..6 {
                     v[c] += s[c];
                 }

@@ -3,7 +3,7 @@
 //! order). `pair_modify shift yes` subtracts E(rc); unset I,J mix from I,I and J,J by the
 //! `pair_modify mix` rule (geometric by default). Scaled by special_lj for bonded pairs.
 
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::{PairEnv, PairStyle, PairTally, Vatom, VatomResult};
 use super::half_loop;
 use super::mix_table::{table_methods, Flag, MixTable, Rule, Spec};
 use crate::api::{CmdError, CmdResult};
@@ -118,15 +118,9 @@ impl PairStyle for LjCut {
             this.pair(rsq, it, jt, f)
         })
     }
-    fn virial_atom(
-        &mut self,
-        atoms: &Atoms,
-        lists: &Lists,
-        env: &PairEnv,
-        vatom: &mut [[f64; 6]],
-    ) -> Result<(), String> {
+    fn virial_atom(&mut self, a: &Atoms, l: &Lists, e: &PairEnv, v: &mut Vatom) -> VatomResult {
         let this = &*self;
-        half_loop::virial_atom(atoms, lists, env, &this.t.cutsq, vatom, |rsq, it, jt, f| {
+        half_loop::virial_atom(a, l, e, &this.t.cutsq, v, |rsq, it, jt, f| {
             this.pair(rsq, it, jt, f)
         })
     }

@@ -3,7 +3,7 @@
 //! operations in its order). `pair_modify shift yes` subtracts E(rc). No mixing: every I,J
 //! must be set. Scaled by special_lj for bonded pairs.
 
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::{PairEnv, PairStyle, PairTally, Vatom, VatomResult};
 use super::half_loop;
 use super::mix_table::{table_methods, Flag, MixTable, Rule, Spec};
 use crate::api::CmdResult;
@@ -105,15 +105,9 @@ impl PairStyle for Morse {
             morse_pair(rsq, this.ij(it, jt), f)
         })
     }
-    fn virial_atom(
-        &mut self,
-        atoms: &Atoms,
-        lists: &Lists,
-        env: &PairEnv,
-        vatom: &mut [[f64; 6]],
-    ) -> Result<(), String> {
+    fn virial_atom(&mut self, a: &Atoms, l: &Lists, e: &PairEnv, v: &mut Vatom) -> VatomResult {
         let this = &*self;
-        half_loop::virial_atom(atoms, lists, env, &this.t.cutsq, vatom, |rsq, it, jt, f| {
+        half_loop::virial_atom(a, l, e, &this.t.cutsq, v, |rsq, it, jt, f| {
             morse_pair(rsq, this.ij(it, jt), f)
         })
     }

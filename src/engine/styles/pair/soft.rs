@@ -3,7 +3,7 @@
 //! I,I and J,J: A = sqrt(A_I A_J), rc geometric.
 #![allow(clippy::needless_range_loop)]
 
-use super::api::{PairEnv, PairStyle, PairTally};
+use super::api::{PairEnv, PairStyle, PairTally, Vatom, VatomResult};
 use super::gather::{self, RowOut};
 use super::half_loop;
 use super::mix_table::{table_methods, Flag, MixTable, Rule, Spec};
@@ -83,15 +83,9 @@ impl PairStyle for Soft {
             soft_pair(rsq, cut[it][jt], pre[it][jt], f)
         })
     }
-    fn virial_atom(
-        &mut self,
-        atoms: &Atoms,
-        lists: &Lists,
-        env: &PairEnv,
-        vatom: &mut [[f64; 6]],
-    ) -> Result<(), String> {
+    fn virial_atom(&mut self, a: &Atoms, l: &Lists, e: &PairEnv, v: &mut Vatom) -> VatomResult {
         let (pre, cut) = (&self.t.p[A], &self.t.cut);
-        half_loop::virial_atom(atoms, lists, env, &self.t.cutsq, vatom, |rsq, it, jt, f| {
+        half_loop::virial_atom(a, l, e, &self.t.cutsq, v, |rsq, it, jt, f| {
             soft_pair(rsq, cut[it][jt], pre[it][jt], f)
         })
     }

@@ -51,18 +51,6 @@ pub fn tally(vatom: &mut [V6], i: usize, j: usize, d: &[f64; 3], fpair: f64) {
     }
 }
 
-fn read(atoms: &Atoms) -> Read<'_> {
-    Read {
-        x: &atoms.x,
-        vest: &atoms.vest,
-        rho: &atoms.rho,
-        esph: &atoms.esph,
-        cv: &atoms.cv,
-        typ: &atoms.typ,
-        mass: &atoms.mass,
-    }
-}
-
 fn check(atoms: &Atoms, list: &NeighList, vatom: &[V6], p: &[f64]) -> Result<(), String> {
     let n = atoms.nall();
     if vatom.len() != n || (list.total() > 0 && (list.nall > n || p.len() < n)) {
@@ -101,7 +89,7 @@ fn tait_rows<const D3: bool>(
     list: &NeighList,
     vatom: &mut [V6],
 ) {
-    let r = read(atoms);
+    let r = Read::of(atoms);
     for i in 0..list.inum() {
         let row = SphRow::new(i, &r, t);
         let vi = at(r.vest, i);
@@ -148,7 +136,7 @@ pub fn idealgas(
         c.push((0.4 * atoms.esph[i] / m).sqrt());
     }
     check(atoms, list, vatom, &p)?;
-    let r = read(atoms);
+    let r = Read::of(atoms);
     for i in 0..list.inum() {
         for &jw in list.of(i) {
             let j = (jw & NEIGHMASK) as usize;
@@ -175,29 +163,26 @@ pub fn idealgas(
 /// (sph/taitwater), `hook!(tait None)` (sph/taitwater/morris), `hook!(idealgas monaghan)`.
 macro_rules! hook {
     (tait $monaghan:expr) => {
-        fn virial_atom(
-            &mut self,
-            a: &$crate::engine::system::atoms::Atoms,
-            l: &$crate::engine::system::neighbor::Lists,
-            e: &$crate::engine::styles::pair::api::PairEnv,
-            v: &mut [[f64; 6]],
-        ) -> Result<(), String> {
-            let on = (a, &l.half, e.dimension == 3);
+        $crate::engine::styles::pair::virial_atom::hook!(@ self, on, v =>
             $crate::engine::styles::pair::virial_atom::tait(
                 &self.t, &self.tait, &self.p, $monaghan, on, v,
-            )
-        }
+            ));
     };
     (idealgas $monaghan:expr) => {
+        $crate::engine::styles::pair::virial_atom::hook!(@ self, on, v =>
+            $crate::engine::styles::pair::virial_atom::idealgas(&self.t, $monaghan, on, v));
+    };
+    // the method: `$call` with `$on` = (atoms, the half list, 3-D) and `$v` the output
+    (@ $s:ident, $on:ident, $v:ident => $call:expr) => {
         fn virial_atom(
-            &mut self,
+            &mut $s,
             a: &$crate::engine::system::atoms::Atoms,
             l: &$crate::engine::system::neighbor::Lists,
             e: &$crate::engine::styles::pair::api::PairEnv,
-            v: &mut [[f64; 6]],
-        ) -> Result<(), String> {
-            let on = (a, &l.half, e.dimension == 3);
-            $crate::engine::styles::pair::virial_atom::idealgas(&self.t, $monaghan, on, v)
+            $v: &mut $crate::engine::styles::pair::api::Vatom,
+        ) -> $crate::engine::styles::pair::api::VatomResult {
+            let $on = (a, &l.half, e.dimension == 3);
+            $call
         }
     };
 }
