@@ -102,8 +102,10 @@ impl LatticeScan {
             }
         }
         let (mn, mx) = lat.bbox_lattice(blo, bhi);
-        let lo_of = |v: f64| v as i64 - 1 - i64::from(v < 0.0);
-        let hi_of = |v: f64| v as i64 + 1;
+        // saturating: a box of 1e19 lattice spacings gives bounds near i64's range, which the
+        // point count (`points`, in i128) then refuses
+        let lo_of = |v: f64| (v as i64).saturating_sub(1 + i64::from(v < 0.0));
+        let hi_of = |v: f64| (v as i64).saturating_add(1);
         let mut sublo = dom.boxlo;
         let mut subhi = dom.boxhi;
         for d in 0..3 {
