@@ -82,6 +82,19 @@ impl PairStyle for SphRhoSum {
             }
         }
         let qx = &self.qx;
+        // per type: the (cut², 1/h, 1/h², m_j) every neighbour type shares, if one
+        let uni: Vec<Option<[f64; 4]>> = (0..n1)
+            .map(|it| {
+                let r = &qx[it * n1..(it + 1) * n1];
+                let q1 = *r.get(1)?;
+                let m1 = *atoms.mass.get(1)?;
+                let same = (1..n1).all(|jt| {
+                    r[jt].map(f64::to_bits) == q1.map(f64::to_bits)
+                        && atoms.mass[jt].to_bits() == m1.to_bits()
+                });
+                same.then_some([q1[0], q1[1], q1[2], m1])
+            })
+            .collect();
         let (x, typ, mass) = (&atoms.x, &atoms.typ, &atoms.mass);
         let nlocal = atoms.nlocal;
         let nall = atoms.nall();
@@ -102,30 +115,45 @@ impl PairStyle for SphRhoSum {
                 let js = list.of(i);
                 // four neighbours' terms at a time, each lane with LAMMPS's operations, then
                 // added to rho one after the other in list order (a lane outside its cutoff
-                // adds +0.0, which leaves the positive sum's bits unchanged)
+                // adds +0.0, which leaves the positive sum's bits unchanged); a row whose
+                // neighbour types all have one cutoff and mass (`uni`) takes them as splats
                 let quads = js.len() / 4;
                 let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
-                for k in 0..quads {
-                    let j: [usize; 4] = std::array::from_fn(|m| {
-                        ((js[4 * k + m] & NEIGHMASK) as usize).min(nall - 1)
-                    });
-                    let jt = j.map(|j| typ[j]);
-                    let q = jt.map(|jt| row[jt]);
-                    let c = |d: usize| lanes(x[j[0]][d], x[j[1]][d], x[j[2]][d], x[j[3]][d]);
-                    let del = [xi4[0] - c(0), xi4[1] - c(1), xi4[2] - c(2)];
-                    let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-                    let cutsq = lanes(q[0][0], q[1][0], q[2][0], q[3][0]);
-                    let ih = lanes(q[0][1], q[1][1], q[2][1], q[3][1]);
-                    let ihsq = lanes(q[0][2], q[1][2], q[2][2], q[3][2]);
-                    let w = quadric_w_ih(ih, ihsq, rsq, dim3);
-                    let mw = rsq
-                        .simd_lt(cutsq)
-                        .select(gather::of4_t(mass, &jt) * w, f64x4::splat(0.0))
-                        .to_array();
-                    rho += mw[0];
-                    rho += mw[1];
-                    rho += mw[2];
-                    rho += mw[3];
+                let mut walk = |par: &dyn Fn(&[usize; 4]) -> [f64x4; 4]| {
+                    for k in 0..quads {
+                        let j: [usize; 4] = std::array::from_fn(|m| {
+                            ((js[4 * k + m] & NEIGHMASK) as usize).min(nall - 1)
+                        });
+                        let c = |d: usize| lanes(x[j[0]][d], x[j[1]][d], x[j[2]][d], x[j[3]][d]);
+                        let del = [xi4[0] - c(0), xi4[1] - c(1), xi4[2] - c(2)];
+                        let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                        let [cutsq, ih, ihsq, mj] = par(&j);
+                        let w = quadric_w_ih(ih, ihsq, rsq, dim3);
+                        let mw = rsq
+                            .simd_lt(cutsq)
+                            .select(mj * w, f64x4::splat(0.0))
+                            .to_array();
+                        rho += mw[0];
+                        rho += mw[1];
+                        rho += mw[2];
+                        rho += mw[3];
+                    }
+                };
+                match uni[it] {
+                    Some(u) => {
+                        let u4 = u.map(f64x4::splat);
+                        walk(&|_| u4)
+                    }
+                    None => walk(&|j| {
+                        let jt = j.map(|j| typ[j]);
+                        let q = jt.map(|jt| row[jt]);
+                        [
+                            lanes(q[0][0], q[1][0], q[2][0], q[3][0]),
+                            lanes(q[0][1], q[1][1], q[2][1], q[3][1]),
+                            lanes(q[0][2], q[1][2], q[2][2], q[3][2]),
+                            gather::of4_t(mass, &jt),
+                        ]
+                    }),
                 }
                 for &jw in &js[4 * quads..] {
                     let j = (jw & NEIGHMASK) as usize;
