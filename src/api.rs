@@ -29,6 +29,14 @@ impl CmdError {
             hint: None,
         }
     }
+    /// `at` the word when there is one, else `new` (a missing argument has no word).
+    pub fn at_opt(msg: impl Into<String>, word: Option<&String>) -> Self {
+        CmdError {
+            msg: msg.into(),
+            word: word.cloned(),
+            hint: None,
+        }
+    }
     pub fn hint(mut self, hint: impl Into<String>) -> Self {
         self.hint = Some(hint.into());
         self

@@ -301,7 +301,7 @@ fn sort_atoms(sim: &mut Sim) {
 fn force_clear(sim: &mut Sim) {
     let a = &mut sim.atoms;
     let sph = a.style.sph;
-    if sim.nthreads > 1 && a.f.len() >= 8_192 {
+    if sim.nthreads > 1 && a.f.len() >= crate::engine::system::PAR_ATOMS {
         use rayon::prelude::*;
         let c = a.f.len().div_ceil(sim.nthreads);
         rayon::join(

@@ -19,3 +19,8 @@ pub mod units;
 pub mod vec3;
 
 pub use memory::alloc_guard;
+
+/// Below this many atoms a per-atom loop stays on one thread: rayon's hand-off costs more
+/// than the split saves (measured on water_collapse, 15k atoms: integrators, force clear and
+/// the opt packs split from here gave 2 threads 1.10 -> 0.92 s).
+pub const PAR_ATOMS: usize = 8_192;

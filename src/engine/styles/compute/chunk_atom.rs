@@ -70,10 +70,7 @@ fn missing(what: &str, word: Option<&String>) -> CmdError {
     } else {
         format!("Illegal compute chunk/atom {what} command: missing argument(s)")
     };
-    match word {
-        Some(w) => CmdError::at(msg, w),
-        None => CmdError::new(msg),
-    }
+    CmdError::at_opt(msg, word)
 }
 
 /// `dim origin delta` of one bin dimension.

@@ -36,10 +36,7 @@ pub fn create(
 ) -> CmdResult<Box<dyn Compute>> {
     if args.len() < 3 {
         let msg = "Illegal compute reduce/chunk command: missing argument(s)";
-        return Err(match args.last() {
-            Some(w) => CmdError::at(msg, w),
-            None => CmdError::new(msg),
-        });
+        return Err(CmdError::at_opt(msg, args.last()));
     }
     let idchunk = args[0].clone();
     if with_chunk(sim, &idchunk, |_, _| ()).is_none() {

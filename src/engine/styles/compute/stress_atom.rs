@@ -61,11 +61,7 @@ pub struct StressAtom {
 
 fn illegal(word: Option<&String>) -> CmdError {
     let msg = "Illegal compute stress/atom command";
-    match word {
-        Some(w) => CmdError::at(msg, w.as_str()),
-        None => CmdError::new(msg),
-    }
-    .hint("compute ID group stress/atom temp-ID|NULL [ke] [pair] [bond] [angle] [dihedral] [improper] [kspace] [fix] [virial]")
+    CmdError::at_opt(msg, word).hint("compute ID group stress/atom temp-ID|NULL [ke] [pair] [bond] [angle] [dihedral] [improper] [kspace] [fix] [virial]")
 }
 
 pub fn create(

@@ -60,10 +60,7 @@ pub fn base(sim: &Sim, id: &str, group: &str, style: &str) -> CmdResult<FixBase>
 /// "Illegal fix STYLE command: why" pointing at `word` when there is one.
 pub fn illegal(style: &str, why: &str, word: Option<&String>) -> CmdError {
     let msg = format!("Illegal fix {style} command: {why}");
-    match word {
-        Some(w) => CmdError::at(msg, w),
-        None => CmdError::new(msg),
-    }
+    CmdError::at_opt(msg, word)
 }
 
 /// A fix that takes no arguments: LAMMPS's error at the first one given.

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use std::marker::PhantomData;
 
 /// Below this many atoms per task the loops stay on one thread (rayon start-up dominates).
-const PAR_MIN: usize = 4_096;
+const PAR_MIN: usize = crate::engine::system::PAR_ATOMS / 2;
 
 /// Atoms per chunk of an integration loop: all of them (a plain loop, no rayon) on one thread
 /// or for small systems, else one chunk per thread. Each chunk is a plain indexed loop over

@@ -12,7 +12,7 @@
 
 use super::api::PairTally;
 use super::real::{f64x4, lanes};
-use super::sph_coeffs::{PairParam, PairTable};
+use super::sph_coeffs::{shared_by_types, PairParam, PairTable};
 use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 use rayon::prelude::*;
@@ -157,11 +157,7 @@ impl Pack {
         self.typ.resize(n, 0);
         let (x, v, rho, typ, mass) = (&atoms.x, &atoms.vest, &atoms.rho, &atoms.typ, &atoms.mass);
         // per-type masses (atom_style sph): one value for all when every type's is the same
-        let m1 = mass.get(1).copied().unwrap_or(0.0);
-        self.uniform_mass = mass
-            .get(1..)
-            .is_some_and(|m| m.iter().all(|v| v.to_bits() == m1.to_bits()))
-            .then_some(m1);
+        self.uniform_mass = shared_by_types(mass, |m| m.to_bits());
         let fill = |base: usize, pk: &mut [Packed], m: &mut [f64], t: &mut [u32]| {
             for k in 0..pk.len() {
                 let i = base + k;
@@ -201,7 +197,7 @@ impl Pack {
                 *t = typ[k] as u32;
             }
         };
-        if rayon::current_num_threads() == 1 || n < 8_192 {
+        if rayon::current_num_threads() == 1 || n < crate::engine::system::PAR_ATOMS {
             fill(0, &mut self.pk, &mut self.typ);
             return;
         }
@@ -263,15 +259,9 @@ fn params(row: &[PairParam], uniform: Option<PairParam>, jt: [usize; 4]) -> [f64
 pub fn uniform_rows_into(t: &PairTable, out: &mut Vec<Option<PairParam>>) {
     out.clear();
     out.extend((0..=t.n).map(|it| {
-        let row = t.row(it);
-        let first = row.get(1).copied()?;
-        let same = row[1..].iter().all(|p| {
-            p.cut.to_bits() == first.cut.to_bits()
-                && p.cutsq.to_bits() == first.cutsq.to_bits()
-                && p.ih.to_bits() == first.ih.to_bits()
-                && p.coef.to_bits() == first.coef.to_bits()
-        });
-        same.then_some(first)
+        shared_by_types(t.row(it), |p| {
+            [p.cut, p.cutsq, p.ih, p.coef].map(f64::to_bits)
+        })
     }));
 }
 

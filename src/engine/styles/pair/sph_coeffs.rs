@@ -174,7 +174,7 @@ impl TaitTypes {
                 *o = self.p_over_rho2(typ[k * c + l], rho[k * c + l]);
             }
         };
-        if nthreads <= 1 || n < 8_192 {
+        if nthreads <= 1 || n < crate::engine::system::PAR_ATOMS {
             fill(0, p, n.max(1));
         } else {
             let c = n.div_ceil(nthreads);
@@ -384,4 +384,12 @@ impl SphPair {
         let d = &self.del;
         (vel, d[0] * vel[0] + d[1] * vel[1] + d[2] * vel[2])
     }
+}
+
+/// The entry every type 1..=n shares (`by_type[0]` is the unused type 0), compared through
+/// `key` (bit patterns, so that a shared entry can be splat without changing any result).
+pub fn shared_by_types<T: Copy, K: PartialEq>(by_type: &[T], key: impl Fn(&T) -> K) -> Option<T> {
+    let first = *by_type.get(1)?;
+    let k1 = key(&first);
+    by_type[1..].iter().all(|e| key(e) == k1).then_some(first)
 }

@@ -5,7 +5,7 @@ use super::api::{PairEnv, PairStyle, PairTally};
 use super::gather;
 use super::kernel::{quadric_self, quadric_w_ih};
 use super::real::{f64x4, lanes};
-use super::sph_coeffs::{sph_table_methods, PairTable};
+use super::sph_coeffs::{shared_by_types, sph_table_methods, PairTable};
 use super::sym::OptLoop;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
@@ -25,6 +25,8 @@ pub struct SphRhoSum {
     uniform: Vec<bool>,
     /// per type pair (flat): (cut², 1/h, 1/h²) for the exact loop
     qx: Vec<[f64; 3]>,
+    /// per type: the (cut², 1/h, 1/h², m_j) all neighbour types share, for the exact loop
+    ux: Vec<Option<[f64; 4]>>,
 }
 
 impl PairStyle for SphRhoSum {
@@ -83,18 +85,13 @@ impl PairStyle for SphRhoSum {
         }
         let qx = &self.qx;
         // per type: the (cut², 1/h, 1/h², m_j) every neighbour type shares, if one
-        let uni: Vec<Option<[f64; 4]>> = (0..n1)
-            .map(|it| {
-                let r = &qx[it * n1..(it + 1) * n1];
-                let q1 = *r.get(1)?;
-                let m1 = *atoms.mass.get(1)?;
-                let same = (1..n1).all(|jt| {
-                    r[jt].map(f64::to_bits) == q1.map(f64::to_bits)
-                        && atoms.mass[jt].to_bits() == m1.to_bits()
-                });
-                same.then_some([q1[0], q1[1], q1[2], m1])
-            })
-            .collect();
+        let um = shared_by_types(&atoms.mass, |m| m.to_bits());
+        self.ux.clear();
+        self.ux.extend((0..n1).map(|it| {
+            let q = shared_by_types(&qx[it * n1..(it + 1) * n1], |q| q.map(f64::to_bits))?;
+            Some([q[0], q[1], q[2], um?])
+        }));
+        let uni = &self.ux;
         let (x, typ, mass) = (&atoms.x, &atoms.typ, &atoms.mass);
         let nlocal = atoms.nlocal;
         let nall = atoms.nall();
@@ -119,6 +116,8 @@ impl PairStyle for SphRhoSum {
                 // neighbour types all have one cutoff and mass (`uni`) takes them as splats
                 let quads = js.len() / 4;
                 let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
+                // `par` behind a `dyn`: inlined into the walk (a generic), the loop spills its
+                // registers and runs 1.5x slower (measured: shock3d exact pair 1.11 -> 1.74 s)
                 let mut walk = |par: &dyn Fn(&[usize; 4]) -> [f64x4; 4]| {
                     for k in 0..quads {
                         let j: [usize; 4] = std::array::from_fn(|m| {
@@ -203,18 +202,12 @@ impl SphRhoSum {
         let qp = &self.qp;
         self.uniform.clear();
         self.uniform.extend((0..n1).map(|it| {
-            let r = &qp[it * n1..(it + 1) * n1];
-            r.get(1..).is_some_and(|r| r.iter().all(|q| q == &r[0]))
+            shared_by_types(&qp[it * n1..(it + 1) * n1], |q| q.map(f64::to_bits)).is_some()
         }));
         let uniform = &self.uniform;
         let mass = &atoms.mass;
         let m_of = |t: usize| mass.get(t).copied().unwrap_or(0.0);
-        let um = {
-            let m1 = m_of(1);
-            mass.get(1..)
-                .is_some_and(|m| m.iter().all(|v| v.to_bits() == m1.to_bits()))
-                .then_some(m1)
-        };
+        let um = shared_by_types(mass, |m| m.to_bits());
         let zero = f64x4::splat(0.0);
         let kernel = |it: usize, jt: [usize; 4], rsq: f64x4| {
             let row = &qp[it * n1..(it + 1) * n1];

@@ -70,8 +70,9 @@ pub struct Sym {
     /// per-step scratch kept between steps: the rows' uniform parameters, per-chunk virials
     uniform: Vec<Option<PairParam>>,
     parts: Vec<[f64; 6]>,
-    /// `de` holds a density sum's results (`OptLoop::scalar`), not zeros
-    de_dirty: bool,
+    /// a density sum's results (`OptLoop::scalar`), apart from `de`, which stays zero
+    /// between `sym_rows` calls
+    sums: Vec<f64>,
 }
 
 /// No moving sub-row (the row is not still).
@@ -88,7 +89,7 @@ impl Sym {
     pub fn bytes(&self) -> usize {
         self.chunks.capacity() * 8
             + self.a4.capacity() * 32
-            + self.de.capacity() * 8
+            + (self.de.capacity() + self.sums.capacity()) * 8
             + self.seen.capacity() * 8
     }
 
@@ -100,7 +101,7 @@ impl Sym {
         let is_still = |k: usize| mask[k] & moving == 0 && vest[k] == [0.0; 3];
         let same = self.still.len() == nall
             && self.still_key == self.key
-            && if nall >= 8_192 && rayon::current_num_threads() > 1 {
+            && if nall >= crate::engine::system::PAR_ATOMS && rayon::current_num_threads() > 1 {
                 (0..nall)
                     .into_par_iter()
                     .all(|k| self.still[k] == is_still(k))
@@ -268,11 +269,9 @@ impl OptLoop {
         let nall = atoms.nall();
         assert!(list.nall <= nall && pack.pk.len() == nall);
         sym.colour(build_id, list, nall);
-        sym.de.clear();
-        sym.de.resize(nall, 0.0);
-        // the sums stay in `de` for the caller: not zero for a later `sym_rows`
-        sym.de_dirty = true;
-        let shared = Shared(std::ptr::null_mut(), sym.de.as_mut_ptr());
+        sym.sums.clear();
+        sym.sums.resize(nall, 0.0);
+        let shared = Shared(std::ptr::null_mut(), sym.sums.as_mut_ptr());
         let (pk, typ) = (&pack.pk[..nall], &pack.typ[..nall]);
         let last = nall - 1;
         let zero = f64x4::splat(0.0);
@@ -322,7 +321,7 @@ impl OptLoop {
         let mut parts = std::mem::take(&mut sym.parts);
         sym.run_passes(&mut parts, chunk);
         sym.parts = parts;
-        &mut sym.de
+        &mut sym.sums
     }
 }
 
@@ -479,15 +478,14 @@ where
     }
     let skip = still.is_some();
     // the scatter buffers are zero between calls (the merge below zeroes what it takes), so
-    // only a change of size (or a density sum's use of `de`) needs them cleared here
+    // only a change of size needs them cleared here
     if sym.a4.len() != nall {
         sym.a4.clear();
         sym.a4.resize(nall, A4::default());
     }
-    if sym.de.len() != nall || sym.de_dirty {
+    if sym.de.len() != nall {
         sym.de.clear();
         sym.de.resize(nall, 0.0);
-        sym.de_dirty = false;
     }
     let mut uniform = std::mem::take(&mut sym.uniform);
     uniform_rows_into(t, &mut uniform);

@@ -16,10 +16,7 @@ fn missing(kw: &str, args: &[String]) -> CmdError {
     } else {
         format!("Illegal fix ave/chunk {kw} command: missing argument(s)")
     };
-    match args.last() {
-        Some(w) => CmdError::at(msg, w),
-        None => CmdError::new(msg),
-    }
+    CmdError::at_opt(msg, args.last())
 }
 
 /// Parse a per-atom `c_`/`f_`/`v_` value word and check it as LAMMPS's constructor does.
