@@ -238,3 +238,38 @@ fn suffix_command_and_errors() {
     assert!(err.contains("no GPU engine"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
 }
+
+/// Under `check no` the opt engine leaves out a scheduled build when no atom moved half the
+/// skin or left the box (`run.rs`, `opt_build_needless`): fewer builds, the log says how many,
+/// and the thermo still agrees with the exact engine (which builds on every scheduled step);
+/// an atom out of the box still forces the build, so atoms are lost on the same steps.
+#[test]
+fn opt_leaves_out_needless_scheduled_builds() {
+    let builds = |dir: &Path| -> u64 {
+        let log = std::fs::read_to_string(dir.join("log.lammps")).expect("log");
+        log.lines()
+            .filter_map(|l| l.strip_prefix("Neighbor list builds = "))
+            .map(|n| n.trim().parse::<u64>().expect("count"))
+            .sum()
+    };
+    for deck in ["heat3d.in", "lost_atoms.in"] {
+        let text =
+            std::fs::read_to_string(root().join("tests/decks/equiv").join(deck)).expect("deck");
+        let exact = run("nb-exact", deck, &text, 1, &[]);
+        let opt = run("nb-opt", deck, &text, 1, &["-sf", "opt"]);
+        let log = std::fs::read_to_string(opt.join("log.lammps")).expect("log");
+        let (be, bo) = (builds(&exact), builds(&opt));
+        if deck == "heat3d.in" {
+            assert!(bo < be, "{deck}: opt built {bo} times, exact {be}");
+            assert!(log.contains("scheduled builds left out"), "{log}");
+        }
+        assert!(bo <= be, "{deck}: opt built {bo} times, exact {be}");
+        let (la, lb) = (exact.join("log.cmp"), opt.join("log.cmp"));
+        std::fs::copy(exact.join("log.lammps"), &la).expect("copy");
+        std::fs::copy(opt.join("log.lammps"), &lb).expect("copy");
+        compare_logs(&la, &lb, deck);
+        for d in [exact, opt] {
+            let _ = std::fs::remove_dir_all(d);
+        }
+    }
+}

@@ -7,9 +7,11 @@ use super::system::comm;
 use super::{illegal, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::fix::api::hook;
+use crate::engine::system::atoms::V3;
 use crate::engine::system::neighbor::{self, BuildParams};
 use crate::engine::system::timer::Stage;
 use crate::input::boundary::CommandCtx;
+use rayon::prelude::*;
 use std::time::Instant;
 
 fn cmd_run(sim: &mut Sim, args: &[String], ctx: &mut CommandCtx) -> CmdResult {
@@ -473,6 +475,7 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     sim.natoms = sim.atoms.nlocal;
     sim.neighbor.nbuild_run = 0;
     sim.neighbor.ndanger_run = 0;
+    sim.neighbor.nskip_run = 0;
     sim.comm_setup_warnings();
     hook_all(sim, hook::PRE_EXCHANGE, |f, s| f.pre_exchange(s))?;
     hook_all(sim, hook::PRE_NEIGHBOR, |f, s| f.pre_neighbor(s))?;
@@ -513,6 +516,10 @@ fn decide(sim: &mut Sim) -> bool {
             return false;
         }
         if !sim.neigh.check {
+            if opt_build_needless(sim) {
+                sim.neighbor.nskip_run += 1;
+                return false;
+            }
             return true;
         }
         let flag = neighbor::moved_too_far(
@@ -528,6 +535,43 @@ fn decide(sim: &mut Sim) -> bool {
     } else {
         false
     }
+}
+
+/// `-sf opt` under `check no`: a scheduled build that would change nothing but the order of the
+/// neighbour lists is left out. That is so when no owned atom has moved half the skin since the
+/// last build (every pair within its cutoff is still in the lists, LAMMPS's `check yes` test)
+/// and none is outside the box in a simulated dimension (so pbc, exchange and lost-atom
+/// accounting would do nothing), the box is not shrink-wrapped, and no fix acts at
+/// re-neighbouring (pre_exchange, pre_neighbor, post_neighbor: deposit, rigid bodies, ...).
+/// The exact engine builds on every scheduled step, as LAMMPS does.
+fn opt_build_needless(sim: &Sim) -> bool {
+    if !sim.pair.as_ref().is_some_and(|p| p.runs_opt()) || sim.domain.nonperiodic_shrink() {
+        return false;
+    }
+    let at_reneighbor = hook::PRE_EXCHANGE | hook::PRE_NEIGHBOR | hook::POST_NEIGHBOR;
+    if sim
+        .fixes
+        .iter()
+        .flatten()
+        .any(|f| f.hooks() & at_reneighbor != 0)
+    {
+        return false;
+    }
+    let (lo, hi, dim) = (sim.domain.boxlo, sim.domain.boxhi, sim.domain.dimension);
+    let x = &sim.atoms.x[..sim.atoms.nlocal];
+    let outside = |p: &V3| (0..dim).any(|d| p[d] < lo[d] || p[d] >= hi[d]);
+    let any_outside = if sim.nthreads > 1 && x.len() >= crate::engine::system::PAR_ATOMS {
+        x.par_iter().any(outside)
+    } else {
+        x.iter().any(outside)
+    };
+    !any_outside
+        && !neighbor::moved_too_far(
+            &sim.atoms,
+            &sim.neighbor.xhold,
+            sim.neigh.skin,
+            sim.nthreads,
+        )
 }
 
 /// Run `n` steps; returns the number of steps completed.

@@ -149,6 +149,12 @@ pub fn finish(sim: &mut Sim, wall: f64, nsteps: u64, post: bool) {
     } else {
         s += "Dangerous builds not checked\n";
     }
+    if sim.neighbor.nskip_run > 0 {
+        s += &format!(
+            "dmp -sf opt: {} scheduled builds left out (no atom had moved half the skin or left the box)\n",
+            sim.neighbor.nskip_run
+        );
+    }
     sim.nbuilds_total += sim.neighbor.nbuild_run;
     sim.ndanger += sim.neighbor.ndanger_run;
     sim.print(&s);

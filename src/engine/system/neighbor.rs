@@ -116,6 +116,8 @@ pub struct Neighbor {
     pub ago: u64,
     pub nbuild_run: u64,
     pub ndanger_run: u64,
+    /// `-sf opt`: scheduled (`check no`) builds of this run left out as needless (`run.rs`)
+    pub nskip_run: u64,
     pub last_build: u64,
     /// (cut_ij + skin)² by type pair, 1-based.
     pub cutneighsq: Vec<Vec<f64>>,
