@@ -5,7 +5,7 @@ use super::accum::{at, pair_loop_rows};
 use super::api::PairTally;
 use super::gather;
 use super::real::{f64x4, Real};
-use super::sph_coeffs::{PairTable, SphRow, TaitTypes};
+use super::sph_coeffs::{shared_by_types, PairTable, SphRow, TaitTypes};
 use super::sym::{OptLoop, SymOut};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
@@ -177,6 +177,16 @@ impl SphTaitwater {
     fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
         let c = &self.tait.soundspeed;
         let p = &self.p;
+        // one sound speed for every type (one type, or equal c0): splats, no lookups by type
+        if let Some(cu) = shared_by_types(c, |x| x.to_bits()) {
+            let cu = f64x4::splat(cu);
+            return self.optl.run::<D3, V, true, _>(
+                call,
+                &self.t,
+                |_, k| p[k],
+                |r, q| monaghan_quad(r, q, (cu, cu)),
+            );
+        }
         self.optl.run::<D3, V, true, _>(
             call,
             &self.t,

@@ -392,9 +392,14 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
     let kernel = c.kernel;
     lucy_quads_in::<D3, U, M>(i, js, pack, c.t, up, um, |q| {
         let o = kernel(&row, q);
+        // 2-D: z is zero in every term (d_z = 0), so the z lanes are neither summed nor
+        // scattered, and a neighbour's esph change rides in its A4's z slot (merged into
+        // desph, not f): one vector write per neighbour instead of a vector and a scalar
         if F {
-            for k in 0..3 {
-                acc.f[k] += o.f[k];
+            acc.f[0] += o.f[0];
+            acc.f[1] += o.f[1];
+            if D3 {
+                acc.f[2] += o.f[2];
             }
             acc.drho += o.drho_i;
         }
@@ -403,22 +408,27 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
             let (d, f) = (&q.d, &o.f);
             acc.w[0] += d[0] * f[0];
             acc.w[1] += d[1] * f[1];
-            acc.w[2] += d[2] * f[2];
             // LAMMPS fdotr: xy = x·fy, xz = x·fz, yz = y·fz
             acc.w[3] += d[0] * f[1];
-            acc.w[4] += d[0] * f[2];
-            acc.w[5] += d[1] * f[2];
+            if D3 {
+                acc.w[2] += d[2] * f[2];
+                acc.w[4] += d[0] * f[2];
+                acc.w[5] += d[1] * f[2];
+            }
         }
-        let dej = o.desph_j.to_array();
         if !F {
+            let dej = o.desph_j.to_array();
             for k in 0..4 {
                 // SAFETY: as below
                 unsafe { *sh.1.add(q.j[k]) += dej[k] };
             }
             return;
         }
-        // j's side: (−f, drho_j) per neighbour, one vector each
-        let cols = f64x4::transpose([o.f[0], o.f[1], o.f[2], -o.drho_j]);
+        // j's side: (−f, drho_j) per neighbour, one vector each (2-D: (−fx, −fy, desph_j,
+        // drho_j), subtracted as its negation, the same bits as adding it)
+        let z = if D3 { o.f[2] } else { -o.desph_j };
+        let cols = f64x4::transpose([o.f[0], o.f[1], z, -o.drho_j]);
+        let dej = o.desph_j.to_array();
         for k in 0..4 {
             // SAFETY: j < nall (lucy_quads_in clamps to the pack, which is nall long and
             // the buffers too); no other chunk of this colour writes j (module docs).
@@ -426,7 +436,9 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
             unsafe {
                 let p = sh.0.add(q.j[k]);
                 (*p).0 = (f64x4::from((*p).0) - cols[k]).to_array();
-                *sh.1.add(q.j[k]) += dej[k];
+                if D3 {
+                    *sh.1.add(q.j[k]) += dej[k];
+                }
             }
         }
     });
@@ -436,9 +448,15 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
         let v = &mut (*p).0;
         v[0] += hsum(acc.f[0]);
         v[1] += hsum(acc.f[1]);
-        v[2] += hsum(acc.f[2]);
         v[3] += hsum(acc.drho);
-        *sh.1.add(i) += hsum(acc.desph);
+        if D3 || !F {
+            if D3 {
+                v[2] += hsum(acc.f[2]);
+            }
+            *sh.1.add(i) += hsum(acc.desph);
+        } else {
+            v[2] += hsum(acc.desph);
+        }
     }
     if V {
         for m in 0..6 {
@@ -531,17 +549,22 @@ where
     let threads = rayon::current_num_threads() > 1;
     sym.parts = parts;
     sym.uniform = uniform;
-    // the sums into the atoms, atom by atom
+    // the sums into the atoms, atom by atom (2-D with forces: A4's z slot holds desph)
     let Atoms { f, drho, desph, .. } = atoms;
+    let z_is_desph = !D3 && F;
     let merge =
         |f: &mut [[f64; 3]], dr: &mut [f64], de: &mut [f64], a: &mut [A4], e: &mut [f64]| {
             for k in 0..f.len() {
                 let v = a[k].0;
                 f[k][0] += v[0];
                 f[k][1] += v[1];
-                f[k][2] += v[2];
+                if z_is_desph {
+                    de[k] += v[2];
+                } else {
+                    f[k][2] += v[2];
+                    de[k] += e[k];
+                }
                 dr[k] += v[3];
-                de[k] += e[k];
                 a[k] = A4::default();
                 e[k] = 0.0;
             }
