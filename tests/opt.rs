@@ -273,3 +273,41 @@ fn opt_leaves_out_needless_scheduled_builds() {
         }
     }
 }
+
+/// A full list built beside the half one holds only the type pairs its readers take
+/// (`PairStyle::full_pair`): here `soft` on 1-2 only, in a block that is mostly type 1, so the
+/// opt run's list total (half + full) stays close to the exact run's (half only), and the
+/// thermo still agrees.
+#[test]
+fn full_list_beside_half_holds_only_its_readers_pairs() {
+    let deck = "units si\natom_style sph\ndimension 3\nboundary p p p\n\
+                lattice sc 0.01\nregion b block 0 8 0 8 0 8\ncreate_box 2 b\n\
+                create_atoms 1 box\nregion s block 3 5 3 5 3 5\nset region s type 2\n\
+                mass * 1e-3\nset group all sph/rho 1000.0\nvelocity all create 1.0 4928 \
+                loop geom\npair_style hybrid/overlay sph/taitwater/morris soft 0.012\n\
+                pair_coeff * * sph/taitwater/morris 1000.0 1.0 1e-3 0.025\n\
+                pair_coeff 1 2 soft 1e-6 0.012\nneighbor 0.002 bin\nfix 1 all sph\n\
+                timestep 1e-4\nthermo 10\nthermo_style custom step ke press\nrun 40\n";
+    let total = |dir: &Path| -> u64 {
+        let log = std::fs::read_to_string(dir.join("log.lammps")).expect("log");
+        log.lines()
+            .filter_map(|l| l.strip_prefix("Total # of neighbors = "))
+            .map(|n| n.trim().parse::<u64>().expect("count"))
+            .next_back()
+            .expect("neighbor total")
+    };
+    let exact = run("fp-exact", "fp.in", deck, 1, &[]);
+    let opt = run("fp-opt", "fp.in", deck, 1, &["-sf", "opt"]);
+    let (te, to) = (total(&exact), total(&opt));
+    assert!(
+        to >= te && to * 10 <= te * 12,
+        "opt list total {to} against the half list's {te}"
+    );
+    let (la, lb) = (exact.join("log.cmp"), opt.join("log.cmp"));
+    std::fs::copy(exact.join("log.lammps"), &la).expect("copy");
+    std::fs::copy(opt.join("log.lammps"), &lb).expect("copy");
+    compare_logs(&la, &lb, "fp.in");
+    for d in [exact, opt] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

@@ -417,6 +417,7 @@ impl Sim {
             cutneighmax: n.cutneighmax,
             want_full: n.want_full,
             halffull: n.halffull,
+            full_pairs: &n.full_pairs,
             special_lj: self.special_lj,
             special_coul: self.special_coul,
             exclude_types: &self.neigh.exclude_types,

@@ -120,6 +120,13 @@ pub fn init(sim: &mut Sim) -> CmdResult {
             }
         }
         want_full = p.full_list();
+        sim.neighbor.full_pairs = (0..=nt)
+            .map(|i| {
+                (0..=nt)
+                    .map(|j| i > 0 && j > 0 && p.full_pair(i, j))
+                    .collect()
+            })
+            .collect();
         // an opt run builds the binned half list (half the candidates of the full stencil)
         // unless a style's numbers depend on the exact run's pair ownership
         halffull = p.full_in_exact() && (!p.runs_opt() || p.owner_sensitive());

@@ -126,6 +126,8 @@ pub struct Neighbor {
     pub want_full: bool,
     /// The half list takes LAMMPS's half-from-full pair ownership (`BuildParams::halffull`).
     pub halffull: bool,
+    /// `BuildParams::full_pairs` of the run (`run.rs` init)
+    pub full_pairs: Vec<Vec<bool>>,
     pub lists: Lists,
     /// Bond list from the last build: (i, j, type) with j the closest image.
     pub bondlist: Vec<(usize, usize, i32)>,
@@ -140,6 +142,10 @@ pub struct BuildParams<'a> {
     /// j > i, or a ghost j "above" i), as in a run whose exact styles ask for a full list,
     /// whether or not a full list is kept (`PairStyle::full_in_exact`).
     pub halffull: bool,
+    /// The type pairs some style reads from the full list, 1-based (`PairStyle::full_pair`;
+    /// empty: all). A full list built beside the half one (`want_full` without `halffull`)
+    /// holds only these pairs, and no row for an atom whose type has none.
+    pub full_pairs: &'a [Vec<bool>],
     pub special_lj: [f64; 4],
     pub special_coul: [f64; 4],
     pub exclude_types: &'a [(usize, usize)],
@@ -314,6 +320,28 @@ pub fn build(
             cutsq_flat[a * nt + b] = if excl { -1.0 } else { p.cutneighsq[a][b] };
         }
     }
+    // the full list beside a half one: only the type pairs its readers take (−1 elsewhere)
+    let full_only = p.want_full && !p.halffull && !p.full_pairs.is_empty();
+    let mut cutsq_full = cutsq_flat.clone();
+    if full_only {
+        for a in 0..nt {
+            for b in 0..nt {
+                let read = p
+                    .full_pairs
+                    .get(a)
+                    .and_then(|r| r.get(b))
+                    .copied()
+                    .unwrap_or(false);
+                if !read {
+                    cutsq_full[a * nt + b] = -1.0;
+                }
+            }
+        }
+    }
+    // a type none of whose pairs the full list holds has an empty row there (no stencil walk)
+    let full_row_empty: Vec<bool> = (0..nt)
+        .map(|a| full_only && cutsq_full[a * nt..(a + 1) * nt].iter().all(|&c| c < 0.0))
+        .collect();
     let has_excl = !p.exclude_groups.is_empty()
         || !p.exclude_mol_intra.is_empty()
         || !p.exclude_mol_inter.is_empty();
@@ -443,7 +471,11 @@ pub fn build(
         let c = bins.cell[i];
         let xi = atoms.x[i];
         let ti = atoms.typ[i];
-        let row = &cutsq_flat[ti * nt..(ti + 1) * nt];
+        let table = if full { &cutsq_full } else { &cutsq_flat };
+        if full && full_row_empty[ti] {
+            return;
+        }
+        let row = &table[ti * nt..(ti + 1) * nt];
         let nx = bins.n[0] as isize;
         let (x0, x1) = (
             (c[0] as isize - reach[0]).max(0) as usize,

@@ -134,6 +134,12 @@ pub trait PairStyle: Send {
     fn full_list(&self) -> bool {
         false
     }
+    /// Whether this style reads type pair (i, j) from the full list (hybrid: only its
+    /// full-list sub-styles' own pairs), so that a full list built beside the half one may
+    /// leave the other pairs out.
+    fn full_pair(&self, _i: usize, _j: usize) -> bool {
+        self.full_list()
+    }
     /// Whether the exact loop of this style asks LAMMPS for a full list (sph/rhosum): then
     /// LAMMPS derives the half list from it (npair_halffull), whose pair ownership (which of
     /// i, j a pair is listed under) differs from the binned half list's. Styles with one-sided

@@ -261,6 +261,12 @@ impl PairStyle for Hybrid {
     fn full_list(&self) -> bool {
         self.styles.iter().any(|s| s.full_list())
     }
+    fn full_pair(&self, i: usize, j: usize) -> bool {
+        (0..self.styles.len()).any(|k| {
+            let s = &self.styles[k];
+            s.full_list() && s.full_pair(i, j) && self.assigned(k, i, j)
+        })
+    }
     fn full_in_exact(&self) -> bool {
         self.styles.iter().any(|s| s.full_in_exact())
     }
