@@ -304,17 +304,21 @@ fn force_clear(sim: &mut Sim) {
     let a = &mut sim.atoms;
     let sph = a.style.sph;
     if sim.nthreads > 1 && a.f.len() >= crate::engine::system::PAR_ATOMS {
-        use rayon::prelude::*;
-        let c = a.f.len().div_ceil(sim.nthreads);
-        rayon::join(
-            || a.f.par_chunks_mut(c).for_each(|f| f.fill([0.0; 3])),
-            || {
-                if sph {
-                    a.drho.fill(0.0);
-                    a.desph.fill(0.0);
-                }
-            },
-        );
+        // fixed chunks of all three arrays (no reduction: any split gives the same zeros)
+        const C: usize = 4096;
+        if sph {
+            let n = a.f.len();
+            a.f.par_chunks_mut(C)
+                .zip(a.drho[..n].par_chunks_mut(C))
+                .zip(a.desph[..n].par_chunks_mut(C))
+                .for_each(|((f, dr), de)| {
+                    f.fill([0.0; 3]);
+                    dr.fill(0.0);
+                    de.fill(0.0);
+                });
+        } else {
+            a.f.par_chunks_mut(C).for_each(|f| f.fill([0.0; 3]));
+        }
         return;
     }
     a.f.fill([0.0; 3]);

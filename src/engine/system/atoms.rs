@@ -54,6 +54,9 @@ pub struct Atoms {
     /// The atom each ghost was copied from (owned, or an earlier ghost: the edge and corner
     /// images of LAMMPS's later swaps), which reverse comm adds it into.
     pub ghost_parent: Vec<usize>,
+    /// The ghost count at the end of each swap of the last `comm::borders` (the ghosts of
+    /// one swap have parents made before it: reverse comm runs a swap's ghosts in parallel).
+    pub ghost_swaps: Vec<usize>,
     /// Per-type mass (index 1..=ntypes) and whether it was set.
     pub ntypes: usize,
     pub mass: Vec<f64>,
@@ -177,6 +180,7 @@ impl Atoms {
         self.ghost_src.clear();
         self.ghost_shift.clear();
         self.ghost_parent.clear();
+        self.ghost_swaps.clear();
     }
 
     /// Release spare capacity of every per-atom array (after atoms were created one by one).

@@ -197,15 +197,29 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
         }
         c
     };
-    let coords: Vec<[i64; 3]> = atoms.x.iter().map(coord).collect();
-    let mut cmin = [0i64; 3];
-    let mut cmax = [0i64; 3];
-    for c in &coords {
+    // the per-atom passes on threads for large systems (each atom's values alone, and
+    // min/max: the same result on any split)
+    let par = nall >= crate::engine::system::PAR_ATOMS && rayon::current_num_threads() > 1;
+    let coords: Vec<[i64; 3]> = if par {
+        atoms.x.par_iter().map(coord).collect()
+    } else {
+        atoms.x.iter().map(coord).collect()
+    };
+    let span = |(mut lo, mut hi): ([i64; 3], [i64; 3]), c: &[i64; 3]| {
         for d in 0..3 {
-            cmin[d] = cmin[d].min(c[d]);
-            cmax[d] = cmax[d].max(c[d]);
+            lo[d] = lo[d].min(c[d]);
+            hi[d] = hi[d].max(c[d]);
         }
-    }
+        (lo, hi)
+    };
+    let (cmin, cmax) = if par {
+        coords
+            .par_chunks(4096)
+            .map(|cs| cs.iter().fold(([0i64; 3], [0i64; 3]), span))
+            .reduce(|| ([0i64; 3], [0i64; 3]), |a, b| span(span(a, &b.0), &b.1))
+    } else {
+        coords.iter().fold(([0i64; 3], [0i64; 3]), span)
+    };
     let mut n = [1usize; 3];
     for d in 0..3 {
         n[d] = ((cmax[d] - cmin[d] + 1) as usize).min(1 << 12);
@@ -219,18 +233,27 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
     }
     let nbins = n[0] * n[1] * n[2];
     alloc_guard(nbins as u64 + 1, 4, "neighbor list build: bins")?;
-    let mut cell = vec![[0usize; 3]; nall];
-    let mut bin_of = vec![0u32; nall];
-    let mut start = vec![0u32; nbins + 1];
-    for i in 0..nall {
+    let cell_of = |q: &[i64; 3]| {
         let mut c = [0usize; 3];
         for d in 0..3 {
-            c[d] = ((coords[i][d] - cmin[d]).max(0) as usize).min(n[d] - 1);
+            c[d] = ((q[d] - cmin[d]).max(0) as usize).min(n[d] - 1);
         }
-        cell[i] = c;
-        let b = (c[2] * n[1] + c[1]) * n[0] + c[0];
-        bin_of[i] = b as u32;
-        start[b + 1] += 1;
+        c
+    };
+    let cell: Vec<[usize; 3]> = if par {
+        coords.par_iter().map(cell_of).collect()
+    } else {
+        coords.iter().map(cell_of).collect()
+    };
+    let bin_index = |c: &[usize; 3]| ((c[2] * n[1] + c[1]) * n[0] + c[0]) as u32;
+    let bin_of: Vec<u32> = if par {
+        cell.par_iter().map(bin_index).collect()
+    } else {
+        cell.iter().map(bin_index).collect()
+    };
+    let mut start = vec![0u32; nbins + 1];
+    for &b in &bin_of {
+        start[b as usize + 1] += 1;
     }
     for b in 0..nbins {
         start[b + 1] += start[b];
@@ -246,15 +269,23 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
     // positions and types in bin order, with four padding entries past the end: a run's
     // last candidates are tested four at a time like the others, reading past the run
     // (the padding lanes masked out)
-    let sx = [0, 1, 2].map(|d| {
-        let mut v: Vec<f64> = order.iter().map(|&i| atoms.x[i as usize][d]).collect();
+    let gather = |f: &(dyn Fn(usize) -> f64 + Sync)| -> Vec<f64> {
+        let mut v: Vec<f64> = Vec::with_capacity(nall + 4);
+        if par {
+            v.par_extend(order.par_iter().map(|&i| f(i as usize)));
+        } else {
+            v.extend(order.iter().map(|&i| f(i as usize)));
+        }
         v.extend([0.0; 4]);
         v
-    });
-    let mut ts: Vec<u32> = order
-        .iter()
-        .map(|&i| atoms.typ[i as usize] as u32)
-        .collect();
+    };
+    let sx = [0, 1, 2].map(|d| gather(&|i| atoms.x[i][d]));
+    let mut ts: Vec<u32> = Vec::with_capacity(nall + 4);
+    if par {
+        ts.par_extend(order.par_iter().map(|&i| atoms.typ[i as usize] as u32));
+    } else {
+        ts.extend(order.iter().map(|&i| atoms.typ[i as usize] as u32));
+    }
     ts.extend([0; 4]);
     Ok(Bins {
         inv,
@@ -536,14 +567,13 @@ pub fn build(
         };
         list.offsets.push(0);
         let total: usize = parts.iter().map(|p| p.1.len()).sum();
-        list.neigh.reserve(total);
-        for (counts, v) in parts {
-            for c in counts {
+        for (counts, _) in &parts {
+            for &c in counts {
                 let last = *list.offsets.last().unwrap_or(&0);
                 list.offsets.push(last + c);
             }
-            list.neigh.extend_from_slice(&v);
         }
+        concat_into(&mut list.neigh, &parts, total);
         list
     };
 
@@ -564,6 +594,36 @@ pub fn build(
 }
 
 /// The half list LAMMPS derives from a full list (npair_halffull_newton), in the full list's order.
+/// `neigh` = the parts' entries one after another (the parts copied on threads when large).
+fn concat_into(neigh: &mut Vec<u32>, parts: &[(Vec<usize>, Vec<u32>)], total: usize) {
+    neigh.clear();
+    if total < (1 << 16) || rayon::current_num_threads() == 1 {
+        neigh.reserve(total);
+        for (_, v) in parts {
+            neigh.extend_from_slice(v);
+        }
+        return;
+    }
+    neigh.reserve(total);
+    let mut dst: Vec<&mut [std::mem::MaybeUninit<u32>]> = Vec::with_capacity(parts.len());
+    let mut rest = &mut neigh.spare_capacity_mut()[..total];
+    for (_, v) in parts {
+        let (a, b) = rest.split_at_mut(v.len());
+        dst.push(a);
+        rest = b;
+    }
+    dst.into_par_iter()
+        .zip(parts.par_iter())
+        .for_each(|(d, (_, v))| {
+            for (d, &s) in d.iter_mut().zip(v) {
+                d.write(s);
+            }
+        });
+    // SAFETY: the first `total` elements were all written above (the parts' lengths sum
+    // to `total`, and each wrote its own slice in full)
+    unsafe { neigh.set_len(total) };
+}
+
 fn half_from_full(atoms: &Atoms, full: &NeighList) -> NeighList {
     let nlocal = atoms.nlocal;
     let mut out = NeighList {

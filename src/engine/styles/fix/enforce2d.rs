@@ -5,7 +5,10 @@
 use super::api::{Fix, FixBase};
 use super::common::{base, base_methods, force_hooks, no_args};
 use crate::api::{CmdError, CmdResult};
+use crate::engine::system::atoms::V3;
+use crate::engine::system::PAR_ATOMS;
 use crate::engine::Sim;
+use rayon::prelude::*;
 
 pub struct FixEnforce2d {
     b: FixBase,
@@ -28,12 +31,25 @@ impl Fix for FixEnforce2d {
         Ok(())
     }
     fn post_force(&mut self, sim: &mut Sim) -> CmdResult {
-        let a = &mut sim.atoms;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit != 0 {
-                a.v[i][2] = 0.0;
-                a.f[i][2] = 0.0;
+        let (a, bit) = (&mut sim.atoms, self.b.groupbit);
+        let n = a.nlocal;
+        let body = |mask: &[u32], v: &mut [V3], f: &mut [V3]| {
+            for i in 0..v.len() {
+                if mask[i] & bit != 0 {
+                    v[i][2] = 0.0;
+                    f[i][2] = 0.0;
+                }
             }
+        };
+        let (mask, v, f) = (&a.mask[..n], &mut a.v[..n], &mut a.f[..n]);
+        if sim.nthreads > 1 && n >= PAR_ATOMS {
+            // per atom, no reduction: any split gives the same bits
+            const C: usize = 4096;
+            (mask.par_chunks(C), v.par_chunks_mut(C), f.par_chunks_mut(C))
+                .into_par_iter()
+                .for_each(|(m, v, f)| body(m, v, f));
+        } else {
+            body(mask, v, f);
         }
         Ok(())
     }

@@ -159,10 +159,41 @@ impl Fix for FixGravity {
             self.set_acceleration(sim)?;
         }
         let a = &mut sim.atoms;
-        let g = self.acc;
+        let (g, bit) = (self.acc, self.b.groupbit);
         self.egrav = 0.0;
-        for i in 0..a.nlocal {
-            if a.mask[i] & self.b.groupbit == 0 {
+        let n = a.nlocal;
+        if sim.nthreads > 1 && n >= crate::engine::system::PAR_ATOMS {
+            use rayon::prelude::*;
+            // the forces per atom on the threads (any split, the same bits); the energy in
+            // one serial sum, in atom order as before
+            const C: usize = 4096;
+            let (mass, typ, mask) = (&a.mass, &a.typ[..n], &a.mask[..n]);
+            (
+                mask.par_chunks(C),
+                typ.par_chunks(C),
+                a.f[..n].par_chunks_mut(C),
+            )
+                .into_par_iter()
+                .for_each(|(mask, typ, f)| {
+                    for l in 0..f.len() {
+                        if mask[l] & bit != 0 {
+                            let m = mass[typ[l]];
+                            for d in 0..3 {
+                                f[l][d] += m * g[d];
+                            }
+                        }
+                    }
+                });
+            for i in 0..n {
+                if mask[i] & bit != 0 {
+                    let (m, x) = (mass[typ[i]], a.x[i]);
+                    self.egrav -= m * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
+                }
+            }
+            return Ok(());
+        }
+        for i in 0..n {
+            if a.mask[i] & bit == 0 {
                 continue;
             }
             let m = a.mass[a.typ[i]];

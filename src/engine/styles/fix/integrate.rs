@@ -15,15 +15,21 @@ use std::marker::PhantomData;
 const PAR_MIN: usize = crate::engine::system::PAR_ATOMS / 2;
 
 /// Atoms per chunk of an integration loop: all of them (a plain loop, no rayon) on one thread
-/// or for small systems, else one chunk per thread. Each chunk is a plain indexed loop over
-/// slices of equal length, which the compiler keeps free of bounds checks.
+/// or for small systems, else `CHUNK` (a fixed size, many chunks per thread: a fix's group
+/// is often one contiguous block of the atoms, e.g. the water after the walls, so one chunk
+/// per thread left one thread with most of the group; measured on the dam break). Each chunk
+/// is a plain indexed loop over slices of equal length, which the compiler keeps free of
+/// bounds checks.
 fn chunk_len(n: usize, nthreads: usize) -> usize {
     if nthreads <= 1 || n < 2 * PAR_MIN {
         n.max(1)
     } else {
-        n.div_ceil(nthreads).max(PAR_MIN)
+        CHUNK
     }
 }
+
+/// Atoms per parallel chunk of the integration loops.
+const CHUNK: usize = 2048;
 
 /// fix sph and sph/stationary take no arguments and need atom_style sph (LAMMPS's error
 /// names the per-atom attributes `attrs` the fix uses).
