@@ -4,9 +4,11 @@
 //! Same bits on any thread count: the rows are cut into chunks of consecutive atoms (sized
 //! by the row count, whatever the thread count), and the chunks are coloured greedily, in order, so
 //! that no two chunks of one colour write the same atom (a chunk writes its rows' atoms and
-//! their neighbours; the test is exact, atom by atom). The colours run one after the other,
-//! the chunks of a colour in parallel, each chunk's rows in ascending order: what an atom
-//! receives, and in which order, depends only on the neighbour list, never on the threads.
+//! their neighbours; the test is exact, atom by atom). Every atom receives its chunks' terms
+//! in colour order: a chunk waits only for the earlier chunks that write one of its atoms (a
+//! dependency graph, no barrier between colours), each chunk's rows run in ascending order,
+//! so what an atom receives, and in which order, depends only on the neighbour list, never on
+//! the threads.
 //! Atoms in spatial order (`atom_modify sort`, a lattice's creation order) give few colours
 //! and many chunks per colour.
 //!
@@ -21,6 +23,8 @@ use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// What one pair (four lanes of pairs) adds to its two atoms.
 pub struct SymOut {
@@ -55,6 +59,16 @@ pub struct Sym {
     passes: Vec<(usize, usize, bool)>,
     /// colours used (for the log and tests)
     pub colours: usize,
+    /// The order each atom's writers keep, as a dependency graph over `chunks`: chunk d
+    /// waits for every chunk listed before it that writes one of its atoms (`succ[soff[c]..
+    /// soff[c + 1]]` are those waiting for c; `npred[d]` how many d waits for). Run in any
+    /// order the graph allows, every atom still receives its chunks' terms in `chunks`
+    /// order (the colours' order), so the bits are those of the colour-by-colour passes,
+    /// without a barrier between colours: a colour of one or two chunks no longer idles the
+    /// other threads.
+    soff: Vec<u32>,
+    succ: Vec<u32>,
+    npred: Vec<u32>,
     a4: Vec<A4>,
     de: Vec<f64>,
     /// per atom: the colours of the chunks that write it (colouring scratch)
@@ -91,6 +105,7 @@ impl Sym {
             + self.a4.capacity() * 32
             + (self.de.capacity() + self.sums.capacity()) * 8
             + self.seen.capacity() * 8
+            + (self.soff.capacity() + self.succ.capacity() + self.npred.capacity()) * 4
     }
 
     /// Mark the still atoms (in no group of `moving`, vest exactly zero) and, when they
@@ -134,24 +149,43 @@ impl Sym {
         }
     }
 
-    /// Run `chunk` on every chunk, colour after colour (a colour's chunks in parallel when
-    /// there are threads), and return the chunks' results in the fixed order of `chunks`.
+    /// Run `chunk` on every chunk (one thread: in `chunks` order; more: as the dependency
+    /// graph allows) and return the chunks' results in the fixed order of `chunks`.
     fn run_passes<'p>(
         &self,
         parts: &'p mut Vec<[f64; 6]>,
         chunk: impl Fn(&(u32, u32)) -> [f64; 6] + Sync,
     ) -> &'p [[f64; 6]] {
         parts.clear();
-        // one thread: every pass on the calling thread (no hand-off to the pool per colour)
-        let threads = rayon::current_num_threads() > 1;
-        for &(c0, c1, parallel) in &self.passes {
-            if parallel && threads {
-                // an indexed parallel extend keeps the chunks' order
-                parts.par_extend(self.chunks[c0..c1].par_iter().map(&chunk));
-            } else {
-                parts.extend(self.chunks[c0..c1].iter().map(&chunk));
-            }
+        let n = self.chunks.len();
+        if rayon::current_num_threads() <= 1 || n <= 1 {
+            parts.extend(self.chunks.iter().map(&chunk));
+            return parts;
         }
+        parts.resize(n, [0.0; 6]);
+        let left: Vec<AtomicU32> = self.npred.iter().map(|&k| AtomicU32::new(k)).collect();
+        let dag = Dag {
+            chunks: &self.chunks,
+            soff: &self.soff,
+            succ: &self.succ,
+            left: &left,
+            ready: Mutex::new(
+                (0..n as u32)
+                    .filter(|&c| self.npred[c as usize] == 0)
+                    .collect(),
+            ),
+            done: AtomicUsize::new(0),
+            out: OutPtr(parts.as_mut_ptr()),
+            chunk: &chunk,
+        };
+        // one worker per thread, each taking ready chunks until all are done
+        rayon::scope(|sc| {
+            let nt = rayon::current_num_threads();
+            for w in 0..nt {
+                let d = &dag;
+                sc.spawn(move |_| d.work(n, w * n / nt));
+            }
+        });
         parts
     }
 
@@ -207,6 +241,120 @@ impl Sym {
             }
         }
         self.colours = self.passes.len();
+        self.build_graph(list);
+    }
+
+    /// The dependency graph of `chunks` (see `succ`): for every atom, each chunk that writes
+    /// it waits for the one before it in `chunks` order that does.
+    fn build_graph(&mut self, list: &NeighList) {
+        const NONE: u32 = u32::MAX;
+        let mut last = vec![NONE; self.seen.len()];
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        for (c, &(a, b)) in self.chunks.iter().enumerate() {
+            let c = c as u32;
+            let mut touch = |k: usize, edges: &mut Vec<(u32, u32)>| {
+                let p = last[k];
+                if p != c {
+                    if p != NONE {
+                        edges.push((p, c));
+                    }
+                    last[k] = c;
+                }
+            };
+            for i in a as usize..b as usize {
+                touch(i, &mut edges);
+                for &jw in list.of(i) {
+                    touch((jw & NEIGHMASK) as usize, &mut edges);
+                }
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        let n = self.chunks.len();
+        self.soff.clear();
+        self.soff.resize(n + 1, 0);
+        self.npred.clear();
+        self.npred.resize(n, 0);
+        for &(p, c) in &edges {
+            self.soff[p as usize + 1] += 1;
+            self.npred[c as usize] += 1;
+        }
+        for c in 0..n {
+            self.soff[c + 1] += self.soff[c];
+        }
+        self.succ.clear();
+        self.succ.extend(edges.iter().map(|&(_, c)| c));
+    }
+}
+
+/// The chunk results' buffer, one slot per chunk, each written by its chunk only.
+#[derive(Clone, Copy)]
+struct OutPtr(*mut [f64; 6]);
+// SAFETY: each chunk writes its own slot (`Dag::run`), read after the scope ends.
+unsafe impl Sync for OutPtr {}
+unsafe impl Send for OutPtr {}
+
+/// One run of `Sym::run_passes` over the dependency graph.
+struct Dag<'a, F> {
+    chunks: &'a [(u32, u32)],
+    soff: &'a [u32],
+    succ: &'a [u32],
+    /// predecessors not yet done, per chunk
+    left: &'a [AtomicU32],
+    /// chunks whose predecessors are all done
+    ready: Mutex<Vec<u32>>,
+    done: AtomicUsize,
+    out: OutPtr,
+    chunk: &'a F,
+}
+
+impl<F: Fn(&(u32, u32)) -> [f64; 6] + Sync> Dag<'_, F> {
+    /// Take ready chunks and run them until all `n` are done; a finished chunk makes ready
+    /// each chunk whose last predecessor it was. The counters' acquire-release order (and
+    /// the queue's lock) make every predecessor's writes visible to the chunk that follows.
+    /// A worker takes the ready chunk nearest after the one it ran last (from `start`): each
+    /// thread sweeps its own stretch of atoms, as a colour's contiguous share did, so two
+    /// threads rarely write neighbouring cache lines.
+    fn work(&self, n: usize, start: usize) {
+        let mut idle = 0u32;
+        let mut at = start as u32;
+        while self.done.load(Ordering::Acquire) < n {
+            let next = {
+                let mut q = self.ready.lock().unwrap_or_else(|e| e.into_inner());
+                let best = q
+                    .iter()
+                    .enumerate()
+                    .min_by_key(|&(_, &c)| (c < at, c.abs_diff(at)))
+                    .map(|(k, _)| k);
+                best.map(|k| q.swap_remove(k))
+            };
+            let Some(c) = next else {
+                idle = idle.saturating_add(1);
+                if idle > 64 {
+                    std::thread::yield_now();
+                } else {
+                    std::hint::spin_loop();
+                }
+                continue;
+            };
+            idle = 0;
+            at = c + 1;
+            let c = c as usize;
+            let w = (self.chunk)(&self.chunks[c]);
+            // SAFETY: slot c is this chunk's alone; the buffer outlives the workers
+            unsafe { *self.out.0.add(c) = w };
+            let mut now = Vec::new();
+            for &d in &self.succ[self.soff[c] as usize..self.soff[c + 1] as usize] {
+                if self.left[d as usize].fetch_sub(1, Ordering::AcqRel) == 1 {
+                    now.push(d);
+                }
+            }
+            if !now.is_empty() {
+                let mut q = self.ready.lock().unwrap_or_else(|e| e.into_inner());
+                q.extend(now);
+            }
+            self.done.fetch_add(1, Ordering::AcqRel);
+        }
     }
 }
 
