@@ -43,9 +43,12 @@ struct A4([f64; 4]);
 
 /// Rows per chunk: from the row count alone (never the thread count), at most `MAX_CHUNKS`
 /// chunks of at least `MIN_CHUNK` rows. Large chunks keep the neighbour data a chunk reads
-/// in cache while its rows reuse it (the colours interleave far-apart chunks).
-const MIN_CHUNK: usize = 512;
-const MAX_CHUNKS: usize = 64;
+/// in cache while its rows reuse it; small ones shorten the dependency graph's critical path
+/// where a row's neighbours reach far in atom index (measured on 2 threads against 512 / 64:
+/// shock tube 3-D pair −16 %, heat conduction 3-D −27 %, dam break −11 %, water collapse
+/// unchanged; 1 thread unchanged).
+const MIN_CHUNK: usize = 256;
+const MAX_CHUNKS: usize = 128;
 
 /// The chunk colouring of the last neighbour build and the scatter buffers (owned + ghosts).
 #[derive(Default)]
