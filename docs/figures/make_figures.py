@@ -2,7 +2,7 @@
 """Figures of docs/reproduction.md's issue-17 section (series 18 and q19), from the runs' release.txt and
 the fit.csv / fit_points.csv that `dmp analyze fit --out /tmp/ana/fit_s<scale>_X<X>` wrote.
 Usage: python make_figures.py OUTDIR"""
-# (runs under /work/runs; the fit folders from the dmp analyze fit commands in docs/reproduction.md)
+# (runs under /work/runs; the fit folders from the dmp analyze fit commands in docs/reproduction.md, under /tmp/ana)
 import sys, os, csv, numpy as np
 import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot as plt
 R='/work/runs'
@@ -93,3 +93,38 @@ ax.set_xscale('log'); ax.set_yscale('log'); ax.set_ylim(1e-11, 1e-2)
 ax.set_xlabel('Pe = N d²/D'); ax.set_ylabel('φ* (kg/s)'); ax.grid(True, which='major', alpha=.3); ax.legend(fontsize=7, loc='lower left')
 ax.set_title('Fits extended to the experiment (bands: α ± 1 se, pivoted at the data)', fontsize=10)
 fig.tight_layout(); fig.savefig(f'{out}/phi_vs_Pe_extrapolated.png', dpi=85); plt.close(fig)
+# 4. colon and vessel on one tau axis (t0 = the vessel run's end, 0.612 s, as dmp analyze ratio takes it)
+V = f'{R}/series18/s3_D4e-4/s3_rpm50_X0.35_D4e-4/release.txt'
+u = load(V); t0 = u[-1, 1]
+fig, ax = plt.subplots(figsize=(8, 4.4))
+ax.plot(u[1:, 1] / t0, 100 * u[1:, 2], color='k', lw=2, label='mini-USP II 50 rpm (scale 3, X 0.35, D 4e-4)')
+cc = {'PEG_A1e-4': ('tab:orange', 'PEG, A = 1e-4 N'), 'PEG_A2e-4': ('tab:red', 'PEG, A = 2e-4 N'),
+      'Maltose_A6e-5': ('tab:green', 'Maltose, A = 6e-5 N'), 'Maltose_A1.2e-4': ('tab:olive', 'Maltose, A = 1.2e-4 N')}
+t50u = t_at(u, 0.5)
+for n, (c, lab) in cc.items():
+    f = f'{R}/q19/{n}/release.txt'
+    if not os.path.exists(f): continue
+    a = load(f)
+    if len(a) < 3: continue
+    t50 = t_at(a, 0.5); done = os.path.exists(f'{R}/q19/{n}/done.txt')
+    lab += (f': t50 = {t50:.1f} s = {t50 / t50u:.0f}× the vessel' if np.isfinite(t50) else ': < 50 %') + ('' if done else ' (running)')
+    ax.plot(a[1:, 1] / t0, 100 * a[1:, 2], color=c, label=lab)
+ax.axhline(50, color='grey', lw=.8, ls=':')
+ax.set_xscale('log'); ax.set_xlabel(f'τ = t / t0, t0 = {t0:.3f} s (the vessel run to 90 %)'); ax.set_ylabel('released (%)')
+ax.grid(True, which='both', alpha=.3); ax.legend(fontsize=8, loc='upper left')
+ax.set_title('Colon (scale 3, D 4e-4, X 0.35, chunk 0.1 s) against the mini-USP II', fontsize=10)
+fig.tight_layout(); fig.savefig(f'{out}/colon_vs_usp_tau_curves.png', dpi=85); plt.close(fig)
+# 5. shear on the tablet against rpm (scale 3, D 4e-4, X 0.35): q19/rpm (25, 100) + series 18 (50)
+pts = []
+for f in [f'{R}/q19/rpm/summary.csv', f'{R}/series18/s3_D4e-4/summary.csv']:
+    if os.path.exists(f):
+        pts += [r for r in rd(f) if r['X'] == '0.35' and r['status'] == 'done' and r['scale'] == '3']
+if len({p['rpm'] for p in pts}) >= 2:
+    pts.sort(key=lambda p: float(p['rpm']))
+    n = np.array([float(p['rpm']) for p in pts]); g = np.array([float(p['shear_mean_1_s']) for p in pts])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(n, g, 'o-', label='mean shear on the tablet (batch summary)')
+    ax.plot(n, g[n == 50][0] * n / 50, 'k:', label='∝ rpm through the 50 rpm point')
+    ax.set_xlabel('paddle speed (rpm)'); ax.set_ylabel('mean shear rate (1/s)'); ax.grid(alpha=.3); ax.legend(fontsize=8)
+    ax.set_title('Shear on the tablet vs rpm (scale 3, D 4e-4, X 0.35)', fontsize=10)
+    fig.tight_layout(); fig.savefig(f'{out}/shear_vs_rpm.png', dpi=85); plt.close(fig)
