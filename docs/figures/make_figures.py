@@ -107,7 +107,9 @@ for n, (c, lab) in cc.items():
     a = load(f)
     if len(a) < 3: continue
     t50 = t_at(a, 0.5); done = os.path.exists(f'{R}/q19/{n}/done.txt')
-    lab += (f': t50 = {t50:.1f} s = {t50 / t50u:.0f}× the vessel' if np.isfinite(t50) else ': < 50 %') + ('' if done else ' (running)')
+    wf = f'{R}/q19/{n}/wall.txt'; failed = os.path.exists(wf) and 'non-zero' in open(wf).read()
+    lab += (f': t50 = {t50:.1f} s = {t50 / t50u:.0f}× the vessel' if np.isfinite(t50) else ': < 50 %') + \
+        ('' if done else (f' (failed: lost atoms at {a[-1, 1]:.1f} s)' if failed else ' (running)'))
     ax.plot(a[1:, 1] / t0, 100 * a[1:, 2], color=c, label=lab)
 ax.axhline(50, color='grey', lw=.8, ls=':')
 ax.set_xscale('log'); ax.set_xlabel(f'τ = t / t0, t0 = {t0:.3f} s (the vessel run to 90 %)'); ax.set_ylabel('released (%)')
