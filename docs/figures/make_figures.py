@@ -7,7 +7,13 @@ import sys, os, csv, numpy as np
 import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot as plt
 R='/work/runs'
 SCALES=['4','3','2.5']; DS=['1e-4','2e-4','4e-4']; XS=['0.35','0.85']
-def rundir(s,D,X): return f'{R}/series18/s{s}_D{D}/s{s}_rpm50_X{X}_D{D}'
+def batchdirs(s,D):
+    return [d for d in (f'{R}/series18/s{s}_D{D}', f'{R}/series18/s{s}_D{D}_X0.35') if os.path.isdir(d)]
+def rundir(s,D,X):
+    for b in batchdirs(s,D):
+        d=f'{b}/s{s}_rpm50_X{X}_D{D}'
+        if os.path.isdir(d): return d
+    return f'{R}/series18/s{s}_D{D}/s{s}_rpm50_X{X}_D{D}'
 def load(path):
     rows=[]
     for l in open(path):
@@ -34,8 +40,8 @@ Dg = np.logspace(np.log10(8e-5), np.log10(5e-4), 20)
 for ax, X in zip(axs, XS):
     for s in SCALES:
         d = f'{A}/fit_s{s}_X{X}'
-        pts = [r for DD in DS if os.path.exists(f'{R}/series18/s{s}_D{DD}/summary.csv')
-               for r in rd(f'{R}/series18/s{s}_D{DD}/summary.csv') if r['X'] == X and r['status'] == 'done']
+        pts = [r for DD in DS for bd in batchdirs(s, DD) if os.path.exists(f'{bd}/summary.csv')
+               for r in rd(f'{bd}/summary.csv') if r['X'] == X and r['status'] == 'done']
         if not pts: continue
         D = np.array([float(p['D']) for p in pts]); ph = np.array([float(p['phi_kg_s']) for p in pts])
         ax.plot(D, ph, 'o', color=col[s], ms=7)
