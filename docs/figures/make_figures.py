@@ -122,17 +122,16 @@ ax.set_xscale('log'); ax.set_xlabel(f'τ = t / t0, t0 = {t0:.3f} s (the vessel r
 ax.grid(True, which='both', alpha=.3); ax.legend(fontsize=8, loc='upper left')
 ax.set_title('Colon (scale 3, D 4e-4, X 0.35, chunk 0.1 s) against the mini-USP II', fontsize=10)
 fig.tight_layout(); fig.savefig(f'{out}/colon_vs_usp_tau_curves.png', dpi=85); plt.close(fig)
-# 5. shear on the tablet against rpm (scale 3, D 4e-4, X 0.35): q19/rpm (25, 100) + series 18 (50)
-pts = []
-for f in [f'{R}/q19/rpm/summary.csv', f'{R}/series18/s3_D4e-4/summary.csv']:
-    if os.path.exists(f):
-        pts += [r for r in rd(f) if r['X'] == '0.35' and r['status'] == 'done' and r['scale'] == '3']
-if len({p['rpm'] for p in pts}) >= 2:
+# 5. shear on the tablet against rpm (scale 4, D 4e-4, X 0.35, 0.55 s with the tablet): q19/rpm_s4
+f = f'{R}/q19/rpm_s4/summary.csv'
+pts = [r for r in rd(f) if r['status'] == 'done'] if os.path.exists(f) else []
+if len(pts) >= 2:
     pts.sort(key=lambda p: float(p['rpm']))
     n = np.array([float(p['rpm']) for p in pts]); g = np.array([float(p['shear_mean_1_s']) for p in pts])
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.plot(n, g, 'o-', label='mean shear on the tablet (batch summary)')
-    ax.plot(n, g[n == 50][0] * n / 50, 'k:', label='∝ rpm through the 50 rpm point')
+    if 50 in n: ax.plot(n, g[n == 50][0] * n / 50, 'k:', label='∝ rpm through the 50 rpm point')
     ax.set_xlabel('paddle speed (rpm)'); ax.set_ylabel('mean shear rate (1/s)'); ax.grid(alpha=.3); ax.legend(fontsize=8)
-    ax.set_title('Shear on the tablet vs rpm (scale 3, D 4e-4, X 0.35)', fontsize=10)
+    ax.set_xlim(0, 110); ax.set_ylim(0, None)
+    ax.set_title('Shear on the tablet vs rpm (scale 4, D 4e-4, X 0.35, 0.55 s)', fontsize=10)
     fig.tight_layout(); fig.savefig(f'{out}/shear_vs_rpm.png', dpi=85); plt.close(fig)
