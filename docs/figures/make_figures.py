@@ -48,7 +48,7 @@ for ax, X in zip(axs, XS):
         f = rd(d + '/fit.csv') if os.path.exists(d + '/fit.csv') else []
         if f and len(pts) >= 2:
             a, e, se = float(f[0]['alpha']), float(f[0]['eps']), float(f[0]['alpha_se'])
-            ax.plot(Dg, e * Dg ** a, '-', color=col[s], label=f'scale {s}: α = {a:.2f} ± {se:.2f}, ε = {e:.2g}')
+            ax.plot(Dg, e * Dg ** a, '-', color=col[s], label=f'scale {s}: α = {a:.2f}' + (f' ± {se:.2f}' if np.isfinite(se) else f' ({len(pts)} D, no se)') + f', ε = {e:.2g}')
         else:
             ax.plot([], [], 'o', color=col[s], label=f'scale {s}: {len(pts)} D (no fit)')
     ax.plot(Dg, paper[X] * Dg ** 0.61, 'k--', label=f'paper: ε = {paper[X]:g}, α = 0.61')
@@ -82,15 +82,16 @@ fig, ax = plt.subplots(figsize=(7.5, 4.6))
 Nd2 = 50 / 60 * 0.03 ** 2
 Peg = np.logspace(0, 6.2, 60); Dg = Nd2 / Peg
 ls = {'0.35': '-', '0.85': '--'}
-for s in ['4', '3']:
+for s in SCALES:
     for X in XS:
+        if not os.path.exists(f'{A}/fit_s{s}_X{X}/fit.csv'): continue
         f = rd(f'{A}/fit_s{s}_X{X}/fit.csv')[0]
         a, e, se = float(f['alpha']), float(f['eps']), float(f['alpha_se'])
         pts = rd(f'{A}/fit_s{s}_X{X}/fit_points.csv')
         D = np.array([float(p['D']) for p in pts]); lD0 = np.mean(np.log(D)); ph0 = e * np.exp(a * lD0)
         y = lambda aa: ph0 * np.exp(aa * (np.log(Dg) - lD0))   # pivot at the data's centre
-        ax.plot(Peg, y(a), ls[X], color=col[s], label=f'scale {s}, X = {X}: α = {a:.2f} ± {se:.2f}')
-        ax.fill_between(Peg, y(a - se), y(a + se), color=col[s], alpha=0.08)
+        ax.plot(Peg, y(a), ls[X], color=col[s], label=f'scale {s}, X = {X}: α = {a:.2f}' + (f' ± {se:.2f}' if np.isfinite(se) else f' ({len(pts)} D, no se)'))
+        if np.isfinite(se): ax.fill_between(Peg, y(a - se), y(a + se), color=col[s], alpha=0.08)
         ax.plot(Nd2 / D, [float(p['phi']) for p in pts], 'o' if X == '0.35' else 's', color=col[s], ms=5)
 ax.plot([9.15e5], [8.29e-9], 'k*', ms=14, label='experiment (Pe 9.15e5, 8.29e-9 kg/s)')
 for X in XS: ax.plot(Peg, paper[X] * Dg ** 0.61, ':', color='k', lw=1)
