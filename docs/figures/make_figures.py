@@ -8,7 +8,7 @@ import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot as plt
 R='/work/runs'
 SCALES=['4','3','2.5']; DS=['1e-4','2e-4','4e-4']; XS=['0.35','0.85']
 def batchdirs(s,D):
-    return [d for d in (f'{R}/series18/s{s}_D{D}', f'{R}/series18/s{s}_D{D}_X0.35') if os.path.isdir(d)]
+    return [d for d in (f'{R}/series18/s{s}_D{D}', f'{R}/series18/s{s}_D{D}_X0.35', f'{R}/series18/s{s}_D{D}_X0.85') if os.path.isdir(d)]
 def rundir(s,D,X):
     for b in batchdirs(s,D):
         d=f'{b}/s{s}_rpm50_X{X}_D{D}'
