@@ -105,7 +105,7 @@ V = f'{R}/series18/s3_D4e-4/s3_rpm50_X0.35_D4e-4/release.txt'
 u = load(V); t0 = u[-1, 1]
 fig, ax = plt.subplots(figsize=(8, 4.4))
 ax.plot(u[1:, 1] / t0, 100 * u[1:, 2], color='k', lw=2, label='mini-USP II 50 rpm (scale 3, X 0.35, D 4e-4)')
-cc = {'PEG_A1e-4': ('tab:orange', 'PEG, A = 1e-4 N'), 'PEG_A2e-4': ('tab:red', 'PEG, A = 2e-4 N'),
+cc = {'PEG_A1e-4': ('tab:orange', 'PEG, A = 1e-4 N'), 'PEG_A2e-4': ('tab:red', 'PEG, A = 2e-4 N'), 'PEG_A5e-5': ('tab:purple', 'PEG, A = 5e-5 N'),
       'Maltose_A6e-5': ('tab:green', 'Maltose, A = 6e-5 N'), 'Maltose_A1.2e-4': ('tab:olive', 'Maltose, A = 1.2e-4 N')}
 t50u = t_at(u, 0.5)
 for n, (c, lab) in cc.items():
