@@ -643,3 +643,69 @@ fn study_batch_runs_resumes_and_summarizes() {
     assert!(text.contains("holds another batch"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A batch run whose engine process is killed from outside (SIGTERM to the engine, not to the
+/// batch) is stopped, not failed: the batch says how to continue, and `--resume` continues the
+/// run from its restart file to the end.
+#[test]
+fn batch_run_killed_from_outside_is_resumable() {
+    let dir = temp("batch-kill");
+    let _ = std::fs::remove_dir_all(&dir);
+    let run = dir.join("s4_rpm50_X0.35_D4e-4");
+    let mut batch = dmp()
+        .args([
+            "study", "batch", "--scales", "4", "--D", "4e-4", "--X", "0.35",
+        ])
+        .args([
+            "--time",
+            "0.2",
+            "--spinup",
+            "0.05",
+            "--chunk",
+            "0.01",
+            "--no-progress",
+        ])
+        .arg("--out")
+        .arg(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // the engine: the process whose working folder is the run's, once a restart file exists
+    let engine = (0..600).find_map(|_| {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        if !run
+            .join("restart")
+            .read_dir()
+            .is_ok_and(|mut d| d.next().is_some())
+        {
+            return None;
+        }
+        std::fs::read_dir("/proc").ok()?.flatten().find_map(|p| {
+            let pid: i32 = p.file_name().to_str()?.parse().ok()?;
+            let cwd = std::fs::read_link(p.path().join("cwd")).ok()?;
+            (cwd == run && pid as u32 != batch.id()).then_some(pid)
+        })
+    });
+    let pid = engine.expect("the run's engine process");
+    // SAFETY: kill(2) on a process this test started (through the batch)
+    unsafe { libc::kill(pid, libc::SIGTERM) };
+    let out = batch.wait_with_output().unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(
+        text.contains("stopped (the engine got signal 15)") && text.contains("--resume"),
+        "{text}"
+    );
+    assert!(!run.join("failed.txt").exists(), "{text}");
+    let o = dmp()
+        .args(["study", "batch", "--no-progress", "--resume"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}");
+    assert!(text.contains("continuing from restart/"), "{text}");
+    assert!(run.join("summary.txt").exists(), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -8,7 +8,8 @@
 //! (summary.txt), continues a stopped one from its latest restart file (as `dmp study
 //! miniusp2 --resume`, with the outputs of an uninterrupted run) and starts the rest. A run
 //! that fails (its error in failed.txt) is reported in the table and not retried; remove its
-//! folder to run it again. SIGTERM/SIGINT stops the batch with the line that continues it.
+//! folder to run it again. SIGTERM/SIGINT stops the batch with the line that continues it; so
+//! does a run whose engine process was killed by a signal (it is stopped, not failed).
 
 use super::batch_summary::{report_line, FAILED};
 pub use super::batch_summary::{summarize, Row, Run};

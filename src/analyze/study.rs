@@ -379,6 +379,16 @@ pub fn run_job(
             out.display()
         ));
     }
+    // killed from outside (a signal to the engine itself, not to this job): stopped, not
+    // failed; its restart files continue it (`--resume`), as after a stop of this job
+    if let Some(sig) = std::os::unix::process::ExitStatusExt::signal(&status)
+        .filter(|&s| [libc::SIGTERM, libc::SIGINT, libc::SIGHUP, libc::SIGKILL].contains(&s))
+    {
+        return Err(format!(
+            "stopped (the engine got signal {sig}): continue with `dmp study miniusp2 --resume {}`",
+            out.display()
+        ));
+    }
     if !status.success() {
         let mut err = String::new();
         if let Some(mut e) = child.stderr.take() {
