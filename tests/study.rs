@@ -652,7 +652,7 @@ fn batch_run_killed_from_outside_is_resumable() {
     let dir = temp("batch-kill");
     let _ = std::fs::remove_dir_all(&dir);
     let run = dir.join("s4_rpm50_X0.35_D4e-4");
-    let mut batch = dmp()
+    let batch = dmp()
         .args([
             "study", "batch", "--scales", "4", "--D", "4e-4", "--X", "0.35",
         ])
