@@ -671,14 +671,13 @@ fn batch_run_killed_from_outside_is_resumable() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // the engine: the process whose working folder is the run's, once a restart file exists
-    let engine = (0..600).find_map(|_| {
+    // the engine: the process whose working folder is the run's, once the tablet phase has
+    // a chunk checkpoint and dump frames on disk (a stop before the first frame is written
+    // is not what this test is about)
+    let size = |f: &str| std::fs::metadata(run.join(f)).map_or(0, |m| m.len());
+    let engine = (0..1200).find_map(|_| {
         std::thread::sleep(std::time::Duration::from_millis(100));
-        if !run
-            .join("restart")
-            .read_dir()
-            .is_ok_and(|mut d| d.next().is_some())
-        {
+        if size("restart/ck0.restart") == 0 || size("ovito.dump") == 0 || size("shear.dump") == 0 {
             return None;
         }
         std::fs::read_dir("/proc").ok()?.flatten().find_map(|p| {
