@@ -249,8 +249,7 @@ fn exchange(sim: &mut Sim) -> CmdResult {
     for d in 0..sim.domain.dimension {
         let mut i = 0;
         while i < sim.atoms.nlocal {
-            let x = sim.atoms.x[i][d];
-            if x < lo[d] || x >= hi[d] {
+            if outside_box(sim.atoms.x[i][d], lo[d], hi[d]) {
                 sim.atoms.delete(i);
             } else {
                 i += 1;
@@ -261,6 +260,13 @@ fn exchange(sim: &mut Sim) -> CmdResult {
         sim.atoms_changed();
     }
     Ok(())
+}
+
+/// Whether a coordinate lies outside [lo, hi) of its dimension: the atom is lost at the next
+/// exchange (`exchange`), so a build that would do it is never left out (`opt_build_needless`).
+#[inline]
+fn outside_box(x: f64, lo: f64, hi: f64) -> bool {
+    x < lo || x >= hi
 }
 
 /// LAMMPS Atom::sort(): stable spatial bin sort of owned atoms.
@@ -570,7 +576,7 @@ fn opt_build_needless(sim: &Sim) -> bool {
     }
     let (lo, hi, dim) = (sim.domain.boxlo, sim.domain.boxhi, sim.domain.dimension);
     let x = &sim.atoms.x[..sim.atoms.nlocal];
-    let outside = |p: &V3| (0..dim).any(|d| p[d] < lo[d] || p[d] >= hi[d]);
+    let outside = |p: &V3| (0..dim).any(|d| outside_box(p[d], lo[d], hi[d]));
     let any_outside = if sim.nthreads > 1 && x.len() >= crate::engine::system::PAR_ATOMS {
         x.par_iter().any(outside)
     } else {

@@ -162,46 +162,37 @@ impl Fix for FixGravity {
         let (g, bit) = (self.acc, self.b.groupbit);
         self.egrav = 0.0;
         let n = a.nlocal;
+        let (mass, typ, mask) = (&a.mass, &a.typ[..n], &a.mask[..n]);
+        let forces = |mask: &[u32], typ: &[usize], f: &mut [[f64; 3]]| {
+            for l in 0..f.len() {
+                if mask[l] & bit != 0 {
+                    let m = mass[typ[l]];
+                    for d in 0..3 {
+                        f[l][d] += m * g[d];
+                    }
+                }
+            }
+        };
         if sim.nthreads > 1 && n >= crate::engine::system::PAR_ATOMS {
             use rayon::prelude::*;
-            // the forces per atom on the threads (any split, the same bits); the energy in
-            // one serial sum, in atom order as before
+            // per atom, no reduction: any split gives the same bits
             const C: usize = 4096;
-            let (mass, typ, mask) = (&a.mass, &a.typ[..n], &a.mask[..n]);
             (
                 mask.par_chunks(C),
                 typ.par_chunks(C),
                 a.f[..n].par_chunks_mut(C),
             )
                 .into_par_iter()
-                .for_each(|(mask, typ, f)| {
-                    for l in 0..f.len() {
-                        if mask[l] & bit != 0 {
-                            let m = mass[typ[l]];
-                            for d in 0..3 {
-                                f[l][d] += m * g[d];
-                            }
-                        }
-                    }
-                });
-            for i in 0..n {
-                if mask[i] & bit != 0 {
-                    let (m, x) = (mass[typ[i]], a.x[i]);
-                    self.egrav -= m * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
-                }
-            }
-            return Ok(());
+                .for_each(|(mask, typ, f)| forces(mask, typ, f));
+        } else {
+            forces(mask, typ, &mut a.f[..n]);
         }
+        // the energy in one serial sum, in atom order
         for i in 0..n {
-            if a.mask[i] & bit == 0 {
-                continue;
+            if mask[i] & bit != 0 {
+                let (m, x) = (mass[typ[i]], a.x[i]);
+                self.egrav -= m * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
             }
-            let m = a.mass[a.typ[i]];
-            for d in 0..3 {
-                a.f[i][d] += m * g[d];
-            }
-            let x = a.x[i];
-            self.egrav -= m * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
         }
         Ok(())
     }

@@ -57,10 +57,8 @@ pub struct Sym {
     key: Option<(u64, usize, usize)>,
     /// row ranges of the chunks, grouped by colour (chunk order within a colour)
     chunks: Vec<(u32, u32)>,
-    /// chunk ranges of the colours, and whether its chunks may run in parallel (the
-    /// chunks left when 64 colours are used up run one after the other)
-    passes: Vec<(usize, usize, bool)>,
-    /// colours used (for the log and tests)
+    /// colours used (for the log and tests; the chunks left when 64 colours are used up
+    /// count as one more, ordered by the dependency graph alone)
     pub colours: usize,
     /// The order each atom's writers keep, as a dependency graph over `chunks`: chunk d
     /// waits for every chunk listed before it that writes one of its atoms (`succ[soff[c]..
@@ -72,6 +70,8 @@ pub struct Sym {
     soff: Vec<u32>,
     succ: Vec<u32>,
     npred: Vec<u32>,
+    /// per chunk, predecessors not yet done in the current `run_passes` (kept between calls)
+    left: Vec<AtomicU32>,
     a4: Vec<A4>,
     de: Vec<f64>,
     /// per atom: the colours of the chunks that write it (colouring scratch)
@@ -109,6 +109,7 @@ impl Sym {
             + (self.de.capacity() + self.sums.capacity()) * 8
             + self.seen.capacity() * 8
             + (self.soff.capacity() + self.succ.capacity() + self.npred.capacity()) * 4
+            + self.left.capacity() * 4
     }
 
     /// Mark the still atoms (in no group of `moving`, vest exactly zero) and, when they
@@ -166,12 +167,14 @@ impl Sym {
             return parts;
         }
         parts.resize(n, [0.0; 6]);
-        let left: Vec<AtomicU32> = self.npred.iter().map(|&k| AtomicU32::new(k)).collect();
+        for (l, &k) in self.left.iter().zip(&self.npred) {
+            l.store(k, Ordering::Relaxed);
+        }
         let dag = Dag {
             chunks: &self.chunks,
             soff: &self.soff,
             succ: &self.succ,
-            left: &left,
+            left: &self.left,
             ready: Mutex::new(
                 (0..n as u32)
                     .filter(|&c| self.npred[c as usize] == 0)
@@ -232,18 +235,15 @@ impl Sym {
             }
         }
         self.chunks.clear();
-        self.passes.clear();
+        self.colours = 0;
         for k in 0..=64u8 {
             let start = self.chunks.len();
             for c in (0..nchunk).filter(|&c| colour[c] == k) {
                 let (a, b) = (c * size, ((c + 1) * size).min(inum));
                 self.chunks.push((a as u32, b as u32));
             }
-            if self.chunks.len() > start {
-                self.passes.push((start, self.chunks.len(), k < 64));
-            }
+            self.colours += usize::from(self.chunks.len() > start);
         }
-        self.colours = self.passes.len();
         self.build_graph(list);
     }
 
@@ -287,6 +287,8 @@ impl Sym {
         }
         self.succ.clear();
         self.succ.extend(edges.iter().map(|&(_, c)| c));
+        self.left.clear();
+        self.left.resize_with(n, || AtomicU32::new(0));
     }
 }
 
@@ -346,16 +348,15 @@ impl<F: Fn(&(u32, u32)) -> [f64; 6] + Sync> Dag<'_, F> {
             let w = (self.chunk)(&self.chunks[c]);
             // SAFETY: slot c is this chunk's alone; the buffer outlives the workers
             unsafe { *self.out.0.add(c) = w };
-            let mut now = Vec::new();
+            // the queue's lock only when a successor became ready (no allocation per chunk)
+            let mut q = None;
             for &d in &self.succ[self.soff[c] as usize..self.soff[c + 1] as usize] {
                 if self.left[d as usize].fetch_sub(1, Ordering::AcqRel) == 1 {
-                    now.push(d);
+                    q.get_or_insert_with(|| self.ready.lock().unwrap_or_else(|e| e.into_inner()))
+                        .push(d);
                 }
             }
-            if !now.is_empty() {
-                let mut q = self.ready.lock().unwrap_or_else(|e| e.into_inner());
-                q.extend(now);
-            }
+            drop(q);
             self.done.fetch_add(1, Ordering::AcqRel);
         }
     }
