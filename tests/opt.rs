@@ -311,3 +311,31 @@ fn full_list_beside_half_holds_only_its_readers_pairs() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// `-sf opt` splits each list row at each build into the neighbours within the cutoff plus a
+/// margin and the rest, and walks only the first part until an atom has moved half the
+/// margin; then whole rows until the next build. Here the atoms move far enough between
+/// builds that the near parts expire: the opt run still agrees with the exact one.
+#[test]
+fn near_parts_expire_between_builds_and_the_run_still_matches_exact() {
+    for deck in ["shock2d.in", "dambreak3d.in"] {
+        let text =
+            std::fs::read_to_string(root().join("tests/decks/equiv").join(deck)).expect("deck");
+        let exact = run("near-exact", deck, &text, 1, &[]);
+        let opt = run("near-opt", deck, &text, 1, &["-sf", "opt"]);
+        let log = std::fs::read_to_string(opt.join("log.lammps")).expect("log");
+        let expired: u64 = log
+            .lines()
+            .filter_map(|l| l.split("whole rows walked after ").nth(1))
+            .filter_map(|r| r.split_whitespace().next()?.parse::<u64>().ok())
+            .sum();
+        assert!(expired > 0, "{deck}: the near parts never expired\n{log}");
+        let (la, lb) = (exact.join("log.cmp"), opt.join("log.cmp"));
+        std::fs::copy(exact.join("log.lammps"), &la).expect("copy");
+        std::fs::copy(opt.join("log.lammps"), &lb).expect("copy");
+        compare_logs(&la, &lb, deck);
+        for d in [exact, opt] {
+            let _ = std::fs::remove_dir_all(d);
+        }
+    }
+}

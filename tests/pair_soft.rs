@@ -53,6 +53,7 @@ fn system(d: [f64; 3], level: u32) -> (Atoms, Lists) {
         offsets: vec![0, 1, 1],
         neigh: vec![1 | (level << SBBITS)],
         nall: 2,
+        near: Vec::new(),
     };
     (
         a,
@@ -60,6 +61,7 @@ fn system(d: [f64; 3], level: u32) -> (Atoms, Lists) {
             half,
             full: None,
             build_id: 1,
+            order_id: 1,
         },
     )
 }

@@ -137,7 +137,11 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     }
     sim.regions_init()?; // LAMMPS domain->init(): each region's init
     let skin = sim.neigh.skin;
+    let opt = sim.pair.as_ref().is_some_and(|p| p.runs_opt());
     let nb = &mut sim.neighbor;
+    // `-sf opt`: the lists' rows partitioned at each build (`partition_lists`)
+    nb.part_margin = if opt { PART_MARGIN * skin } else { 0.0 };
+    nb.npart_run = 0;
     nb.cutneighsq = vec![vec![0.0; nt + 1]; nt + 1];
     nb.cutneighmax = 0.0;
     for i in 1..=nt {
@@ -228,6 +232,8 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
         l.half = half;
         l.full = full;
         l.build_id += 1;
+        l.order_id += 1;
+        partition_lists(sim);
     }
     sim.neighbor.xhold = sim.atoms.x[..sim.atoms.nlocal].to_vec();
     sim.neighbor.ago = 0;
@@ -239,6 +245,68 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
         crate::engine::styles::bond::build_list(sim)?;
     }
     Ok(())
+}
+
+/// `-sf opt`, at each build: each row of the lists with its neighbours within the force
+/// cutoff plus the margin first (`NeighList::partition_inside`), the owned positions kept to
+/// tell when an atom has moved half the margin (`near_expired`). Nothing when the run has no
+/// margin.
+/// The partition margin of an opt run, as a fraction of the skin (`partition_lists`).
+/// Measured on the bench decks (1 thread, loop time) against no partition, 0.5 and 1, and
+/// against partitioning anew between builds: water collapse −1 %, shock tube −8 %, the
+/// others within ±2 % (a partition costs about 5 ns per list entry, so doing it between
+/// builds cost more than it saved).
+const PART_MARGIN: f64 = 0.25;
+
+fn partition_lists(sim: &mut Sim) {
+    let m = sim.neighbor.part_margin;
+    if m <= 0.0 {
+        return;
+    }
+    let reachsq: Vec<Vec<f64>> = sim
+        .cutforce
+        .iter()
+        .map(|r| r.iter().map(|c| (c + m) * (c + m)).collect())
+        .collect();
+    let (x, typ) = (&sim.atoms.x, &sim.atoms.typ);
+    let nb = &mut sim.neighbor;
+    let l = &mut nb.lists;
+    l.half.partition_inside(x, typ, &reachsq);
+    if let Some(f) = l.full.as_mut() {
+        f.partition_inside(x, typ, &reachsq);
+    }
+    l.order_id += 1;
+    nb.xpart.clear();
+    nb.xpart.extend_from_slice(&x[..sim.atoms.nlocal]);
+}
+
+/// The lists' near parts no longer hold (`near_expired`): the opt loops walk whole rows
+/// (still in their partitioned order, most pairs inside their cutoffs first) until the next
+/// build partitions them anew.
+fn drop_near(sim: &mut Sim) {
+    let l = &mut sim.neighbor.lists;
+    l.half.near.clear();
+    if let Some(f) = l.full.as_mut() {
+        f.near.clear();
+    }
+    l.order_id += 1;
+    sim.neighbor.xpart.clear();
+}
+
+/// Whether the lists have near parts and an owned atom has moved half the partition margin
+/// since the partition: a pair of a far part might then be inside its cutoff, so the near
+/// parts are dropped (`drop_near`). (A margin a little under the real one keeps rounding on
+/// the safe side.)
+fn near_expired(sim: &Sim) -> bool {
+    let nb = &sim.neighbor;
+    nb.part_margin > 0.0
+        && !nb.xpart.is_empty()
+        && neighbor::moved_too_far(
+            &sim.atoms,
+            &nb.xpart,
+            nb.part_margin * (1.0 - 1e-6),
+            sim.nthreads,
+        )
 }
 
 /// One-process comm->exchange(): atoms outside the box in a simulated dimension are lost,
@@ -604,6 +672,10 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
         sim.timer.stamp(Stage::Modify);
         if !decide(sim) {
             comm::forward(&mut sim.atoms);
+            if near_expired(sim) {
+                drop_near(sim);
+                sim.neighbor.npart_run += 1;
+            }
             sim.timer.stamp(Stage::Comm);
         } else {
             if has(sim, hook::PRE_EXCHANGE) {

@@ -56,17 +56,20 @@ pub struct OptCall<'a> {
     pub list: &'a NeighList,
     /// the neighbor build the list comes from (`Lists::build_id`)
     pub build: u64,
+    /// the order of its rows (`Lists::order_id`)
+    pub order: u64,
     /// `PairEnv::still`
     pub still: Option<u32>,
 }
 
 /// Dispatch a style's opt loop on (dimension, virial) as const generics.
 macro_rules! gather_dispatch {
-    ($self:ident, $atoms:ident, $list:ident, $env:ident, $build:expr) => {{
+    ($self:ident, $atoms:ident, $list:ident, $env:ident, $lists:expr) => {{
         let c = $crate::engine::styles::pair::gather::OptCall {
             atoms: $atoms,
             list: $list,
-            build: $build,
+            build: $lists.build_id,
+            order: $lists.order_id,
             still: $env.still,
         };
         match ($env.dimension == 3, $env.virial) {
@@ -81,10 +84,10 @@ macro_rules! gather_dispatch {
 /// loop `$exact::<D3>(atoms, list, nthreads)`, the dimension as a constant (the kernel is
 /// compiled once for 2-D and once for 3-D).
 macro_rules! run_loops {
-    ($self:ident, $atoms:ident, $list:ident, $env:ident, $build:expr, $exact:ident) => {{
+    ($self:ident, $atoms:ident, $list:ident, $env:ident, $lists:expr, $exact:ident) => {{
         if $self.opt {
             return $crate::engine::styles::pair::gather::gather_dispatch!(
-                $self, $atoms, $list, $env, $build
+                $self, $atoms, $list, $env, $lists
             );
         }
         if $env.dimension == 3 {
@@ -294,21 +297,21 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
         f64x4::splat(xi[1]),
         f64x4::splat(xi[2]),
     ];
-    // every index of the list is below its `nall` (NeighList's invariant), which the pack
-    // covers; the clamp (`quad_js`) keeps the loads in bounds whatever a list holds (and lets the
-    // compiler drop the bounds checks)
-    let last = n_all - 1;
+    // every index of the list is below its `nall` (NeighList's invariant, checked entry by
+    // entry when the chunks were coloured for this list: `Sym::build`), which the pack covers
     let all = f64x4::splat(1.0).simd_lt(f64x4::splat(2.0));
     // one quad of list entries from k on (past the row's end: padded with its last entry,
     // masked out)
     let quad_at = |k: usize| -> Option<Quad> {
-        let (j, r) = quad_js(js, k, last);
+        // SAFETY: k < js.len() (the walk below); every entry of js is below n_all (above)
+        let (j, r) = unsafe { quad_js(js, k) };
         let inrow = if r == 4 {
             all
         } else {
             live_lanes(r).simd_gt(f64x4::splat(0.5))
         };
-        let (d, rsq, rho, jt) = quad_pos(pk, typ, &xi4, &j);
+        // SAFETY: j < n_all = pk.len() = typ.len() (above)
+        let (d, rsq, rho, jt) = unsafe { quad_pos(pk, typ, &xi4, &j) };
         let (cutsq, [cut, ih, coef]) = if U {
             (f64x4::splat(up.cutsq), params(row, Some(up), jt))
         } else {
@@ -324,19 +327,18 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
         if inside.to_bitmask() == 0 {
             return None;
         }
-        let [v0, v1, v2, term] = f64x4::transpose([
-            f64x4::from(pk[j[0]].b),
-            f64x4::from(pk[j[1]].b),
-            f64x4::from(pk[j[2]].b),
-            f64x4::from(pk[j[3]].b),
-        ]);
+        // SAFETY: j < n_all (above)
+        let b = |m: usize| f64x4::from(unsafe { pk.get_unchecked(j[m]) }.b);
+        let [v0, v1, v2, term] = f64x4::transpose([b(0), b(1), b(2), b(3)]);
         let zero = f64x4::splat(0.0);
         let live = inside.select(f64x4::splat(1.0), zero);
         let wfd = inside.select(super::kernel::lucy_wfd_opt(cut, ih, rsq, D3), zero);
         let mass = if M {
             f64x4::splat(um)
         } else {
-            lanes(pmass[j[0]], pmass[j[1]], pmass[j[2]], pmass[j[3]])
+            // SAFETY: j < n_all = pmass.len() (above)
+            let m = |k: usize| unsafe { *pmass.get_unchecked(j[k]) };
+            lanes(m(0), m(1), m(2), m(3))
         };
         Some(Quad {
             j,
@@ -362,19 +364,22 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
     }
 }
 
-/// The atoms of the four list entries of a row from `k` on (indices clamped to `last`; past
-/// the row's end, its last entry again) and how many of them are real (1 to 4).
+/// The atoms of the four list entries of a row from `k` on (past the row's end, its last
+/// entry again) and how many of them are real (1 to 4).
+///
+/// # Safety
+/// `k < js.len()`.
 #[inline(always)]
-pub fn quad_js(js: &[u32], k: usize, last: usize) -> ([usize; 4], usize) {
-    let idx = |jw: u32| ((jw & NEIGHMASK) as usize).min(last);
+pub unsafe fn quad_js(js: &[u32], k: usize) -> ([usize; 4], usize) {
+    debug_assert!(k < js.len());
+    let idx = |jw: u32| (jw & NEIGHMASK) as usize;
     let r = (js.len() - k).min(4);
+    // SAFETY: k + m < js.len() for every m read (m < r, or m = r - 1)
+    let at = |m: usize| idx(unsafe { *js.get_unchecked(k + m) });
     if r == 4 {
-        (
-            [idx(js[k]), idx(js[k + 1]), idx(js[k + 2]), idx(js[k + 3])],
-            4,
-        )
+        ([at(0), at(1), at(2), at(3)], 4)
     } else {
-        let jj = |m: usize| idx(js[k + m.min(r - 1)]);
+        let jj = |m: usize| at(m.min(r - 1));
         ([jj(0), jj(1), jj(2), jj(3)], r)
     }
 }
@@ -387,34 +392,35 @@ pub fn live_lanes(r: usize) -> f64x4 {
 }
 
 /// i − j, its square and j's density and type, for four neighbours j of i (at `xi4`).
+///
+/// # Safety
+/// Every `j` is below `pk.len()` and `typ.len()`.
 #[inline(always)]
-pub fn quad_pos(
+pub unsafe fn quad_pos(
     pk: &[Packed],
     typ: &[u32],
     xi4: &[f64x4; 3],
     j: &[usize; 4],
 ) -> ([f64x4; 3], f64x4, f64x4, [usize; 4]) {
-    let [a0, a1, a2, rho] = quad_a(pk, j);
+    // SAFETY: the caller's
+    let [a0, a1, a2, rho] = unsafe { quad_a(pk, j) };
     let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    let jt = [
-        typ[j[0]] as usize,
-        typ[j[1]] as usize,
-        typ[j[2]] as usize,
-        typ[j[3]] as usize,
-    ];
-    (d, rsq, rho, jt)
+    // SAFETY: the caller's
+    let t = |m: usize| unsafe { *typ.get_unchecked(j[m]) } as usize;
+    (d, rsq, rho, [t(0), t(1), t(2), t(3)])
 }
 
 /// The packed position and density (`Packed::a`) of four atoms, as lanes x, y, z, rho.
+///
+/// # Safety
+/// Every `j` is below `pk.len()`.
 #[inline(always)]
-pub fn quad_a(pk: &[Packed], j: &[usize; 4]) -> [f64x4; 4] {
-    f64x4::transpose([
-        f64x4::from(pk[j[0]].a),
-        f64x4::from(pk[j[1]].a),
-        f64x4::from(pk[j[2]].a),
-        f64x4::from(pk[j[3]].a),
-    ])
+pub unsafe fn quad_a(pk: &[Packed], j: &[usize; 4]) -> [f64x4; 4] {
+    debug_assert!(j.iter().all(|&k| k < pk.len()));
+    // SAFETY: the caller's
+    let a = |m: usize| f64x4::from(unsafe { pk.get_unchecked(j[m]) }.a);
+    f64x4::transpose([a(0), a(1), a(2), a(3)])
 }
 
 /// `v[j]` of the quad's four neighbours, as lanes.
@@ -469,7 +475,7 @@ where
             let mut w = [0.0; 6];
             for k in 0..f.len() {
                 let i = c * CHUNK + k;
-                let o = row(i, list.of(i), buf);
+                let o = row(i, list.near_of(i), buf);
                 for d in 0..3 {
                     f[k][d] += o.f[d];
                 }

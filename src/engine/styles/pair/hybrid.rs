@@ -38,7 +38,7 @@ impl Hybrid {
     }
     /// The per-sub-style skip lists for the current neighbor build (rebuilt when it changed).
     fn ensure_sublists(&mut self, atoms: &Atoms, lists: &Lists) {
-        if self.cache_id != lists.build_id {
+        if self.cache_id != lists.order_id {
             self.sublists.clear();
             for k in 0..self.styles.len() {
                 let n = self.ntypes;
@@ -78,10 +78,11 @@ impl Hybrid {
                         None
                     },
                     build_id: lists.build_id,
+                    order_id: lists.order_id,
                 };
                 self.sublists.push(Some(sub));
             }
-            self.cache_id = lists.build_id;
+            self.cache_id = lists.order_id;
         }
     }
     /// The sub-style that `NAME [k] ...` names (`pair_coeff I J NAME [k] args`, `pair_modify

@@ -85,7 +85,7 @@ impl PairStyle for SphHeatConduction {
                 self.mfac[it * stride + jt] = 2.0 * mi * mj / (mi + mj);
             }
         }
-        gather::run_loops!(self, atoms, list, env, lists.build_id, rows)
+        gather::run_loops!(self, atoms, list, env, lists, rows)
     }
 }
 

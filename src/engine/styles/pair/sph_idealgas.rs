@@ -71,7 +71,7 @@ impl PairStyle for SphIdealGas {
         if self.opt {
             // the half list owns each pair as LAMMPS's does: one-sided viscosities
             // (viscosity[i][j] != viscosity[j][i]) come out as in the exact loop
-            return gather::gather_dispatch!(self, atoms, list, env, lists.build_id);
+            return gather::gather_dispatch!(self, atoms, list, env, lists);
         }
         self.exact(atoms, list, env.nthreads, dim3);
         PairTally::default()

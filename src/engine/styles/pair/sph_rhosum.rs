@@ -209,31 +209,34 @@ impl SphRhoSum {
         let m_of = |t: usize| mass.get(t).copied().unwrap_or(0.0);
         let um = shared_by_types(mass, |m| m.to_bits());
         let zero = f64x4::splat(0.0);
-        let kernel = |it: usize, jt: [usize; 4], rsq: f64x4| {
+        // the row's shares read once per row: its parameters as splats when every j type has
+        // the same ones, i's mass
+        let row_kernel = |it: usize| {
             let row = &qp[it * n1..(it + 1) * n1];
-            let (ihsq, c, cutsq) = if uniform[it] {
-                let q = row[1];
-                (f64x4::splat(q[0]), f64x4::splat(q[1]), f64x4::splat(q[2]))
-            } else {
-                let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
-                (
-                    lanes(q[0][0], q[1][0], q[2][0], q[3][0]),
-                    lanes(q[0][1], q[1][1], q[2][1], q[3][1]),
-                    lanes(q[0][2], q[1][2], q[2][2], q[3][2]),
-                )
-            };
-            let wf = f64x4::splat(1.0) - rsq * ihsq;
-            let wf2 = wf * wf;
-            let w = rsq.simd_lt(cutsq).select(wf2 * wf2 * c, zero);
-            match um {
-                Some(m) => {
-                    let mw = w * f64x4::splat(m);
-                    (mw, mw)
+            let u = uniform[it].then(|| row[1].map(f64x4::splat));
+            let mi = f64x4::splat(m_of(it));
+            let umass = um.map(f64x4::splat);
+            move |jt: [usize; 4], rsq: f64x4| {
+                let [ihsq, c, cutsq] = match u {
+                    Some(p) => p,
+                    None => {
+                        let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
+                        [0, 1, 2].map(|k| lanes(q[0][k], q[1][k], q[2][k], q[3][k]))
+                    }
+                };
+                let wf = f64x4::splat(1.0) - rsq * ihsq;
+                let wf2 = wf * wf;
+                let w = rsq.simd_lt(cutsq).select(wf2 * wf2 * c, zero);
+                match umass {
+                    Some(m) => {
+                        let mw = w * m;
+                        (mw, mw)
+                    }
+                    None => (w * gather::of4_t(mass, &jt), w * mi),
                 }
-                None => (w * gather::of4_t(mass, &jt), w * f64x4::splat(m_of(it))),
             }
         };
-        let sums = self.optl.scalar(build, atoms, list, kernel);
+        let sums = self.optl.scalar(build, atoms, list, row_kernel);
         let nlocal = atoms.nlocal;
         for g in (0..atoms.ghost_parent.len()).rev() {
             let s = atoms.ghost_parent[g];

@@ -84,7 +84,7 @@ macro_rules! tait_style {
                     atoms,
                     list,
                     env,
-                    lists.build_id,
+                    lists,
                     forces
                 )
             }

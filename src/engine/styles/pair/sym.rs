@@ -80,7 +80,8 @@ pub struct Sym {
     /// neighbours that are not still, in list order (`moving[moff[k]..moff[k + 1]]` for the
     /// row at `mrow[i]`): what a step that may leave out still-still pairs walks.
     still: Vec<bool>,
-    still_key: Option<(u64, usize, usize)>,
+    /// (list key, row order) the still rows were listed for
+    still_key: Option<((u64, usize, usize), u64)>,
     mrow: Vec<u32>,
     moff: Vec<u32>,
     moving: Vec<u32>,
@@ -114,12 +115,13 @@ impl Sym {
 
     /// Mark the still atoms (in no group of `moving`, vest exactly zero) and, when they
     /// changed or the list did, list each still row's neighbours that are not still.
-    fn refresh_still(&mut self, atoms: &Atoms, list: &NeighList, moving: u32) {
+    fn refresh_still(&mut self, atoms: &Atoms, list: &NeighList, moving: u32, order: u64) {
+        let key = self.key.map(|k| (k, order));
         let nall = atoms.nall();
         let (mask, vest) = (&atoms.mask, &atoms.vest);
         let is_still = |k: usize| mask[k] & moving == 0 && vest[k] == [0.0; 3];
         let same = self.still.len() == nall
-            && self.still_key == self.key
+            && self.still_key == key
             && if nall >= crate::engine::system::PAR_ATOMS && rayon::current_num_threads() > 1 {
                 (0..nall)
                     .into_par_iter()
@@ -132,7 +134,7 @@ impl Sym {
         }
         self.still.clear();
         self.still.extend((0..nall).map(is_still));
-        self.still_key = self.key;
+        self.still_key = key;
         let inum = list.inum();
         self.mrow.clear();
         self.mrow.resize(inum, NO_ROW);
@@ -144,7 +146,7 @@ impl Sym {
                 continue;
             }
             self.mrow[i] = (self.moff.len() - 1) as u32;
-            for &jw in list.of(i) {
+            for &jw in list.near_of(i) {
                 if !self.still[(jw & NEIGHMASK) as usize] {
                     self.moving.push(jw);
                 }
@@ -204,8 +206,16 @@ impl Sym {
         }
     }
 
-    /// Colour the chunks of `list` (over `nall` atoms).
+    /// Colour the chunks of `list` (over `nall` atoms). Checks the invariant the opt loops'
+    /// unchecked reads rely on: every entry of the list is below `nall`.
     fn build(&mut self, list: &NeighList, nall: usize) {
+        assert!(
+            list.nall <= nall
+                && list.neigh[..list.offsets.last().copied().unwrap_or(0)]
+                    .iter()
+                    .all(|&j| ((j & NEIGHMASK) as usize) < list.nall),
+            "neighbour list index out of range"
+        );
         let inum = list.inum();
         let size = inum.div_ceil(MAX_CHUNKS).max(MIN_CHUNK);
         let nchunk = inum.div_ceil(size);
@@ -389,7 +399,7 @@ impl OptLoop {
         self.pack.fill(a, |k| term(a, k));
         sym_rows::<D3, V, F, K>(
             &mut self.sym,
-            c.build,
+            (c.build, c.order),
             c.atoms,
             c.list,
             &self.pack,
@@ -402,19 +412,21 @@ impl OptLoop {
 
 impl OptLoop {
     /// One scalar per atom summed over the pairs of `list`, every pair once, for both atoms
-    /// (`sph/rhosum`): `kernel(it, jt, rsq)` gives the lanes' (term of i, term of j), zero
-    /// outside the pair's cutoff. Returns the sums of owned atoms and ghosts (the caller
-    /// takes the ghosts' to their owners); each atom's terms come in one fixed order, so the
-    /// bits do not depend on the thread count.
-    pub fn scalar<K>(
+    /// (`sph/rhosum`): `row_kernel(it)` is asked once per row (i's type `it`: what the row's
+    /// pairs share is read there, not per quad) and gives the row's `kernel(jt, rsq)`, the
+    /// lanes' (term of i, term of j), zero outside the pair's cutoff. Returns the sums of
+    /// owned atoms and ghosts (the caller takes the ghosts' to their owners); each atom's
+    /// terms come in one fixed order, so the bits do not depend on the thread count.
+    pub fn scalar<K, R>(
         &mut self,
         build_id: u64,
         atoms: &Atoms,
         list: &NeighList,
-        kernel: K,
+        row_kernel: K,
     ) -> &mut [f64]
     where
-        K: Fn(usize, [usize; 4], f64x4) -> (f64x4, f64x4) + Sync,
+        K: Fn(usize) -> R + Sync,
+        R: Fn([usize; 4], f64x4) -> (f64x4, f64x4),
     {
         let (pack, sym) = (&mut self.pack, &mut self.sym);
         pack.fill_positions(atoms);
@@ -425,11 +437,10 @@ impl OptLoop {
         sym.sums.resize(nall, 0.0);
         let shared = Shared(std::ptr::null_mut(), sym.sums.as_mut_ptr());
         let (pk, typ) = (&pack.pk[..nall], &pack.typ[..nall]);
-        let last = nall - 1;
         let zero = f64x4::splat(0.0);
         let row_of = |i: usize| {
             let sh = shared;
-            let js = list.of(i);
+            let js = list.near_of(i);
             if js.is_empty() {
                 return;
             }
@@ -440,12 +451,15 @@ impl OptLoop {
                 f64x4::splat(xi[1]),
                 f64x4::splat(xi[2]),
             ];
+            let kernel = row_kernel(it);
             let mut acc = zero;
             let mut k = 0;
             while k < js.len() {
-                let (j, r) = quad_js(js, k, last);
-                let (_, rsq, _, jt) = quad_pos(pk, typ, &xi4, &j);
-                let (mut si, mut sj) = kernel(it, jt, rsq);
+                // SAFETY: k < js.len(); every entry is below nall = pk.len() = typ.len()
+                // (checked when the chunks were coloured for this list: `Sym::build`)
+                let (j, r) = unsafe { quad_js(js, k) };
+                let (_, rsq, _, jt) = unsafe { quad_pos(pk, typ, &xi4, &j) };
+                let (mut si, mut sj) = kernel(jt, rsq);
                 if r < 4 {
                     // padding lanes repeat the row's last entry: zero them
                     let live = live_lanes(r);
@@ -536,7 +550,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
         Some(k) if k != NO_ROW => {
             &c.moving[c.moff[k as usize] as usize..c.moff[k as usize + 1] as usize]
         }
-        _ => c.list.of(i),
+        _ => c.list.near_of(i),
     };
     if js.is_empty() {
         return;
@@ -625,7 +639,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
 /// drho lanes are zero and are neither summed nor scattered).
 pub fn sym_rows<const D3: bool, const V: bool, const F: bool, K>(
     sym: &mut Sym,
-    build_id: u64,
+    (build_id, order): (u64, u64),
     atoms: &mut Atoms,
     list: &NeighList,
     pack: &Pack,
@@ -644,7 +658,7 @@ where
     // nothing else (their vest are zero, so every drho and desph term vanishes) and are left
     // out; the kernel must keep that promise (`skips_still` styles only)
     if let Some(moving) = still {
-        sym.refresh_still(atoms, list, moving);
+        sym.refresh_still(atoms, list, moving, order);
     }
     let skip = still.is_some();
     // the scatter buffers are zero between calls (the merge below zeroes what it takes), so
