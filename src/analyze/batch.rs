@@ -31,7 +31,10 @@ rpm, X, D, on the fast engine (-sf opt; --exact: the exact engine), one after th
 release rows (the shear dump: 5x that); --dump-every: steps between ovito.dump frames (long
 runs: make both large). At the end (and with
 --summary at any time) DIR/summary.md and DIR/summary.csv list every run: its status,
-released fraction, times to 50 % and 90 %, the release stages' start times, mass flow phi,
+released fraction, times to 50 % and 90 % (t50, t90: interpolated between the release rows,
+the run's last step from its log counting as the last row, so a run stopped at
+--until-released 0.9 has its t90 even where release.txt ends just below 90 %; `> T` where
+the run ended at T below that release), the release stages' start times, mass flow phi,
 mean shear rate on the tablet, wall time and lost atoms; DIR/fit.csv the fit
 phi = eps D^alpha per scale and X (two or more D), DIR/shear_rpm.csv the shear against rpm.
 Running the batch again (--resume DIR, or the same command) skips the finished runs,

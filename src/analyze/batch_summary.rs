@@ -54,6 +54,37 @@ fn number_after(text: &str, key: &str) -> Option<f64> {
     text[at..].split_whitespace().next()?.parse().ok()
 }
 
+/// The release curve with the run's last step appended where release.txt ends before it.
+/// release.txt has a row every `out_every` steps, but a run stops at the end of a chunk (its
+/// `until_released` check), which need not be such a step: the last thermo row of the tablet
+/// phase in the log (`Time`, `v_released`, `c_ntab`; LAMMPS prints one at every run's last
+/// step) is that step. So a run stopped at 90 % between two release rows has its t90.
+pub fn with_log_end(mut rel: Release, log: &str) -> Release {
+    // the tablet phase only (after its reset_timestep; a run continued from a chunk's restart
+    // file appends its log to the first one's)
+    let Some(at) = log.find("\nreset_timestep") else {
+        return rel;
+    };
+    let Some((cols, row)) = super::study::last_thermo(&log[at..]) else {
+        return rel;
+    };
+    let col = |names: &[&str]| cols.iter().position(|c| names.contains(&c.as_str()));
+    let (Some(it), Some(ir)) = (col(TIME), col(RELEASED)) else {
+        return rel;
+    };
+    let (t, r) = (row[it], row[ir]);
+    if !(t.is_finite() && r.is_finite()) || rel.t.last().is_some_and(|l| t <= *l) {
+        return rel;
+    }
+    if rel.undissolved.len() == rel.t.len() {
+        let n = col(&["c_ntab"]).map_or(f64::NAN, |i| row[i]);
+        rel.undissolved.push(n);
+    }
+    rel.t.push(t);
+    rel.released.push(r);
+    rel
+}
+
 /// A run's row from its folder (whatever it holds: finished, stopped, failed or not begun).
 fn row_of(dir: &Path, run: &Run) -> Row {
     let rd = dir.join(run.name());
@@ -91,20 +122,24 @@ fn row_of(dir: &Path, run: &Run) -> Row {
         .ok()
         .and_then(|t| Release::from_table(&t).ok())
     {
+        // mass flow and stages from the evenly spaced rows of release.txt
+        row.phi = rel.mass_flow(TABLET_MASS).unwrap_or(nan);
+        let st = rel.stages().starts;
+        row.stages = st.map(|s| s.unwrap_or(nan));
+        // the end of the run, t50 and t90 with the run's last step (its log) as a last row
+        let log = std::fs::read_to_string(rd.join("log.lammps")).unwrap_or_default();
+        let rel = with_log_end(rel, &log);
         row.t_end = rel.t.last().copied().unwrap_or(nan);
         row.released = rel.released.last().copied().unwrap_or(nan);
         row.undissolved = rel.undissolved.last().copied().unwrap_or(nan);
         row.t50 = rel.time_to(0.5).unwrap_or(nan);
         row.t90 = rel.time_to(0.9).unwrap_or(nan);
-        row.phi = rel.mass_flow(TABLET_MASS).unwrap_or(nan);
         row.curve = rel
             .t
             .iter()
             .copied()
             .zip(rel.released.iter().copied())
             .collect();
-        let st = rel.stages().starts;
-        row.stages = st.map(|s| s.unwrap_or(nan));
     }
     if let Some(t) = std::fs::read_to_string(rd.join("shear.csv"))
         .ok()
@@ -123,6 +158,18 @@ fn row_of(dir: &Path, run: &Run) -> Row {
 fn g(v: f64, prec: usize) -> String {
     if v.is_finite() {
         format!("{v:.prec$}")
+    } else {
+        "–".into()
+    }
+}
+
+/// A time to a released fraction in the table: the time (interpolated between the release
+/// rows), `> T` when the run's curve ends at T below that fraction, `–` without a curve.
+fn time_to(v: f64, r: &Row) -> String {
+    if v.is_finite() {
+        format!("{v:.3}")
+    } else if r.t_end.is_finite() {
+        format!("> {:.3}", r.t_end)
     } else {
         "–".into()
     }
@@ -220,7 +267,7 @@ pub fn summarize(dir: &Path, runs: &[Run]) -> Result<Vec<Row>, String> {
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# dmp study batch: {} runs\n\nOne row per run (its folder: s<scale>_rpm<N>_X<X>_D<D>). Times in s after the tablet's activation; phi: least-squares mass flow before 95 % release (kg/s); stages: where the release rate changes (src/analyze/release.rs); shear: mean over the run of the mean shear rate on the wetted tablet particles (1/s); wall: the last invocation's wall time.\n",
+        "# dmp study batch: {} runs\n\nOne row per run (its folder: s<scale>_rpm<N>_X<X>_D<D>). Times in s after the tablet's activation; t50, t90: the times to 50 % and 90 % release, interpolated between the release rows (release.txt and the run's last step from its log), \"> T\" where the run ended at T before that release; phi: least-squares mass flow before 95 % release (kg/s); stages: where the release rate changes (src/analyze/release.rs); shear: mean over the run of the mean shear rate on the wetted tablet particles (1/s); wall: the last invocation's wall time.\n",
         rows.len()
     );
     md += "| scale | rpm | X | D (m²/s) | engine | status | t end | released (%) | tablet left | t50 | t90 | phi (kg/s) | stage 2 | stage 3 | stage 4 | shear (1/s) | wall (s) | lost |\n";
@@ -238,8 +285,8 @@ pub fn summarize(dir: &Path, runs: &[Run]) -> Result<Vec<Row>, String> {
             g(r.t_end, 3),
             g(100.0 * r.released, 2),
             g(r.undissolved, 0),
-            g(r.t50, 3),
-            g(r.t90, 3),
+            time_to(r.t50, r),
+            time_to(r.t90, r),
             e(r.phi),
             g(r.stages[0], 3),
             g(r.stages[1], 3),

@@ -4,6 +4,10 @@
 //! number Pe = N d²/D (N in rev/s, d the paddle diameter), and the X whose fit best matches an
 //! experimental (Pe, φ) point (smallest |ln(φ_fit/φ_exp)| at D = N d²/Pe). The paper's point is
 //! the default: Pe = 9.15e5, φ = 8.29e-9 kg/s (Stamatopoulos et al. 2015, 50 rpm, d = 0.03 m).
+//!
+//! A single `--run` (or an X whose runs share one D) is a legitimate request: its φ* and Pe
+//! are printed and written (fit_points.csv); the fit of α and ε needs runs at two or more
+//! different D at one X, and an X without them is said to have none (no error, no usage).
 
 use super::plot::{write_plots, Legend, Panel, Series};
 use super::release::{Release, RELEASED, TIME};
@@ -192,10 +196,36 @@ pub fn main(args: &[String]) -> Result<(), String> {
     if pts.is_empty() {
         return Err("dmp analyze fit needs --run X D FILE (repeated) or --points CSV".into());
     }
-    let f = fit(&pts)?;
-    let (best, pred) = best_x(&f, rpm, d, pe_exp, phi_exp);
     let out = o.out_dir()?;
-    write_fit(&out, &pts, &f, &pred, rpm, d, (pe_exp, phi_exp))?;
+    // every run's own result: its mass flow and Péclet number
+    write_points(&out, &pts, rpm, d)?;
+    for p in &pts {
+        println!(
+            "run X = {}, D = {:e} m^2/s: Pe = {:.4e}, phi* = {:.4e} kg/s",
+            p.x,
+            p.d,
+            peclet(rpm, d, p.d),
+            p.phi
+        );
+    }
+    // the D exponent: per X with runs at two or more different D (a single run, or one D,
+    // gives phi* but no slope of ln phi* on ln D)
+    let (fittable, single) = split_fittable(&pts);
+    for (x, n) in &single {
+        println!(
+            "X = {x}: no fit phi* = eps D^alpha: {n} run(s) at one D only (the exponent alpha needs runs at two or more different D)"
+        );
+    }
+    if fittable.is_empty() {
+        println!(
+            "phi* per run -> {} (no X has runs at two or more different D: no alpha, eps or best X)",
+            out.join("fit_points.csv").display()
+        );
+        return Ok(());
+    }
+    let f = fit(&fittable)?;
+    let (best, pred) = best_x(&f, rpm, d, pe_exp, phi_exp);
+    write_fit(&out, &fittable, &f, &pred, rpm, d, (pe_exp, phi_exp))?;
     println!(
         "alpha (common) = {:.4} +- {:.4}",
         f.alpha_common, f.alpha_common_se
@@ -213,6 +243,37 @@ pub fn main(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// The points of the X with positive phi* and D at two or more different D (those [`fit`]
+/// takes), and (X, runs) of each other X.
+pub fn split_fittable(pts: &[Point]) -> (Vec<Point>, Vec<(f64, usize)>) {
+    let mut xs: Vec<f64> = pts.iter().map(|p| p.x).collect();
+    xs.sort_by(|a, b| a.total_cmp(b));
+    xs.dedup();
+    let (mut fittable, mut single) = (Vec::new(), Vec::new());
+    for x in xs {
+        let g: Vec<&Point> = pts
+            .iter()
+            .filter(|p| p.x == x && p.phi > 0.0 && p.d > 0.0)
+            .collect();
+        let two_d = g.iter().any(|p| p.d != g[0].d);
+        if two_d {
+            fittable.extend(g.into_iter().cloned());
+        } else {
+            single.push((x, pts.iter().filter(|p| p.x == x).count()));
+        }
+    }
+    (fittable, single)
+}
+
+/// fit_points.csv: X, D, Pe and phi* of every run (fit or not).
+fn write_points(out: &Path, pts: &[Point], rpm: f64, d: f64) -> Result<(), String> {
+    let rows: Vec<Vec<f64>> = pts
+        .iter()
+        .map(|p| vec![p.x, p.d, peclet(rpm, d, p.d), p.phi])
+        .collect();
+    write_csv(&out.join("fit_points.csv"), &["X", "D", "Pe", "phi"], &rows)
+}
+
 fn write_fit(
     out: &Path,
     pts: &[Point],
@@ -222,11 +283,6 @@ fn write_fit(
     d: f64,
     exp: (f64, f64),
 ) -> Result<(), String> {
-    let rows: Vec<Vec<f64>> = pts
-        .iter()
-        .map(|p| vec![p.x, p.d, peclet(rpm, d, p.d), p.phi])
-        .collect();
-    write_csv(&out.join("fit_points.csv"), &["X", "D", "Pe", "phi"], &rows)?;
     let rows: Vec<Vec<f64>> = f
         .per_x
         .iter()

@@ -16,6 +16,14 @@
 //! particles with fewer than `--min-neigh` fluid neighbours (the interior of the tablet) or a
 //! near-singular correction matrix are skipped; the series reports the mean, median and
 //! maximum over the wetted particles.
+//!
+//! h is `--h`, else the run's own fluid/fluid SPH smoothing length: the `pair_coeff` of the
+//! log beside the (first) dump, or the study deck's hF from the scale of its `command.txt`
+//! ([`super::runinfo::fluid_h_in`]; 7.35 mm at scale 3 in the mini-USP II vessel, 11.025 mm in
+//! the colon). Only without either is it estimated as 2.45 × the median nearest-neighbour
+//! distance of the first snapshot's fluid, which is right on a fresh fluid lattice (the colon's
+//! dumps) but too small after a spin-up (a vessel's `shear.dump`: the disordered fluid has a
+//! median nearest neighbour of 1.70 mm at scale 3, lattice 3 mm, so h = 4.16 mm).
 
 use super::plot::{write_plots, Legend, Panel, Series};
 use super::{write_csv, Opts};
@@ -227,19 +235,37 @@ pub fn main(args: &[String]) -> Result<(), String> {
         );
     }
     let snaps = super::read_dumps(&o.positional)?;
+    // the run's parameters (its log, a command.txt) beside the (first) dump
+    let dir = Path::new(&o.positional[0])
+        .parent()
+        .map(|p| {
+            if p.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                p
+            }
+        })
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    let fluid = types(o.get("fluid-type").unwrap_or("1"))?;
+    let (h, h_from) = match o.num("h")? {
+        Some(h) => (Some(h), "--h".to_string()),
+        None => match super::runinfo::fluid_h_in(&dir, &fluid) {
+            Some((h, from)) => (Some(h), from),
+            None => (
+                None,
+                "2.45 x the first snapshot's median fluid spacing: no log or command.txt of the run beside the dump (pass --h)".to_string(),
+            ),
+        },
+    };
     let st = Settings {
         tablet: types(o.get("tablet-type").unwrap_or("4"))?,
-        fluid: types(o.get("fluid-type").unwrap_or("1"))?,
-        h: o.num("h")?,
+        fluid,
+        h,
         min_neigh: o.num("min-neigh")?.map(|v| v as usize).unwrap_or(6),
     };
     let (h, rows) = analyse(&snaps, &st, o.num("dt")?)?;
     let out = o.out_dir()?;
-    // the run's parameters from a command.txt beside the (first) dump
-    let dir = Path::new(&o.positional[0])
-        .parent()
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
     let csv = write_shear(
         &rows,
         o.num("t0")?,
@@ -253,7 +279,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
         .collect();
     let avg = means.iter().sum::<f64>() / means.len().max(1) as f64;
     println!(
-        "h = {h:.4e} m; {} snapshots; mean shear rate on the tablet {avg:.4} 1/s -> {} shear.png shear.svg",
+        "h = {h:.4e} m ({h_from}); {} snapshots; mean shear rate on the tablet {avg:.4} 1/s -> {} shear.png shear.svg",
         rows.len(),
         csv.display()
     );

@@ -208,6 +208,51 @@ fn progress_atoms(log: &str) -> (bool, u64, u64) {
     (phase2, last, atoms)
 }
 
+/// The last thermo row of a log, with its column names (the header line `Step …` of its
+/// block): the run's final step (LAMMPS prints a thermo row at every run's last step).
+pub(super) fn last_thermo(log: &str) -> Option<(Vec<String>, Vec<f64>)> {
+    let mut cols: Vec<String> = Vec::new();
+    let mut last = None;
+    let mut in_thermo = false;
+    for l in log.lines() {
+        let t = l.trim_start();
+        if t.starts_with("Step ") {
+            in_thermo = true;
+            cols = t.split_whitespace().map(String::from).collect();
+            continue;
+        }
+        if in_thermo && !t.starts_with("WARNING") {
+            let row: Option<Vec<f64>> = t.split_whitespace().map(|w| w.parse().ok()).collect();
+            match row {
+                Some(r) if r.len() == cols.len() && !r.is_empty() => {
+                    last = Some((cols.clone(), r));
+                }
+                _ => in_thermo = false,
+            }
+        }
+    }
+    last
+}
+
+/// The steps a job's log shows it ran: the spin-up's (its last thermo step before the first
+/// `reset_timestep`) plus the tablet phase's (the log's last thermo step after it; a run
+/// continued from a chunk's restart file goes on counting from there). None without a row.
+pub fn steps_done(log: &str) -> Option<u64> {
+    let step = |text: &str| -> Option<u64> {
+        let (cols, row) = last_thermo(text)?;
+        let i = cols.iter().position(|c| c == "Step")?;
+        Some(row[i] as u64)
+    };
+    match log.find("\nreset_timestep") {
+        None => step(log),
+        Some(first) => {
+            let spin = step(&log[..first]).unwrap_or(0);
+            let last = log.rfind("\nreset_timestep").unwrap_or(first);
+            Some(spin + step(&log[last..]).unwrap_or(0))
+        }
+    }
+}
+
 /// Every file the job left in `out` (sub-folders with a trailing `/`), sorted.
 fn files_in(out: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(out)
@@ -452,8 +497,10 @@ pub fn run_job(
         ),
         _ => "; 0 atoms lost".to_string(),
     };
+    // the steps run, from the log: a run stopped at --until-released ends before `total`
+    let steps = steps_done(&log).unwrap_or(total);
     let summary = format!(
-        "wall time {wall:.1} s for {total} steps{lost}; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
+        "wall time {wall:.1} s for {steps} steps{lost}; released {:.2} % after {:.3} s, {} tablet particles left; mean flow {phi:.3e} kg/s; mean shear rate on the tablet {gmean:.3} 1/s",
         100.0 * rel.released.last().copied().unwrap_or(0.0),
         rel.t.last().copied().unwrap_or(0.0),
         rel.undissolved.last().copied().unwrap_or(f64::NAN),
@@ -697,5 +744,21 @@ mod tests {
         assert_eq!(progress_of(log), (true, 20));
         assert_eq!(progress_of("  Step Time\n 0 0\n 70 1\n"), (false, 70));
         assert_eq!(stamp().len(), 15);
+    }
+
+    /// The steps of a job are those its log shows, not the planned total: a spin-up of 1667
+    /// steps and a tablet phase stopped (until_released) after 15,290 of its 666,667.
+    #[test]
+    fn steps_done_from_the_log() {
+        let log = "  Step Time Atoms\n 0 0 10\n 1650 0.297 10\n 1667 0.30006 10\nLoop time of 1 on 1 procs for 1667 steps with 10 atoms\n\
+reset_timestep 0\n  Step Time Atoms\n 0 0 10\n 278 0.05004 10\nLoop time\nminiusp2: released 0.91 >= 0.9 at step 15290: stopping\n   Step Time Atoms\n 15012 2.70216 10\n 15290 2.7522 10\nLoop time of 2 on 1 procs for 278 steps with 10 atoms\n";
+        assert_eq!(steps_done(log), Some(1667 + 15290));
+        assert_eq!(steps_done("  Step Time\n 0 0\n 70 1\n"), Some(70));
+        assert_eq!(steps_done("no thermo"), None);
+        // continued from the spin-up's end: the spliced log has a second reset_timestep
+        let resumed = format!("{log}reset_timestep 0\n  Step Time Atoms\n 0 0 10\n 300 0.054 10\n");
+        assert_eq!(steps_done(&resumed), Some(1667 + 300));
+        let (cols, row) = last_thermo(log).unwrap();
+        assert_eq!((cols[1].as_str(), row[1]), ("Time", 2.7522));
     }
 }

@@ -352,7 +352,9 @@ pub struct ShearHelp {
     /// Atom type(s) of the fluid, comma-separated [default: 1]
     #[arg(long, value_name = "T[,T]")]
     fluid_type: Option<String>,
-    /// Kernel support, in the dump's length units [default: 2.45 x the fluid spacing]
+    /// Kernel support, in the dump's length units [default: the run's fluid/fluid SPH h, from
+    /// the pair_coeff in the log.lammps beside the dump or the study deck's hF = 2.45e-3 x scale
+    /// of its command.txt; without either, 2.45 x the first snapshot's median fluid spacing]
     #[arg(long, value_name = "H")]
     h: Option<f64>,
     /// Tablet particles with fewer fluid neighbours are skipped [default: 6]
@@ -368,6 +370,10 @@ pub struct ShearHelp {
 
 #[derive(Args, Debug)]
 #[command(after_help = "\
+Every run's mass flow phi* and Pe = N d^2/D are printed and written (fit_points.csv), a
+single --run included. The fit phi* = eps D^alpha is made per X with runs at two or more
+different D (fit.csv, fit.png); an X with one D only is said to have no fit.
+
 Example:
   dmp analyze fit --run 0.35 1e-4 a/release.txt --run 0.35 1e-5 b/release.txt --out fit")]
 pub struct FitHelp {
