@@ -429,24 +429,9 @@ fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
             v[5] += x[1] * f[2];
             v
         };
-        let v = if sim.nthreads > 1 && a.nall() > 20_000 {
-            use rayon::prelude::*;
-            (0..a.nall())
-                .into_par_iter()
-                .with_min_len(8192)
-                .fold(|| [0.0; 6], add)
-                .reduce(
-                    || [0.0; 6],
-                    |mut p, q| {
-                        for k in 0..6 {
-                            p[k] += q[k];
-                        }
-                        p
-                    },
-                )
-        } else {
-            (0..a.nall()).fold([0.0; 6], add)
-        };
+        // one serial sum in atom order (LAMMPS's loop): a threaded fold would group the
+        // terms by thread and change the bits with the thread count
+        let v = (0..a.nall()).fold([0.0; 6], add);
         sim.virial = v;
     }
     sim.timer.stamp(Stage::Pair);
