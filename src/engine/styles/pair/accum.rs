@@ -1,29 +1,26 @@
-//! The threaded pair loop shared by every pair style: owned atoms are split into one
-//! contiguous range per thread with equal neighbor counts; each thread adds its pair
-//! contributions (to i and, newton on, to j — ghosts included) into its own buffers, which are
-//! summed afterwards. Thread 0 works directly in the atoms' arrays.
+//! The pair loop shared by every exact pair style: LAMMPS's half-list loop, row by row in
+//! list order, i's terms summed in registers seeded with what i holds, j's added to j as
+//! their entries come.
+//!
+//! It runs on one thread whatever the thread count: the per-atom sums must get their terms
+//! in LAMMPS's order, and the faithful threaded forms tried (per-thread j buffers merged
+//! afterwards: other bits; per-pair terms kept and added back in list order by atom ranges:
+//! the same bits, but 2-2.5x the serial work, so slower on 2 threads) do not pay.
 
 use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::neighbor::NeighList;
-use rayon::prelude::*;
-use std::sync::Mutex;
 
 /// Neighbors a batched kernel (`pair_loop_rows`) works on at once: 8 f64 fill one AVX-512
 /// register, two AVX2 ones.
 pub const LANES: usize = 4;
 
-/// Buffers of the extra threads, kept between calls so the step loop does not allocate.
-static POOL: Mutex<Vec<Acc>> = Mutex::new(Vec::new());
-
-/// Bytes held by the extra threads' accumulators (for the log's memory line).
+/// Bytes held by per-thread accumulators (for the log's memory line): none, the loop works
+/// in the atoms' own arrays on one thread.
 pub fn pool_bytes() -> usize {
-    let pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
-    pool.iter()
-        .map(|a| a.f.capacity() * 24 + (a.drho.capacity() + a.desph.capacity()) * 8)
-        .sum()
+    0
 }
 
-/// Per-thread accumulators of f, drho, desph and energy.
+/// Accumulators of f, drho, desph and energy.
 #[derive(Default)]
 pub struct Acc {
     pub f: Vec<V3>,
@@ -37,8 +34,6 @@ pub struct Acc {
     /// Contributions to the current i, kept in registers while its neighbors are visited and
     /// added to f[i], drho[i], desph[i] when its list ends.
     pub ai: AccI,
-    /// Atom index range [lo, hi) this buffer's thread writes (its i's and their j's).
-    touched: (usize, usize),
 }
 
 /// i-side accumulators of one atom's neighbor loop.
@@ -96,15 +91,6 @@ impl Acc {
     pub fn sub_desph(&mut self, j: usize, de: f64) {
         *at_mut(&mut self.desph, j) -= de;
     }
-    /// Size the buffers to n atoms. They are zero between calls (the summation zeroes what it
-    /// adds), so only new entries need it.
-    fn prepare(&mut self, n: usize) {
-        self.f.resize(n, [0.0; 3]);
-        self.drho.resize(n, 0.0);
-        self.desph.resize(n, 0.0);
-        self.evdwl = 0.0;
-        self.cur_i = usize::MAX;
-    }
 }
 
 /// Read a per-atom array at an index the caller has proven in range (neighbor indices are
@@ -149,42 +135,6 @@ impl<'a> Read<'a> {
     }
 }
 
-/// The atoms a thread working on rows a..b writes: its i's and every j in their lists.
-fn touched(list: &NeighList, (a, b): (usize, usize)) -> (usize, usize) {
-    if a >= b {
-        return (0, 0);
-    }
-    let (mut lo, mut hi) = (a as u32, (b - 1) as u32);
-    for &jw in &list.neigh[list.offsets[a]..list.offsets[b]] {
-        let j = jw & crate::engine::system::neighbor::NEIGHMASK;
-        lo = lo.min(j);
-        hi = hi.max(j);
-    }
-    (lo as usize, hi as usize + 1)
-}
-
-/// Split `0..inum` into `n` ranges with about equal neighbor counts.
-fn partition(list: &NeighList, n: usize) -> Vec<(usize, usize)> {
-    let inum = list.inum();
-    let total = list.total().max(1);
-    let mut out = Vec::with_capacity(n);
-    let mut start = 0;
-    for t in 1..=n {
-        let target = total * t / n;
-        let mut end = start;
-        if t == n {
-            end = inum;
-        } else {
-            while end < inum && list.offsets[end] < target {
-                end += 1;
-            }
-        }
-        out.push((start, end));
-        start = end;
-    }
-    out
-}
-
 /// Run `kernel(i, jword, read, acc)` over every (i, j) of `list`. `jword` keeps the special
 /// bits; mask with NEIGHMASK for the index. Returns the summed energy.
 pub fn pair_loop<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel: K) -> f64
@@ -201,8 +151,9 @@ where
 /// Run `kernel(i, neighbors_of_i, read, acc)` once per owned atom of `list`: for kernels that
 /// work on several neighbors at a time (see `Lanes`). The kernel adds i's contributions to
 /// `acc.ai` (seeded with what i holds, stored back after its row: never write `acc.f[i]`
-/// directly) and j's through `acc.pair_j` or `acc.f`.
-pub fn pair_loop_rows<K>(atoms: &mut Atoms, list: &NeighList, nthreads: usize, kernel: K) -> f64
+/// directly) and j's through `acc.pair_j` or `acc.f`. One thread, whatever `_nthreads` says
+/// (see the module's note).
+pub fn pair_loop_rows<K>(atoms: &mut Atoms, list: &NeighList, _nthreads: usize, kernel: K) -> f64
 where
     K: Fn(usize, &[u32], &Read, &mut Acc) + Sync,
 {
@@ -225,11 +176,6 @@ where
     ]
     .iter()
     .all(|&n| n == nall));
-    let nthreads = if list.total() < 20_000 {
-        1
-    } else {
-        nthreads.max(1)
-    };
     let mut main = Acc {
         f: std::mem::take(&mut atoms.f),
         drho: std::mem::take(&mut atoms.drho),
@@ -238,12 +184,10 @@ where
         cur_i: usize::MAX,
         cur: [0.0; 2],
         ai: AccI::default(),
-        touched: (0, 0),
     };
     let energy;
     {
         let read = Read::of(atoms);
-        let ranges = partition(list, nthreads);
         let run_range = |(a, b): (usize, usize), acc: &mut Acc| {
             for i in a..b {
                 // i's sums start from what i holds (LAMMPS's SPH loops add each pair into
@@ -261,72 +205,8 @@ where
                 *at_mut(&mut acc.desph, i) = ai.desph;
             }
         };
-        if nthreads == 1 {
-            run_range(ranges[0], &mut main);
-            energy = main.evdwl;
-        } else {
-            let mut extra: Vec<Acc> = {
-                let mut pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
-                let mut v: Vec<Acc> = Vec::with_capacity(nthreads - 1);
-                while v.len() < nthreads - 1 {
-                    v.push(pool.pop().unwrap_or_default());
-                }
-                v
-            };
-            rayon::scope(|s| {
-                let main_ref = &mut main;
-                let r0 = ranges[0];
-                let run0 = &run_range;
-                s.spawn(move |_| run0(r0, main_ref));
-                for (k, acc) in extra.iter_mut().enumerate() {
-                    let r = ranges[k + 1];
-                    let runk = &run_range;
-                    s.spawn(move |_| {
-                        acc.prepare(nall);
-                        acc.touched = touched(list, r);
-                        runk(r, acc);
-                    });
-                }
-            });
-            let mut e = main.evdwl;
-            for acc in &extra {
-                e += acc.evdwl;
-            }
-            energy = e;
-            // add each other thread's buffer into the main one over the atoms it touched, in
-            // parallel, zeroing it on the way (the buffers are all zero between calls)
-            for acc in extra.iter_mut() {
-                let (lo, hi) = acc.touched;
-                if lo >= hi {
-                    continue;
-                }
-                let c = (hi - lo).div_ceil(nthreads).max(4096);
-                (
-                    main.f[lo..hi].par_chunks_mut(c),
-                    main.drho[lo..hi].par_chunks_mut(c),
-                    main.desph[lo..hi].par_chunks_mut(c),
-                    acc.f[lo..hi].par_chunks_mut(c),
-                    acc.drho[lo..hi].par_chunks_mut(c),
-                    acc.desph[lo..hi].par_chunks_mut(c),
-                )
-                    .into_par_iter()
-                    .for_each(|(f, dr, de, g, gr, ge)| {
-                        for k in 0..f.len() {
-                            for d in 0..3 {
-                                f[k][d] += g[k][d];
-                            }
-                            dr[k] += gr[k];
-                            de[k] += ge[k];
-                            g[k] = [0.0; 3];
-                            gr[k] = 0.0;
-                            ge[k] = 0.0;
-                        }
-                    });
-            }
-            POOL.lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .append(&mut extra);
-        }
+        run_range((0, list.inum()), &mut main);
+        energy = main.evdwl;
     }
     atoms.f = main.f;
     atoms.drho = main.drho;
