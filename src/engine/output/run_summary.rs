@@ -45,8 +45,10 @@ pub fn memory_mb(sim: &Sim) -> f64 {
         + n.lists.full.as_ref().map_or(0, list)
         + n.xhold.capacity() * v3
         + n.bondlist.capacity() * size_of::<(usize, usize, i32)>()
-        + sim.pair.as_ref().map_or(0, |p| p.scratch_bytes())
-        + crate::engine::styles::pair::accum::pool_bytes();
+        + n.xpart.capacity() * v3
+        + n.lists.half.near.capacity() * 4
+        + n.lists.full.as_ref().map_or(0, |l| l.near.capacity() * 4)
+        + sim.pair.as_ref().map_or(0, |p| p.scratch_bytes());
     bytes as f64 / 1024.0 / 1024.0
 }
 

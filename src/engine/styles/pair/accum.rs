@@ -14,12 +14,6 @@ use crate::engine::system::neighbor::NeighList;
 /// register, two AVX2 ones.
 pub const LANES: usize = 4;
 
-/// Bytes held by per-thread accumulators (for the log's memory line): none, the loop works
-/// in the atoms' own arrays on one thread.
-pub fn pool_bytes() -> usize {
-    0
-}
-
 /// Accumulators of f, drho, desph and energy.
 #[derive(Default)]
 pub struct Acc {
