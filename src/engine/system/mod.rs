@@ -11,6 +11,7 @@ pub mod inertia;
 pub mod interrupt;
 pub mod memory;
 pub mod neighbor;
+pub mod neighlist;
 pub mod region;
 pub mod region_surface;
 pub mod restart_io;
