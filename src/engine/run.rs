@@ -248,9 +248,9 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
 }
 
 /// `-sf opt`, at each build: each row of the lists with its neighbours within the force
-/// cutoff plus the margin first (`NeighList::partition_inside`), the owned positions kept to
-/// tell when an atom has moved half the margin (`near_expired`). Nothing when the run has no
-/// margin.
+/// cutoff plus the margin first (`NeighList::partition_inside`); the build's positions
+/// (`xhold`) tell when an atom has moved half the margin (`near_expired`). Nothing when the
+/// run has no margin. Called only at builds, before `xhold` is taken.
 /// The partition margin of an opt run, as a fraction of the skin (`partition_lists`).
 /// Measured on the bench decks (1 thread, loop time) against no partition, 0.5 and 1, and
 /// against partitioning anew between builds: water collapse −1 %, shock tube −8 %, the
@@ -276,8 +276,8 @@ fn partition_lists(sim: &mut Sim) {
         f.partition_inside(x, typ, &reachsq);
     }
     l.order_id += 1;
-    nb.xpart.clear();
-    nb.xpart.extend_from_slice(&x[..sim.atoms.nlocal]);
+    // the positions of the partition are the build's, `xhold` (kept right after this)
+    nb.near_live = true;
 }
 
 /// The lists' near parts no longer hold (`near_expired`): the opt loops walk whole rows
@@ -290,7 +290,7 @@ fn drop_near(sim: &mut Sim) {
         f.near.clear();
     }
     l.order_id += 1;
-    sim.neighbor.xpart.clear();
+    sim.neighbor.near_live = false;
 }
 
 /// Whether the lists have near parts and an owned atom has moved half the partition margin
@@ -300,10 +300,10 @@ fn drop_near(sim: &mut Sim) {
 fn near_expired(sim: &Sim) -> bool {
     let nb = &sim.neighbor;
     nb.part_margin > 0.0
-        && !nb.xpart.is_empty()
+        && nb.near_live
         && neighbor::moved_too_far(
             &sim.atoms,
-            &nb.xpart,
+            &nb.xhold,
             nb.part_margin * (1.0 - 1e-6),
             sim.nthreads,
         )

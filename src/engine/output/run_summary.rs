@@ -45,7 +45,6 @@ pub fn memory_mb(sim: &Sim) -> f64 {
         + n.lists.full.as_ref().map_or(0, list)
         + n.xhold.capacity() * v3
         + n.bondlist.capacity() * size_of::<(usize, usize, i32)>()
-        + n.xpart.capacity() * v3
         + n.lists.half.near.capacity() * 4
         + n.lists.full.as_ref().map_or(0, |l| l.near.capacity() * 4)
         + sim.pair.as_ref().map_or(0, |p| p.scratch_bytes());

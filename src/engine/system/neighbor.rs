@@ -46,11 +46,12 @@ pub struct Neighbor {
     /// `-sf opt`: scheduled (`check no`) builds of this run left out as needless (`run.rs`)
     pub nskip_run: u64,
     /// `-sf opt`: the margin beyond the force cutoffs of the lists' near parts
-    /// (`NeighList::partition_inside`; 0: rows not partitioned), the owned positions at the
-    /// last partition (empty: the near parts were dropped), and how often this run dropped
-    /// them before the next build
+    /// (`NeighList::partition_inside`; 0: rows not partitioned), whether the lists' near parts
+    /// hold (the rows were split at the last build, whose positions are `xhold`, and no atom
+    /// has moved half the margin since), and how often this run dropped them before the next
+    /// build
     pub part_margin: f64,
-    pub xpart: Vec<V3>,
+    pub near_live: bool,
     pub npart_run: u64,
     pub last_build: u64,
     /// (cut_ij + skin)² by type pair, 1-based.
