@@ -11,6 +11,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::log_body;
+
 const DECKS: &[&str] = &[
     "adapt_bond.in",
     "adapt_pair.in",
@@ -96,25 +99,6 @@ fn run(label: &str, deck: &str, deck_text: &str, threads: usize, extra: &[&str])
     dir
 }
 
-/// The log without the lines that carry timings (they differ run to run).
-fn log_body(dir: &Path) -> String {
-    let s = std::fs::read_to_string(dir.join("log.lammps")).expect("log");
-    s.lines()
-        .filter(|l| {
-            let t = l.trim_start();
-            !(l.starts_with("Loop time")
-                || (l.starts_with("dmp ") && l.contains("not LAMMPS")) // the banner names the thread count
-                || l.contains("CPU =")
-                || l.contains("Performance")
-                || l.contains("CPU use")
-                || l.contains("Total wall time")
-                || l.contains('|')
-                || t.starts_with("Per MPI rank memory"))
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
 fn compare_logs(a: &Path, b: &Path, what: &str) {
     let out = Command::new(env!("CARGO_BIN_EXE_dmp"))
         .args(["compare", "--logs"])
@@ -129,6 +113,18 @@ fn compare_logs(a: &Path, b: &Path, what: &str) {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// The opt run's thermo within 1e-9 of the exact run's (`compare_logs` on copies of both
+/// logs); both run folders are removed after.
+fn agrees_with_exact(exact: PathBuf, opt: PathBuf, what: &str) {
+    let (la, lb) = (exact.join("log.cmp"), opt.join("log.cmp"));
+    std::fs::copy(exact.join("log.lammps"), &la).expect("copy");
+    std::fs::copy(opt.join("log.lammps"), &lb).expect("copy");
+    compare_logs(&la, &lb, what);
+    for d in [exact, opt] {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }
 
 fn files(dir: &Path) -> Vec<String> {
@@ -170,17 +166,8 @@ fn check(deck: &str) {
     );
 
     // accuracy against the exact engine
-    let (la, lb) = (exact.join("log.cmp"), opt1.join("log.cmp"));
-    let (ta, tb) = (
-        std::fs::read_to_string(exact.join("log.lammps")).expect("log"),
-        std::fs::read_to_string(opt1.join("log.lammps")).expect("log"),
-    );
-    std::fs::write(&la, ta).expect("write");
-    std::fs::write(&lb, tb).expect("write");
-    compare_logs(&la, &lb, deck);
-    for d in [exact, opt1, opt2] {
-        let _ = std::fs::remove_dir_all(d);
-    }
+    let _ = std::fs::remove_dir_all(opt2);
+    agrees_with_exact(exact, opt1, deck);
 }
 
 #[test]
@@ -264,13 +251,7 @@ fn opt_leaves_out_needless_scheduled_builds() {
             assert!(log.contains("scheduled builds left out"), "{log}");
         }
         assert!(bo <= be, "{deck}: opt built {bo} times, exact {be}");
-        let (la, lb) = (exact.join("log.cmp"), opt.join("log.cmp"));
-        std::fs::copy(exact.join("log.lammps"), &la).expect("copy");
-        std::fs::copy(opt.join("log.lammps"), &lb).expect("copy");
-        compare_logs(&la, &lb, deck);
-        for d in [exact, opt] {
-            let _ = std::fs::remove_dir_all(d);
-        }
+        agrees_with_exact(exact, opt, deck);
     }
 }
 
@@ -303,13 +284,7 @@ fn full_list_beside_half_holds_only_its_readers_pairs() {
         to >= te && to * 10 <= te * 12,
         "opt list total {to} against the half list's {te}"
     );
-    let (la, lb) = (exact.join("log.cmp"), opt.join("log.cmp"));
-    std::fs::copy(exact.join("log.lammps"), &la).expect("copy");
-    std::fs::copy(opt.join("log.lammps"), &lb).expect("copy");
-    compare_logs(&la, &lb, "fp.in");
-    for d in [exact, opt] {
-        let _ = std::fs::remove_dir_all(d);
-    }
+    agrees_with_exact(exact, opt, "fp.in");
 }
 
 /// `-sf opt` splits each list row at each build into the neighbours within the cutoff plus a
@@ -330,12 +305,6 @@ fn near_parts_expire_between_builds_and_the_run_still_matches_exact() {
             .filter_map(|r| r.split_whitespace().next()?.parse::<u64>().ok())
             .sum();
         assert!(expired > 0, "{deck}: the near parts never expired\n{log}");
-        let (la, lb) = (exact.join("log.cmp"), opt.join("log.cmp"));
-        std::fs::copy(exact.join("log.lammps"), &la).expect("copy");
-        std::fs::copy(opt.join("log.lammps"), &lb).expect("copy");
-        compare_logs(&la, &lb, deck);
-        for d in [exact, opt] {
-            let _ = std::fs::remove_dir_all(d);
-        }
+        agrees_with_exact(exact, opt, deck);
     }
 }

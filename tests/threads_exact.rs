@@ -4,8 +4,11 @@
 //! (timings aside; thermo printed with %.17g) and dumps (%.17g, sorted by id) must be
 //! byte-identical.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
+
+mod common;
+use common::log_body;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -59,25 +62,6 @@ fn run(name: &str, text: &str, threads: usize, vars: &[(&str, &str)]) -> PathBuf
         String::from_utf8_lossy(&out.stderr)
     );
     dir
-}
-
-/// The log without the lines that carry timings, the thread count or the memory use.
-fn log_body(dir: &Path) -> String {
-    let s = std::fs::read_to_string(dir.join("log.lammps")).expect("log");
-    s.lines()
-        .filter(|l| {
-            let t = l.trim_start();
-            !(l.starts_with("Loop time")
-                || (l.starts_with("dmp ") && l.contains("not LAMMPS"))
-                || l.contains("CPU =")
-                || l.contains("Performance")
-                || l.contains("CPU use")
-                || l.contains("Total wall time")
-                || l.contains('|')
-                || t.starts_with("Per MPI rank memory"))
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// The value of `Total # of neighbors = N` in the log.

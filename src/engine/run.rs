@@ -141,7 +141,7 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     let nb = &mut sim.neighbor;
     // `-sf opt`: the lists' rows partitioned at each build (`partition_lists`)
     nb.part_margin = if opt { PART_MARGIN * skin } else { 0.0 };
-    nb.npart_run = 0;
+    nb.near_dropped_run = 0;
     nb.cutneighsq = vec![vec![0.0; nt + 1]; nt + 1];
     nb.cutneighmax = 0.0;
     for i in 1..=nt {
@@ -247,10 +247,6 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
     Ok(())
 }
 
-/// `-sf opt`, at each build: each row of the lists with its neighbours within the force
-/// cutoff plus the margin first (`NeighList::partition_inside`); the build's positions
-/// (`xhold`) tell when an atom has moved half the margin (`near_expired`). Nothing when the
-/// run has no margin. Called only at builds, before `xhold` is taken.
 /// The partition margin of an opt run, as a fraction of the skin (`partition_lists`).
 /// Measured on the bench decks (1 thread, loop time) against no partition, 0.5 and 1, and
 /// against partitioning anew between builds: water collapse −1 %, shock tube −8 %, the
@@ -258,25 +254,33 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
 /// builds cost more than it saved).
 const PART_MARGIN: f64 = 0.25;
 
+/// `-sf opt`, at each build: each row of the lists with its neighbours within the force
+/// cutoff plus the margin first (`NeighList::partition_inside`); the build's positions
+/// (`xhold`) tell when an atom has moved half the margin (`near_expired`). Nothing when the
+/// run has no margin. Called only at builds, before `xhold` is taken.
 fn partition_lists(sim: &mut Sim) {
     let m = sim.neighbor.part_margin;
     if m <= 0.0 {
         return;
     }
-    let reachsq: Vec<Vec<f64>> = sim
-        .cutforce
-        .iter()
-        .map(|r| r.iter().map(|c| (c + m) * (c + m)).collect())
-        .collect();
+    // (cut + margin)² by type pair, flat with the stride of the 1-based table
+    let nt = sim.cutforce.len();
+    let mut reachsq = vec![-1.0; nt * nt];
+    for (a, row) in sim.cutforce.iter().enumerate() {
+        for (b, c) in row.iter().enumerate().take(nt) {
+            reachsq[a * nt + b] = (c + m) * (c + m);
+        }
+    }
     let (x, typ) = (&sim.atoms.x, &sim.atoms.typ);
     let nb = &mut sim.neighbor;
     let l = &mut nb.lists;
-    l.half.partition_inside(x, typ, &reachsq);
+    l.half.partition_inside(x, typ, &reachsq, nt);
     if let Some(f) = l.full.as_mut() {
-        f.partition_inside(x, typ, &reachsq);
+        f.partition_inside(x, typ, &reachsq, nt);
     }
     l.order_id += 1;
-    // the positions of the partition are the build's, `xhold` (kept right after this)
+    // the positions of the partition are the build's, `xhold` (kept right after this); only
+    // a run with a margin ever sets this
     nb.near_live = true;
 }
 
@@ -299,8 +303,7 @@ fn drop_near(sim: &mut Sim) {
 /// the safe side.)
 fn near_expired(sim: &Sim) -> bool {
     let nb = &sim.neighbor;
-    nb.part_margin > 0.0
-        && nb.near_live
+    nb.near_live
         && neighbor::moved_too_far(
             &sim.atoms,
             &nb.xhold,
@@ -659,7 +662,7 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
             comm::forward(&mut sim.atoms);
             if near_expired(sim) {
                 drop_near(sim);
-                sim.neighbor.npart_run += 1;
+                sim.neighbor.near_dropped_run += 1;
             }
             sim.timer.stamp(Stage::Comm);
         } else {

@@ -160,7 +160,7 @@ pub fn finish(sim: &mut Sim, wall: f64, nsteps: u64, post: bool) {
         s += &format!(
             "dmp -sf opt: list rows split at builds at the cutoff + {} (whole rows walked after {} of the builds, once an atom had moved half that margin)\n",
             crate::format::fmt_g(sim.neighbor.part_margin, 6),
-            sim.neighbor.npart_run
+            sim.neighbor.near_dropped_run
         );
     }
     sim.nbuilds_total += sim.neighbor.nbuild_run;

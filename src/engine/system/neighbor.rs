@@ -52,7 +52,7 @@ pub struct Neighbor {
     /// build
     pub part_margin: f64,
     pub near_live: bool,
-    pub npart_run: u64,
+    pub near_dropped_run: u64,
     pub last_build: u64,
     /// (cut_ij + skin)² by type pair, 1-based.
     pub cutneighsq: Vec<Vec<f64>>,

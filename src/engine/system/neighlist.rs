@@ -104,31 +104,29 @@ impl NeighList {
         out
     }
 
-    /// `-sf opt`: reorder every row so that its neighbours nearer than `reachsq[ti][tj]`
-    /// (1-based; the pair's force cutoff plus a margin, squared) come first, the rest after
+    /// `-sf opt`: reorder every row so that its neighbours nearer than `reachsq[ti * nt + tj]`
+    /// (1-based types; the pair's force cutoff plus a margin, squared) come first, the rest after
     /// them, each part in its list order (a stable partition), and record the near part's
     /// length (`near`). Until an atom has moved half the margin, no pair of a far part can
     /// come inside its cutoff, so the opt loops walk only the near parts (`near_of`): four
     /// entries at a time, lanes filled with pairs that count. Each row's order depends only
     /// on the row and the positions, never on the thread count.
-    pub fn partition_inside(&mut self, x: &[V3], typ: &[usize], reachsq: &[Vec<f64>]) {
-        let cutsq = reachsq;
-        let nt = cutsq.len();
-        let mut flat = vec![-1.0; nt * nt];
-        for a in 0..nt {
-            for b in 0..nt.min(cutsq[a].len()) {
-                flat[a * nt + b] = cutsq[a][b];
-            }
-        }
+    pub fn partition_inside(&mut self, x: &[V3], typ: &[usize], reachsq: &[f64], nt: usize) {
+        assert_eq!(
+            reachsq.len(),
+            nt * nt,
+            "reach table and type count disagree"
+        );
         let inum = self.inum();
         let offsets = &self.offsets;
         let row_part = |i: usize, row: &mut [u32], shell: &mut Vec<u32>| -> u32 {
             let xi = x[i];
-            let crow = &flat[typ[i] * nt..(typ[i] + 1) * nt];
+            let crow = &reachsq[typ[i] * nt..(typ[i] + 1) * nt];
             // branch-free: each entry is written to both parts, and the part it belongs to
             // advances (whether a neighbour is near is a coin toss the branch predictor loses)
-            shell.clear();
-            shell.resize(row.len() + 1, 0);
+            if shell.len() < row.len() {
+                shell.resize(row.len(), 0);
+            }
             let (mut w, mut s) = (0, 0);
             for r in 0..row.len() {
                 let e = row[r];
@@ -201,8 +199,8 @@ mod tests {
     #[test]
     fn partition_puts_the_near_neighbours_first_in_list_order() {
         let (mut list, x, typ) = row();
-        let reachsq = vec![vec![0.0; 2], vec![0.0, 1.1 * 1.1]];
-        list.partition_inside(&x, &typ, &reachsq);
+        let reachsq = [0.0, 0.0, 0.0, 1.1 * 1.1];
+        list.partition_inside(&x, &typ, &reachsq, 2);
         assert_eq!(list.of(0), &[1, 3, 5 | (1 << SBBITS), 2, 4]);
         assert_eq!(list.near_of(0), &[1, 3, 5 | (1 << SBBITS)]);
         assert!(list.near_of(1).is_empty());
