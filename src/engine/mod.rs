@@ -398,7 +398,12 @@ impl Sim {
     }
     /// What a pair style's compute is told of this step: `virial`, the step tallies it;
     /// `still`, `PairEnv::still`.
-    pub fn pair_env(&self, virial: bool, still: Option<u32>) -> styles::pair::api::PairEnv {
+    pub fn pair_env(
+        &self,
+        virial: bool,
+        (still, moving): (Option<u32>, Option<u32>),
+        cleared: bool,
+    ) -> styles::pair::api::PairEnv {
         styles::pair::api::PairEnv {
             dimension: self.domain.dimension,
             special_lj: self.special_lj,
@@ -406,6 +411,8 @@ impl Sim {
             nthreads: self.nthreads,
             virial,
             still,
+            moving,
+            cleared,
         }
     }
     /// The parameters of a run's neighbor builds: its cutoffs and list kinds with the deck's

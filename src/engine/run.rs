@@ -462,18 +462,16 @@ fn still_pairs_unread(sim: &Sim) -> Option<u32> {
 }
 
 /// Pair and bond forces, with the virial from Σ x·f (LAMMPS fdotr, newton on) when `virial`.
-fn compute_forces(sim: &mut Sim, virial: bool) -> CmdResult {
+/// `cleared`: f, drho and desph hold the zeros of `force_clear` (no fix ran in between).
+fn compute_forces(sim: &mut Sim, virial: bool, cleared: bool) -> CmdResult {
     sim.timer.stamp(Stage::Modify);
     sim.eng_vdwl = 0.0;
     sim.virial = [0.0; 6];
     let mut pair_virial = None;
     if let Some(mut p) = sim.pair.take() {
-        let still = if virial {
-            None
-        } else {
-            still_pairs_unread(sim)
-        };
-        let env = sim.pair_env(virial, still);
+        let moving = still_pairs_unread(sim);
+        let still = if virial { None } else { moving };
+        let env = sim.pair_env(virial, (still, moving), cleared && sim.atoms.style.sph);
         let t = p.compute(&mut sim.atoms, &sim.neighbor.lists, &env);
         sim.pair = Some(p);
         sim.eng_vdwl = t.evdwl;
@@ -557,11 +555,16 @@ pub fn setup(sim: &mut Sim) -> CmdResult {
     sim.atoms.shrink_to_fit();
     hook_all(sim, hook::POST_NEIGHBOR, |f, s| f.post_neighbor(s))?;
     force_clear(sim);
+    let cleared = !sim
+        .fixes
+        .iter()
+        .flatten()
+        .any(|f| f.hooks() & hook::SETUP_PRE_FORCE != 0);
     hook_all(sim, hook::SETUP_PRE_FORCE, |f, s| f.setup_pre_force(s))?;
     // LAMMPS's ghosts keep their old vest in the first force evaluation of a run; both
     // engines match that (the opt loops see each pair once, from the half list, as LAMMPS)
     sim.virial_every_step = sim.fixes.iter().flatten().any(|f| f.evaluates_variables());
-    compute_forces(sim, true)?;
+    compute_forces(sim, true, cleared)?;
     crate::engine::styles::compute::setup_all(sim)?;
     hook_all(sim, hook::SETUP, |f, s| f.setup(s))?;
     sim.print(&format!(
@@ -679,11 +682,12 @@ fn run_steps(sim: &mut Sim, n: u64, ctx: &mut CommandCtx) -> CmdResult<u64> {
             }
         }
         force_clear(sim);
-        if has(sim, hook::PRE_FORCE) {
+        let cleared = !has(sim, hook::PRE_FORCE);
+        if !cleared {
             hook_all(sim, hook::PRE_FORCE, |f, s| f.pre_force(s))?;
         }
         let virial = virial_due(sim);
-        compute_forces(sim, virial)?;
+        compute_forces(sim, virial, cleared)?;
         hook_all(sim, hook::POST_FORCE, |f, s| f.post_force(s))?;
         hook_all(sim, hook::FINAL_INTEGRATE, |f, s| f.final_integrate(s))?;
         end_of_step(sim)?;

@@ -77,6 +77,8 @@ pub fn energies(sim: &mut Sim, pair: bool, bond: bool, who: &str) -> CmdResult<V
             nthreads: sim.nthreads,
             virial: false,
             still: None,
+            moving: None,
+            cleared: false,
         };
         if let Some(mut p) = sim.pair.take() {
             p.energy_atom(&sim.atoms, &sim.neighbor.lists, &env, &mut eatom);

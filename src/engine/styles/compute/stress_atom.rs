@@ -169,7 +169,7 @@ fn tally_into(sim: &mut Sim, st: &mut VatomState) -> CmdResult {
     st.pair.clear();
     st.pair.resize(nall, [0.0; 6]);
     if let Some(mut p) = sim.pair.take() {
-        let env = sim.pair_env(true, None);
+        let env = sim.pair_env(true, (None, None), false);
         let r = if p.runs_opt() {
             Err("compute stress/atom: the pair styles run opt loops (internal)".to_string())
         } else {

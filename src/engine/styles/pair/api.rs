@@ -11,6 +11,7 @@ pub type Vatom = [[f64; 6]];
 pub type VatomResult = Result<(), String>;
 
 /// What a pair compute can read besides the atoms.
+#[derive(Clone, Copy)]
 pub struct PairEnv {
     pub dimension: usize,
     /// special_lj weights by level (index 0 = ordinary pair = 1.0).
@@ -23,6 +24,13 @@ pub struct PairEnv {
     /// group of the groupbits `moving`, with vest exactly zero) nor the virial, so an opt
     /// loop may leave out the pairs of two still atoms when their other terms vanish.
     pub still: Option<u32>,
+    /// The groupbits `moving` of `still` when such steps come in this run (`still` is then
+    /// Some on the steps that tally no virial): an opt loop lists its still rows' walks from
+    /// the first step on.
+    pub moving: Option<u32>,
+    /// Every atom's f, drho and desph (owned and ghosts) holds +0.0 (cleared, nothing added
+    /// since): an opt loop may sum straight into them. False: it looks for itself.
+    pub cleared: bool,
 }
 
 /// Energy tallied by one compute.
@@ -122,7 +130,8 @@ pub trait PairStyle: Send {
     fn runs_opt(&self) -> bool {
         false
     }
-    /// The style adds no force (rhosum, zero): it may run its exact loop under opt.
+    /// The style adds no force (rhosum, zero): it may run its exact loop under opt. It adds
+    /// nothing to f, drho or desph either (`PairEnv::cleared` holds after it).
     fn force_free(&self) -> bool {
         false
     }

@@ -60,6 +60,10 @@ pub struct OptCall<'a> {
     pub order: u64,
     /// `PairEnv::still`
     pub still: Option<u32>,
+    /// `PairEnv::moving`
+    pub moving: Option<u32>,
+    /// `PairEnv::cleared`
+    pub cleared: bool,
 }
 
 /// Dispatch a style's opt loop on (dimension, virial) as const generics.
@@ -71,6 +75,8 @@ macro_rules! gather_dispatch {
             build: $lists.build_id,
             order: $lists.order_id,
             still: $env.still,
+            moving: $env.moving,
+            cleared: $env.cleared,
         };
         match ($env.dimension == 3, $env.virial) {
             (true, true) => $self.gather::<true, true>(c),
@@ -145,6 +151,7 @@ pub struct Packed {
 #[derive(Default)]
 pub struct Pack {
     pub pk: Vec<Packed>,
+    /// per-atom masses, empty when they are uniform (`uniform_mass`)
     pub mass: Vec<f64>,
     pub typ: Vec<u32>,
     /// The mass of every atom, when all types present have the same one.
@@ -156,12 +163,17 @@ impl Pack {
     pub fn fill(&mut self, atoms: &Atoms, term: impl Fn(usize) -> f64 + Sync) {
         let n = atoms.nall();
         self.pk.resize(n, Packed::default());
-        self.mass.resize(n, 0.0);
         self.typ.resize(n, 0);
         let (x, v, rho, typ, mass) = (&atoms.x, &atoms.vest, &atoms.rho, &atoms.typ, &atoms.mass);
         // per-type masses (atom_style sph): one value for all when every type's is the same
+        // (then no per-atom copy: the loops splat it)
         self.uniform_mass = shared_by_types(mass, |m| m.to_bits());
-        let fill = |base: usize, pk: &mut [Packed], m: &mut [f64], t: &mut [u32]| {
+        if self.uniform_mass.is_some() {
+            self.mass = Vec::new();
+        } else {
+            self.mass.resize(n, 0.0);
+        }
+        let fill = |base: usize, pk: &mut [Packed], t: &mut [u32]| {
             for k in 0..pk.len() {
                 let i = base + k;
                 let (xi, vi) = (x[i], v[i]);
@@ -169,21 +181,29 @@ impl Pack {
                     a: [xi[0], xi[1], xi[2], rho[i]],
                     b: [vi[0], vi[1], vi[2], term(i)],
                 };
-                m[k] = mass[typ[i]];
                 t[k] = typ[i] as u32;
             }
         };
+        let masses = |base: usize, m: &mut [f64]| {
+            for (k, m) in m.iter_mut().enumerate() {
+                *m = mass[typ[base + k]];
+            }
+        };
         if rayon::current_num_threads() == 1 {
-            fill(0, &mut self.pk, &mut self.mass, &mut self.typ);
+            fill(0, &mut self.pk, &mut self.typ);
+            masses(0, &mut self.mass);
             return;
         }
         const C: usize = 4096;
         self.pk
             .par_chunks_mut(C)
-            .zip(self.mass.par_chunks_mut(C))
             .zip(self.typ.par_chunks_mut(C))
             .enumerate()
-            .for_each(|(c, ((pk, m), t))| fill(c * C, pk, m, t));
+            .for_each(|(c, (pk, t))| fill(c * C, pk, t));
+        self.mass
+            .par_chunks_mut(C)
+            .enumerate()
+            .for_each(|(c, m)| masses(c * C, m));
     }
     /// Fill only what a density sum reads: positions (`a`) and types; `b`, the masses and
     /// `uniform_mass` are left as they were.
@@ -288,7 +308,8 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
     let pk = &pack.pk[..];
     let n_all = pk.len();
     let typ = &pack.typ[..n_all];
-    let pmass = &pack.mass[..n_all];
+    // per-atom masses only when they differ (`M` false)
+    let pmass = if M { &[][..] } else { &pack.mass[..n_all] };
     let it = typ[i] as usize;
     let row = t.row(it);
     let xi = pk[i].a;

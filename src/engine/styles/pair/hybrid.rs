@@ -309,8 +309,12 @@ impl PairStyle for Hybrid {
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         self.ensure_sublists(atoms, lists);
         let mut tally = PairTally::default();
+        // f, drho and desph stay cleared until a style that adds forces has run
+        let mut cleared = env.cleared;
         for (k, st) in self.styles.iter_mut().enumerate() {
-            let t = st.compute(atoms, self.sublists[k].as_ref().unwrap_or(lists), env);
+            let sub = PairEnv { cleared, ..*env };
+            let t = st.compute(atoms, self.sublists[k].as_ref().unwrap_or(lists), &sub);
+            cleared &= st.force_free();
             tally.add(t);
         }
         tally

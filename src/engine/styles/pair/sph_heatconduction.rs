@@ -103,6 +103,7 @@ impl SphHeatConduction {
         self.optl.run::<D3, V, false, _>(
             gather::OptCall {
                 still: None,
+                moving: None,
                 ..call
             },
             &self.t,

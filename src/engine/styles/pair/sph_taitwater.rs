@@ -78,7 +78,12 @@ macro_rules! tait_style {
                 env: &$crate::engine::styles::pair::api::PairEnv,
             ) -> PairTally {
                 let list = lists.get(self.full_list());
-                self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
+                // the opt loop computes P/ρ² as it packs (no per-atom copy kept)
+                if self.opt {
+                    self.p = Vec::new();
+                } else {
+                    self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
+                }
                 $crate::engine::styles::pair::gather::run_loops!(
                     self,
                     atoms,
@@ -175,22 +180,22 @@ pub fn monaghan_quad(r: &gather::RowI, q: &gather::Quad, (ci, cj): (f64x4, f64x4
 impl SphTaitwater {
     /// The opt loop: every pair once, four neighbours of a row at a time.
     fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
-        let c = &self.tait.soundspeed;
-        let p = &self.p;
+        let (c, tait) = (&self.tait.soundspeed, &self.tait);
+        let p = |a: &Atoms, k: usize| tait.p_over_rho2(a.typ[k], a.rho[k]);
         // one sound speed for every type (one type, or equal c0): splats, no lookups by type
         if let Some(cu) = shared_by_types(c, |x| x.to_bits()) {
             let cu = f64x4::splat(cu);
             return self.optl.run::<D3, V, true, _>(
                 call,
                 &self.t,
-                |_, k| p[k],
+                p,
                 |r, q| monaghan_quad(r, q, (cu, cu)),
             );
         }
         self.optl.run::<D3, V, true, _>(
             call,
             &self.t,
-            |_, k| p[k],
+            p,
             |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt))),
         )
     }

@@ -87,11 +87,11 @@ impl SphTaitwaterMorris {
 impl SphTaitwaterMorris {
     /// The opt loop: every pair once, four neighbours of a row at a time.
     fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
-        let p = &self.p;
+        let tait = &self.tait;
         self.optl.run::<D3, V, true, _>(
             call,
             &self.t,
-            |_, k| p[k],
+            |a, k| tait.p_over_rho2(a.typ[k], a.rho[k]),
             |r, q| {
                 let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
                 let (f, dvdr, de) = morris_pair(

@@ -19,6 +19,7 @@ use super::gather::{
     live_lanes, lucy_quads_in, quad_js, quad_pos, uniform_rows_into, OptCall, Pack, Quad, RowI,
 };
 use super::real::{f64x4, hsum};
+use wide::f64x2;
 use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
@@ -36,10 +37,6 @@ pub struct SymOut {
     pub desph_j: f64x4,
 }
 
-/// f and drho of one atom, one aligned vector.
-#[derive(Clone, Copy, Default)]
-#[repr(C, align(32))]
-struct A4([f64; 4]);
 
 /// Rows per chunk: from the row count alone (never the thread count), at most `MAX_CHUNKS`
 /// chunks of at least `MIN_CHUNK` rows. Large chunks keep the neighbour data a chunk reads
@@ -50,7 +47,9 @@ struct A4([f64; 4]);
 const MIN_CHUNK: usize = 256;
 const MAX_CHUNKS: usize = 128;
 
-/// The chunk colouring of the last neighbour build and the scatter buffers (owned + ghosts).
+/// The chunk colouring of the last neighbour build and the still rows' walks. The rows' sums
+/// go straight into the atoms' f, drho and desph (owned + ghosts), which hold +0.0 on entry
+/// (`sym_rows`): no scatter buffer, no merge pass.
 #[derive(Default)]
 pub struct Sym {
     /// (build id, list entries, rows) of the list the colouring was made for
@@ -72,19 +71,23 @@ pub struct Sym {
     npred: Vec<u32>,
     /// per chunk, predecessors not yet done in the current `run_passes` (kept between calls)
     left: Vec<AtomicU32>,
-    a4: Vec<A4>,
-    de: Vec<f64>,
-    /// per atom: the colours of the chunks that write it (colouring scratch)
-    seen: Vec<u64>,
-    /// Still atoms (`PairEnv::still`) as of the last check, and for each still row the
-    /// neighbours that are not still, in list order (`moving[moff[k]..moff[k + 1]]` for the
-    /// row at `mrow[i]`): what a step that may leave out still-still pairs walks.
-    still: Vec<bool>,
+    /// `sym_rows` on atoms whose f, drho or desph did not hold +0.0 (a later hybrid
+    /// sub-style, a fix's pre_force): what they held, per atom the five values the loop adds
+    /// to (f, drho, desph), put back under the sums afterwards
+    saved: Vec<[f64; 5]>,
+    /// Still atoms (`PairEnv::still`) as of the last check, by kind (`MOVING`, ...), and for
+    /// each still row with both still and moving neighbours its moving ones, in list order:
+    /// what a step that may leave out still-still pairs walks. Those sub-rows lie one after
+    /// another in row order, each as its length and then its entries; `mchunk[c]` is where
+    /// the first one of the rows from `c * size` on starts (each chunk walks its rows in
+    /// order, so it finds its rows' sub-rows one after another).
+    still: Vec<u8>,
     /// (list key, row order) the still rows were listed for
     still_key: Option<((u64, usize, usize), u64)>,
-    mrow: Vec<u32>,
-    moff: Vec<u32>,
+    mchunk: Vec<u32>,
     moving: Vec<u32>,
+    /// rows per chunk of the colouring (the chunks start at multiples of it)
+    size: usize,
     /// per-step scratch kept between steps: the rows' uniform parameters, per-chunk virials
     uniform: Vec<Option<PairParam>>,
     parts: Vec<[f64; 6]>,
@@ -93,24 +96,42 @@ pub struct Sym {
     sums: Vec<f64>,
 }
 
-/// No moving sub-row (the row is not still).
-const NO_ROW: u32 = u32::MAX;
+/// Kinds of atoms in `Sym::still`: not still; still, whose row walks its whole near part
+/// (every near neighbour moves, or no row); still with no moving near neighbour (nothing
+/// to walk); still with both (a sub-row of the moving ones).
+const MOVING: u8 = 0;
+const STILL_ALL: u8 = 1;
+const STILL_NONE: u8 = 2;
+const STILL_SUB: u8 = 3;
 
-/// A pointer the chunks of one colour share: they write disjoint atoms (module docs).
+/// The arrays the chunks of one colour share: they write disjoint atoms (module docs).
 #[derive(Clone, Copy)]
-struct Shared(*mut A4, *mut f64);
+struct Shared {
+    f: *mut [f64; 3],
+    drho: *mut f64,
+    desph: *mut f64,
+}
 // SAFETY: concurrent users write disjoint elements (the colouring), never the same one.
 unsafe impl Sync for Shared {}
 unsafe impl Send for Shared {}
 
+/// A density sum's buffer, shared as `Shared`.
+#[derive(Clone, Copy)]
+struct Sums(*mut f64);
+// SAFETY: as `Shared`
+unsafe impl Sync for Sums {}
+unsafe impl Send for Sums {}
+
 impl Sym {
     pub fn bytes(&self) -> usize {
         self.chunks.capacity() * 8
-            + self.a4.capacity() * 32
-            + (self.de.capacity() + self.sums.capacity()) * 8
-            + self.seen.capacity() * 8
+            + self.saved.capacity() * 40
+            + self.sums.capacity() * 8
             + (self.soff.capacity() + self.succ.capacity() + self.npred.capacity()) * 4
             + self.left.capacity() * 4
+            + self.still.capacity()
+            + (self.mchunk.capacity() + self.moving.capacity()) * 4
+            + self.parts.capacity() * 48
     }
 
     /// Mark the still atoms (in no group of `moving`, vest exactly zero) and, when they
@@ -120,39 +141,52 @@ impl Sym {
         let nall = atoms.nall();
         let (mask, vest) = (&atoms.mask, &atoms.vest);
         let is_still = |k: usize| mask[k] & moving == 0 && vest[k] == [0.0; 3];
+        let was = |k: usize| self.still[k] != MOVING;
         let same = self.still.len() == nall
             && self.still_key == key
             && if nall >= crate::engine::system::PAR_ATOMS && rayon::current_num_threads() > 1 {
-                (0..nall)
-                    .into_par_iter()
-                    .all(|k| self.still[k] == is_still(k))
+                (0..nall).into_par_iter().all(|k| was(k) == is_still(k))
             } else {
-                (0..nall).all(|k| self.still[k] == is_still(k))
+                (0..nall).all(|k| was(k) == is_still(k))
             };
         if same {
             return;
         }
         self.still.clear();
-        self.still.extend((0..nall).map(is_still));
+        self.still
+            .extend((0..nall).map(|k| if is_still(k) { STILL_ALL } else { MOVING }));
         self.still_key = key;
         let inum = list.inum();
-        self.mrow.clear();
-        self.mrow.resize(inum, NO_ROW);
-        self.moff.clear();
-        self.moff.push(0);
+        self.mchunk.clear();
         self.moving.clear();
         for i in 0..inum {
-            if !self.still[i] {
+            if i % self.size == 0 {
+                self.mchunk.push(self.moving.len() as u32);
+            }
+            if self.still[i] == MOVING {
                 continue;
             }
-            self.mrow[i] = (self.moff.len() - 1) as u32;
-            for &jw in list.near_of(i) {
-                if !self.still[(jw & NEIGHMASK) as usize] {
-                    self.moving.push(jw);
-                }
-            }
-            self.moff.push(self.moving.len() as u32);
+            let js = list.near_of(i);
+            let still = &self.still;
+            let nmove = js
+                .iter()
+                .filter(|&&jw| still[(jw & NEIGHMASK) as usize] == MOVING)
+                .count();
+            let kind = if nmove == 0 {
+                STILL_NONE
+            } else if nmove < js.len() {
+                self.moving.push(nmove as u32);
+                self.moving.extend(
+                    js.iter()
+                        .filter(|&&jw| still[(jw & NEIGHMASK) as usize] == MOVING),
+                );
+                STILL_SUB
+            } else {
+                STILL_ALL
+            };
+            self.still[i] = kind;
         }
+        self.moving.shrink_to_fit();
     }
 
     /// Run `chunk` on every chunk (one thread: in `chunks` order; more: as the dependency
@@ -218,17 +252,18 @@ impl Sym {
         );
         let inum = list.inum();
         let size = inum.div_ceil(MAX_CHUNKS).max(MIN_CHUNK);
+        self.size = size;
         let nchunk = inum.div_ceil(size);
-        self.seen.clear();
-        self.seen.resize(nall, 0);
+        // per atom: the colours of the chunks that write it (scratch of this build only)
+        let mut seen = vec![0u64; nall];
         let mut colour = vec![64u8; nchunk];
         for c in 0..nchunk {
             let (a, b) = (c * size, ((c + 1) * size).min(inum));
             let mut used = 0u64;
             for i in a..b {
-                used |= self.seen[i];
+                used |= seen[i];
                 for &jw in list.of(i) {
-                    used |= self.seen[(jw & NEIGHMASK) as usize];
+                    used |= seen[(jw & NEIGHMASK) as usize];
                 }
             }
             if used == u64::MAX {
@@ -238,9 +273,9 @@ impl Sym {
             colour[c] = k as u8;
             let bit = 1u64 << k;
             for i in a..b {
-                self.seen[i] |= bit;
+                seen[i] |= bit;
                 for &jw in list.of(i) {
-                    self.seen[(jw & NEIGHMASK) as usize] |= bit;
+                    seen[(jw & NEIGHMASK) as usize] |= bit;
                 }
             }
         }
@@ -254,14 +289,15 @@ impl Sym {
             }
             self.colours += usize::from(self.chunks.len() > start);
         }
-        self.build_graph(list);
+        drop(seen);
+        self.build_graph(list, nall);
     }
 
     /// The dependency graph of `chunks` (see `succ`): for every atom, each chunk that writes
     /// it waits for the one before it in `chunks` order that does.
-    fn build_graph(&mut self, list: &NeighList) {
+    fn build_graph(&mut self, list: &NeighList, nall: usize) {
         const NONE: u32 = u32::MAX;
-        let mut last = vec![NONE; self.seen.len()];
+        let mut last = vec![NONE; nall];
         let mut edges: Vec<(u32, u32)> = Vec::new();
         for (c, &(a, b)) in self.chunks.iter().enumerate() {
             let c = c as u32;
@@ -404,7 +440,7 @@ impl OptLoop {
             c.list,
             &self.pack,
             t,
-            c.still,
+            (c.still, c.moving, c.cleared),
             kernel,
         )
     }
@@ -435,7 +471,7 @@ impl OptLoop {
         sym.colour(build_id, list, nall);
         sym.sums.clear();
         sym.sums.resize(nall, 0.0);
-        let shared = Shared(std::ptr::null_mut(), sym.sums.as_mut_ptr());
+        let shared = Sums(sym.sums.as_mut_ptr());
         let (pk, typ) = (&pack.pk[..nall], &pack.typ[..nall]);
         let zero = f64x4::splat(0.0);
         let row_of = |i: usize| {
@@ -471,12 +507,12 @@ impl OptLoop {
                 for m in 0..4 {
                     // SAFETY: j < nall (clamped) = the buffer's length; no other chunk of this
                     // colour writes j (the colouring, module docs)
-                    unsafe { *sh.1.add(j[m]) += sj[m] };
+                    unsafe { *sh.0.add(j[m]) += sj[m] };
                 }
                 k += 4;
             }
             // SAFETY: no other chunk of this colour writes i
-            unsafe { *sh.1.add(i) += hsum(acc) };
+            unsafe { *sh.0.add(i) += hsum(acc) };
         };
         let chunk = |&(r0, r1): &(u32, u32)| {
             for i in r0 as usize..r1 as usize {
@@ -508,8 +544,7 @@ struct RowCtx<'a, K> {
     list: &'a NeighList,
     /// walk the moving sub-rows of still rows (`PairEnv::still`)
     skip: bool,
-    mrow: &'a [u32],
-    moff: &'a [u32],
+    still: &'a [u8],
     moving: &'a [u32],
     kernel: &'a K,
 }
@@ -524,6 +559,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
     up: PairParam,
     um: f64,
     w: &mut [f64; 6],
+    at: &mut usize,
 ) where
     K: Fn(&RowI, &Quad) -> SymOut + Sync,
 {
@@ -536,7 +572,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
         it,
         rho: s(pa.a[3]),
         term: s(pa.b[3]),
-        mass: s(pack.mass[i]),
+        mass: s(if M { um } else { pack.mass[i] }),
         v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
     };
     let z = s(0.0);
@@ -546,9 +582,13 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
         desph: z,
         w: [z; 6],
     };
-    let js = match c.skip.then(|| c.mrow[i]) {
-        Some(k) if k != NO_ROW => {
-            &c.moving[c.moff[k as usize] as usize..c.moff[k as usize + 1] as usize]
+    // `at`: where the chunk's next moving sub-row starts
+    let js = match c.skip.then(|| c.still[i]) {
+        Some(STILL_NONE) => return,
+        Some(STILL_SUB) => {
+            let (s, n) = (*at + 1, c.moving[*at] as usize);
+            *at = s + n;
+            &c.moving[s..s + n]
         }
         _ => c.list.near_of(i),
     };
@@ -582,47 +622,46 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
                 acc.w[5] += d[1] * f[2];
             }
         }
+        let dej = o.desph_j.to_array();
         if !F {
-            let dej = o.desph_j.to_array();
             for k in 0..4 {
                 // SAFETY: as below
-                unsafe { *sh.1.add(q.j[k]) += dej[k] };
+                unsafe { *sh.desph.add(q.j[k]) += dej[k] };
             }
             return;
         }
-        // j's side: (−f, drho_j) per neighbour, one vector each (2-D: (−fx, −fy, desph_j,
-        // drho_j), subtracted as its negation, the same bits as adding it)
-        let z = if D3 { o.f[2] } else { -o.desph_j };
-        let cols = f64x4::transpose([o.f[0], o.f[1], z, -o.drho_j]);
-        let dej = o.desph_j.to_array();
+        // j's side per neighbour, into the atoms' arrays: (fx, fy) −= one two-lane vector,
+        // then fz (3-D), drho −= −drho_j and desph −= −desph_j (the same bits as adding)
+        let cols = f64x4::transpose([o.f[0], o.f[1], o.f[2], -o.drho_j]);
         for k in 0..4 {
-            // SAFETY: j < nall (lucy_quads_in clamps to the pack, which is nall long and
-            // the buffers too); no other chunk of this colour writes j (module docs).
+            let c = cols[k].to_array();
+            // SAFETY: j < nall (lucy_quads_in clamps to the pack, which is nall long, as are
+            // the atoms' arrays); no other chunk of this colour writes j (module docs).
             // Padding lanes repeat a real j with zero terms, written one after another.
             unsafe {
-                let p = sh.0.add(q.j[k]);
-                (*p).0 = (f64x4::from((*p).0) - cols[k]).to_array();
+                let j = q.j[k];
+                let p = sh.f.add(j).cast::<[f64; 2]>();
+                *p = (f64x2::from(*p) - f64x2::from([c[0], c[1]])).to_array();
                 if D3 {
-                    *sh.1.add(q.j[k]) += dej[k];
+                    (*sh.f.add(j))[2] -= c[2];
                 }
+                *sh.drho.add(j) -= c[3];
+                *sh.desph.add(j) += dej[k];
             }
         }
     });
     // SAFETY: no other chunk of this colour writes i: no concurrent writer.
     unsafe {
-        let p = sh.0.add(i);
-        let v = &mut (*p).0;
-        v[0] += hsum(acc.f[0]);
-        v[1] += hsum(acc.f[1]);
-        v[3] += hsum(acc.drho);
-        if D3 || !F {
+        if F {
+            let p = &mut *sh.f.add(i);
+            p[0] += hsum(acc.f[0]);
+            p[1] += hsum(acc.f[1]);
             if D3 {
-                v[2] += hsum(acc.f[2]);
+                p[2] += hsum(acc.f[2]);
             }
-            *sh.1.add(i) += hsum(acc.desph);
-        } else {
-            v[2] += hsum(acc.desph);
+            *sh.drho.add(i) += hsum(acc.drho);
         }
+        *sh.desph.add(i) += hsum(acc.desph);
     }
     if V {
         for m in 0..6 {
@@ -644,7 +683,7 @@ pub fn sym_rows<const D3: bool, const V: bool, const F: bool, K>(
     list: &NeighList,
     pack: &Pack,
     t: &PairTable,
-    still: Option<u32>,
+    (still, moving, cleared): (Option<u32>, Option<u32>, bool),
     kernel: K,
 ) -> PairTally
 where
@@ -653,56 +692,63 @@ where
     t.check_types(atoms);
     let nall = atoms.nall();
     assert!(list.nall <= nall && pack.pk.len() == nall);
+    assert!(atoms.f.len() >= nall && atoms.drho.len() >= nall && atoms.desph.len() >= nall);
     sym.colour(build_id, list, nall);
     // a step whose still-still pair forces nobody reads (`PairEnv::still`): those pairs add
     // nothing else (their vest are zero, so every drho and desph term vanishes) and are left
     // out; the kernel must keep that promise (`skips_still` styles only)
-    if let Some(moving) = still {
+    // (listed from the first step of a run with such steps: what they walk is counted then)
+    if let Some(moving) = still.or(moving) {
         sym.refresh_still(atoms, list, moving, order);
     }
     let skip = still.is_some();
-    // the scatter buffers are zero between calls (the merge below zeroes what it takes), so
-    // only a change of size needs them cleared here
-    if sym.a4.len() != nall {
-        sym.a4.clear();
-        sym.a4.resize(nall, A4::default());
-    }
-    if sym.de.len() != nall {
-        sym.de.clear();
-        sym.de.resize(nall, 0.0);
+    // The sums go straight into f, drho and desph, each atom's terms in the order the
+    // scatter buffers took them, from +0.0: the same bits as summing into zeroed buffers and
+    // adding those to arrays that held +0.0 (x + 0.0 = x for every sum from +0.0, which is
+    // never −0.0). Arrays that hold anything else (`cleared` false and a value not +0.0)
+    // are saved and zeroed, and put back under the sums afterwards (saved + sum, the
+    // buffers' order).
+    let restore = !cleared && !fields_zero::<D3, F>(atoms, nall);
+    if restore {
+        save_fields::<D3, F>(atoms, nall, &mut sym.saved);
     }
     let mut uniform = std::mem::take(&mut sym.uniform);
     uniform_rows_into(t, &mut uniform);
     let mut parts = std::mem::take(&mut sym.parts);
-    let shared = Shared(sym.a4.as_mut_ptr(), sym.de.as_mut_ptr());
+    let shared = Shared {
+        f: atoms.f.as_mut_ptr(),
+        drho: atoms.drho.as_mut_ptr(),
+        desph: atoms.desph.as_mut_ptr(),
+    };
     let ctx = RowCtx {
         sh: shared,
         pack,
         t,
         list,
         skip,
-        mrow: &sym.mrow,
-        moff: &sym.moff,
+        still: &sym.still,
         moving: &sym.moving,
         kernel: &kernel,
     };
     let um = pack.uniform_mass;
-    let row_of = |i: usize, w: &mut [f64; 6]| {
+    let row_of = |i: usize, w: &mut [f64; 6], at: &mut usize| {
         // the row's walk specialised on its uniformity (one instantiation each, with the
         // kernel inlined into its own copy of the walk)
         let up = uniform[pack.typ[i] as usize];
         let d = PairParam::default();
         match (up, um) {
-            (Some(p), Some(m)) => sym_row::<D3, V, F, true, true, K>(&ctx, i, p, m, w),
-            (Some(p), None) => sym_row::<D3, V, F, true, false, K>(&ctx, i, p, 0.0, w),
-            (None, Some(m)) => sym_row::<D3, V, F, false, true, K>(&ctx, i, d, m, w),
-            (None, None) => sym_row::<D3, V, F, false, false, K>(&ctx, i, d, 0.0, w),
+            (Some(p), Some(m)) => sym_row::<D3, V, F, true, true, K>(&ctx, i, p, m, w, at),
+            (Some(p), None) => sym_row::<D3, V, F, true, false, K>(&ctx, i, p, 0.0, w, at),
+            (None, Some(m)) => sym_row::<D3, V, F, false, true, K>(&ctx, i, d, m, w, at),
+            (None, None) => sym_row::<D3, V, F, false, false, K>(&ctx, i, d, 0.0, w, at),
         }
     };
+    let (mchunk, size) = (&sym.mchunk, sym.size.max(1));
     let chunk = |&(r0, r1): &(u32, u32)| {
         let mut w = [0.0; 6];
+        let mut at = if skip { mchunk[r0 as usize / size] as usize } else { 0 };
         for i in r0 as usize..r1 as usize {
-            row_of(i, &mut w);
+            row_of(i, &mut w, &mut at);
         }
         w
     };
@@ -712,52 +758,66 @@ where
             virial[m] += w[m];
         }
     }
-    let threads = rayon::current_num_threads() > 1;
     sym.parts = parts;
     sym.uniform = uniform;
-    // the sums into the atoms, atom by atom (2-D with forces: A4's z slot holds desph)
-    let Atoms { f, drho, desph, .. } = atoms;
-    let z_is_desph = !D3 && F;
-    let merge =
-        |f: &mut [[f64; 3]], dr: &mut [f64], de: &mut [f64], a: &mut [A4], e: &mut [f64]| {
-            for k in 0..f.len() {
-                let v = a[k].0;
-                f[k][0] += v[0];
-                f[k][1] += v[1];
-                if z_is_desph {
-                    de[k] += v[2];
-                } else {
-                    f[k][2] += v[2];
-                    de[k] += e[k];
-                }
-                dr[k] += v[3];
-                a[k] = A4::default();
-                e[k] = 0.0;
-            }
-        };
-    if !threads {
-        merge(
-            &mut f[..nall],
-            &mut drho[..nall],
-            &mut desph[..nall],
-            &mut sym.a4,
-            &mut sym.de,
-        );
-        return PairTally {
-            evdwl: 0.0,
-            virial: Some(virial),
-        };
+    if restore {
+        restore_fields::<D3, F>(atoms, nall, &sym.saved);
     }
-    const C: usize = 4096;
-    f[..nall]
-        .par_chunks_mut(C)
-        .zip(drho[..nall].par_chunks_mut(C))
-        .zip(desph[..nall].par_chunks_mut(C))
-        .zip(sym.a4.par_chunks_mut(C))
-        .zip(sym.de.par_chunks_mut(C))
-        .for_each(|((((f, dr), de), a), e)| merge(f, dr, de, a, e));
     PairTally {
         evdwl: 0.0,
         virial: Some(virial),
+    }
+}
+
+/// Whether every value `sym_rows` adds to (f's x and y, z in 3-D, drho when `F`; desph)
+/// holds +0.0 in the first `nall` atoms (stops at the first that does not).
+fn fields_zero<const D3: bool, const F: bool>(atoms: &Atoms, nall: usize) -> bool {
+    let z = |v: f64| v.to_bits() == 0;
+    let de = atoms.desph[..nall].iter().all(|&v| z(v));
+    if !F || !de {
+        return de;
+    }
+    atoms.drho[..nall].iter().all(|&v| z(v))
+        && atoms.f[..nall]
+            .iter()
+            .all(|f| z(f[0]) && z(f[1]) && (!D3 || z(f[2])))
+}
+
+/// Save what `sym_rows` adds to (`fields_zero`) into `saved` and zero it.
+fn save_fields<const D3: bool, const F: bool>(
+    atoms: &mut Atoms,
+    nall: usize,
+    saved: &mut Vec<[f64; 5]>,
+) {
+    saved.clear();
+    saved.resize(nall, [0.0; 5]);
+    for (k, s) in saved.iter_mut().enumerate() {
+        if F {
+            let f = &mut atoms.f[k];
+            s[0] = std::mem::take(&mut f[0]);
+            s[1] = std::mem::take(&mut f[1]);
+            if D3 {
+                s[2] = std::mem::take(&mut f[2]);
+            }
+            s[3] = std::mem::take(&mut atoms.drho[k]);
+        }
+        s[4] = std::mem::take(&mut atoms.desph[k]);
+    }
+}
+
+/// Put the saved values back under the sums: saved + sum, each atom's (the order in which
+/// the scatter buffers were added to the atoms' arrays).
+fn restore_fields<const D3: bool, const F: bool>(atoms: &mut Atoms, nall: usize, saved: &[[f64; 5]]) {
+    for (k, s) in saved[..nall].iter().enumerate() {
+        if F {
+            let f = &mut atoms.f[k];
+            f[0] = s[0] + f[0];
+            f[1] = s[1] + f[1];
+            if D3 {
+                f[2] = s[2] + f[2];
+            }
+            atoms.drho[k] = s[3] + atoms.drho[k];
+        }
+        atoms.desph[k] = s[4] + atoms.desph[k];
     }
 }

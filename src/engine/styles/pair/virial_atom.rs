@@ -62,7 +62,9 @@ fn check(atoms: &Atoms, list: &NeighList, vatom: &[V6], p: &[f64]) -> Result<(),
 }
 
 /// The Tait styles: sph/taitwater (`monaghan` Some: its fpair) and sph/taitwater/morris
-/// (None: the pressure fpair −m_i m_j (p_i + p_j) wfd). `p` is the P/ρ² the force loop filled.
+/// (None: the pressure fpair −m_i m_j (p_i + p_j) wfd). `p` is the P/ρ² the force loop filled
+/// (empty after an opt loop, which computes it as it packs: then computed here, from the same
+/// densities, so the same numbers).
 pub fn tait(
     t: &PairTable,
     tait: &TaitTypes,
@@ -71,6 +73,13 @@ pub fn tait(
     (atoms, list, dim3): (&Atoms, &NeighList, bool),
     vatom: &mut [V6],
 ) -> Result<(), String> {
+    let mut own = Vec::new();
+    let p = if p.is_empty() && atoms.nall() > 0 {
+        tait.fill_p_over_rho2(atoms, &mut own, 1);
+        &own[..]
+    } else {
+        p
+    };
     check(atoms, list, vatom, p)?;
     if dim3 {
         tait_rows::<true>(t, tait, p, monaghan, atoms, list, vatom);
