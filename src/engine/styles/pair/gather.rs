@@ -147,13 +147,13 @@ pub struct Packed {
     pub b: [f64; 4],
 }
 
-/// Packed neighbour data, per-atom mass and type, rebuilt each compute (owned + ghosts).
+/// Packed neighbour data and per-atom mass, rebuilt each compute (owned + ghosts); the loops
+/// read the types from the atoms (`Atoms::typ`).
 #[derive(Default)]
 pub struct Pack {
     pub pk: Vec<Packed>,
     /// per-atom masses, empty when they are uniform (`uniform_mass`)
     pub mass: Vec<f64>,
-    pub typ: Vec<u32>,
     /// The mass of every atom, when all types present have the same one.
     pub uniform_mass: Option<f64>,
 }
@@ -163,7 +163,6 @@ impl Pack {
     pub fn fill(&mut self, atoms: &Atoms, term: impl Fn(usize) -> f64 + Sync) {
         let n = atoms.nall();
         self.pk.resize(n, Packed::default());
-        self.typ.resize(n, 0);
         let (x, v, rho, typ, mass) = (&atoms.x, &atoms.vest, &atoms.rho, &atoms.typ, &atoms.mass);
         // per-type masses (atom_style sph): one value for all when every type's is the same
         // (then no per-atom copy: the loops splat it)
@@ -173,7 +172,7 @@ impl Pack {
         } else {
             self.mass.resize(n, 0.0);
         }
-        let fill = |base: usize, pk: &mut [Packed], t: &mut [u32]| {
+        let fill = |base: usize, pk: &mut [Packed]| {
             for k in 0..pk.len() {
                 let i = base + k;
                 let (xi, vi) = (x[i], v[i]);
@@ -181,7 +180,6 @@ impl Pack {
                     a: [xi[0], xi[1], xi[2], rho[i]],
                     b: [vi[0], vi[1], vi[2], term(i)],
                 };
-                t[k] = typ[i] as u32;
             }
         };
         let masses = |base: usize, m: &mut [f64]| {
@@ -190,49 +188,45 @@ impl Pack {
             }
         };
         if rayon::current_num_threads() == 1 {
-            fill(0, &mut self.pk, &mut self.typ);
+            fill(0, &mut self.pk);
             masses(0, &mut self.mass);
             return;
         }
         const C: usize = 4096;
         self.pk
             .par_chunks_mut(C)
-            .zip(self.typ.par_chunks_mut(C))
             .enumerate()
-            .for_each(|(c, (pk, t))| fill(c * C, pk, t));
+            .for_each(|(c, pk)| fill(c * C, pk));
         self.mass
             .par_chunks_mut(C)
             .enumerate()
             .for_each(|(c, m)| masses(c * C, m));
     }
-    /// Fill only what a density sum reads: positions (`a`) and types; `b`, the masses and
+    /// Fill only what a density sum reads: positions (`a`); `b`, the masses and
     /// `uniform_mass` are left as they were.
     pub fn fill_positions(&mut self, atoms: &Atoms) {
         let n = atoms.nall();
         self.pk.resize(n, Packed::default());
-        self.typ.resize(n, 0);
-        let (x, rho, typ) = (&atoms.x, &atoms.rho, &atoms.typ);
-        let fill = |base: usize, pk: &mut [Packed], ty: &mut [u32]| {
-            for (l, (p, t)) in pk.iter_mut().zip(ty.iter_mut()).enumerate() {
+        let (x, rho) = (&atoms.x, &atoms.rho);
+        let fill = |base: usize, pk: &mut [Packed]| {
+            for (l, p) in pk.iter_mut().enumerate() {
                 let k = base + l;
                 let xk = x[k];
                 p.a = [xk[0], xk[1], xk[2], rho[k]];
-                *t = typ[k] as u32;
             }
         };
         if rayon::current_num_threads() == 1 || n < crate::engine::system::PAR_ATOMS {
-            fill(0, &mut self.pk, &mut self.typ);
+            fill(0, &mut self.pk);
             return;
         }
         const C: usize = 4096;
         self.pk
             .par_chunks_mut(C)
-            .zip(self.typ.par_chunks_mut(C))
             .enumerate()
-            .for_each(|(c, (pk, t))| fill(c * C, pk, t));
+            .for_each(|(c, pk)| fill(c * C, pk));
     }
     pub fn bytes(&self) -> usize {
-        self.pk.capacity() * 64 + self.mass.capacity() * 8 + self.typ.capacity() * 4
+        self.pk.capacity() * 64 + self.mass.capacity() * 8
     }
 }
 
@@ -299,7 +293,7 @@ pub fn uniform_rows_into(t: &PairTable, out: &mut Vec<Option<PairParam>>) {
 pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
     i: usize,
     js: &[u32],
-    pack: &Pack,
+    (pack, typ): (&Pack, &[usize]),
     t: &PairTable,
     up: PairParam,
     um: f64,
@@ -307,10 +301,10 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
 ) {
     let pk = &pack.pk[..];
     let n_all = pk.len();
-    let typ = &pack.typ[..n_all];
+    let typ = &typ[..n_all];
     // per-atom masses only when they differ (`M` false)
     let pmass = if M { &[][..] } else { &pack.mass[..n_all] };
-    let it = typ[i] as usize;
+    let it = typ[i];
     let row = t.row(it);
     let xi = pk[i].a;
     let xi4 = [
@@ -419,7 +413,7 @@ pub fn live_lanes(r: usize) -> f64x4 {
 #[inline(always)]
 pub unsafe fn quad_pos(
     pk: &[Packed],
-    typ: &[u32],
+    typ: &[usize],
     xi4: &[f64x4; 3],
     j: &[usize; 4],
 ) -> ([f64x4; 3], f64x4, f64x4, [usize; 4]) {
@@ -428,7 +422,7 @@ pub unsafe fn quad_pos(
     let d = [xi4[0] - a0, xi4[1] - a1, xi4[2] - a2];
     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     // SAFETY: the caller's
-    let t = |m: usize| unsafe { *typ.get_unchecked(j[m]) } as usize;
+    let t = |m: usize| unsafe { *typ.get_unchecked(j[m]) };
     (d, rsq, rho, [t(0), t(1), t(2), t(3)])
 }
 

@@ -472,7 +472,7 @@ impl OptLoop {
         sym.sums.clear();
         sym.sums.resize(nall, 0.0);
         let shared = Sums(sym.sums.as_mut_ptr());
-        let (pk, typ) = (&pack.pk[..nall], &pack.typ[..nall]);
+        let (pk, typ) = (&pack.pk[..nall], &atoms.typ[..nall]);
         let zero = f64x4::splat(0.0);
         let row_of = |i: usize| {
             let sh = shared;
@@ -480,7 +480,7 @@ impl OptLoop {
             if js.is_empty() {
                 return;
             }
-            let it = typ[i] as usize;
+            let it = typ[i];
             let xi = pk[i].a;
             let xi4 = [
                 f64x4::splat(xi[0]),
@@ -540,6 +540,8 @@ struct SymAcc {
 struct RowCtx<'a, K> {
     sh: Shared,
     pack: &'a Pack,
+    /// the atoms' types
+    typ: &'a [usize],
     t: &'a PairTable,
     list: &'a NeighList,
     /// walk the moving sub-rows of still rows (`PairEnv::still`)
@@ -566,7 +568,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
     let (sh, pack) = (c.sh, c.pack);
     let pa = pack.pk[i];
     let s = f64x4::splat;
-    let it = pack.typ[i] as usize;
+    let it = c.typ[i];
     let row = RowI {
         i,
         it,
@@ -596,7 +598,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
         return;
     }
     let kernel = c.kernel;
-    lucy_quads_in::<D3, U, M>(i, js, pack, c.t, up, um, |q| {
+    lucy_quads_in::<D3, U, M>(i, js, (pack, c.typ), c.t, up, um, |q| {
         let o = kernel(&row, q);
         // 2-D: z is zero in every term (d_z = 0), so the z lanes are neither summed nor
         // scattered, and a neighbour's esph change rides in its A4's z slot (merged into
@@ -723,6 +725,7 @@ where
     let ctx = RowCtx {
         sh: shared,
         pack,
+        typ: &atoms.typ[..nall],
         t,
         list,
         skip,
@@ -734,7 +737,7 @@ where
     let row_of = |i: usize, w: &mut [f64; 6], at: &mut usize| {
         // the row's walk specialised on its uniformity (one instantiation each, with the
         // kernel inlined into its own copy of the walk)
-        let up = uniform[pack.typ[i] as usize];
+        let up = uniform[ctx.typ[i]];
         let d = PairParam::default();
         match (up, um) {
             (Some(p), Some(m)) => sym_row::<D3, V, F, true, true, K>(&ctx, i, p, m, w, at),
