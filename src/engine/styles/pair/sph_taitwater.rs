@@ -185,18 +185,12 @@ impl SphTaitwater {
         // one sound speed for every type (one type, or equal c0): splats, no lookups by type
         if let Some(cu) = shared_by_types(c, |x| x.to_bits()) {
             let cu = f64x4::splat(cu);
-            return self.optl.run::<D3, V, true, _>(
-                call,
-                &self.t,
-                p,
-                |r, q| monaghan_quad(r, q, (cu, cu)),
-            );
+            return self
+                .optl
+                .run::<D3, V, true, _>(call, &self.t, p, |r, q| monaghan_quad(r, q, (cu, cu)));
         }
-        self.optl.run::<D3, V, true, _>(
-            call,
-            &self.t,
-            p,
-            |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt))),
-        )
+        self.optl.run::<D3, V, true, _>(call, &self.t, p, |r, q| {
+            monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)))
+        })
     }
 }

@@ -19,13 +19,13 @@ use super::gather::{
     live_lanes, lucy_quads_in, quad_js, quad_pos, uniform_rows_into, OptCall, Pack, Quad, RowI,
 };
 use super::real::{f64x4, hsum};
-use wide::f64x2;
 use super::sph_coeffs::{PairParam, PairTable};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{NeighList, NEIGHMASK};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 use std::sync::Mutex;
+use wide::f64x2;
 
 /// What one pair (four lanes of pairs) adds to its two atoms.
 pub struct SymOut {
@@ -36,7 +36,6 @@ pub struct SymOut {
     pub desph_i: f64x4,
     pub desph_j: f64x4,
 }
-
 
 /// Rows per chunk: from the row count alone (never the thread count), at most `MAX_CHUNKS`
 /// chunks of at least `MIN_CHUNK` rows. Large chunks keep the neighbour data a chunk reads
@@ -408,7 +407,7 @@ impl<F: Fn(&(u32, u32)) -> [f64; 6] + Sync> Dag<'_, F> {
     }
 }
 
-/// One opt style's loop state: the packed per-atom data and the colouring and scatter buffers.
+/// One opt style's loop state: the packed per-atom data, the colouring and the still rows' walks.
 #[derive(Default)]
 pub struct OptLoop {
     pack: Pack,
@@ -552,7 +551,7 @@ struct RowCtx<'a, K> {
 }
 
 /// One row of `sym_rows`: `U`, every j type has i's pair parameters `up`; `M`, every atom
-/// has the mass `um`. Adds i's sums and j's shares into the scatter buffers, the virial into
+/// has the mass `um`. Adds i's sums and j's shares into the atoms' f, drho, desph, the virial into
 /// `w` when `V`.
 #[inline(never)]
 fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M: bool, K>(
@@ -601,8 +600,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
     lucy_quads_in::<D3, U, M>(i, js, (pack, c.typ), c.t, up, um, |q| {
         let o = kernel(&row, q);
         // 2-D: z is zero in every term (d_z = 0), so the z lanes are neither summed nor
-        // scattered, and a neighbour's esph change rides in its A4's z slot (merged into
-        // desph, not f): one vector write per neighbour instead of a vector and a scalar
+        // scattered
         if F {
             acc.f[0] += o.f[0];
             acc.f[1] += o.f[1];
@@ -749,7 +747,11 @@ where
     let (mchunk, size) = (&sym.mchunk, sym.size.max(1));
     let chunk = |&(r0, r1): &(u32, u32)| {
         let mut w = [0.0; 6];
-        let mut at = if skip { mchunk[r0 as usize / size] as usize } else { 0 };
+        let mut at = if skip {
+            mchunk[r0 as usize / size] as usize
+        } else {
+            0
+        };
         for i in r0 as usize..r1 as usize {
             row_of(i, &mut w, &mut at);
         }
@@ -809,8 +811,13 @@ fn save_fields<const D3: bool, const F: bool>(
 }
 
 /// Put the saved values back under the sums: saved + sum, each atom's (the order in which
-/// the scatter buffers were added to the atoms' arrays).
-fn restore_fields<const D3: bool, const F: bool>(atoms: &mut Atoms, nall: usize, saved: &[[f64; 5]]) {
+/// the scatter buffers were added to the atoms' arrays, saved value first).
+#[allow(clippy::assign_op_pattern)]
+fn restore_fields<const D3: bool, const F: bool>(
+    atoms: &mut Atoms,
+    nall: usize,
+    saved: &[[f64; 5]],
+) {
     for (k, s) in saved[..nall].iter().enumerate() {
         if F {
             let f = &mut atoms.f[k];
