@@ -848,3 +848,331 @@ fn debian_lmp_runs_the_input_language_decks() {
     }
     assert!(results.len() - differ.len() >= 60, "{differ:?}");
 }
+
+// ---------------------------------------------------------------- --window-steps / --window-time
+
+/// A log of `runs`, each (header, rows), every run closed by its `Loop time` line.
+fn synth_log(runs: &[(&str, Vec<Vec<f64>>)]) -> String {
+    let mut s = String::from("LAMMPS (22 Jul 2025 - Update 4)\n");
+    for (h, rows) in runs {
+        s.push_str(h);
+        s.push('\n');
+        for r in rows {
+            let w: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
+            s.push_str(&w.join(" "));
+            s.push('\n');
+        }
+        s.push_str(&format!(
+            "Loop time of 0.1 on 1 procs for {} steps with 10 atoms\n\n",
+            rows.len()
+        ));
+    }
+    s.push_str("Total wall time: 0:00:01\n");
+    s
+}
+
+/// Rows `Step Time v` every 10 steps from `s0` to `s1`, v = f(step).
+fn rows(s0: i64, s1: i64, f: impl Fn(i64) -> f64) -> Vec<Vec<f64>> {
+    (s0..=s1)
+        .step_by(10)
+        .map(|s| vec![s as f64, s as f64 * 0.001, f(s)])
+        .collect()
+}
+
+/// A deterministic wiggle of amplitude 1 (the "noise" of a thermo column).
+fn wiggle(s: i64) -> f64 {
+    ((s as f64) * 0.37).sin()
+}
+
+fn write_logs(dir: &Path, a: &str, b: &str) -> (String, String) {
+    let (pa, pb) = (dir.join("a.log"), dir.join("b.log"));
+    std::fs::write(&pa, a).unwrap();
+    std::fs::write(&pb, b).unwrap();
+    (
+        pa.to_str().unwrap().to_string(),
+        pb.to_str().unwrap().to_string(),
+    )
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Three runs joined: the repeated boundary rows (here with a wrong value, as a changed state
+/// between runs would give) are dropped, so the windows match one uninterrupted run exactly.
+#[test]
+fn window_steps_join_runs_and_drop_the_repeated_boundary_rows() {
+    let h = "Step Time v";
+    let f = |s: i64| 10.0 + wiggle(s) + s as f64 * 0.01;
+    // the first row of runs 2 and 3 repeats the last step of the run before, with another value
+    let mut r2 = rows(100, 200, f);
+    r2[0][2] = 1e6;
+    let mut r3 = rows(200, 300, f);
+    r3[0][2] = -1e6;
+    let a = synth_log(&[(h, rows(0, 100, f)), (h, r2), (h, r3)]);
+    let b = synth_log(&[(h, rows(0, 300, f))]);
+    let dir = tempfile::tempdir().unwrap();
+    let (la, lb) = write_logs(dir.path(), &a, &b);
+    let j = dir.path().join("r.json");
+    let (code, out, err) = compare(&[
+        "--logs",
+        &la,
+        &lb,
+        "--window-steps",
+        "100",
+        "--json",
+        j.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("dropped the repeated first row of 2 run(s) of") && out.contains("and 0 of"),
+        "{out}"
+    );
+    assert!(out.contains("mode: windows"), "{out}");
+    assert!(out.contains("mean(v)") && out.contains("std(v)"), "{out}");
+    let r = json(&j);
+    assert_eq!(r["mode"], "windows");
+    let w = r["windows"]["windows"].as_array().unwrap();
+    // steps 0-99, 100-199 (10 rows each), 200-299 with step 300 (alone in its window) joined
+    let labels: Vec<&str> = w.iter().map(|x| x["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["steps 0-99", "steps 100-199", "steps 200-399"]);
+    let n: Vec<(u64, u64)> = w
+        .iter()
+        .map(|x| (x["rows_a"].as_u64().unwrap(), x["rows_b"].as_u64().unwrap()))
+        .collect();
+    assert_eq!(n, [(10, 10), (10, 10), (11, 11)]);
+    // the windows' means are the plain means of the rows: window 1 = mean of f(100..190)
+    let want: f64 = (100..200).step_by(10).map(f).sum::<f64>() / 10.0;
+    let cols = w[1]["columns"].as_array().unwrap();
+    let v = cols.iter().find(|c| c["column"] == "v").unwrap();
+    let got = v["mean_a"].as_f64().unwrap();
+    assert!((got - want).abs() < 1e-12, "{got} {want}");
+    assert_eq!(v["mean_diff_sd"].as_f64(), Some(0.0));
+    // Time is compared like any other column under step windows
+    assert_eq!(cols.len(), 2, "{out}");
+    assert_eq!(cols[0]["column"], "Time");
+}
+
+/// Unequal lengths: only the steps both logs cover are compared, and the report says so.
+/// Means that differ by less than 2 pooled sd agree (the per-run --stats at rtol fails them);
+/// a shift of 5 sd in one window fails, naming the column and the window.
+#[test]
+fn window_steps_compare_the_common_range_and_judge_by_the_spread() {
+    let h = "Step Time v";
+    let fa = |s: i64| 10.0 + wiggle(s);
+    let fb = |s: i64| 10.3 + wiggle(s + 3); // another trajectory of the same statistics
+    let a = synth_log(&[
+        (h, rows(0, 200, fa)),
+        (h, rows(200, 400, fa)),
+        (h, rows(400, 600, fa)),
+    ]);
+    let b = synth_log(&[(h, rows(0, 300, fb)), (h, rows(300, 450, fb))]);
+    let dir = tempfile::tempdir().unwrap();
+    let (la, lb) = write_logs(dir.path(), &a, &b);
+    let (code, out, err) = compare(&["--logs", &la, &lb, "--window-steps", "100"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("compared Step 0..450, the range both logs cover"),
+        "{out}"
+    );
+    assert!(
+        out.contains("steps 400-499") && !out.contains("steps 500-599"),
+        "{out}"
+    );
+    // the run structures differ: per-run statistics cannot even be compared
+    let (code, out2, _) = compare(&["--logs", &la, &lb, "--stats"]);
+    assert_eq!(code, 2, "{out2}");
+    // a tighter spread makes the 0.3 offset (about 0.4 sd) fail
+    let (code, out3, _) = compare(&[
+        "--logs",
+        &la,
+        &lb,
+        "--window-steps",
+        "100",
+        "--spread",
+        "0.1",
+    ]);
+    assert_eq!(code, 1, "{out3}");
+    assert!(
+        out3.contains("FAIL") && out3.contains("thermo:mean(v)"),
+        "{out3}"
+    );
+
+    // a 5-sd shift in steps 200-299 only
+    let fc = |s: i64| fa(s) + if (200..300).contains(&s) { 3.5 } else { 0.0 };
+    let c = synth_log(&[(h, rows(0, 600, fc))]);
+    let (la, lc) = write_logs(dir.path(), &a, &c);
+    let (code, out, err) = compare(&["--logs", &la, &lc, "--window-steps", "100"]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("window steps 200-299"), "{out}");
+    assert!(
+        out.contains("FAIL: 1 column(s) over tolerance: thermo:mean(v)"),
+        "{out}"
+    );
+    let over: Vec<&str> = out.lines().filter(|l| l.ends_with("  over")).collect();
+    assert_eq!(over.len(), 1, "{out}");
+    assert!(over[0].contains("steps 200-299"), "{out}");
+}
+
+/// --window-time: windows of the Time column; reset_timestep back (step and time restart at 0)
+/// starts a new part, compared with the other log's part of the same number. A log without a
+/// Time column is refused, naming the file and the run.
+#[test]
+fn window_time_parts_after_reset_timestep_and_a_missing_time_column() {
+    let h = "Step Time v";
+    let f = |s: i64| 2.0 + 0.1 * wiggle(s);
+    // spin-up 0..100, reset_timestep 0, then four runs of 50 steps
+    let mut runs = vec![(h, rows(0, 100, |s| 1.0 + 0.1 * wiggle(s)))];
+    for k in 0..4 {
+        runs.push((h, rows(50 * k, 50 * (k + 1), f)));
+    }
+    let a = synth_log(&runs);
+    let dir = tempfile::tempdir().unwrap();
+    let (la, lb) = write_logs(dir.path(), &a, &a);
+    let j = dir.path().join("r.json");
+    let (code, out, err) = compare(&[
+        "--logs",
+        &la,
+        &lb,
+        "--window-time",
+        "0.05",
+        "--json",
+        j.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let r = json(&j);
+    let w = r["windows"]["windows"].as_array().unwrap();
+    let got: Vec<(u64, String, u64)> = w
+        .iter()
+        .map(|x| {
+            (
+                x["part"].as_u64().unwrap(),
+                x["label"].as_str().unwrap().to_string(),
+                x["rows_a"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    let want = [
+        (1, "time 0-0.05", 5),
+        (1, "time 0.05-0.15", 6),
+        (2, "time 0-0.05", 5),
+        (2, "time 0.05-0.1", 5),
+        (2, "time 0.1-0.15", 5),
+        (2, "time 0.15-0.25", 6),
+    ];
+    let want: Vec<(u64, String, u64)> = want
+        .iter()
+        .map(|(p, l, n)| (*p, l.to_string(), *n))
+        .collect();
+    assert_eq!(got, want);
+    // spin-up and tablet parts keep their own means
+    let m1 = w[0]["columns"][0]["mean_a"].as_f64().unwrap();
+    let m2 = w[3]["columns"][0]["mean_a"].as_f64().unwrap();
+    assert!(
+        (m1 - 1.0).abs() < 0.1 && (m2 - 2.0).abs() < 0.1,
+        "{m1} {m2}"
+    );
+    assert!(out.contains("part 2 time 0.1-0.15"), "{out}");
+
+    let no_time = synth_log(&[("Step v", vec![vec![0.0, 1.0], vec![10.0, 2.0]])]);
+    let (la, lb) = write_logs(dir.path(), &no_time, &no_time);
+    let (code, out, _) = compare(&["--logs", &la, &lb, "--window-time", "1"]);
+    assert_eq!(code, 2, "{out}");
+    assert!(
+        out.contains("a.log: run 1 (thermo header at line 2) has no Time column"),
+        "{out}"
+    );
+}
+
+#[test]
+fn window_options_usage_errors() {
+    for (args, msg) in [
+        (
+            vec!["--logs", "a", "b", "--window-steps", "0"],
+            "--window-steps: '0' is not a positive whole number of steps",
+        ),
+        (
+            vec!["--logs", "a", "b", "--window-time", "-1"],
+            "--window-time: '-1' is not a positive time",
+        ),
+        (
+            vec![
+                "--logs",
+                "a",
+                "b",
+                "--window-steps",
+                "10",
+                "--window-time",
+                "1",
+            ],
+            "give one of --window-steps and --window-time",
+        ),
+        (
+            vec!["--logs", "a", "b", "--spread", "1"],
+            "--spread K goes with --window-steps N or --window-time T",
+        ),
+        (
+            vec!["--logs", "a", "b", "--windows", "3", "--window-steps", "10"],
+            "cannot go with --window-steps/--window-time",
+        ),
+    ] {
+        let (code, _, err) = compare(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(msg), "{args:?}: {err}");
+    }
+}
+
+/// A real pair: the native engine's log of tests/decks/compare/loop_runs.in (a spin-up,
+/// reset_timestep 0, six runs of 20 steps) against lmp's committed log of the same deck.
+/// The engines agree to the bit, so every window agrees exactly; with alpha changed for the
+/// native run the windows tell the two apart.
+#[test]
+fn window_steps_native_against_the_committed_lmp_log() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        repo("tests/decks/compare/loop_runs.in"),
+        dir.path().join("loop_runs.in"),
+    )
+    .unwrap();
+    let run = |vars: &[&str], log: &str| {
+        let st = std::process::Command::new(native())
+            .current_dir(dir.path())
+            .args(["-in", "loop_runs.in", "-log", log, "-screen", "none"])
+            .args(vars)
+            .status()
+            .unwrap();
+        assert!(st.success());
+        dir.path().join(log).to_str().unwrap().to_string()
+    };
+    let same = run(&[], "same.log");
+    let other = run(&["-var", "alpha", "3.0"], "other.log");
+    let lmp_log = repo("reference/compare/loop_runs/log.lammps");
+    let lmp_log = lmp_log.to_str().unwrap();
+    let j = dir.path().join("r.json");
+    let (code, out, err) = compare(&[
+        "--logs",
+        &same,
+        lmp_log,
+        "--window-steps",
+        "40",
+        "--json",
+        j.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let r = json(&j);
+    // the spin-up (steps 0-30) and the six chunks (0-120) joined; 5 chunk boundaries repeat
+    assert_eq!(r["windows"]["dropped_a"], 5, "{out}");
+    assert_eq!(r["windows"]["dropped_b"], 5, "{out}");
+    let w = r["windows"]["windows"].as_array().unwrap();
+    // part 1: steps 0-30; part 2: 0-39, 40-79, 80-119 with step 120 joined
+    assert_eq!(w.len(), 1 + 3, "{out}");
+    for x in w {
+        for c in x["columns"].as_array().unwrap() {
+            assert_eq!(c["mean_a"], c["mean_b"], "{out}");
+            assert_eq!(c["sd_a"], c["sd_b"], "{out}");
+        }
+    }
+    let (code, out, err) = compare(&["--logs", &other, lmp_log, "--window-steps", "40"]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("thermo:mean(Press)"), "{out}");
+}

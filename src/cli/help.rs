@@ -177,6 +177,8 @@ Examples:
   dmp compare deck.in --var-lmp nsteps 100 --var-native nsteps 100
   dmp compare --logs a/log.lammps b/log.lammps --dumps 'a/dump.*' 'b/dump.*'
   dmp compare long.in --stats --windows 8          (chaotic runs: window means)
+  dmp compare --logs a/log.lammps b/log.lammps --window-time 0.5
+                                                   (many short runs: windows of 0.5 time units)
   dmp compare deck.in --sf opt                     (the fast engine against lmp)")]
 pub struct CompareHelp {
     /// The deck to run on both engines (or -in DECK)
@@ -215,6 +217,18 @@ pub struct CompareHelp {
     /// With --stats: windows per run [default: 4]
     #[arg(long, value_name = "W")]
     windows: Option<usize>,
+    /// Join the thermo rows of all runs (the repeated row at each run boundary dropped; a
+    /// reset_timestep back starts a new part) and compare means and standard deviations in
+    /// windows of N steps, aligned to multiples of N, over the steps both logs cover
+    #[arg(long, value_name = "N", conflicts_with = "window_time")]
+    window_steps: Option<u64>,
+    /// As --window-steps, in windows of T time units (the Time column: thermo keyword time)
+    #[arg(long, value_name = "T")]
+    window_time: Option<f64>,
+    /// With --window-steps/--window-time: a window's mean or sd agrees within tolerance or
+    /// within K pooled standard deviations, |a-b| <= K*sqrt((sd_a^2+sd_b^2)/2) [default: 2]
+    #[arg(long, value_name = "K")]
+    spread: Option<f64>,
     /// Keep both run folders in DIR (must be new or empty) [default: temporary, removed]
     #[arg(long, value_name = "DIR")]
     keep: Option<String>,

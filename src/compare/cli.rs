@@ -10,14 +10,16 @@ use std::time::{Instant, SystemTime};
 use super::diff::{compare_dumps, compare_logs, group_dumps, Report, Timing, Tolerance};
 use super::dumpread::{is_dump_file, read_dump, read_dump_pattern, Snapshot};
 use super::lmp;
-use super::logread::read_log;
+use super::logread::{read_log, Log};
 use super::upgrade::upgrade_deck;
+use super::windows::{compare_log_windows, WindowKey, WindowSpec};
 
 const USAGE: &str = "\
 usage: dmp compare deck.in [-var NAME VALUE...] [--var-native NAME VALUE...] [--var-lmp NAME VALUE...]
                    [--lmp PATH] [--np N] [--rtol R] [--atol A] [--json FILE] [--stats [--windows W]]
                    [--keep DIR] [--native PATH] [--sf opt]
        dmp compare --logs A.log B.log [--dumps 'A.*' 'B.*'] [--rtol R] [--atol A] [--json FILE] [--stats]
+       dmp compare --logs A.log B.log (--window-steps N | --window-time T) [--spread K]
        dmp compare --dumps A B ...
 
 Runs the deck on the native engine (this dmp, or --native / $DMP_NATIVE) and on the reference
@@ -28,6 +30,12 @@ dump file both wrote (atoms matched by id). A value passes if |a-b| <= atol or
 dumps). Default rtol 1e-10, atol 0.
 -var applies to both engines, --var-native / --var-lmp to one only.
 --stats compares means and standard deviations over W windows per run (default 4).
+--window-steps N / --window-time T join the thermo rows of all runs (in order, the repeated row
+of each run boundary dropped; a run that starts below the last step, after reset_timestep, starts
+a new part) and compare the mean and standard deviation of every column in windows of N steps
+(Step column) or T time units (Time column: thermo keyword time), aligned to multiples of N or T,
+over the range both logs cover. A window's mean or sd agrees within tolerance, or within K pooled
+standard deviations |a-b| <= K*sqrt((sd_a^2+sd_b^2)/2) (--spread K, default 2). Dumps: as --stats.
 --sf opt runs the native side on the fast engine (`dmp -sf opt`: reordered, vectorised sums),
 which agrees with LAMMPS to rounding, not to the bit: the default rtol is then 1e-8.
 Exit: 0 within tolerance, 1 not, 2 when an engine failed or the outputs cannot be compared.";
@@ -45,6 +53,9 @@ pub const OPTIONS: &[&str] = &[
     "--json",
     "--stats",
     "--windows",
+    "--window-steps",
+    "--window-time",
+    "--spread",
     "--keep",
     "--logs",
     "--dumps",
@@ -64,6 +75,11 @@ struct Opts {
     json: Option<String>,
     stats: bool,
     windows: usize,
+    /// `--windows W` given (it cannot go with --window-steps/--window-time)
+    windows_given: bool,
+    /// `--window-steps` / `--window-time`
+    window: Option<WindowSpec>,
+    spread: Option<f64>,
     keep: Option<String>,
     logs: Option<(String, String)>,
     dumps: Vec<(String, String)>,
@@ -151,7 +167,40 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
             "--atol" => o.tol.atol = num(&val(&mut k, 1)?[0], a)?,
             "--json" => o.json = Some(val(&mut k, 1)?.remove(0)),
             "--stats" => o.stats = true,
+            "--window-steps" | "--window-time" => {
+                let v = val(&mut k, 1)?.remove(0);
+                if o.window.is_some() {
+                    return Err("give one of --window-steps and --window-time, once".into());
+                }
+                let key = if a == "--window-steps" {
+                    WindowKey::Step
+                } else {
+                    WindowKey::Time
+                };
+                let width = match key {
+                    WindowKey::Step => v
+                        .parse::<u64>()
+                        .ok()
+                        .filter(|n| *n >= 1)
+                        .map(|n| n as f64)
+                        .ok_or(format!(
+                            "{a}: '{v}' is not a positive whole number of steps"
+                        ))?,
+                    WindowKey::Time => v
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|t| t.is_finite() && *t > 0.0)
+                        .ok_or(format!("{a}: '{v}' is not a positive time"))?,
+                };
+                o.window = Some(WindowSpec {
+                    key,
+                    width,
+                    spread: 2.0,
+                });
+            }
+            "--spread" => o.spread = Some(num(&val(&mut k, 1)?[0], a)?),
             "--windows" => {
+                o.windows_given = true;
                 let v = val(&mut k, 1)?.remove(0);
                 o.windows = v
                     .parse()
@@ -181,6 +230,21 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
             }
         }
         k += 1;
+    }
+    if let Some(w) = o.window.as_mut() {
+        if o.windows_given {
+            return Err(
+                "--windows W (windows per run, with --stats) cannot go with --window-steps/--window-time"
+                    .into(),
+            );
+        }
+        if let Some(k) = o.spread {
+            w.spread = k;
+        }
+        // dumps are compared snapshot by snapshot as with --stats
+        o.stats = true;
+    } else if o.spread.is_some() {
+        return Err("--spread K goes with --window-steps N or --window-time T".into());
     }
     if o.opt && !rtol_given {
         o.tol.rtol = 1e-8;
@@ -217,7 +281,13 @@ pub fn compare_with(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -
             return 2;
         }
     };
-    let mode = if o.stats { "stats" } else { "per-step" };
+    let mode = if o.window.is_some() {
+        "windows"
+    } else if o.stats {
+        "stats"
+    } else {
+        "per-step"
+    };
     let stats = o.stats.then_some(o.windows);
     let mut rep;
     if let Some(deck) = o.deck.clone() {
@@ -233,7 +303,7 @@ pub fn compare_with(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -
         rep = Report::new(mode, o.tol, &la, &lb);
         if let Some((a, b)) = &o.logs {
             match (read_log(a), read_log(b)) {
-                (Ok(x), Ok(y)) => compare_logs(&x, &y, &o.tol, stats, &mut rep),
+                (Ok(x), Ok(y)) => thermo(&o, &x, &y, stats, &mut rep),
                 (Err(e), _) | (_, Err(e)) => rep.problems.push(e.to_string()),
             }
         }
@@ -263,6 +333,14 @@ pub fn compare_with(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -
         }
     }
     rep.exit_code
+}
+
+/// The thermo comparison the options ask for: windows over the joined runs, or run by run.
+fn thermo(o: &Opts, a: &Log, b: &Log, stats: Option<usize>, rep: &mut Report) {
+    match &o.window {
+        Some(w) => compare_log_windows(a, b, &o.tol, w, rep),
+        None => compare_logs(a, b, &o.tol, stats, rep),
+    }
 }
 
 /// A working directory, removed on drop unless kept.
@@ -650,7 +728,7 @@ fn run_both(
         read_log(dir_a.join("log.lammps")),
         read_log(dir_b.join("log.lammps")),
     ) {
-        (Ok(a), Ok(b)) => compare_logs(&a, &b, &o.tol, stats, rep),
+        (Ok(a), Ok(b)) => thermo(o, &a, &b, stats, rep),
         (Err(e), _) | (_, Err(e)) => rep.problems.push(format!("cannot read a log: {e}")),
     }
     let wa = written(&dir_a, &before_a);

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::dumpread::Snapshot;
 use super::logread::Log;
+use super::windows::{g, render_windows, zfmt, WindowReport};
 
 /// Tolerances: a value passes if `|a − b| ≤ atol` or `|a − b| ≤ rtol · scale`, where `scale` is
 /// the magnitude of the *column*, not of the value: the largest finite `|a|`, `|b|` of that column
@@ -81,6 +82,10 @@ pub struct ColumnDiff {
     pub compared: usize,
     pub max_abs: f64,
     pub max_rel: f64,
+    /// Window mode (`--window-steps`/`--window-time`): the largest difference in pooled
+    /// standard deviations over the windows.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_sd: Option<f64>,
     pub first_fail: Option<FailAt>,
     pub pass: bool,
 }
@@ -93,6 +98,7 @@ impl ColumnDiff {
             compared: 0,
             max_abs: 0.0,
             max_rel: 0.0,
+            max_sd: None,
             first_fail: None,
             pass: true,
         }
@@ -153,6 +159,9 @@ pub struct Report {
     pub problems: Vec<String>,
     pub notes: Vec<String>,
     pub timing: Option<Timing>,
+    /// Window mode: every window's means and standard deviations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub windows: Option<WindowReport>,
     pub pass: bool,
     pub exit_code: i32,
 }
@@ -168,6 +177,7 @@ impl Report {
             problems: Vec::new(),
             notes: Vec::new(),
             timing: None,
+            windows: None,
             pass: false,
             exit_code: 2,
         }
@@ -192,10 +202,14 @@ impl Report {
         let _ = writeln!(
             s,
             "mode: {} (rtol {:e} of each column's magnitude, atol {:e}; A = {}, B = {})",
-            if self.mode == "stats" {
-                "stats: window means and standard deviations"
-            } else {
-                "per-step values"
+            match (&self.windows, self.mode.as_str()) {
+                (Some(w), _) => format!(
+                    "windows: means and standard deviations over {} of the joined runs, agreeing within tolerance or within {} pooled sd",
+                    w.spec.describe(),
+                    g(w.spec.spread)
+                ),
+                (None, "stats") => "stats: window means and standard deviations".to_string(),
+                _ => "per-step values".to_string(),
             },
             self.tolerance.rtol,
             self.tolerance.atol,
@@ -211,17 +225,26 @@ impl Report {
         for src in sources {
             let cols: Vec<&ColumnDiff> = self.columns.iter().filter(|c| c.source == src).collect();
             let n = cols.iter().map(|c| c.compared).max().unwrap_or(0);
-            let _ = writeln!(s, "\n{src} ({n} values per column)");
+            let what = if self.windows.is_some() && src == "thermo" {
+                "windows"
+            } else {
+                "values"
+            };
+            let _ = writeln!(s, "\n{src} ({n} {what} per column)");
             let w = cols
                 .iter()
                 .map(|c| c.column.len())
                 .max()
                 .unwrap_or(6)
                 .max(6);
+            let with_sd = cols.iter().any(|c| c.max_sd.is_some());
             let _ = writeln!(
                 s,
-                "  {:<w$}  {:>12}  {:>12}  first over tolerance",
-                "column", "max abs", "max rel"
+                "  {:<w$}  {:>12}  {:>12}{}  first over tolerance",
+                "column",
+                "max abs",
+                "max rel",
+                if with_sd { "  max |d|/sd" } else { "" }
             );
             for c in cols {
                 let first = match &c.first_fail {
@@ -250,16 +273,25 @@ impl Report {
                         t
                     }
                 };
+                let sd = match c.max_sd {
+                    Some(z) if with_sd => format!("  {:>11}", zfmt(z)),
+                    _ if with_sd => format!("  {:>11}", "-"),
+                    _ => String::new(),
+                };
                 let _ = writeln!(
                     s,
-                    "  {:<w$}  {:>12}  {:>12}  {}{}",
+                    "  {:<w$}  {:>12}  {:>12}{}  {}{}",
                     c.column,
                     sci(c.max_abs),
                     sci(c.max_rel),
+                    sd,
                     first,
                     if c.pass { "" } else { "  FAIL" }
                 );
             }
+        }
+        if let Some(w) = &self.windows {
+            render_windows(w, &self.a_label, &self.b_label, &mut s);
         }
         for n in &self.notes {
             let _ = writeln!(s, "note: {n}");
@@ -309,6 +341,10 @@ pub fn merge(out: &mut Vec<ColumnDiff>, d: ColumnDiff) {
         e.compared += d.compared;
         e.max_abs = e.max_abs.max(d.max_abs);
         e.max_rel = e.max_rel.max(d.max_rel);
+        e.max_sd = match (e.max_sd, d.max_sd) {
+            (Some(x), Some(y)) => Some(x.max(y)),
+            (x, y) => x.or(y),
+        };
         if e.first_fail.is_none() {
             e.first_fail = d.first_fail;
         }

@@ -5,6 +5,7 @@
 //! - [`logread`]: thermo blocks of every run of a log (one/custom, multi, yaml), loop times.
 //! - [`dumpread`]: text dumps (atom, custom; gzip; `*` patterns; triclinic boxes).
 //! - [`diff`]: column-by-column comparison and the report.
+//! - [`windows`]: `--window-steps`/`--window-time`: runs joined, compared window by window.
 //! - [`refdir`]: a run folder against a committed reference folder (every file it holds).
 //! - [`upgrade`]: the meso → sph renaming table and the deck rewrite.
 //! - [`cli`]: `dmp compare`; [`run_lammps`]: `dmp run --engine lammps`.
@@ -19,6 +20,7 @@ pub mod refdir;
 pub mod run_lammps;
 pub mod sha256;
 pub mod upgrade;
+pub mod windows;
 
 pub use cli::compare_with;
 pub use dumpread::{read_dump, read_dump_pattern, DumpBox, Snapshot};
