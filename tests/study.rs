@@ -503,6 +503,141 @@ fn study_resume_gives_the_uninterrupted_outputs() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `dmp study miniusp2 --resume DIR` on a job stopped before its first dump frame: (a) at the
+/// tablet phase's first checkpoint, with no dump snapshot or release row written yet (or one
+/// cut short), and (b) in its spin-up, before any checkpoint. (a) continues from step 0, (b)
+/// starts again from the beginning, saying so; both end with the outputs of the job run
+/// without a stop, byte for byte. (The stops are made with `--stop-after 0` and the files the
+/// job would not yet have written removed, as the resume test above removes checkpoints.)
+#[test]
+fn study_resume_of_a_job_stopped_before_its_first_dump_frame() {
+    let dir = temp("resume-first-frame");
+    let job = |out: &std::path::Path, extra: &[&str]| {
+        let o = dmp()
+            .args([
+                "study",
+                "miniusp2",
+                "--quick",
+                "--time",
+                "0.03",
+                "--no-progress",
+            ])
+            .arg("--out")
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+        )
+    };
+    let resume = |out: &std::path::Path| {
+        let o = dmp()
+            .args(["study", "miniusp2", "--no-progress", "--resume"])
+            .arg(out)
+            .output()
+            .unwrap();
+        let so = String::from_utf8_lossy(&o.stdout).to_string();
+        (o.status.code(), so + &String::from_utf8_lossy(&o.stderr))
+    };
+    let whole = dir.join("whole");
+    let (code, err) = job(&whole, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    let outputs = ["release.txt", "shear.dump", "ovito.dump"];
+
+    // (a) stopped at the first chunk's start: only restart/ck1.restart (step 0) and the
+    // spin-up's checkpoint written; the dumps empty, cut inside their first snapshot, or absent
+    let first = dir.join("first");
+    // polled every 5 ms the stop comes in the first chunk (21 steps), after its thermo row at
+    // step 10, when restart/ck1.restart was written (at step 0); a loaded machine may let the
+    // run reach the third chunk, which rewrites it: then again
+    let ck1_step = |d: &std::path::Path| {
+        let f = d.join("restart/ck1.restart");
+        dmp::engine::setup::restart::load(f.to_str().unwrap())
+            .map(|r| r.ntimestep)
+            .unwrap_or(-1)
+    };
+    for attempt in 0.. {
+        let _ = std::fs::remove_dir_all(&first);
+        let o = dmp()
+            .env("DMP_PROGRESS", "0.005")
+            .args([
+                "study",
+                "miniusp2",
+                "--quick",
+                "--time",
+                "0.03",
+                "--no-progress",
+            ])
+            .arg("--out")
+            .arg(&first)
+            .args(["--stop-after", "10"])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(3), "the job must stop: {o:?}");
+        if ck1_step(&first) == 0 || attempt == 4 {
+            break;
+        }
+    }
+    assert_eq!(ck1_step(&first), 0, "ck1.restart must be the first chunk's");
+    let _ = std::fs::remove_file(first.join("restart/ck0.restart"));
+    std::fs::write(first.join("release.txt"), "").unwrap();
+    let shear = std::fs::read_to_string(first.join("shear.dump")).unwrap();
+    std::fs::write(first.join("shear.dump"), &shear[..shear.len().min(300)]).unwrap();
+    std::fs::remove_file(first.join("ovito.dump")).unwrap();
+    let (code, out) = resume(&first);
+    assert_eq!(code, Some(0), "{out}");
+    assert!(out.contains("tablet-phase step 0, chunk 1"), "{out}");
+
+    // (b) stopped in the spin-up: no checkpoint, no tablet-phase output, a log cut short
+    let spin = dir.join("spin");
+    let (code, err) = job(&spin, &["--stop-after", "0"]);
+    assert_eq!(code, Some(3), "{err}");
+    for f in ["spinup.restart", "ck0.restart", "ck1.restart"] {
+        let _ = std::fs::remove_file(spin.join("restart").join(f));
+    }
+    for f in outputs {
+        let _ = std::fs::remove_file(spin.join(f));
+    }
+    let log = std::fs::read_to_string(spin.join("log.lammps")).unwrap();
+    std::fs::write(
+        spin.join("log.lammps"),
+        &log[..log.find("Loop time").unwrap()],
+    )
+    .unwrap();
+    let (code, out) = resume(&spin);
+    assert_eq!(code, Some(0), "{out}");
+    assert!(
+        out.contains("the job stopped in its spin-up, before its first checkpoint; starting it again from the beginning"),
+        "{out}"
+    );
+    for d in [&first, &spin] {
+        for f in outputs.iter().chain(&["release.csv", "shear.csv"]) {
+            let a = std::fs::read(whole.join(f)).unwrap();
+            let b = std::fs::read(d.join(f)).unwrap_or_default();
+            assert!(
+                a == b,
+                "{}: {f} differs from the uninterrupted job's",
+                d.display()
+            );
+        }
+        assert!(d.join("summary.txt").exists() && !d.join("resume").exists());
+    }
+    // started again: one log (no continuation appended), one job command line
+    let n = |d: &std::path::Path| {
+        let log = std::fs::read_to_string(d.join("log.lammps")).unwrap();
+        (
+            log.matches("Loop time of").count(),
+            log.contains("dmp study --resume"),
+        )
+    };
+    assert_eq!(n(&spin), n(&whole));
+    let cmd = std::fs::read_to_string(spin.join("command.txt")).unwrap();
+    assert_eq!(cmd.lines().count(), 1, "{cmd}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `dmp study batch`: two quick runs from one command, stopped in its first run (the
 /// `--stop-after` hook, as SIGTERM) and continued with `--resume`: the summary table lists
 /// both; the stopped and continued run's outputs are those of the same job run alone; the

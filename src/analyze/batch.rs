@@ -265,15 +265,15 @@ fn continue_run(
 ) -> Result<String, String> {
     super::resume::splice(rd)?;
     let (nspin, total) = s.total_steps();
-    match super::resume::latest(rd, (total - nspin) / s.total_chunks().max(1)) {
-        Ok(plan) => {
+    match super::resume::latest(rd, (total - nspin) / s.total_chunks().max(1))? {
+        Some(plan) => {
             println!(
                 "{head}: continuing from {} (tablet-phase step {})",
                 plan.file, plan.step
             );
             study::run_job(s, rd, progress, Some(&plan), stop_after)
         }
-        Err(_) => {
+        None => {
             println!("{head}: no restart file yet, starting again");
             std::fs::remove_dir_all(rd)
                 .map_err(|e| format!("cannot remove {}: {e}", rd.display()))?;

@@ -62,8 +62,9 @@ pub fn command_of(dir: &Path) -> Result<(bool, Vec<(String, String)>), String> {
 }
 
 /// The latest checkpoint in DIR/restart: the chunk file with the largest step, else the
-/// spin-up's end. Files that do not decode (a write cut short) are passed over.
-pub fn latest(dir: &Path, nchunk: u64) -> Result<Plan, String> {
+/// spin-up's end; `None` when there is none (the job stopped in its spin-up: it starts again
+/// from the beginning). Files that do not decode (a write cut short) are passed over.
+pub fn latest(dir: &Path, nchunk: u64) -> Result<Option<Plan>, String> {
     let step_of = |name: &str| -> Option<u64> {
         let p = dir.join(CKDIR).join(name);
         let r = crate::engine::setup::restart::load(p.to_str()?).ok()?;
@@ -87,20 +88,42 @@ pub fn latest(dir: &Path, nchunk: u64) -> Result<Plan, String> {
             }
         }
     }
-    if let Some(b) = best {
-        return Ok(b);
+    if best.is_some() {
+        return Ok(best);
     }
-    if step_of("spinup.restart").is_some() {
-        return Ok(Plan {
-            file: format!("{CKDIR}/spinup.restart"),
-            resume_loop: 0,
-            step: 0,
-        });
+    Ok(step_of("spinup.restart").is_some().then(|| Plan {
+        file: format!("{CKDIR}/spinup.restart"),
+        resume_loop: 0,
+        step: 0,
+    }))
+}
+
+/// Clear what a job stopped before its first checkpoint left (log, outputs, a continued run's
+/// folder, restart files cut short), so that it can start again from the beginning in DIR;
+/// its deck and command.txt stay (the run rewrites them).
+pub fn clear_for_restart(dir: &Path) -> Result<(), String> {
+    let mut files: Vec<PathBuf> = ["log.lammps", "midplane.dump", "midplane.resume.dump"]
+        .iter()
+        .chain(SPLICED)
+        .map(|f| dir.join(f))
+        .collect();
+    if let Ok(rd) = std::fs::read_dir(dir.join(CKDIR)) {
+        files.extend(rd.flatten().map(|e| e.path()));
     }
-    Err(format!(
-        "no restart file to continue from in {}/{CKDIR} (the job stopped before the spin-up's end): start it again",
-        dir.display()
-    ))
+    for f in files {
+        match std::fs::remove_file(&f) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!("cannot remove {}: {e}", f.display()))
+            }
+            _ => {}
+        }
+    }
+    let part = dir.join(PARTDIR);
+    if part.exists() {
+        std::fs::remove_dir_all(&part)
+            .map_err(|e| format!("cannot remove {}: {e}", part.display()))?;
+    }
+    Ok(())
 }
 
 /// Record where the continued run in DIR/resume starts (before it runs).
@@ -177,14 +200,34 @@ pub fn splice_table(old: &str, new: &str, keep: Option<u64>) -> String {
         return new.to_string();
     };
     let mut out = String::new();
-    let head = if old.is_empty() { new } else { old };
-    let rows = old
+    let head = if old.lines().any(|l| l.starts_with('#')) {
+        old
+    } else {
+        new
+    };
+    // a row cut short (the job stopped while writing it) has fewer words than the header's
+    // last line names, or no newline at the end of the file
+    let width = head
         .lines()
-        .filter(|l| !l.starts_with('#') && row_step(l).is_some_and(|s| s <= k))
-        .chain(
-            new.lines()
-                .filter(|l| !l.starts_with('#') && row_step(l).is_some_and(|s| s > k)),
-        );
+        .filter(|l| l.starts_with('#'))
+        .last()
+        .map(|l| l.trim_start_matches('#').split_whitespace().count());
+    let whole = |text: &str, l: &str| {
+        width.is_none_or(|w| l.split_whitespace().count() == w)
+            && !(text.ends_with(l) && !text.ends_with('\n'))
+    };
+    let old_rows: Vec<&str> = old
+        .lines()
+        .filter(|l| !l.starts_with('#') && row_step(l).is_some_and(|s| s <= k) && whole(old, l))
+        .collect();
+    // the row at the restart step: the job's, or, when the job stopped before it wrote it (a
+    // continuation from the tablet phase's step 0, where both runs print the same row), the
+    // continued run's
+    let has_k = old_rows.iter().any(|l| row_step(l) == Some(k));
+    let rows =
+        old_rows.into_iter().chain(new.lines().filter(|l| {
+            !l.starts_with('#') && row_step(l).is_some_and(|s| s > k || s == k && !has_k)
+        }));
     for l in head.lines().filter(|l| l.starts_with('#')).chain(rows) {
         out += l;
         out.push('\n');
@@ -226,18 +269,42 @@ fn frames(text: &str) -> Vec<(u64, &str)> {
         .collect()
 }
 
-/// A dump: the job's snapshots up to `keep`, then the continued run's after it.
+/// Whether a snapshot is whole: as many atom lines as its NUMBER OF ATOMS, ending in a newline
+/// (a job stopped while writing it leaves it cut).
+fn whole_frame(f: &str) -> bool {
+    let mut it = f.lines();
+    let Some(n) = it
+        .by_ref()
+        .skip_while(|l| *l != "ITEM: NUMBER OF ATOMS")
+        .nth(1)
+        .and_then(|l| l.trim().parse::<usize>().ok())
+    else {
+        return false;
+    };
+    let atoms = it
+        .skip_while(|l| !l.starts_with("ITEM: ATOMS"))
+        .skip(1)
+        .count();
+    atoms == n && f.ends_with('\n')
+}
+
+/// A dump: the job's snapshots up to `keep`, then the continued run's after it. At `keep`
+/// itself the job's snapshot, or the continued run's when the job stopped before it wrote it
+/// whole (a job stopped before its first dump frame, continued from the tablet phase's step 0,
+/// where both runs write the same snapshot).
 pub fn splice_dump(old: &str, new: &str, keep: Option<u64>) -> String {
     let mut out = String::new();
+    let mut has_k = false;
     if let Some(k) = keep {
         for (s, f) in frames(old) {
-            if s <= k {
+            if s <= k && whole_frame(f) {
                 out += f;
+                has_k |= s == k;
             }
         }
     }
     for (s, f) in frames(new) {
-        if keep.is_none_or(|k| s > k) {
+        if keep.is_none_or(|k| s > k || s == k && !has_k) {
             out += f;
         }
     }
@@ -257,7 +324,7 @@ mod tests {
         );
         assert_eq!(splice_table(old, new, None), new);
         let d = |s: u64, v: &str| {
-            format!("ITEM: TIME\n0.{s}\nITEM: TIMESTEP\n{s}\nITEM: ATOMS id\n{v}\n")
+            format!("ITEM: TIME\n0.{s}\nITEM: TIMESTEP\n{s}\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id\n{v}\n")
         };
         let old =
             d(0, "a") + &d(20, "b") + &d(40, "x") + "ITEM: TIME\n0.6\nITEM: TIMESTEP\n60\nITEM: AT";
@@ -265,6 +332,45 @@ mod tests {
         assert_eq!(
             splice_dump(&old, &new, Some(20)),
             d(0, "a") + &d(20, "b") + &d(40, "c")
+        );
+    }
+
+    /// A job stopped before its first dump frame (or while writing it, or before its first
+    /// release row) and continued from step 0: the restart step's snapshot and row come from
+    /// the continued run, which writes the same ones there.
+    #[test]
+    fn splicing_a_job_stopped_before_its_first_frame() {
+        let d = |s: u64, v: &str| {
+            format!("ITEM: TIMESTEP\n{s}\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id\n{v}\n{v}\n")
+        };
+        let new = d(0, "a") + &d(20, "b");
+        assert_eq!(splice_dump("", &new, Some(0)), new);
+        // cut inside its first snapshot
+        let cut = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: ATOMS id\na\n";
+        assert_eq!(splice_dump(cut, &new, Some(0)), new);
+        assert_eq!(splice_dump(&d(0, "a")[..40], &new, Some(0)), new);
+        // a whole snapshot of the job at the restart step is kept
+        assert_eq!(
+            splice_dump(&d(0, "x"), &new, Some(0)),
+            d(0, "x") + &d(20, "b")
+        );
+        let new = "# Time-averaged data\n# TimeStep a b\n0 1 2\n10 3 4\n";
+        assert_eq!(splice_table("", new, Some(0)), new);
+        assert_eq!(
+            splice_table("# Time-averaged data\n# TimeStep a b\n", new, Some(0)),
+            new
+        );
+        assert_eq!(
+            splice_table("# Time-averaged data\n# TimeStep a b\n0 1", new, Some(0)),
+            new
+        );
+        assert_eq!(
+            splice_table(
+                "# Time-averaged data\n# TimeStep a b\n0 9 9\n",
+                new,
+                Some(0)
+            ),
+            "# Time-averaged data\n# TimeStep a b\n0 9 9\n10 3 4\n"
         );
     }
 }

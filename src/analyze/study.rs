@@ -520,7 +520,8 @@ release.csv/.png/.svg, shear.csv/.png/.svg, ovito.dump, paraview/ovito.pvd and t
 (default study-miniusp2-YYYYMMDD-HHMMSS). The job writes restart files into DIR/restart at
 the spin-up's end and at every chunk's start; stopped (SIGTERM, SIGINT, a crash), it continues
 with --resume DIR from the latest of them, with the settings it was started with, and gives
-the outputs of an uninterrupted job.";
+the outputs of an uninterrupted job. A job stopped in its spin-up, before the first restart
+file, is run again from the beginning by --resume.";
 
 /// The options of `dmp study` with their value counts (`-var` is taken as `--var`).
 pub const OPTIONS: &[(&str, usize)] = &[
@@ -709,7 +710,24 @@ fn resume_main(dir: &Path, progress: bool, stop_after: Option<u64>) -> Result<()
     // a continued run that was itself stopped: its outputs first
     super::resume::splice(dir)?;
     let (nspin, total) = s.total_steps();
-    let plan = super::resume::latest(dir, (total - nspin) / s.total_chunks().max(1))?;
+    let Some(plan) = super::resume::latest(dir, (total - nspin) / s.total_chunks().max(1))? else {
+        // stopped in the spin-up, before its first checkpoint (and before any dump frame):
+        // nothing to continue from, so the job runs again from its start with its settings
+        println!(
+            "no restart file in {}: the job stopped in its spin-up, before its first checkpoint; starting it again from the beginning, with the settings of {}",
+            dir.join(super::resume::CKDIR).display(),
+            dir.join("command.txt").display()
+        );
+        super::resume::clear_for_restart(dir)?;
+        let summary = run_job(&s, dir, progress, None, stop_after)?;
+        println!("{summary}");
+        println!(
+            "output folder: {}  ({})",
+            dir.display(),
+            files_in(dir).join(" ")
+        );
+        return Ok(());
+    };
     println!(
         "continuing {} from {} (tablet-phase step {}{})",
         dir.display(),

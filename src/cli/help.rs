@@ -438,7 +438,8 @@ files for ParaView), shear.dump, release.txt, summary.txt, command.txt, the deck
 log.lammps. The default run takes about 4-5 minutes on 2 cores (after the
 build); --quick a few seconds. Restart files go into DIR/restart at the spin-up's end and at
 every chunk's start; a job stopped by SIGTERM/SIGINT (exit status 3), a crash or a kill goes
-on with --resume DIR and ends with the outputs of an uninterrupted job. It runs on the fast
+on with --resume DIR and ends with the outputs of an uninterrupted job (one stopped in its
+spin-up, before the first restart file, is run again from the beginning). It runs on the fast
 engine (-sf opt) unless --exact. `dmp study batch` runs a series of such jobs (every
 combination of --scales, --D, --X, --rpm lists) with a summary table: dmp study batch --help.
 
