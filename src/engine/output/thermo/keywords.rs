@@ -421,12 +421,9 @@ pub(super) fn field_value(sim: &mut Sim, kw: &str, first: bool) -> CmdResult<f64
                 CmdError::at(format!("Could not find thermo compute with ID {id}"), kw)
             })?;
             let (v, ext) = sim
-                .with_compute(k, |c, s| {
-                    let v = match idx {
-                        None => c.scalar(s),
-                        Some(i) => c.vector(s, i),
-                    };
-                    (v, c.extensive())
+                .with_compute(k, |c, s| match idx {
+                    None => (c.scalar(s), c.extensive()),
+                    Some(i) => (c.vector(s, i), c.vector_extensive(i)),
                 })
                 .ok_or_else(|| CmdError::new(format!("compute {id} refers to itself")))?;
             let v = v?;
@@ -437,12 +434,9 @@ pub(super) fn field_value(sim: &mut Sim, kw: &str, first: bool) -> CmdResult<f64
                 .find_fix(&id)
                 .ok_or_else(|| CmdError::at(format!("Could not find thermo fix ID {id}"), kw))?;
             let (v, ext) = sim
-                .with_fix(k, |f, s| {
-                    let v = match idx {
-                        None => f.scalar(s),
-                        Some(i) => f.vector(s, i),
-                    };
-                    (v, f.extensive())
+                .with_fix(k, |f, s| match idx {
+                    None => (f.scalar(s), f.extensive()),
+                    Some(i) => (f.vector(s, i), f.vector_extensive(i)),
                 })
                 .ok_or_else(|| CmdError::new(format!("fix {id} refers to itself")))?;
             let v = v.ok_or_else(|| {

@@ -1,6 +1,6 @@
 //! The `thermo N|v_name` and `thermo_style one|multi|yaml|custom ...` commands: the output
-//! period and the keyword list (custom keywords checked against existing computes, fixes and
-//! variables, as LAMMPS does at thermo_style time).
+//! period and the keyword list (custom keywords wildcard-expanded, `c_ID[*]` → `c_ID[1]` …, and
+//! checked against existing computes, fixes and variables, as LAMMPS does at thermo_style time).
 
 use super::keywords::header_of;
 use super::{words, LostPolicy, Thermo, MULTI, ONE, YAML};
@@ -53,7 +53,10 @@ pub(super) fn cmd_thermo_style(sim: &mut Sim, args: &[String], _ctx: &mut Comman
             if args.len() < 2 {
                 return Err(CmdError::new("Illegal thermo style custom command"));
             }
-            args[1..].to_vec()
+            // Thermo's constructor expands wildcards (utils::expand_args, mode 0): c_ID[*] and
+            // f_ID[*] over a global vector, v_name[i*j] over a vector-style variable, one
+            // column per index, named so in the header
+            crate::engine::styles::expand::expand_args(sim, &args[1..], false)?
         }
         _ => {
             return Err(CmdError::at(

@@ -68,6 +68,11 @@ pub trait Compute: Send {
     fn extensive(&self) -> bool {
         false
     }
+    /// Whether element i (1-based) of the global vector is extensive (LAMMPS extvector, or
+    /// extlist[i-1]): by default as the scalar.
+    fn vector_extensive(&self, _i: usize) -> bool {
+        self.extensive()
+    }
     fn scalar(&mut self, _sim: &mut Sim) -> CmdResult<f64> {
         Err(format!("Compute {} does not calculate a scalar", self.id()).into())
     }

@@ -83,6 +83,11 @@ impl Compute for Temp {
     fn vector_len(&self) -> usize {
         6
     }
+    /// LAMMPS ComputeTemp: extscalar 0, extvector 1 (the KE tensor is a sum over atoms, divided
+    /// by N in thermo with `norm yes`)
+    fn vector_extensive(&self, _i: usize) -> bool {
+        true
+    }
     fn scalar(&mut self, sim: &mut Sim) -> CmdResult<f64> {
         // LAMMPS counts the dof at run setup (the first evaluation after init here) and on
         // every evaluation with dynamic/dof

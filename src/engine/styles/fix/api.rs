@@ -118,6 +118,11 @@ pub trait Fix: Send {
     fn extensive(&self) -> bool {
         false
     }
+    /// Whether element i (1-based) of the global vector is extensive (LAMMPS extvector, or
+    /// extlist[i-1]): by default as the scalar.
+    fn vector_extensive(&self, _i: usize) -> bool {
+        self.extensive()
+    }
     /// Per-atom values (f_ID as per-atom vector, or column `col` 1-based); None if the fix has none.
     fn peratom(&mut self, _sim: &mut Sim, _col: Option<usize>) -> Option<Vec<f64>> {
         None

@@ -52,6 +52,29 @@ pub(crate) fn parse_value(sim: &Sim, w: &str, st: &str) -> CmdResult<Ref> {
     }
 }
 
+/// Whether a value is extensive, as LAMMPS's FixAveTime constructor sets extscalar/extlist:
+/// c_ID the compute's extscalar, c_ID[i] its extvector (or extlist), f_ID and f_ID[i] likewise,
+/// v_name not.
+pub(crate) fn ref_extensive(sim: &Sim, r: &Ref) -> bool {
+    match r {
+        Ref::Compute(id, k) => sim
+            .find_compute(id)
+            .and_then(|c| sim.computes[c].as_ref())
+            .is_some_and(|c| match k {
+                None => c.extensive(),
+                Some(i) => c.vector_extensive(*i),
+            }),
+        Ref::Fix(id, k) => sim
+            .find_fix(id)
+            .and_then(|f| sim.fixes[f].as_ref())
+            .is_some_and(|f| match k {
+                None => f.extensive(),
+                Some(i) => f.vector_extensive(*i),
+            }),
+        Ref::Var(_) => false,
+    }
+}
+
 /// The `ave` keyword of fix ave/time and ave/chunk.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Ave {
@@ -77,6 +100,9 @@ pub struct FixAveTime {
     nrepeat: u64,
     nfreq: u64,
     values: Vec<Ref>,
+    /// Each value's extensivity (LAMMPS extscalar / extlist): its compute's or fix's, a
+    /// variable's none.
+    ext: Vec<bool>,
     off: Vec<bool>,
     ave: Ave,
     nwindow: usize,
@@ -415,12 +441,14 @@ pub(crate) fn create_scalar(sim: &mut Sim, p: Parsed) -> CmdResult<Box<dyn Fix>>
     } = p;
     let nv = values.len();
     let file = open_file(&o, &b.id, &names)?;
+    let ext = values.iter().map(|r| ref_extensive(sim, r)).collect();
     let mut f = FixAveTime {
         b,
         nevery,
         nrepeat,
         nfreq,
         values,
+        ext,
         off,
         ave: o.ave,
         nwindow: o.nwindow,
@@ -559,6 +587,12 @@ impl Fix for FixAveTime {
         } else {
             0
         }
+    }
+    fn extensive(&self) -> bool {
+        self.values.len() == 1 && self.ext[0]
+    }
+    fn vector_extensive(&self, i: usize) -> bool {
+        self.ext.get(i.wrapping_sub(1)).copied().unwrap_or(false)
     }
 }
 
