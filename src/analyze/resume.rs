@@ -209,12 +209,11 @@ pub fn splice_table(old: &str, new: &str, keep: Option<u64>) -> String {
     // last line names, or no newline at the end of the file
     let width = head
         .lines()
-        .filter(|l| l.starts_with('#'))
-        .last()
+        .rfind(|l| l.starts_with('#'))
         .map(|l| l.trim_start_matches('#').split_whitespace().count());
     let whole = |text: &str, l: &str| {
         width.is_none_or(|w| l.split_whitespace().count() == w)
-            && !(text.ends_with(l) && !text.ends_with('\n'))
+            && (text.ends_with('\n') || !text.ends_with(l))
     };
     let old_rows: Vec<&str> = old
         .lines()
