@@ -4,6 +4,7 @@
 //! deck-sized allocations. Nothing here parses a deck command.
 
 pub mod atoms;
+pub mod awake;
 pub mod comm;
 pub mod domain;
 pub mod group;
