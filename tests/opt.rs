@@ -309,3 +309,51 @@ fn near_parts_expire_between_builds_and_the_run_still_matches_exact() {
         agrees_with_exact(exact, opt, deck);
     }
 }
+
+/// `-sf opt` sorts the atoms with the dimension of most sort bins slowest (a chunk of
+/// consecutive atoms is then a slab across a long bar, which its threads colour in few
+/// colours); the exact engine keeps LAMMPS's order (z slowest, then y, then x). Read from an
+/// unsorted dump of a 24 x 4 x 4 bar, in atom order.
+#[test]
+fn opt_sorts_the_long_dimension_slowest_and_exact_keeps_lammps_order() {
+    let deck = "dimension 3\nunits si\natom_style sph\nboundary f p p\nlattice sc 0.01\n\
+        region box block 0 24 0 4 0 4\ncreate_box 1 box\ncreate_atoms 1 box\nmass 1 1.0e-7\n\
+        set group all sph/rho 0.1\nset group all sph/e 1.0\npair_style sph/heatconduction\n\
+        pair_coeff 1 1 1.0e-4 2.0e-2\nneighbor 0.2e-2 bin\nfix 1 all sph/stationary\n\
+        dump d all custom 1 dump.bar id x y z\nrun 0\n";
+    // the atoms' (x, y, z) in dump order
+    let order = |dir: &Path| -> Vec<[f64; 3]> {
+        let text = std::fs::read_to_string(dir.join("dump.bar")).expect("dump");
+        let mut lines = text.lines().skip_while(|l| !l.starts_with("ITEM: ATOMS"));
+        lines.next();
+        lines
+            .map(|l| {
+                let v: Vec<f64> = l.split_whitespace().map(|w| w.parse().unwrap()).collect();
+                [v[1], v[2], v[3]]
+            })
+            .collect()
+    };
+    // the sort bins (LAMMPS Atom::sort): as many of half the neighbour cutoff (0.011) as fit
+    // in the box's length, stretched to fill it
+    let prd = [0.24, 0.04, 0.04];
+    let bin = |x: f64, d: usize| {
+        let nb = (prd[d] / 0.011) as usize;
+        (x * nb as f64 / prd[d]) as i64
+    };
+    let slowest_first = |p: &[[f64; 3]], dims: [usize; 3]| {
+        p.windows(2).all(|w| {
+            let k = |a: &[f64; 3]| dims.map(|d| bin(a[d], d));
+            k(&w[0]) <= k(&w[1])
+        })
+    };
+    let opt = run("sort", "bar.in", deck, 1, &["-sf", "opt"]);
+    let exact = run("sort-exact", "bar.in", deck, 1, &[]);
+    let (po, pe) = (order(&opt), order(&exact));
+    assert_eq!(po.len(), 24 * 4 * 4);
+    assert!(slowest_first(&po, [0, 2, 1]), "opt: x (the bar's axis) is not slowest");
+    assert!(!slowest_first(&pe, [0, 2, 1]));
+    assert!(slowest_first(&pe, [2, 1, 0]), "exact: not LAMMPS's z, y, x order");
+    for d in [opt, exact] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

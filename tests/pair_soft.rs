@@ -20,6 +20,8 @@ fn env(special: f64) -> PairEnv {
         nthreads: 1,
         virial: false,
         still: None,
+        moving: None,
+        cleared: false,
     }
 }
 
