@@ -350,9 +350,15 @@ fn opt_sorts_the_long_dimension_slowest_and_exact_keeps_lammps_order() {
     let exact = run("sort-exact", "bar.in", deck, 1, &[]);
     let (po, pe) = (order(&opt), order(&exact));
     assert_eq!(po.len(), 24 * 4 * 4);
-    assert!(slowest_first(&po, [0, 2, 1]), "opt: x (the bar's axis) is not slowest");
+    assert!(
+        slowest_first(&po, [0, 2, 1]),
+        "opt: x (the bar's axis) is not slowest"
+    );
     assert!(!slowest_first(&pe, [0, 2, 1]));
-    assert!(slowest_first(&pe, [2, 1, 0]), "exact: not LAMMPS's z, y, x order");
+    assert!(
+        slowest_first(&pe, [2, 1, 0]),
+        "exact: not LAMMPS's z, y, x order"
+    );
     for d in [opt, exact] {
         let _ = std::fs::remove_dir_all(d);
     }
