@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::dumpread::Snapshot;
 use super::logread::Log;
-use super::windows::{g, render_windows, zfmt, WindowReport};
+use super::window_report::{g, render_windows, zfmt, WindowReport};
 
 /// Tolerances: a value passes if `|a − b| ≤ atol` or `|a − b| ≤ rtol · scale`, where `scale` is
 /// the magnitude of the *column*, not of the value: the largest finite `|a|`, `|b|` of that column

@@ -20,6 +20,7 @@ pub mod refdir;
 pub mod run_lammps;
 pub mod sha256;
 pub mod upgrade;
+pub mod window_report;
 pub mod windows;
 
 pub use cli::compare_with;

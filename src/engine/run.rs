@@ -365,18 +365,6 @@ fn sort_atoms(sim: &mut Sim) {
     if nb[0].saturating_mul(nb[1]).saturating_mul(nb[2]) > 50_000_000 {
         return;
     }
-    // the bins' order, slowest dimension first: LAMMPS's z, y, x; under `-sf opt` (whose
-    // bits need not follow LAMMPS's atom order) the dimension with the most bins slowest, so
-    // that a chunk of consecutive atoms is a slab across the box's long side and its
-    // neighbours lie in the chunks next to it: few colours and a short dependency graph for
-    // the opt loops' threads (heat conduction 3-D, a 101 × 10 × 10 bar: x slowest)
-    let [s, m, f] = if sim.pair.as_ref().is_some_and(|p| p.runs_opt()) {
-        let mut dims = [2, 1, 0];
-        dims.sort_by_key(|&d| std::cmp::Reverse(nb[d]));
-        dims
-    } else {
-        [2, 1, 0]
-    };
     let n = sim.atoms.nlocal;
     let mut key: Vec<usize> = Vec::with_capacity(n);
     for i in 0..n {
@@ -386,7 +374,7 @@ fn sort_atoms(sim: &mut Sim) {
             let v = ((x[d] - lo[d]) * inv[d]) as isize;
             c[d] = v.clamp(0, nb[d] as isize - 1) as usize;
         }
-        key.push((c[s] * nb[m] + c[m]) * nb[f] + c[f]);
+        key.push((c[2] * nb[1] + c[1]) * nb[0] + c[0]);
     }
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by_key(|&i| key[i]);

@@ -2,6 +2,7 @@
 
 pub mod accum;
 pub mod api;
+pub mod dag;
 pub mod gather;
 pub mod half_loop;
 pub mod hybrid;
