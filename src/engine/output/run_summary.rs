@@ -37,7 +37,7 @@ pub fn memory_mb(sim: &Sim) -> f64 {
         + a.ghost_parent.capacity() * 8
         + a.ghost_shift.capacity() * v3;
     let list = |l: &crate::engine::system::neighbor::NeighList| {
-        l.neigh.capacity() * 4 + l.offsets.capacity() * 8
+        l.neigh.capacity() * 4 + l.offsets.capacity() * 4
     };
     let n = &sim.neighbor;
     let bytes = arrays

@@ -498,7 +498,7 @@ pub fn build(
         Full,
         HalfFull,
     }
-    let make = |kind: Kind| -> NeighList {
+    let make = |kind: Kind| -> CmdResult<NeighList> {
         let chunk = 512;
         let full = kind != Kind::Half;
         let parts: Vec<(Vec<usize>, Vec<u32>)> = (0..nlocal.div_ceil(chunk))
@@ -535,14 +535,20 @@ pub fn build(
         };
         list.offsets.push(0);
         let total: usize = parts.iter().map(|p| p.1.len()).sum();
+        if u32::try_from(total).is_err() {
+            return Err(CmdError::new(format!(
+                "neighbor list of {total} entries: more than the 2^32 one list can hold \
+                 (fewer atoms per run, a smaller cutoff or skin)"
+            )));
+        }
         for (counts, _) in &parts {
             for &c in counts {
                 let last = *list.offsets.last().unwrap_or(&0);
-                list.offsets.push(last + c);
+                list.offsets.push(last + c as u32);
             }
         }
         concat_into(&mut list.neigh, &parts, total);
-        list
+        Ok(list)
     };
 
     match (p.want_full, p.halffull) {
@@ -550,14 +556,14 @@ pub fn build(
         // exists: owned j with j > i, or a ghost j "above" i (z, then y, then x). Pair
         // ownership then differs from the binned half list, which matters for the setup vest.
         (true, true) => {
-            let full = make(Kind::Full);
+            let full = make(Kind::Full)?;
             let half = half_from_full(atoms, &full);
             Ok((half, Some(full)))
         }
         // a full list for an opt gather (soft) beside a binned half list
-        (true, false) => Ok((make(Kind::Half), Some(make(Kind::Full)))),
-        (false, true) => Ok((make(Kind::HalfFull), None)),
-        (false, false) => Ok((make(Kind::Half), None)),
+        (true, false) => Ok((make(Kind::Half)?, Some(make(Kind::Full)?))),
+        (false, true) => Ok((make(Kind::HalfFull)?, None)),
+        (false, false) => Ok((make(Kind::Half)?, None)),
     }
 }
 
@@ -618,7 +624,7 @@ fn half_from_full(atoms: &Atoms, full: &NeighList) -> NeighList {
                 out.neigh.push(jw);
             }
         }
-        out.offsets.push(out.neigh.len());
+        out.offsets.push(out.neigh.len() as u32);
     }
     out
 }

@@ -19,7 +19,8 @@ pub struct NeighList {
     pub full: bool,
     /// Types whose atoms this (skip) list leaves out entirely (empty: none).
     pub skip_type: Vec<bool>,
-    pub offsets: Vec<usize>,
+    /// u32: 4 bytes per row (a list of more than 2³² entries is refused when built)
+    pub offsets: Vec<u32>,
     pub neigh: Vec<u32>,
     /// Number of atoms (owned + ghost) the list was built over: every neighbor index is below it.
     pub nall: usize,
@@ -31,17 +32,17 @@ pub struct NeighList {
 impl NeighList {
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
-        &self.neigh[self.offsets[i]..self.offsets[i + 1]]
+        &self.neigh[self.offsets[i] as usize..self.offsets[i + 1] as usize]
     }
     /// The entries of row i that may lie inside their cutoffs: the row's near part when the
     /// list is partitioned (`partition_inside`), the whole row otherwise. Only loops that
     /// read no pair beyond the force cutoff may walk this (the opt loops).
     #[inline]
     pub fn near_of(&self, i: usize) -> &[u32] {
-        let a = self.offsets[i];
+        let a = self.offsets[i] as usize;
         match self.near.get(i) {
             Some(&n) => &self.neigh[a..a + n as usize],
-            None => &self.neigh[a..self.offsets[i + 1]],
+            None => &self.neigh[a..self.offsets[i + 1] as usize],
         }
     }
     pub fn inum(&self) -> usize {
@@ -98,7 +99,7 @@ impl NeighList {
             } else if !self.near.is_empty() {
                 out.near.push(0);
             }
-            out.offsets.push(out.neigh.len());
+            out.offsets.push(out.neigh.len() as u32);
         }
         out.neigh.shrink_to_fit();
         out
@@ -149,11 +150,11 @@ impl NeighList {
         self.near.resize(inum, 0);
         let mut pieces: Vec<(usize, &mut [u32], &mut [u32])> =
             Vec::with_capacity(inum.div_ceil(ROWS));
-        let mut rest: &mut [u32] = &mut self.neigh[..offsets[inum]];
+        let mut rest: &mut [u32] = &mut self.neigh[..offsets[inum] as usize];
         let mut near: &mut [u32] = &mut self.near;
         for c in 0..inum.div_ceil(ROWS) {
             let (a, b) = (c * ROWS, ((c + 1) * ROWS).min(inum));
-            let (head, tail) = rest.split_at_mut(offsets[b] - offsets[a]);
+            let (head, tail) = rest.split_at_mut((offsets[b] - offsets[a]) as usize);
             let (nh, nt) = near.split_at_mut(b - a);
             pieces.push((a, head, nh));
             rest = tail;
@@ -161,10 +162,10 @@ impl NeighList {
         }
         let run = |(a, piece, near): (usize, &mut [u32], &mut [u32])| {
             let mut shell = Vec::new();
-            let base = offsets[a];
+            let base = offsets[a] as usize;
             for (k, n) in near.iter_mut().enumerate() {
                 let i = a + k;
-                let row = &mut piece[offsets[i] - base..offsets[i + 1] - base];
+                let row = &mut piece[offsets[i] as usize - base..offsets[i + 1] as usize - base];
                 *n = row_part(i, row, &mut shell);
             }
         };

@@ -297,7 +297,7 @@ impl PairStyle for Hybrid {
         self.styles.iter().flat_map(|s| s.loops()).collect()
     }
     fn scratch_bytes(&self) -> usize {
-        let list = |l: &NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 8;
+        let list = |l: &NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 4;
         let subs: usize = self
             .sublists
             .iter()

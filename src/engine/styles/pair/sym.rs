@@ -245,7 +245,7 @@ impl Sym {
     fn build(&mut self, list: &NeighList, nall: usize) {
         assert!(
             list.nall <= nall
-                && list.neigh[..list.offsets.last().copied().unwrap_or(0)]
+                && list.neigh[..list.offsets.last().copied().unwrap_or(0) as usize]
                     .iter()
                     .all(|&j| ((j & NEIGHMASK) as usize) < list.nall),
             "neighbour list index out of range"
