@@ -26,31 +26,9 @@ fn text(o: &Output) -> (String, String) {
     )
 }
 
-/// A fluid lattice of spacing 1 mm in simple shear v = (γ z, 0, 0) around a block of tablet
-/// particles moving with it.
+/// The shear fixture of `dmp analyze shear`'s unit tests.
 fn shear_dump(gamma: f64) -> String {
-    let dx = 1e-3;
-    let mut rows = Vec::new();
-    let mut id = 0;
-    for i in -8i32..=8 {
-        for j in -8i32..=8 {
-            for k in -8i32..=8 {
-                let (x, y, z) = (i as f64 * dx, j as f64 * dx, k as f64 * dx);
-                let tablet = i.abs() <= 2 && j.abs() <= 2 && k.abs() <= 1;
-                id += 1;
-                rows.push(format!(
-                    "{id} {} {x} {y} {z} {} 0 0\n",
-                    if tablet { 4 } else { 1 },
-                    gamma * z
-                ));
-            }
-        }
-    }
-    format!(
-        "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n-1 1\nITEM: ATOMS id type x y z vx vy vz\n{}",
-        rows.len(),
-        rows.concat()
-    )
+    dmp::analyze::shear::simple_shear_dump(gamma)
 }
 
 fn shear_h(dir: &Path) -> String {

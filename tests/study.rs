@@ -28,6 +28,40 @@ fn temp(label: &str) -> PathBuf {
     d
 }
 
+/// `dmp study miniusp2 --quick --time T` into `out`: exit code and stderr.
+fn quick_job(out: &std::path::Path, time: &str, extra: &[&str]) -> (Option<i32>, String) {
+    let o = dmp()
+        .args([
+            "study",
+            "miniusp2",
+            "--quick",
+            "--time",
+            time,
+            "--no-progress",
+        ])
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).to_string(),
+    )
+}
+
+/// `dmp study miniusp2 --resume DIR`: exit code and stdout + stderr.
+fn resume_job(out: &std::path::Path, extra: &[&str]) -> (Option<i32>, String) {
+    let o = dmp()
+        .args(["study", "miniusp2", "--no-progress", "--resume"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    let so = String::from_utf8_lossy(&o.stdout).to_string();
+    (o.status.code(), so + &String::from_utf8_lossy(&o.stderr))
+}
+
 fn run_deck(name: &str) -> PathBuf {
     run_deck_with(name, name, &[])
 }
@@ -413,36 +447,7 @@ fn study_references_are_fresh() {
 #[test]
 fn study_resume_gives_the_uninterrupted_outputs() {
     let dir = temp("resume");
-    let job = |out: &std::path::Path, extra: &[&str]| {
-        let o = dmp()
-            .args([
-                "study",
-                "miniusp2",
-                "--quick",
-                "--time",
-                "0.06",
-                "--no-progress",
-            ])
-            .arg("--out")
-            .arg(out)
-            .args(extra)
-            .output()
-            .unwrap();
-        (
-            o.status.code(),
-            String::from_utf8_lossy(&o.stderr).to_string(),
-        )
-    };
-    let resume = |out: &std::path::Path, extra: &[&str]| {
-        let o = dmp()
-            .args(["study", "miniusp2", "--no-progress", "--resume"])
-            .arg(out)
-            .args(extra)
-            .output()
-            .unwrap();
-        let so = String::from_utf8_lossy(&o.stdout).to_string();
-        (o.status.code(), so + &String::from_utf8_lossy(&o.stderr))
-    };
+    let job = |out: &std::path::Path, extra: &[&str]| quick_job(out, "0.06", extra);
     let whole = dir.join("whole");
     let (code, err) = job(&whole, &[]);
     assert_eq!(code, Some(0), "{err}");
@@ -452,13 +457,13 @@ fn study_resume_gives_the_uninterrupted_outputs() {
     assert_eq!(code, Some(3), "the job must stop: {err}");
     assert!(err.contains("--resume"), "{err}");
     assert!(!cut.join("summary.txt").exists());
-    let (code, out) = resume(&cut, &["--stop-after", "150"]);
+    let (code, out) = resume_job(&cut, &["--stop-after", "150"]);
     assert_eq!(code, Some(3), "{out}");
     assert!(
         out.contains("continuing ") && out.contains(", chunk "),
         "{out}"
     );
-    let (code, out) = resume(&cut, &[]);
+    let (code, out) = resume_job(&cut, &[]);
     assert_eq!(code, Some(0), "{out}");
     // from the spin-up's end: the chunk checkpoints removed
     let early = dir.join("early");
@@ -467,7 +472,7 @@ fn study_resume_gives_the_uninterrupted_outputs() {
     for f in ["ck0.restart", "ck1.restart"] {
         let _ = std::fs::remove_file(early.join("restart").join(f));
     }
-    let (code, out) = resume(&early, &[]);
+    let (code, out) = resume_job(&early, &[]);
     assert_eq!(code, Some(0), "{out}");
     assert!(out.contains("the spin-up's end"), "{out}");
     let summary = |d: &std::path::Path| {
@@ -497,7 +502,7 @@ fn study_resume_gives_the_uninterrupted_outputs() {
         );
     }
     // a finished job has nothing to continue
-    let (code, out) = resume(&whole, &[]);
+    let (code, out) = resume_job(&whole, &[]);
     assert_eq!(code, Some(2), "{out}");
     assert!(out.contains("nothing to continue"), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
@@ -512,35 +517,8 @@ fn study_resume_gives_the_uninterrupted_outputs() {
 #[test]
 fn study_resume_of_a_job_stopped_before_its_first_dump_frame() {
     let dir = temp("resume-first-frame");
-    let job = |out: &std::path::Path, extra: &[&str]| {
-        let o = dmp()
-            .args([
-                "study",
-                "miniusp2",
-                "--quick",
-                "--time",
-                "0.03",
-                "--no-progress",
-            ])
-            .arg("--out")
-            .arg(out)
-            .args(extra)
-            .output()
-            .unwrap();
-        (
-            o.status.code(),
-            String::from_utf8_lossy(&o.stderr).to_string(),
-        )
-    };
-    let resume = |out: &std::path::Path| {
-        let o = dmp()
-            .args(["study", "miniusp2", "--no-progress", "--resume"])
-            .arg(out)
-            .output()
-            .unwrap();
-        let so = String::from_utf8_lossy(&o.stdout).to_string();
-        (o.status.code(), so + &String::from_utf8_lossy(&o.stderr))
-    };
+    let job = |out: &std::path::Path, extra: &[&str]| quick_job(out, "0.03", extra);
+    let resume = |out: &std::path::Path| resume_job(out, &[]);
     let whole = dir.join("whole");
     let (code, err) = job(&whole, &[]);
     assert_eq!(code, Some(0), "{err}");

@@ -353,6 +353,35 @@ pub fn write_shear(
     Ok(csv)
 }
 
+/// A test fixture (the unit tests' and tests/analyze_fixes.rs's): one dump snapshot of a
+/// fluid lattice (type 1) of spacing 1 mm in simple shear v = (γ z, 0, 0) around a block of
+/// tablet particles (type 4) moving with it, so that γ̇ = γ on every wetted tablet particle.
+#[doc(hidden)]
+pub fn simple_shear_dump(gamma: f64) -> String {
+    let dx = 1e-3;
+    let mut rows = Vec::new();
+    let mut id = 0;
+    for i in -8i32..=8 {
+        for j in -8i32..=8 {
+            for k in -8i32..=8 {
+                let (x, y, z) = (i as f64 * dx, j as f64 * dx, k as f64 * dx);
+                let tablet = i.abs() <= 2 && j.abs() <= 2 && k.abs() <= 1;
+                id += 1;
+                rows.push(format!(
+                    "{id} {} {x} {y} {z} {} 0 0\n",
+                    if tablet { 4 } else { 1 },
+                    gamma * z
+                ));
+            }
+        }
+    }
+    format!(
+        "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n-1 1\nITEM: ATOMS id type x y z vx vy vz\n{}",
+        rows.len(),
+        rows.concat()
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -364,30 +393,7 @@ mod tests {
     fn recovers_simple_shear() {
         let gamma = 3.7;
         let dx = 1e-3;
-        let mut s = String::new();
-        let mut rows = Vec::new();
-        let mut id = 0;
-        for i in -8i32..=8 {
-            for j in -8i32..=8 {
-                for k in -8i32..=8 {
-                    let (x, y, z) = (i as f64 * dx, j as f64 * dx, k as f64 * dx);
-                    let tablet = i.abs() <= 2 && j.abs() <= 2 && k.abs() <= 1;
-                    id += 1;
-                    rows.push(format!(
-                        "{id} {} {x} {y} {z} {} 0 0\n",
-                        if tablet { 4 } else { 1 },
-                        gamma * z
-                    ));
-                }
-            }
-        }
-        s.push_str(&format!(
-            "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n-1 1\nITEM: ATOMS id type x y z vx vy vz\n",
-            rows.len()
-        ));
-        for r in rows {
-            s.push_str(&r);
-        }
+        let s = simple_shear_dump(gamma);
         let snaps = parse_dump(&s, "synthetic").unwrap();
         let st = Settings {
             tablet: vec![4],

@@ -354,7 +354,25 @@ pub fn merge(out: &mut Vec<ColumnDiff>, d: ColumnDiff) {
     }
 }
 
-fn mean_std(v: &[f64]) -> (f64, f64) {
+/// The columns only `a` has and those only `b` has, each in its own order.
+pub(super) fn columns_only<'s>(
+    a: impl Iterator<Item = &'s String>,
+    b: impl Iterator<Item = &'s String>,
+) -> (Vec<&'s str>, Vec<&'s str>) {
+    let (a, b): (Vec<&String>, Vec<&String>) = (a.collect(), b.collect());
+    let (sa, sb): (BTreeSet<&String>, BTreeSet<&String>) =
+        (a.iter().copied().collect(), b.iter().copied().collect());
+    let only = |v: &[&'s String], other: &BTreeSet<&String>| -> Vec<&'s str> {
+        v.iter()
+            .filter(|c| !other.contains(*c))
+            .map(|c| c.as_str())
+            .collect()
+    };
+    (only(&a, &sb), only(&b, &sa))
+}
+
+/// Mean and (population) standard deviation; (0, 0) for no values.
+pub(super) fn mean_std(v: &[f64]) -> (f64, f64) {
     if v.is_empty() {
         return (0.0, 0.0);
     }
@@ -382,17 +400,7 @@ pub fn compare_logs(a: &Log, b: &Log, tol: &Tolerance, stats: Option<usize>, rep
         let keep = |c: &String| c != "Step" && !UNCOMPARED_COLUMNS.contains(&c.as_str());
         let ca: Vec<&String> = ra.columns.iter().filter(|c| keep(c)).collect();
         let cb: BTreeSet<&String> = rb.columns.iter().filter(|c| keep(c)).collect();
-        let only_a: Vec<&str> = ca
-            .iter()
-            .filter(|c| !cb.contains(*c))
-            .map(|c| c.as_str())
-            .collect();
-        let sa: BTreeSet<&String> = ca.iter().copied().collect();
-        let only_b: Vec<&str> = cb
-            .iter()
-            .filter(|c| !sa.contains(*c))
-            .map(|c| c.as_str())
-            .collect();
+        let (only_a, only_b) = columns_only(ca.iter().copied(), cb.iter().copied());
         if !only_a.is_empty() || !only_b.is_empty() {
             rep.problems.push(format!(
                 "run {run}: thermo columns differ (only in {}: [{}]; only in {}: [{}])",

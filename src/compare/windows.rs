@@ -22,9 +22,11 @@
 //! default 2): two runs that agree to the bit pass on the first, two trajectories of the same
 //! chaotic system on the second.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 
-use super::diff::{merge, ColumnDiff, FailAt, Report, Tolerance, UNCOMPARED_COLUMNS};
+use super::diff::{
+    columns_only, mean_std, merge, ColumnDiff, FailAt, Report, Tolerance, UNCOMPARED_COLUMNS,
+};
 use super::logread::Log;
 pub use super::window_report::{
     g, render_windows, zfmt, Window, WindowColumn, WindowKey, WindowReport, WindowSpec,
@@ -127,16 +129,6 @@ fn join_runs(log: &Log, spec: &WindowSpec) -> Result<Series, String> {
     Ok(s)
 }
 
-fn mean_std(v: &[f64]) -> (f64, f64) {
-    if v.is_empty() {
-        return (0.0, 0.0);
-    }
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / n;
-    (m, var.sqrt())
-}
-
 /// `|x − y| ≤ atol`, `≤ rtol·scale` or `≤ K·pooled sd`; returns (agrees, diff ÷ pooled sd).
 fn agrees(x: f64, y: f64, scale: f64, pooled: f64, tol: &Tolerance, k: f64) -> (bool, f64) {
     if x == y || x.is_nan() && y.is_nan() {
@@ -164,20 +156,7 @@ pub fn compare_log_windows(a: &Log, b: &Log, tol: &Tolerance, spec: &WindowSpec,
     };
     let la = rep.a_label.clone();
     let lb = rep.b_label.clone();
-    let set_a: BTreeSet<&String> = sa.columns.iter().collect();
-    let set_b: BTreeSet<&String> = sb.columns.iter().collect();
-    let only_a: Vec<&str> = sa
-        .columns
-        .iter()
-        .filter(|c| !set_b.contains(c))
-        .map(String::as_str)
-        .collect();
-    let only_b: Vec<&str> = sb
-        .columns
-        .iter()
-        .filter(|c| !set_a.contains(c))
-        .map(String::as_str)
-        .collect();
+    let (only_a, only_b) = columns_only(sa.columns.iter(), sb.columns.iter());
     if !only_a.is_empty() || !only_b.is_empty() {
         rep.problems.push(format!(
             "thermo columns differ (only in {la}: [{}]; only in {lb}: [{}])",
