@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Instant, SystemTime};
 
-use super::diff::{compare_dumps, compare_logs, group_dumps, Report, Timing, Tolerance};
+use super::diff::{compare_dumps, compare_logs, Report, Timing, Tolerance};
+use super::dumpread::group_dumps;
 use super::dumpread::{is_dump_file, read_dump, read_dump_pattern, Snapshot};
 use super::lmp;
 use super::logread::{read_log, Log};

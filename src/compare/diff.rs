@@ -2,7 +2,7 @@
 //! standard deviations in `--stats` mode) and per-atom columns of every dump (atoms matched by id),
 //! and the report `dmp compare` prints and writes as JSON.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
 use serde::Serialize;
@@ -755,49 +755,4 @@ fn abbreviate(v: &[i64]) -> String {
             v.len()
         )
     }
-}
-
-/// Groups dump file names (relative paths) of one run: files written one per step
-/// (`d.100.txt` holding step 100) share a pattern key `d.*.txt`; others keep their name.
-pub fn dump_key(name: &str, steps: &[i64]) -> String {
-    if steps.len() != 1 {
-        return name.to_string();
-    }
-    let step = steps[0].to_string();
-    let (dir, file) = match name.rfind('/') {
-        Some(k) => (&name[..=k], &name[k + 1..]),
-        None => ("", name),
-    };
-    // the rightmost run of digits equal to the step
-    let b = file.as_bytes();
-    let mut end = b.len();
-    while end > 0 {
-        if b[end - 1].is_ascii_digit() {
-            let mut start = end;
-            while start > 0 && b[start - 1].is_ascii_digit() {
-                start -= 1;
-            }
-            let digits = &file[start..end];
-            if digits.trim_start_matches('0') == step.trim_start_matches('0') {
-                return format!("{dir}{}*{}", &file[..start], &file[end..]);
-            }
-            end = start;
-        } else {
-            end -= 1;
-        }
-    }
-    name.to_string()
-}
-
-/// Snapshots grouped by [`dump_key`], ordered by step within a group.
-pub fn group_dumps(files: Vec<(String, Vec<Snapshot>)>) -> BTreeMap<String, Vec<Snapshot>> {
-    let mut m: BTreeMap<String, Vec<Snapshot>> = BTreeMap::new();
-    for (name, snaps) in files {
-        let steps: Vec<i64> = snaps.iter().map(|s| s.step).collect();
-        m.entry(dump_key(&name, &steps)).or_default().extend(snaps);
-    }
-    for v in m.values_mut() {
-        v.sort_by_key(|s| s.step);
-    }
-    m
 }

@@ -2,7 +2,7 @@
 //! snapshots per file, gzip when the name ends in `.gz`, one-file-per-step patterns (`d.*.txt`),
 //! orthogonal and triclinic box bounds. Values are read as f64 (ids and types too; exact up to 2^53).
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -368,4 +368,49 @@ fn parse_snapshot(ln: &mut Lines) -> Result<Snapshot, ReadError> {
         file: ln.file.to_string(),
         line: start,
     })
+}
+
+/// Groups dump file names (relative paths) of one run: files written one per step
+/// (`d.100.txt` holding step 100) share a pattern key `d.*.txt`; others keep their name.
+pub fn dump_key(name: &str, steps: &[i64]) -> String {
+    if steps.len() != 1 {
+        return name.to_string();
+    }
+    let step = steps[0].to_string();
+    let (dir, file) = match name.rfind('/') {
+        Some(k) => (&name[..=k], &name[k + 1..]),
+        None => ("", name),
+    };
+    // the rightmost run of digits equal to the step
+    let b = file.as_bytes();
+    let mut end = b.len();
+    while end > 0 {
+        if b[end - 1].is_ascii_digit() {
+            let mut start = end;
+            while start > 0 && b[start - 1].is_ascii_digit() {
+                start -= 1;
+            }
+            let digits = &file[start..end];
+            if digits.trim_start_matches('0') == step.trim_start_matches('0') {
+                return format!("{dir}{}*{}", &file[..start], &file[end..]);
+            }
+            end = start;
+        } else {
+            end -= 1;
+        }
+    }
+    name.to_string()
+}
+
+/// Snapshots grouped by [`dump_key`], ordered by step within a group.
+pub fn group_dumps(files: Vec<(String, Vec<Snapshot>)>) -> BTreeMap<String, Vec<Snapshot>> {
+    let mut m: BTreeMap<String, Vec<Snapshot>> = BTreeMap::new();
+    for (name, snaps) in files {
+        let steps: Vec<i64> = snaps.iter().map(|s| s.step).collect();
+        m.entry(dump_key(&name, &steps)).or_default().extend(snaps);
+    }
+    for v in m.values_mut() {
+        v.sort_by_key(|s| s.step);
+    }
+    m
 }
