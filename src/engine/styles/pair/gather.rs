@@ -250,25 +250,35 @@ pub struct Quad {
     pub live: f64x4,
 }
 
-/// Per-type-pair parameters by lane: one splat when the row's parameters do not depend on
-/// j's type (a single type, or `pair_coeff * *`), four lookups otherwise.
+/// Per-type-pair parameters by lane, as (cutsq, [cut, ih, coef]): splats when the row's
+/// parameters do not depend on j's type (`uniform`: a single type, or `pair_coeff * *`) or
+/// when the four neighbours have one type (a row of a multi-type deck away from the other
+/// types: one lookup); otherwise the four lanes' entries, loaded whole and transposed. The
+/// same values lane by lane in every case.
 #[inline(always)]
-fn params(row: &[PairParam], uniform: Option<PairParam>, jt: [usize; 4]) -> [f64x4; 3] {
-    match uniform {
-        Some(p) => [
-            f64x4::splat(p.cut),
-            f64x4::splat(p.ih),
-            f64x4::splat(p.coef),
-        ],
-        None => {
-            let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
+fn params(row: &[PairParam], uniform: Option<PairParam>, jt: [usize; 4]) -> (f64x4, [f64x4; 3]) {
+    let splats = |p: PairParam| {
+        (
+            f64x4::splat(p.cutsq),
             [
-                lanes(q[0].cut, q[1].cut, q[2].cut, q[3].cut),
-                lanes(q[0].ih, q[1].ih, q[2].ih, q[3].ih),
-                lanes(q[0].coef, q[1].coef, q[2].coef, q[3].coef),
-            ]
-        }
+                f64x4::splat(p.cut),
+                f64x4::splat(p.ih),
+                f64x4::splat(p.coef),
+            ],
+        )
+    };
+    if let Some(p) = uniform {
+        return splats(p);
     }
+    if jt[0] == jt[1] && jt[1] == jt[2] && jt[2] == jt[3] {
+        return splats(row[jt[0]]);
+    }
+    let q = |m: usize| {
+        let p = row[jt[m]];
+        f64x4::from([p.cutsq, p.cut, p.ih, p.coef])
+    };
+    let [cutsq, cut, ih, coef] = f64x4::transpose([q(0), q(1), q(2), q(3)]);
+    (cutsq, [cut, ih, coef])
 }
 
 /// A row's parameters are uniform when every type's entry is the same: `out[it]` for every
@@ -327,15 +337,7 @@ pub fn lucy_quads_in<const D3: bool, const U: bool, const M: bool>(
         };
         // SAFETY: j < n_all = pk.len() = typ.len() (above)
         let (d, rsq, rho, jt) = unsafe { quad_pos(pk, typ, &xi4, &j) };
-        let (cutsq, [cut, ih, coef]) = if U {
-            (f64x4::splat(up.cutsq), params(row, Some(up), jt))
-        } else {
-            let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
-            (
-                lanes(q[0].cutsq, q[1].cutsq, q[2].cutsq, q[3].cutsq),
-                params(row, None, jt),
-            )
-        };
+        let (cutsq, [cut, ih, coef]) = params(row, U.then_some(up), jt);
         let inside = rsq.simd_lt(cutsq) & inrow;
         // four entries of the skin shell: nothing to add (every term of a lane outside its
         // cutoff is zero), so the kernel is not run

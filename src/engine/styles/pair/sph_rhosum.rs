@@ -219,6 +219,10 @@ impl SphRhoSum {
             move |jt: [usize; 4], rsq: f64x4| {
                 let [ihsq, c, cutsq] = match u {
                     Some(p) => p,
+                    // four neighbours of one type (a row away from the other types): one lookup
+                    None if jt[0] == jt[1] && jt[1] == jt[2] && jt[2] == jt[3] => {
+                        row[jt[0]].map(f64x4::splat)
+                    }
                     None => {
                         let q = [row[jt[0]], row[jt[1]], row[jt[2]], row[jt[3]]];
                         [0, 1, 2].map(|k| lanes(q[0][k], q[1][k], q[2][k], q[3][k]))
