@@ -146,6 +146,7 @@ deck_tests! {
     comm_cutoff_from_bond_lengths => "comm_bond_cutoff.in",
     stress_atom_morris_soft_bonds => "stress_sph.in",
     stress_atom_hybrid_heatconduction_2d => "stress_heat2d.in",
+    hybrid_tait_heat_three_types_cutoffs => "fused_heat_types.in",
     stress_atom_periodic_soft_bonds_chunks => "stress_periodic.in",
 }
 

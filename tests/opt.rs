@@ -27,6 +27,7 @@ const DECKS: &[&str] = &[
     "chunk_soft2d.in",
     "comm_bond_cutoff.in",
     "dambreak3d.in",
+    "fused_heat_types.in",
     "heat2d.in",
     "heat3d.in",
     "langevin.in",

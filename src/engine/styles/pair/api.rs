@@ -135,6 +135,18 @@ pub trait PairStyle: Send {
     fn force_free(&self) -> bool {
         false
     }
+    /// `sph/heatconduction`'s coefficient table: a heat style that a Tait style's opt walk
+    /// may take into its own (`fuse_heat.rs`).
+    fn heat_table(&self) -> Option<&super::sph_coeffs::PairTable> {
+        None
+    }
+    /// A Tait style's coefficient table, when its opt walk can take a heat style's pairs
+    /// (`set_fused_heat`).
+    fn tait_table(&self) -> Option<&super::sph_coeffs::PairTable> {
+        None
+    }
+    /// Give the opt walk the heat terms to add on the fused type pairs (`None`: none).
+    fn set_fused_heat(&mut self, _fused: Option<super::fuse_heat::FusedHeat>) {}
     /// "name: loop" lines for the log (which loop each style runs).
     fn loops(&self) -> Vec<String> {
         vec![format!("{}: exact", self.name())]

@@ -3,6 +3,7 @@
 //! gives a pair no interaction.
 
 use super::api::{PairEnv, PairStyle, PairTally, TypePairs, Vatom, VatomResult};
+use super::fuse_heat::FusedHeat;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList};
@@ -21,6 +22,12 @@ pub struct Hybrid {
     /// per sub-style: its skip lists, or `None` when it takes every type pair (the build's
     /// own lists)
     sublists: Vec<Option<Lists>>,
+    /// `-sf opt`: (Tait sub-style, heat sub-style) when the heat style's pairs are fused
+    /// into the Tait style's walk on the type pairs `fused[i][j]` (i <= j; `fuse_heat.rs`)
+    fusion: Option<(usize, usize)>,
+    fused: Vec<Vec<bool>>,
+    /// the heat sub-style has no pair left of its own (every one fused): not run
+    heat_idle: bool,
 }
 
 impl Hybrid {
@@ -34,28 +41,86 @@ impl Hybrid {
             ntypes: 0,
             cache_id: u64::MAX,
             sublists: Vec::new(),
+            fusion: None,
+            fused: Vec::new(),
+            heat_idle: false,
         }
+    }
+    /// Under `-sf opt`, the first `sph/heatconduction` sub-style fuses into the walk of the
+    /// first Tait sub-style on the type pairs both are assigned where heat's cutoff does not
+    /// exceed the Tait style's (`fuse_heat.rs`): (Tait index, heat index, fused[i][j] for
+    /// i <= j, whether every heat pair is fused), or `None`.
+    #[allow(clippy::type_complexity)]
+    fn fusable(&self) -> Option<(usize, usize, Vec<Vec<bool>>, bool)> {
+        let find = |f: &dyn Fn(&dyn PairStyle) -> bool| {
+            (0..self.styles.len()).find(|&k| self.styles[k].runs_opt() && f(&*self.styles[k]))
+        };
+        let m = find(&|s| s.heat_table().is_some())?;
+        let k = find(&|s| s.tait_table().is_some())?;
+        let (ht, tt) = (self.styles[m].heat_table()?, self.styles[k].tait_table()?);
+        let n = self.ntypes;
+        let mut fused = vec![vec![false; n + 1]; n + 1];
+        let (mut any, mut all) = (false, true);
+        for i in 1..=n {
+            for j in i..=n {
+                if self.assigned(m, i, j) {
+                    let f = self.assigned(k, i, j) && FusedHeat::fusable(ht, tt, i, j);
+                    fused[i][j] = f;
+                    any |= f;
+                    all &= f;
+                }
+            }
+        }
+        any.then_some((k, m, fused, all))
+    }
+    /// Make the fusion plan (`fusable`) and hand the Tait style its heat terms.
+    fn plan_fusion(&mut self) {
+        for s in self.styles.iter_mut() {
+            s.set_fused_heat(None);
+        }
+        self.fusion = None;
+        self.heat_idle = false;
+        self.fused = Vec::new();
+        let Some((k, m, fused, all)) = self.fusable() else {
+            return;
+        };
+        let (Some(ht), Some(tt)) = (self.styles[m].heat_table(), self.styles[k].tait_table())
+        else {
+            return;
+        };
+        let plan = FusedHeat::plan(ht, tt, |i, j| fused[i.min(j)][i.max(j)]);
+        self.styles[k].set_fused_heat(Some(plan));
+        self.fusion = Some((k, m));
+        self.fused = fused;
+        self.heat_idle = all;
     }
     /// The per-sub-style skip lists for the current neighbor build (rebuilt when it changed).
     fn ensure_sublists(&mut self, atoms: &Atoms, lists: &Lists) {
         if self.cache_id != lists.order_id {
+            self.plan_fusion();
             self.sublists.clear();
             for k in 0..self.styles.len() {
                 let n = self.ntypes;
+                // a fused heat style keeps only its pairs that are not fused
+                let own = |i: usize, j: usize| {
+                    self.assigned(k, i, j)
+                        && !(self.fusion.is_some_and(|(_, m)| m == k)
+                            && self.fused[i.min(j)][i.max(j)])
+                };
                 let mut involved = vec![false; n + 1];
                 for i in 1..=n {
                     for j in 1..=n {
-                        if self.assigned(k, i, j) {
+                        if own(i, j) {
                             involved[i] = true;
                         }
                     }
                 }
                 // a sub-style of every type pair reads the build's own lists (no copy)
-                if (1..=n).all(|i| (i..=n).all(|j| self.assigned(k, i, j))) {
+                if (1..=n).all(|i| (i..=n).all(|j| own(i, j))) {
                     self.sublists.push(None);
                     continue;
                 }
-                let keep = |ti: usize, tj: usize| self.assigned(k, ti, tj);
+                let keep = |ti: usize, tj: usize| own(ti, tj);
                 let keep_i = |ti: usize| involved[ti];
                 let filter = |l: &NeighList| {
                     let mut s = l.filtered(&atoms.typ, &keep, &keep_i);
@@ -294,7 +359,26 @@ impl PairStyle for Hybrid {
         self.styles.iter().any(|s| s.runs_opt())
     }
     fn loops(&self) -> Vec<String> {
-        self.styles.iter().flat_map(|s| s.loops()).collect()
+        let mut v: Vec<String> = self.styles.iter().flat_map(|s| s.loops()).collect();
+        if let Some((k, m, fused, all)) = self.fusable() {
+            let pairs: Vec<String> = (1..=self.ntypes)
+                .flat_map(|i| (i..=self.ntypes).map(move |j| (i, j)))
+                .filter(|&(i, j)| fused[i][j])
+                .map(|(i, j)| format!("{i}-{j}"))
+                .collect();
+            v.push(format!(
+                "{}: fused into {}'s walk on type pairs {}{}",
+                self.names[m],
+                self.names[k],
+                pairs.join(" "),
+                if all {
+                    " (all of its pairs)"
+                } else {
+                    "; its own walk for the rest"
+                }
+            ));
+        }
+        v
     }
     fn scratch_bytes(&self) -> usize {
         let list = |l: &NeighList| l.neigh.capacity() * 4 + l.offsets.capacity() * 4;
@@ -312,6 +396,9 @@ impl PairStyle for Hybrid {
         // f, drho and desph stay cleared until a style that adds forces has run
         let mut cleared = env.cleared;
         for (k, st) in self.styles.iter_mut().enumerate() {
+            if self.heat_idle && self.fusion.is_some_and(|(_, m)| m == k) {
+                continue; // every pair of it is in the Tait walk
+            }
             let sub = PairEnv { cleared, ..*env };
             let t = st.compute(atoms, self.sublists[k].as_ref().unwrap_or(lists), &sub);
             cleared &= st.force_free();

@@ -3,6 +3,7 @@
 pub mod accum;
 pub mod api;
 pub mod dag;
+pub mod fuse_heat;
 pub mod gather;
 pub mod half_loop;
 pub mod hybrid;

@@ -67,6 +67,9 @@ impl PairStyle for SphHeatConduction {
         self.mfac.capacity() * 8 + self.optl.bytes()
     }
     gather::opt_methods!();
+    fn heat_table(&self) -> Option<&PairTable> {
+        Some(&self.t)
+    }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());
         // 2 mi mj / (mi + mj) by type pair: the first factor LAMMPS computes per pair, with

@@ -3,6 +3,7 @@
 
 use super::accum::{at, pair_loop_rows};
 use super::api::PairTally;
+use super::fuse_heat::FusedHeat;
 use super::gather;
 use super::real::{f64x4, Real};
 use super::sph_coeffs::{shared_by_types, PairTable, SphRow, TaitTypes};
@@ -21,6 +22,8 @@ pub struct Tait<const MORRIS: bool> {
     /// `-sf opt`: the gather loop
     pub opt: bool,
     pub(super) optl: OptLoop,
+    /// `-sf opt` under hybrid/overlay: the heat terms this walk adds (`fuse_heat.rs`)
+    pub(super) fused: Option<FusedHeat>,
 }
 
 pub type SphTaitwater = Tait<false>;
@@ -66,9 +69,20 @@ macro_rules! tait_style {
         impl $crate::engine::styles::pair::api::PairStyle for $ty {
             $crate::engine::styles::pair::sph_coeffs::sph_table_methods!(tait $name);
             fn scratch_bytes(&self) -> usize {
-                self.p.capacity() * 8 + self.optl.bytes()
+                self.p.capacity() * 8
+                    + self.optl.bytes()
+                    + self.fused.as_ref().map_or(0, |h| h.bytes())
             }
             $crate::engine::styles::pair::gather::opt_methods!();
+            fn tait_table(&self) -> Option<&$crate::engine::styles::pair::sph_coeffs::PairTable> {
+                Some(&self.t)
+            }
+            fn set_fused_heat(
+                &mut self,
+                fused: Option<$crate::engine::styles::pair::fuse_heat::FusedHeat>,
+            ) {
+                self.fused = fused;
+            }
             // stress/atom hook (pair/virial_atom.rs): the viscous part's pair function, if tallied
             $crate::engine::styles::pair::virial_atom::hook!(tait $visc);
             fn compute(
@@ -81,6 +95,9 @@ macro_rules! tait_style {
                 // the opt loop computes P/ρ² as it packs (no per-atom copy kept)
                 if self.opt {
                     self.p = Vec::new();
+                    if let Some(h) = self.fused.as_mut() {
+                        h.refresh(atoms);
+                    }
                 } else {
                     self.tait.fill_p_over_rho2(atoms, &mut self.p, env.nthreads);
                 }
@@ -182,15 +199,61 @@ impl SphTaitwater {
     fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
         let (c, tait) = (&self.tait.soundspeed, &self.tait);
         let p = |a: &Atoms, k: usize| tait.p_over_rho2(a.typ[k], a.rho[k]);
+        let (optl, t) = (&mut self.optl, &self.t);
         // one sound speed for every type (one type, or equal c0): splats, no lookups by type
         if let Some(cu) = shared_by_types(c, |x| x.to_bits()) {
             let cu = f64x4::splat(cu);
-            return self
-                .optl
-                .run::<D3, V, true, _>(call, &self.t, p, |r, q| monaghan_quad(r, q, (cu, cu)));
+            return with_heat::<D3, V, _>(optl, call, t, p, self.fused.as_ref(), |r, q| {
+                monaghan_quad(r, q, (cu, cu))
+            });
         }
-        self.optl.run::<D3, V, true, _>(call, &self.t, p, |r, q| {
+        with_heat::<D3, V, _>(optl, call, t, p, self.fused.as_ref(), |r, q| {
             monaghan_quad(r, q, (f64x4::splat(c[r.it]), gather::of4(c, &q.jt)))
         })
     }
+}
+
+/// Run a Tait style's opt walk with `kernel`, and with the fused heat terms added when
+/// `heat` is given (`fuse_heat.rs`): i's esph change dh, j's −dh. A fused walk leaves no
+/// still-still pair out (heat conducts between still atoms).
+pub(super) fn with_heat<const D3: bool, const V: bool, K>(
+    optl: &mut OptLoop,
+    call: gather::OptCall,
+    t: &PairTable,
+    term: impl Fn(&Atoms, usize) -> f64 + Sync,
+    heat: Option<&FusedHeat>,
+    kernel: K,
+) -> PairTally
+where
+    K: Fn(&gather::RowI, &gather::Quad) -> SymOut + Sync,
+{
+    let Some(h) = heat else {
+        return optl.run::<D3, V, true, _>(call, t, term, kernel);
+    };
+    let call = gather::OptCall {
+        still: None,
+        moving: None,
+        ..call
+    };
+    // inlined into the row walk, as a plain kernel is (a call per quad would spill the quad)
+    #[inline(always)]
+    fn fused<K: Fn(&gather::RowI, &gather::Quad) -> SymOut, const D3: bool>(
+        kernel: &K,
+        h: &FusedHeat,
+        r: &gather::RowI,
+        q: &gather::Quad,
+    ) -> SymOut {
+        let mut o = kernel(r, q);
+        let dh = h.quad(r, q, D3);
+        o.desph_i += dh;
+        o.desph_j -= dh;
+        o
+    }
+    optl.run::<D3, V, true, _>(
+        call,
+        t,
+        term,
+        #[inline(always)]
+        |r, q| fused::<K, D3>(&kernel, h, r, q),
+    )
 }

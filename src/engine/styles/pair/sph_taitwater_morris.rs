@@ -88,10 +88,12 @@ impl SphTaitwaterMorris {
     /// The opt loop: every pair once, four neighbours of a row at a time.
     fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
         let tait = &self.tait;
-        self.optl.run::<D3, V, true, _>(
+        super::sph_taitwater::with_heat::<D3, V, _>(
+            &mut self.optl,
             call,
             &self.t,
             |a, k| tait.p_over_rho2(a.typ[k], a.rho[k]),
+            self.fused.as_ref(),
             |r, q| {
                 let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
                 let (f, dvdr, de) = morris_pair(
