@@ -2,6 +2,7 @@
 //! images follow at `nlocal..nall` (see `comm`). Every per-atom array has length `nall`.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 pub type V3 = [f64; 3];
 
@@ -67,7 +68,7 @@ pub struct Atoms {
     /// `atom_modify map` asked for (needed for x[ID] references in atomic styles).
     pub map_user: bool,
     /// tag → local index of owned atoms; rebuilt by `rebuild_map`.
-    pub map: HashMap<i64, usize>,
+    pub map: HashMap<i64, usize, TagHash>,
     pub map_valid: bool,
 }
 
@@ -369,3 +370,35 @@ pub fn atom_value(a: &Atoms, name: &str, i: usize) -> f64 {
         _ => 0.0,
     }
 }
+
+/// A hasher for atom tags (i64 keys of the tag → index map and of the special lists'
+/// duplicate checks): one multiplication by an odd constant, a bijection, so distinct tags
+/// never collide in the full 64 bits and sequential tags spread over the buckets. The default
+/// SipHash was a fifth of a bonded block's setup (create_bonds and the 1-2/1-3/1-4 lists).
+#[derive(Default, Clone, Copy)]
+pub struct TagHasher(u64);
+
+impl Hasher for TagHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    fn write_i64(&mut self, x: i64) {
+        self.0 = (x as u64 ^ self.0).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.write_i64(x as i64);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_i64(x as i64);
+    }
+    fn finish(&self) -> u64 {
+        // hashbrown takes the bucket from the low bits and a tag byte from the top seven:
+        // fold the well-mixed high half into the low one
+        self.0 ^ (self.0 >> 32)
+    }
+}
+
+/// `BuildHasher` of `TagHasher`, for `HashMap`/`HashSet` keyed by atom tags.
+pub type TagHash = BuildHasherDefault<TagHasher>;

@@ -8,7 +8,8 @@
 use crate::engine::Sim;
 
 fn dedup(tag: i64, list: &mut Vec<i64>) {
-    let mut seen = std::collections::HashSet::with_capacity(list.len() + 1);
+    let mut seen: std::collections::HashSet<i64, crate::engine::system::atoms::TagHash> =
+        std::collections::HashSet::with_capacity_and_hasher(list.len() + 1, Default::default());
     seen.insert(tag);
     list.retain(|t| seen.insert(*t));
 }
