@@ -247,12 +247,22 @@ impl SphRhoSum {
             sums[s] += sums[nlocal + g];
         }
         let skip = &list.skip_type;
+        // each type's self term m W(0, h), formed once per type (the same expression, so the
+        // same bits, as per atom)
+        let selfw: Vec<f64> = (0..=t.n)
+            .map(|it| {
+                atoms
+                    .mass
+                    .get(it)
+                    .map_or(0.0, |m| m * quadric_self(t.cut[it][it], dim3))
+            })
+            .collect();
         for i in 0..nlocal.min(list.inum()) {
             let it = atoms.typ[i];
             if !skip.is_empty() && skip[it] {
                 continue;
             }
-            atoms.rho[i] = atoms.mass[it] * quadric_self(t.cut[it][it], dim3) + sums[i];
+            atoms.rho[i] = selfw[it] + sums[i];
         }
     }
 }
