@@ -132,3 +132,90 @@ impl FusedHeat {
         heat_pair(v(|p| p.mfac), (r.rho, q.rho), v(|p| p.coef), (ei, ej), wfd)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::api::{PairStyle, TypePairs};
+    use super::super::hybrid::Hybrid;
+
+    fn words(s: &str) -> Vec<String> {
+        s.split_whitespace().map(String::from).collect()
+    }
+
+    /// hybrid/overlay of morris and heat over three types, with `coeffs` lines
+    /// ("I J style args"), initialised as a run would, under opt when `opt`.
+    fn hybrid(coeffs: &[&str], opt: bool) -> Hybrid {
+        let mut h = Hybrid::new(true);
+        h.settings(&words("sph/taitwater/morris sph/heatconduction"), 3)
+            .unwrap();
+        for c in coeffs {
+            let w = words(c);
+            let ij = TypePairs::parse(&w[0], &w[1], 3).unwrap();
+            h.coeff(ij, &w[2..]).unwrap();
+        }
+        for i in 1..=3 {
+            for j in i..=3 {
+                if h.is_set(i, j) {
+                    h.init_one(i, j).unwrap();
+                }
+            }
+        }
+        assert_eq!(h.set_opt(opt), opt);
+        h
+    }
+
+    fn fused_line(h: &Hybrid) -> Option<String> {
+        h.loops().into_iter().find(|l| l.contains("fused into"))
+    }
+
+    #[test]
+    fn heat_fuses_on_shared_pairs_within_the_tait_cutoff() {
+        let h = hybrid(
+            &[
+                "* * sph/taitwater/morris 1.0 1.0 0.1 0.03",
+                "2 2 sph/taitwater/morris 1.0 1.0 0.1 0.02",
+                "1 1 sph/heatconduction 1.0e-4 0.03",
+                "1 2 sph/heatconduction 1.0e-4 0.01",
+                "2 2 sph/heatconduction 1.0e-4 0.025",
+            ],
+            true,
+        );
+        // 1-1 (equal cutoffs) and 1-2 (within) fuse; 2-2 (0.025 beyond 0.02) keeps its walk;
+        // 1-3, 2-3, 3-3 have no heat
+        assert_eq!(
+            fused_line(&h).as_deref(),
+            Some(
+                "sph/heatconduction: fused into sph/taitwater/morris's walk on type pairs \
+                 1-1 1-2; its own walk for the rest"
+            )
+        );
+    }
+
+    #[test]
+    fn all_heat_pairs_fused_leaves_no_walk_of_its_own() {
+        let h = hybrid(
+            &[
+                "* * sph/taitwater/morris 1.0 1.0 0.1 0.03",
+                "* * sph/heatconduction 1.0e-4 0.03",
+            ],
+            true,
+        );
+        let l = fused_line(&h).expect("fused");
+        assert!(l.ends_with("(all of its pairs)"), "{l}");
+    }
+
+    #[test]
+    fn no_fusion_without_opt_or_without_shared_pairs() {
+        let coeffs = [
+            "* * sph/taitwater/morris 1.0 1.0 0.1 0.03",
+            "* * sph/heatconduction 1.0e-4 0.03",
+        ];
+        assert_eq!(fused_line(&hybrid(&coeffs, false)), None);
+        // heat's cutoff beyond the Tait one's on its only pair
+        let wide = [
+            "* * sph/taitwater/morris 1.0 1.0 0.1 0.02",
+            "1 1 sph/heatconduction 1.0e-4 0.03",
+        ];
+        assert_eq!(fused_line(&hybrid(&wide, true)), None);
+    }
+}
