@@ -147,6 +147,7 @@ deck_tests! {
     stress_atom_morris_soft_bonds => "stress_sph.in",
     stress_atom_hybrid_heatconduction_2d => "stress_heat2d.in",
     hybrid_tait_heat_three_types_cutoffs => "fused_heat_types.in",
+    hybrid_sub_style_list_own_cutoff => "hybrid_trim_own_cutoff.in",
     stress_atom_periodic_soft_bonds_chunks => "stress_periodic.in",
 }
 

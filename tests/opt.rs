@@ -29,6 +29,7 @@ const DECKS: &[&str] = &[
     "dambreak3d.in",
     "fused_heat_types.in",
     "heat2d.in",
+    "hybrid_trim_own_cutoff.in",
     "heat3d.in",
     "langevin.in",
     "langevin2d.in",

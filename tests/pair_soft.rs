@@ -64,6 +64,7 @@ fn system(d: [f64; 3], level: u32) -> (Atoms, Lists) {
             full: None,
             build_id: 1,
             order_id: 1,
+            custom: Vec::new(),
         },
     )
 }

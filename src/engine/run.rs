@@ -155,6 +155,25 @@ pub fn init(sim: &mut Sim) -> CmdResult {
             nb.cutneighmax = nb.cutneighmax.max(c);
         }
     }
+    // hybrid sub-style lists with a cutoff of their own (`system/sublists.rs`)
+    let mut cutneighmin = f64::INFINITY;
+    for i in 1..=nt {
+        for j in 1..=nt {
+            let c = sim.cutforce[i][j];
+            if c > 0.0 {
+                cutneighmin = cutneighmin.min((c * c).sqrt() + skin);
+            }
+        }
+    }
+    let cutneighmax = sim.neighbor.cutneighmax;
+    let custom = match sim.pair.as_mut() {
+        Some(p) => p.sublist_plan(skin, cutneighmin, cutneighmax),
+        None => Vec::new(),
+    };
+    sim.neighbor.lists.custom = custom
+        .into_iter()
+        .map(|c| (c, neighbor::NeighList::default()))
+        .collect();
     let (cutghost, comm_warning) = sim.comm_cutoff(sim.neighbor.cutneighmax);
     let nb = &mut sim.neighbor;
     nb.cutghost = cutghost;
@@ -228,6 +247,7 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
     comm::borders(&mut sim.atoms, &sim.domain, sim.neighbor.cutghost);
     if sim.pair.is_some() {
         let (half, full) = neighbor::build(&sim.atoms, &sim.domain, &build_params(sim))?;
+        build_custom(sim)?;
         let l = &mut sim.neighbor.lists;
         l.half = half;
         l.full = full;
@@ -244,6 +264,28 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
     if sim.atoms.style.bonds {
         crate::engine::styles::bond::build_list(sim)?;
     }
+    Ok(())
+}
+
+/// The lists LAMMPS builds with a hybrid sub-style's own cutoff C (`system/sublists.rs`):
+/// NBin bins of 0.5 C (or the user's bin size), an NStencil of C, every type pair within C,
+/// the deck's exclusions; a half list of newton on, as LAMMPS's half/bin/atomonly/newton.
+fn build_custom(sim: &mut Sim) -> CmdResult {
+    let mut custom = std::mem::take(&mut sim.neighbor.lists.custom);
+    for (c, list) in custom.iter_mut() {
+        let nt = sim.neighbor.cutneighsq.len();
+        let cutneighsq = vec![vec![*c * *c; nt]; nt];
+        let params = BuildParams {
+            cutneighsq: &cutneighsq,
+            cutneighmax: *c,
+            want_full: false,
+            halffull: false,
+            full_pairs: &[],
+            ..sim.neighbor_params()
+        };
+        *list = neighbor::build(&sim.atoms, &sim.domain, &params)?.0;
+    }
+    sim.neighbor.lists.custom = custom;
     Ok(())
 }
 

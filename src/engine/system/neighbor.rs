@@ -21,6 +21,9 @@ pub struct Lists {
     /// Incremented at every build and every re-partition of the rows (`-sf opt`,
     /// `NeighList::partition_inside`): what a cache of the rows' order is keyed by.
     pub order_id: u64,
+    /// Hybrid sub-style lists LAMMPS builds with a cutoff of their own (`sublists.rs`): the
+    /// cutoff (skin included) and the half list built with it, at each build.
+    pub custom: Vec<(f64, NeighList)>,
 }
 
 impl Lists {

@@ -232,6 +232,12 @@ pub trait PairStyle: Send {
     fn sublist_cutoffs(&mut self) -> Vec<f64> {
         Vec::new()
     }
+    /// A hybrid's plan of its sub-styles' lists for a run (`system/sublists.rs`): the cutoffs
+    /// (skin included) of the lists to build besides the master one; empty for a plain style.
+    fn sublist_plan(&mut self, skin: f64, cutneighmin: f64, cutneighmax: f64) -> Vec<f64> {
+        let _ = (skin, cutneighmin, cutneighmax);
+        Vec::new()
+    }
     /// LAMMPS's `restartinfo`: whether restart files store this style's settings and
     /// coefficients (the SPH styles store none, so a deck re-specifies them after
     /// read_restart).

@@ -28,6 +28,11 @@ pub struct Hybrid {
     fused: Vec<Vec<bool>>,
     /// the heat sub-style has no pair left of its own (every one fused): not run
     heat_idle: bool,
+    /// per sub-style: `pair_modify [pair NAME] neigh/trim` (default yes)
+    trim: Vec<bool>,
+    /// per sub-style: the cutoff of the build LAMMPS's list for it comes from, when not the
+    /// master build (`system/sublists.rs`; the exact loops read it)
+    roots: Vec<Option<f64>>,
 }
 
 impl Hybrid {
@@ -44,6 +49,8 @@ impl Hybrid {
             fusion: None,
             fused: Vec::new(),
             heat_idle: false,
+            trim: Vec::new(),
+            roots: Vec::new(),
         }
     }
     /// Under `-sf opt`, the first `sph/heatconduction` sub-style fuses into the walk of the
@@ -115,8 +122,14 @@ impl Hybrid {
                         }
                     }
                 }
+                // the list LAMMPS derives from a build with a cutoff of its own (exact loops)
+                let root = self.roots.get(k).copied().flatten();
+                let custom = root
+                    .filter(|_| !self.styles[k].full_list() && !self.styles[k].runs_opt())
+                    .and_then(|c| lists.custom.iter().find(|(cc, _)| *cc == c))
+                    .map(|(_, l)| l);
                 // a sub-style of every type pair reads the build's own lists (no copy)
-                if (1..=n).all(|i| (i..=n).all(|j| own(i, j))) {
+                if custom.is_none() && (1..=n).all(|i| (i..=n).all(|j| own(i, j))) {
                     self.sublists.push(None);
                     continue;
                 }
@@ -132,7 +145,9 @@ impl Hybrid {
                 // (sph/rhosum, which needs no half list, and every opt loop)
                 let st = &self.styles[k];
                 let sub = Lists {
-                    half: if !st.full_list() || st.runs_opt() {
+                    half: if let Some(l) = custom {
+                        filter(l)
+                    } else if !st.full_list() || st.runs_opt() {
                         filter(&lists.half)
                     } else {
                         NeighList::default()
@@ -144,6 +159,7 @@ impl Hybrid {
                     },
                     build_id: lists.build_id,
                     order_id: lists.order_id,
+                    custom: Vec::new(),
                 };
                 self.sublists.push(Some(sub));
             }
@@ -291,9 +307,20 @@ impl PairStyle for Hybrid {
         if args.is_empty() {
             return Err("Illegal pair_modify command".into());
         }
+        let trim = |a: &[String]| -> Option<bool> {
+            let k = a.iter().rposition(|w| w == "neigh/trim")?;
+            Some(
+                a.get(k + 1)
+                    .is_some_and(|v| v == "yes" || v == "on" || v == "true"),
+            )
+        };
+        self.trim.resize(self.styles.len(), true);
         if args[0] != "pair" {
             for st in self.styles.iter_mut() {
                 st.modify_params(args)?;
+            }
+            if let Some(t) = trim(args) {
+                self.trim.iter_mut().for_each(|x| *x = t);
             }
             return Ok(());
         }
@@ -322,7 +349,11 @@ impl PairStyle for Hybrid {
                 w.as_str(),
             ));
         }
-        self.styles[k].modify_params(rest)
+        self.styles[k].modify_params(rest)?;
+        if let Some(t) = trim(rest) {
+            self.trim[k] = t;
+        }
+        Ok(())
     }
     fn full_list(&self) -> bool {
         self.styles.iter().any(|s| s.full_list())
@@ -441,6 +472,38 @@ impl PairStyle for Hybrid {
     fn check_ijtype(&self, i: usize, j: usize, name: &str) -> bool {
         let (a, b) = (i.min(j), i.max(j));
         self.map[a][b].iter().any(|&k| self.names[k] == name)
+    }
+    fn sublist_plan(&mut self, skin: f64, cutneighmin: f64, cutneighmax: f64) -> Vec<f64> {
+        use crate::engine::system::sublists::{plan, SubReq};
+        let nt = self.ntypes;
+        let cut_style = self.sublist_cutoffs();
+        self.trim.resize(self.styles.len(), true);
+        let reqs: Vec<SubReq> = (0..self.styles.len())
+            .map(|k| {
+                let skip: Vec<Vec<bool>> = (0..=nt)
+                    .map(|i| {
+                        (0..=nt)
+                            .map(|j| i > 0 && j > 0 && !self.assigned(k, i.min(j), i.max(j)))
+                            .collect()
+                    })
+                    .collect();
+                let skips = skip.iter().flatten().any(|&b| b);
+                SubReq {
+                    cut: (self.trim[k] && cut_style[k] > 0.0).then_some(cut_style[k]),
+                    skip: if skips { skip } else { Vec::new() },
+                    full: self.styles[k].full_list(),
+                }
+            })
+            .collect();
+        self.roots = plan(&reqs, skin, cutneighmin, cutneighmax);
+        self.cache_id = u64::MAX;
+        let mut cuts: Vec<f64> = Vec::new();
+        for c in self.roots.iter().flatten() {
+            if !cuts.contains(c) {
+                cuts.push(*c);
+            }
+        }
+        cuts
     }
     fn sublist_cutoffs(&mut self) -> Vec<f64> {
         let nt = self.ntypes;

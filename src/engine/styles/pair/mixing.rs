@@ -46,6 +46,8 @@ pub struct PairModify {
     pub shift: bool,
     /// `tail yes` (long-range corrections: no style of dmp computes them)
     pub tail: bool,
+    /// `neigh/trim yes|no` (a hybrid sub-style's own list cutoff, `system/sublists.rs`)
+    pub trim: Option<bool>,
 }
 
 fn missing(kw: &str) -> CmdError {
@@ -110,6 +112,11 @@ impl PairModify {
                 }
                 "tabinner" | "tabinner/disp" => {
                     crate::engine::parse_f64(val()?)?;
+                    i += 2;
+                }
+                "neigh/trim" => {
+                    // hybrid sub-style lists only (`hybrid.rs` reads it); checked here
+                    self.trim = Some(logical(val()?)?);
                     i += 2;
                 }
                 "nofdotr" => i += 1,
