@@ -30,6 +30,7 @@ const DECKS: &[&str] = &[
     "fused_heat_types.in",
     "heat2d.in",
     "heat3d.in",
+    "hybrid_trim_own_cutoff.in",
     "langevin.in",
     "langevin2d.in",
     "lj_cut.in",
