@@ -320,6 +320,9 @@ fn partition_lists(sim: &mut Sim) {
     if let Some(f) = l.full.as_mut() {
         f.partition_inside(x, typ, &reachsq, nt);
     }
+    for (_, c) in l.custom.iter_mut() {
+        c.partition_inside(x, typ, &reachsq, nt);
+    }
     l.order_id += 1;
     // the positions of the partition are the build's, `xhold` (kept right after this); only
     // a run with a margin ever sets this
@@ -334,6 +337,9 @@ fn drop_near(sim: &mut Sim) {
     l.half.near.clear();
     if let Some(f) = l.full.as_mut() {
         f.near.clear();
+    }
+    for (_, c) in l.custom.iter_mut() {
+        c.near.clear();
     }
     l.order_id += 1;
     sim.neighbor.near_live = false;

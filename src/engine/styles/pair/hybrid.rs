@@ -122,10 +122,13 @@ impl Hybrid {
                         }
                     }
                 }
-                // the list LAMMPS derives from a build with a cutoff of its own (exact loops)
+                // the list LAMMPS derives from a build with a cutoff of its own: its rows hold
+                // each pair with the owner (and ghost image) LAMMPS's list gives it, which the
+                // first force evaluation of a run sees (ghosts' stale vest), in the exact and
+                // the opt loops alike
                 let root = self.roots.get(k).copied().flatten();
                 let custom = root
-                    .filter(|_| !self.styles[k].full_list() && !self.styles[k].runs_opt())
+                    .filter(|_| !self.styles[k].full_list() || self.styles[k].runs_opt())
                     .and_then(|c| lists.custom.iter().find(|(cc, _)| *cc == c))
                     .map(|(_, l)| l);
                 // a sub-style of every type pair reads the build's own lists (no copy)
