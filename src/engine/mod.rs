@@ -7,6 +7,7 @@ pub mod output;
 pub mod parse;
 mod regions;
 pub mod run;
+mod run_lists;
 pub mod setup;
 pub mod styles;
 pub mod system;

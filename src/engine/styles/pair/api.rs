@@ -135,18 +135,14 @@ pub trait PairStyle: Send {
     fn force_free(&self) -> bool {
         false
     }
-    /// `sph/heatconduction`'s coefficient table: a heat style that a Tait style's opt walk
-    /// may take into its own (`fuse_heat.rs`).
-    fn heat_table(&self) -> Option<&super::sph_coeffs::PairTable> {
+    /// The style as `Any`, for a style another one's loop can work with (`hybrid/overlay`'s
+    /// fused walks, `fuse_heat.rs`: the heat and Tait styles); `None` for the others.
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
         None
     }
-    /// A Tait style's coefficient table, when its opt walk can take a heat style's pairs
-    /// (`set_fused_heat`).
-    fn tait_table(&self) -> Option<&super::sph_coeffs::PairTable> {
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
         None
     }
-    /// Give the opt walk the heat terms to add on the fused type pairs (`None`: none).
-    fn set_fused_heat(&mut self, _fused: Option<super::fuse_heat::FusedHeat>) {}
     /// "name: loop" lines for the log (which loop each style runs).
     fn loops(&self) -> Vec<String> {
         vec![format!("{}: exact", self.name())]

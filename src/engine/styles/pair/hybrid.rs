@@ -4,6 +4,9 @@
 
 use super::api::{PairEnv, PairStyle, PairTally, TypePairs, Vatom, VatomResult};
 use super::fuse_heat::FusedHeat;
+use super::sph_coeffs::PairTable;
+use super::sph_heatconduction::SphHeatConduction;
+use super::sph_taitwater::Tait;
 use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::Atoms;
 use crate::engine::system::neighbor::{Lists, NeighList};
@@ -62,9 +65,9 @@ impl Hybrid {
         let find = |f: &dyn Fn(&dyn PairStyle) -> bool| {
             (0..self.styles.len()).find(|&k| self.styles[k].runs_opt() && f(&*self.styles[k]))
         };
-        let m = find(&|s| s.heat_table().is_some())?;
-        let k = find(&|s| s.tait_table().is_some())?;
-        let (ht, tt) = (self.styles[m].heat_table()?, self.styles[k].tait_table()?);
+        let m = find(&|s| heat_table(s).is_some())?;
+        let k = find(&|s| tait_table(s).is_some())?;
+        let (ht, tt) = (heat_table(&*self.styles[m])?, tait_table(&*self.styles[k])?);
         let n = self.ntypes;
         let mut fused = vec![vec![false; n + 1]; n + 1];
         let (mut any, mut all) = (false, true);
@@ -83,7 +86,7 @@ impl Hybrid {
     /// Make the fusion plan (`fusable`) and hand the Tait style its heat terms.
     fn plan_fusion(&mut self) {
         for s in self.styles.iter_mut() {
-            s.set_fused_heat(None);
+            set_fused(&mut **s, None);
         }
         self.fusion = None;
         self.heat_idle = false;
@@ -91,12 +94,12 @@ impl Hybrid {
         let Some((k, m, fused, all)) = self.fusable() else {
             return;
         };
-        let (Some(ht), Some(tt)) = (self.styles[m].heat_table(), self.styles[k].tait_table())
+        let (Some(ht), Some(tt)) = (heat_table(&*self.styles[m]), tait_table(&*self.styles[k]))
         else {
             return;
         };
         let plan = FusedHeat::plan(ht, tt, |i, j| fused[i.min(j)][i.max(j)]);
-        self.styles[k].set_fused_heat(Some(plan));
+        set_fused(&mut *self.styles[k], Some(plan));
         self.fusion = Some((k, m));
         self.fused = fused;
         self.heat_idle = all;
@@ -521,5 +524,119 @@ impl PairStyle for Hybrid {
             }
         }
         cut_style
+    }
+}
+
+/// `st`'s coefficient table when it is `sph/heatconduction`.
+fn heat_table(st: &dyn PairStyle) -> Option<&PairTable> {
+    st.as_any()?
+        .downcast_ref::<SphHeatConduction>()
+        .map(|h| &h.t)
+}
+
+/// `st`'s coefficient table when it is a Tait style (`sph/taitwater`, `.../morris`).
+fn tait_table(st: &dyn PairStyle) -> Option<&PairTable> {
+    let a = st.as_any()?;
+    a.downcast_ref::<Tait<false>>()
+        .map(|t| &t.t)
+        .or_else(|| a.downcast_ref::<Tait<true>>().map(|t| &t.t))
+}
+
+/// Give a Tait style's opt walk the heat terms to add (`None`: none); other styles ignore it.
+fn set_fused(st: &mut dyn PairStyle, fused: Option<FusedHeat>) {
+    let Some(a) = st.as_any_mut() else {
+        return;
+    };
+    if let Some(t) = a.downcast_mut::<Tait<false>>() {
+        t.fused = fused;
+    } else if let Some(t) = a.downcast_mut::<Tait<true>>() {
+        t.fused = fused;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::api::{PairStyle, TypePairs};
+    use super::Hybrid;
+
+    fn words(s: &str) -> Vec<String> {
+        s.split_whitespace().map(String::from).collect()
+    }
+
+    /// hybrid/overlay of morris and heat over three types, with `coeffs` lines
+    /// ("I J style args"), initialised as a run would, under opt when `opt`.
+    fn hybrid(coeffs: &[&str], opt: bool) -> Hybrid {
+        let mut h = Hybrid::new(true);
+        h.settings(&words("sph/taitwater/morris sph/heatconduction"), 3)
+            .unwrap();
+        for c in coeffs {
+            let w = words(c);
+            let ij = TypePairs::parse(&w[0], &w[1], 3).unwrap();
+            h.coeff(ij, &w[2..]).unwrap();
+        }
+        for i in 1..=3 {
+            for j in i..=3 {
+                if h.is_set(i, j) {
+                    h.init_one(i, j).unwrap();
+                }
+            }
+        }
+        assert_eq!(h.set_opt(opt), opt);
+        h
+    }
+
+    fn fused_line(h: &Hybrid) -> Option<String> {
+        h.loops().into_iter().find(|l| l.contains("fused into"))
+    }
+
+    #[test]
+    fn heat_fuses_on_shared_pairs_within_the_tait_cutoff() {
+        let h = hybrid(
+            &[
+                "* * sph/taitwater/morris 1.0 1.0 0.1 0.03",
+                "2 2 sph/taitwater/morris 1.0 1.0 0.1 0.02",
+                "1 1 sph/heatconduction 1.0e-4 0.03",
+                "1 2 sph/heatconduction 1.0e-4 0.01",
+                "2 2 sph/heatconduction 1.0e-4 0.025",
+            ],
+            true,
+        );
+        // 1-1 (equal cutoffs) and 1-2 (within) fuse; 2-2 (0.025 beyond 0.02) keeps its walk;
+        // 1-3, 2-3, 3-3 have no heat
+        assert_eq!(
+            fused_line(&h).as_deref(),
+            Some(
+                "sph/heatconduction: fused into sph/taitwater/morris's walk on type pairs \
+                 1-1 1-2; its own walk for the rest"
+            )
+        );
+    }
+
+    #[test]
+    fn all_heat_pairs_fused_leaves_no_walk_of_its_own() {
+        let h = hybrid(
+            &[
+                "* * sph/taitwater/morris 1.0 1.0 0.1 0.03",
+                "* * sph/heatconduction 1.0e-4 0.03",
+            ],
+            true,
+        );
+        let l = fused_line(&h).expect("fused");
+        assert!(l.ends_with("(all of its pairs)"), "{l}");
+    }
+
+    #[test]
+    fn no_fusion_without_opt_or_without_shared_pairs() {
+        let coeffs = [
+            "* * sph/taitwater/morris 1.0 1.0 0.1 0.03",
+            "* * sph/heatconduction 1.0e-4 0.03",
+        ];
+        assert_eq!(fused_line(&hybrid(&coeffs, false)), None);
+        // heat's cutoff beyond the Tait one's on its only pair
+        let wide = [
+            "* * sph/taitwater/morris 1.0 1.0 0.1 0.02",
+            "1 1 sph/heatconduction 1.0e-4 0.03",
+        ];
+        assert_eq!(fused_line(&hybrid(&wide, true)), None);
     }
 }

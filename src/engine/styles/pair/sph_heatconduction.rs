@@ -67,8 +67,11 @@ impl PairStyle for SphHeatConduction {
         self.mfac.capacity() * 8 + self.optl.bytes()
     }
     gather::opt_methods!();
-    fn heat_table(&self) -> Option<&PairTable> {
-        Some(&self.t)
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(self)
     }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = lists.get(self.full_list());

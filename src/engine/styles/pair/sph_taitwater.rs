@@ -74,14 +74,11 @@ macro_rules! tait_style {
                     + self.fused.as_ref().map_or(0, |h| h.bytes())
             }
             $crate::engine::styles::pair::gather::opt_methods!();
-            fn tait_table(&self) -> Option<&$crate::engine::styles::pair::sph_coeffs::PairTable> {
-                Some(&self.t)
+            fn as_any(&self) -> Option<&dyn std::any::Any> {
+                Some(self)
             }
-            fn set_fused_heat(
-                &mut self,
-                fused: Option<$crate::engine::styles::pair::fuse_heat::FusedHeat>,
-            ) {
-                self.fused = fused;
+            fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+                Some(self)
             }
             // stress/atom hook (pair/virial_atom.rs): the viscous part's pair function, if tallied
             $crate::engine::styles::pair::virial_atom::hook!(tait $visc);
