@@ -101,17 +101,33 @@ struct Bins {
     n: [usize; 3],
     start: Vec<u32>,
     order: Vec<u32>,
+    /// each atom's place in `order`
+    pos: Vec<u32>,
     /// the atoms' positions in bin order, by component (the candidate test reads four at a time)
     sx: [Vec<f64>; 3],
     ts: Vec<u32>,
     cell: Vec<[usize; 3]>,
+    /// per axis and bin index along it, the smallest and largest coordinate of the atoms
+    /// binned there (+∞/−∞ for none): the bins' true extents, whatever clamping and
+    /// rounding put an atom in its bin, from which a build leaves out stencil rows and bins
+    /// out of reach of an atom (`build`)
+    slab: [Vec<(f64, f64)>; 3],
+    /// every coordinate of every atom is finite (else no bin is left out: a NaN distance
+    /// is kept in a list)
+    finite: bool,
 }
 
 /// Bins as LAMMPS's NBinStandard lays them out: `nbin = int(prd / binsize)` bins over the box,
 /// each prd/nbin wide, extended by whole bins for ghosts (coord2bin), so that pair ownership in
 /// the half list (same bin: the later owned atom or the ghost "above"; otherwise the upper half
 /// of the stencil) is the same as in a 1-rank LAMMPS run.
-fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdResult<Bins> {
+fn bin_atoms(
+    atoms: &Atoms,
+    domain: &Domain,
+    binsize: f64,
+    dim2: bool,
+    extents: bool,
+) -> CmdResult<Bins> {
     let nall = atoms.nall();
     let prd = domain.prd();
     let mut nb = [1i64; 3];
@@ -205,9 +221,13 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
     // stable placement in increasing index: each bin lists its atoms in index order
     let mut fill = start.clone();
     let mut order = vec![0u32; nall];
+    let mut pos = vec![0u32; if extents { nall } else { 0 }];
     for (i, &b) in bin_of.iter().enumerate() {
         let k = &mut fill[b as usize];
         order[*k as usize] = i as u32;
+        if extents {
+            pos[i] = *k;
+        }
         *k += 1;
     }
     // positions and types in bin order, with four padding entries past the end: a run's
@@ -231,18 +251,56 @@ fn bin_atoms(atoms: &Atoms, domain: &Domain, binsize: f64, dim2: bool) -> CmdRes
         ts.extend(order.iter().map(|&i| atoms.typ[i as usize] as u32));
     }
     ts.extend([0; 4]);
+    let mut slab = n.map(|k| vec![(f64::INFINITY, f64::NEG_INFINITY); if extents { k } else { 0 }]);
+    let mut finite = extents;
+    for (x, c) in atoms
+        .x
+        .iter()
+        .zip(&cell)
+        .take(if extents { nall } else { 0 })
+    {
+        for d in 0..3 {
+            let (v, e) = (x[d], &mut slab[d][c[d]]);
+            finite &= v.is_finite();
+            e.0 = if v < e.0 { v } else { e.0 };
+            e.1 = if v > e.1 { v } else { e.1 };
+        }
+    }
     Ok(Bins {
         inv,
         n,
         start,
         order,
+        pos,
         sx,
         ts,
         cell,
+        slab,
+        finite,
     })
 }
 
-/// Which candidates of a run of bins need the self and same-bin tests.
+/// For each 4-bit mask of a quad's accepted candidates, their lanes in increasing order,
+/// padded with lane 0 (always a candidate of the run).
+const LANES: [[u8; 4]; 16] = {
+    let mut t = [[0u8; 4]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let (mut l, mut k) = (0, 0);
+        while l < 4 {
+            if m & (1 << l) != 0 {
+                t[m][k] = l as u8;
+                k += 1;
+            }
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+};
+
+/// Which candidates of a run of bins need the self and same-bin tests (a full list's row
+/// runs around i, `Own::No`).
 #[derive(Clone, Copy)]
 enum Own {
     No,
@@ -256,6 +314,22 @@ pub fn build(
     domain: &Domain,
     p: &BuildParams,
 ) -> CmdResult<(NeighList, Option<NeighList>)> {
+    // pruning pays in 3-D (a 5×5×5 stencil of whole rows and corners out of reach); in 2-D
+    // (a 5×5 stencil of a bin or two of atoms each) its bookkeeping cost more than it saved:
+    // the water collapse's builds were 20 % slower with it
+    build_lists(atoms, domain, p, domain.dimension != 2)
+}
+
+/// `build`; `prune`: leave out, atom by atom, the stencil rows and the bins at the ends of a
+/// row that no accepted candidate can lie in, and store a quad's accepted candidates without
+/// a branch per lane (`per_atom_pruned`); otherwise the plain stencil walk
+/// (`per_atom_plain`). The lists are the same either way: the tests build them both ways.
+fn build_lists(
+    atoms: &Atoms,
+    domain: &Domain,
+    p: &BuildParams,
+    prune: bool,
+) -> CmdResult<(NeighList, Option<NeighList>)> {
     let nlocal = atoms.nlocal;
     let dim2 = domain.dimension == 2;
     let binsize = if p.binsize_user > 0.0 {
@@ -263,7 +337,7 @@ pub fn build(
     } else {
         (0.5 * p.cutneighmax).max(1e-300)
     };
-    let bins = bin_atoms(atoms, domain, binsize, dim2)?;
+    let bins = bin_atoms(atoms, domain, binsize, dim2, prune)?;
     let reach: [isize; 3] = [
         (p.cutneighmax * bins.inv[0]).ceil() as isize,
         (p.cutneighmax * bins.inv[1]).ceil() as isize,
@@ -311,6 +385,31 @@ pub fn build(
     let full_row_empty: Vec<bool> = (0..nt)
         .map(|a| full_only && cutsq_full[a * nt..(a + 1) * nt].iter().all(|&c| c < 0.0))
         .collect();
+    // The pruning bound of an atom of each type: a candidate j of i in a bin whose
+    // coordinates along the axes lie in the slabs [a, b] (`Bins::slab`) has, component by
+    // component, |fl(xi − xj)| ≥ g = (a − xi, 0 or xi − b), IEEE rounding being monotone;
+    // so its rsq as the candidate test computes it (((dx·dx + dy·dy) + dz·dz), no fused
+    // operations) is at least ((gx·gx + gy·gy) + gz·gz), and a row or bin whose bound
+    // exceeds the largest cutoff² of i's row holds only rejected candidates. The bound is
+    // widened by a relative 1e-12 besides; no pruning (+∞) where a position is not finite
+    // (a NaN distance is kept) or a cutoff is NaN.
+    let reach_sq = |table: &[f64]| -> Vec<f64> {
+        (0..nt)
+            .map(|a| {
+                let row = &table[a * nt..(a + 1) * nt];
+                if !prune || !bins.finite || row.iter().any(|c| c.is_nan()) {
+                    return f64::INFINITY;
+                }
+                let m = row.iter().fold(f64::NEG_INFINITY, |m, &c| m.max(c));
+                if m > 0.0 {
+                    m * (1.0 + 1e-12)
+                } else {
+                    m
+                }
+            })
+            .collect()
+    };
+    let (lim_half, lim_full) = (reach_sq(&cutsq_flat), reach_sq(&cutsq_full));
     let has_excl = !p.exclude_groups.is_empty()
         || !p.exclude_mol_intra.is_empty()
         || !p.exclude_mol_inter.is_empty();
@@ -392,6 +491,87 @@ pub fn build(
             );
             let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
             let cut_of = |k: usize| row[ts[k] as usize];
+            // a run of other bins, in a list without special bonds or exclusions: every
+            // candidate within its cutoff is taken, a quad's all at once, in lane order
+            // (`LANES`: four written, as many kept; no branch per lane); otherwise lane by
+            // lane. Either way a quad adds at most four entries, written straight into the
+            // list's spare room.
+            let fast = matches!(own, Own::No) && !slow;
+            out.reserve(n + 4);
+            let len0 = out.len();
+            let spare = &mut out.spare_capacity_mut()[..n + 4];
+            let mut w = 0;
+            let mut k0 = 0;
+            while k0 < n {
+                // the candidates of the quad at k0 within their cutoffs, by lane
+                let take = {
+                    let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
+                    let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
+                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    let cut =
+                        f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
+                    // an excluded type pair has cut −1: never accepted
+                    let m = !rsq.simd_gt(cut).to_bitmask() & 0xf;
+                    if n - k0 < 4 {
+                        m & ((1 << (n - k0)) - 1)
+                    } else {
+                        m
+                    }
+                };
+                let base = k0;
+                k0 += 4;
+                if fast {
+                    for (l, &q) in LANES[take as usize].iter().enumerate() {
+                        spare[w + l].write(ord[base + q as usize]);
+                    }
+                    w += take.count_ones() as usize;
+                    continue;
+                }
+                let mut bits = take;
+                while bits != 0 {
+                    let k = base + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    let ju = ord[k] as usize;
+                    if let Own::Half = own {
+                        if ju == i || !same_bin_keep(i, ju) {
+                            continue;
+                        }
+                    }
+                    let e = if !slow {
+                        ju as u32
+                    } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
+                        e
+                    } else {
+                        continue;
+                    };
+                    spare[w].write(e);
+                    w += 1;
+                }
+            }
+            // SAFETY: `spare[..w]` was written in full (each fast quad wrote four entries
+            // from the last kept one on and kept at most four of them; the lane-by-lane path
+            // wrote each entry it kept)
+            unsafe { out.set_len(len0 + w) };
+        };
+    // the unpruned build: LAMMPS's stencil walk as it was, every candidate pushed
+    let run_plain =
+        |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
+            let ord = &bins.order[s0..s1];
+            let n = ord.len();
+            // the candidates four at a time: the same rsq, lane by lane, as one at a time
+            // (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`: rejected, so a NaN
+            // distance is kept), so the list holds the same pairs in the same order; the
+            // last quad reads into the padding or the next bins, its extra lanes masked out
+            let (ts, [sx, sy, sz]) = (
+                &bins.ts[s0..s1 + 4],
+                [
+                    &bins.sx[0][s0..s1 + 4],
+                    &bins.sx[1][s0..s1 + 4],
+                    &bins.sx[2][s0..s1 + 4],
+                ],
+            );
+            let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
+            let cut_of = |k: usize| row[ts[k] as usize];
             let mut k0 = 0;
             while k0 < n {
                 let take = {
@@ -436,7 +616,7 @@ pub fn build(
                 }
             }
         };
-    let per_atom = |i: usize, full: bool, out: &mut Vec<u32>| {
+    let per_atom_plain = |i: usize, full: bool, out: &mut Vec<u32>| {
         let c = bins.cell[i];
         let xi = atoms.x[i];
         let ti = atoms.typ[i];
@@ -474,7 +654,115 @@ pub fn build(
                 if dz == 0 && dy == 0 {
                     if full {
                         let (s0, s1) = span(x0, x1);
-                        run(i, &xi, row, s0, s1, Own::Full, out);
+                        run_plain(i, &xi, row, s0, s1, Own::Full, out);
+                    } else {
+                        let (s0, s1) = span(c[0], c[0]);
+                        run_plain(i, &xi, row, s0, s1, Own::Half, out);
+                        if c[0] < x1 {
+                            let (s0, s1) = span(c[0] + 1, x1);
+                            run_plain(i, &xi, row, s0, s1, Own::No, out);
+                        }
+                    }
+                } else {
+                    let (s0, s1) = span(x0, x1);
+                    run_plain(i, &xi, row, s0, s1, Own::No, out);
+                }
+            }
+        }
+    };
+    let per_atom_pruned = |i: usize, full: bool, out: &mut Vec<u32>| {
+        let c = bins.cell[i];
+        let xi = atoms.x[i];
+        let ti = atoms.typ[i];
+        let table = if full { &cutsq_full } else { &cutsq_flat };
+        if full && full_row_empty[ti] {
+            return;
+        }
+        let row = &table[ti * nt..(ti + 1) * nt];
+        let nx = bins.n[0] as isize;
+        let (x0, x1) = (
+            (c[0] as isize - reach[0]).max(0) as usize,
+            (c[0] as isize + reach[0]).min(nx - 1) as usize,
+        );
+        // pruning (see `reach_sq`): i's distance along axis d to the slab of bin index k
+        let lim = if full { lim_full[ti] } else { lim_half[ti] };
+        // the squared gaps to the stencil's columns along x and y, once per atom (up to
+        // `GAPS` each: no pruning with a finer user bin size)
+        const GAPS: usize = 16;
+        let (y0, y1) = (
+            (c[1] as isize - reach[1]).max(0) as usize,
+            (c[1] as isize + reach[1]).min(bins.n[1] as isize - 1) as usize,
+        );
+        let pruning = lim < f64::INFINITY && x1 - x0 < GAPS && y1 - y0 < GAPS;
+        // (a − v when v < a, v − b when v > b, else 0; +∞ for an empty slab)
+        #[inline(always)]
+        fn gap2(slab: &[(f64, f64)], k: usize, v: f64) -> f64 {
+            let (a, b) = slab[k];
+            let g = (a - v).max(v - b).max(0.0);
+            g * g
+        }
+        let xa = x0;
+        let mut gx2 = [0.0f64; GAPS];
+        let mut gy2 = [0.0f64; GAPS];
+        if pruning {
+            for k in x0..=x1 {
+                gx2[k - x0] = gap2(&bins.slab[0], k, xi[0]);
+            }
+            for k in y0..=y1 {
+                gy2[k - y0] = gap2(&bins.slab[1], k, xi[1]);
+            }
+        }
+        for dz in -reach[2]..=reach[2] {
+            let z = c[2] as isize + dz;
+            if z < 0 || z >= bins.n[2] as isize {
+                continue;
+            }
+            let gz2 = if pruning {
+                gap2(&bins.slab[2], z as usize, xi[2])
+            } else {
+                0.0
+            };
+            for dy in -reach[1]..=reach[1] {
+                let y = c[1] as isize + dy;
+                if y < 0 || y >= bins.n[1] as isize {
+                    continue;
+                }
+                // the half list: only the upper half of the stencil (and i's own bin)
+                if !full && (dz < 0 || (dz == 0 && dy < 0)) {
+                    continue;
+                }
+                // the row's bins within reach: the row left out, or trimmed at its ends
+                let (mut x0, mut x1) = (x0, x1);
+                if pruning {
+                    let gy2 = gy2[y as usize - y0];
+                    if gy2 + gz2 > lim {
+                        continue;
+                    }
+                    // the bins out of reach at each end (i's own column is within reach: i
+                    // lies in its slabs, a gap of 0), counted without branches
+                    let out_of_reach = |k: usize| (gx2[k - xa] + gy2) + gz2 > lim;
+                    let (a, b) = (x0, x1);
+                    for k in a..c[0] {
+                        x0 += (out_of_reach(k) & (x0 == k)) as usize;
+                    }
+                    for k in (c[0] + 1..=b).rev() {
+                        x1 -= (out_of_reach(k) & (x1 == k)) as usize;
+                    }
+                }
+                let base = ((z as usize) * bins.n[1] + y as usize) * bins.n[0];
+                let span = |a: usize, b: usize| {
+                    (
+                        bins.start[base + a] as usize,
+                        bins.start[base + b + 1] as usize,
+                    )
+                };
+                if dz == 0 && dy == 0 {
+                    if full {
+                        // the row without i: the candidates before it and after it
+                        let (s0, s1) = span(x0, x1);
+                        let at = bins.pos[i] as usize;
+                        run(i, &xi, row, s0, at, Own::No, out);
+                        run(i, &xi, row, at + 1, s1, Own::No, out);
                     } else {
                         let (s0, s1) = span(c[0], c[0]);
                         run(i, &xi, row, s0, s1, Own::Half, out);
@@ -512,14 +800,17 @@ pub fn build(
                 let mut v = Vec::new();
                 for i in a..b {
                     let before = v.len();
-                    per_atom(i, full, &mut v);
+                    if prune {
+                        per_atom_pruned(i, full, &mut v);
+                    } else {
+                        per_atom_plain(i, full, &mut v);
+                    }
                     if kind == Kind::HalfFull {
                         let mut w = before;
                         for r in before..v.len() {
-                            if halffull_keep(i, (v[r] & NEIGHMASK) as usize) {
-                                v[w] = v[r];
-                                w += 1;
-                            }
+                            let e = v[r];
+                            v[w] = e;
+                            w += halffull_keep(i, (e & NEIGHMASK) as usize) as usize;
                         }
                         v.truncate(w);
                     }
@@ -680,4 +971,247 @@ pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64, nthreads: usize) ->
     x.par_chunks(c)
         .zip(xhold.par_chunks(c))
         .any(|(xb, hb)| far(xb, hb))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::system::atoms::NewAtom;
+
+    /// xorshift64*: the configurations of a seed, on any machine
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+        }
+        fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+    }
+
+    struct Case {
+        atoms: Atoms,
+        domain: Domain,
+        cutneighsq: Vec<Vec<f64>>,
+        cutneighmax: f64,
+        full_pairs: Vec<Vec<bool>>,
+        exclude_types: Vec<(usize, usize)>,
+        binsize_user: f64,
+    }
+
+    /// A random system: 2-D or 3-D, each axis periodic or fixed (atoms a little outside a
+    /// fixed side too), one to three types with their own cutoffs (one type pair excluded at
+    /// times), atoms scattered, on a lattice whose spacing divides the bins (coordinates on
+    /// bin boundaries), or clustered; the periodic images within the cutoff as ghosts.
+    fn case(seed: u64) -> Case {
+        let mut r = Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+        let dim2 = r.below(3) == 0;
+        let mut domain = Domain {
+            dimension: if dim2 { 2 } else { 3 },
+            ..Default::default()
+        };
+        let words: Vec<String> = (0..3)
+            .map(|d| {
+                if (dim2 && d == 2) || r.below(2) == 0 {
+                    "p".to_string()
+                } else {
+                    "f".to_string()
+                }
+            })
+            .collect();
+        domain.set_boundary(&words).unwrap();
+        let ntypes = 1 + r.below(3);
+        let base = 0.2 + r.unit();
+        let mut cutneighsq = vec![vec![0.0; ntypes + 1]; ntypes + 1];
+        let mut cutneighmax = 0.0f64;
+        for a in 1..=ntypes {
+            for b in a..=ntypes {
+                let c = base * (0.3 + 0.7 * r.unit());
+                cutneighsq[a][b] = c * c;
+                cutneighsq[b][a] = c * c;
+                cutneighmax = cutneighmax.max(c);
+            }
+        }
+        let mut lo = [0.0; 3];
+        let mut hi = [0.0; 3];
+        for d in 0..3 {
+            lo[d] = -5.0 * r.unit();
+            hi[d] = lo[d] + cutneighmax * (1.5 + 8.0 * r.unit());
+        }
+        if dim2 {
+            lo[2] = -0.5;
+            hi[2] = 0.5;
+        }
+        domain.set_initial_box(lo, hi, false).unwrap();
+        let mut atoms = Atoms::default();
+        atoms.set_ntypes(ntypes);
+        let prd = domain.prd();
+        let n = 50 + r.below(900);
+        let layout = r.below(3);
+        let spacing = 0.25 * cutneighmax;
+        let centers: Vec<V3> = (0..4)
+            .map(|_| [0, 1, 2].map(|d| lo[d] + prd[d] * r.unit()))
+            .collect();
+        for k in 0..n {
+            let mut x = [0.0; 3];
+            for d in 0..3 {
+                x[d] = match layout {
+                    0 => lo[d] + prd[d] * r.unit(),
+                    1 => lo[d] + spacing * r.below((prd[d] / spacing) as usize + 1) as f64,
+                    _ => centers[k % 4][d] + 0.3 * cutneighmax * (r.unit() - 0.5),
+                };
+                if domain.periodic(d) {
+                    // inside [lo, hi)
+                    x[d] = x[d].clamp(lo[d], hi[d]);
+                    if x[d] >= hi[d] {
+                        x[d] = lo[d];
+                    }
+                } else if r.below(20) == 0 {
+                    x[d] = if r.below(2) == 0 { lo[d] } else { hi[d] }
+                        + cutneighmax * (r.unit() - 0.5);
+                }
+            }
+            if dim2 {
+                x[2] = 0.0;
+            }
+            let typ = 1 + r.below(ntypes);
+            atoms.push(NewAtom {
+                tag: k as i64 + 1,
+                ..NewAtom::at(typ, x)
+            });
+        }
+        crate::engine::system::comm::borders(&mut atoms, &domain, cutneighmax);
+        let full_pairs = if r.below(2) == 0 {
+            Vec::new()
+        } else {
+            (0..=ntypes)
+                .map(|_| (0..=ntypes).map(|_| r.below(2) == 0).collect())
+                .collect()
+        };
+        let exclude_types = if ntypes > 1 && r.below(2) == 0 {
+            vec![(1, 2)]
+        } else {
+            Vec::new()
+        };
+        let binsize_user = match r.below(4) {
+            0 => cutneighmax * (0.2 + r.unit()),
+            _ => 0.0,
+        };
+        Case {
+            atoms,
+            domain,
+            cutneighsq,
+            cutneighmax,
+            full_pairs,
+            exclude_types,
+            binsize_user,
+        }
+    }
+
+    fn params(c: &Case, want_full: bool, halffull: bool) -> BuildParams<'_> {
+        BuildParams {
+            cutneighsq: &c.cutneighsq,
+            cutneighmax: c.cutneighmax,
+            want_full,
+            halffull,
+            full_pairs: &c.full_pairs,
+            special_lj: [1.0; 4],
+            special_coul: [1.0; 4],
+            exclude_types: &c.exclude_types,
+            exclude_groups: &[],
+            exclude_mol_intra: &[],
+            exclude_mol_inter: &[],
+            binsize_user: c.binsize_user,
+        }
+    }
+
+    fn same(a: &NeighList, b: &NeighList, what: &str) {
+        assert_eq!(a.full, b.full, "{what}");
+        assert_eq!(a.offsets, b.offsets, "{what}: row lengths");
+        assert_eq!(a.neigh, b.neigh, "{what}: entries");
+    }
+
+    /// Every list of every kind the same, entry for entry, with and without pruning.
+    fn check(c: &Case, seed: u64) -> usize {
+        let mut entries = 0;
+        for (want_full, halffull) in [(false, false), (false, true), (true, false), (true, true)] {
+            let p = params(c, want_full, halffull);
+            let what = format!("seed {seed}, want_full {want_full}, halffull {halffull}");
+            let (h0, f0) = build_lists(&c.atoms, &c.domain, &p, false).unwrap();
+            let (h1, f1) = build_lists(&c.atoms, &c.domain, &p, true).unwrap();
+            same(&h0, &h1, &format!("{what}: half"));
+            assert_eq!(f0.is_some(), f1.is_some(), "{what}");
+            if let (Some(f0), Some(f1)) = (&f0, &f1) {
+                same(f0, f1, &format!("{what}: full"));
+            }
+            entries += h0.neigh.len();
+        }
+        entries
+    }
+
+    #[test]
+    fn pruned_lists_are_the_unpruned_ones() {
+        let mut entries = 0;
+        for seed in 0..300 {
+            entries += check(&case(seed), seed);
+        }
+        assert!(entries > 100_000, "{entries}");
+    }
+
+    /// A non-finite position turns pruning off (a NaN distance is kept in a list).
+    #[test]
+    fn pruning_with_non_finite_positions() {
+        for seed in 0..40 {
+            let mut c = case(seed);
+            let k = seed as usize % c.atoms.nlocal;
+            let d = seed as usize % 3;
+            c.atoms.x[k][d] = if seed % 2 == 0 {
+                f64::NAN
+            } else {
+                f64::INFINITY
+            };
+            check(&c, seed);
+        }
+    }
+
+    /// Against brute force: the pruned half list holds every owned pair within its
+    /// cutoff exactly once (owned-ghost pairs are left to the comparison above).
+    #[test]
+    fn pruned_half_list_against_brute_force() {
+        for seed in 0..200 {
+            let c = case(seed);
+            let p = params(&c, false, false);
+            let (h, _) = build_lists(&c.atoms, &c.domain, &p, true).unwrap();
+            let a = &c.atoms;
+            let mut got: Vec<(usize, usize)> = (0..a.nlocal)
+                .flat_map(|i| h.of(i).iter().map(move |&j| (i, (j & NEIGHMASK) as usize)))
+                .filter(|&(_, j)| j < a.nlocal)
+                .map(|(i, j)| (i.min(j), i.max(j)))
+                .collect();
+            got.sort_unstable();
+            let mut want = Vec::new();
+            for i in 0..a.nlocal {
+                for j in (i + 1)..a.nlocal {
+                    let (ti, tj) = (a.typ[i], a.typ[j]);
+                    let excl = c
+                        .exclude_types
+                        .iter()
+                        .any(|&(u, v)| (ti == u && tj == v) || (ti == v && tj == u));
+                    let (xi, xj) = (a.x[i], a.x[j]);
+                    let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    if !excl && rsq <= c.cutneighsq[ti][tj] {
+                        want.push((i, j));
+                    }
+                }
+            }
+            assert_eq!(got, want, "seed {seed}");
+        }
+    }
 }
