@@ -5,6 +5,7 @@
 
 pub mod atoms;
 pub mod awake;
+mod bins;
 pub mod comm;
 pub mod domain;
 pub mod group;
