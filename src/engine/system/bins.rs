@@ -60,12 +60,13 @@ pub(super) fn bin_atoms(
             if dim2 && d == 2 {
                 continue;
             }
+            // (saturating: an infinite coordinate casts to i64::MAX / MIN)
             c[d] = if x[d] >= hi[d] {
-                ((x[d] - hi[d]) * inv[d]) as i64 + nb[d]
+                (((x[d] - hi[d]) * inv[d]) as i64).saturating_add(nb[d])
             } else if x[d] >= lo[d] {
                 (((x[d] - lo[d]) * inv[d]) as i64).min(nb[d] - 1)
             } else {
-                ((x[d] - lo[d]) * inv[d]) as i64 - 1
+                (((x[d] - lo[d]) * inv[d]) as i64).saturating_sub(1)
             };
         }
         c
@@ -95,7 +96,7 @@ pub(super) fn bin_atoms(
     };
     let mut n = [1usize; 3];
     for d in 0..3 {
-        n[d] = ((cmax[d] - cmin[d] + 1) as usize).min(1 << 12);
+        n[d] = (cmax[d].saturating_sub(cmin[d]).saturating_add(1) as usize).min(1 << 12);
     }
     // LAMMPS NBinStandard: more than MAXSMALLINT bins is "Too many neighbor bins"
     if n.iter().map(|&k| k as u128).product::<u128>() > i32::MAX as u128 {
@@ -109,7 +110,7 @@ pub(super) fn bin_atoms(
     let cell_of = |q: &[i64; 3]| {
         let mut c = [0usize; 3];
         for d in 0..3 {
-            c[d] = ((q[d] - cmin[d]).max(0) as usize).min(n[d] - 1);
+            c[d] = (q[d].saturating_sub(cmin[d]).max(0) as usize).min(n[d] - 1);
         }
         c
     };
