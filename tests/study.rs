@@ -62,6 +62,17 @@ fn resume_job(out: &std::path::Path, extra: &[&str]) -> (Option<i32>, String) {
     (o.status.code(), so + &String::from_utf8_lossy(&o.stderr))
 }
 
+/// `dir`'s output `f` is byte for byte the uninterrupted job's (in `whole`).
+fn same_output(whole: &std::path::Path, dir: &std::path::Path, f: &str) {
+    let a = std::fs::read(whole.join(f)).unwrap();
+    let b = std::fs::read(dir.join(f)).unwrap_or_default();
+    assert!(
+        a == b,
+        "{}: {f} differs from the uninterrupted job's",
+        dir.display()
+    );
+}
+
 fn run_deck(name: &str) -> PathBuf {
     run_deck_with(name, name, &[])
 }
@@ -487,13 +498,7 @@ fn study_resume_gives_the_uninterrupted_outputs() {
             "shear.csv",
             "ovito.dump",
         ] {
-            let a = std::fs::read(whole.join(f)).unwrap();
-            let b = std::fs::read(d.join(f)).unwrap_or_default();
-            assert!(
-                a == b,
-                "{}: {f} differs from the uninterrupted job's",
-                d.display()
-            );
+            same_output(&whole, d, f);
         }
         assert_eq!(summary(&whole), summary(d), "{}", d.display());
         assert!(
@@ -592,13 +597,7 @@ fn study_resume_of_a_job_stopped_before_its_first_dump_frame() {
     );
     for d in [&first, &spin] {
         for f in outputs.iter().chain(&["release.csv", "shear.csv"]) {
-            let a = std::fs::read(whole.join(f)).unwrap();
-            let b = std::fs::read(d.join(f)).unwrap_or_default();
-            assert!(
-                a == b,
-                "{}: {f} differs from the uninterrupted job's",
-                d.display()
-            );
+            same_output(&whole, d, f);
         }
         assert!(d.join("summary.txt").exists() && !d.join("resume").exists());
     }

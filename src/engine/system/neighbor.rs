@@ -8,7 +8,7 @@ use crate::engine::system::domain::Domain;
 use rayon::prelude::*;
 use wide::f64x4;
 
-use super::bins::bin_atoms;
+use super::bins::{bin_atoms, Bins};
 pub use super::neighlist::{sbmask, NeighList, NEIGHMASK, SBBITS};
 
 /// The lists a pair style may use, built together.
@@ -91,6 +91,45 @@ pub struct BuildParams<'a> {
     pub exclude_mol_intra: &'a [u32],
     pub exclude_mol_inter: &'a [u32],
     pub binsize_user: f64,
+}
+
+/// The candidates of the sorted bins `s0..s1` in the quad at `k0` (relative to s0) within
+/// their cutoffs (`row`, i's (cut + skin)² by j's type), as a 4-bit mask by lane: the same rsq,
+/// lane by lane, as one at a time (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`:
+/// rejected, so a NaN distance is kept); the last quad reads into the bins' padding or the
+/// next bins, its extra lanes masked out. An excluded type pair has cut −1: never accepted.
+#[inline(always)]
+fn quad_take<'a>(
+    bins: &'a Bins,
+    xi: &V3,
+    row: &'a [f64],
+    s0: usize,
+    s1: usize,
+) -> impl Fn(usize) -> u32 + 'a {
+    let (ts, [sx, sy, sz]) = (
+        &bins.ts[s0..s1 + 4],
+        [
+            &bins.sx[0][s0..s1 + 4],
+            &bins.sx[1][s0..s1 + 4],
+            &bins.sx[2][s0..s1 + 4],
+        ],
+    );
+    let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
+    let n = s1 - s0;
+    #[inline(always)]
+    move |k0: usize| -> u32 {
+        let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
+        let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let cut_of = |k: usize| row[ts[k] as usize];
+        let cut = f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
+        let m = !rsq.simd_gt(cut).to_bitmask() & 0xf;
+        if n - k0 < 4 {
+            m & ((1 << (n - k0)) - 1)
+        } else {
+            m
+        }
+    }
 }
 
 /// For each 4-bit mask of a quad's accepted candidates, their lanes in increasing order,
@@ -290,20 +329,8 @@ fn build_lists(
         |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
             let ord = &bins.order[s0..s1];
             let n = ord.len();
-            // the candidates four at a time: the same rsq, lane by lane, as one at a time
-            // (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`: rejected, so a NaN
-            // distance is kept), so the list holds the same pairs in the same order; the
-            // last quad reads into the padding or the next bins, its extra lanes masked out
-            let (ts, [sx, sy, sz]) = (
-                &bins.ts[s0..s1 + 4],
-                [
-                    &bins.sx[0][s0..s1 + 4],
-                    &bins.sx[1][s0..s1 + 4],
-                    &bins.sx[2][s0..s1 + 4],
-                ],
-            );
-            let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
-            let cut_of = |k: usize| row[ts[k] as usize];
+            // the candidates four at a time (`quad_take`): the same pairs in the same order
+            let take_at = quad_take(&bins, xi, row, s0, s1);
             // a run of other bins, in a list without special bonds or exclusions: every
             // candidate within its cutoff is taken, a quad's all at once, in lane order
             // (`LANES`: four written, as many kept; no branch per lane); otherwise lane by
@@ -317,20 +344,7 @@ fn build_lists(
             let mut k0 = 0;
             while k0 < n {
                 // the candidates of the quad at k0 within their cutoffs, by lane
-                let take = {
-                    let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
-                    let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
-                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    let cut =
-                        f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
-                    // an excluded type pair has cut −1: never accepted
-                    let m = !rsq.simd_gt(cut).to_bitmask() & 0xf;
-                    if n - k0 < 4 {
-                        m & ((1 << (n - k0)) - 1)
-                    } else {
-                        m
-                    }
-                };
+                let take = take_at(k0);
                 let base = k0;
                 k0 += 4;
                 if fast {
@@ -371,36 +385,11 @@ fn build_lists(
         |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
             let ord = &bins.order[s0..s1];
             let n = ord.len();
-            // the candidates four at a time: the same rsq, lane by lane, as one at a time
-            // (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`: rejected, so a NaN
-            // distance is kept), so the list holds the same pairs in the same order; the
-            // last quad reads into the padding or the next bins, its extra lanes masked out
-            let (ts, [sx, sy, sz]) = (
-                &bins.ts[s0..s1 + 4],
-                [
-                    &bins.sx[0][s0..s1 + 4],
-                    &bins.sx[1][s0..s1 + 4],
-                    &bins.sx[2][s0..s1 + 4],
-                ],
-            );
-            let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
-            let cut_of = |k: usize| row[ts[k] as usize];
+            // the candidates four at a time (`quad_take`): the same pairs in the same order
+            let take_at = quad_take(&bins, xi, row, s0, s1);
             let mut k0 = 0;
             while k0 < n {
-                let take = {
-                    let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
-                    let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
-                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    let cut =
-                        f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
-                    // an excluded type pair has cut −1: never accepted
-                    let m = !rsq.simd_gt(cut).to_bitmask() & 0xf;
-                    if n - k0 < 4 {
-                        m & ((1 << (n - k0)) - 1)
-                    } else {
-                        m
-                    }
-                };
+                let take = take_at(k0);
                 let base = k0;
                 k0 += 4;
                 let mut bits = take;
@@ -429,20 +418,26 @@ fn build_lists(
                 }
             }
         };
-    let per_atom_plain = |i: usize, full: bool, out: &mut Vec<u32>| {
+    // i's bin, position, type, cutoff row ((cut + skin)² by j's type) and the stencil's
+    // columns along x; `None` for a type whose full row is empty
+    let atom_row = |i: usize, full: bool| {
         let c = bins.cell[i];
-        let xi = atoms.x[i];
         let ti = atoms.typ[i];
-        let table = if full { &cutsq_full } else { &cutsq_flat };
         if full && full_row_empty[ti] {
-            return;
+            return None;
         }
-        let row = &table[ti * nt..(ti + 1) * nt];
+        let table = if full { &cutsq_full } else { &cutsq_flat };
         let nx = bins.n[0] as isize;
         let (x0, x1) = (
             (c[0] as isize - reach[0]).max(0) as usize,
             (c[0] as isize + reach[0]).min(nx - 1) as usize,
         );
+        Some((c, atoms.x[i], ti, &table[ti * nt..(ti + 1) * nt], x0, x1))
+    };
+    let per_atom_plain = |i: usize, full: bool, out: &mut Vec<u32>| {
+        let Some((c, xi, _, row, x0, x1)) = atom_row(i, full) else {
+            return;
+        };
         for dz in -reach[2]..=reach[2] {
             let z = c[2] as isize + dz;
             if z < 0 || z >= bins.n[2] as isize {
@@ -484,19 +479,9 @@ fn build_lists(
         }
     };
     let per_atom_pruned = |i: usize, full: bool, out: &mut Vec<u32>| {
-        let c = bins.cell[i];
-        let xi = atoms.x[i];
-        let ti = atoms.typ[i];
-        let table = if full { &cutsq_full } else { &cutsq_flat };
-        if full && full_row_empty[ti] {
+        let Some((c, xi, ti, row, x0, x1)) = atom_row(i, full) else {
             return;
-        }
-        let row = &table[ti * nt..(ti + 1) * nt];
-        let nx = bins.n[0] as isize;
-        let (x0, x1) = (
-            (c[0] as isize - reach[0]).max(0) as usize,
-            (c[0] as isize + reach[0]).min(nx - 1) as usize,
-        );
+        };
         // pruning (see `reach_sq`): i's distance along axis d to the slab of bin index k
         let lim = if full { lim_full[ti] } else { lim_half[ti] };
         // the squared gaps to the stencil's columns along x and y, once per atom (up to

@@ -111,8 +111,8 @@ impl FusedHeat {
         let s = f64x4::splat;
         let row = &self.lanes[r.it * (self.n + 1)..(r.it + 1) * (self.n + 1)];
         let jt = q.jt;
-        let ei = s(self.esph[r.i]);
-        let ej = of4(&self.esph, &q.j);
+        // i's and the four j's esph, read only where a lane is fused
+        let e = || (s(self.esph[r.i]), of4(&self.esph, &q.j));
         if jt[0] == jt[1] && jt[1] == jt[2] && jt[2] == jt[3] {
             let p = row[jt[0]];
             if p.cutsq < 0.0 {
@@ -120,7 +120,7 @@ impl FusedHeat {
             }
             if p.same_cut {
                 // the walk's gradient: zero outside the (common) cutoff and in padding
-                return heat_pair(s(p.mfac), (r.rho, q.rho), s(p.coef), (ei, ej), q.wfd);
+                return heat_pair(s(p.mfac), (r.rho, q.rho), s(p.coef), e(), q.wfd);
             }
         }
         let l = |m: usize| row[jt[m]];
@@ -129,6 +129,6 @@ impl FusedHeat {
         let (cutsq, cut, ih) = (v(|p| p.cutsq), v(|p| p.cut), v(|p| p.ih));
         let inside = q.rsq.simd_lt(cutsq) & q.live.simd_gt(s(0.5));
         let wfd = inside.select(lucy_wfd_opt(cut, ih, q.rsq, d3), s(0.0));
-        heat_pair(v(|p| p.mfac), (r.rho, q.rho), v(|p| p.coef), (ei, ej), wfd)
+        heat_pair(v(|p| p.mfac), (r.rho, q.rho), v(|p| p.coef), e(), wfd)
     }
 }

@@ -23,6 +23,8 @@ pub struct SphRhoSum {
     qp: Vec<[f64; 3]>,
     /// per type: every jt has the same `qp` entry (one splat instead of four lookups)
     uniform: Vec<bool>,
+    /// per type: the self term m W(0, h) of the opt loop
+    selfw: Vec<f64>,
     /// per type pair (flat): (cut², 1/h, 1/h²) for the exact loop
     qx: Vec<[f64; 3]>,
     /// per type: the (cut², 1/h, 1/h², m_j) all neighbour types share, for the exact loop
@@ -249,14 +251,14 @@ impl SphRhoSum {
         let skip = &list.skip_type;
         // each type's self term m W(0, h), formed once per type (the same expression, so the
         // same bits, as per atom)
-        let selfw: Vec<f64> = (0..=t.n)
-            .map(|it| {
-                atoms
-                    .mass
-                    .get(it)
-                    .map_or(0.0, |m| m * quadric_self(t.cut[it][it], dim3))
-            })
-            .collect();
+        self.selfw.clear();
+        self.selfw.extend((0..=t.n).map(|it| {
+            atoms
+                .mass
+                .get(it)
+                .map_or(0.0, |m| m * quadric_self(t.cut[it][it], dim3))
+        }));
+        let selfw = &self.selfw;
         for i in 0..nlocal.min(list.inum()) {
             let it = atoms.typ[i];
             if !skip.is_empty() && skip[it] {
