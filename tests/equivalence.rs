@@ -107,6 +107,7 @@ deck_tests! {
     dam_break_3d => "dambreak3d.in",
     tait_box_dt_reset => "taitbox_dtreset.in",
     sph_lj_fluid => "sphlj.in",
+    sph_lj_two_types_3d_rows_in_list_order => "sphlj_types3d.in",
     lsm_block_in_fluid => "lsm_block.in",
     lsm_dissolve_loop => "lsm_dissolve.in",
     membrane_ring_band => "membrane.in",

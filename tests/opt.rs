@@ -50,6 +50,7 @@ const DECKS: &[&str] = &[
     "shock2d.in",
     "shock2d_twotype.in",
     "sphlj.in",
+    "sphlj_types3d.in",
     "stress_heat2d.in",
     "stress_periodic.in",
     "stress_sph.in",

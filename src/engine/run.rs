@@ -139,9 +139,15 @@ pub fn init(sim: &mut Sim) -> CmdResult {
     sim.regions_init()?; // LAMMPS domain->init(): each region's init
     let skin = sim.neigh.skin;
     let opt = sim.pair.as_ref().is_some_and(|p| p.runs_opt());
+    let in_order = sim.pair.as_ref().is_some_and(|p| p.row_order_sensitive());
     let nb = &mut sim.neighbor;
-    // `-sf opt`: the lists' rows partitioned at each build (`partition_lists`)
-    nb.part_margin = if opt { PART_MARGIN * skin } else { 0.0 };
+    // `-sf opt`: the lists' rows partitioned at each build (`partition_lists`), unless a
+    // style needs its rows in list order
+    nb.part_margin = if opt && !in_order {
+        PART_MARGIN * skin
+    } else {
+        0.0
+    };
     nb.near_dropped_run = 0;
     nb.cutneighsq = vec![vec![0.0; nt + 1]; nt + 1];
     nb.cutneighmax = 0.0;
@@ -575,9 +581,16 @@ fn decide(sim: &mut Sim) -> bool {
 /// and none is outside the box in a simulated dimension (so pbc, exchange and lost-atom
 /// accounting would do nothing), the box is not shrink-wrapped, and no fix acts at
 /// re-neighbouring (pre_exchange, pre_neighbor, post_neighbor: deposit, rigid bodies, ...).
-/// The exact engine builds on every scheduled step, as LAMMPS does.
+/// The exact engine builds on every scheduled step, as LAMMPS does, and so does an opt run of
+/// a style whose numbers depend on its rows' order (`row_order_sensitive`: a build reorders
+/// the rows).
 fn opt_build_needless(sim: &Sim) -> bool {
-    if !sim.pair.as_ref().is_some_and(|p| p.runs_opt()) || sim.domain.nonperiodic_shrink() {
+    if !sim
+        .pair
+        .as_ref()
+        .is_some_and(|p| p.runs_opt() && !p.row_order_sensitive())
+        || sim.domain.nonperiodic_shrink()
+    {
         return false;
     }
     let at_reneighbor = hook::PRE_EXCHANGE | hook::PRE_NEIGHBOR | hook::POST_NEIGHBOR;

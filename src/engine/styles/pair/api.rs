@@ -173,6 +173,12 @@ pub trait PairStyle: Send {
     fn owner_sensitive(&self) -> bool {
         false
     }
+    /// Whether the numbers depend, beyond rounding, on the order of a row's neighbours
+    /// (sph/lj's long-range correction, which accumulates along i's row, spec §5.9). An opt
+    /// run then keeps every row in its list order: no near/far partition at builds.
+    fn row_order_sensitive(&self) -> bool {
+        false
+    }
     /// Compute forces (and drho/desph) for the pairs in the half list (or the full one when
     /// `full_list()`); f, drho, desph were cleared.
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally;

@@ -461,6 +461,9 @@ pub struct RowI {
     pub term: f64x4,
     pub mass: f64x4,
     pub v: [f64x4; 3],
+    /// A value a kernel may carry along the row, from the atom's packed term on (sph/lj's
+    /// pressure term with the long-range corrections of the row's pairs so far).
+    pub run: std::cell::Cell<f64>,
 }
 
 /// Run `row(i, neighbours, scratch)` for every owned atom of `list` and add its result to

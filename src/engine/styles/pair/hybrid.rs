@@ -376,6 +376,9 @@ impl PairStyle for Hybrid {
     fn owner_sensitive(&self) -> bool {
         self.styles.iter().any(|s| s.owner_sensitive())
     }
+    fn row_order_sensitive(&self) -> bool {
+        self.styles.iter().any(|s| s.row_order_sensitive())
+    }
     /// Opt only when every sub-style that adds forces has an opt loop: the opt loops tally
     /// their virial per pair, which cannot be mixed with an exact loop's Σ x·f.
     fn set_opt(&mut self, on: bool) -> bool {

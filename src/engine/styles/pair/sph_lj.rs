@@ -3,13 +3,21 @@
 //!
 //! LAMMPS adds the long-range correction `lrc` to i's pressure term inside the neighbor loop,
 //! so it accumulates over i's neighbors in list order (and is added once to each j). dmp's
-//! half list has LAMMPS's pair ownership and order, and keeps that running sum per i.
+//! half list has LAMMPS's pair ownership and order, and keeps that running sum per i. So
+//! does the opt loop: it walks each row in list order (an opt run of this style neither
+//! partitions the rows nor leaves out a scheduled build, which would reorder them against
+//! LAMMPS's) and carries the sum along the row lane by lane (`lj_quad`), the same additions
+//! in the same order as the exact loop.
 
 use super::accum::{at, pair_loop};
 use super::api::{PairEnv, PairStyle, PairTally};
+use super::gather::{self, Quad, RowI};
+use super::real::f64x4;
 use super::sph_coeffs::{sph_table_methods, PairTable, SphPair};
+use super::sph_taitwater::monaghan_quad_p;
+use super::sym::{OptLoop, SymOut};
 use crate::engine::system::atoms::Atoms;
-use crate::engine::system::neighbor::{Lists, NEIGHMASK};
+use crate::engine::system::neighbor::{Lists, NeighList, NEIGHMASK};
 
 #[derive(Default)]
 pub struct SphLj {
@@ -17,6 +25,42 @@ pub struct SphLj {
     /// P/ρ² and sound speed per atom (LJEOS2 of rho, esph, cv)
     p: Vec<f64>,
     c: Vec<f64>,
+    /// `-sf opt`: the opt loop
+    pub opt: bool,
+    optl: OptLoop,
+}
+
+/// The long-range correction LAMMPS adds per pair, −11.1701 (h⁻⁹ − 1.5 h⁻³), for a pair of
+/// cutoff `h`; generic over the lane type (the same bits per lane).
+#[inline(always)]
+fn lrc<T: super::real::Real>(h: T) -> T {
+    let ih = T::splat(1.0) / h;
+    let ihsq = ih * ih;
+    let ihcub = ihsq * ih;
+    T::splat(-11.1701) * (ihcub * ihcub * ihcub - T::splat(1.5) * ihcub)
+}
+
+/// One quad of sph/lj pairs. i's pressure term runs along the row as LAMMPS's does: each
+/// lane inside its cutoff adds its correction to the running value (`RowI::run`) before the
+/// lane reads it, in list order (lanes outside add +0.0); j's term gets its pair's
+/// correction once.
+#[inline(always)]
+fn lj_quad(r: &RowI, q: &Quad, c: &[f64]) -> SymOut {
+    let l = lrc(q.cut);
+    let add = (l * q.live).to_array();
+    let mut cur = r.run.get();
+    let mut fi = [0.0; 4];
+    for k in 0..4 {
+        cur += add[k];
+        fi[k] = cur;
+    }
+    r.run.set(cur);
+    monaghan_quad_p(
+        r,
+        q,
+        (f64x4::from(fi), q.term + l),
+        (f64x4::splat(c[r.i]), gather::of4(c, &q.j)),
+    )
 }
 
 /// Ree's LJ equation of state: pressure and sound speed (0 when c² ≤ 0), as LJEOS2.
@@ -45,6 +89,18 @@ pub fn lj_eos(rho: f64, e: f64, cv: f64) -> (f64, f64) {
 
 impl PairStyle for SphLj {
     sph_table_methods!(plain "sph/lj");
+    fn scratch_bytes(&self) -> usize {
+        (self.p.capacity() + self.c.capacity()) * 8 + self.optl.bytes()
+    }
+    gather::opt_methods!();
+    /// which atom of a pair owns it decides whose running term the pair reads
+    fn owner_sensitive(&self) -> bool {
+        true
+    }
+    /// the running term depends on where a pair stands in its row
+    fn row_order_sensitive(&self) -> bool {
+        true
+    }
     fn compute(&mut self, atoms: &mut Atoms, lists: &Lists, env: &PairEnv) -> PairTally {
         let list = &lists.half;
         let dim3 = env.dimension == 3;
@@ -55,8 +111,33 @@ impl PairStyle for SphLj {
             self.p.push(p / (atoms.rho[i] * atoms.rho[i]));
             self.c.push(c);
         }
+        if self.opt {
+            return gather::gather_dispatch!(self, atoms, list, env, lists);
+        }
+        self.exact(atoms, list, env.nthreads, dim3);
+        PairTally::default()
+    }
+}
+
+impl SphLj {
+    /// The opt loop: every pair once, four neighbours of a row at a time, in list order.
+    /// Every step walks every pair: a pair of two still atoms still adds its correction to
+    /// the running term of the pairs after it.
+    fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
+        let (p, c) = (&self.p, &self.c);
+        let call = gather::OptCall {
+            still: None,
+            moving: None,
+            ..call
+        };
+        self.optl
+            .run::<D3, V, true, _>(call, &self.t, |_, k| p[k], |r, q| lj_quad(r, q, c))
+    }
+
+    /// The exact loop over the half list, LAMMPS's order.
+    fn exact(&self, atoms: &mut Atoms, list: &NeighList, nthreads: usize, dim3: bool) {
         let (p, c, t) = (&self.p, &self.c, &self.t);
-        pair_loop(atoms, list, env.nthreads, |i, jw, r, acc| {
+        pair_loop(atoms, list, nthreads, |i, jw, r, acc| {
             let j = (jw & NEIGHMASK) as usize;
             if acc.cur_i != i {
                 acc.cur_i = i;
@@ -65,10 +146,7 @@ impl PairStyle for SphLj {
             let Some(q) = SphPair::new(i, j, r, t, dim3) else {
                 return;
             };
-            let ih = 1.0 / q.h;
-            let ihsq = ih * ih;
-            let ihcub = ihsq * ih;
-            let lrc = -11.1701 * (ihcub * ihcub * ihcub - 1.5 * ihcub);
+            let lrc = lrc(q.h);
             acc.cur[0] += lrc;
             let fi = acc.cur[0];
             let fj = at(p, j) + lrc;
@@ -83,6 +161,5 @@ impl PairStyle for SphLj {
             acc.central(j, &q.del, fpair);
             acc.continuity(j, q.imass, q.jmass, dvdr, q.wfd, -0.5 * fpair * dvdr);
         });
-        PairTally::default()
     }
 }

@@ -170,14 +170,26 @@ impl SphTaitwater {
 /// One quad of Monaghan-viscosity pairs (sph/taitwater and sph/idealgas, which differ only
 /// in where the sound speeds come from): what they add to i and to j.
 #[inline(always)]
-pub fn monaghan_quad(r: &gather::RowI, q: &gather::Quad, (ci, cj): (f64x4, f64x4)) -> SymOut {
+pub fn monaghan_quad(r: &gather::RowI, q: &gather::Quad, c: (f64x4, f64x4)) -> SymOut {
+    monaghan_quad_p(r, q, (r.term, q.term), c)
+}
+
+/// `monaghan_quad` with the pressure terms (P/ρ² of i and of j, by lane) given (sph/lj adds
+/// its long-range correction to them).
+#[inline(always)]
+pub fn monaghan_quad_p(
+    r: &gather::RowI,
+    q: &gather::Quad,
+    (pi, pj): (f64x4, f64x4),
+    (ci, cj): (f64x4, f64x4),
+) -> SymOut {
     let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];
     let (fpair, dvdr) = monaghan_pair::<true, _>(
         q.d,
         dv,
         (q.rsq, q.wfd, q.cut, q.coef),
         (r.rho, q.rho),
-        (r.term, q.term),
+        (pi, pj),
         (ci, cj),
         (r.mass, q.mass),
     );

@@ -506,6 +506,7 @@ fn sym_row<const D3: bool, const V: bool, const F: bool, const U: bool, const M:
         term: s(pa.b[3]),
         mass: s(if M { um } else { pack.mass[i] }),
         v: [s(pa.b[0]), s(pa.b[1]), s(pa.b[2])],
+        run: std::cell::Cell::new(pa.b[3]),
     };
     let z = s(0.0);
     let mut acc = SymAcc {
