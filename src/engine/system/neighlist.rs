@@ -72,34 +72,60 @@ impl NeighList {
             }
         }
         let i_ok: Vec<bool> = (0..nt).map(keep_i).collect();
+        // rows in fixed blocks, filtered on all threads and joined in order (the same list
+        // on any thread count): each block's kept entries, its rows' ends within them and
+        // the near parts' lengths
+        const ROWS: usize = 2048;
+        let inum = self.inum();
+        let block = |p: usize| {
+            let rows = p * ROWS..((p + 1) * ROWS).min(inum);
+            let mut neigh: Vec<u32> = Vec::new();
+            let mut ends = Vec::with_capacity(rows.len());
+            let mut near = Vec::new();
+            for i in rows {
+                let ti = typ[i];
+                if i_ok[ti] {
+                    let row = &pair_ok[ti * nt..(ti + 1) * nt];
+                    let keep = |j: &&u32| row[typ[(**j & NEIGHMASK) as usize]];
+                    let all = self.of(i);
+                    // the near part keeps its place: the kept entries of it come first
+                    if let Some(&n) = self.near.get(i) {
+                        let before = neigh.len();
+                        neigh.extend(all[..n as usize].iter().filter(keep));
+                        near.push((neigh.len() - before) as u32);
+                        neigh.extend(all[n as usize..].iter().filter(keep));
+                    } else {
+                        neigh.extend(all.iter().filter(keep));
+                    }
+                } else if !self.near.is_empty() {
+                    near.push(0);
+                }
+                ends.push(neigh.len());
+            }
+            (neigh, ends, near)
+        };
+        let nblock = inum.div_ceil(ROWS);
+        let blocks: Vec<(Vec<u32>, Vec<usize>, Vec<u32>)> =
+            if nblock > 1 && rayon::current_num_threads() > 1 {
+                (0..nblock).into_par_iter().map(block).collect()
+            } else {
+                (0..nblock).map(block).collect()
+            };
+        let total: usize = blocks.iter().map(|b| b.0.len()).sum();
         let mut out = NeighList {
             full: self.full,
             nall: self.nall,
             skip_type: Vec::new(),
-            offsets: Vec::with_capacity(self.offsets.len()),
-            neigh: Vec::with_capacity(self.neigh.len()),
+            offsets: Vec::with_capacity(inum + 1),
+            neigh: Vec::with_capacity(total),
             near: Vec::with_capacity(self.near.len()),
         };
         out.offsets.push(0);
-        for i in 0..self.inum() {
-            let ti = typ[i];
-            if i_ok[ti] {
-                let row = &pair_ok[ti * nt..(ti + 1) * nt];
-                let keep = |j: &&u32| row[typ[(**j & NEIGHMASK) as usize]];
-                let all = self.of(i);
-                // the near part keeps its place: the kept entries of it come first
-                if let Some(&n) = self.near.get(i) {
-                    let before = out.neigh.len();
-                    out.neigh.extend(all[..n as usize].iter().filter(keep));
-                    out.near.push((out.neigh.len() - before) as u32);
-                    out.neigh.extend(all[n as usize..].iter().filter(keep));
-                } else {
-                    out.neigh.extend(all.iter().filter(keep));
-                }
-            } else if !self.near.is_empty() {
-                out.near.push(0);
-            }
-            out.offsets.push(out.neigh.len() as u32);
+        for (neigh, ends, near) in blocks {
+            let base = out.neigh.len();
+            out.neigh.extend_from_slice(&neigh);
+            out.offsets.extend(ends.iter().map(|&e| (base + e) as u32));
+            out.near.extend_from_slice(&near);
         }
         out.neigh.shrink_to_fit();
         out

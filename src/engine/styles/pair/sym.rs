@@ -243,78 +243,97 @@ impl Sym {
     /// Colour the chunks of `list` (over `nall` atoms). Checks the invariant the opt loops'
     /// unchecked reads rely on: every entry of the list is below `nall`.
     fn build(&mut self, list: &NeighList, nall: usize) {
-        assert!(
-            list.nall <= nall
-                && list.neigh[..list.offsets.last().copied().unwrap_or(0) as usize]
-                    .iter()
-                    .all(|&j| ((j & NEIGHMASK) as usize) < list.nall),
-            "neighbour list index out of range"
-        );
+        assert!(list.nall <= nall, "neighbour list longer than the atoms");
         let inum = list.inum();
         let size = inum.div_ceil(MAX_CHUNKS).max(MIN_CHUNK);
         self.size = size;
         let nchunk = inum.div_ceil(size);
+        // per chunk, the atoms it writes (its rows and their neighbours), each once (in the
+        // order first met): found for every chunk at once (on all threads), so that the
+        // colouring and the graph, which go chunk after chunk, visit each atom of a chunk once
+        // instead of every list entry (in 2-D a chunk's rows hold about six entries per atom
+        // they write). `mark[k] == c`: atom k is in chunk c's list already.
+        let writes = |mark: &mut Vec<u32>, c: usize| {
+            let (a, b) = (c * size, ((c + 1) * size).min(inum));
+            let (lo, hi) = (list.offsets[a] as usize, list.offsets[b] as usize);
+            let mut w: Vec<u32> = Vec::with_capacity((b - a) * 3);
+            let mut top = 0u32;
+            let mut add = |k: u32| {
+                top = top.max(k);
+                // an index past the atoms is caught below, before any loop reads it
+                if let Some(m) = mark.get_mut(k as usize) {
+                    if *m != c as u32 {
+                        *m = c as u32;
+                        w.push(k);
+                    }
+                }
+            };
+            (a as u32..b as u32).for_each(&mut add);
+            list.neigh[lo..hi]
+                .iter()
+                .for_each(|&jw| add(jw & NEIGHMASK));
+            (w, top)
+        };
+        let fresh = || vec![u32::MAX; nall];
+        let touched: Vec<(Vec<u32>, u32)> =
+            if rayon::current_num_threads() > 1 && list.total() >= crate::engine::system::PAR_ATOMS {
+                (0..nchunk).into_par_iter().map_init(fresh, writes).collect()
+            } else {
+                let mut mark = fresh();
+                (0..nchunk).map(|c| writes(&mut mark, c)).collect()
+            };
+        // the invariant the opt loops' unchecked reads rely on: every entry is below nall
+        assert!(
+            touched.iter().all(|&(_, top)| (top as usize) < list.nall),
+            "neighbour list index out of range"
+        );
+        let touched: Vec<Vec<u32>> = touched.into_iter().map(|(w, _)| w).collect();
         // per atom: the colours of the chunks that write it (scratch of this build only)
         let mut seen = vec![0u64; nall];
         let mut colour = vec![64u8; nchunk];
-        for c in 0..nchunk {
-            let (a, b) = (c * size, ((c + 1) * size).min(inum));
-            let mut used = 0u64;
-            for i in a..b {
-                used |= seen[i];
-                for &jw in list.of(i) {
-                    used |= seen[(jw & NEIGHMASK) as usize];
-                }
-            }
+        for (c, w) in touched.iter().enumerate() {
+            let used = w.iter().fold(0u64, |u, &k| u | seen[k as usize]);
             if used == u64::MAX {
                 continue; // colour 64: the sequential pass
             }
             let k = (!used).trailing_zeros();
             colour[c] = k as u8;
             let bit = 1u64 << k;
-            for i in a..b {
-                seen[i] |= bit;
-                for &jw in list.of(i) {
-                    seen[(jw & NEIGHMASK) as usize] |= bit;
-                }
+            for &k in w {
+                seen[k as usize] |= bit;
             }
         }
         self.chunks.clear();
         self.colours = 0;
+        let mut order = Vec::with_capacity(nchunk);
         for k in 0..=64u8 {
             let start = self.chunks.len();
             for c in (0..nchunk).filter(|&c| colour[c] == k) {
                 let (a, b) = (c * size, ((c + 1) * size).min(inum));
                 self.chunks.push((a as u32, b as u32));
+                order.push(c);
             }
             self.colours += usize::from(self.chunks.len() > start);
         }
         drop(seen);
-        self.build_graph(list, nall);
+        self.build_graph(&touched, &order, nall);
     }
 
     /// The dependency graph of `chunks` (see `succ`): for every atom, each chunk that writes
-    /// it waits for the one before it in `chunks` order that does.
-    fn build_graph(&mut self, list: &NeighList, nall: usize) {
+    /// it waits for the one before it in `chunks` order that does. `order[d]` is the chunk
+    /// (by row position) at `chunks[d]`, `touched[c]` the atoms chunk c writes, each once.
+    fn build_graph(&mut self, touched: &[Vec<u32>], order: &[usize], nall: usize) {
         const NONE: u32 = u32::MAX;
         let mut last = vec![NONE; nall];
         let mut edges: Vec<(u32, u32)> = Vec::new();
-        for (c, &(a, b)) in self.chunks.iter().enumerate() {
-            let c = c as u32;
-            let mut touch = |k: usize, edges: &mut Vec<(u32, u32)>| {
-                let p = last[k];
-                if p != c {
-                    if p != NONE {
-                        edges.push((p, c));
-                    }
-                    last[k] = c;
+        for (d, &c) in order.iter().enumerate() {
+            let d = d as u32;
+            for &k in &touched[c] {
+                let p = last[k as usize];
+                if p != NONE {
+                    edges.push((p, d));
                 }
-            };
-            for i in a as usize..b as usize {
-                touch(i, &mut edges);
-                for &jw in list.of(i) {
-                    touch((jw & NEIGHMASK) as usize, &mut edges);
-                }
+                last[k as usize] = d;
             }
         }
         edges.sort_unstable();
