@@ -31,6 +31,12 @@ fn chunk_len(n: usize, nthreads: usize) -> usize {
 /// Atoms per parallel chunk of the integration loops.
 const CHUNK: usize = 2048;
 
+/// dtf/m by type (`mass` per type): the value each atom's step would divide out, once per
+/// type instead of once per atom (the same bits).
+fn per_type(mass: &[f64], dtf: f64) -> Vec<f64> {
+    mass.iter().map(|&m| dtf / m).collect()
+}
+
 /// fix sph and sph/stationary take no arguments and need atom_style sph (LAMMPS's error
 /// names the per-atom attributes `attrs` the fix uses).
 fn sph_args(sim: &Sim, style: &str, args: &[String], attrs: &str) -> CmdResult {
@@ -125,7 +131,8 @@ impl Fix for FixSph {
         let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
         let a = &mut sim.atoms;
         let n = a.nlocal;
-        let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        let (typ, mask, f, drho, desph) = (&a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        let dtfm_of = per_type(&a.mass, dtf);
         let body = |k: usize,
                     x: &mut [V3],
                     v: &mut [V3],
@@ -139,7 +146,7 @@ impl Fix for FixSph {
                 if mask[l] & bit == 0 {
                     continue;
                 }
-                let dtfm = dtf / mass[typ[l]];
+                let dtfm = dtfm_of[typ[l]];
                 esph[l] += dtf * desph[l];
                 rho[l] += dtf * drho[l];
                 let fi = f[l];
@@ -184,7 +191,8 @@ impl Fix for FixSph {
         let c = chunk_len(sim.atoms.nlocal, sim.nthreads);
         let a = &mut sim.atoms;
         let n = a.nlocal;
-        let (mass, typ, mask, f, drho, desph) = (&a.mass, &a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        let (typ, mask, f, drho, desph) = (&a.typ, &a.mask, &a.f, &a.drho, &a.desph);
+        let dtfm_of = per_type(&a.mass, dtf);
         let body = |k: usize, v: &mut [V3], rho: &mut [f64], esph: &mut [f64]| {
             let r = k * c..k * c + v.len();
             let (mask, typ, f) = (&mask[r.clone()], &typ[r.clone()], &f[r.clone()]);
@@ -193,7 +201,7 @@ impl Fix for FixSph {
                 if mask[l] & bit == 0 {
                     continue;
                 }
-                let dtfm = dtf / mass[typ[l]];
+                let dtfm = dtfm_of[typ[l]];
                 let fi = f[l];
                 let vi = &mut v[l];
                 for d in 0..3 {
@@ -301,12 +309,12 @@ impl FixNve {
     /// `step(atoms, i, dtf/m_i)` for each owned atom of the group, in order.
     fn each_atom(&self, sim: &mut Sim, mut step: impl FnMut(&mut Atoms, usize, f64)) {
         let a = &mut sim.atoms;
+        let dtfm_of = per_type(&a.mass, self.dtf);
         for i in 0..a.nlocal {
             if a.mask[i] & self.b.groupbit == 0 {
                 continue;
             }
-            let dtfm = self.dtf / a.mass[a.typ[i]];
-            step(a, i, dtfm);
+            step(a, i, dtfm_of[a.typ[i]]);
         }
     }
 }

@@ -275,13 +275,17 @@ impl Sym {
             (w, top)
         };
         let fresh = || vec![u32::MAX; nall];
-        let touched: Vec<(Vec<u32>, u32)> =
-            if rayon::current_num_threads() > 1 && list.total() >= crate::engine::system::PAR_ATOMS {
-                (0..nchunk).into_par_iter().map_init(fresh, writes).collect()
-            } else {
-                let mut mark = fresh();
-                (0..nchunk).map(|c| writes(&mut mark, c)).collect()
-            };
+        let touched: Vec<(Vec<u32>, u32)> = if rayon::current_num_threads() > 1
+            && list.total() >= crate::engine::system::PAR_ATOMS
+        {
+            (0..nchunk)
+                .into_par_iter()
+                .map_init(fresh, writes)
+                .collect()
+        } else {
+            let mut mark = fresh();
+            (0..nchunk).map(|c| writes(&mut mark, c)).collect()
+        };
         // the invariant the opt loops' unchecked reads rely on: every entry is below nall
         assert!(
             touched.iter().all(|&(_, top)| (top as usize) < list.nall),
