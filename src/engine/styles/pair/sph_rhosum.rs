@@ -259,12 +259,25 @@ impl SphRhoSum {
                 .map_or(0.0, |m| m * quadric_self(t.cut[it][it], dim3))
         }));
         let selfw = &self.selfw;
-        for i in 0..nlocal.min(list.inum()) {
-            let it = atoms.typ[i];
-            if !skip.is_empty() && skip[it] {
-                continue;
+        let n = nlocal.min(list.inum());
+        let typ = &atoms.typ[..n];
+        let set = |base: usize, rho: &mut [f64]| {
+            for (l, r) in rho.iter_mut().enumerate() {
+                let it = typ[base + l];
+                if skip.is_empty() || !skip[it] {
+                    *r = selfw[it] + sums[base + l];
+                }
             }
-            atoms.rho[i] = selfw[it] + sums[i];
+        };
+        if rayon::current_num_threads() > 1 && n >= crate::engine::system::PAR_ATOMS {
+            // per atom, no sum across atoms: any split gives the same bits
+            const C: usize = 4096;
+            atoms.rho[..n]
+                .par_chunks_mut(C)
+                .enumerate()
+                .for_each(|(c, r)| set(c * C, r));
+        } else {
+            set(0, &mut atoms.rho[..n]);
         }
     }
 }
