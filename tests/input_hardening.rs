@@ -17,15 +17,41 @@ struct Run {
 
 /// Run `deck` (written to `name` in `dir`) with a time limit; panics on a timeout.
 fn run_deck(dir: &Path, name: &str, deck: &str, limit: Duration) -> Run {
+    run_deck_with(dir, name, deck, limit, None)
+}
+
+/// `run_deck` with the address space of dmp limited to `as_bytes` (`ulimit -v`).
+fn run_deck_with(
+    dir: &Path,
+    name: &str,
+    deck: &str,
+    limit: Duration,
+    as_bytes: Option<u64>,
+) -> Run {
+    use std::os::unix::process::CommandExt;
     std::fs::write(dir.join(name), deck).expect("write deck");
     let t0 = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_dmp"))
-        .args(["-in", name, "-log", "none"])
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_dmp"));
+    cmd.args(["-in", name, "-log", "none"])
         .current_dir(dir)
         .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn dmp");
+        .stderr(Stdio::piped());
+    if let Some(b) = as_bytes {
+        // SAFETY: setrlimit is async-signal-safe; the closure touches nothing else
+        unsafe {
+            cmd.pre_exec(move || {
+                let r = libc::rlimit {
+                    rlim_cur: b as libc::rlim_t,
+                    rlim_max: b as libc::rlim_t,
+                };
+                if libc::setrlimit(libc::RLIMIT_AS, &r) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+    }
+    let mut child = cmd.spawn().expect("spawn dmp");
     // drain both pipes on threads so that a chatty deck cannot block on a full pipe
     let mut so = child.stdout.take().expect("stdout");
     let mut se = child.stderr.take().expect("stderr");
@@ -251,4 +277,25 @@ fn include_of_a_foreign_file_shows_no_content() {
     std::fs::write(d.join("part.in"), "print one\nprnt two\n").expect("part");
     let out = err_text(&d, "inc2.in", "include part.in\n", "unknown command 'prnt'");
     assert!(out.contains("prnt two"), "{out}");
+}
+
+/// A ghost cutoff 65 times a tiny periodic box (fuzz campaign seed 2312 case 1605: `lattice
+/// sc 1000000.0` in lj units makes a 0.02 box for `pair_style soft 1.0`) asks for 18 million
+/// periodic images of 8 atoms: under an address-space limit that cannot hold them, an error
+/// naming the ghosts and the limit, not an abort in an allocation (the guard subtracts what
+/// the process maps already from `ulimit -v`).
+#[test]
+fn ghosts_beyond_the_address_space_are_an_error() {
+    let dir = scratch("ghost-limit");
+    let deck = "lattice sc 1000000.0\nregion box block 0 2 0 2 0 2\ncreate_box 1 box\n\
+                create_atoms 1 box\nmass 1 1.0\npair_style soft 1.0\npair_coeff * * 1.0\n\
+                run 0\n";
+    let r = run_deck_with(&dir, "ghosts.in", deck, LIMIT, Some(2 << 30));
+    assert_eq!(r.code, Some(1), "exit {:?}\n{}", r.code, tail(&r.out));
+    assert!(!r.out.contains("panicked") && !r.out.contains("memory allocation of"));
+    assert!(
+        r.out.contains("ghost atoms") && r.out.contains("exceeds the available memory"),
+        "{}",
+        tail(&r.out)
+    );
 }

@@ -208,6 +208,33 @@ impl Atoms {
         self.ghost_parent.shrink_to_fit();
     }
 
+    /// Room for `n` more ghosts in every per-atom array (`comm::borders` counts a swap's
+    /// images first: one growth per array instead of doublings past what is needed).
+    pub fn reserve_ghosts(&mut self, n: usize) {
+        self.tag.reserve(n);
+        self.typ.reserve(n);
+        self.mask.reserve(n);
+        self.image.reserve(n);
+        self.x.reserve(n);
+        self.v.reserve(n);
+        self.f.reserve(n);
+        self.vest.reserve(n);
+        self.rho.reserve(n);
+        self.drho.reserve(n);
+        self.esph.reserve(n);
+        self.desph.reserve(n);
+        self.cv.reserve(n);
+        self.molecule.reserve(n);
+        if self.style.bonds {
+            self.bonds.reserve(n);
+            self.special.reserve(n);
+            self.nspecial.reserve(n);
+        }
+        self.ghost_src.reserve(n);
+        self.ghost_shift.reserve(n);
+        self.ghost_parent.reserve(n);
+    }
+
     /// Add a ghost image of owned atom `src` shifted by `shift`, copied from atom `parent`
     /// (`src` itself, or a ghost of it).
     pub fn push_ghost(&mut self, parent: usize, src: usize, shift: V3) {

@@ -3,8 +3,11 @@
 //! face; forward comm refreshes their x, v, vest, rho, esph; reverse comm adds their f, drho,
 //! desph into the owners (newton on).
 
-use crate::engine::system::atoms::{Atoms, V3};
+use crate::api::CmdResult;
+use crate::engine::system::atoms::{Atoms, BYTES_PER_ATOM, V3};
 use crate::engine::system::domain::Domain;
+use crate::engine::system::memory::alloc_guard;
+use crate::format::fmt_g;
 use rayon::prelude::*;
 
 /// Ghosts per parallel chunk of forward and reverse comm; fewer ghosts than
@@ -19,7 +22,11 @@ fn par_ghosts(atoms: &Atoms) -> bool {
 /// Create ghost images of owned atoms (and of earlier ghosts, for edges and corners) within
 /// `cutghost` of each periodic face. Fields are copied as they are now (vest included: the
 /// setup quirk of spec §4.4 follows from this).
-pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) {
+///
+/// Each swap's images are counted first and checked against the available memory (a ghost
+/// cutoff many times a small periodic box makes millions of images): an error naming the
+/// axis, the box length and the cutoff instead of an abort.
+pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) -> CmdResult {
     atoms.clear_ghosts();
     let prd = domain.prd();
     let mut swaps = Vec::with_capacity(3);
@@ -32,6 +39,33 @@ pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) {
         let n = atoms.nall();
         // number of periodic images needed when the cutoff exceeds the box length
         let nrep = (cutghost / prd[d]).ceil().max(1.0) as i32;
+        let images = |xi: f64| -> u64 {
+            (1..=nrep)
+                .map(|k| {
+                    let s = k as f64 * prd[d];
+                    u64::from(xi + s < hi + cutghost) + u64::from(xi - s >= lo - cutghost)
+                })
+                .sum()
+        };
+        let new: u64 = (0..n).map(|i| images(atoms.x[i][d])).sum();
+        if new > 0 {
+            let axis = ["x", "y", "z"][d];
+            alloc_guard(
+                atoms.nall() as u64 + new,
+                BYTES_PER_ATOM + GHOST_BYTES,
+                &format!(
+                    "ghost atoms: the ghost cutoff {} is {} box lengths along {axis} ({}), \
+                     which needs {new} periodic images there",
+                    fmt_g(cutghost, 6),
+                    nrep,
+                    fmt_g(prd[d], 6)
+                ),
+            )
+            .map_err(|e| {
+                e.hint("a smaller pair cutoff or neighbor skin, or a larger periodic box")
+            })?;
+            atoms.reserve_ghosts(new as usize);
+        }
         for i in 0..n {
             let (src, base) = if i < atoms.nlocal {
                 (i, [0.0; 3])
@@ -59,7 +93,11 @@ pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) {
         swaps.push(atoms.ghost_src.len());
     }
     atoms.ghost_swaps = swaps;
+    Ok(())
 }
+
+/// What a ghost keeps beyond an owned atom's arrays: its source, parent and shift.
+pub const GHOST_BYTES: usize = 2 * std::mem::size_of::<usize>() + std::mem::size_of::<V3>();
 
 /// Refresh ghost positions and the fields SPH styles read (LAMMPS forward comm of atom_style sph).
 pub fn forward(atoms: &mut Atoms) {
@@ -268,7 +306,7 @@ mod tests {
             let x = c.map(|q| (q as f64 + 0.5) / n as f64 - 0.5);
             a.push(NewAtom::at(1, x));
         }
-        borders(&mut a, &Domain::default(), cut);
+        borders(&mut a, &Domain::default(), cut).unwrap();
         for i in 0..a.nall() {
             let r = |m: usize| ((i * 7919 + m * 104_729) % 1_000_003) as f64 / 997.0 - 500.0;
             a.f[i] = [r(1), r(2), r(3)];

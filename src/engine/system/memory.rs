@@ -15,9 +15,27 @@ use crate::api::{CmdError, CmdResult};
 pub const FALLBACK_LIMIT: u64 = 64 << 30;
 
 /// Bytes the operating system can give this process now: the available memory, capped by
-/// the address-space limit (a process under `ulimit -v` gets an error, not an abort).
+/// what the address-space limit leaves beside what the process maps already (a process under
+/// `ulimit -v` gets an error, not an abort).
 pub fn available_bytes() -> u64 {
-    meminfo_available().min(address_space_limit())
+    let limit = address_space_limit();
+    let left = if limit == u64::MAX {
+        limit
+    } else {
+        limit.saturating_sub(mapped_bytes())
+    };
+    meminfo_available().min(left)
+}
+
+/// The process's virtual size now (VmSize: /proc/self/statm's first field, in pages); 0
+/// where it cannot be read.
+fn mapped_bytes() -> u64 {
+    // SAFETY: sysconf only reads a configuration value
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(1) as u64;
+    std::fs::read_to_string("/proc/self/statm")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<u64>().ok())
+        .map_or(0, |pages| pages.saturating_mul(page))
 }
 
 /// RLIMIT_AS (soft), or u64::MAX when unlimited or unreadable.
@@ -137,10 +155,11 @@ pub fn ghost_guard(
         }
     }
     let ghosts = (nlocal as u128).saturating_mul(images - 1);
-    // a ghost carries position, velocity, force, type, tag, ... (about 200 bytes)
+    // a ghost carries an owned atom's arrays and its source, parent and shift (`borders`
+    // checks each swap's exact count again as it makes them)
     alloc_guard(
         ghosts.min(u64::MAX as u128) as u64,
-        200,
+        crate::engine::system::atoms::BYTES_PER_ATOM + crate::engine::system::comm::GHOST_BYTES,
         "run setup: ghost atoms (periodic images within the ghost cutoff)",
     )
 }

@@ -172,6 +172,9 @@ pub fn build(
     build_lists(atoms, domain, p, domain.dimension != 2)
 }
 
+/// Bytes per atom (owned and ghosts) the binning of a build holds at its peak.
+const BIN_BYTES: usize = 96;
+
 /// `build`; `prune`: leave out, atom by atom, the stencil rows and the bins at the ends of a
 /// row that no accepted candidate can lie in, and store a quad's accepted candidates without
 /// a branch per lane (`per_atom_pruned`); otherwise the plain stencil walk
@@ -184,6 +187,17 @@ fn build_lists(
 ) -> CmdResult<(NeighList, Option<NeighList>)> {
     let nlocal = atoms.nlocal;
     let dim2 = domain.dimension == 2;
+    // the binning's per-atom arrays (bin coordinates, order, sorted positions and types)
+    crate::engine::system::memory::alloc_guard(
+        atoms.nall() as u64,
+        BIN_BYTES,
+        &format!(
+            "neighbor build: binning {} atoms and {} ghosts",
+            nlocal,
+            atoms.nghost()
+        ),
+    )
+    .map_err(|e| e.hint("a smaller pair cutoff or neighbor skin, or a larger periodic box"))?;
     let binsize = if p.binsize_user > 0.0 {
         p.binsize_user
     } else {

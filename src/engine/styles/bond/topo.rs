@@ -210,7 +210,7 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
         cmax.max(sim.comm_cutoff),
         sim.neigh.binsize_user,
     )?;
-    comm::borders(&mut sim.atoms, &sim.domain, cmax.max(sim.comm_cutoff));
+    comm::borders(&mut sim.atoms, &sim.domain, cmax.max(sim.comm_cutoff))?;
     let params = BuildParams {
         cutneighsq: &cutneighsq,
         cutneighmax: cmax,
