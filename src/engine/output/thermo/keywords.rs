@@ -403,11 +403,18 @@ pub(super) fn field_value(sim: &mut Sim, kw: &str, first: bool) -> CmdResult<f64
     let norm = norm_on(sim);
     let n = natoms(sim).max(1) as f64;
     if let Some((kind, id, i, j)) = compute::parse_ref2(kw) {
-        if kind == 'c' {
-            return compute::compute_array(sim, &id, i, j, "Thermo");
-        }
-        // fix arrays are intensive here (fix ave/chunk: extarray = 0)
-        return crate::engine::styles::fix::fix_array(sim, &id, i, j, "Thermo");
+        // Thermo::compute_compute / compute_fix: an array element is divided by N when the
+        // array is extensive (extarray)
+        let (v, ext) = if kind == 'c' {
+            let v = compute::compute_array(sim, &id, i, j, "Thermo")?;
+            let c = sim.find_compute(&id).and_then(|k| sim.computes[k].as_ref());
+            (v, c.is_some_and(|c| c.array_extensive()))
+        } else {
+            let v = crate::engine::styles::fix::fix_array(sim, &id, i, j, "Thermo")?;
+            let f = sim.find_fix(&id).and_then(|k| sim.fixes[k].as_ref());
+            (v, f.is_some_and(|f| f.array_extensive()))
+        };
+        return Ok(if norm && ext { v / n } else { v });
     }
     let Some((kind, id, idx)) = compute::parse_ref(kw) else {
         return Err(CmdError::at(

@@ -5,8 +5,9 @@
 //!
 //! Printed at run setup (current step), on multiples of N and on the last step of a run
 //! (LAMMPS 22 Jul 2025 layout: one-line ints `%10d`, floats `% -14.8g`, centred headers).
-//! Extensive values (pe, ke, etotal, extensive computes and fixes) are divided by the atom
-//! count with `norm yes` (the lj default); variables never are.
+//! Extensive values (pe, ke, etotal, and compute and fix values by their own flags: the
+//! scalar's, each vector element's, the array's) are divided by the atom count with
+//! `norm yes` (the lj default); variables never are.
 
 mod format;
 mod keywords;

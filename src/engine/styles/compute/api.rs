@@ -73,6 +73,16 @@ pub trait Compute: Send {
     fn vector_extensive(&self, _i: usize) -> bool {
         self.extensive()
     }
+    /// LAMMPS extvector as one flag for the whole vector; None where it is -1 (a flag per
+    /// element in extlist). fix ave/time's array mode needs one flag per column.
+    fn vector_ext_uniform(&self) -> Option<bool> {
+        Some(self.vector_extensive(1))
+    }
+    /// Whether the global array is extensive (LAMMPS extarray): thermo divides c_ID[i][j] by
+    /// N with `thermo_modify norm yes`.
+    fn array_extensive(&self) -> bool {
+        false
+    }
     fn scalar(&mut self, _sim: &mut Sim) -> CmdResult<f64> {
         Err(format!("Compute {} does not calculate a scalar", self.id()).into())
     }

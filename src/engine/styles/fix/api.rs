@@ -123,6 +123,16 @@ pub trait Fix: Send {
     fn vector_extensive(&self, _i: usize) -> bool {
         self.extensive()
     }
+    /// LAMMPS extvector as one flag for the whole vector; None where it is -1 (a flag per
+    /// element in extlist). fix ave/time's array mode needs one flag per column.
+    fn vector_ext_uniform(&self) -> Option<bool> {
+        Some(self.vector_extensive(1))
+    }
+    /// Whether the global array is extensive (LAMMPS extarray): thermo divides f_ID[i][j] by
+    /// N with `thermo_modify norm yes`.
+    fn array_extensive(&self) -> bool {
+        false
+    }
     /// Per-atom values (f_ID as per-atom vector, or column `col` 1-based); None if the fix has none.
     fn peratom(&mut self, _sim: &mut Sim, _col: Option<usize>) -> Option<Vec<f64>> {
         None

@@ -594,6 +594,10 @@ impl Fix for FixAveTime {
     fn vector_extensive(&self, i: usize) -> bool {
         self.ext.get(i.wrapping_sub(1)).copied().unwrap_or(false)
     }
+    /// extvector -1 (LAMMPS: per-value extlist; a single value's fix keeps the default -1)
+    fn vector_ext_uniform(&self) -> Option<bool> {
+        None
+    }
 }
 
 #[cfg(test)]

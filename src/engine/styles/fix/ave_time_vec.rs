@@ -31,6 +31,7 @@ pub struct FixAveTimeVec {
     /// past it read 0, even after the count grew).
     size_rows: usize,
     all_varlen: bool,
+    ext: OutExt,
     array: Vec<Vec<f64>>,
     total: Vec<Vec<f64>>,
     window: Vec<Vec<Vec<f64>>>,
@@ -144,6 +145,93 @@ fn static_rows(sim: &Sim, r: &Ref) -> usize {
     }
 }
 
+/// The output's extensivity, as LAMMPS's FixAveTime constructor sets it in mode vector: one
+/// value gives a vector with the input's extvector (`uniform`; None for -1, and then `rows`
+/// is the input's extlist over the rows at creation), several an array whose columns share
+/// one extarray.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct OutExt {
+    uniform: Option<bool>,
+    rows: Vec<bool>,
+    array: bool,
+}
+
+/// A value's extensivity as a column: c_ID / f_ID the input's extvector (None for -1, a flag
+/// per element), c_ID[j] / f_ID[j] its extarray, a vector-style variable intensive.
+fn column_ext(sim: &Sim, r: &Ref) -> Option<bool> {
+    match r {
+        Ref::Compute(id, k) => {
+            let c = sim
+                .find_compute(id)
+                .and_then(|i| sim.computes[i].as_ref())?;
+            match k {
+                None => c.vector_ext_uniform(),
+                Some(_) => Some(c.array_extensive()),
+            }
+        }
+        Ref::Fix(id, k) => {
+            let f = sim.find_fix(id).and_then(|i| sim.fixes[i].as_ref())?;
+            match k {
+                None => f.vector_ext_uniform(),
+                Some(_) => Some(f.array_extensive()),
+            }
+        }
+        Ref::Var(_) => Some(false),
+    }
+}
+
+/// Element i (1-based) of a value's extlist (an unindexed compute's or fix's vector).
+fn element_ext(sim: &Sim, r: &Ref, i: usize) -> bool {
+    match r {
+        Ref::Compute(id, None) => sim
+            .find_compute(id)
+            .and_then(|k| sim.computes[k].as_ref())
+            .is_some_and(|c| c.vector_extensive(i)),
+        Ref::Fix(id, None) => sim
+            .find_fix(id)
+            .and_then(|k| sim.fixes[k].as_ref())
+            .is_some_and(|f| f.vector_extensive(i)),
+        _ => false,
+    }
+}
+
+/// The array's extarray from its columns' flags: every column must have one (no extvector -1)
+/// and all must agree.
+fn array_ext(cols: &[Option<bool>]) -> CmdResult<bool> {
+    let first = cols.first().copied().flatten();
+    match first {
+        Some(e) if cols.iter().all(|&c| c == Some(e)) => Ok(e),
+        _ => Err(CmdError::new(
+            "Fix ave/time cannot set output array intensive/extensive from these inputs",
+        )),
+    }
+}
+
+fn out_ext(sim: &Sim, values: &[Ref], nrows: usize) -> CmdResult<OutExt> {
+    let cols: Vec<Option<bool>> = values.iter().map(|r| column_ext(sim, r)).collect();
+    if let [r] = values {
+        // a variable leaves the fix's extvector at -1, its extlist all 0
+        let uniform = if matches!(r, Ref::Var(_)) {
+            None
+        } else {
+            cols[0]
+        };
+        let rows = match uniform {
+            None => (1..=nrows).map(|i| element_ext(sim, r, i)).collect(),
+            Some(_) => Vec::new(),
+        };
+        return Ok(OutExt {
+            uniform,
+            rows,
+            array: false,
+        });
+    }
+    Ok(OutExt {
+        array: array_ext(&cols)?,
+        ..OutExt::default()
+    })
+}
+
 fn inconsistent() -> CmdError {
     CmdError::new("Fix ave/time columns have inconsistent lengths")
 }
@@ -182,6 +270,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         nrows = len;
     }
     let file = open_file(&o, &b.id, &names)?;
+    let ext = out_ext(sim, &values, nrows)?;
     let nv = values.len();
     let mut f = FixAveTimeVec {
         b,
@@ -197,6 +286,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         nrows,
         size_rows: nrows,
         all_varlen,
+        ext,
         array: Vec::new(),
         total: Vec::new(),
         window: Vec::new(),
@@ -451,5 +541,85 @@ impl Fix for FixAveTimeVec {
     }
     fn array_rows_variable(&self) -> bool {
         self.all_varlen && self.values.len() > 1
+    }
+    fn vector_extensive(&self, i: usize) -> bool {
+        match self.ext.uniform {
+            Some(e) => e,
+            None => self
+                .ext
+                .rows
+                .get(i.wrapping_sub(1))
+                .copied()
+                .unwrap_or(false),
+        }
+    }
+    fn vector_ext_uniform(&self) -> Option<bool> {
+        self.ext.uniform
+    }
+    fn array_extensive(&self) -> bool {
+        self.ext.array
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::array_ext;
+    use crate::input::Interpreter;
+    use crate::output::{Output, SharedBuf};
+
+    /// LAMMPS: every column needs a flag of its own (no extvector -1), and all must agree.
+    #[test]
+    fn array_ext_needs_one_agreed_flag() {
+        assert!(array_ext(&[Some(true), Some(true)]).unwrap());
+        assert!(!array_ext(&[Some(false), Some(false), Some(false)]).unwrap());
+        assert!(array_ext(&[Some(true), Some(false)]).is_err());
+        assert!(array_ext(&[Some(false), None]).is_err());
+        assert!(array_ext(&[None, None]).is_err());
+    }
+
+    /// The thermo row of `cols` after `run 0` with `thermo_modify norm` as given (32 atoms).
+    fn row(cols: &str, norm: &str) -> Vec<f64> {
+        let deck = format!(
+            "units lj\nlattice fcc 0.8442\nregion b block 0 2 0 2 0 2\ncreate_box 1 b\n\
+             create_atoms 1 box\nmass 1 1.0\nvelocity all create 1.5 87287 loop geom\n\
+             pair_style lj/cut 2.5\npair_coeff 1 1 1.0 1.0\ncompute t all temp\n\
+             compute p all pressure t\nvariable lit vector [1,2,3]\n\
+             fix s all ave/time 1 1 1 c_t c_t[1]\nfix v1 all ave/time 1 1 1 c_t mode vector\n\
+             fix v2 all ave/time 1 1 1 f_s mode vector\n\
+             fix v3 all ave/time 1 1 1 v_lit mode vector\n\
+             fix a1 all ave/time 1 1 1 c_t c_t mode vector\n\
+             fix a2 all ave/time 1 1 1 c_p c_p mode vector\n\
+             fix v4 all ave/time 1 1 1 f_a1[2] mode vector\n\
+             thermo_style custom {cols}\nthermo_modify norm {norm} format float %.17g\nrun 0\n"
+        );
+        let buf = SharedBuf::default();
+        {
+            let mut it =
+                Interpreter::new(crate::engine::new_engine(), Output::capture(buf.clone()));
+            it.run_string("t", &deck).expect("deck runs");
+            it.finish();
+        }
+        let out = buf.text();
+        let first = cols.split_whitespace().next().unwrap();
+        let mut lines = out
+            .lines()
+            .skip_while(|l| !l.trim_start().starts_with(first));
+        lines.next().expect("thermo header");
+        let row = lines.next().expect("thermo row");
+        row.split_whitespace().map(|w| w.parse().unwrap()).collect()
+    }
+
+    /// mode vector: one value's vector takes its extvector (c_t: 1; a column of an extensive
+    /// array: 1) or its extlist (f_s: per value; a variable: all 0), several values' array the
+    /// columns' common extarray; thermo divides just those by N.
+    #[test]
+    fn mode_vector_flags_follow_the_inputs() {
+        let cols = "f_v1[1] f_v2[1] f_v2[2] f_v3[1] f_a1[1][2] f_a2[1][2] f_v4[1]";
+        let (yes, no) = (row(cols, "yes"), row(cols, "no"));
+        let ratio: Vec<f64> = no.iter().zip(&yes).map(|(n, y)| n / y).collect();
+        let want = [32.0, 1.0, 32.0, 1.0, 32.0, 1.0, 32.0];
+        for (r, w) in ratio.iter().zip(want) {
+            assert!((r - w).abs() < 1e-12 * w, "{cols}: {ratio:?}");
+        }
     }
 }
