@@ -1,4 +1,7 @@
-//! `compute ID group count/type atom|bond`: number of atoms (or bonds) of each type (vector).
+//! `compute ID group count/type atom|bond`: number of atoms (or bonds) of each type (vector);
+//! with `bond` also the number of broken bonds (type 0, any group) as a scalar. Bonds turned
+//! off (negative type) count as their positive type. Scalar and vector are intensive (lmp 22
+//! Jul 2025 prints them unnormalised under `thermo_modify norm yes`).
 use super::api::Compute;
 use super::Base;
 use crate::api::{CmdError, CmdResult};
@@ -50,6 +53,25 @@ pub fn create(
 
 impl Compute for CountType {
     super::base_methods!(base);
+    fn has_scalar(&self) -> bool {
+        self.bonds
+    }
+    /// Broken bonds (type 0) of the owned atoms, whatever their group (LAMMPS
+    /// ComputeCountType::compute_scalar).
+    fn scalar(&mut self, sim: &mut Sim) -> CmdResult<f64> {
+        if !self.bonds {
+            return Err(CmdError::new(format!(
+                "Compute {} does not calculate a scalar",
+                self.base.id
+            )));
+        }
+        let a = &sim.atoms;
+        let broken = (0..a.nlocal)
+            .flat_map(|k| a.bonds.get(k).into_iter().flatten())
+            .filter(|b| b.btype == 0)
+            .count();
+        Ok(broken as f64)
+    }
     fn vector_len(&self) -> usize {
         self.n
     }
@@ -79,7 +101,7 @@ impl Compute for CountType {
             if self.bonds {
                 for b in a.bonds.get(k).into_iter().flatten() {
                     let both = ingroup.contains(&b.partner);
-                    if b.btype as usize == i && both {
+                    if b.btype.unsigned_abs() as usize == i && both {
                         c += 1;
                     }
                 }

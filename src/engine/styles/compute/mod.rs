@@ -219,7 +219,7 @@ static REGISTRY: &[ComputeEntry] = &[
     },
     ComputeEntry {
         name: "count/type",
-        doc: "count/type atom|bond: number of atoms (bonds) per type",
+        doc: "count/type atom|bond: number of atoms (bonds) per type; bond: broken bonds as the scalar",
         create: count_type::create,
     },
     ComputeEntry {
