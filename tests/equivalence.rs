@@ -139,6 +139,7 @@ deck_tests! {
     adapt_morse_and_bond_hybrid => "adapt_bond.in",
     vector_variables_elementwise_random => "vector_var.in",
     thermo_custom_wildcards_expanded => "thermo_wildcard.in",
+    thermo_norm_by_each_outputs_extensivity => "thermo_norm_ext.in",
     ave_time_mode_vector_files => "ave_time_vector.in",
     bond_local_reduce_nbond_atom => "bond_local.in",
     region_move_rotate_and_fix_move => "region_move.in",

@@ -57,6 +57,7 @@ const DECKS: &[&str] = &[
     "taitbox_dtreset.in",
     "temp_berendsen.in",
     "temp_rescale.in",
+    "thermo_norm_ext.in",
     "thermo_wildcard.in",
     "vector_var.in",
     "virial_schedule.in",
