@@ -83,6 +83,9 @@ pub const BYTES_PER_ATOM: usize = 2 * std::mem::size_of::<i64>()
     + 4 * std::mem::size_of::<V3>()
     + 5 * std::mem::size_of::<f64>();
 
+/// What a ghost keeps beyond an owned atom's arrays: its source, parent and shift.
+pub const GHOST_BYTES: usize = 2 * std::mem::size_of::<usize>() + std::mem::size_of::<V3>();
+
 /// Values for one new atom.
 #[derive(Debug, Clone)]
 pub struct NewAtom {

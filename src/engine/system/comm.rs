@@ -4,7 +4,7 @@
 //! desph into the owners (newton on).
 
 use crate::api::CmdResult;
-use crate::engine::system::atoms::{Atoms, BYTES_PER_ATOM, V3};
+use crate::engine::system::atoms::{Atoms, BYTES_PER_ATOM, GHOST_BYTES, V3};
 use crate::engine::system::domain::Domain;
 use crate::engine::system::memory::alloc_guard;
 use crate::format::fmt_g;
@@ -95,9 +95,6 @@ pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) -> CmdResult {
     atoms.ghost_swaps = swaps;
     Ok(())
 }
-
-/// What a ghost keeps beyond an owned atom's arrays: its source, parent and shift.
-pub const GHOST_BYTES: usize = 2 * std::mem::size_of::<usize>() + std::mem::size_of::<V3>();
 
 /// Refresh ghost positions and the fields SPH styles read (LAMMPS forward comm of atom_style sph).
 pub fn forward(atoms: &mut Atoms) {

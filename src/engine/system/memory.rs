@@ -159,7 +159,7 @@ pub fn ghost_guard(
     // checks each swap's exact count again as it makes them)
     alloc_guard(
         ghosts.min(u64::MAX as u128) as u64,
-        crate::engine::system::atoms::BYTES_PER_ATOM + crate::engine::system::comm::GHOST_BYTES,
+        crate::engine::system::atoms::BYTES_PER_ATOM + crate::engine::system::atoms::GHOST_BYTES,
         "run setup: ghost atoms (periodic images within the ghost cutoff)",
     )
 }
