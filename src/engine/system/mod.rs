@@ -17,6 +17,7 @@ pub mod neighlist;
 pub mod region;
 pub mod region_surface;
 pub mod restart_io;
+pub mod stretch;
 pub mod sublists;
 pub mod timer;
 pub mod units;

@@ -31,19 +31,28 @@ impl<F: Fn(&(u32, u32)) -> [f64; 6] + Sync> Dag<'_, F> {
     /// Take ready chunks and run them until all `n` are done; a finished chunk makes ready
     /// each chunk whose last predecessor it was. The counters' acquire-release order (and
     /// the queue's lock) make every predecessor's writes visible to the chunk that follows.
-    /// A worker takes the ready chunk nearest after the one it ran last (from `start`): each
-    /// thread sweeps its own stretch of atoms, as a colour's contiguous share did, so two
-    /// threads rarely write neighbouring cache lines.
-    pub(super) fn work(&self, n: usize, start: usize) {
+    /// A worker keeps to its own stretch of rows, `[lo, hi)`: it takes the ready chunk of
+    /// its stretch that starts nearest after the rows it ran last (from `lo` on), and only
+    /// when none of its stretch is ready the nearest other one. So each thread sweeps its
+    /// own atoms, both colours of them, and the cache lines of one thread's rows (their f,
+    /// drho, desph, and the packed data read with them) stay in its core's cache: only the
+    /// chunks at a stretch's ends share atoms with another thread. (Taking the nearest chunk
+    /// in colour order instead made the two threads sweep alternate chunks of the same rows,
+    /// every chunk's lines crossing between the cores; with 220 ns from core to core, as
+    /// this machine's vCPUs measured at times, 2 threads were no faster than one.)
+    pub(super) fn work(&self, n: usize, (lo, hi): (u32, u32)) {
         let mut idle = 0u32;
-        let mut at = start as u32;
+        let mut at = lo;
         while self.done.load(Ordering::Acquire) < n {
             let next = {
                 let mut q = self.ready.lock().unwrap_or_else(|e| e.into_inner());
                 let best = q
                     .iter()
                     .enumerate()
-                    .min_by_key(|&(_, &c)| (c < at, c.abs_diff(at)))
+                    .min_by_key(|&(_, &c)| {
+                        let r = self.chunks[c as usize].0;
+                        (r < lo || r >= hi, r < at, r.abs_diff(at))
+                    })
                     .map(|(k, _)| k);
                 best.map(|k| q.swap_remove(k))
             };
@@ -57,8 +66,8 @@ impl<F: Fn(&(u32, u32)) -> [f64; 6] + Sync> Dag<'_, F> {
                 continue;
             };
             idle = 0;
-            at = c + 1;
             let c = c as usize;
+            at = self.chunks[c].1;
             let w = (self.chunk)(&self.chunks[c]);
             // SAFETY: slot c is this chunk's alone; the buffer outlives the workers
             unsafe { *self.out.0.add(c) = w };

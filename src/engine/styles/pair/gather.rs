@@ -192,15 +192,19 @@ impl Pack {
             masses(0, &mut self.mass);
             return;
         }
-        const C: usize = 4096;
-        self.pk
-            .par_chunks_mut(C)
-            .enumerate()
-            .for_each(|(c, pk)| fill(c * C, pk));
-        self.mass
-            .par_chunks_mut(C)
-            .enumerate()
-            .for_each(|(c, m)| masses(c * C, m));
+        // each worker fills the stretch of atoms whose rows it walks (`system::stretch`)
+        let (pk, ms) = (Shards(self.pk.as_mut_ptr()), Shards(self.mass.as_mut_ptr()));
+        let has_mass = !self.mass.is_empty();
+        crate::engine::system::stretch::for_stretches(atoms.nlocal, n, 2 * 4096, |lo, hi| {
+            // SAFETY: the stretches are disjoint and within 0..n, the arrays' length
+            let (pk, ms) = (&pk, &ms);
+            let p = unsafe { std::slice::from_raw_parts_mut(pk.0.add(lo), hi - lo) };
+            fill(lo, p);
+            if has_mass {
+                let m = unsafe { std::slice::from_raw_parts_mut(ms.0.add(lo), hi - lo) };
+                masses(lo, m);
+            }
+        });
     }
     /// Fill only what a density sum reads: positions (`a`); `b`, the masses and
     /// `uniform_mass` are left as they were.
@@ -219,16 +223,25 @@ impl Pack {
             fill(0, &mut self.pk);
             return;
         }
-        const C: usize = 4096;
-        self.pk
-            .par_chunks_mut(C)
-            .enumerate()
-            .for_each(|(c, pk)| fill(c * C, pk));
+        let pk = Shards(self.pk.as_mut_ptr());
+        crate::engine::system::stretch::for_stretches(atoms.nlocal, n, 0, |lo, hi| {
+            let pk = &pk;
+            // SAFETY: the stretches are disjoint and within 0..n, the pack's length
+            fill(lo, unsafe {
+                std::slice::from_raw_parts_mut(pk.0.add(lo), hi - lo)
+            });
+        });
     }
     pub fn bytes(&self) -> usize {
         self.pk.capacity() * 64 + self.mass.capacity() * 8
     }
 }
+
+/// A buffer the workers of `system::stretch::for_stretches` write in disjoint stretches.
+struct Shards<T>(*mut T);
+// SAFETY: each worker writes its own stretch only (`for_stretches`)
+unsafe impl<T> Sync for Shards<T> {}
+unsafe impl<T> Send for Shards<T> {}
 
 /// Four neighbours of one atom inside their cutoffs, as lanes.
 pub struct Quad {

@@ -220,12 +220,17 @@ impl Sym {
             out: OutPtr(parts.as_mut_ptr()),
             chunk: &chunk,
         };
-        // one worker per thread, each taking ready chunks until all are done
+        // one worker per thread, each taking ready chunks until all are done, from the
+        // stretch of rows of the thread it runs on (`Dag::work`)
+        let rows = self.chunks.iter().map(|c| c.1).max().unwrap_or(0) as usize;
         rayon::scope(|sc| {
             let nt = rayon::current_num_threads();
-            for w in 0..nt {
+            for _ in 0..nt {
                 let d = &dag;
-                sc.spawn(move |_| d.work(n, w * n / nt));
+                sc.spawn(move |_| {
+                    let w = rayon::current_thread_index().unwrap_or(0).min(nt - 1);
+                    d.work(n, stretch(rows, w, nt))
+                });
             }
         });
         parts
@@ -359,6 +364,12 @@ impl Sym {
         self.left.clear();
         self.left.resize_with(n, || AtomicU32::new(0));
     }
+}
+
+/// The rows `[lo, hi)` of `rows` that thread `w` of `nt` keeps to (`Dag::work`; the packs
+/// are filled by the same stretches of atoms).
+pub(super) fn stretch(rows: usize, w: usize, nt: usize) -> (u32, u32) {
+    ((w * rows / nt) as u32, ((w + 1) * rows / nt) as u32)
 }
 
 /// One opt style's loop state: the packed per-atom data, the colouring and the still rows' walks.
