@@ -5,6 +5,7 @@ use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::domain::Domain;
 use crate::engine::system::memory::alloc_guard;
 use rayon::prelude::*;
+use wide::f64x4;
 
 /// Atoms sorted by bin (a counting sort): bin b holds `order[start[b]..start[b + 1]]`, in
 /// increasing atom index as LAMMPS's bin lists are; positions and types are copied into the
@@ -192,4 +193,166 @@ pub(super) fn bin_atoms(
         slab,
         finite,
     })
+}
+
+impl Bins {
+    /// The same bins holding only the atoms whose type `keep` marks, each bin's in the same
+    /// order (a subsequence of this one's): a row that rejects every other type walks this
+    /// view and meets only candidates it may take, in the order it would have taken them
+    /// (the walls of a DMP deck, whose wall-wall pairs are excluded, are most of its atoms).
+    /// `pos` holds `u32::MAX` for the atoms left out; the extents are the kept atoms' own
+    /// (+∞/−∞ for a slab without any), so the pruned walk also leaves out the stencil rows
+    /// and bins that hold none of them.
+    pub(super) fn filtered(&self, keep: &[bool]) -> Bins {
+        let nbins = self.start.len() - 1;
+        let kept = |k: usize| keep.get(self.ts[k] as usize).copied().unwrap_or(false);
+        let mut start = Vec::with_capacity(nbins + 1);
+        let mut order = Vec::new();
+        let mut ts = Vec::new();
+        let mut sx: [Vec<f64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        let mut pos = vec![u32::MAX; self.pos.len()];
+        let mut slab = self
+            .slab
+            .clone()
+            .map(|v| vec![(f64::INFINITY, f64::NEG_INFINITY); v.len()]);
+        let extents = !slab[0].is_empty();
+        start.push(0u32);
+        for b in 0..nbins {
+            for k in self.start[b] as usize..self.start[b + 1] as usize {
+                if kept(k) {
+                    let i = self.order[k];
+                    if let Some(p) = pos.get_mut(i as usize) {
+                        *p = order.len() as u32;
+                    }
+                    order.push(i);
+                    ts.push(self.ts[k]);
+                    for d in 0..3 {
+                        let v = self.sx[d][k];
+                        sx[d].push(v);
+                        if extents {
+                            let e = &mut slab[d][self.cell[i as usize][d]];
+                            e.0 = if v < e.0 { v } else { e.0 };
+                            e.1 = if v > e.1 { v } else { e.1 };
+                        }
+                    }
+                }
+            }
+            start.push(order.len() as u32);
+        }
+        // the four padding entries a quad test reads past a run's end
+        ts.extend([0; 4]);
+        for s in &mut sx {
+            s.extend([0.0; 4]);
+        }
+        Bins {
+            inv: self.inv,
+            n: self.n,
+            start,
+            order,
+            pos,
+            sx,
+            ts,
+            cell: Vec::new(),
+            slab,
+            finite: self.finite,
+        }
+    }
+}
+
+/// Per type, a view of the bins for its half-list rows and for its full-list rows
+/// (`Bins::filtered`), where its row rejects (cutoff below zero: an excluded type pair, a
+/// type pair the full list does not hold) the types of at least a quarter of the atoms: the
+/// walls of a DMP deck, whose wall-wall pairs are excluded, are most of its atoms, and their
+/// rows then visit only the fluid and tablet. The lists are the same, entry for entry and in
+/// order. The candidate test keeps a NaN distance whatever the cutoff, and every candidate
+/// of a NaN cutoff, so a type is left out only for a cutoff below zero, and no view is made
+/// while a position is not finite.
+pub(super) struct TypeViews {
+    views: Vec<(Vec<bool>, Bins)>,
+    /// by table (half, full) and type: the view's index
+    at: [Vec<Option<usize>>; 2],
+}
+
+impl TypeViews {
+    /// `tables`: the half and the full list's (cut + skin)² by type pair, flat (`nt` by `nt`).
+    pub(super) fn new(bins: &Bins, atoms: &Atoms, nt: usize, tables: [&[f64]; 2]) -> TypeViews {
+        let nall = atoms.nall();
+        let mut count = vec![0usize; nt];
+        for &t in &atoms.typ[..nall] {
+            if t < nt {
+                count[t] += 1;
+            }
+        }
+        let finite = atoms.x[..nall]
+            .iter()
+            .all(|x| x.iter().all(|c| c.is_finite()));
+        let mut views: Vec<(Vec<bool>, Bins)> = Vec::new();
+        let at = tables.map(|table| {
+            (0..nt)
+                .map(|a| {
+                    let row = &table[a * nt..(a + 1) * nt];
+                    let keep: Vec<bool> =
+                        (0..nt).map(|b| row[b] >= 0.0 || row[b].is_nan()).collect();
+                    let left_out: usize = (0..nt).filter(|&b| !keep[b]).map(|b| count[b]).sum();
+                    if !finite || count[a] == 0 || 4 * left_out < nall {
+                        return None;
+                    }
+                    if let Some(k) = views.iter().position(|(kp, _)| *kp == keep) {
+                        return Some(k);
+                    }
+                    let v = bins.filtered(&keep);
+                    views.push((keep, v));
+                    Some(views.len() - 1)
+                })
+                .collect()
+        });
+        TypeViews { views, at }
+    }
+
+    /// The bins a row of type `ti` walks: its view, or `all`.
+    pub(super) fn get<'a>(&'a self, all: &'a Bins, ti: usize, full: bool) -> &'a Bins {
+        match self.at[usize::from(full)].get(ti).copied().flatten() {
+            Some(k) => &self.views[k].1,
+            None => all,
+        }
+    }
+}
+
+/// The candidates of the sorted bins `s0..s1` in the quad at `k0` (relative to s0) within
+/// their cutoffs (`row`, i's (cut + skin)² by j's type), as a 4-bit mask by lane: the same rsq,
+/// lane by lane, as one at a time (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`:
+/// rejected, so a NaN distance is kept); the last quad reads into the bins' padding or the
+/// next bins, its extra lanes masked out. An excluded type pair has cut −1: never accepted.
+#[inline(always)]
+pub(super) fn quad_take<'a>(
+    bins: &'a Bins,
+    xi: &V3,
+    row: &'a [f64],
+    s0: usize,
+    s1: usize,
+) -> impl Fn(usize) -> u32 + 'a {
+    let (ts, [sx, sy, sz]) = (
+        &bins.ts[s0..s1 + 4],
+        [
+            &bins.sx[0][s0..s1 + 4],
+            &bins.sx[1][s0..s1 + 4],
+            &bins.sx[2][s0..s1 + 4],
+        ],
+    );
+    let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
+    let n = s1 - s0;
+    #[inline(always)]
+    move |k0: usize| -> u32 {
+        let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
+        let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
+        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let cut_of = |k: usize| row[ts[k] as usize];
+        let cut = f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
+        let m = !rsq.simd_gt(cut).to_bitmask() & 0xf;
+        if n - k0 < 4 {
+            m & ((1 << (n - k0)) - 1)
+        } else {
+            m
+        }
+    }
 }

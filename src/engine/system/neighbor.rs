@@ -6,9 +6,8 @@ use crate::api::{CmdError, CmdResult};
 use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::domain::Domain;
 use rayon::prelude::*;
-use wide::f64x4;
 
-use super::bins::{bin_atoms, Bins};
+use super::bins::{bin_atoms, quad_take, Bins, TypeViews};
 pub use super::neighlist::{sbmask, NeighList, NEIGHMASK, SBBITS};
 
 /// The lists a pair style may use, built together.
@@ -91,45 +90,6 @@ pub struct BuildParams<'a> {
     pub exclude_mol_intra: &'a [u32],
     pub exclude_mol_inter: &'a [u32],
     pub binsize_user: f64,
-}
-
-/// The candidates of the sorted bins `s0..s1` in the quad at `k0` (relative to s0) within
-/// their cutoffs (`row`, i's (cut + skin)² by j's type), as a 4-bit mask by lane: the same rsq,
-/// lane by lane, as one at a time (((dx·dx + dy·dy) + dz·dz), compared as `rsq > cut`:
-/// rejected, so a NaN distance is kept); the last quad reads into the bins' padding or the
-/// next bins, its extra lanes masked out. An excluded type pair has cut −1: never accepted.
-#[inline(always)]
-fn quad_take<'a>(
-    bins: &'a Bins,
-    xi: &V3,
-    row: &'a [f64],
-    s0: usize,
-    s1: usize,
-) -> impl Fn(usize) -> u32 + 'a {
-    let (ts, [sx, sy, sz]) = (
-        &bins.ts[s0..s1 + 4],
-        [
-            &bins.sx[0][s0..s1 + 4],
-            &bins.sx[1][s0..s1 + 4],
-            &bins.sx[2][s0..s1 + 4],
-        ],
-    );
-    let xi4 = [0, 1, 2].map(|d| f64x4::splat(xi[d]));
-    let n = s1 - s0;
-    #[inline(always)]
-    move |k0: usize| -> u32 {
-        let at = |v: &[f64]| f64x4::from([v[k0], v[k0 + 1], v[k0 + 2], v[k0 + 3]]);
-        let d = [xi4[0] - at(sx), xi4[1] - at(sy), xi4[2] - at(sz)];
-        let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let cut_of = |k: usize| row[ts[k] as usize];
-        let cut = f64x4::from([cut_of(k0), cut_of(k0 + 1), cut_of(k0 + 2), cut_of(k0 + 3)]);
-        let m = !rsq.simd_gt(cut).to_bitmask() & 0xf;
-        if n - k0 < 4 {
-            m & ((1 << (n - k0)) - 1)
-        } else {
-            m
-        }
-    }
 }
 
 /// For each 4-bit mask of a quad's accepted candidates, their lanes in increasing order,
@@ -276,19 +236,23 @@ fn build_lists(
             .collect()
     };
     let (lim_half, lim_full) = (reach_sq(&cutsq_flat), reach_sq(&cutsq_full));
+    // per type, the bins its rows walk (`bins::TypeViews`: a view without the types a row
+    // rejects, where they are at least a quarter of the atoms)
+    let views = TypeViews::new(&bins, atoms, nt, [&cutsq_flat, &cutsq_full]);
+    let view = |ti: usize, full: bool| views.get(&bins, ti, full);
     let has_excl = !p.exclude_groups.is_empty()
         || !p.exclude_mol_intra.is_empty()
         || !p.exclude_mol_inter.is_empty();
 
     // candidate test shared by half and full lists (i's position and cutoff row given);
     // returns the stored index or None
-    let accept = |i: usize, xi: &V3, row: &[f64], j: usize, k: usize| -> Option<u32> {
+    let accept = |b: &Bins, i: usize, xi: &V3, row: &[f64], j: usize, k: usize| -> Option<u32> {
         // the type first: an excluded type pair (wall-wall) never needs j's position
-        let cut = row[bins.ts[k] as usize];
+        let cut = row[b.ts[k] as usize];
         if cut < 0.0 {
             return None;
         }
-        let sx = &bins.sx;
+        let sx = &b.sx;
         let d = [xi[0] - sx[0][k], xi[1] - sx[1][k], xi[2] - sx[2][k]];
         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         if rsq > cut {
@@ -339,99 +303,111 @@ fn build_lists(
     let slow = has_excl || any_special;
     // i's candidates in the sorted bins `s0..s1` (one contiguous run of bins along x), in
     // order: `own`, the run holds i's own bin (skip i; in a half list, the same-bin rule)
-    let run =
-        |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
-            let ord = &bins.order[s0..s1];
-            let n = ord.len();
-            // the candidates four at a time (`quad_take`): the same pairs in the same order
-            let take_at = quad_take(&bins, xi, row, s0, s1);
-            // a run of other bins, in a list without special bonds or exclusions: every
-            // candidate within its cutoff is taken, a quad's all at once, in lane order
-            // (`LANES`: four written, as many kept; no branch per lane); otherwise lane by
-            // lane. Either way a quad adds at most four entries, written straight into the
-            // list's spare room.
-            let fast = matches!(own, Own::No) && !slow;
-            out.reserve(n + 4);
-            let len0 = out.len();
-            let spare = &mut out.spare_capacity_mut()[..n + 4];
-            let mut w = 0;
-            let mut k0 = 0;
-            while k0 < n {
-                // the candidates of the quad at k0 within their cutoffs, by lane
-                let take = take_at(k0);
-                let base = k0;
-                k0 += 4;
-                if fast {
-                    for (l, &q) in LANES[take as usize].iter().enumerate() {
-                        spare[w + l].write(ord[base + q as usize]);
-                    }
-                    w += take.count_ones() as usize;
-                    continue;
+    let run = |b: &Bins,
+               i: usize,
+               xi: &V3,
+               row: &[f64],
+               s0: usize,
+               s1: usize,
+               own: Own,
+               out: &mut Vec<u32>| {
+        let ord = &b.order[s0..s1];
+        let n = ord.len();
+        // the candidates four at a time (`quad_take`): the same pairs in the same order
+        let take_at = quad_take(b, xi, row, s0, s1);
+        // a run of other bins, in a list without special bonds or exclusions: every
+        // candidate within its cutoff is taken, a quad's all at once, in lane order
+        // (`LANES`: four written, as many kept; no branch per lane); otherwise lane by
+        // lane. Either way a quad adds at most four entries, written straight into the
+        // list's spare room.
+        let fast = matches!(own, Own::No) && !slow;
+        out.reserve(n + 4);
+        let len0 = out.len();
+        let spare = &mut out.spare_capacity_mut()[..n + 4];
+        let mut w = 0;
+        let mut k0 = 0;
+        while k0 < n {
+            // the candidates of the quad at k0 within their cutoffs, by lane
+            let take = take_at(k0);
+            let base = k0;
+            k0 += 4;
+            if fast {
+                for (l, &q) in LANES[take as usize].iter().enumerate() {
+                    spare[w + l].write(ord[base + q as usize]);
                 }
-                let mut bits = take;
-                while bits != 0 {
-                    let k = base + bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let ju = ord[k] as usize;
-                    if let Own::Half = own {
+                w += take.count_ones() as usize;
+                continue;
+            }
+            let mut bits = take;
+            while bits != 0 {
+                let k = base + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let ju = ord[k] as usize;
+                if let Own::Half = own {
+                    if ju == i || !same_bin_keep(i, ju) {
+                        continue;
+                    }
+                }
+                let e = if !slow {
+                    ju as u32
+                } else if let Some(e) = accept(b, i, xi, row, ju, s0 + k) {
+                    e
+                } else {
+                    continue;
+                };
+                spare[w].write(e);
+                w += 1;
+            }
+        }
+        // SAFETY: `spare[..w]` was written in full (each fast quad wrote four entries
+        // from the last kept one on and kept at most four of them; the lane-by-lane path
+        // wrote each entry it kept)
+        unsafe { out.set_len(len0 + w) };
+    };
+    // the unpruned build: LAMMPS's stencil walk as it was, every candidate pushed
+    let run_plain = |b: &Bins,
+                     i: usize,
+                     xi: &V3,
+                     row: &[f64],
+                     s0: usize,
+                     s1: usize,
+                     own: Own,
+                     out: &mut Vec<u32>| {
+        let ord = &b.order[s0..s1];
+        let n = ord.len();
+        // the candidates four at a time (`quad_take`): the same pairs in the same order
+        let take_at = quad_take(b, xi, row, s0, s1);
+        let mut k0 = 0;
+        while k0 < n {
+            let take = take_at(k0);
+            let base = k0;
+            k0 += 4;
+            let mut bits = take;
+            while bits != 0 {
+                let k = base + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let ju = ord[k] as usize;
+                match own {
+                    Own::No => {}
+                    Own::Full => {
+                        if ju == i {
+                            continue;
+                        }
+                    }
+                    Own::Half => {
                         if ju == i || !same_bin_keep(i, ju) {
                             continue;
                         }
                     }
-                    let e = if !slow {
-                        ju as u32
-                    } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
-                        e
-                    } else {
-                        continue;
-                    };
-                    spare[w].write(e);
-                    w += 1;
+                }
+                if !slow {
+                    out.push(ju as u32);
+                } else if let Some(e) = accept(b, i, xi, row, ju, s0 + k) {
+                    out.push(e);
                 }
             }
-            // SAFETY: `spare[..w]` was written in full (each fast quad wrote four entries
-            // from the last kept one on and kept at most four of them; the lane-by-lane path
-            // wrote each entry it kept)
-            unsafe { out.set_len(len0 + w) };
-        };
-    // the unpruned build: LAMMPS's stencil walk as it was, every candidate pushed
-    let run_plain =
-        |i: usize, xi: &V3, row: &[f64], s0: usize, s1: usize, own: Own, out: &mut Vec<u32>| {
-            let ord = &bins.order[s0..s1];
-            let n = ord.len();
-            // the candidates four at a time (`quad_take`): the same pairs in the same order
-            let take_at = quad_take(&bins, xi, row, s0, s1);
-            let mut k0 = 0;
-            while k0 < n {
-                let take = take_at(k0);
-                let base = k0;
-                k0 += 4;
-                let mut bits = take;
-                while bits != 0 {
-                    let k = base + bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let ju = ord[k] as usize;
-                    match own {
-                        Own::No => {}
-                        Own::Full => {
-                            if ju == i {
-                                continue;
-                            }
-                        }
-                        Own::Half => {
-                            if ju == i || !same_bin_keep(i, ju) {
-                                continue;
-                            }
-                        }
-                    }
-                    if !slow {
-                        out.push(ju as u32);
-                    } else if let Some(e) = accept(i, xi, row, ju, s0 + k) {
-                        out.push(e);
-                    }
-                }
-            }
-        };
+        }
+    };
     // i's bin, position, type, cutoff row ((cut + skin)² by j's type) and the stencil's
     // columns along x; `None` for a type whose full row is empty
     let atom_row = |i: usize, full: bool| {
@@ -449,9 +425,10 @@ fn build_lists(
         Some((c, atoms.x[i], ti, &table[ti * nt..(ti + 1) * nt], x0, x1))
     };
     let per_atom_plain = |i: usize, full: bool, out: &mut Vec<u32>| {
-        let Some((c, xi, _, row, x0, x1)) = atom_row(i, full) else {
+        let Some((c, xi, ti, row, x0, x1)) = atom_row(i, full) else {
             return;
         };
+        let b = view(ti, full);
         for dz in -reach[2]..=reach[2] {
             let z = c[2] as isize + dz;
             if z < 0 || z >= bins.n[2] as isize {
@@ -467,27 +444,24 @@ fn build_lists(
                     continue;
                 }
                 let base = ((z as usize) * bins.n[1] + y as usize) * bins.n[0];
-                let span = |a: usize, b: usize| {
-                    (
-                        bins.start[base + a] as usize,
-                        bins.start[base + b + 1] as usize,
-                    )
+                let span = |lo: usize, hi: usize| {
+                    (b.start[base + lo] as usize, b.start[base + hi + 1] as usize)
                 };
                 if dz == 0 && dy == 0 {
                     if full {
                         let (s0, s1) = span(x0, x1);
-                        run_plain(i, &xi, row, s0, s1, Own::Full, out);
+                        run_plain(b, i, &xi, row, s0, s1, Own::Full, out);
                     } else {
                         let (s0, s1) = span(c[0], c[0]);
-                        run_plain(i, &xi, row, s0, s1, Own::Half, out);
+                        run_plain(b, i, &xi, row, s0, s1, Own::Half, out);
                         if c[0] < x1 {
                             let (s0, s1) = span(c[0] + 1, x1);
-                            run_plain(i, &xi, row, s0, s1, Own::No, out);
+                            run_plain(b, i, &xi, row, s0, s1, Own::No, out);
                         }
                     }
                 } else {
                     let (s0, s1) = span(x0, x1);
-                    run_plain(i, &xi, row, s0, s1, Own::No, out);
+                    run_plain(b, i, &xi, row, s0, s1, Own::No, out);
                 }
             }
         }
@@ -496,6 +470,7 @@ fn build_lists(
         let Some((c, xi, ti, row, x0, x1)) = atom_row(i, full) else {
             return;
         };
+        let b = view(ti, full);
         // pruning (see `reach_sq`): i's distance along axis d to the slab of bin index k
         let lim = if full { lim_full[ti] } else { lim_half[ti] };
         // the squared gaps to the stencil's columns along x and y, once per atom (up to
@@ -562,30 +537,33 @@ fn build_lists(
                     }
                 }
                 let base = ((z as usize) * bins.n[1] + y as usize) * bins.n[0];
-                let span = |a: usize, b: usize| {
-                    (
-                        bins.start[base + a] as usize,
-                        bins.start[base + b + 1] as usize,
-                    )
+                let span = |lo: usize, hi: usize| {
+                    (b.start[base + lo] as usize, b.start[base + hi + 1] as usize)
                 };
                 if dz == 0 && dy == 0 {
                     if full {
                         // the row without i: the candidates before it and after it
                         let (s0, s1) = span(x0, x1);
-                        let at = bins.pos[i] as usize;
-                        run(i, &xi, row, s0, at, Own::No, out);
-                        run(i, &xi, row, at + 1, s1, Own::No, out);
+                        // (i is not in a view that leaves its type out: the whole run)
+                        match b.pos[i] {
+                            u32::MAX => run(b, i, &xi, row, s0, s1, Own::No, out),
+                            at => {
+                                let at = at as usize;
+                                run(b, i, &xi, row, s0, at, Own::No, out);
+                                run(b, i, &xi, row, at + 1, s1, Own::No, out);
+                            }
+                        }
                     } else {
                         let (s0, s1) = span(c[0], c[0]);
-                        run(i, &xi, row, s0, s1, Own::Half, out);
+                        run(b, i, &xi, row, s0, s1, Own::Half, out);
                         if c[0] < x1 {
                             let (s0, s1) = span(c[0] + 1, x1);
-                            run(i, &xi, row, s0, s1, Own::No, out);
+                            run(b, i, &xi, row, s0, s1, Own::No, out);
                         }
                     }
                 } else {
                     let (s0, s1) = span(x0, x1);
-                    run(i, &xi, row, s0, s1, Own::No, out);
+                    run(b, i, &xi, row, s0, s1, Own::No, out);
                 }
             }
         }
