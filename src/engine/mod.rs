@@ -11,6 +11,10 @@ mod run_lists;
 pub mod setup;
 pub mod styles;
 pub mod system;
+#[cfg(test)]
+mod test_support;
+#[cfg(test)]
+pub use test_support::run_captured;
 
 use crate::api::{CmdError, CmdResult, EvalEnv, StyleDoc};
 use crate::input::boundary::{CommandCtx, Engine};

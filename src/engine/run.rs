@@ -251,7 +251,7 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
         sort_atoms(sim);
         sim.next_sort = (sim.ntimestep / sim.sort_every) * sim.sort_every + sim.sort_every;
     }
-    comm::borders(&mut sim.atoms, &sim.domain, sim.neighbor.cutghost)?;
+    comm::borders(&mut sim.atoms, &sim.domain, sim.neighbor.cutghost);
     if sim.pair.is_some() {
         let (half, full) = neighbor::build(&sim.atoms, &sim.domain, &build_params(sim))?;
         build_custom(sim)?;

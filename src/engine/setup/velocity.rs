@@ -416,19 +416,7 @@ pub static COMMANDS: &[CmdEntry] = &[CmdEntry {
 
 #[cfg(test)]
 mod tests {
-    use crate::input::Interpreter;
-    use crate::output::{Output, SharedBuf};
-
-    fn run(text: &str) -> String {
-        let buf = SharedBuf::default();
-        {
-            let mut it =
-                Interpreter::new(crate::engine::new_engine(), Output::capture(buf.clone()));
-            it.run_string("t", text).expect("deck runs");
-            it.finish();
-        }
-        buf.text()
-    }
+    use crate::engine::run_captured as run;
 
     /// `velocity set` under the default lattice units scales constants by the lattice spacing
     /// but not variables (lmp 22 Jul 2025: atom 2 of `lattice sc 0.5` gets

@@ -116,6 +116,34 @@ impl NewAtom {
     }
 }
 
+/// `$e` with `$v` bound to each per-atom array every atom style has (`$a.tag`, ... in
+/// declaration order), then, as `bond_arrays!`, to the bond topology arrays of a bond style,
+/// and, as `ghost_arrays!`, to the ghosts' own arrays: one list of the fields for the
+/// operations that treat them all alike (truncate, shrink, reserve, delete, permute).
+macro_rules! atom_arrays {
+    ($a:expr, $v:ident => $e:expr) => {
+        each_field!($a, $v => $e; tag, typ, mask, image, x, v, f, vest, rho, drho, esph, desph, cv, molecule)
+    };
+}
+macro_rules! bond_arrays {
+    ($a:expr, $v:ident => $e:expr) => {
+        each_field!($a, $v => $e; bonds, special, nspecial)
+    };
+}
+macro_rules! ghost_arrays {
+    ($a:expr, $v:ident => $e:expr) => {
+        each_field!($a, $v => $e; ghost_src, ghost_shift, ghost_parent)
+    };
+}
+macro_rules! each_field {
+    ($a:expr, $v:ident => $e:expr; $($f:ident),*) => {
+        $({
+            let $v = &mut $a.$f;
+            $e;
+        })*
+    };
+}
+
 impl Atoms {
     pub fn nall(&self) -> usize {
         self.x.len()
@@ -164,78 +192,27 @@ impl Atoms {
     /// Drop all ghost atoms.
     pub fn clear_ghosts(&mut self) {
         let n = self.nlocal;
-        self.tag.truncate(n);
-        self.typ.truncate(n);
-        self.mask.truncate(n);
-        self.image.truncate(n);
-        self.x.truncate(n);
-        self.v.truncate(n);
-        self.f.truncate(n);
-        self.vest.truncate(n);
-        self.rho.truncate(n);
-        self.drho.truncate(n);
-        self.esph.truncate(n);
-        self.desph.truncate(n);
-        self.cv.truncate(n);
-        self.molecule.truncate(n);
-        self.bonds.truncate(n);
-        self.special.truncate(n);
-        self.nspecial.truncate(n);
-        self.ghost_src.clear();
-        self.ghost_shift.clear();
-        self.ghost_parent.clear();
+        atom_arrays!(self, v => v.truncate(n));
+        bond_arrays!(self, v => v.truncate(n));
+        ghost_arrays!(self, v => v.clear());
         self.ghost_swaps.clear();
     }
 
     /// Release spare capacity of every per-atom array (after atoms were created one by one).
     pub fn shrink_to_fit(&mut self) {
-        self.tag.shrink_to_fit();
-        self.typ.shrink_to_fit();
-        self.mask.shrink_to_fit();
-        self.image.shrink_to_fit();
-        self.x.shrink_to_fit();
-        self.v.shrink_to_fit();
-        self.f.shrink_to_fit();
-        self.vest.shrink_to_fit();
-        self.rho.shrink_to_fit();
-        self.drho.shrink_to_fit();
-        self.esph.shrink_to_fit();
-        self.desph.shrink_to_fit();
-        self.cv.shrink_to_fit();
-        self.molecule.shrink_to_fit();
-        self.bonds.shrink_to_fit();
-        self.special.shrink_to_fit();
-        self.nspecial.shrink_to_fit();
-        self.ghost_src.shrink_to_fit();
-        self.ghost_shift.shrink_to_fit();
-        self.ghost_parent.shrink_to_fit();
+        atom_arrays!(self, v => v.shrink_to_fit());
+        bond_arrays!(self, v => v.shrink_to_fit());
+        ghost_arrays!(self, v => v.shrink_to_fit());
     }
 
     /// Room for `n` more ghosts in every per-atom array (`comm::borders` counts a swap's
     /// images first: one growth per array instead of doublings past what is needed).
     pub fn reserve_ghosts(&mut self, n: usize) {
-        self.tag.reserve(n);
-        self.typ.reserve(n);
-        self.mask.reserve(n);
-        self.image.reserve(n);
-        self.x.reserve(n);
-        self.v.reserve(n);
-        self.f.reserve(n);
-        self.vest.reserve(n);
-        self.rho.reserve(n);
-        self.drho.reserve(n);
-        self.esph.reserve(n);
-        self.desph.reserve(n);
-        self.cv.reserve(n);
-        self.molecule.reserve(n);
+        atom_arrays!(self, v => v.reserve(n));
         if self.style.bonds {
-            self.bonds.reserve(n);
-            self.special.reserve(n);
-            self.nspecial.reserve(n);
+            bond_arrays!(self, v => v.reserve(n));
         }
-        self.ghost_src.reserve(n);
-        self.ghost_shift.reserve(n);
-        self.ghost_parent.reserve(n);
+        ghost_arrays!(self, v => v.reserve(n));
     }
 
     /// Add a ghost image of owned atom `src` shifted by `shift`, copied from atom `parent`
@@ -271,24 +248,9 @@ impl Atoms {
     /// Ghosts must have been cleared.
     pub fn delete(&mut self, i: usize) {
         debug_assert_eq!(self.nlocal, self.x.len());
-        self.tag.swap_remove(i);
-        self.typ.swap_remove(i);
-        self.mask.swap_remove(i);
-        self.image.swap_remove(i);
-        self.x.swap_remove(i);
-        self.v.swap_remove(i);
-        self.f.swap_remove(i);
-        self.vest.swap_remove(i);
-        self.rho.swap_remove(i);
-        self.drho.swap_remove(i);
-        self.esph.swap_remove(i);
-        self.desph.swap_remove(i);
-        self.cv.swap_remove(i);
-        self.molecule.swap_remove(i);
+        atom_arrays!(self, v => v.swap_remove(i));
         if self.style.bonds {
-            self.bonds.swap_remove(i);
-            self.special.swap_remove(i);
-            self.nspecial.swap_remove(i);
+            bond_arrays!(self, v => v.swap_remove(i));
         }
         self.nlocal -= 1;
         self.map_valid = false;
@@ -300,24 +262,9 @@ impl Atoms {
             let nv: Vec<T> = order.iter().map(|&i| v[i].clone()).collect();
             *v = nv;
         }
-        p(&mut self.tag, order);
-        p(&mut self.typ, order);
-        p(&mut self.mask, order);
-        p(&mut self.image, order);
-        p(&mut self.x, order);
-        p(&mut self.v, order);
-        p(&mut self.f, order);
-        p(&mut self.vest, order);
-        p(&mut self.rho, order);
-        p(&mut self.drho, order);
-        p(&mut self.esph, order);
-        p(&mut self.desph, order);
-        p(&mut self.cv, order);
-        p(&mut self.molecule, order);
+        atom_arrays!(self, v => p(v, order));
         if self.style.bonds {
-            p(&mut self.bonds, order);
-            p(&mut self.special, order);
-            p(&mut self.nspecial, order);
+            bond_arrays!(self, v => p(v, order));
         }
         self.map_valid = false;
     }

@@ -3,11 +3,8 @@
 //! face; forward comm refreshes their x, v, vest, rho, esph; reverse comm adds their f, drho,
 //! desph into the owners (newton on).
 
-use crate::api::CmdResult;
-use crate::engine::system::atoms::{Atoms, BYTES_PER_ATOM, GHOST_BYTES, V3};
+use crate::engine::system::atoms::{Atoms, V3};
 use crate::engine::system::domain::Domain;
-use crate::engine::system::memory::alloc_guard;
-use crate::format::fmt_g;
 use rayon::prelude::*;
 
 /// Ghosts per parallel chunk of forward and reverse comm; fewer ghosts than
@@ -23,10 +20,10 @@ fn par_ghosts(atoms: &Atoms) -> bool {
 /// `cutghost` of each periodic face. Fields are copied as they are now (vest included: the
 /// setup quirk of spec §4.4 follows from this).
 ///
-/// Each swap's images are counted first and checked against the available memory (a ghost
-/// cutoff many times a small periodic box makes millions of images): an error naming the
-/// axis, the box length and the cutoff instead of an abort.
-pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) -> CmdResult {
+/// Each swap's images are counted first and room is made for exactly them: the memory a
+/// run's setup checked the ghosts against (`memory::ghost_guard`, an upper bound of the same
+/// bytes per ghost) is then what they take, not up to twice that after a doubling.
+pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) {
     atoms.clear_ghosts();
     let prd = domain.prd();
     let mut swaps = Vec::with_capacity(3);
@@ -34,38 +31,24 @@ pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) -> CmdResult {
         if !domain.periodic(d) || (d == 2 && domain.dimension == 2) {
             continue;
         }
-        let lo = domain.boxlo[d];
-        let hi = domain.boxhi[d];
+        let (lo, hi) = (domain.boxlo[d], domain.boxhi[d]);
         let n = atoms.nall();
         // number of periodic images needed when the cutoff exceeds the box length
         let nrep = (cutghost / prd[d]).ceil().max(1.0) as i32;
-        let images = |xi: f64| -> u64 {
-            (1..=nrep)
-                .map(|k| {
-                    let s = k as f64 * prd[d];
-                    u64::from(xi + s < hi + cutghost) + u64::from(xi - s >= lo - cutghost)
-                })
-                .sum()
+        // the k-th images of a coordinate xi: the shift k·L, whether the image at +k·L lands
+        // within cutghost above hi, whether the one at −k·L lands within it below lo
+        let images = |xi: f64, k: i32| {
+            let s = k as f64 * prd[d];
+            (s, xi + s < hi + cutghost, xi - s >= lo - cutghost)
         };
-        let new: u64 = (0..n).map(|i| images(atoms.x[i][d])).sum();
-        if new > 0 {
-            let axis = ["x", "y", "z"][d];
-            alloc_guard(
-                atoms.nall() as u64 + new,
-                BYTES_PER_ATOM + GHOST_BYTES,
-                &format!(
-                    "ghost atoms: the ghost cutoff {} is {} box lengths along {axis} ({}), \
-                     which needs {new} periodic images there",
-                    fmt_g(cutghost, 6),
-                    nrep,
-                    fmt_g(prd[d], 6)
-                ),
-            )
-            .map_err(|e| {
-                e.hint("a smaller pair cutoff or neighbor skin, or a larger periodic box")
-            })?;
-            atoms.reserve_ghosts(new as usize);
-        }
+        let new: usize = (0..n)
+            .flat_map(|i| (1..=nrep).map(move |k| (i, k)))
+            .map(|(i, k)| {
+                let (_, up, down) = images(atoms.x[i][d], k);
+                usize::from(up) + usize::from(down)
+            })
+            .sum();
+        atoms.reserve_ghosts(new);
         for i in 0..n {
             let (src, base) = if i < atoms.nlocal {
                 (i, [0.0; 3])
@@ -73,17 +56,14 @@ pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) -> CmdResult {
                 let g = i - atoms.nlocal;
                 (atoms.ghost_src[g], atoms.ghost_shift[g])
             };
-            let xi = atoms.x[i][d];
             for k in 1..=nrep {
-                let s = k as f64 * prd[d];
-                // image at +k·L lands within cutghost above hi
-                if xi + s < hi + cutghost {
+                let (s, up, down) = images(atoms.x[i][d], k);
+                if up {
                     let mut sh = base;
                     sh[d] += s;
                     atoms.push_ghost(i, src, sh);
                 }
-                // image at −k·L lands within cutghost below lo
-                if xi - s >= lo - cutghost {
+                if down {
                     let mut sh = base;
                     sh[d] -= s;
                     atoms.push_ghost(i, src, sh);
@@ -93,7 +73,6 @@ pub fn borders(atoms: &mut Atoms, domain: &Domain, cutghost: f64) -> CmdResult {
         swaps.push(atoms.ghost_src.len());
     }
     atoms.ghost_swaps = swaps;
-    Ok(())
 }
 
 /// Refresh ghost positions and the fields SPH styles read (LAMMPS forward comm of atom_style sph).
@@ -303,7 +282,7 @@ mod tests {
             let x = c.map(|q| (q as f64 + 0.5) / n as f64 - 0.5);
             a.push(NewAtom::at(1, x));
         }
-        borders(&mut a, &Domain::default(), cut).unwrap();
+        borders(&mut a, &Domain::default(), cut);
         for i in 0..a.nall() {
             let r = |m: usize| ((i * 7919 + m * 104_729) % 1_000_003) as f64 / 997.0 - 500.0;
             a.f[i] = [r(1), r(2), r(3)];

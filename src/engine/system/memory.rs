@@ -156,7 +156,7 @@ pub fn ghost_guard(
     }
     let ghosts = (nlocal as u128).saturating_mul(images - 1);
     // a ghost carries an owned atom's arrays and its source, parent and shift (`borders`
-    // checks each swap's exact count again as it makes them)
+    // makes room for exactly its images, so this is what they take)
     alloc_guard(
         ghosts.min(u64::MAX as u128) as u64,
         crate::engine::system::atoms::BYTES_PER_ATOM + crate::engine::system::atoms::GHOST_BYTES,

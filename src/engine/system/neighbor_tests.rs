@@ -110,7 +110,7 @@ fn case(seed: u64) -> Case {
             ..NewAtom::at(typ, x)
         });
     }
-    crate::engine::system::comm::borders(&mut atoms, &domain, cutneighmax).unwrap();
+    crate::engine::system::comm::borders(&mut atoms, &domain, cutneighmax);
     let full_pairs = if r.below(2) == 0 {
         Vec::new()
     } else {

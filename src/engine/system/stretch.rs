@@ -13,25 +13,43 @@ pub fn bounds(n: usize, w: usize, nt: usize) -> (usize, usize) {
     (w * n / nt, (w + 1) * n / nt)
 }
 
-/// Run `f(lo, hi)` over the stretches of the owned atoms `0..nlocal` and of the ghosts
-/// `nlocal..n`, each part cut into one stretch per worker (worker `w` takes stretch `w` of
-/// both: the rows of the owned atoms are the pair loops' stretches), when the pool has
-/// several threads and `n` is at least `min`; otherwise `f(0, n)` on the calling thread.
-pub fn for_stretches(nlocal: usize, n: usize, min: usize, f: impl Fn(usize, usize) + Sync) {
-    let nt = rayon::current_num_threads();
-    let nlocal = nlocal.min(n);
+/// Run `f(lo, &mut s[lo..hi])` over the stretches of the owned atoms `0..nlocal` and of the
+/// ghosts `nlocal..s.len()`, each part cut into one stretch per worker (worker `w` takes
+/// stretch `w` of both: the rows of the owned atoms are the pair loops' stretches), when the
+/// pool has several threads and `s` holds at least `min` atoms; otherwise `f(0, s)` on the
+/// calling thread.
+pub fn for_stretches<T: Send>(
+    nlocal: usize,
+    s: &mut [T],
+    min: usize,
+    f: impl Fn(usize, &mut [T]) + Sync,
+) {
+    let (n, nt) = (s.len(), rayon::current_num_threads());
     if nt <= 1 || n < min {
-        f(0, n);
+        f(0, s);
         return;
     }
+    let nlocal = nlocal.min(n);
+    let base = Base(s.as_mut_ptr());
     rayon::broadcast(|ctx| {
         let (w, nt) = (ctx.index(), ctx.num_threads());
-        let (lo, hi) = bounds(nlocal, w, nt);
-        f(lo, hi);
-        let (lo, hi) = bounds(n - nlocal, w, nt);
-        f(nlocal + lo, nlocal + hi);
+        let (a, b) = bounds(nlocal, w, nt);
+        let (c, d) = bounds(n - nlocal, w, nt);
+        for (lo, hi) in [(a, b), (nlocal + c, nlocal + d)] {
+            let p = &base;
+            // SAFETY: the stretches of distinct workers are disjoint and lie within s, which
+            // the broadcast (it returns when every worker is done) borrows mutably throughout
+            f(lo, unsafe {
+                std::slice::from_raw_parts_mut(p.0.add(lo), hi - lo)
+            });
+        }
     });
 }
+
+/// `for_stretches`'s slice, shared by the workers, each writing its own stretch.
+struct Base<T>(*mut T);
+// SAFETY: each worker writes its own stretch only (`for_stretches`)
+unsafe impl<T: Send> Sync for Base<T> {}
 
 #[cfg(test)]
 mod tests {
@@ -54,13 +72,16 @@ mod tests {
             .build()
             .unwrap();
         let hits: Vec<AtomicUsize> = (0..10_000).map(|_| AtomicUsize::new(0)).collect();
+        let mut at = vec![usize::MAX; hits.len()];
         pool.install(|| {
-            for_stretches(6_000, hits.len(), 1, |lo, hi| {
-                for h in &hits[lo..hi] {
-                    h.fetch_add(1, Ordering::Relaxed);
+            for_stretches(6_000, &mut at, 1, |lo, s| {
+                for (k, a) in s.iter_mut().enumerate() {
+                    hits[lo + k].fetch_add(1, Ordering::Relaxed);
+                    *a = lo + k;
                 }
             })
         });
         assert!(hits.iter().all(|h| h.load(Ordering::Relaxed) == 1));
+        assert!(at.iter().enumerate().all(|(k, &a)| a == k));
     }
 }

@@ -210,7 +210,7 @@ fn many(sim: &mut Sim, g1: u32, g2: u32, btype: i32, rmin: f64, rmax: f64) -> Cm
         cmax.max(sim.comm_cutoff),
         sim.neigh.binsize_user,
     )?;
-    comm::borders(&mut sim.atoms, &sim.domain, cmax.max(sim.comm_cutoff))?;
+    comm::borders(&mut sim.atoms, &sim.domain, cmax.max(sim.comm_cutoff));
     let params = BuildParams {
         cutneighsq: &cutneighsq,
         cutneighmax: cmax,
@@ -429,8 +429,6 @@ pub fn delete_bonds(sim: &mut Sim, args: &[String]) -> CmdResult {
 
 #[cfg(test)]
 mod tests {
-    use crate::input::Interpreter;
-    use crate::output::{Output, SharedBuf};
 
     fn warns(soft: &str) -> bool {
         let deck = format!(
@@ -442,14 +440,7 @@ mod tests {
              pair_coeff * * sph/taitwater/morris 1 10 0.1 1.6\n{soft}\n\
              group s type 2\ncreate_bonds many s s 1 1.3 1.43\n"
         );
-        let buf = SharedBuf::default();
-        {
-            let mut it =
-                Interpreter::new(crate::engine::new_engine(), Output::capture(buf.clone()));
-            it.run_string("t", &deck).expect("deck runs");
-            it.finish();
-        }
-        let out = buf.text();
+        let out = crate::engine::run_captured(&deck);
         assert!(out.contains("Added 1 bonds"), "{out}");
         out.contains("Create_bonds max distance > minimum neighbor cutoff")
     }

@@ -564,8 +564,6 @@ impl Fix for FixAveTimeVec {
 #[cfg(test)]
 mod tests {
     use super::array_ext;
-    use crate::input::Interpreter;
-    use crate::output::{Output, SharedBuf};
 
     /// LAMMPS: every column needs a flag of its own (no extvector -1), and all must agree.
     #[test]
@@ -592,14 +590,7 @@ mod tests {
              fix v4 all ave/time 1 1 1 f_a1[2] mode vector\n\
              thermo_style custom {cols}\nthermo_modify norm {norm} format float %.17g\nrun 0\n"
         );
-        let buf = SharedBuf::default();
-        {
-            let mut it =
-                Interpreter::new(crate::engine::new_engine(), Output::capture(buf.clone()));
-            it.run_string("t", &deck).expect("deck runs");
-            it.finish();
-        }
-        let out = buf.text();
+        let out = crate::engine::run_captured(&deck);
         let first = cols.split_whitespace().next().unwrap();
         let mut lines = out
             .lines()

@@ -187,24 +187,10 @@ impl Pack {
                 *m = mass[typ[base + k]];
             }
         };
-        if rayon::current_num_threads() == 1 {
-            fill(0, &mut self.pk);
-            masses(0, &mut self.mass);
-            return;
-        }
         // each worker fills the stretch of atoms whose rows it walks (`system::stretch`)
-        let (pk, ms) = (Shards(self.pk.as_mut_ptr()), Shards(self.mass.as_mut_ptr()));
-        let has_mass = !self.mass.is_empty();
-        crate::engine::system::stretch::for_stretches(atoms.nlocal, n, 2 * 4096, |lo, hi| {
-            // SAFETY: the stretches are disjoint and within 0..n, the arrays' length
-            let (pk, ms) = (&pk, &ms);
-            let p = unsafe { std::slice::from_raw_parts_mut(pk.0.add(lo), hi - lo) };
-            fill(lo, p);
-            if has_mass {
-                let m = unsafe { std::slice::from_raw_parts_mut(ms.0.add(lo), hi - lo) };
-                masses(lo, m);
-            }
-        });
+        use crate::engine::system::stretch::for_stretches;
+        for_stretches(atoms.nlocal, &mut self.pk, 2 * 4096, fill);
+        for_stretches(atoms.nlocal, &mut self.mass, 2 * 4096, masses);
     }
     /// Fill only what a density sum reads: positions (`a`); `b`, the masses and
     /// `uniform_mass` are left as they were.
@@ -219,29 +205,13 @@ impl Pack {
                 p.a = [xk[0], xk[1], xk[2], rho[k]];
             }
         };
-        if rayon::current_num_threads() == 1 || n < crate::engine::system::PAR_ATOMS {
-            fill(0, &mut self.pk);
-            return;
-        }
-        let pk = Shards(self.pk.as_mut_ptr());
-        crate::engine::system::stretch::for_stretches(atoms.nlocal, n, 0, |lo, hi| {
-            let pk = &pk;
-            // SAFETY: the stretches are disjoint and within 0..n, the pack's length
-            fill(lo, unsafe {
-                std::slice::from_raw_parts_mut(pk.0.add(lo), hi - lo)
-            });
-        });
+        let min = crate::engine::system::PAR_ATOMS;
+        crate::engine::system::stretch::for_stretches(atoms.nlocal, &mut self.pk, min, fill);
     }
     pub fn bytes(&self) -> usize {
         self.pk.capacity() * 64 + self.mass.capacity() * 8
     }
 }
-
-/// A buffer the workers of `system::stretch::for_stretches` write in disjoint stretches.
-struct Shards<T>(*mut T);
-// SAFETY: each worker writes its own stretch only (`for_stretches`)
-unsafe impl<T> Sync for Shards<T> {}
-unsafe impl<T> Send for Shards<T> {}
 
 /// Four neighbours of one atom inside their cutoffs, as lanes.
 pub struct Quad {

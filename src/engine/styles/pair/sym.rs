@@ -229,7 +229,8 @@ impl Sym {
                 let d = &dag;
                 sc.spawn(move |_| {
                     let w = rayon::current_thread_index().unwrap_or(0).min(nt - 1);
-                    d.work(n, stretch(rows, w, nt))
+                    let (lo, hi) = crate::engine::system::stretch::bounds(rows, w, nt);
+                    d.work(n, (lo as u32, hi as u32))
                 });
             }
         });
@@ -364,12 +365,6 @@ impl Sym {
         self.left.clear();
         self.left.resize_with(n, || AtomicU32::new(0));
     }
-}
-
-/// The rows `[lo, hi)` of `rows` that thread `w` of `nt` keeps to (`Dag::work`; the packs
-/// are filled by the same stretches of atoms).
-pub(super) fn stretch(rows: usize, w: usize, nt: usize) -> (u32, u32) {
-    ((w * rows / nt) as u32, ((w + 1) * rows / nt) as u32)
 }
 
 /// One opt style's loop state: the packed per-atom data, the colouring and the still rows' walks.
