@@ -133,6 +133,7 @@ deck_tests! {
     msd_com_average_periodic => "msd.in",
     rigid_and_addforce_virial_in_pressure => "rigid_press.in",
     rigid_virial_in_2d_pressure => "rigid_press2d.in",
+    rigid_langevin_half_step_omega_image_temperature => "rigid_langevin.in",
     cavity_coincident_none_pairs => "cavity_corners.in",
     wall_virial_with_fix_modify => "wall_virial.in",
     adapt_pair_soft_lj_reset_scale => "adapt_pair.in",

@@ -45,6 +45,7 @@ const DECKS: &[&str] = &[
     "random_atom.in",
     "random_fix.in",
     "region_move.in",
+    "rigid_langevin.in",
     "rigid_press.in",
     "rigid_press2d.in",
     "shock2d.in",

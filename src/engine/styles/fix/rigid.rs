@@ -32,6 +32,10 @@ struct Body {
     quat: [f64; 4],
     fflag: [f64; 3],
     tflag: [f64; 3],
+    /// LAMMPS imagebody: the periodic image of the body's centre, as LAMMPS keeps it
+    /// remapped into the box at each neighbour build (pre_neighbor). `xcm` itself is kept
+    /// unwrapped here; LAMMPS's in-box centre is `xcm − img·L`.
+    img: [i32; 3],
 }
 
 pub struct FixRigid {
@@ -48,6 +52,12 @@ pub struct FixRigid {
     /// Tallied on every step (on steps that tally a virial LAMMPS gives the same numbers,
     /// and nothing reads it on the others).
     virial: [f64; 6],
+    /// Linear bodies (a zero principal moment) wholly in the group of the last `dof` count
+    /// (LAMMPS nlinear: recounted by each temperature compute's dof, read by `init`).
+    nlinear: std::cell::Cell<usize>,
+    /// LAMMPS tfactor, mvv2e / (ndof boltz) with the active force and torque flags less
+    /// `nlinear` as it stood at `init`: the scale of the scalar (the bodies' temperature).
+    tfactor: f64,
 }
 
 /// `M` of force/torque: `*`, `n`, `lo*hi`, `*hi`, `lo*` (1-based) → 0-based range.
@@ -231,6 +241,8 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
         dtv,
         dtf,
         virial: [0.0; 6],
+        nlinear: std::cell::Cell::new(0),
+        tfactor: 0.0,
     }))
 }
 
@@ -365,7 +377,11 @@ fn angmom_to_omega(m: V3, ex: V3, ey: V3, ez: V3, idiag: V3) -> V3 {
     w
 }
 
-fn richardson(q: [f64; 4], m: V3, w: V3, moments: V3, dtq: f64) -> [f64; 4] {
+/// LAMMPS MathExtra::richardson: the quaternion a full step on, and ω recomputed at the
+/// half step from m and the half-step quaternion, which LAMMPS writes back into the body's
+/// ω (set_xv then gives the atoms that ω: it is what fix langevin's drag and the virial of
+/// set_xv see on the atoms of a body).
+fn richardson(q: [f64; 4], m: V3, w: V3, moments: V3, dtq: f64) -> ([f64; 4], V3) {
     let wq = vecquat(w, q);
     let qfull = qnormalize([0, 1, 2, 3].map(|k| q[k] + dtq * wq[k]));
     let mut qhalf = qnormalize([0, 1, 2, 3].map(|k| q[k] + 0.5 * dtq * wq[k]));
@@ -373,7 +389,8 @@ fn richardson(q: [f64; 4], m: V3, w: V3, moments: V3, dtq: f64) -> [f64; 4] {
     let w2 = angmom_to_omega(m, ex, ey, ez, moments);
     let wq = vecquat(w2, qhalf);
     qhalf = qnormalize([0, 1, 2, 3].map(|k| qhalf[k] + 0.5 * dtq * wq[k]));
-    qnormalize([0, 1, 2, 3].map(|k| 2.0 * qhalf[k] - qfull[k]))
+    let q = qnormalize([0, 1, 2, 3].map(|k| 2.0 * qhalf[k] - qfull[k]));
+    (q, w2)
 }
 
 impl FixRigid {
@@ -441,9 +458,51 @@ impl FixRigid {
                     .insert(b.tags[k], (ib, [dot(r, b.ex), dot(r, b.ey), dot(r, b.ez)]));
             }
             b.vcm = b.vcm.map(|x| x / b.mass);
+            // LAMMPS setup_bodies_static: the body's image starts at 0, then pre_neighbor
+            // remaps the centre into the box
+            b.img = [0; 3];
         }
+        self.remap_centres(sim);
         self.built = true;
         Ok(())
+    }
+
+    /// LAMMPS FixRigid::pre_neighbor (Domain::remap of each body's centre): the image of
+    /// each body whose in-box centre has left the box along a periodic dimension.
+    fn remap_centres(&mut self, sim: &Sim) {
+        let (lo, hi, p) = (sim.domain.boxlo, sim.domain.boxhi, sim.domain.prd());
+        for b in &mut self.bodies {
+            for d in 0..3 {
+                if !sim.domain.periodic(d) || !b.xcm[d].is_finite() {
+                    continue;
+                }
+                let mut c = b.xcm[d] - b.img[d] as f64 * p[d];
+                while c < lo[d] {
+                    c += p[d];
+                    b.img[d] -= 1;
+                }
+                while c >= hi[d] {
+                    c -= p[d];
+                    b.img[d] += 1;
+                }
+            }
+        }
+    }
+
+    /// LAMMPS FixRigid::init's tfactor: mvv2e / (ndof boltz), ndof the bodies' active force
+    /// and torque flags less the linear bodies of the last dof count.
+    fn temperature_factor(&self, sim: &Sim) -> f64 {
+        let mut ndof = 0.0;
+        for b in &self.bodies {
+            ndof += b.fflag[0] + b.fflag[1] + b.fflag[2];
+            ndof += b.tflag[0] + b.tflag[1] + b.tflag[2];
+        }
+        ndof -= self.nlinear.get() as f64;
+        if ndof > 0.0 {
+            sim.units.mvv2e / (ndof * sim.units.boltz)
+        } else {
+            0.0
+        }
     }
 
     fn forces_and_torques(&mut self, sim: &Sim) {
@@ -489,7 +548,9 @@ impl FixRigid {
             };
             let b = &self.bodies[ib];
             let img = sim.atoms.image[i];
-            let (x_old, v_old) = (unwrap(sim.atoms.x[i], img), sim.atoms.v[i]);
+            // LAMMPS unwraps by xcmimage, the atom's image relative to the body's
+            let rel = [0, 1, 2].map(|k| img[k] - b.img[k]);
+            let (x_old, v_old) = (unwrap(sim.atoms.x[i], rel), sim.atoms.v[i]);
             let r = [0, 1, 2].map(|k| b.ex[k] * d[0] + b.ey[k] * d[1] + b.ez[k] * d[2]);
             let w = cross(b.omega, r);
             // 2D: bodies move in the plane; the z parts of the principal axes are round-off
@@ -511,7 +572,7 @@ impl FixRigid {
                 let (v, f) = (sim.atoms.v[i], sim.atoms.f[i]);
                 let fc = [0, 1, 2].map(|k| m * (v[k] - v_old[k]) / dtf - f[k]);
                 let x0 = if v_only {
-                    unwrap(sim.atoms.x[i], img)
+                    unwrap(sim.atoms.x[i], rel)
                 } else {
                     x_old
                 };
@@ -540,7 +601,7 @@ impl Fix for FixRigid {
         super::common::modify_energy(args, &mut self.b, false, true)
     }
     fn hooks(&self) -> u32 {
-        hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE | hook::SETUP
+        hook::INITIAL_INTEGRATE | hook::FINAL_INTEGRATE | hook::SETUP | hook::PRE_NEIGHBOR
     }
     fn time_integrate(&self) -> bool {
         true
@@ -550,6 +611,11 @@ impl Fix for FixRigid {
         if self.reinit || !self.built {
             self.build(sim)?;
         }
+        self.tfactor = self.temperature_factor(sim);
+        Ok(())
+    }
+    fn pre_neighbor(&mut self, sim: &mut Sim) -> CmdResult {
+        self.remap_centres(sim);
         Ok(())
     }
     fn reset_dt(&mut self, sim: &mut Sim) -> CmdResult {
@@ -580,7 +646,7 @@ impl Fix for FixRigid {
                 b.angmom[d] += dtf * b.torque[d] * b.tflag[d];
             }
             b.omega = angmom_to_omega(b.angmom, b.ex, b.ey, b.ez, b.inertia);
-            b.quat = richardson(b.quat, b.angmom, b.omega, b.inertia, 0.5 * dtv);
+            (b.quat, b.omega) = richardson(b.quat, b.angmom, b.omega, b.inertia, 0.5 * dtv);
             (b.ex, b.ey, b.ez) = q_to_exyz(b.quat);
         }
         self.virial = [0.0; 6];
@@ -612,6 +678,7 @@ impl Fix for FixRigid {
             }
         }
         let mut n = 0.0;
+        let mut nlinear = 0;
         for (b, &na) in self.bodies.iter().zip(&nall) {
             if na != b.tags.len() {
                 continue;
@@ -620,15 +687,58 @@ impl Fix for FixRigid {
                 n += 3.0 * na as f64 - 6.0;
                 if b.inertia.contains(&0.0) {
                     n += 1.0;
+                    nlinear += 1;
                 }
             } else {
                 n += 2.0 * na as f64 - 3.0;
             }
         }
+        self.nlinear.set(nlinear);
         n
     }
+    /// LAMMPS FixRigid::compute_scalar: the bodies' temperature from their translational and
+    /// rotational kinetic energies over the active degrees of freedom (intensive).
     fn scalar(&mut self, _sim: &mut Sim) -> Option<f64> {
-        None
+        let mut t = 0.0;
+        for b in &self.bodies {
+            let (v, f) = (b.vcm, b.fflag);
+            t += b.mass * (f[0] * v[0] * v[0] + f[1] * v[1] * v[1] + f[2] * v[2] * v[2]);
+            // the angular velocity in the body frame, from the quaternion's rotation matrix
+            let (ex, ey, ez) = q_to_exyz(b.quat);
+            let wb = [ex, ey, ez].map(|e| dot(e, b.angmom));
+            let wb = [0, 1, 2].map(|k| {
+                if b.inertia[k] == 0.0 {
+                    0.0
+                } else {
+                    wb[k] / b.inertia[k]
+                }
+            });
+            let (tf, mi) = (b.tflag, b.inertia);
+            t += tf[0] * mi[0] * wb[0] * wb[0]
+                + tf[1] * mi[1] * wb[1] * wb[1]
+                + tf[2] * mi[2] * wb[2] * wb[2];
+        }
+        Some(t * self.tfactor)
+    }
+    /// LAMMPS FixRigid::compute_array, 15 values per body: the centre in the box (x, y, z),
+    /// vcm, fcm, torque and the body's image flags.
+    fn array(&mut self, sim: &mut Sim, i: usize, j: usize) -> Option<f64> {
+        let b = self.bodies.get(i.checked_sub(1)?)?;
+        let p = sim.domain.prd();
+        Some(match j {
+            1..=3 => b.xcm[j - 1] - b.img[j - 1] as f64 * p[j - 1],
+            4..=6 => b.vcm[j - 4],
+            7..=9 => b.fcm[j - 7],
+            10..=12 => b.torque[j - 10],
+            13..=15 => b.img[j - 13] as f64,
+            _ => return None,
+        })
+    }
+    fn array_cols(&self) -> usize {
+        15
+    }
+    fn array_rows(&self) -> usize {
+        self.bodies.len()
     }
     fn virial(&self) -> Option<[f64; 6]> {
         self.b.virial_flag.then_some(self.virial)
