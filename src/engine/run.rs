@@ -403,7 +403,12 @@ fn virial_due(sim: &Sim) -> bool {
     sim.fixes
         .iter()
         .flatten()
-        .any(|f| f.hooks() & hook::END_OF_STEP != 0 && f.nevery() > 0 && s % f.nevery() == 0)
+        .any(|f| {
+            f.hooks() & hook::END_OF_STEP != 0
+                && f.nevery() > 0
+                && s % f.nevery() == 0
+                && f.reads_virial()
+        })
 }
 
 /// Whether, on a step that tallies no virial (so no output, no due end-of-step fix and no

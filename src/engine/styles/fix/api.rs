@@ -36,6 +36,12 @@ pub trait Fix: Send {
     fn evaluates_variables(&self) -> bool {
         false
     }
+    /// Whether the fix's end-of-step work may read the virial (a pressure, a stress, a
+    /// variable or compute): false only where it provably reads neither (fix dt/reset reads
+    /// v, f and masses), so that its steps need not tally one (`run::virial_due`).
+    fn reads_virial(&self) -> bool {
+        true
+    }
     /// A time-integration fix (counts for "No fixes with time integration").
     fn time_integrate(&self) -> bool {
         false

@@ -222,6 +222,10 @@ impl FixDtReset {
 impl Fix for FixDtReset {
     base_methods!();
     sample_hooks!(reset);
+    /// v, f and the masses only (LAMMPS FixDtReset::end_of_step)
+    fn reads_virial(&self) -> bool {
+        false
+    }
     fn nevery(&self) -> u64 {
         self.nevery
     }
