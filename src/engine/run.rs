@@ -3,7 +3,9 @@
 //! rebuild) → force clear → pre_force → pair → bond → reverse comm → post_force →
 //! final_integrate → end_of_step → output.
 
-use super::run_lists::{build_custom, drop_near, near_expired, partition_lists, PART_MARGIN};
+use super::run_lists::{
+    build_custom, drop_near, moved_sq, near_expired, partition_lists, PART_MARGIN,
+};
 use super::system::comm;
 use super::{illegal, CmdEntry, Sim};
 use crate::api::{CmdError, CmdResult};
@@ -263,6 +265,7 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
         partition_lists(sim);
     }
     sim.neighbor.xhold = sim.atoms.x[..sim.atoms.nlocal].to_vec();
+    sim.neighbor.moved = None;
     sim.neighbor.ago = 0;
     sim.neighbor.last_build = sim.ntimestep;
     if !setup {
@@ -400,15 +403,12 @@ fn virial_due(sim: &Sim) -> bool {
         return true;
     }
     let s = sim.ntimestep;
-    sim.fixes
-        .iter()
-        .flatten()
-        .any(|f| {
-            f.hooks() & hook::END_OF_STEP != 0
-                && f.nevery() > 0
-                && s % f.nevery() == 0
-                && f.reads_virial()
-        })
+    sim.fixes.iter().flatten().any(|f| {
+        f.hooks() & hook::END_OF_STEP != 0
+            && f.nevery() > 0
+            && s % f.nevery() == 0
+            && f.reads_virial()
+    })
 }
 
 /// Whether, on a step that tallies no virial (so no output, no due end-of-step fix and no
@@ -565,12 +565,7 @@ fn decide(sim: &mut Sim) -> bool {
             }
             return true;
         }
-        let flag = neighbor::moved_too_far(
-            &sim.atoms,
-            &sim.neighbor.xhold,
-            sim.neigh.skin,
-            sim.nthreads,
-        );
+        let flag = neighbor::moved_beyond(moved_sq(sim), sim.neigh.skin);
         if flag && sim.neighbor.ago == every.max(delay) {
             sim.neighbor.ndanger_run += 1;
         }
@@ -589,7 +584,7 @@ fn decide(sim: &mut Sim) -> bool {
 /// The exact engine builds on every scheduled step, as LAMMPS does, and so does an opt run of
 /// a style whose numbers depend on its rows' order (`row_order_sensitive`: a build reorders
 /// the rows).
-fn opt_build_needless(sim: &Sim) -> bool {
+fn opt_build_needless(sim: &mut Sim) -> bool {
     if !sim
         .pair
         .as_ref()
@@ -615,13 +610,7 @@ fn opt_build_needless(sim: &Sim) -> bool {
     } else {
         x.iter().any(outside)
     };
-    !any_outside
-        && !neighbor::moved_too_far(
-            &sim.atoms,
-            &sim.neighbor.xhold,
-            sim.neigh.skin,
-            sim.nthreads,
-        )
+    !any_outside && !neighbor::moved_beyond(moved_sq(sim), sim.neigh.skin)
 }
 
 /// Run `n` steps; returns the number of steps completed.

@@ -87,13 +87,22 @@ pub(super) fn drop_near(sim: &mut Sim) {
 /// since the partition: a pair of a far part might then be inside its cutoff, so the near
 /// parts are dropped (`drop_near`). (A margin a little under the real one keeps rounding on
 /// the safe side.)
-pub(super) fn near_expired(sim: &Sim) -> bool {
-    let nb = &sim.neighbor;
-    nb.near_live
-        && neighbor::moved_too_far(
-            &sim.atoms,
-            &nb.xhold,
-            nb.part_margin * (1.0 - 1e-6),
-            sim.nthreads,
-        )
+pub(super) fn near_expired(sim: &mut Sim) -> bool {
+    let margin = sim.neighbor.part_margin * (1.0 - 1e-6);
+    sim.neighbor.near_live && neighbor::moved_beyond(moved_sq(sim), margin)
+}
+
+/// The largest squared displacement of an owned atom since the last build, scanned once a
+/// step (the `check yes` test, the needless-build test and the near parts' expiry all read
+/// it; x does not change between them).
+pub(super) fn moved_sq(sim: &mut Sim) -> f64 {
+    let key = (sim.ntimestep, sim.neighbor.last_build);
+    if let Some((step, build, m)) = sim.neighbor.moved {
+        if (step, build) == key {
+            return m;
+        }
+    }
+    let m = neighbor::max_moved_sq(&sim.atoms, &sim.neighbor.xhold, sim.nthreads);
+    sim.neighbor.moved = Some((key.0, key.1, m));
+    m
 }

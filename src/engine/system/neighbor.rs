@@ -55,6 +55,10 @@ pub struct Neighbor {
     pub part_margin: f64,
     pub near_live: bool,
     pub near_dropped_run: u64,
+    /// (step, build count, the largest squared displacement since that build): the one scan
+    /// of a step, which the `check yes` test, the opt engine's needless-build test and the
+    /// near parts' expiry all read (`max_moved_sq`)
+    pub moved: Option<(u64, u64, f64)>,
     pub last_build: u64,
     /// (cut_ij + skin)² by type pair, 1-based.
     pub cutneighsq: Vec<Vec<f64>>,
@@ -736,31 +740,41 @@ fn excluded(atoms: &Atoms, p: &BuildParams, i: usize, j: usize) -> bool {
 
 /// Whether any owned atom moved more than half the skin since the last build.
 pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64, nthreads: usize) -> bool {
-    let trigger = 0.25 * skin * skin;
+    moved_beyond(max_moved_sq(atoms, xhold, nthreads), skin)
+}
+
+/// Whether the largest squared displacement `moved_sq` is beyond half of `skin` (LAMMPS
+/// Neighbor::check_distance's trigger).
+pub fn moved_beyond(moved_sq: f64, skin: f64) -> bool {
+    moved_sq > 0.25 * skin * skin
+}
+
+/// The largest squared displacement of an owned atom from `xhold` (infinite when the atoms
+/// are not those of `xhold`). Each block's largest is a branch-free (vectorized) max; large
+/// systems split over threads. A NaN displacement counts as none (the lost-atom and
+/// non-finite checks catch it).
+pub fn max_moved_sq(atoms: &Atoms, xhold: &[V3], nthreads: usize) -> f64 {
     if xhold.len() != atoms.nlocal {
-        return true;
+        return f64::INFINITY;
     }
-    // in blocks: each block's largest displacement is a branch-free (vectorized) max, and the
-    // scan stops after the first block with a far mover; large systems split over threads
-    let far = |x: &[V3], h: &[V3]| {
-        x.chunks(512).zip(h.chunks(512)).any(|(xb, hb)| {
-            let mut m = 0.0f64;
-            for (x, h) in xb.iter().zip(hb) {
-                let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
-                let dsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                m = if dsq > m { dsq } else { m };
-            }
-            m > trigger
-        })
+    let most = |x: &[V3], h: &[V3]| {
+        let mut m = 0.0f64;
+        for (x, h) in x.iter().zip(h) {
+            let d = [x[0] - h[0], x[1] - h[1], x[2] - h[2]];
+            let dsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            m = if dsq > m { dsq } else { m };
+        }
+        m
     };
     let x = &atoms.x[..atoms.nlocal];
     if nthreads <= 1 || x.len() < 65_536 {
-        return far(x, xhold);
+        return most(x, xhold);
     }
     let c = x.len().div_ceil(nthreads);
     x.par_chunks(c)
         .zip(xhold.par_chunks(c))
-        .any(|(xb, hb)| far(xb, hb))
+        .map(|(xb, hb)| most(xb, hb))
+        .reduce(|| 0.0, f64::max)
 }
 
 #[cfg(test)]
