@@ -158,9 +158,31 @@ pub struct Pack {
     pub uniform_mass: Option<f64>,
 }
 
+/// A style's per-atom term of the pack (`Packed::b[3]`): P/ρ², esph, ...
+pub trait PackTerm: Sync {
+    /// atom k's
+    fn one(&self, a: &Atoms, k: usize) -> f64;
+    /// atoms k..k+4's, each lane with the bits of `one` (a style overrides it with lanes
+    /// of the same operations)
+    #[inline(always)]
+    fn four(&self, a: &Atoms, k: usize) -> [f64; 4] {
+        [0, 1, 2, 3].map(|m| self.one(a, k + m))
+    }
+}
+
+/// A per-atom term given as a function of (atoms, k).
+pub struct PerAtom<F>(pub F);
+
+impl<F: Fn(&Atoms, usize) -> f64 + Sync> PackTerm for PerAtom<F> {
+    #[inline(always)]
+    fn one(&self, a: &Atoms, k: usize) -> f64 {
+        (self.0)(a, k)
+    }
+}
+
 impl Pack {
-    /// Fill from the atoms with `term(k)` as each atom's fourth `b` value.
-    pub fn fill(&mut self, atoms: &Atoms, term: impl Fn(usize) -> f64 + Sync) {
+    /// Fill from the atoms with `term` as each atom's fourth `b` value (four atoms at a time).
+    pub fn fill(&mut self, atoms: &Atoms, term: &impl PackTerm) {
         let n = atoms.nall();
         self.pk.resize(n, Packed::default());
         let (x, v, rho, typ, mass) = (&atoms.x, &atoms.vest, &atoms.rho, &atoms.typ, &atoms.mass);
@@ -173,13 +195,25 @@ impl Pack {
             self.mass.resize(n, 0.0);
         }
         let fill = |base: usize, pk: &mut [Packed]| {
-            for k in 0..pk.len() {
-                let i = base + k;
+            let put = |pk: &mut Packed, i: usize, t: f64| {
                 let (xi, vi) = (x[i], v[i]);
-                pk[k] = Packed {
+                *pk = Packed {
                     a: [xi[0], xi[1], xi[2], rho[i]],
-                    b: [vi[0], vi[1], vi[2], term(i)],
+                    b: [vi[0], vi[1], vi[2], t],
                 };
+            };
+            let mut quads = pk.chunks_exact_mut(4);
+            let mut i = base;
+            for q in &mut quads {
+                let t = term.four(atoms, i);
+                for m in 0..4 {
+                    put(&mut q[m], i + m, t[m]);
+                }
+                i += 4;
+            }
+            for p in quads.into_remainder() {
+                put(p, i, term.one(atoms, i));
+                i += 1;
             }
         };
         let masses = |base: usize, m: &mut [f64]| {

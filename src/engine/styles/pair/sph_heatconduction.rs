@@ -113,7 +113,7 @@ impl SphHeatConduction {
                 ..call
             },
             &self.t,
-            |a, k| a.esph[k],
+            gather::PerAtom(|a: &Atoms, k: usize| a.esph[k]),
             |r, q| {
                 let m = if same {
                     f64x4::splat(m1)

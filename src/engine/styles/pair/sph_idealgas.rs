@@ -108,7 +108,7 @@ impl SphIdealGas {
         self.optl.run::<D3, V, true, _>(
             call,
             &self.t,
-            |_, k| p[k],
+            gather::PerAtom(|_: &Atoms, k: usize| p[k]),
             |r, q| monaghan_quad(r, q, (f64x4::splat(c[r.i]), gather::of4(c, &q.j))),
         )
     }

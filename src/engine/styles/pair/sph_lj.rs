@@ -130,8 +130,12 @@ impl SphLj {
             moving: None,
             ..call
         };
-        self.optl
-            .run::<D3, V, true, _>(call, &self.t, |_, k| p[k], |r, q| lj_quad(r, q, c))
+        self.optl.run::<D3, V, true, _>(
+            call,
+            &self.t,
+            gather::PerAtom(|_: &Atoms, k: usize| p[k]),
+            |r, q| lj_quad(r, q, c),
+        )
     }
 
     /// The exact loop over the half list, LAMMPS's order.

@@ -5,7 +5,7 @@ use super::accum::{at, pair_loop_rows};
 use super::api::PairTally;
 use super::fuse_heat::FusedHeat;
 use super::gather;
-use super::real::{f64x4, Real};
+use super::real::{f64x4, lanes, Real};
 use super::sph_coeffs::{shared_by_types, PairTable, SphRow, TaitTypes};
 use super::sym::{OptLoop, SymOut};
 use crate::engine::system::atoms::Atoms;
@@ -207,7 +207,7 @@ impl SphTaitwater {
     /// The opt loop: every pair once, four neighbours of a row at a time.
     fn gather<const D3: bool, const V: bool>(&mut self, call: gather::OptCall) -> PairTally {
         let (c, tait) = (&self.tait.soundspeed, &self.tait);
-        let p = |a: &Atoms, k: usize| tait.p_over_rho2(a.typ[k], a.rho[k]);
+        let p = TaitTerm(tait);
         let (optl, t) = (&mut self.optl, &self.t);
         // one sound speed for every type (one type, or equal c0): splats, no lookups by type
         if let Some(cu) = shared_by_types(c, |x| x.to_bits()) {
@@ -222,6 +222,34 @@ impl SphTaitwater {
     }
 }
 
+/// The Tait styles' pack term P/ρ² (`TaitTypes::p_over_rho2`), four atoms as lanes of the
+/// same operations (IEEE division and products lane by lane: the same bits).
+pub(super) struct TaitTerm<'a>(pub &'a TaitTypes);
+
+impl gather::PackTerm for TaitTerm<'_> {
+    #[inline(always)]
+    fn one(&self, a: &Atoms, k: usize) -> f64 {
+        self.0.p_over_rho2(a.typ[k], a.rho[k])
+    }
+    #[inline(always)]
+    fn four(&self, a: &Atoms, k: usize) -> [f64; 4] {
+        let t = &a.typ[k..k + 4];
+        let rho = f64x4::from([a.rho[k], a.rho[k + 1], a.rho[k + 2], a.rho[k + 3]]);
+        let (r0, b) = (&self.0.rho0, &self.0.b);
+        let (rho0, b) = if t[0] == t[1] && t[1] == t[2] && t[2] == t[3] {
+            (f64x4::splat(r0[t[0]]), f64x4::splat(b[t[0]]))
+        } else {
+            (
+                lanes(r0[t[0]], r0[t[1]], r0[t[2]], r0[t[3]]),
+                lanes(b[t[0]], b[t[1]], b[t[2]], b[t[3]]),
+            )
+        };
+        let tmp = rho / rho0;
+        let f = tmp * tmp * tmp;
+        (b * (f * f * tmp - f64x4::splat(1.0)) / (rho * rho)).to_array()
+    }
+}
+
 /// Run a Tait style's opt walk with `kernel`, and with the fused heat terms added when
 /// `heat` is given (`fuse_heat.rs`): i's esph change dh, j's −dh. A fused walk leaves no
 /// still-still pair out (heat conducts between still atoms).
@@ -229,7 +257,7 @@ pub(super) fn with_heat<const D3: bool, const V: bool, K>(
     optl: &mut OptLoop,
     call: gather::OptCall,
     t: &PairTable,
-    term: impl Fn(&Atoms, usize) -> f64 + Sync,
+    term: impl gather::PackTerm,
     heat: Option<&FusedHeat>,
     kernel: K,
 ) -> PairTally

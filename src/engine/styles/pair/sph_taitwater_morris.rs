@@ -92,7 +92,7 @@ impl SphTaitwaterMorris {
             &mut self.optl,
             call,
             &self.t,
-            |a, k| tait.p_over_rho2(a.typ[k], a.rho[k]),
+            super::sph_taitwater::TaitTerm(tait),
             self.fused.as_ref(),
             |r, q| {
                 let dv = [r.v[0] - q.v[0], r.v[1] - q.v[1], r.v[2] - q.v[2]];

@@ -17,7 +17,8 @@
 use super::api::PairTally;
 use super::dag::{Dag, OutPtr};
 use super::gather::{
-    live_lanes, lucy_quads_in, quad_js, quad_pos, uniform_rows_into, OptCall, Pack, Quad, RowI,
+    live_lanes, lucy_quads_in, quad_js, quad_pos, uniform_rows_into, OptCall, Pack, PackTerm, Quad,
+    RowI,
 };
 use super::real::{f64x4, hsum};
 use super::sph_coeffs::{PairParam, PairTable};
@@ -384,14 +385,14 @@ impl OptLoop {
         &mut self,
         c: OptCall,
         t: &PairTable,
-        term: impl Fn(&Atoms, usize) -> f64 + Sync,
+        term: impl PackTerm,
         kernel: K,
     ) -> PairTally
     where
         K: Fn(&RowI, &Quad) -> SymOut + Sync,
     {
         let a: &Atoms = c.atoms;
-        self.pack.fill(a, |k| term(a, k));
+        self.pack.fill(a, &term);
         sym_rows::<D3, V, F, K>(
             &mut self.sym,
             (c.build, c.order),
