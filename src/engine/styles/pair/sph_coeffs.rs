@@ -3,6 +3,7 @@
 //! `pair_coeff I J` sets them for every type in the I range (spec §5.3).
 
 use super::api::TypePairs;
+use super::real::{f64x4, lanes};
 use crate::api::{CmdError, CmdResult};
 
 #[derive(Debug, Clone, Default)]
@@ -170,8 +171,16 @@ impl TaitTypes {
         p.resize(n, 0.0);
         let (typ, rho) = (&atoms.typ[..n], &atoms.rho[..n]);
         let fill = |k: usize, out: &mut [f64], c: usize| {
-            for (l, o) in out.iter_mut().enumerate() {
-                *o = self.p_over_rho2(typ[k * c + l], rho[k * c + l]);
+            let base = k * c;
+            let mut quads = out.chunks_exact_mut(4);
+            let mut i = base;
+            for q in &mut quads {
+                q.copy_from_slice(&self.p_over_rho2_4(&typ[i..i + 4], &rho[i..i + 4]));
+                i += 4;
+            }
+            for o in quads.into_remainder() {
+                *o = self.p_over_rho2(typ[i], rho[i]);
+                i += 1;
             }
         };
         if nthreads <= 1 || n < crate::engine::system::PAR_ATOMS {
@@ -182,6 +191,24 @@ impl TaitTypes {
                 .enumerate()
                 .for_each(|(k, out)| fill(k, out, c));
         }
+    }
+    /// `p_over_rho2` of four particles (types `t`, densities `rho`), as lanes of the same
+    /// operations (IEEE division and products lane by lane: the same bits).
+    #[inline(always)]
+    pub fn p_over_rho2_4(&self, t: &[usize], rho: &[f64]) -> [f64; 4] {
+        let rho = f64x4::from([rho[0], rho[1], rho[2], rho[3]]);
+        let (r0, b) = (&self.rho0, &self.b);
+        let (rho0, b) = if t[0] == t[1] && t[1] == t[2] && t[2] == t[3] {
+            (f64x4::splat(r0[t[0]]), f64x4::splat(b[t[0]]))
+        } else {
+            (
+                lanes(r0[t[0]], r0[t[1]], r0[t[2]], r0[t[3]]),
+                lanes(b[t[0]], b[t[1]], b[t[2]], b[t[3]]),
+            )
+        };
+        let tmp = rho / rho0;
+        let f = tmp * tmp * tmp;
+        (b * (f * f * tmp - f64x4::splat(1.0)) / (rho * rho)).to_array()
     }
     /// P/ρ² for one particle, computed as LAMMPS does: t = ρ/ρ0; B (t⁷ − 1)/ρ².
     #[inline(always)]

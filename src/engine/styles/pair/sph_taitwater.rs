@@ -5,7 +5,7 @@ use super::accum::{at, pair_loop_rows};
 use super::api::PairTally;
 use super::fuse_heat::FusedHeat;
 use super::gather;
-use super::real::{f64x4, lanes, Real};
+use super::real::{f64x4, Real};
 use super::sph_coeffs::{shared_by_types, PairTable, SphRow, TaitTypes};
 use super::sym::{OptLoop, SymOut};
 use crate::engine::system::atoms::Atoms;
@@ -233,20 +233,7 @@ impl gather::PackTerm for TaitTerm<'_> {
     }
     #[inline(always)]
     fn four(&self, a: &Atoms, k: usize) -> [f64; 4] {
-        let t = &a.typ[k..k + 4];
-        let rho = f64x4::from([a.rho[k], a.rho[k + 1], a.rho[k + 2], a.rho[k + 3]]);
-        let (r0, b) = (&self.0.rho0, &self.0.b);
-        let (rho0, b) = if t[0] == t[1] && t[1] == t[2] && t[2] == t[3] {
-            (f64x4::splat(r0[t[0]]), f64x4::splat(b[t[0]]))
-        } else {
-            (
-                lanes(r0[t[0]], r0[t[1]], r0[t[2]], r0[t[3]]),
-                lanes(b[t[0]], b[t[1]], b[t[2]], b[t[3]]),
-            )
-        };
-        let tmp = rho / rho0;
-        let f = tmp * tmp * tmp;
-        (b * (f * f * tmp - f64x4::splat(1.0)) / (rho * rho)).to_array()
+        self.0.p_over_rho2_4(&a.typ[k..k + 4], &a.rho[k..k + 4])
     }
 }
 
