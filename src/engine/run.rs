@@ -102,9 +102,10 @@ fn flush(sim: &mut Sim, ctx: &mut CommandCtx) {
 pub fn init(sim: &mut Sim) -> CmdResult {
     let nt = sim.atoms.ntypes;
     for t in 1..=nt {
-        if !sim.atoms.mass_set[t] && sim.atoms.nlocal > 0 {
+        // LAMMPS Atom::check_mass: every type, with or without atoms
+        if !sim.atoms.mass_set[t] {
             return Err(CmdError::new(format!(
-                "Not all per-type masses are set. Type {t} is missing"
+                "Not all per-type masses are set. Type {t} is missing."
             )));
         }
     }

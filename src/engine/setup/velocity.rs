@@ -196,7 +196,7 @@ fn cmd_velocity(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdRes
     }
     if let Some(t) = sim.atoms.missing_mass() {
         return Err(CmdError::new(format!(
-            "Not all per-type masses are set. Type {t} is missing"
+            "Not all per-type masses are set. Type {t} is missing."
         )));
     }
     let bit = sim.find_group(&args[0])?;
