@@ -91,6 +91,10 @@ pub struct NeighSettings {
     pub exclude_mol_intra: Vec<u32>,
     pub exclude_mol_inter: Vec<u32>,
     pub binsize_user: f64,
+    /// `neigh_modify one` / `page` (LAMMPS oneatom, pgsize): a row longer than `one` is
+    /// LAMMPS's "Neighbor list overflow" error, and `page` must be at least 10× `one`
+    pub one: i64,
+    pub page: i64,
 }
 
 impl Default for NeighSettings {
@@ -107,6 +111,8 @@ impl Default for NeighSettings {
             exclude_mol_intra: Vec::new(),
             exclude_mol_inter: Vec::new(),
             binsize_user: 0.0,
+            one: 2000,
+            page: 100000,
         }
     }
 }

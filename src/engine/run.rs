@@ -4,7 +4,7 @@
 //! final_integrate → end_of_step → output.
 
 use super::run_lists::{
-    build_custom, drop_near, moved_sq, near_expired, partition_lists, PART_MARGIN,
+    build_custom, drop_near, moved_sq, near_expired, overflow_check, partition_lists, PART_MARGIN,
 };
 use super::system::comm;
 use super::{illegal, CmdEntry, Sim};
@@ -108,6 +108,18 @@ pub fn init(sim: &mut Sim) -> CmdResult {
                 "Not all per-type masses are set. Type {t} is missing."
             )));
         }
+    }
+    // LAMMPS Neighbor::init
+    let ng = &sim.neigh;
+    if ng.delay > 0 && ng.delay % ng.every != 0 {
+        return Err(CmdError::new(
+            "Neighbor delay must be 0 or multiple of every setting",
+        ));
+    }
+    if ng.page < 10 * ng.one {
+        return Err(CmdError::new(
+            "Neighbor page size must be >= 10x the one atom setting",
+        ));
     }
     sim.cutforce = vec![vec![0.0; nt + 1]; nt + 1];
     sim.cutforce_max = 0.0;
@@ -229,10 +241,12 @@ pub fn init(sim: &mut Sim) -> CmdResult {
         }
         let n = &sim.neighbor;
         sim.print(&format!(
-            "Neighbor list info ...\n  update: every = {} steps, delay = {} steps, check = {}\n  max neighbors/atom: 2000, page size: 100000\n  master list distance cutoff = {}\n  ghost atom cutoff = {}\n  (1) pair {pname}, perpetual\n      attributes: half, newton on\n",
+            "Neighbor list info ...\n  update: every = {} steps, delay = {} steps, check = {}\n  max neighbors/atom: {}, page size: {}\n  master list distance cutoff = {}\n  ghost atom cutoff = {}\n  (1) pair {pname}, perpetual\n      attributes: half, newton on\n",
             sim.neigh.every,
             sim.neigh.delay,
             if sim.neigh.check { "yes" } else { "no" },
+            sim.neigh.one,
+            sim.neigh.page,
             crate::format::fmt_g(n.cutneighmax, 8),
             crate::format::fmt_g(n.cutghost, 8),
         ));
@@ -264,6 +278,7 @@ pub fn rebuild(sim: &mut Sim, setup: bool) -> CmdResult {
         l.build_id += 1;
         l.order_id += 1;
         partition_lists(sim);
+        overflow_check(sim)?;
     }
     sim.neighbor.xhold = sim.atoms.x[..sim.atoms.nlocal].to_vec();
     sim.neighbor.moved = None;

@@ -2,8 +2,9 @@
 //! own cutoff, and `-sf opt`'s split of list rows into near parts (`run.rs` calls them).
 
 use super::Sim;
-use crate::api::CmdResult;
+use crate::api::{CmdError, CmdResult};
 use crate::engine::system::neighbor::{self, BuildParams};
+use crate::engine::system::neighlist::NeighList;
 
 /// The lists LAMMPS builds with a hybrid sub-style's own cutoff C (`system/sublists.rs`):
 /// NBin bins of 0.5 C (or the user's bin size), an NStencil of C, every type pair within C,
@@ -105,4 +106,31 @@ pub(super) fn moved_sq(sim: &mut Sim) -> f64 {
     let m = neighbor::max_moved_sq(&sim.atoms, &sim.neighbor.xhold, sim.nthreads);
     sim.neighbor.moved = Some((key.0, key.1, m));
     m
+}
+
+/// LAMMPS's "Neighbor list overflow" (MyPage::vgot): a row of a built list longer than
+/// `neigh_modify one`. The lists checked are the ones this engine built (under `-sf opt` a
+/// binned half list where LAMMPS may keep a full one: rows about half as long).
+pub(super) fn overflow_check(sim: &Sim) -> CmdResult {
+    let l = &sim.neighbor.lists;
+    let longest =
+        |n: &NeighList| n.offsets.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0) as i64;
+    let most = std::iter::once(&l.half)
+        .chain(l.full.as_ref())
+        .chain(l.custom.iter().map(|(_, c)| c))
+        .map(longest)
+        .max()
+        .unwrap_or(0);
+    if most > sim.neigh.one {
+        return Err(
+            CmdError::new("Neighbor list overflow, boost neigh_modify one").hint(format!(
+                "an atom has {most} neighbours within the pair cutoff + skin, more than \
+                 neigh_modify one {} allows: `neigh_modify one {most} page {}` (page at least \
+                 10x one), or a smaller cutoff or skin",
+                sim.neigh.one,
+                (10 * most).max(sim.neigh.page)
+            )),
+        );
+    }
+    Ok(())
 }

@@ -292,7 +292,24 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
                 sim.neigh.once = parse_bool(&args[i + 1])?;
                 i += 2;
             }
-            "one" | "page" | "cluster" => {
+            "one" | "page" => {
+                need(i, 2)?;
+                let n = parse_i64(&args[i + 1])?;
+                // LAMMPS takes any integer and crashes on a row size of zero or less
+                if n <= 0 {
+                    return Err(CmdError::at(
+                        format!("Illegal neigh_modify {k} value: {n} (must be positive)"),
+                        &args[i + 1],
+                    ));
+                }
+                if k == "one" {
+                    sim.neigh.one = n;
+                } else {
+                    sim.neigh.page = n;
+                }
+                i += 2;
+            }
+            "cluster" => {
                 need(i, 2)?;
                 i += 2;
             }
