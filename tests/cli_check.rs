@@ -122,6 +122,18 @@ fn no_findings_on_valid_decks() {
     assert!(n >= 20, "only {n} decks");
 }
 
+/// What a static pass might take for a problem but lmp runs: a formula naming a variable
+/// defined later, v_ words in print text, a variable an if defines, an include of a file the
+/// deck writes, names from an include whose file name is a substitution (lazy.in).
+#[test]
+fn lazy_references_and_written_includes_are_no_findings() {
+    let dir = root().join("tests/decks/check");
+    let _ = std::fs::remove_file(dir.join("lazy_written.inc"));
+    let (rc, out) = check(&dir, &["lazy.in"]);
+    assert_eq!(rc, 0, "{out}");
+    assert!(out.contains("lazy.in: OK"), "{out}");
+}
+
 /// The argument-count table names styles the engine registers.
 #[test]
 fn argc_table_names_registered_styles() {

@@ -657,15 +657,19 @@ fn run_both(
         .stdin(Stdio::null())
         .output()
         .map_err(|e| fail(err, &format!("cannot run {} check: {e}", native.display())))?;
-    if !chk.status.success() {
-        return Err(fail(
-            err,
-            &format!(
-                "the native engine cannot run this deck (`dmp check {deck}` exit {}):\n{}{}",
-                chk.status.code().unwrap_or(-1),
-                String::from_utf8_lossy(&chk.stdout),
-                String::from_utf8_lossy(&chk.stderr)
-            ),
+    // `dmp check` is a static pass and can flag what a run accepts (a name an include with a
+    // substitution defines, ...): its findings are reported, and both engines run all the same
+    let checked = chk.status.success();
+    if !checked {
+        let _ = writeln!(
+            out,
+            "note: `dmp check {deck}` reports problems (exit {}); both engines run all the same:\n{}{}",
+            chk.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&chk.stdout),
+            String::from_utf8_lossy(&chk.stderr)
+        );
+        rep.notes.push(format!(
+            "dmp check reported problems on {deck}; both engines were run"
         ));
     }
 
@@ -685,6 +689,12 @@ fn run_both(
         "none",
     ]);
     let run_a = run_engine(cmd_a, &dir_a, "native engine");
+    // a deck `dmp check` flagged that the native engine then could not run: as before, lmp
+    // is not run for nothing
+    if !checked && !run_a.ok {
+        let _ = writeln!(err, "dmp compare: {}", run_a.explain);
+        return Err(2);
+    }
     let mut cmd_b = match o.np {
         Some(n) => {
             let mut c = Command::new(lmp::mpirun_for(&lmp_path));

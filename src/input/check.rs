@@ -153,7 +153,8 @@ impl Interpreter {
         let mut errs = Vec::new();
         let mut lines = Vec::new();
         let mut seen = HashSet::new();
-        read_lines(path, &mut lines, &mut errs, &mut seen);
+        let mut written = HashSet::new();
+        read_lines(path, &mut lines, &mut errs, (&mut seen, &mut written));
         let styles = self.engine.styles();
         let mut known: Vec<&str> = names::INPUT_COMMANDS.iter().map(|(n, _)| *n).collect();
         known.push("run");
@@ -168,6 +169,9 @@ impl Interpreter {
             pair_hybrid: false,
             bond: vec![],
             bond_hybrid: false,
+            opaque: lines
+                .iter()
+                .any(|l| first(l) == Some("include") && l.w(1).is_some_and(|f| f.contains('$'))),
             errs: vec![],
         };
         c.defined.extend(cmdline_vars.iter().cloned());
@@ -201,12 +205,14 @@ impl Line {
     }
 }
 
-/// The lines of `path` and of the files it includes (once each), in order.
+/// The lines of `path` and of the files it includes (once each), in order. `written`: the
+/// files the lines so far write (`print … file|append NAME`, `fix … print … file|append
+/// NAME`): an include of one that does not exist yet is no error (the run writes it first).
 fn read_lines(
     path: &str,
     lines: &mut Vec<Line>,
     errs: &mut Vec<DeckError>,
-    seen: &mut HashSet<String>,
+    (seen, written): (&mut HashSet<String>, &mut HashSet<String>),
 ) {
     if !seen.insert(path.to_string()) {
         return;
@@ -239,6 +245,16 @@ fn read_lines(
         let include = (words.first().map(|w| w.text.as_str()) == Some("include"))
             .then(|| words.get(1).map(|w| w.text.clone()))
             .flatten();
+        let prints = words.first().map(|w| w.text.as_str()) == Some("print")
+            || (words.first().map(|w| w.text.as_str()) == Some("fix")
+                && words.get(3).map(|w| w.text.as_str()) == Some("print"));
+        if prints {
+            for k in 1..words.len().saturating_sub(1) {
+                if !words[k].quoted && matches!(words[k].text.as_str(), "file" | "append") {
+                    written.insert(words[k + 1].text.clone());
+                }
+            }
+        }
         lines.push(Line {
             file: path.to_string(),
             lineno,
@@ -247,8 +263,8 @@ fn read_lines(
         });
         if let Some(f) = include.filter(|f| !f.contains('$')) {
             if std::path::Path::new(&f).exists() {
-                read_lines(&f, lines, errs, seen);
-            } else {
+                read_lines(&f, lines, errs, (&mut *seen, &mut *written));
+            } else if !written.contains(&f) {
                 errs.push(mk(
                     CmdError::at(format!("Cannot open input script {f}"), &f),
                     &text,
@@ -283,8 +299,46 @@ fn defs_of(words: &[Word], d: &mut HashSet<String>, depth: usize) {
     }
 }
 
-/// The variable names a text refers to: `${name}`, `$x`, `v_name` (also in `$(…)`).
-fn var_refs(text: &str) -> Vec<String> {
+/// The variable names a text refers to, each with whether it is substituted when the line
+/// is read (`${name}`, `$x`, a `v_name` inside `$(…)`) or read when evaluated (`v_name`).
+fn var_refs_when(text: &str) -> Vec<(String, bool)> {
+    // the spans of `$(…)`, balanced parentheses
+    let b = text.as_bytes();
+    let mut inside = vec![false; b.len()];
+    let mut i = 0;
+    while i + 1 < b.len() {
+        if b[i] == b'$' && b[i + 1] == b'(' {
+            let mut depth = 0;
+            let mut j = i + 1;
+            while j < b.len() {
+                match b[j] {
+                    b'(' => depth += 1,
+                    b')' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            break;
+                        }
+                    }
+                    _ => {}
+                }
+                j += 1;
+            }
+            for f in &mut inside[i..j.min(b.len() - 1) + 1] {
+                *f = true;
+            }
+            i = j;
+        }
+        i += 1;
+    }
+    var_refs_at(text)
+        .into_iter()
+        .map(|(r, at, dollar)| (r, dollar || inside[at]))
+        .collect()
+}
+
+/// The variable names a text refers to: `${name}`, `$x`, `v_name` (also in `$(…)`), each
+/// with the byte it starts at and whether it is a `$` substitution.
+fn var_refs_at(text: &str) -> Vec<(String, usize, bool)> {
     let b = text.as_bytes();
     let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
     let mut out = Vec::new();
@@ -293,12 +347,12 @@ fn var_refs(text: &str) -> Vec<String> {
         if b[i] == b'$' && i + 1 < b.len() {
             if b[i + 1] == b'{' {
                 if let Some(end) = text[i + 2..].find('}') {
-                    out.push(text[i + 2..i + 2 + end].to_string());
+                    out.push((text[i + 2..i + 2 + end].to_string(), i, true));
                     i += 3 + end;
                     continue;
                 }
             } else if word(b[i + 1]) {
-                out.push((b[i + 1] as char).to_string());
+                out.push(((b[i + 1] as char).to_string(), i, true));
                 i += 2;
                 continue;
             }
@@ -310,7 +364,7 @@ fn var_refs(text: &str) -> Vec<String> {
                 e += 1;
             }
             if e > s {
-                out.push(text[s..e].to_string());
+                out.push((text[s..e].to_string(), i, false));
             }
             i = e;
             continue;
@@ -332,6 +386,9 @@ struct Checker {
     pair_hybrid: bool,
     bond: Vec<String>,
     bond_hybrid: bool,
+    /// The deck includes a file whose name holds a substitution (`include ${name}.inc`):
+    /// any name may be defined there, so none is said to be defined nowhere.
+    opaque: bool,
     errs: Vec<DeckError>,
 }
 
@@ -344,24 +401,43 @@ impl Checker {
             .collect()
     }
 
-    /// Undefined variables; then this line's definitions join the ones seen.
+    /// Undefined variables; then this line's definitions join the ones seen. A `$`
+    /// substitution (`${name}`, `$x`, `$(…)`) is made when the line is read, and LAMMPS looks
+    /// up the `v_name` of most commands then too (thermo_style custom, fix and compute
+    /// inputs), so such a name must be defined before (in a deck without `jump`); a `v_name`
+    /// in a variable's formula is read when the formula is evaluated, so it need only be
+    /// defined somewhere. In `print` and `fix print` text a bare `v_name` is words, not a
+    /// reference. The commands quoted in an `if` define their variables before the ones after
+    /// them read them.
     fn variables(&mut self, l: &Line) {
         let is_def = first(l) == Some("variable");
+        let printing =
+            first(l) == Some("print") || (first(l) == Some("fix") && l.w(3) == Some("print"));
+        if first(l) == Some("if") {
+            defs_of(&l.words, &mut self.seen_defs, 0);
+        }
         let mut done: HashSet<String> = HashSet::new();
         for (k, w) in l.words.iter().enumerate() {
             // the name a variable command defines is no reference; a dump's file name neither
             if (is_def && k == 1) || (first(l) == Some("dump") && k == 5) {
                 continue;
             }
-            for r in var_refs(&w.text) {
+            for (r, in_expr) in var_refs_when(&w.text) {
+                if printing && !in_expr {
+                    continue;
+                }
+                let now = in_expr || !is_def;
                 if !done.insert(r.clone()) {
                     continue;
                 }
                 if !self.defined.contains(&r) {
+                    if self.opaque {
+                        continue;
+                    }
                     let e = CmdError::at(format!("variable '{r}' is not defined"), r.as_str())
                         .hint("define it with a variable command, or -var on the command line");
                     self.errs.push(l.err(with_near(e, &r, &self.defined)));
-                } else if !self.has_jump && !self.seen_defs.contains(&r) {
+                } else if now && !self.has_jump && !self.seen_defs.contains(&r) {
                     let e = CmdError::at(
                         format!("variable '{r}' is used before it is defined"),
                         r.as_str(),
