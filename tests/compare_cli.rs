@@ -350,8 +350,23 @@ fn full_compare_pipeline_with_fake_engines() {
         "{out}"
     );
 
-    // the native engine refuses the deck: its check output is shown, exit 2
-    let refuse = fake_engine(dir.path(), "native-refuse", &canned, 3, "");
+    // `dmp check` flags the deck but the native engine runs it: the findings are a note and
+    // both engines run (a static pass can flag what a run accepts)
+    let flagged = fake_engine(dir.path(), "native-flagged", &canned, 3, "");
+    let (code, out, err) = compare(&[
+        deck.to_str().unwrap(),
+        "--lmp",
+        lmp.to_str().unwrap(),
+        "--native",
+        flagged.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("sph/foo is not supported"), "{out}");
+    assert!(out.contains("both engines run all the same"), "{out}");
+
+    // the native engine refuses the deck after check flagged it: the check output is shown,
+    // exit 2, and lmp is not run for nothing
+    let refuse = fake_engine(dir.path(), "native-refuse", &canned, 3, "exit 5");
     let (code, out, err) = compare(&[
         deck.to_str().unwrap(),
         "--lmp",
@@ -361,6 +376,7 @@ fn full_compare_pipeline_with_fake_engines() {
     ]);
     assert_eq!(code, 2, "{out}{err}");
     assert!(err.contains("sph/foo is not supported"), "{err}");
+    assert!(err.contains("cannot run this deck"), "{err}");
 
     // the native engine fails during the run: its own error text is shown, exit 2
     let crash = fake_engine(

@@ -660,13 +660,16 @@ fn run_both(
     // `dmp check` is a static pass and can flag what a run accepts (a name an include with a
     // substitution defines, ...): its findings are reported, and both engines run all the same
     let checked = chk.status.success();
+    let findings = format!(
+        "{}{}",
+        String::from_utf8_lossy(&chk.stdout),
+        String::from_utf8_lossy(&chk.stderr)
+    );
     if !checked {
         let _ = writeln!(
             out,
-            "note: `dmp check {deck}` reports problems (exit {}); both engines run all the same:\n{}{}",
+            "note: `dmp check {deck}` reports problems (exit {}); both engines run all the same:\n{findings}",
             chk.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&chk.stdout),
-            String::from_utf8_lossy(&chk.stderr)
         );
         rep.notes.push(format!(
             "dmp check reported problems on {deck}; both engines were run"
@@ -692,6 +695,11 @@ fn run_both(
     // a deck `dmp check` flagged that the native engine then could not run: as before, lmp
     // is not run for nothing
     if !checked && !run_a.ok {
+        let _ = writeln!(
+            err,
+            "dmp compare: the native engine cannot run this deck (`dmp check {deck}` exit {}):\n{findings}",
+            chk.status.code().unwrap_or(-1)
+        );
         let _ = writeln!(err, "dmp compare: {}", run_a.explain);
         return Err(2);
     }
