@@ -457,7 +457,7 @@ impl Sim {
     }
 }
 
-pub use parse::{parse_bool, parse_f64, parse_i64, parse_usize};
+pub use parse::{parse_bool, parse_f64, parse_i64, parse_int, parse_usize};
 
 /// Error for a wrong argument count.
 pub fn illegal(cmd: &str, why: &str) -> CmdError {

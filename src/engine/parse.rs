@@ -28,6 +28,22 @@ pub fn parse_i64(word: &str) -> CmdResult<i64> {
     })
 }
 
+/// Parse an integer the way LAMMPS's inumeric() does: a C int, so beyond ±2³¹ it is LAMMPS's
+/// "out of range" (counts, periods and seeds; `parse_i64` takes bnumeric's 64-bit ones).
+pub fn parse_int(word: &str) -> CmdResult<i64> {
+    let v = parse_i64(word)?;
+    if i32::try_from(v).is_err() {
+        return Err(CmdError::at(
+            format!(
+                "Integer {} in input script or data file is out of range",
+                word.trim()
+            ),
+            word,
+        ));
+    }
+    Ok(v)
+}
+
 pub fn parse_usize(word: &str) -> CmdResult<usize> {
     let v = parse_i64(word)?;
     usize::try_from(v).map_err(|_| {

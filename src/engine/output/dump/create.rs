@@ -6,7 +6,7 @@ use super::snapshot::check_keyword;
 use super::{write_one, Dump, DumpStyle, Sort, STYLES};
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::compute;
-use crate::engine::{parse_i64, Sim};
+use crate::engine::Sim;
 use crate::input::boundary::CommandCtx;
 
 fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdResult<Dump> {
@@ -37,7 +37,7 @@ fn new_dump(sim: &mut Sim, args: &[String], cmd: &str, with_every: bool) -> CmdR
         }
     };
     let (every, file, rest) = if with_every {
-        let n = parse_i64(&args[3])?;
+        let n = crate::engine::parse_int(&args[3])?;
         if n <= 0 {
             return Err(CmdError::at(
                 "Illegal dump frequency: must be > 0",

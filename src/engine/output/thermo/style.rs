@@ -24,7 +24,7 @@ pub(super) fn cmd_thermo(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) 
         sim.thermo.every = 0;
         return Ok(());
     }
-    let n = crate::engine::parse_i64(&args[0])?;
+    let n = crate::engine::parse_int(&args[0])?;
     if n < 0 {
         return Err(CmdError::at(
             format!("Illegal thermo output frequency {n}"),

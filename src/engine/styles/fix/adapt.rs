@@ -79,7 +79,7 @@ pub fn create(sim: &mut Sim, id: &str, group: &str, args: &[String]) -> CmdResul
             "Illegal fix adapt command: missing argument(s)",
         ));
     }
-    let n = parse_i64(&args[0])?;
+    let n = crate::engine::parse_int(&args[0])?;
     if n < 0 {
         return Err(CmdError::at(
             format!("Illegal fix adapt every value {n}"),

@@ -96,7 +96,7 @@ pub fn min_args(args: &[String], n: usize, style: &str, usage: &str) -> CmdResul
 
 /// An integer argument that must be > 0, else `msg` pointing at it.
 pub fn positive_int(word: &String, msg: &str) -> CmdResult<i64> {
-    let n = crate::engine::parse_i64(word)?;
+    let n = crate::engine::parse_int(word)?;
     if n <= 0 {
         return Err(CmdError::at(msg, word));
     }
