@@ -101,14 +101,7 @@ fn flush(sim: &mut Sim, ctx: &mut CommandCtx) {
 /// lmp->init(): cutoffs, masses, fixes, computes.
 pub fn init(sim: &mut Sim) -> CmdResult {
     let nt = sim.atoms.ntypes;
-    for t in 1..=nt {
-        // LAMMPS Atom::check_mass: every type, with or without atoms
-        if !sim.atoms.mass_set[t] {
-            return Err(CmdError::new(format!(
-                "Not all per-type masses are set. Type {t} is missing."
-            )));
-        }
-    }
+    sim.atoms.check_mass()?;
     // LAMMPS Neighbor::init
     let ng = &sim.neigh;
     if ng.delay > 0 && ng.delay % ng.every != 0 {

@@ -97,14 +97,13 @@ pub(super) fn near_expired(sim: &mut Sim) -> bool {
 /// step (the `check yes` test, the needless-build test and the near parts' expiry all read
 /// it; x does not change between them).
 pub(super) fn moved_sq(sim: &mut Sim) -> f64 {
-    let key = (sim.ntimestep, sim.neighbor.last_build);
-    if let Some((step, build, m)) = sim.neighbor.moved {
-        if (step, build) == key {
+    if let Some((step, m)) = sim.neighbor.moved {
+        if step == sim.ntimestep {
             return m;
         }
     }
     let m = neighbor::max_moved_sq(&sim.atoms, &sim.neighbor.xhold, sim.nthreads);
-    sim.neighbor.moved = Some((key.0, key.1, m));
+    sim.neighbor.moved = Some((sim.ntimestep, m));
     m
 }
 

@@ -3,7 +3,9 @@
 
 use crate::api::{CmdError, CmdResult};
 use crate::engine::styles::pair;
-use crate::engine::{illegal, parse_bool, parse_f64, parse_i64, parse_usize, CmdEntry, Sim};
+use crate::engine::{
+    illegal, parse_bool, parse_f64, parse_i64, parse_int, parse_usize, CmdEntry, Sim,
+};
 use crate::input::boundary::CommandCtx;
 
 pub static ATOM_STYLES: &[(&str, &str)] = &[
@@ -260,7 +262,7 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
         match k {
             "every" => {
                 need(i, 2)?;
-                let n = parse_i64(&args[i + 1])?;
+                let n = parse_int(&args[i + 1])?;
                 if n <= 0 {
                     return Err(CmdError::at(
                         format!("Invalid neigh_modify every argument: {n}"),
@@ -272,7 +274,7 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
             }
             "delay" => {
                 need(i, 2)?;
-                let n = parse_i64(&args[i + 1])?;
+                let n = parse_int(&args[i + 1])?;
                 if n < 0 {
                     return Err(CmdError::at(
                         format!("Invalid neigh_modify delay argument: {n}"),
@@ -294,7 +296,7 @@ fn cmd_neigh_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRe
             }
             "one" | "page" => {
                 need(i, 2)?;
-                let n = parse_i64(&args[i + 1])?;
+                let n = parse_int(&args[i + 1])?;
                 // LAMMPS takes any integer and crashes on a row size of zero or less
                 if n <= 0 {
                     return Err(CmdError::at(
@@ -417,7 +419,7 @@ fn cmd_atom_modify(sim: &mut Sim, args: &[String], _: &mut CommandCtx) -> CmdRes
                 i += 2;
             }
             "sort" if i + 2 < args.len() => {
-                let every = parse_i64(&args[i + 1])?;
+                let every = parse_int(&args[i + 1])?;
                 if every < 0 {
                     return Err(CmdError::at(
                         format!("Illegal atom_modify sort frequency {every}"),

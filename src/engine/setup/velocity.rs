@@ -194,11 +194,7 @@ fn cmd_velocity(sim: &mut Sim, args: &[String], _ctx: &mut CommandCtx) -> CmdRes
     if sim.atoms.nlocal == 0 {
         return Err(CmdError::new("Velocity command with no atoms existing"));
     }
-    if let Some(t) = sim.atoms.missing_mass() {
-        return Err(CmdError::new(format!(
-            "Not all per-type masses are set. Type {t} is missing."
-        )));
-    }
+    sim.atoms.check_mass()?;
     let bit = sim.find_group(&args[0])?;
     let style = args[1].as_str();
     let dim = sim.domain.dimension;

@@ -302,6 +302,16 @@ impl Atoms {
         (1..=self.ntypes).find(|&t| !self.mass_set[t])
     }
 
+    /// LAMMPS Atom::check_mass: every type's mass set, with or without atoms.
+    pub fn check_mass(&self) -> crate::api::CmdResult {
+        match self.missing_mass() {
+            Some(t) => Err(crate::api::CmdError::new(format!(
+                "Not all per-type masses are set. Type {t} is missing."
+            ))),
+            None => Ok(()),
+        }
+    }
+
     pub fn nbonds(&self) -> usize {
         self.bonds.iter().take(self.nlocal).map(|b| b.len()).sum()
     }

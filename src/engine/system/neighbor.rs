@@ -55,10 +55,10 @@ pub struct Neighbor {
     pub part_margin: f64,
     pub near_live: bool,
     pub near_dropped_run: u64,
-    /// (step, build count, the largest squared displacement since that build): the one scan
-    /// of a step, which the `check yes` test, the opt engine's needless-build test and the
-    /// near parts' expiry all read (`max_moved_sq`)
-    pub moved: Option<(u64, u64, f64)>,
+    /// (step, the largest squared displacement since the last build): the one scan of a
+    /// step, which the `check yes` test, the opt engine's needless-build test and the near
+    /// parts' expiry all read (`run_lists::moved_sq`); emptied at each build
+    pub moved: Option<(u64, f64)>,
     pub last_build: u64,
     /// (cut_ij + skin)² by type pair, 1-based.
     pub cutneighsq: Vec<Vec<f64>>,
@@ -736,11 +736,6 @@ fn excluded(atoms: &Atoms, p: &BuildParams, i: usize, j: usize) -> bool {
         }
     }
     false
-}
-
-/// Whether any owned atom moved more than half the skin since the last build.
-pub fn moved_too_far(atoms: &Atoms, xhold: &[V3], skin: f64, nthreads: usize) -> bool {
-    moved_beyond(max_moved_sq(atoms, xhold, nthreads), skin)
 }
 
 /// Whether the largest squared displacement `moved_sq` is beyond half of `skin` (LAMMPS

@@ -361,17 +361,25 @@ fn vecquat(a: V3, b: [f64; 4]) -> [f64; 4] {
     ]
 }
 
-fn angmom_to_omega(m: V3, ex: V3, ey: V3, ez: V3, idiag: V3) -> V3 {
-    let wb = [ex, ey, ez];
-    let mut w = [0.0; 3];
-    for k in 0..3 {
-        let wk = if idiag[k] == 0.0 {
+/// The angular velocity in the body frame: m along each principal axis over its moment (0
+/// for a zero moment), as LAMMPS's angmom_to_omega and compute_scalar form it.
+fn body_omega(m: V3, axes: [V3; 3], idiag: V3) -> V3 {
+    [0, 1, 2].map(|k| {
+        if idiag[k] == 0.0 {
             0.0
         } else {
-            dot(m, wb[k]) / idiag[k]
-        };
+            dot(m, axes[k]) / idiag[k]
+        }
+    })
+}
+
+fn angmom_to_omega(m: V3, ex: V3, ey: V3, ez: V3, idiag: V3) -> V3 {
+    let wb = [ex, ey, ez];
+    let wk = body_omega(m, wb, idiag);
+    let mut w = [0.0; 3];
+    for k in 0..3 {
         for d in 0..3 {
-            w[d] += wk * wb[k][d];
+            w[d] += wk[k] * wb[k][d];
         }
     }
     w
@@ -703,16 +711,8 @@ impl Fix for FixRigid {
         for b in &self.bodies {
             let (v, f) = (b.vcm, b.fflag);
             t += b.mass * (f[0] * v[0] * v[0] + f[1] * v[1] * v[1] + f[2] * v[2] * v[2]);
-            // the angular velocity in the body frame, from the quaternion's rotation matrix
-            let (ex, ey, ez) = q_to_exyz(b.quat);
-            let wb = [ex, ey, ez].map(|e| dot(e, b.angmom));
-            let wb = [0, 1, 2].map(|k| {
-                if b.inertia[k] == 0.0 {
-                    0.0
-                } else {
-                    wb[k] / b.inertia[k]
-                }
-            });
+            // the axes are the quaternion's (q_to_exyz wherever the quaternion changes)
+            let wb = body_omega(b.angmom, [b.ex, b.ey, b.ez], b.inertia);
             let (tf, mi) = (b.tflag, b.inertia);
             t += tf[0] * mi[0] * wb[0] * wb[0]
                 + tf[1] * mi[1] * wb[1] * wb[1]
